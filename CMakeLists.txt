@@ -1,0 +1,48 @@
+# RCC: the C++ real-time executive, its libraries, the pybind11 module and the LCM types.
+# Built by scikit-build-core (pyproject.toml); `make test` runs ctest in the same build tree.
+#
+# Dependency rule (DESIGN.md §2): core <- sim, vision <- executive <- apps; config reads TOML into
+# core's plain structs; bindings wrap core, config, sim and vision. Only executive links LCM.
+cmake_minimum_required(VERSION 3.25)
+project(rcc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+option(RCC_BUILD_TESTS "Build the GoogleTest suites (ctest)" ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode>=0.16)
+include(RccOpenCV)      # imported targets RccOpenCV::<component> from Debian's per-module packages
+include(RccLcm)         # LCM from the Python environment; rcc_lcmtypes_cpp, Python and Java types
+
+add_subdirectory(cpp/core)
+add_subdirectory(cpp/config)
+# TODO(foundation): sim and vision land with their issues; until then they are optional here.
+foreach(_optional sim vision)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/${_optional}/CMakeLists.txt)
+    add_subdirectory(cpp/${_optional})
+  endif()
+endforeach()
+add_subdirectory(cpp/executive)
+add_subdirectory(cpp/apps)
+add_subdirectory(cpp/bindings)
+
+if(RCC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests/cpp)
+endif()

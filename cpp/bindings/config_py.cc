@@ -1,0 +1,32 @@
+// Bindings of rcc/config: load and validate the one RccConfig exactly as the executive does.
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "rcc/config/rcc_config.h"
+
+namespace py = pybind11;
+
+namespace rcc::bindings {
+
+void init_config(py::module_& m) {
+  py::class_<config::RccConfig>(m, "RccConfig", "The validated RCC configuration (config/*.toml)")
+      .def(py::init<>(), "The defaults: the paper's values")
+      .def_readwrite("control", &config::RccConfig::control)
+      .def_readwrite("safety", &config::RccConfig::safety)
+      .def_readwrite("timing", &config::RccConfig::timing)
+      .def_readwrite("formation", &config::RccConfig::formation)
+      .def_readwrite("executive", &config::RccConfig::executive)
+      .def("validate", &config::RccConfig::validate, "Raise ConfigError on any invalid field")
+      .def("to_toml", [](const config::RccConfig& c) { return config::to_toml(c); },
+           "Every field as dotted.key = value lines");
+
+  m.def("load_config", &config::load_config, py::arg("path") = std::string(),
+        py::arg("overrides") = std::vector<std::string>(),
+        "Defaults, then the TOML file at path (if given), then key=value overrides; validated");
+  m.def("apply_toml", &config::apply_toml, py::arg("config"), py::arg("toml_text"),
+        py::arg("source"), "Apply a TOML document on top of config (unchanged on error)");
+  m.def("apply_override", &config::apply_override, py::arg("config"), py::arg("assignment"),
+        "Apply one dotted.key=value override");
+}
+
+}  // namespace rcc::bindings

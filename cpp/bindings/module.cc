@@ -1,0 +1,16 @@
+// rcc_supervisor._core: the compiled core of RCC, for tests, tools and benchmarks. The supervisor
+// itself talks to the executive over LCM only.
+#include "bindings.h"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "RCC compiled core: control laws, config, simulated world and vision";
+  m.attr("__version__") = RCC_VERSION;
+  rcc::bindings::init_core(m);
+  rcc::bindings::init_config(m);
+#ifdef RCC_HAVE_SIM
+  rcc::bindings::init_sim(m);
+#endif
+#ifdef RCC_HAVE_VISION
+  rcc::bindings::init_vision(m);
+#endif
+}

@@ -1,0 +1,50 @@
+// The one configuration object of RCC, built from TOML and validated once at start-up.
+//
+// Layering: defaults are the member defaults of the plain structs (the paper's values; the files
+// in config/ restate them and a test keeps the two equal); a --config FILE overrides the keys it
+// names; each --set key=value overrides one key. Unknown keys, wrong types and out-of-range or
+// non-finite values throw core::ConfigError naming the key, the value and the accepted range,
+// and nothing is applied.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rcc/core/control_config.h"
+
+namespace rcc::config {
+
+struct RccConfig {
+  core::ControlConfig control;      // [control]
+  core::SafetyConfig safety;        // [safety]
+  core::TimingConfig timing;        // [timing]
+  core::FormationConfig formation;  // [formation]
+  core::ExecutiveConfig executive;  // [executive]
+
+  template <class V>
+  void visit(V& v) {
+    v.section("control", control);
+    v.section("safety", safety);
+    v.section("timing", timing);
+    v.section("formation", formation);
+    v.section("executive", executive);
+  }
+
+  /// Ranges of every field, then the cross-field rules (physics step divides the F/T period).
+  void validate() const;
+};
+
+/// Applies the TOML document `toml_text` (from `source`, used in messages) on top of `config`.
+/// Throws core::ConfigError; `config` is unchanged on error.
+void apply_toml(RccConfig& config, const std::string& toml_text, const std::string& source);
+
+/// Applies one "dotted.key=value" override (value in TOML syntax: 0.5, true, "srr").
+void apply_override(RccConfig& config, const std::string& assignment);
+
+/// Defaults, then the file at `path` (if not empty), then the overrides; validated.
+RccConfig load_config(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Every field as "dotted.key = value" lines, in declaration order (for --print-config and tests).
+std::string to_toml(const RccConfig& config);
+
+}  // namespace rcc::config

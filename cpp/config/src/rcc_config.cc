@@ -1,0 +1,107 @@
+// Loading and validating RccConfig (see rcc_config.h).
+#include "rcc/config/rcc_config.h"
+
+#include <fstream>
+#include <cctype>
+#include <sstream>
+
+#include "rcc/config/toml_reader.h"
+
+namespace rcc::config {
+namespace {
+
+/// Writes "key = value" lines through the same visit() declarations.
+class TomlWriter {
+ public:
+  TomlWriter(std::ostringstream& out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
+  void real(std::string_view key, double& value, core::RealRange, std::string_view = "") {
+    out_ << core::join_key(prefix_, key) << " = " << core::format_value(value) << "\n";
+  }
+  void integer(std::string_view key, int& value, core::IntRange) {
+    out_ << core::join_key(prefix_, key) << " = " << value << "\n";
+  }
+  void flag(std::string_view key, bool& value) {
+    out_ << core::join_key(prefix_, key) << " = " << (value ? "true" : "false") << "\n";
+  }
+  void text(std::string_view key, std::string& value, std::initializer_list<std::string_view>) {
+    out_ << core::join_key(prefix_, key) << " = \"" << value << "\"\n";
+  }
+  template <class Section>
+  void section(std::string_view key, Section& sub) {
+    TomlWriter inner(out_, core::join_key(prefix_, key));
+    sub.visit(inner);
+  }
+
+ private:
+  std::ostringstream& out_;
+  std::string prefix_;
+};
+
+}  // namespace
+
+void RccConfig::validate() const {
+  core::validate_fields(*this, "");
+  timing.physics_steps_per_ft_sample();
+}
+
+void apply_toml(RccConfig& config, const std::string& toml_text, const std::string& source) {
+  toml::table table;
+  try {
+    table = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& error) {
+    std::ostringstream message;
+    message << source << ": not valid TOML: " << error.description() << " (line "
+            << error.source().begin.line << ", column " << error.source().begin.column << ")";
+    throw core::ConfigError(message.str());
+  }
+  RccConfig updated = config;
+  TomlReader reader(table, "");
+  updated.visit(reader);
+  reader.reject_unknown_keys();
+  config = updated;
+}
+
+void apply_override(RccConfig& config, const std::string& assignment) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw core::ConfigError("--set " + assignment + ": expected dotted.key=value");
+  }
+  const std::string key = assignment.substr(0, equals);
+  const std::string value = assignment.substr(equals + 1);
+  try {
+    apply_toml(config, key + " = " + value, "--set " + key);
+  } catch (const core::ConfigError&) {
+    // A bare word is meant as a string (--set formation.leader=srr2k).
+    if (value.empty() || value.front() == '"') throw;
+    bool bare_word = std::isalpha(static_cast<unsigned char>(value.front())) != 0;
+    for (char c : value) {
+      bare_word = bare_word && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
+    }
+    if (!bare_word || value == "true" || value == "false" || value == "nan" || value == "inf") throw;
+    apply_toml(config, key + " = \"" + value + "\"", "--set " + key);
+  }
+}
+
+RccConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  RccConfig config;
+  if (!path.empty()) {
+    std::ifstream file(path);
+    if (!file) throw core::ConfigError("cannot read config file " + path);
+    std::ostringstream text;
+    text << file.rdbuf();
+    apply_toml(config, text.str(), path);
+  }
+  for (const std::string& assignment : overrides) apply_override(config, assignment);
+  config.validate();
+  return config;
+}
+
+std::string to_toml(const RccConfig& config) {
+  std::ostringstream out;
+  RccConfig copy = config;
+  TomlWriter writer(out, "");
+  copy.visit(writer);
+  return out.str();
+}
+
+}  // namespace rcc::config

@@ -1,0 +1,97 @@
+// TOML -> config struct, with type and unknown-key checks (see toml_reader.h).
+#include "rcc/config/toml_reader.h"
+
+#include <sstream>
+
+namespace rcc::config {
+namespace {
+
+std::string node_text(const toml::node& node) {
+  std::ostringstream out;
+  node.visit([&out](const auto& value) { out << value; });
+  return out.str();
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    default: return "a date/time";
+  }
+}
+
+}  // namespace
+
+const toml::node* TomlReader::find(std::string_view key) {
+  declared_.insert(std::string(key));
+  return table_.get(key);
+}
+
+void TomlReader::real(std::string_view key, double& value, core::RealRange, std::string_view unit) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  if (auto as_float = node->value_exact<double>()) {
+    value = *as_float;
+  } else if (auto as_int = node->value_exact<int64_t>()) {
+    value = static_cast<double>(*as_int);
+  } else {
+    throw core::ConfigError(core::join_key(prefix_, key) + " = " + node_text(*node) +
+                            " has the wrong type: expected a number" +
+                            (unit.empty() ? "" : " in " + std::string(unit)) + ", got " +
+                            type_name(*node));
+  }
+}
+
+void TomlReader::integer(std::string_view key, int& value, core::IntRange range) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  auto as_int = node->value_exact<int64_t>();
+  if (!as_int) {
+    throw core::ConfigError(core::join_key(prefix_, key) + " = " + node_text(*node) +
+                            " has the wrong type: expected an integer, got " + type_name(*node));
+  }
+  if (*as_int < range.min || *as_int > range.max) {
+    throw core::ConfigError(core::join_key(prefix_, key) + " = " + std::to_string(*as_int) +
+                            " is out of range; accepted: " + core::describe(range));
+  }
+  value = static_cast<int>(*as_int);
+}
+
+void TomlReader::flag(std::string_view key, bool& value) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  auto as_bool = node->value_exact<bool>();
+  if (!as_bool) {
+    throw core::ConfigError(core::join_key(prefix_, key) + " = " + node_text(*node) +
+                            " has the wrong type: expected true or false, got " + type_name(*node));
+  }
+  value = *as_bool;
+}
+
+void TomlReader::text(std::string_view key, std::string& value,
+                      std::initializer_list<std::string_view>) {
+  const toml::node* node = find(key);
+  if (node == nullptr) return;
+  auto as_string = node->value_exact<std::string>();
+  if (!as_string) {
+    throw core::ConfigError(core::join_key(prefix_, key) + " = " + node_text(*node) +
+                            " has the wrong type: expected a string, got " + type_name(*node));
+  }
+  value = *as_string;
+}
+
+void TomlReader::reject_unknown_keys() const {
+  for (const auto& [key, node] : table_) {
+    if (declared_.count(key.str()) != 0) continue;
+    std::string known;
+    for (const std::string& name : declared_) known += (known.empty() ? "" : ", ") + name;
+    throw core::ConfigError("unknown key " + core::join_key(prefix_, key.str()) +
+                            (known.empty() ? "" : "; known keys here: " + known));
+  }
+}
+
+}  // namespace rcc::config

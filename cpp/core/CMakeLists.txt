@@ -1,0 +1,8 @@
+# rcc_core: pure control logic. Depends on the standard library and Eigen only — never on ODE,
+# OpenCV, LCM or pybind11 (DESIGN.md §2).
+add_library(rcc_core STATIC
+  src/params.cc
+  src/control_config.cc
+)
+target_include_directories(rcc_core PUBLIC include)
+target_link_libraries(rcc_core PUBLIC Eigen3::Eigen)

@@ -1,0 +1,147 @@
+// Parameters of the rovers' real-time stacks, with the paper's values as defaults.
+//
+// Units. The paper gives its gains without units; they are meaningful with velocity in cm/s,
+// torque in N·m and force in N, so the config states gains and speeds in those units (keys end
+// in _cmps, _cmps_per_nm, _cmps_per_n) and the controllers convert to SI (m/s) once, at
+// construction. The accumulated error ΣE is a plain sum of per-tick errors (N·m or N).
+//
+//   drive PI on E_D = T_Z − T_Z0 − T_FY   K_P 0.4, K_I 0.0, ΣE_MAX 0.0   (Eq. 4, 5)
+//   crab  PI on E_C = F_Y − F_Y0          K_P 0.6, K_I 0.05, ΣE_MAX 6.0  (Eq. 4, 6)
+//   safety: sustained |T_Z| > 4.0 N·m or |F_Y| > 44.6 N                  (§3.2.2)
+//   F/T sampled at 20 × the action rate and averaged                     (§3.2.2)
+//   leader starts 2 s after synchronisation                              (§3.2.2)
+//
+// ΔV_MAX (Eq. 7) is not given by the paper: 0.5 cm/s per action tick (5 cm/s² at 10 Hz) lets the
+// follower go from rest to a few cm/s in under a second while a single noisy tick cannot jerk
+// the beam.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "rcc/core/params.h"
+
+namespace rcc::core {
+
+/// Gains and limits of one PI velocity law (Eq. 4 and 7). `error_unit` is "nm" for the drive
+/// law (error in N·m) and "n" for the crab law (error in N); it only names the TOML keys.
+struct PiGainsConfig {
+  double kp_cmps_per_unit = 0.0;     // K_P, (cm/s) per unit of error
+  double ki_cmps_per_unit = 0.0;     // K_I, (cm/s) per unit of accumulated error
+  double integral_max = 0.0;         // ΣE_MAX, unit of error
+  double max_step_cmps = 0.5;        // ΔV_MAX, cm/s per action tick
+  double base_speed_cmps = 2.0;      // V_B, cm/s (the paper gives none; see world calibration)
+  std::string_view error_unit = "nm";
+
+  template <class V>
+  void visit(V& v) {
+    const std::string u(error_unit);
+    const std::string unit_name = u == "nm" ? "(N·m)" : "N";
+    v.real("kp_cmps_per_" + u, kp_cmps_per_unit, {0.0, 100.0}, "(cm/s)/" + unit_name);
+    v.real("ki_cmps_per_" + u, ki_cmps_per_unit, {0.0, 100.0}, "(cm/s)/" + unit_name);
+    v.real("integral_max_" + u, integral_max, {0.0, 1.0e4}, unit_name);
+    v.real("max_step_cmps", max_step_cmps, {1.0e-3, 100.0}, "cm/s per action tick");
+    v.real("base_speed_cmps", base_speed_cmps, {0.01, 50.0}, "cm/s");
+  }
+};
+
+inline PiGainsConfig paper_drive_gains() {
+  PiGainsConfig gains;
+  gains.kp_cmps_per_unit = 0.4;
+  gains.ki_cmps_per_unit = 0.0;
+  gains.integral_max = 0.0;
+  gains.error_unit = "nm";
+  return gains;
+}
+
+inline PiGainsConfig paper_crab_gains() {
+  PiGainsConfig gains;
+  gains.kp_cmps_per_unit = 0.6;
+  gains.ki_cmps_per_unit = 0.05;
+  gains.integral_max = 6.0;
+  gains.error_unit = "n";
+  return gains;
+}
+
+/// [control]: the follower's velocity laws.
+struct ControlConfig {
+  PiGainsConfig drive = paper_drive_gains();
+  PiGainsConfig crab = paper_crab_gains();
+  /// Lever arm l of Eq. 5's T_FY = l · F_Y: the x distance (sensor frame) from the F/T sensor
+  /// origin to the grasp point where the beam's lateral force acts. A lateral force F_Y at the
+  /// grasp point makes a torque l · F_Y about the sensor's z axis that is not beam misalignment.
+  double lateral_force_lever_arm_m = 0.10;
+
+  template <class V>
+  void visit(V& v) {
+    v.section("drive", drive);
+    v.section("crab", crab);
+    v.real("lateral_force_lever_arm_m", lateral_force_lever_arm_m, {-1.0, 1.0}, "m");
+  }
+};
+
+/// [safety]: the stop-on-threshold monitor each rover runs on every F/T sample.
+struct SafetyConfig {
+  double max_torque_z_nm = 4.0;   // |T_Z| limit
+  double max_force_y_n = 44.6;    // |F_Y| limit
+  /// Consecutive samples over a limit before the stop latches: 10 samples = 50 ms at the default
+  /// 200 Hz F/T rate, half an action tick — longer than a contact spike, short enough that the
+  /// beam's load cannot double before the rover stops.
+  int sustain_samples = 10;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("max_torque_z_nm", max_torque_z_nm, {0.01, 100.0}, "N·m");
+    v.real("max_force_y_n", max_force_y_n, {0.01, 1000.0}, "N");
+    v.integer("sustain_samples", sustain_samples, {1, 10000});
+  }
+};
+
+/// [timing]: the fixed rates (DESIGN.md §3). The physics step must divide the F/T period.
+struct TimingConfig {
+  double physics_dt_s = 0.0025;   // 400 Hz
+  double action_rate_hz = 10.0;   // action selection and PI update
+  int ft_samples_per_action = 20; // F/T samples averaged per action tick (the paper's 20×)
+
+  double ft_period_s() const { return 1.0 / (action_rate_hz * ft_samples_per_action); }
+
+  template <class V>
+  void visit(V& v) {
+    v.real("physics_dt_s", physics_dt_s, {1.0e-4, 0.02}, "s");
+    v.real("action_rate_hz", action_rate_hz, {0.5, 100.0}, "Hz");
+    v.integer("ft_samples_per_action", ft_samples_per_action, {1, 1000});
+  }
+
+  /// Physics steps per F/T sample; throws ConfigError unless physics_dt_s divides the F/T period.
+  int physics_steps_per_ft_sample() const;
+};
+
+/// [formation]: who leads and how the team starts a motion together.
+struct FormationConfig {
+  std::string leader = "srr";     // the other rover follows (the paper: follower on the right)
+  double leader_delay_s = 2.0;    // leader waits this long after synchronisation
+
+  template <class V>
+  void visit(V& v) {
+    v.text("leader", leader, {"srr", "srr2k"});
+    v.real("leader_delay_s", leader_delay_s, {0.0, 60.0}, "s");
+  }
+};
+
+/// [executive]: liveness, watchdog and session ownership (wall clock).
+struct ExecutiveConfig {
+  double heartbeat_period_s = 0.25;
+  /// A motion stops when no supervisor heartbeat arrived for this long.
+  double watchdog_timeout_s = 0.5;
+  /// Another session may claim the executive once the owner has been silent this long.
+  double session_timeout_s = 2.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("heartbeat_period_s", heartbeat_period_s, {0.01, 10.0}, "s");
+    v.real("watchdog_timeout_s", watchdog_timeout_s, {0.05, 60.0}, "s");
+    v.real("session_timeout_s", session_timeout_s, {0.1, 600.0}, "s");
+  }
+};
+
+}  // namespace rcc::core

@@ -1,0 +1,1 @@
+# rcc_executive: filled in below

@@ -1,0 +1,14 @@
+"""RCC supervisor: the alignment state machine, the mission, the `rcc` CLI and the tools.
+
+The supervisor talks to `rcc-executive` over LCM only. The compiled module `_core` (control
+laws, config, world, vision) and the generated `_channels` live beside this file once built; in
+a source checkout, `PYTHONPATH=python:build/<dir>/pythonpath` finds them there (see below).
+"""
+
+from pkgutil import extend_path
+
+# Lets the build tree's pythonpath/rcc_supervisor (with _core and _channels) join this package
+# when running from source; a no-op in an installed wheel.
+__path__ = extend_path(__path__, __name__)
+
+__version__ = "0.1.0"
