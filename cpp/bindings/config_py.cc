@@ -20,9 +20,9 @@ void init_config(py::module_& m) {
       .def("to_toml", [](const config::RccConfig& c) { return config::to_toml(c); },
            "Every field as dotted.key = value lines");
 
-  m.def("load_config", &config::load_config, py::arg("path") = std::string(),
+  m.def("load_config", &config::load_config, py::arg("paths") = std::vector<std::string>(),
         py::arg("overrides") = std::vector<std::string>(),
-        "Defaults, then the TOML file at path (if given), then key=value overrides; validated");
+        "Defaults, then each TOML file in paths, then key=value overrides; validated");
   m.def("apply_toml", &config::apply_toml, py::arg("config"), py::arg("toml_text"),
         py::arg("source"), "Apply a TOML document on top of config (unchanged on error)");
   m.def("apply_override", &config::apply_override, py::arg("config"), py::arg("assignment"),

@@ -82,9 +82,10 @@ void apply_override(RccConfig& config, const std::string& assignment) {
   }
 }
 
-RccConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {
+RccConfig load_config(const std::vector<std::string>& paths,
+                      const std::vector<std::string>& overrides) {
   RccConfig config;
-  if (!path.empty()) {
+  for (const std::string& path : paths) {
     std::ifstream file(path);
     if (!file) throw core::ConfigError("cannot read config file " + path);
     std::ostringstream text;

@@ -1,8 +1,8 @@
 // The one configuration object of RCC, built from TOML and validated once at start-up.
 //
 // Layering: defaults are the member defaults of the plain structs (the paper's values; the files
-// in config/ restate them and a test keeps the two equal); a --config FILE overrides the keys it
-// names; each --set key=value overrides one key. Unknown keys, wrong types and out-of-range or
+// in config/ restate them, with units and reasons, and a test keeps the two equal); each
+// --config FILE overrides the keys it names; each --set key=value overrides one key. Unknown keys, wrong types and out-of-range or
 // non-finite values throw core::ConfigError naming the key, the value and the accepted range,
 // and nothing is applied.
 #pragma once
@@ -41,8 +41,10 @@ void apply_toml(RccConfig& config, const std::string& toml_text, const std::stri
 /// Applies one "dotted.key=value" override (value in TOML syntax: 0.5, true, "srr").
 void apply_override(RccConfig& config, const std::string& assignment);
 
-/// Defaults, then the file at `path` (if not empty), then the overrides; validated.
-RccConfig load_config(const std::string& path, const std::vector<std::string>& overrides = {});
+/// Defaults, then each TOML file in `paths` in order (config/ holds one file per concern:
+/// rcc.toml, world.toml, vision.toml), then the overrides; validated once at the end.
+RccConfig load_config(const std::vector<std::string>& paths,
+                      const std::vector<std::string>& overrides = {});
 
 /// Every field as "dotted.key = value" lines, in declaration order (for --print-config and tests).
 std::string to_toml(const RccConfig& config);
