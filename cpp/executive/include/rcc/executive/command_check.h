@@ -1,0 +1,85 @@
+// Admission of commands: the executive's contract for bad input.
+//
+// Every command_t is checked before it has any effect. A command is rejected — and changes
+// nothing, not even the session's sequence number — when
+//   - its session is 0, or another session owns the executive and is still alive;
+//   - its kind is unknown;
+//   - any numeric field is NaN or ±Inf (all are checked, used by the kind or not);
+//   - a field the kind uses is outside the accepted range below;
+//   - a rover or leader name is not one of "srr", "srr2k" ("" = both, where allowed);
+//   - its seq is not above the last accepted seq of its session (equal: duplicate, below: stale);
+//   - a motion is executing and the command is neither STOP nor PING (busy).
+// PING is answered for any session and never claims the executive or consumes a sequence number.
+//
+// Pure logic over the generated message type; time is passed in (wall-clock seconds).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "rcc/command_ack_t.hpp"
+#include "rcc/command_t.hpp"
+
+namespace rcc::executive {
+
+/// Accepted ranges of command fields (SI units).
+struct CommandLimits {
+  static constexpr double kMaxDistanceM = 20.0;      // |distance_m|, |srr/srr2k_distance_m|
+  static constexpr double kMaxAngleRad = 3.14159265358979323846;  // |angle_rad| <= pi
+  static constexpr double kMaxSpeedMps = 0.5;        // speed_mps in [0, 0.5]; 0 = default
+  static constexpr double kMaxArmReachM = 1.5;       // arm_reach_m in [0, 1.5]
+  static constexpr double kMaxArmHeightM = 1.0;      // |arm_height_m| <= 1.0
+  static constexpr double kMaxLeaderDelayS = 60.0;   // leader_delay_s <= 60; negative = default
+  static constexpr int kMaxObserveRepeats = 100;     // observe_repeats in [0, 100]; 0 = default
+};
+
+struct CommandVerdict {
+  bool accepted = false;
+  int16_t reason_code = rcc::command_ack_t::REASON_NONE;
+  std::string reason;  // names the field, the value and what is accepted
+
+  static CommandVerdict accept() { return {true, rcc::command_ack_t::REASON_NONE, ""}; }
+  static CommandVerdict reject(int16_t code, std::string why) { return {false, code, std::move(why)}; }
+};
+
+/// True for the kinds that move the rovers or their arms (they end with a motion result and
+/// make the executive busy while they run).
+bool is_motion_kind(int8_t kind);
+
+/// Name of a command kind for messages ("drive", "crab", ...; "unknown(42)").
+std::string kind_name(int8_t kind);
+
+/// Checks the content of a command alone: kind, finiteness, ranges, names.
+CommandVerdict check_content(const rcc::command_t& command);
+
+/// Session ownership and sequence numbers (wall clock, seconds).
+class SessionTracker {
+ public:
+  explicit SessionTracker(double session_timeout_s) : session_timeout_s_(session_timeout_s) {}
+
+  /// Checks session and seq of a non-PING command without changing anything.
+  CommandVerdict check(const rcc::command_t& command, double wall_now_s) const;
+
+  /// Records an accepted command: its session owns the executive, its seq is the last one.
+  void record_accepted(const rcc::command_t& command, double wall_now_s);
+
+  /// A heartbeat from `session_id` keeps that session alive.
+  void heartbeat(int64_t session_id, double wall_now_s);
+
+  int64_t owner() const { return owner_; }
+  int64_t last_seq() const { return last_seq_; }
+  /// Wall time of the owner's last heartbeat or command; negative if none.
+  double owner_last_seen_s() const { return owner_last_seen_s_; }
+
+ private:
+  double session_timeout_s_;
+  int64_t owner_ = 0;
+  int64_t last_seq_ = 0;
+  double owner_last_seen_s_ = -1.0;
+};
+
+/// The whole admission decision: content, then busy, then session and seq.
+CommandVerdict admit(const rcc::command_t& command, const SessionTracker& sessions, bool busy,
+                     double wall_now_s);
+
+}  // namespace rcc::executive

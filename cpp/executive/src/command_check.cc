@@ -1,0 +1,199 @@
+// Admission of commands (see command_check.h).
+#include "rcc/executive/command_check.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace rcc::executive {
+namespace {
+
+using Ack = rcc::command_ack_t;
+using Cmd = rcc::command_t;
+
+std::string number(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+bool known_rover(const std::string& name) { return name == "srr" || name == "srr2k"; }
+
+CommandVerdict out_of_range(const char* field, double value, const std::string& accepted) {
+  return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE, std::string(field) + " = " +
+                                                              number(value) +
+                                                              " is out of range; accepted: " +
+                                                              accepted);
+}
+
+}  // namespace
+
+bool is_motion_kind(int8_t kind) {
+  switch (kind) {
+    case Cmd::KIND_DRIVE:
+    case Cmd::KIND_CRAB:
+    case Cmd::KIND_TURN:
+    case Cmd::KIND_INDEPENDENT_DRIVE:
+    case Cmd::KIND_ARM:
+    case Cmd::KIND_GRIP:
+    case Cmd::KIND_RELEASE:
+    case Cmd::KIND_OBSERVE:
+      return true;
+    default:
+      return false;
+  }
+}
+
+std::string kind_name(int8_t kind) {
+  switch (kind) {
+    case Cmd::KIND_PING: return "ping";
+    case Cmd::KIND_DRIVE: return "drive";
+    case Cmd::KIND_CRAB: return "crab";
+    case Cmd::KIND_TURN: return "turn";
+    case Cmd::KIND_INDEPENDENT_DRIVE: return "independent_drive";
+    case Cmd::KIND_ARM: return "arm";
+    case Cmd::KIND_GRIP: return "grip";
+    case Cmd::KIND_RELEASE: return "release";
+    case Cmd::KIND_OBSERVE: return "observe";
+    case Cmd::KIND_STOP: return "stop";
+    case Cmd::KIND_SET_ROLES: return "set_roles";
+    default: return "unknown(" + std::to_string(static_cast<int>(kind)) + ")";
+  }
+}
+
+CommandVerdict check_content(const Cmd& c) {
+  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_SET_ROLES) {
+    return CommandVerdict::reject(Ack::REASON_UNKNOWN_KIND,
+                                  "kind = " + std::to_string(static_cast<int>(c.kind)) +
+                                      " is not a known command kind; accepted: 0..10 "
+                                      "(command_t.KIND_*)");
+  }
+  const std::pair<const char*, double> numeric[] = {
+      {"distance_m", c.distance_m},         {"angle_rad", c.angle_rad},
+      {"speed_mps", c.speed_mps},           {"srr_distance_m", c.srr_distance_m},
+      {"srr2k_distance_m", c.srr2k_distance_m}, {"arm_reach_m", c.arm_reach_m},
+      {"arm_height_m", c.arm_height_m},     {"leader_delay_s", c.leader_delay_s}};
+  for (const auto& [field, value] : numeric) {
+    if (!std::isfinite(value)) {
+      return CommandVerdict::reject(Ack::REASON_NON_FINITE, std::string(field) + " = " +
+                                                                number(value) +
+                                                                " is not a finite number");
+    }
+  }
+  using L = CommandLimits;
+  const bool moves = c.kind == Cmd::KIND_DRIVE || c.kind == Cmd::KIND_CRAB ||
+                     c.kind == Cmd::KIND_TURN || c.kind == Cmd::KIND_INDEPENDENT_DRIVE;
+  if ((c.kind == Cmd::KIND_DRIVE || c.kind == Cmd::KIND_CRAB) &&
+      std::abs(c.distance_m) > L::kMaxDistanceM) {
+    return out_of_range("distance_m", c.distance_m, "[-20, 20] m");
+  }
+  if (c.kind == Cmd::KIND_TURN && std::abs(c.angle_rad) > L::kMaxAngleRad) {
+    return out_of_range("angle_rad", c.angle_rad, "[-pi, pi] rad");
+  }
+  if (c.kind == Cmd::KIND_INDEPENDENT_DRIVE) {
+    if (std::abs(c.srr_distance_m) > L::kMaxDistanceM) {
+      return out_of_range("srr_distance_m", c.srr_distance_m, "[-20, 20] m");
+    }
+    if (std::abs(c.srr2k_distance_m) > L::kMaxDistanceM) {
+      return out_of_range("srr2k_distance_m", c.srr2k_distance_m, "[-20, 20] m");
+    }
+  }
+  if (moves) {
+    if (c.speed_mps < 0.0 || c.speed_mps > L::kMaxSpeedMps) {
+      return out_of_range("speed_mps", c.speed_mps, "[0, 0.5] m/s (0 = config default)");
+    }
+    if (c.leader_delay_s > L::kMaxLeaderDelayS) {
+      return out_of_range("leader_delay_s", c.leader_delay_s,
+                          "<= 60 s (negative = config default)");
+    }
+  }
+  if (c.kind == Cmd::KIND_ARM) {
+    if (c.arm_reach_m < 0.0 || c.arm_reach_m > L::kMaxArmReachM) {
+      return out_of_range("arm_reach_m", c.arm_reach_m, "[0, 1.5] m");
+    }
+    if (std::abs(c.arm_height_m) > L::kMaxArmHeightM) {
+      return out_of_range("arm_height_m", c.arm_height_m, "[-1, 1] m");
+    }
+  }
+  if (c.kind == Cmd::KIND_OBSERVE &&
+      (c.observe_repeats < 0 || c.observe_repeats > L::kMaxObserveRepeats)) {
+    return out_of_range("observe_repeats", c.observe_repeats, "[0, 100] (0 = config default)");
+  }
+  const bool per_rover = c.kind == Cmd::KIND_ARM || c.kind == Cmd::KIND_GRIP ||
+                         c.kind == Cmd::KIND_RELEASE || c.kind == Cmd::KIND_OBSERVE;
+  if (per_rover && !c.rover.empty() && !known_rover(c.rover)) {
+    return CommandVerdict::reject(Ack::REASON_UNKNOWN_ROVER,
+                                  "rover = \"" + c.rover +
+                                      "\" is not a rover; accepted: \"srr\", \"srr2k\" or \"\" "
+                                      "(both)");
+  }
+  if (c.kind == Cmd::KIND_SET_ROLES && !known_rover(c.leader)) {
+    return CommandVerdict::reject(Ack::REASON_UNKNOWN_ROVER,
+                                  "leader = \"" + c.leader +
+                                      "\" is not a rover; accepted: \"srr\", \"srr2k\"");
+  }
+  return CommandVerdict::accept();
+}
+
+CommandVerdict SessionTracker::check(const Cmd& c, double wall_now_s) const {
+  if (c.session_id == 0) {
+    return CommandVerdict::reject(Ack::REASON_WRONG_SESSION,
+                                  "session_id = 0 is reserved; accepted: any non-zero id");
+  }
+  if (c.seq <= 0) {
+    return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE,
+                                  "seq = " + std::to_string(c.seq) + " is out of range; accepted: > 0");
+  }
+  const bool owner_alive =
+      owner_ != 0 && owner_last_seen_s_ >= 0.0 && wall_now_s - owner_last_seen_s_ < session_timeout_s_;
+  if (owner_ != 0 && c.session_id != owner_) {
+    if (owner_alive) {
+      return CommandVerdict::reject(
+          Ack::REASON_WRONG_SESSION,
+          "session_id = " + std::to_string(c.session_id) + " is not the owner: session " +
+              std::to_string(owner_) + " owns the executive and was seen " +
+              number(wall_now_s - owner_last_seen_s_) + " s ago (it may be taken over after " +
+              number(session_timeout_s_) + " s of silence)");
+    }
+    return CommandVerdict::accept();  // a new session takes over; its seq starts afresh
+  }
+  if (c.session_id == owner_) {
+    if (c.seq == last_seq_) {
+      return CommandVerdict::reject(Ack::REASON_DUPLICATE_SEQ,
+                                    "seq = " + std::to_string(c.seq) +
+                                        " duplicates the last accepted command of this session; "
+                                        "accepted: > " + std::to_string(last_seq_));
+    }
+    if (c.seq < last_seq_) {
+      return CommandVerdict::reject(Ack::REASON_STALE_SEQ,
+                                    "seq = " + std::to_string(c.seq) +
+                                        " is stale; accepted: > " + std::to_string(last_seq_));
+    }
+  }
+  return CommandVerdict::accept();
+}
+
+void SessionTracker::record_accepted(const Cmd& c, double wall_now_s) {
+  owner_ = c.session_id;
+  last_seq_ = c.seq;
+  owner_last_seen_s_ = wall_now_s;
+}
+
+void SessionTracker::heartbeat(int64_t session_id, double wall_now_s) {
+  if (session_id != 0 && session_id == owner_) owner_last_seen_s_ = wall_now_s;
+}
+
+CommandVerdict admit(const Cmd& c, const SessionTracker& sessions, bool busy, double wall_now_s) {
+  CommandVerdict verdict = check_content(c);
+  if (!verdict.accepted || c.kind == Cmd::KIND_PING) return verdict;
+  if (busy && c.kind != Cmd::KIND_STOP) {
+    return CommandVerdict::reject(Ack::REASON_BUSY,
+                                  kind_name(c.kind) +
+                                      " refused: a motion is executing; accepted now: stop, ping");
+  }
+  return sessions.check(c, wall_now_s);
+}
+
+}  // namespace rcc::executive

@@ -1,0 +1,83 @@
+"""`rcc`: the command-line front of the RCC supervisor and its tools.
+
+Every subcommand that talks to the executive takes --lcm-url; those that start one take
+--config FILE (repeatable) and --set key=value (repeatable), validated exactly as the executive
+validates them, and --seed where randomness is involved.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from . import __version__
+from .executive_link import DEFAULT_LCM_URL
+
+# Benchmarks: name -> module with add_arguments(parser) and run(args) -> int.
+BENCHMARKS = {
+    "sim": ("rcc_supervisor.bench.sim", "real-time factor of the ODE world on a 300 cm two-rover drive"),
+    "vision": ("rcc_supervisor.bench.vision", "stereo fiducial accuracy over range/heading, and speed"),
+}
+
+
+def add_lcm_url(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--lcm-url", default=DEFAULT_LCM_URL,
+                        help=f"LCM provider URL (default {DEFAULT_LCM_URL})")
+
+
+def add_config_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", action="append", default=[], metavar="FILE",
+                        help="TOML file applied over the defaults (repeatable, in order)")
+    parser.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE",
+                        help="override one config value, e.g. --set control.drive.kp_cmps_per_nm=0.5")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="rcc", description="Robotic Construction Crew: supervisor, experiments and tools")
+    parser.add_argument("--version", action="version", version=f"rcc {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="SUBCOMMAND")
+
+    ping = sub.add_parser("ping", help="find the executive over LCM, print its version and round trip")
+    add_lcm_url(ping)
+    ping.add_argument("--timeout-s", type=float, default=2.0, help="how long to wait for an answer")
+    ping.add_argument("--count", type=int, default=5, help="pings to send (median round trip)")
+    ping.set_defaults(handler="rcc_supervisor.commands.ping:main")
+
+    run = sub.add_parser("run", help="the main job: start the executive and run the mission")
+    add_lcm_url(run)
+    add_config_options(run)
+    run.add_argument("--seed", type=int, default=7, help="the one seed of the run")
+    run.add_argument("--timeout-s", type=float, default=10.0, help="executive start-up timeout")
+    run.set_defaults(handler="rcc_supervisor.commands.run:main")
+
+    bench = sub.add_parser("bench", help="benchmarks (speed is measured here, never in tests)")
+    bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCHMARK")
+    for name, (module_name, help_text) in BENCHMARKS.items():
+        try:
+            module = importlib.import_module(module_name)
+        except ImportError as error:
+            if error.name != module_name:
+                raise
+            continue  # that benchmark is not part of this build
+        bench_parser = bench_sub.add_parser(name, help=help_text)
+        module.add_arguments(bench_parser)
+        bench_parser.set_defaults(handler=f"{module_name}:run")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    module_name, function_name = args.handler.split(":")
+    handler = getattr(importlib.import_module(module_name), function_name)
+    try:
+        return int(handler(args) or 0)
+    except KeyboardInterrupt:
+        print("rcc: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Subcommands of `rcc`: each module has main(args) -> exit code."""

@@ -1,0 +1,35 @@
+"""`rcc ping`: find the executive over LCM, print its version and the command round trip."""
+
+from __future__ import annotations
+
+import statistics
+import sys
+
+import rcc
+
+from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive
+
+
+def main(args) -> int:
+    try:
+        link = ExecutiveLink(args.lcm_url)
+        link.self_test()
+    except LcmUnavailable as error:
+        print(f"rcc ping: {error}", file=sys.stderr)
+        return 3
+    with link:
+        round_trips = []
+        version = None
+        try:
+            for _ in range(max(1, args.count)):
+                exchange = link.request(rcc.command_t.KIND_PING, timeout_s=args.timeout_s)
+                version = exchange.ack.executive_version
+                round_trips.append(exchange.round_trip_s)
+        except NoExecutive:
+            print(f"rcc ping: no rcc-executive answered on {args.lcm_url} within "
+                  f"{args.timeout_s} s (is it running, on this --lcm-url?)", file=sys.stderr)
+            return 1
+        median_ms = statistics.median(round_trips) * 1e3
+        print(f"rcc-executive {version} on {args.lcm_url}: command round trip "
+              f"{median_ms:.3f} ms (median of {len(round_trips)}, max {max(round_trips) * 1e3:.3f} ms)")
+    return 0

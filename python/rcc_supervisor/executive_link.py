@@ -1,0 +1,297 @@
+"""The supervisor's side of the LCM contract with rcc-executive.
+
+One `ExecutiveLink` per supervisor session: it numbers commands (session id, strictly increasing
+seq), publishes them on RCC_COMMAND, collects the one acknowledgement and the one result each
+command gets, publishes the supervisor heartbeat that feeds the executive's watchdog, and never
+lets a message that fails to decode take the process down (it is counted in `decode_errors`).
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from dataclasses import dataclass, field
+
+import lcm
+
+import rcc
+
+from . import _channels as channels
+
+DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
+
+LCM_ROUTE_FIX = (
+    "LCM udpm needs a loopback multicast route; as root run:\n"
+    "  ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo\n"
+    "(`make run` and `make test` do this themselves, as root)."
+)
+
+COMMAND_FIELDS = {
+    name
+    for name in rcc.command_t.__slots__
+    if name not in ("utime", "session_id", "seq", "kind")
+}
+
+
+class LcmUnavailable(RuntimeError):
+    """LCM cannot carry a message from this process back to itself (see LCM_ROUTE_FIX)."""
+
+
+class NoExecutive(RuntimeError):
+    """No executive answered within the timeout."""
+
+
+@dataclass
+class Exchange:
+    """One command and what came back for it."""
+
+    command: rcc.command_t
+    sent_monotonic_s: float
+    ack: rcc.command_ack_t | None = None
+    ack_monotonic_s: float | None = None
+    result: rcc.motion_result_t | None = None
+
+    @property
+    def round_trip_s(self) -> float | None:
+        if self.ack_monotonic_s is None:
+            return None
+        return self.ack_monotonic_s - self.sent_monotonic_s
+
+
+@dataclass
+class LinkCounters:
+    decode_errors: int = 0
+    unmatched_acks: int = 0
+    duplicate_acks: int = 0
+    duplicate_results: int = 0
+    executive_heartbeats: int = 0
+    errors: list[str] = field(default_factory=list)
+
+
+def new_session_id() -> int:
+    """A random non-zero 63-bit session id (not simulation randomness: no seed applies)."""
+    while True:
+        value = int.from_bytes(os.urandom(8), "little") & ((1 << 63) - 1)
+        if value:
+            return value
+
+
+class ExecutiveLink:
+    def __init__(self, lcm_url: str = DEFAULT_LCM_URL, session_id: int | None = None,
+                 heartbeat_period_s: float = 0.1):
+        self.lcm_url = lcm_url
+        try:
+            self.lc = lcm.LCM(lcm_url)
+        except (RuntimeError, OSError) as error:
+            raise LcmUnavailable(f"LCM could not open {lcm_url}: {error}\n{LCM_ROUTE_FIX}") from error
+        self.session_id = session_id if session_id is not None else new_session_id()
+        self.heartbeat_period_s = heartbeat_period_s
+        self.counters = LinkCounters()
+        self.last_executive_heartbeat: rcc.heartbeat_t | None = None
+        self.last_executive_utime = 0
+        self._seq = 0
+        self._exchanges: dict[int, Exchange] = {}
+        self._malformed_acks: list[rcc.command_ack_t] = []
+        self._heartbeat_thread: threading.Thread | None = None
+        self._heartbeat_stop = threading.Event()
+        self._heartbeat_count = 0
+        self._subscriptions = [
+            self.lc.subscribe(channels.RCC_COMMAND_ACK, self._on_ack),
+            self.lc.subscribe(channels.RCC_MOTION_RESULT, self._on_result),
+            self.lc.subscribe(channels.RCC_HEARTBEAT_EXECUTIVE, self._on_heartbeat),
+        ]
+
+    # -- lifecycle ---------------------------------------------------------------------------
+    def close(self) -> None:
+        self.stop_heartbeat()
+        for subscription in self._subscriptions:
+            self.lc.unsubscribe(subscription)
+        self._subscriptions = []
+
+    def __enter__(self) -> ExecutiveLink:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def self_test(self, timeout_s: float = 1.0) -> None:
+        """Raise LcmUnavailable unless a message published here comes back within timeout_s."""
+        channel = f"RCC_SELFTEST_SUPERVISOR_{os.getpid()}_{id(self)}"
+        received = []
+        subscription = self.lc.subscribe(channel, lambda _c, data: received.append(data))
+        try:
+            probe = rcc.heartbeat_t()
+            probe.sender = "rcc-supervisor self-test"
+            self.lc.publish(channel, probe.encode())
+            deadline = time.monotonic() + timeout_s
+            while not received and time.monotonic() < deadline:
+                self.lc.handle_timeout(20)
+        finally:
+            self.lc.unsubscribe(subscription)
+        if not received:
+            raise LcmUnavailable(
+                f"LCM self-test failed: a message published on {self.lcm_url} did not come back "
+                f"within {timeout_s} s.\n{LCM_ROUTE_FIX}")
+
+    # -- heartbeat ---------------------------------------------------------------------------
+    def start_heartbeat(self) -> None:
+        if self._heartbeat_thread is not None:
+            return
+        self._heartbeat_stop.clear()
+        self._heartbeat_thread = threading.Thread(target=self._heartbeat_loop, name="rcc-heartbeat",
+                                                  daemon=True)
+        self._heartbeat_thread.start()
+
+    def stop_heartbeat(self) -> None:
+        if self._heartbeat_thread is None:
+            return
+        self._heartbeat_stop.set()
+        self._heartbeat_thread.join()
+        self._heartbeat_thread = None
+
+    def _heartbeat_loop(self) -> None:
+        next_beat = time.monotonic()
+        while not self._heartbeat_stop.is_set():
+            beat = rcc.heartbeat_t()
+            beat.utime = self.last_executive_utime
+            beat.wall_utime = time.time_ns() // 1000
+            beat.sender = "rcc-supervisor"
+            beat.version = _version()
+            beat.session_id = self.session_id
+            self._heartbeat_count += 1
+            beat.count = self._heartbeat_count
+            self.lc.publish(channels.RCC_HEARTBEAT_SUPERVISOR, beat.encode())
+            next_beat += self.heartbeat_period_s
+            self._heartbeat_stop.wait(max(0.0, next_beat - time.monotonic()))
+
+    # -- receiving ---------------------------------------------------------------------------
+    def _decode(self, message_type, data):
+        try:
+            return message_type.decode(data)
+        except Exception as error:  # a failed decode must never take the process down
+            self.counters.decode_errors += 1
+            self.counters.errors.append(f"{message_type.__name__}: {error}")
+            return None
+
+    def _on_ack(self, _channel: str, data: bytes) -> None:
+        ack = self._decode(rcc.command_ack_t, data)
+        if ack is None:
+            return
+        if ack.session_id != self.session_id:
+            if ack.reason_code == rcc.command_ack_t.REASON_MALFORMED:
+                self._malformed_acks.append(ack)
+            return  # another session's business
+        exchange = self._exchanges.get(ack.seq)
+        if exchange is None:
+            self.counters.unmatched_acks += 1
+        elif exchange.ack is not None:
+            self.counters.duplicate_acks += 1
+        else:
+            exchange.ack = ack
+            exchange.ack_monotonic_s = time.monotonic()
+        self.last_executive_utime = max(self.last_executive_utime, ack.utime)
+
+    def _on_result(self, _channel: str, data: bytes) -> None:
+        result = self._decode(rcc.motion_result_t, data)
+        if result is None or result.session_id != self.session_id:
+            return
+        exchange = self._exchanges.get(result.seq)
+        if exchange is None:
+            return
+        if exchange.result is not None:
+            self.counters.duplicate_results += 1
+        else:
+            exchange.result = result
+        self.last_executive_utime = max(self.last_executive_utime, result.utime)
+
+    def _on_heartbeat(self, _channel: str, data: bytes) -> None:
+        beat = self._decode(rcc.heartbeat_t, data)
+        if beat is None:
+            return
+        self.counters.executive_heartbeats += 1
+        self.last_executive_heartbeat = beat
+        self.last_executive_utime = max(self.last_executive_utime, beat.utime)
+
+    def spin(self, timeout_s: float) -> None:
+        """Handle incoming messages for up to timeout_s."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                return
+            self.lc.handle_timeout(max(1, int(remaining * 1000)))
+
+    def _spin_until(self, predicate, timeout_s: float) -> bool:
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                return False
+            self.lc.handle_timeout(max(1, min(50, int(remaining * 1000))))
+        return True
+
+    def wait_for_executive(self, timeout_s: float) -> rcc.heartbeat_t:
+        """The first executive heartbeat seen after this call; NoExecutive after timeout_s."""
+        before = self.counters.executive_heartbeats
+        if not self._spin_until(lambda: self.counters.executive_heartbeats > before, timeout_s):
+            raise NoExecutive(f"no rcc-executive heartbeat on {self.lcm_url} within {timeout_s} s")
+        return self.last_executive_heartbeat
+
+    # -- sending -----------------------------------------------------------------------------
+    def make_command(self, kind: int, seq: int | None = None, **fields) -> rcc.command_t:
+        unknown = set(fields) - COMMAND_FIELDS
+        if unknown:
+            raise ValueError(f"unknown command_t field(s): {sorted(unknown)}")
+        command = rcc.command_t()
+        command.leader_delay_s = -1.0  # the config default unless a caller says otherwise
+        for name, value in fields.items():
+            setattr(command, name, value)
+        command.utime = self.last_executive_utime
+        command.session_id = self.session_id
+        if seq is None:
+            self._seq += 1
+            seq = self._seq
+        command.seq = seq
+        command.kind = kind
+        return command
+
+    def send(self, command: rcc.command_t) -> Exchange:
+        """Publish a command (built by make_command, possibly altered by a test)."""
+        exchange = Exchange(command=command, sent_monotonic_s=time.monotonic())
+        self._exchanges[command.seq] = exchange
+        self.lc.publish(channels.RCC_COMMAND, command.encode())
+        return exchange
+
+    def publish_raw(self, channel: str, data: bytes) -> None:
+        self.lc.publish(channel, data)
+
+    def wait_ack(self, exchange: Exchange, timeout_s: float) -> rcc.command_ack_t:
+        if not self._spin_until(lambda: exchange.ack is not None, timeout_s):
+            raise NoExecutive(
+                f"no acknowledgement for seq {exchange.command.seq} on {self.lcm_url} within {timeout_s} s")
+        return exchange.ack
+
+    def wait_result(self, exchange: Exchange, timeout_s: float) -> rcc.motion_result_t:
+        if not self._spin_until(lambda: exchange.result is not None, timeout_s):
+            raise TimeoutError(f"no motion result for seq {exchange.command.seq} within {timeout_s} s")
+        return exchange.result
+
+    def request(self, kind: int, timeout_s: float = 2.0, **fields) -> Exchange:
+        """Send a command and wait for its acknowledgement."""
+        exchange = self.send(self.make_command(kind, **fields))
+        self.wait_ack(exchange, timeout_s)
+        return exchange
+
+    def take_malformed_acks(self) -> list[rcc.command_ack_t]:
+        acks, self._malformed_acks = self._malformed_acks, []
+        return acks
+
+    def exchanges(self) -> list[Exchange]:
+        return list(self._exchanges.values())
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__

@@ -1,0 +1,55 @@
+"""Starting and stopping rcc-executive as a child process (for `rcc run`, experiments, tests)."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+
+def find_executive() -> str:
+    """Path of rcc-executive: $RCC_EXECUTIVE, else beside this Python (the venv's bin/), else PATH."""
+    explicit = os.environ.get("RCC_EXECUTIVE")
+    if explicit:
+        return explicit
+    beside = Path(sys.executable).parent / "rcc-executive"
+    if beside.exists():
+        return str(beside)
+    found = shutil.which("rcc-executive")
+    if found:
+        return found
+    raise FileNotFoundError(
+        "rcc-executive not found: not in $RCC_EXECUTIVE, beside "
+        f"{sys.executable}, nor on PATH (run `make` to build and install it)")
+
+
+def executive_command(lcm_url: str, config_files: list[str] | None = None,
+                      overrides: list[str] | None = None, extra: list[str] | None = None) -> list[str]:
+    command = [find_executive(), "--lcm-url", lcm_url]
+    for path in config_files or []:
+        command += ["--config", str(path)]
+    for assignment in overrides or []:
+        command += ["--set", assignment]
+    return command + list(extra or [])
+
+
+def start_executive(lcm_url: str, config_files=None, overrides=None, extra=None,
+                    stdout=None, stderr=None) -> subprocess.Popen:
+    return subprocess.Popen(executive_command(lcm_url, config_files, overrides, extra),
+                            stdout=stdout, stderr=stderr, stdin=subprocess.DEVNULL)
+
+
+def stop_process(process: subprocess.Popen, timeout_s: float = 5.0,
+                 sig: int = signal.SIGTERM) -> int:
+    """Signal the process and wait; kill it if it has not exited after timeout_s."""
+    if process.poll() is None:
+        process.send_signal(sig)
+        try:
+            process.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+    return process.returncode
