@@ -3,6 +3,10 @@
 add_library(rcc_core STATIC
   src/params.cc
   src/control_config.cc
+  src/pi_velocity.cc
+  src/follower_velocity.cc
+  src/ft_averager.cc
+  src/safety_monitor.cc
 )
 target_include_directories(rcc_core PUBLIC include)
 target_link_libraries(rcc_core PUBLIC Eigen3::Eigen)

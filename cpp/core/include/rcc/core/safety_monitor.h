@@ -1,0 +1,83 @@
+// The safety monitor each rover runs on every F/T sample (§3.2.2): "If either rover detects a
+// sustained force or torque larger than a maximum threshold, a failure is detected and the rover
+// stops driving." Thresholds 4.0 N·m on |T_Z| and 44.6 N on |F_Y| (safety.max_torque_z_nm,
+// safety.max_force_y_n).
+//
+// Contract, per sample (the raw samples, not the averaged ones):
+//  - |T_Z| > max_torque_z_nm counts one over-limit sample for the torque axis, |F_Y| >
+//    max_force_y_n one for the force axis; a sample at or under a limit resets that axis' count.
+//    Exactly at the threshold does not count (strictly greater). The two axes count separately;
+//    the sign may change between samples (|·| is what is sustained).
+//  - An axis reaching safety.sustain_samples consecutive over-limit samples latches a stop. A
+//    shorter excursion (a contact spike) does not.
+//  - A sample with any non-finite component (force or torque) latches a stop at once.
+//  - The first stop's reason is kept (axis, value, threshold, samples); later samples change
+//    nothing until reset().
+//
+// check(), tripped(), reason() and reset() are RT safe: no allocation, no exceptions.
+#pragma once
+
+#include <string>
+
+#include "rcc/core/control_config.h"
+#include "rcc/core/wrench.h"
+
+namespace rcc::core {
+
+enum class SafetyAxis {
+  kNone,        // not tripped
+  kTorqueZ,     // |T_Z| sustained over max_torque_z_nm
+  kForceY,      // |F_Y| sustained over max_force_y_n
+  kNonFinite,   // a NaN or Inf component
+};
+
+/// Why the monitor latched.
+struct SafetyStop {
+  SafetyAxis axis = SafetyAxis::kNone;
+  /// The value of the sample that latched (N·m or N, signed); for kNonFinite the first
+  /// non-finite component.
+  double value = 0.0;
+  /// The threshold exceeded (N·m or N); 0 for kNonFinite.
+  double threshold = 0.0;
+  /// Consecutive over-limit samples when it latched (sustain_samples; 1 for kNonFinite).
+  int samples = 0;
+  /// Component that tripped: "torque_nm.z", "force_n.y", or for kNonFinite e.g. "force_n.x".
+  const char* component = "";
+  /// Index of the latching sample since construction or reset (0-based).
+  long sample_index = -1;
+};
+
+/// "safety stop: |torque_nm.z| = 4.5 > 4 for 10 samples". Not RT safe (allocates).
+std::string describe(const SafetyStop& stop);
+const char* to_string(SafetyAxis axis) noexcept;
+
+class SafetyMonitor {
+ public:
+  /// Validates `config` (as [safety]); throws ConfigError naming the key. Not RT safe.
+  explicit SafetyMonitor(const SafetyConfig& config);
+
+  /// Checks one raw F/T sample; returns true if the monitor is (now or already) tripped. RT safe.
+  bool check(const Wrench& sample) noexcept;
+  bool tripped() const noexcept { return stop_.axis != SafetyAxis::kNone; }
+  /// The latched reason (axis kNone while not tripped).
+  const SafetyStop& reason() const noexcept { return stop_; }
+  /// Current consecutive over-limit counts (for status messages).
+  int torque_count() const noexcept { return torque_count_; }
+  int force_count() const noexcept { return force_count_; }
+  /// Clears the latch and the counts: the only way out of a stop. RT safe.
+  void reset() noexcept;
+
+  const SafetyConfig& config() const noexcept { return config_; }
+
+ private:
+  void latch(SafetyAxis axis, double value, double threshold, int samples,
+             const char* component) noexcept;
+
+  SafetyConfig config_;
+  int torque_count_ = 0;
+  int force_count_ = 0;
+  long samples_seen_ = 0;
+  SafetyStop stop_;
+};
+
+}  // namespace rcc::core

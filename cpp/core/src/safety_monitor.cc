@@ -1,0 +1,83 @@
+// The safety monitor (see safety_monitor.h).
+#include "rcc/core/safety_monitor.h"
+
+#include <cmath>
+
+#include "rcc/core/params.h"
+
+namespace rcc::core {
+namespace {
+
+const SafetyConfig& validated(const SafetyConfig& config) {
+  validate_fields(config, "safety");
+  return config;
+}
+
+constexpr const char* kComponents[6] = {"force_n.x",  "force_n.y",  "force_n.z",
+                                        "torque_nm.x", "torque_nm.y", "torque_nm.z"};
+
+}  // namespace
+
+const char* to_string(SafetyAxis axis) noexcept {
+  switch (axis) {
+    case SafetyAxis::kNone: return "none";
+    case SafetyAxis::kTorqueZ: return "torque_z";
+    case SafetyAxis::kForceY: return "force_y";
+    case SafetyAxis::kNonFinite: return "non_finite";
+  }
+  return "unknown";
+}
+
+std::string describe(const SafetyStop& stop) {
+  switch (stop.axis) {
+    case SafetyAxis::kNone: return "no safety stop";
+    case SafetyAxis::kNonFinite:
+      return std::string("safety stop: ") + stop.component + " = " + format_value(stop.value) +
+             " is not finite (sample " + std::to_string(stop.sample_index) + ")";
+    default:
+      return std::string("safety stop: |") + stop.component + "| = " +
+             format_value(std::abs(stop.value)) + " > " + format_value(stop.threshold) + " for " +
+             std::to_string(stop.samples) + " samples (sample " +
+             std::to_string(stop.sample_index) + ")";
+  }
+}
+
+SafetyMonitor::SafetyMonitor(const SafetyConfig& config) : config_(validated(config)) {}
+
+void SafetyMonitor::latch(SafetyAxis axis, double value, double threshold, int samples,
+                          const char* component) noexcept {
+  stop_ = SafetyStop{axis, value, threshold, samples, component, samples_seen_};
+}
+
+bool SafetyMonitor::check(const Wrench& sample) noexcept {
+  if (tripped()) return true;
+  const double components[6] = {sample.force_n.x(),   sample.force_n.y(),   sample.force_n.z(),
+                                sample.torque_nm.x(), sample.torque_nm.y(), sample.torque_nm.z()};
+  for (int i = 0; i < 6; ++i) {
+    if (!std::isfinite(components[i])) {
+      latch(SafetyAxis::kNonFinite, components[i], 0.0, 1, kComponents[i]);
+      ++samples_seen_;
+      return true;
+    }
+  }
+  const double t_z = sample.torque_nm.z();
+  const double f_y = sample.force_n.y();
+  torque_count_ = std::abs(t_z) > config_.max_torque_z_nm ? torque_count_ + 1 : 0;
+  force_count_ = std::abs(f_y) > config_.max_force_y_n ? force_count_ + 1 : 0;
+  if (torque_count_ >= config_.sustain_samples) {
+    latch(SafetyAxis::kTorqueZ, t_z, config_.max_torque_z_nm, torque_count_, kComponents[5]);
+  } else if (force_count_ >= config_.sustain_samples) {
+    latch(SafetyAxis::kForceY, f_y, config_.max_force_y_n, force_count_, kComponents[1]);
+  }
+  ++samples_seen_;
+  return tripped();
+}
+
+void SafetyMonitor::reset() noexcept {
+  torque_count_ = 0;
+  force_count_ = 0;
+  samples_seen_ = 0;
+  stop_ = SafetyStop{};
+}
+
+}  // namespace rcc::core
