@@ -1,0 +1,1 @@
+rcc_add_gtest(command_check_test SOURCES command_check_test.cc LIBS rcc_executive)

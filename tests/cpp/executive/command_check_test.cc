@@ -1,0 +1,111 @@
+// Command admission: content checks, busy, session ownership and sequence numbers.
+#include "rcc/executive/command_check.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace rcc::executive {
+namespace {
+
+using Ack = rcc::command_ack_t;
+using Cmd = rcc::command_t;
+
+Cmd make(int8_t kind, int64_t session = 7, int64_t seq = 1) {
+  Cmd c{};
+  c.kind = kind;
+  c.session_id = session;
+  c.seq = seq;
+  c.leader_delay_s = -1.0;
+  c.leader = "srr";
+  return c;
+}
+
+class CommandCheckTest : public ::testing::Test {
+ protected:
+  void SetUp() override { dut = SessionTracker(2.0); }
+  SessionTracker dut{2.0};
+};
+
+TEST_F(CommandCheckTest, EveryNumericFieldMustBeFinite) {
+  const double bad[] = {std::nan(""), std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity()};
+  double Cmd::*fields[] = {&Cmd::distance_m,       &Cmd::angle_rad,     &Cmd::speed_mps,
+                           &Cmd::srr_distance_m,   &Cmd::srr2k_distance_m, &Cmd::arm_reach_m,
+                           &Cmd::arm_height_m,     &Cmd::leader_delay_s};
+  for (double Cmd::*field : fields) {
+    for (double value : bad) {
+      Cmd c = make(Cmd::KIND_STOP);  // even a kind that does not use the field
+      c.*field = value;
+      const CommandVerdict verdict = check_content(c);
+      EXPECT_FALSE(verdict.accepted);
+      EXPECT_EQ(verdict.reason_code, Ack::REASON_NON_FINITE) << verdict.reason;
+    }
+  }
+}
+
+TEST_F(CommandCheckTest, RangesNameTheFieldValueAndAcceptedRange) {
+  Cmd c = make(Cmd::KIND_DRIVE);
+  c.distance_m = 20.5;
+  CommandVerdict verdict = check_content(c);
+  EXPECT_EQ(verdict.reason_code, Ack::REASON_OUT_OF_RANGE);
+  EXPECT_THAT(verdict.reason, ::testing::MatchesRegex("distance_m = 20.5 is out of range; accepted: \\[-20, 20\\] m"));
+  c.distance_m = -20.0;  // the bound itself is accepted
+  EXPECT_TRUE(check_content(c).accepted);
+}
+
+TEST_F(CommandCheckTest, UnknownKindsAndRoversAreRejected) {
+  EXPECT_EQ(check_content(make(11)).reason_code, Ack::REASON_UNKNOWN_KIND);
+  EXPECT_EQ(check_content(make(-1)).reason_code, Ack::REASON_UNKNOWN_KIND);
+  Cmd grip = make(Cmd::KIND_GRIP);
+  grip.rover = "SRR";  // names are case-sensitive
+  EXPECT_EQ(check_content(grip).reason_code, Ack::REASON_UNKNOWN_ROVER);
+  grip.rover = "";
+  EXPECT_TRUE(check_content(grip).accepted) << "empty rover means both";
+  Cmd roles = make(Cmd::KIND_SET_ROLES);
+  roles.leader = "";
+  EXPECT_EQ(check_content(roles).reason_code, Ack::REASON_UNKNOWN_ROVER);
+}
+
+TEST_F(CommandCheckTest, SequenceMustIncreaseWithinASession) {
+  const Cmd first = make(Cmd::KIND_STOP, 7, 10);
+  ASSERT_TRUE(admit(first, dut, false, 0.0).accepted);
+  dut.record_accepted(first, 0.0);
+  EXPECT_EQ(admit(make(Cmd::KIND_STOP, 7, 10), dut, false, 0.1).reason_code, Ack::REASON_DUPLICATE_SEQ);
+  EXPECT_EQ(admit(make(Cmd::KIND_STOP, 7, 9), dut, false, 0.1).reason_code, Ack::REASON_STALE_SEQ);
+  EXPECT_TRUE(admit(make(Cmd::KIND_STOP, 7, 12), dut, false, 0.1).accepted) << "gaps are allowed";
+  EXPECT_EQ(dut.last_seq(), 10) << "checking changes nothing";
+}
+
+TEST_F(CommandCheckTest, LiveOwnerKeepsOtherSessionsOutUntilItFallsSilent) {
+  const Cmd owner = make(Cmd::KIND_SET_ROLES, 7, 1);
+  dut.record_accepted(owner, 0.0);
+  dut.heartbeat(7, 1.5);
+  EXPECT_EQ(admit(make(Cmd::KIND_SET_ROLES, 8, 1), dut, false, 3.0).reason_code,
+            Ack::REASON_WRONG_SESSION);
+  EXPECT_TRUE(admit(make(Cmd::KIND_SET_ROLES, 8, 1), dut, false, 3.6).accepted)
+      << "2 s after the owner's last heartbeat another session may take over";
+  dut.heartbeat(8, 3.7);  // heartbeats of a non-owner do not make it the owner
+  EXPECT_EQ(dut.owner(), 7);
+}
+
+TEST_F(CommandCheckTest, PingNeedsNoSessionAndNeverConsumesASequenceNumber) {
+  Cmd ping = make(Cmd::KIND_PING, 0, 0);
+  EXPECT_TRUE(admit(ping, dut, true, 0.0).accepted);
+  EXPECT_EQ(dut.owner(), 0);
+}
+
+TEST_F(CommandCheckTest, BusyExecutiveTakesOnlyStopAndPing) {
+  EXPECT_EQ(admit(make(Cmd::KIND_DRIVE), dut, true, 0.0).reason_code, Ack::REASON_BUSY);
+  EXPECT_TRUE(admit(make(Cmd::KIND_STOP), dut, true, 0.0).accepted);
+}
+
+TEST_F(CommandCheckTest, SessionZeroAndNonPositiveSeqAreRejected) {
+  EXPECT_EQ(admit(make(Cmd::KIND_STOP, 0, 1), dut, false, 0.0).reason_code, Ack::REASON_WRONG_SESSION);
+  EXPECT_EQ(admit(make(Cmd::KIND_STOP, 7, 0), dut, false, 0.0).reason_code, Ack::REASON_OUT_OF_RANGE);
+}
+
+}  // namespace
+}  // namespace rcc::executive

@@ -1,0 +1,66 @@
+"""Shared fixtures: LCM URLs of the tests' own, and a real rcc-executive process."""
+
+from __future__ import annotations
+
+import itertools
+import os
+import re
+import subprocess
+from dataclasses import dataclass
+
+import pytest
+
+from rcc_supervisor import processes
+from rcc_supervisor.executive_link import ExecutiveLink
+
+# `make test` passes RCC_TEST_LCM_URL (its own port, never the default 7667 of `make run`);
+# each test that needs isolation takes the next port above it.
+_BASE_URL = os.environ.get("RCC_TEST_LCM_URL", "udpm://239.255.76.67:7669?ttl=0")
+_PORTS = itertools.count(1)
+
+
+def _url_with_port_offset(url: str, offset: int) -> str:
+    match = re.match(r"^(udpm://[^:]+):(\d+)(.*)$", url)
+    if not match:
+        return url
+    return f"{match.group(1)}:{int(match.group(2)) + offset * 2}{match.group(3)}"
+
+
+@pytest.fixture
+def lcm_url() -> str:
+    """An LCM URL no other test in this run uses."""
+    return _url_with_port_offset(_BASE_URL, next(_PORTS))
+
+
+@dataclass
+class RunningExecutive:
+    process: subprocess.Popen
+    lcm_url: str
+
+    def stop(self, sig=None) -> int:
+        kwargs = {} if sig is None else {"sig": sig}
+        return processes.stop_process(self.process, **kwargs)
+
+
+@pytest.fixture
+def executive(lcm_url, tmp_path):
+    """A real rcc-executive on this test's LCM URL, found over LCM before the test starts."""
+    log = open(tmp_path / "executive.log", "w")
+    process = processes.start_executive(lcm_url, stdout=log, stderr=subprocess.STDOUT)
+    running = RunningExecutive(process, lcm_url)
+    try:
+        with ExecutiveLink(lcm_url) as probe:
+            probe.wait_for_executive(10.0)
+        yield running
+    finally:
+        code = running.stop()
+        log.close()
+        output = (tmp_path / "executive.log").read_text()
+        assert code == 0, f"rcc-executive exited with {code}:\n{output}"
+
+
+@pytest.fixture
+def link(executive):
+    """A supervisor session talking to the executive fixture."""
+    with ExecutiveLink(executive.lcm_url, heartbeat_period_s=0.1) as session:
+        yield session
