@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "rcc/core/params.h"
 #include "rcc/core/wrench.h"
 
 namespace rcc::core {
