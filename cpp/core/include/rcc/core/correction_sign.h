@@ -11,8 +11,8 @@
 //
 // Drive (motion along x). The follower ahead of the leader yaws the beam so that its own end
 // leads: with the follower on the right driving forward the beam runs from the follower back-left
-// to the leader, i.e. it has turned counter-clockwise, and the beam twists the gripper the same
-// way: T_Z > 0. Ahead means it must slow down (Fig. 4 left, top: "slows down to reduce
+// to the leader, i.e. it has turned counter-clockwise; the wrist resists that yaw, so the beam
+// twists the gripper counter-clockwise: T_Z > 0. Ahead means it must slow down (Fig. 4 left, top: "slows down to reduce
 // counterclockwise torque"), so s = −1. Mirroring the side or the direction flips the yaw:
 //
 //   side   direction  follower ahead gives   ahead must slow, so   s
@@ -35,8 +35,10 @@
 //   left   right  toward    F_Y > 0             slow down          −1
 //   i.e. s_crab = y_direction (+1 crab left, −1 crab right); the side drops out.
 //
-// Fig. 4's text calls the compressive force of its (right-side) follower "positive"; in our
-// frame, the force on the gripper, it is negative. The physical rule above is what we implement.
+// Fig. 4 (right) calls the force that asks for more spacing (compression) "positive" without
+// giving its frame; in ours (the force on the gripper, y left) compression is negative for a
+// right-side follower and positive for a left-side one. The physical rule above is what we
+// implement.
 //
 // RT safe (constexpr, no allocation, no exceptions).
 #pragma once
