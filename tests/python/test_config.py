@@ -8,13 +8,16 @@ import math
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rcc_supervisor import _core
 
 RCC_TOML = Path(__file__).resolve().parents[2] / "config" / "rcc.toml"
-PROPERTY = settings(max_examples=100, deadline=None, derandomize=True)
+# Reproducible examples, and no timing-based failures on a loaded machine.
+PROPERTY = settings(
+    max_examples=100, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 
 
 def test_rcc_toml_loads_to_the_defaults() -> None:

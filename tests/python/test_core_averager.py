@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rcc_supervisor import _core
 
-PROPERTY = settings(max_examples=200, deadline=None, derandomize=True)
+# Reproducible examples, and no timing-based failures on a loaded machine.
+PROPERTY = settings(
+    max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 
 
 def sample(values) -> _core.Wrench:

@@ -10,14 +10,17 @@ from __future__ import annotations
 import math
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rcc_supervisor import _core
 
 VB = 0.02  # V_B = 2 cm/s, in m/s
 TOL = 1e-12
-PROPERTY = settings(max_examples=200, deadline=None, derandomize=True)
+# Reproducible examples, and no timing-based failures on a loaded machine.
+PROPERTY = settings(
+    max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 
 DRIVE, CRAB = _core.MotionAxis.DRIVE, _core.MotionAxis.CRAB
 POS, NEG = _core.Direction.POSITIVE, _core.Direction.NEGATIVE

@@ -7,12 +7,15 @@ from __future__ import annotations
 import math
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rcc_supervisor import _core
 
-PROPERTY = settings(max_examples=200, deadline=None, derandomize=True)
+# Reproducible examples, and no timing-based failures on a loaded machine.
+PROPERTY = settings(
+    max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 
 
 def wrench(f_y: float = 0.0, t_z: float = 0.0) -> _core.Wrench:
@@ -91,7 +94,7 @@ def test_invalid_config_raises_naming_the_key() -> None:
     window=st.integers(1, 40),
     before=st.integers(0, 30),
     length=st.integers(1, 80),
-    excess=st.lists(st.tuples(st.floats(1.0001, 10.0), st.sampled_from([-1.0, 1.0])), min_size=80, max_size=80),
+    excess=st.lists(st.tuples(st.floats(1.0001, 10.0), st.sampled_from([-1.0, 1.0])), min_size=1, max_size=20),
     nominal=st.floats(0.0, 1.0),
 )
 def test_trips_on_any_sustained_excursion_and_never_on_a_shorter_one(
@@ -106,7 +109,9 @@ def test_trips_on_any_sustained_excursion_and_never_on_a_shorter_one(
     dut = _core.SafetyMonitor(config)
     tripped_at = None
     samples = [on_axis(axis, nominal * limit) for _ in range(before)]
-    samples += [on_axis(axis, sign * factor * limit) for factor, sign in excess[:length]]
+    for i in range(length):  # the excursion: every sample over the limit, signs mixed
+        factor, sign = excess[i % len(excess)]
+        samples.append(on_axis(axis, sign * factor * limit))
     samples += [on_axis(axis, -nominal * limit) for _ in range(2 * window)]
     for index, sample in enumerate(samples):
         if dut.check(sample) and tripped_at is None:
