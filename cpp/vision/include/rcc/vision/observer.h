@@ -1,0 +1,59 @@
+// The observation pipeline the executive calls on an observe command:
+//
+//   StereoObserver observer(config.cameras.of("srr"), config.vision, beam_geometry);
+//   StereoImages pair = renderer.render(truth.rovers[i].chassis, scene);   // or a real grab
+//   Observation o = observer.observe(pair.left, pair.right, EndSelection::kLeft);
+//
+// or, with the configured repeats (§3.2.1 "repeating observations as necessary"):
+//
+//   Observation o = observe_repeated(observer, [&] { return render_now(); }, EndSelection::kLeft,
+//                                    config.vision.max_attempts);
+//
+// Not RT safe (allocates); a few milliseconds per pair (bench: rcc bench vision).
+#pragma once
+
+#include <functional>
+
+#include <opencv2/core.hpp>
+
+#include "rcc/core/beam_geometry.h"
+#include "rcc/core/stereo_camera.h"
+#include "rcc/vision/detector.h"
+#include "rcc/vision/model_fit.h"
+#include "rcc/vision/observation.h"
+#include "rcc/vision/renderer.h"
+#include "rcc/vision/vision_config.h"
+
+namespace rcc::vision {
+
+class StereoObserver {
+ public:
+  /// Throws core::ConfigError for an invalid camera, vision config or beam model.
+  StereoObserver(core::StereoCameraConfig camera, VisionConfig config,
+                 core::BeamGeometry geometry = {});
+
+  Detection detect(const cv::Mat& left, const cv::Mat& right) const {
+    return detector_.detect(left, right);
+  }
+  Observation estimate(const Detection& detection, EndSelection end = EndSelection::kNearest) const;
+  Observation observe(const cv::Mat& left, const cv::Mat& right,
+                      EndSelection end = EndSelection::kNearest) const {
+    return estimate(detect(left, right), end);
+  }
+
+  const core::StereoCameraConfig& camera() const { return detector_.camera(); }
+  const VisionConfig& config() const { return config_; }
+
+ private:
+  VisionConfig config_;
+  StereoDetector detector_;
+  ModelFitter fitter_;
+};
+
+/// Captures and observes until an observation is valid or max_attempts pairs were tried; the
+/// result's `attempts` counts them. capture() may throw; the exception propagates.
+Observation observe_repeated(const StereoObserver& observer,
+                             const std::function<StereoImages()>& capture, EndSelection end,
+                             int max_attempts);
+
+}  // namespace rcc::vision

@@ -1,0 +1,45 @@
+// What the camera can see: beams (each with the three fiducial discs per end of its
+// core::BeamGeometry) and clutter (bright spots that are not fiducials). Poses come from the
+// world's truth (core::PlantTruth: beam frame to world, chassis to world); the renderer applies
+// the camera mount.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "rcc/core/beam_geometry.h"
+
+namespace rcc::vision {
+
+struct BeamInstance {
+  Eigen::Isometry3d world_from_beam = Eigen::Isometry3d::Identity();
+  core::BeamGeometry geometry;
+  /// Bit 3*e + i hides fiducial i (0..2, by inset) of end e (0 = left, +y; 1 = right): a disc
+  /// that has fallen off or is covered (tests).
+  std::uint32_t hidden_fiducials = 0;
+};
+
+/// A bright round spot (a glint on a rock, a reflective fastener): drawn as a disc of this radius
+/// facing the camera, brightness falling with distance like the fiducials'.
+struct ClutterSpot {
+  Eigen::Vector3d world_position_m = Eigen::Vector3d::Zero();
+  double radius_m = 0.01;
+  double relative_level = 1.0;  // brightness relative to a fiducial disc at the same distance
+};
+
+struct Scene {
+  std::vector<BeamInstance> beams;
+  std::vector<ClutterSpot> clutter;
+};
+
+/// Fiducial (end, i) centre and outward normal of a beam, in the world frame.
+inline Eigen::Vector3d fiducial_world(const BeamInstance& beam, bool left_end, int i) {
+  return beam.world_from_beam * beam.geometry.fiducial_position(left_end, i);
+}
+inline Eigen::Vector3d face_normal_world(const BeamInstance& beam) {
+  return beam.world_from_beam.linear() * Eigen::Vector3d(-1.0, 0.0, 0.0);
+}
+
+}  // namespace rcc::vision
