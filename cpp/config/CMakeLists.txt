@@ -2,3 +2,5 @@
 add_library(rcc_config STATIC src/toml_reader.cc src/rcc_config.cc)
 target_include_directories(rcc_config PUBLIC include)
 target_link_libraries(rcc_config PUBLIC rcc_core tomlplusplus::tomlplusplus)
+# [vision] is vision::VisionConfig (a plain struct, no OpenCV): only the header of rcc_vision.
+target_include_directories(rcc_config PUBLIC ${PROJECT_SOURCE_DIR}/cpp/vision/include)

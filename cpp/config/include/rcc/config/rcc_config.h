@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "rcc/core/control_config.h"
+#include "rcc/core/stereo_camera.h"
+#include "rcc/vision/vision_config.h"
 
 namespace rcc::config {
 
@@ -20,6 +22,8 @@ struct RccConfig {
   core::TimingConfig timing;        // [timing]
   core::FormationConfig formation;  // [formation]
   core::ExecutiveConfig executive;  // [executive]
+  core::CamerasConfig cameras;      // [cameras.srr], [cameras.srr2k]
+  vision::VisionConfig vision;      // [vision]
 
   template <class V>
   void visit(V& v) {
@@ -28,6 +32,8 @@ struct RccConfig {
     v.section("timing", timing);
     v.section("formation", formation);
     v.section("executive", executive);
+    v.section("cameras", cameras);
+    v.section("vision", vision);
   }
 
   /// Ranges of every field, then the cross-field rules (physics step divides the F/T period).
