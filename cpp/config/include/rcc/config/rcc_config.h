@@ -12,6 +12,8 @@
 
 #include "rcc/core/control_config.h"
 #include "rcc/core/stereo_camera.h"
+#include "rcc/core/team_config.h"
+#include "rcc/sim/world_config.h"
 #include "rcc/vision/vision_config.h"
 
 namespace rcc::config {
@@ -22,6 +24,9 @@ struct RccConfig {
   core::TimingConfig timing;        // [timing]
   core::FormationConfig formation;  // [formation]
   core::ExecutiveConfig executive;  // [executive]
+  core::LinkConfig link;            // [link]
+  core::MotionConfig motion;        // [motion]
+  sim::WorldConfig world;           // [world]
   core::CamerasConfig cameras;      // [cameras.srr], [cameras.srr2k]
   vision::VisionConfig vision;      // [vision]
 
@@ -32,6 +37,9 @@ struct RccConfig {
     v.section("timing", timing);
     v.section("formation", formation);
     v.section("executive", executive);
+    v.section("link", link);
+    v.section("motion", motion);
+    v.section("world", world);
     v.section("cameras", cameras);
     v.section("vision", vision);
   }

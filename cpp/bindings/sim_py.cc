@@ -1,0 +1,133 @@
+// Bindings of rcc/sim and rcc/core/plant.h: the ODE world for tests, tools and benchmarks
+// (declarations only).
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "rcc/config/rcc_config.h"
+#include "rcc/core/plant.h"
+#include "rcc/sim/world.h"
+#include "rcc/sim/world_config.h"
+
+namespace py = pybind11;
+
+namespace rcc::bindings {
+
+void init_sim(py::module_& m) {
+  using core::RoverId;
+  py::enum_<RoverId>(m, "RoverId", "The two rovers: SRR (left, smaller) and SRR2K (right, larger)")
+      .value("SRR", RoverId::kSrr)
+      .value("SRR2K", RoverId::kSrr2k);
+
+  py::class_<core::Pose3>(m, "Pose3", "A rigid pose: position (m) and body-to-world rotation")
+      .def(py::init<>())
+      .def_readwrite("position_m", &core::Pose3::position_m)
+      .def_property_readonly("rotation", [](const core::Pose3& p) {
+        return Eigen::Matrix3d(p.orientation.toRotationMatrix());
+      }, "3×3 body-to-world rotation matrix")
+      .def_property_readonly("quaternion_wxyz", [](const core::Pose3& p) {
+        return Eigen::Vector4d(p.orientation.w(), p.orientation.x(), p.orientation.y(),
+                               p.orientation.z());
+      })
+      .def("yaw_rad", &core::Pose3::yaw_rad);
+
+  py::class_<core::BodyVelocityCommand>(m, "BodyVelocityCommand",
+                                        "Chassis velocity in the rover frame, about its centre")
+      .def(py::init<>())
+      .def(py::init([](double vx_mps, double vy_mps, double yaw_rate_radps) {
+             return core::BodyVelocityCommand{vx_mps, vy_mps, yaw_rate_radps};
+           }),
+           py::arg("vx_mps") = 0.0, py::arg("vy_mps") = 0.0, py::arg("yaw_rate_radps") = 0.0)
+      .def_readwrite("vx_mps", &core::BodyVelocityCommand::vx_mps)
+      .def_readwrite("vy_mps", &core::BodyVelocityCommand::vy_mps)
+      .def_readwrite("yaw_rate_radps", &core::BodyVelocityCommand::yaw_rate_radps);
+
+  py::class_<core::WheelCommand>(m, "WheelCommand", "Per-wheel steer (rad) and spin (rad/s): FL FR RL RR")
+      .def(py::init<>())
+      .def_readwrite("steer_rad", &core::WheelCommand::steer_rad)
+      .def_readwrite("speed_radps", &core::WheelCommand::speed_radps);
+
+  py::class_<core::ArmCommand>(m, "ArmCommand", "Arm targets relative to the carry pose (m)")
+      .def(py::init<>())
+      .def(py::init([](double lift_m, double extend_m) { return core::ArmCommand{lift_m, extend_m}; }),
+           py::arg("lift_m") = 0.0, py::arg("extend_m") = 0.0)
+      .def_readwrite("lift_m", &core::ArmCommand::lift_m)
+      .def_readwrite("extend_m", &core::ArmCommand::extend_m);
+
+  py::class_<core::WheelOdometry>(m, "WheelOdometry", "Pose from the wheels (nominal radius)")
+      .def_readonly("x_m", &core::WheelOdometry::x_m)
+      .def_readonly("y_m", &core::WheelOdometry::y_m)
+      .def_readonly("yaw_rad", &core::WheelOdometry::yaw_rad)
+      .def_readonly("distance_m", &core::WheelOdometry::distance_m)
+      .def_readonly("wheel_angle_rad", &core::WheelOdometry::wheel_angle_rad)
+      .def_readonly("steer_rad", &core::WheelOdometry::steer_rad)
+      .def_readonly("arm_position_m", &core::WheelOdometry::arm_position_m);
+
+  py::class_<core::BeamState>(m, "BeamState")
+      .def_readonly("id", &core::BeamState::id)
+      .def_readonly("where", &core::BeamState::where)
+      .def_readonly("pose", &core::BeamState::pose)
+      .def_readonly("seated", &core::BeamState::seated)
+      .def_readonly("course", &core::BeamState::course);
+
+  py::class_<core::RoverTruth>(m, "RoverTruth")
+      .def_readonly("chassis", &core::RoverTruth::chassis)
+      .def_readonly("linear_velocity_mps", &core::RoverTruth::linear_velocity_mps)
+      .def_readonly("angular_velocity_radps", &core::RoverTruth::angular_velocity_radps)
+      .def_readonly("gripper", &core::RoverTruth::gripper)
+      .def_readonly("wrist_wrench", &core::RoverTruth::wrist_wrench)
+      .def_readonly("wrist_deflection", &core::RoverTruth::wrist_deflection)
+      .def_readonly("gripping", &core::RoverTruth::gripping)
+      .def_readonly("wheel_radius_error", &core::RoverTruth::wheel_radius_error)
+      .def_readonly("steering_offset_rad", &core::RoverTruth::steering_offset_rad);
+
+  py::class_<core::PlantTruth>(m, "PlantTruth", "Ground truth of the world (SIM_TRUTH)")
+      .def_readonly("time_s", &core::PlantTruth::time_s)
+      .def_readonly("rovers", &core::PlantTruth::rovers)
+      .def_readonly("beams", &core::PlantTruth::beams)
+      .def_readonly("kinetic_energy_j", &core::PlantTruth::kinetic_energy_j)
+      .def_readonly("max_joint_force_n", &core::PlantTruth::max_joint_force_n);
+
+  py::class_<sim::WorldConfig>(m, "WorldConfig", "[world]: the simulated world's parameters")
+      .def(py::init<>())
+      .def_readwrite("seed", &sim::WorldConfig::seed)
+      .def_readwrite("start_grasped", &sim::WorldConfig::start_grasped)
+      .def_readwrite("start_x_m", &sim::WorldConfig::start_x_m)
+      .def_readwrite("start_y_m", &sim::WorldConfig::start_y_m)
+      .def_readwrite("start_yaw_rad", &sim::WorldConfig::start_yaw_rad);
+
+  py::class_<sim::World>(m, "World", "The ODE world behind the plant interface")
+      .def(py::init<const sim::WorldConfig&, double>(), py::arg("config"), py::arg("physics_dt_s"))
+      .def("command_body_velocity", &sim::World::command_body_velocity, py::arg("rover"),
+           py::arg("command"))
+      .def("command_wheels", &sim::World::command_wheels, py::arg("rover"), py::arg("command"))
+      .def("command_arm", &sim::World::command_arm, py::arg("rover"), py::arg("command"))
+      .def("grip", &sim::World::grip, py::arg("rover"))
+      .def("release", &sim::World::release, py::arg("rover"))
+      .def("step", &sim::World::step, py::arg("dt_s"))
+      .def("step_n", [](sim::World& w, int n) {
+             for (int i = 0; i < n; ++i) w.step(w.physics_dt_s());
+           }, py::arg("n"), "n physics steps at the world's step", py::call_guard<py::gil_scoped_release>())
+      .def("time_s", &sim::World::time_s)
+      .def("read_wrench", &sim::World::read_wrench, py::arg("rover"))
+      .def("true_wrench", &sim::World::true_wrench, py::arg("rover"))
+      .def("odometry", &sim::World::odometry, py::arg("rover"))
+      .def("reset_odometry", &sim::World::reset_odometry, py::arg("rover"))
+      .def("chassis_pose", &sim::World::chassis_pose, py::arg("rover"))
+      .def("beams", &sim::World::beams)
+      .def("truth", &sim::World::truth)
+      .def("physics_dt_s", &sim::World::physics_dt_s)
+      .def("terrain_height", &sim::World::terrain_height, py::arg("x_m"), py::arg("y_m"))
+      .def("structure_slot_pose", &sim::World::structure_slot_pose, py::arg("course"))
+      .def("step_count", &sim::World::step_count);
+
+  m.def("make_world", [](const config::RccConfig& config) {
+        return std::make_unique<sim::World>(config.world, config.timing.physics_dt_s);
+      }, py::arg("config"), "The world from a loaded RccConfig ([world], timing.physics_dt_s)");
+  m.def("world_config_of", [](const config::RccConfig& config) { return config.world; },
+        py::arg("config"), "A copy of the [world] section of a loaded RccConfig");
+  m.def("hash_truth", &sim::hash_truth, py::arg("truth"), py::arg("h") = 14695981039346656037ull,
+        "FNV-1a of a truth sample chained through h (determinism fingerprint)");
+}
+
+}  // namespace rcc::bindings

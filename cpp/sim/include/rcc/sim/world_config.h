@@ -1,0 +1,305 @@
+// [world]: every parameter of the simulated world (cpp/sim), declared once with key, range and
+// unit (rcc/core/params.h). config/world.toml restates the defaults with how each was found.
+// This header includes no ODE: rcc_config reads it into RccConfig like any other section.
+//
+// Frames: world z up; the team starts with the beam centre at (start_x_m, start_y_m) heading
+// start_yaw_rad, SRR on the left (+y) and SRR2K on the right (−y) of the beam, as in Fig. 1 and
+// §4.1 (leader SRR, follower on the right).
+#pragma once
+
+#include <string>
+
+#include "rcc/core/beam_geometry.h"
+#include "rcc/core/params.h"
+
+namespace rcc::sim {
+
+/// ODE stepper settings. Determinism needs: fixed QuickStep iterations, one thread, and ODE's
+/// random generator (QuickStep reorders constraints with it) seeded from `WorldConfig::seed` and
+/// saved/restored around every step, so several worlds in one process do not disturb each other.
+struct SolverConfig {
+  /// "quickstep" (iterative, fast) or "direct" (dWorldStep, exact, ~3× slower): for checks.
+  std::string stepper = "quickstep";
+  int quickstep_iterations = 20;
+  double sor_w = 1.3;
+  double gravity_mps2 = 9.81;
+  /// Stiffness and damping of the "rigid" joint rows (arm, axles, grasp): ERP/CFM from k, c.
+  double joint_stiffness_n_per_m = 2.0e6;
+  double joint_damping_ns_per_m = 2.0e4;
+  /// Settling run at construction (bodies start ~1 cm above ground); time restarts at 0 after it.
+  double settle_time_s = 1.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.text("stepper", stepper, {"quickstep", "direct"});
+    v.integer("quickstep_iterations", quickstep_iterations, {1, 500});
+    v.real("sor_w", sor_w, {0.1, 2.0});
+    v.real("gravity_mps2", gravity_mps2, {0.0, 30.0}, "m/s²");
+    v.real("joint_stiffness_n_per_m", joint_stiffness_n_per_m, {1.0e2, 1.0e9}, "N/m");
+    v.real("joint_damping_ns_per_m", joint_damping_ns_per_m, {0.0, 1.0e7}, "N·s/m");
+    v.real("settle_time_s", settle_time_s, {0.0, 10.0}, "s");
+  }
+};
+
+/// The sand pit: a seeded heightfield and the wheel–sand contact.
+struct TerrainConfig {
+  double size_m = 16.0;             // square, centred on the world origin
+  double resolution_m = 0.1;        // heightfield sample spacing
+  double roughness_rms_m = 0.006;   // RMS height of the bumps
+  double correlation_length_m = 0.4;
+  /// Radius of the flattened pads under the structure and the storage.
+  double pad_radius_m = 1.8;
+  double friction_mu = 0.8;
+  /// Soft contact per wheel contact: normal spring and damper (sinkage a few mm under a wheel).
+  double contact_stiffness_n_per_m = 4.0e4;
+  double contact_damping_ns_per_m = 1.5e3;
+  /// Force-dependent slip, as a slip ratio per unit traction coefficient: ODE's slip (m/s per N)
+  /// is set per wheel to slip_per_traction · |wheel surface speed| / static wheel load, so the
+  /// slip velocity is a speed-independent fraction of the rolling speed, as on sand.
+  double slip_per_traction = 0.4;          // along the rolling direction (dContactSlip2)
+  double lateral_slip_per_traction = 0.6;  // along the axle (dContactSlip1)
+  /// Rolling resistance coefficient (sand): resisting torque C_rr · N · r on every wheel.
+  double rolling_resistance = 0.06;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("size_m", size_m, {4.0, 100.0}, "m");
+    v.real("resolution_m", resolution_m, {0.01, 1.0}, "m");
+    v.real("roughness_rms_m", roughness_rms_m, {0.0, 0.1}, "m");
+    v.real("correlation_length_m", correlation_length_m, {0.05, 5.0}, "m");
+    v.real("pad_radius_m", pad_radius_m, {0.0, 10.0}, "m");
+    v.real("friction_mu", friction_mu, {0.0, 5.0});
+    v.real("contact_stiffness_n_per_m", contact_stiffness_n_per_m, {1.0e2, 1.0e8}, "N/m");
+    v.real("contact_damping_ns_per_m", contact_damping_ns_per_m, {0.0, 1.0e6}, "N·s/m");
+    v.real("slip_per_traction", slip_per_traction, {0.0, 10.0});
+    v.real("lateral_slip_per_traction", lateral_slip_per_traction, {0.0, 10.0});
+    v.real("rolling_resistance", rolling_resistance, {0.0, 1.0});
+  }
+};
+
+/// One rover: chassis, four steered and driven wheels, a two-joint arm (vertical lift, forward
+/// extension), wrist and gripper. Defaults are SRR's; srr2k_defaults() gives SRR2K's.
+struct RoverConfig {
+  double chassis_mass_kg = 20.0;
+  double chassis_length_m = 0.50;
+  double chassis_width_m = 0.30;
+  double chassis_height_m = 0.12;
+  double wheel_radius_m = 0.075;
+  double wheel_mass_kg = 0.5;
+  double wheelbase_m = 0.40;
+  double track_m = 0.40;
+  /// Chassis centre above the wheel centres.
+  double chassis_above_axle_m = 0.05;
+  /// Gripper (grasp point) lateral offset from the chassis centre line, + left. SRR2K's gripper
+  /// is not in line with its body centre (Fig. 1).
+  double gripper_offset_y_m = 0.0;
+  /// Grasp point ahead of the chassis centre and above the ground, in the carry pose.
+  double arm_reach_m = 0.50;
+  double carry_height_m = 0.40;
+  double arm_mass_kg = 2.0;
+  double lift_min_m = -0.40, lift_max_m = 0.10;
+  double extend_min_m = -0.05, extend_max_m = 0.35;
+  double arm_speed_mps = 0.05;       // position servo speed limit
+  double arm_gain_per_s = 5.0;       // position servo gain (target error to speed)
+  double arm_force_limit_n = 400.0;
+  double wheel_torque_limit_nm = 8.0;
+  double steer_rate_limit_radps = 0.8;
+  double steer_gain_per_s = 10.0;
+  double steer_torque_limit_nm = 20.0;
+  /// Systematic effective-radius error of this rover's wheels on sand (fraction, + = rolls
+  /// farther than the nominal radius says); the per-run spread adds to it.
+  double wheel_radius_bias = 0.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("chassis_mass_kg", chassis_mass_kg, {1.0, 500.0}, "kg");
+    v.real("chassis_length_m", chassis_length_m, {0.1, 3.0}, "m");
+    v.real("chassis_width_m", chassis_width_m, {0.1, 3.0}, "m");
+    v.real("chassis_height_m", chassis_height_m, {0.02, 1.0}, "m");
+    v.real("wheel_radius_m", wheel_radius_m, {0.02, 0.5}, "m");
+    v.real("wheel_mass_kg", wheel_mass_kg, {0.05, 20.0}, "kg");
+    v.real("wheelbase_m", wheelbase_m, {0.1, 3.0}, "m");
+    v.real("track_m", track_m, {0.1, 3.0}, "m");
+    v.real("chassis_above_axle_m", chassis_above_axle_m, {-0.5, 0.5}, "m");
+    v.real("gripper_offset_y_m", gripper_offset_y_m, {-1.0, 1.0}, "m");
+    v.real("arm_reach_m", arm_reach_m, {0.1, 2.0}, "m");
+    v.real("carry_height_m", carry_height_m, {0.1, 2.0}, "m");
+    v.real("arm_mass_kg", arm_mass_kg, {0.1, 50.0}, "kg");
+    v.real("lift_min_m", lift_min_m, {-2.0, 0.0}, "m");
+    v.real("lift_max_m", lift_max_m, {0.0, 2.0}, "m");
+    v.real("extend_min_m", extend_min_m, {-1.0, 0.0}, "m");
+    v.real("extend_max_m", extend_max_m, {0.0, 2.0}, "m");
+    v.real("arm_speed_mps", arm_speed_mps, {0.001, 2.0}, "m/s");
+    v.real("arm_gain_per_s", arm_gain_per_s, {0.1, 100.0}, "1/s");
+    v.real("arm_force_limit_n", arm_force_limit_n, {1.0, 1.0e4}, "N");
+    v.real("wheel_torque_limit_nm", wheel_torque_limit_nm, {0.01, 1000.0}, "N·m");
+    v.real("steer_rate_limit_radps", steer_rate_limit_radps, {0.01, 20.0}, "rad/s");
+    v.real("steer_gain_per_s", steer_gain_per_s, {0.1, 200.0}, "1/s");
+    v.real("steer_torque_limit_nm", steer_torque_limit_nm, {0.01, 1000.0}, "N·m");
+    v.real("wheel_radius_bias", wheel_radius_bias, {-0.2, 0.2});
+  }
+};
+
+inline RoverConfig srr_defaults() { return RoverConfig{}; }
+
+inline RoverConfig srr2k_defaults() {
+  RoverConfig c;
+  c.chassis_mass_kg = 35.0;
+  c.chassis_length_m = 0.70;
+  c.chassis_width_m = 0.40;
+  c.chassis_height_m = 0.15;
+  c.wheel_radius_m = 0.10;
+  c.wheel_mass_kg = 0.8;
+  c.wheelbase_m = 0.55;
+  c.track_m = 0.52;
+  c.chassis_above_axle_m = 0.06;
+  c.gripper_offset_y_m = 0.15;
+  c.arm_reach_m = 0.60;
+  c.arm_mass_kg = 3.0;
+  c.wheel_torque_limit_nm = 12.0;
+  return c;
+}
+
+/// Per-rover, per-run kinematic errors drawn from the seed: the reason an open-loop rover drifts
+/// out of formation. One wheel-radius error and one steering offset per rover (all four wheels).
+struct KinematicErrorConfig {
+  double wheel_radius_sigma = 0.003;       // fraction of the nominal radius
+  double steering_offset_sigma_rad = 0.003;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("wheel_radius_sigma", wheel_radius_sigma, {0.0, 0.1});
+    v.real("steering_offset_sigma_rad", steering_offset_sigma_rad, {0.0, 0.2}, "rad");
+  }
+};
+
+/// The compliant wrist between arm and gripper: a slide along the beam (F_Y) and a twist about the
+/// vertical (T_Z), each a physical spring–damper, plus a stiffer two-axis tilt (roll, pitch). Both
+/// pivots sit at the F/T sensor origin, sensor_to_grasp_m behind the grasp point.
+struct WristConfig {
+  double yaw_stiffness_nm_per_rad = 150.0;
+  double yaw_damping_nms_per_rad = 20.0;
+  double lateral_stiffness_n_per_m = 3000.0;
+  double lateral_damping_ns_per_m = 300.0;
+  double tilt_stiffness_nm_per_rad = 400.0;
+  double tilt_damping_nms_per_rad = 20.0;
+  /// x distance (sensor frame) from the sensor origin to the grasp point; equals
+  /// control.lateral_force_lever_arm_m (Eq. 5's T_FY = l · F_Y).
+  double sensor_to_grasp_m = 0.10;
+  /// grip() attaches a beam end whose grasp point lies within this distance of the gripper's.
+  double grasp_reach_m = 0.03;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("yaw_stiffness_nm_per_rad", yaw_stiffness_nm_per_rad, {0.1, 1.0e6}, "N·m/rad");
+    v.real("yaw_damping_nms_per_rad", yaw_damping_nms_per_rad, {0.0, 1.0e5}, "N·m·s/rad");
+    v.real("lateral_stiffness_n_per_m", lateral_stiffness_n_per_m, {1.0, 1.0e7}, "N/m");
+    v.real("lateral_damping_ns_per_m", lateral_damping_ns_per_m, {0.0, 1.0e6}, "N·s/m");
+    v.real("tilt_stiffness_nm_per_rad", tilt_stiffness_nm_per_rad, {0.1, 1.0e6}, "N·m/rad");
+    v.real("tilt_damping_nms_per_rad", tilt_damping_nms_per_rad, {0.0, 1.0e5}, "N·m·s/rad");
+    v.real("sensor_to_grasp_m", sensor_to_grasp_m, {-1.0, 1.0}, "m");
+    v.real("grasp_reach_m", grasp_reach_m, {0.001, 0.5}, "m");
+  }
+};
+
+/// The three-axis F/T sensor model: Gaussian noise per sample, a constant bias per run (both from
+/// the one seed), saturation at the range.
+struct FtSensorConfig {
+  double force_noise_n = 1.5;
+  double torque_noise_nm = 0.1;
+  double force_bias_sigma_n = 0.5;
+  double torque_bias_sigma_nm = 0.05;
+  double force_range_n = 200.0;
+  double torque_range_nm = 10.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("force_noise_n", force_noise_n, {0.0, 100.0}, "N");
+    v.real("torque_noise_nm", torque_noise_nm, {0.0, 10.0}, "N·m");
+    v.real("force_bias_sigma_n", force_bias_sigma_n, {0.0, 100.0}, "N");
+    v.real("torque_bias_sigma_nm", torque_bias_sigma_nm, {0.0, 10.0}, "N·m");
+    v.real("force_range_n", force_range_n, {1.0, 1.0e4}, "N");
+    v.real("torque_range_nm", torque_range_nm, {0.1, 1.0e3}, "N·m");
+  }
+};
+
+/// The four-sided structure: four walls of stacked beams around (x_m, y_m); the front wall (the
+/// one facing −x, toward the arriving team) is the one the team builds on. Each course is offset
+/// laterally by ±lateral_offset_m from the one below (alternately), and its cones sit in the
+/// holes of the one below.
+struct StructureConfig {
+  double x_m = 6.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+  double side_m = 2.3;           // distance between opposite walls' centre lines
+  double lateral_offset_m = 0.10;
+  int courses_built = 1;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("x_m", x_m, {-50.0, 50.0}, "m");
+    v.real("y_m", y_m, {-50.0, 50.0}, "m");
+    v.real("yaw_rad", yaw_rad, {-3.2, 3.2}, "rad");
+    v.real("side_m", side_m, {0.5, 10.0}, "m");
+    v.real("lateral_offset_m", lateral_offset_m, {0.0, 0.5}, "m");
+    v.integer("courses_built", courses_built, {0, 10});
+  }
+};
+
+/// Storage: beams lying across two supports, side by side along x, ready to be picked up.
+struct StorageConfig {
+  double x_m = -3.0;
+  double y_m = 0.0;
+  int count = 2;
+  double spacing_m = 0.4;
+  double support_height_m = 0.30;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("x_m", x_m, {-50.0, 50.0}, "m");
+    v.real("y_m", y_m, {-50.0, 50.0}, "m");
+    v.integer("count", count, {0, 10});
+    v.real("spacing_m", spacing_m, {0.1, 5.0}, "m");
+    v.real("support_height_m", support_height_m, {0.05, 2.0}, "m");
+  }
+};
+
+struct WorldConfig {
+  int seed = 1;
+  /// Start with a beam held by both grippers (the transport experiments of §4.1).
+  bool start_grasped = true;
+  double start_x_m = 0.0;
+  double start_y_m = 0.0;
+  double start_yaw_rad = 0.0;
+  SolverConfig solver;
+  TerrainConfig terrain;
+  RoverConfig srr = srr_defaults();
+  RoverConfig srr2k = srr2k_defaults();
+  KinematicErrorConfig kinematic_error;
+  WristConfig wrist;
+  FtSensorConfig ft_sensor;
+  StructureConfig structure;
+  StorageConfig storage;
+  core::BeamGeometry beam;
+
+  template <class V>
+  void visit(V& v) {
+    v.integer("seed", seed, {0, 2147483647});
+    v.flag("start_grasped", start_grasped);
+    v.real("start_x_m", start_x_m, {-50.0, 50.0}, "m");
+    v.real("start_y_m", start_y_m, {-50.0, 50.0}, "m");
+    v.real("start_yaw_rad", start_yaw_rad, {-3.2, 3.2}, "rad");
+    v.section("solver", solver);
+    v.section("terrain", terrain);
+    v.section("srr", srr);
+    v.section("srr2k", srr2k);
+    v.section("kinematic_error", kinematic_error);
+    v.section("wrist", wrist);
+    v.section("ft_sensor", ft_sensor);
+    v.section("structure", structure);
+    v.section("storage", storage);
+    v.section("beam", beam);
+  }
+};
+
+}  // namespace rcc::sim
