@@ -1,11 +1,17 @@
 // rcc-executive: the real-time executive of the Robotic Construction Crew.
 //
-//   rcc-executive [--config FILE]... [--set key=value]... [--lcm-url URL] [--print-config]
+//   rcc-executive [--config FILE]... [--set key=value]... [--lcm-url URL]
+//                 [--fast | --realtime [FACTOR]] [--print-config] [--version]
 //
 // Loads and validates the configuration (the defaults are the paper's values, restated in
-// config/*.toml), runs the LCM self-test, then serves commands until SIGINT or SIGTERM.
-// Exit codes: 0 clean shutdown, 2 bad command line or configuration, 3 LCM unusable.
+// config/*.toml), builds the simulated world, runs the LCM self-test, then serves commands until
+// SIGINT or SIGTERM. --fast (default) steps as fast as possible while a motion runs and freezes
+// the world between commands; --realtime FACTOR paces the loop at FACTOR × real time.
+// Exit codes: 0 clean shutdown, 2 bad command line or configuration, 3 LCM unusable,
+// 4 the world could not be built.
+#include <atomic>
 #include <csignal>
+#include <memory>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -31,15 +37,26 @@ int main(int argc, char** argv) {
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   bool print_config = false;
   bool version = false;
+  bool fast = false;
+  double realtime_factor = 0.0;
   app.add_option("--config", config_files,
                  "TOML file(s) applied in order over the defaults (the paper's values, as in "
                  "config/*.toml)")
       ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "Override one value: dotted.key=value (validated like the file)");
   app.add_option("--lcm-url", lcm_url, "LCM provider URL")->capture_default_str();
+  auto* fast_flag = app.add_flag("--fast", fast,
+                                 "Step as fast as possible while a motion runs (default)");
+  app.add_option("--realtime", realtime_factor,
+                 "Pace the loop against the wall clock at FACTOR x real time (default 1)")
+      ->expected(0, 1)
+      ->default_str("1")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->excludes(fast_flag);
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
   app.add_flag("--version", version, "Print the version and exit");
   CLI11_PARSE(app, argc, argv);
+  if (app.count("--realtime") > 0 && realtime_factor <= 0.0) realtime_factor = 1.0;
 
   if (version) {
     std::printf("rcc-executive %s\n", rcc::executive::kExecutiveVersion);
@@ -60,19 +77,30 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
 
-  rcc::executive::ExecutiveNode node(config, lcm_url);
-  const std::string lcm_problem = node.self_test(1.0);
+  std::unique_ptr<rcc::executive::ExecutiveNode> node;
+  try {
+    node = std::make_unique<rcc::executive::ExecutiveNode>(
+        config, rcc::executive::NodeOptions{lcm_url, realtime_factor});
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "rcc-executive: could not build the world: %s\n", error.what());
+    return 4;
+  }
+  const std::string lcm_problem = node->self_test(1.0);
   if (!lcm_problem.empty()) {
     std::fprintf(stderr, "rcc-executive: %s\n", lcm_problem.c_str());
     return 3;
   }
-  std::printf("rcc-executive %s: serving on %s (leader %s)\n", rcc::executive::kExecutiveVersion,
-              lcm_url.c_str(), config.formation.leader.c_str());
+  std::printf("rcc-executive %s: serving on %s (%s, leader %s, seed %d)\n",
+              rcc::executive::kExecutiveVersion, lcm_url.c_str(),
+              realtime_factor > 0.0 ? ("realtime x" + std::to_string(realtime_factor)).c_str() : "fast",
+              config.formation.leader.c_str(), config.world.seed);
   std::fflush(stdout);
-  const int code = node.run(g_stop);
-  const auto& counters = node.counters();
+  const int code = node->run(g_stop);
+  const auto& counters = node->counters();
   std::printf("rcc-executive: stopped; commands %lld (accepted %lld, rejected %lld, malformed %lld)\n",
-              static_cast<long long>(counters.commands), static_cast<long long>(counters.accepted),
-              static_cast<long long>(counters.rejected), static_cast<long long>(counters.malformed));
+              static_cast<long long>(counters.commands.load()),
+              static_cast<long long>(counters.accepted.load()),
+              static_cast<long long>(counters.rejected.load()),
+              static_cast<long long>(counters.malformed.load()));
   return code;
 }

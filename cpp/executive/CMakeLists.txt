@@ -1,8 +1,13 @@
-# rcc_executive: command admission, LCM I/O, the fixed-rate loop. The only library that links LCM.
+# rcc_executive: command admission, the rovers' stacks, the fixed-rate loop, LCM I/O.
+# The only library that links LCM; it drives the plant (rcc_sim) through core::Plant.
 add_library(rcc_executive STATIC
   src/command_check.cc
   src/lcm_self_test.cc
+  src/inter_rover_link.cc
+  src/pacer.cc
+  src/rover_stack.cc
+  src/control_loop.cc
   src/executive_node.cc
 )
 target_include_directories(rcc_executive PUBLIC include)
-target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_lcmtypes_cpp lcm)
+target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_sim rcc_lcmtypes_cpp lcm Threads::Threads)

@@ -18,6 +18,8 @@ from .executive_link import DEFAULT_LCM_URL
 BENCHMARKS = {
     "sim": ("rcc_supervisor.bench.sim", "real-time factor of the ODE world on a 300 cm two-rover drive"),
     "vision": ("rcc_supervisor.bench.vision", "stereo fiducial accuracy over range/heading, and speed"),
+    "executive": ("rcc_supervisor.bench.executive",
+                  "real-time factor of the executive on a 300 cm controlled drive over LCM"),
 }
 
 
@@ -49,8 +51,37 @@ def build_parser() -> argparse.ArgumentParser:
     add_lcm_url(run)
     add_config_options(run)
     run.add_argument("--seed", type=int, default=7, help="the one seed of the run")
-    run.add_argument("--timeout-s", type=float, default=10.0, help="executive start-up timeout")
+    run.add_argument("--timeout-s", type=float, default=30.0, help="executive start-up timeout")
+    run.add_argument("--runs-dir", default="runs", help="where the run folder is written")
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
+
+    experiment = sub.add_parser("experiment", help="reproduce the paper's Tables I and II (§4.1)")
+    experiment.add_argument("table", choices=["table1", "table2"],
+                            help="table1: 300 cm drives; table2: +-80 cm crabs")
+    add_lcm_url(experiment)
+    add_config_options(experiment)
+    experiment.add_argument("--seed", type=int, default=7, help="the one seed of the experiment")
+    experiment.add_argument("--runs", type=int, default=None,
+                            help="repetitions per distance and condition (paper: 5 drives, 3 crabs)")
+    experiment.add_argument("--json", metavar="FILE", help="write every run's numbers as JSON")
+    experiment.add_argument("--plot", metavar="DIR", help="write the analogues of Figures 5-8 as PNG")
+    experiment.set_defaults(handler="rcc_supervisor.commands.experiment:main")
+
+    spy = sub.add_parser("spy", help="live terminal view of every LCM channel (rate, last message)")
+    add_lcm_url(spy)
+    spy.add_argument("--duration-s", type=float, default=None, help="stop after this long")
+    spy.add_argument("--period-s", type=float, default=1.0, help="screen refresh period")
+    spy.set_defaults(handler="rcc_supervisor.commands.spy:main")
+
+    log = sub.add_parser("log", help="read an lcm-logger log: summary or plots")
+    log_sub = log.add_subparsers(dest="log_command", required=True, metavar="ACTION")
+    log_summary = log_sub.add_parser("summary", help="per-channel counts and the motion results")
+    log_summary.add_argument("file")
+    log_summary.set_defaults(handler="rcc_supervisor.commands.log:main")
+    log_plot = log_sub.add_parser("plot", help="wrench and velocity against time (PNG)")
+    log_plot.add_argument("file")
+    log_plot.add_argument("--out", default=".", help="directory for the PNG files")
+    log_plot.set_defaults(handler="rcc_supervisor.commands.log:main")
 
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, never in tests)")
     bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCHMARK")

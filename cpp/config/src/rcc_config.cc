@@ -3,6 +3,7 @@
 
 #include <fstream>
 #include <cctype>
+#include <cmath>
 #include <sstream>
 
 #include "rcc/config/toml_reader.h"
@@ -42,6 +43,14 @@ class TomlWriter {
 void RccConfig::validate() const {
   core::validate_fields(*this, "");
   timing.physics_steps_per_ft_sample();
+  // Eq. 5's lever arm is the wrist's sensor-to-grasp distance: one physical length, two users.
+  if (std::abs(control.lateral_force_lever_arm_m - world.wrist.sensor_to_grasp_m) > 1e-3) {
+    throw core::ConfigError(
+        "control.lateral_force_lever_arm_m = " + core::format_value(control.lateral_force_lever_arm_m) +
+        " does not match world.wrist.sensor_to_grasp_m = " +
+        core::format_value(world.wrist.sensor_to_grasp_m) +
+        "; accepted: equal within 0.001 m (the lever arm of T_FY is the sensor-to-grasp distance)");
+  }
 }
 
 void apply_toml(RccConfig& config, const std::string& toml_text, const std::string& source) {

@@ -31,19 +31,24 @@ const toml::node* TomlReader::find(std::string_view key) {
   return table_.get(key);
 }
 
-void TomlReader::real(std::string_view key, double& value, core::RealRange, std::string_view unit) {
+void TomlReader::real(std::string_view key, double& value, core::RealRange range,
+                      std::string_view unit) {
   const toml::node* node = find(key);
   if (node == nullptr) return;
+  double read = 0.0;
   if (auto as_float = node->value_exact<double>()) {
-    value = *as_float;
+    read = *as_float;
   } else if (auto as_int = node->value_exact<int64_t>()) {
-    value = static_cast<double>(*as_int);
+    read = static_cast<double>(*as_int);
   } else {
     throw core::ConfigError(core::join_key(prefix_, key) + " = " + node_text(*node) +
                             " has the wrong type: expected a number" +
                             (unit.empty() ? "" : " in " + std::string(unit)) + ", got " +
                             type_name(*node));
   }
+  // Range and finiteness at once, so that no invalid value is ever applied.
+  core::FieldValidator(prefix_).real(key, read, range, unit);
+  value = read;
 }
 
 void TomlReader::integer(std::string_view key, int& value, core::IntRange range) {

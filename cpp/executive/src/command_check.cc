@@ -59,22 +59,25 @@ std::string kind_name(int8_t kind) {
     case Cmd::KIND_OBSERVE: return "observe";
     case Cmd::KIND_STOP: return "stop";
     case Cmd::KIND_SET_ROLES: return "set_roles";
+    case Cmd::KIND_RESET_WORLD: return "reset_world";
     default: return "unknown(" + std::to_string(static_cast<int>(kind)) + ")";
   }
 }
 
 CommandVerdict check_content(const Cmd& c) {
-  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_SET_ROLES) {
+  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_RESET_WORLD) {
     return CommandVerdict::reject(Ack::REASON_UNKNOWN_KIND,
                                   "kind = " + std::to_string(static_cast<int>(c.kind)) +
-                                      " is not a known command kind; accepted: 0..10 "
+                                      " is not a known command kind; accepted: 0..11 "
                                       "(command_t.KIND_*)");
   }
   const std::pair<const char*, double> numeric[] = {
       {"distance_m", c.distance_m},         {"angle_rad", c.angle_rad},
       {"speed_mps", c.speed_mps},           {"srr_distance_m", c.srr_distance_m},
       {"srr2k_distance_m", c.srr2k_distance_m}, {"arm_reach_m", c.arm_reach_m},
-      {"arm_height_m", c.arm_height_m},     {"leader_delay_s", c.leader_delay_s}};
+      {"arm_height_m", c.arm_height_m},     {"leader_delay_s", c.leader_delay_s},
+      {"formation_error_x_m", c.formation_error_x_m},
+      {"formation_error_y_m", c.formation_error_y_m}};
   for (const auto& [field, value] : numeric) {
     if (!std::isfinite(value)) {
       return CommandVerdict::reject(Ack::REASON_NON_FINITE, std::string(field) + " = " +
@@ -120,6 +123,15 @@ CommandVerdict check_content(const Cmd& c) {
   if (c.kind == Cmd::KIND_OBSERVE &&
       (c.observe_repeats < 0 || c.observe_repeats > L::kMaxObserveRepeats)) {
     return out_of_range("observe_repeats", c.observe_repeats, "[0, 100] (0 = config default)");
+  }
+  if (c.kind == Cmd::KIND_RESET_WORLD) {
+    if (c.world_seed < 0) return out_of_range("world_seed", c.world_seed, ">= 0");
+    if (std::abs(c.formation_error_x_m) > L::kMaxFormationErrorM) {
+      return out_of_range("formation_error_x_m", c.formation_error_x_m, "[-0.1, 0.1] m");
+    }
+    if (std::abs(c.formation_error_y_m) > L::kMaxFormationErrorM) {
+      return out_of_range("formation_error_y_m", c.formation_error_y_m, "[-0.1, 0.1] m");
+    }
   }
   const bool per_rover = c.kind == Cmd::KIND_ARM || c.kind == Cmd::KIND_GRIP ||
                          c.kind == Cmd::KIND_RELEASE || c.kind == Cmd::KIND_OBSERVE;

@@ -1,32 +1,80 @@
-"""`rcc run`: the main job. Starts rcc-executive, finds it over LCM, and runs the mission.
-
-At this stage of the project the executive has no plant yet, so the mission is the handshake:
-the supervisor finds the executive, measures the command round trip, takes ownership with a
-set-roles command, and checks that a motion command is refused with its reason; later stages
-turn this into the full mission without changing the command.
-"""
+"""`rcc run`: the main job. Starts lcm-logger and rcc-executive, and runs the transport mission
+through the executive over LCM: a 300 cm drive and a -80 cm crab in formation with velocity
+control, printing the follower's torque and force statistics as it goes. Writes a run folder
+runs/<time>/ with the LCM log, a JSON summary and the plots. (The supervisor's alignment and
+placement mission replaces this sequence when it lands.)"""
 
 from __future__ import annotations
 
-import statistics
+import json
+import signal
+import subprocess
 import sys
+import time
+from pathlib import Path
 
 import rcc
 
 from .. import processes
 from ..config import load_config
 from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive
+from ..experiments import figures
+from ..status_recorder import StatusRecorder
+from .log import plot as plot_log
+
+Cmd = rcc.command_t
+Result = rcc.motion_result_t
+FOLLOWER_INDEX = 1  # SRR2K, on the right
+
+
+def _motion(link, recorder, kind, distance_m, label):
+    exchange = link.request(kind, distance_m=distance_m, velocity_control=True)
+    if not exchange.ack.accepted:
+        raise RuntimeError(f"{label} refused: {exchange.ack.reason}")
+    print(f"{label}: running ...", flush=True)
+    result = link.wait_result(exchange, 900.0)
+    link.spin(0.05)
+    series = recorder.take()
+    status = {Result.STATUS_DONE: "done", Result.STATUS_FAILED: "FAILED", Result.STATUS_STOPPED: "stopped"}
+    print(f"{label}: {status.get(result.status, result.status)} in {result.duration_s:.1f} s simulated; "
+          f"SRR {result.srr_achieved_m * 100:.1f} cm, SRR2K {result.srr2k_achieved_m * 100:.1f} cm"
+          + (f" ({result.reason})" if result.reason else ""))
+    print(f"  follower (SRR2K) over {result.stats_ticks[FOLLOWER_INDEX]} ticks: "
+          f"T_Z {result.torque_z_mean_nm[FOLLOWER_INDEX]:+.2f} ± {result.torque_z_std_nm[FOLLOWER_INDEX]:.2f} N·m, "
+          f"F_Y {result.force_y_mean_n[FOLLOWER_INDEX]:+.2f} ± {result.force_y_std_n[FOLLOWER_INDEX]:.2f} N")
+    record = {
+        "label": label,
+        "distance_cm": distance_m * 100,
+        "status": int(result.status),
+        "reason": result.reason or None,
+        "duration_s": result.duration_s,
+        "achieved_cm": {"srr": result.srr_achieved_m * 100, "srr2k": result.srr2k_achieved_m * 100},
+        "follower_torque_z_nm": {"mean": result.torque_z_mean_nm[FOLLOWER_INDEX],
+                                 "std": result.torque_z_std_nm[FOLLOWER_INDEX]},
+        "follower_force_y_n": {"mean": result.force_y_mean_n[FOLLOWER_INDEX],
+                               "std": result.force_y_std_n[FOLLOWER_INDEX]},
+        "first_tripped_rover": result.first_tripped_rover or None,
+    }
+    return record, series
 
 
 def main(args) -> int:
-    load_config(args.config, args.overrides)  # refuse a bad config before starting anything
+    overrides = [f"world.seed={args.seed}", *args.overrides]
+    load_config(args.config, overrides)  # refuse a bad config before starting anything
     try:
         link = ExecutiveLink(args.lcm_url)
         link.self_test()
     except LcmUnavailable as error:
         print(f"rcc run: {error}", file=sys.stderr)
         return 3
-    executive = processes.start_executive(args.lcm_url, args.config, args.overrides)
+    run_dir = Path(args.runs_dir) / time.strftime("%Y%m%d-%H%M%S")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    log_path = run_dir / "rcc.lcmlog"
+    logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"), f"--lcm-url={args.lcm_url}",
+                               "--quiet", str(log_path)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    executive = processes.start_executive(args.lcm_url, args.config, overrides)
+    summary = {"seed": args.seed, "lcm_url": args.lcm_url, "motions": []}
+    code = 0
     try:
         with link:
             try:
@@ -34,19 +82,40 @@ def main(args) -> int:
             except NoExecutive as error:
                 print(f"rcc run: {error}", file=sys.stderr)
                 return 1
-            print(f"supervisor session {link.session_id:#x}: found rcc-executive {beat.version} "
-                  f"on {args.lcm_url}")
+            print(f"supervisor session {link.session_id:#x}: rcc-executive {beat.version} on {args.lcm_url}")
             link.start_heartbeat()
-            round_trips = [link.request(rcc.command_t.KIND_PING).round_trip_s for _ in range(20)]
-            print(f"command round trip: median {statistics.median(round_trips) * 1e3:.3f} ms, "
-                  f"max {max(round_trips) * 1e3:.3f} ms over {len(round_trips)} pings")
-            roles = link.request(rcc.command_t.KIND_SET_ROLES, leader="srr")
-            result = link.wait_result(roles, 2.0)
-            print(f"set roles: ack accepted={roles.ack.accepted}; result: {result.reason}")
-            drive = link.request(rcc.command_t.KIND_DRIVE, distance_m=3.0, velocity_control=True)
-            print(f"drive 300 cm: accepted={drive.ack.accepted} ({drive.ack.reason})")
-            link.stop_heartbeat()
+            recorder = StatusRecorder(link.lc)
+            try:
+                roles = link.request(Cmd.KIND_SET_ROLES, leader="srr")
+                link.wait_result(roles, 10.0)
+                print("roles: SRR leads, SRR2K follows on the right")
+                series = {}
+                for kind, distance_m, label, key in ((Cmd.KIND_DRIVE, 3.0, "drive 300 cm", "drive"),
+                                                     (Cmd.KIND_CRAB, -0.8, "crab -80 cm", "crab")):
+                    record, series[key] = _motion(link, recorder, kind, distance_m, label)
+                    summary["motions"].append(record)
+                    if record["status"] != Result.STATUS_DONE:
+                        code = 1
+                        break
+            finally:
+                recorder.close()
+                link.stop_heartbeat()
+    except RuntimeError as error:
+        print(f"rcc run: {error}", file=sys.stderr)
+        code = 1
     finally:
-        code = processes.stop_process(executive)
-    print(f"rcc-executive exited with code {code}")
-    return 0 if code == 0 else 1
+        exit_code = processes.stop_process(executive)
+        time.sleep(0.3)
+        logger.send_signal(signal.SIGINT)
+        logger.wait(timeout=10)
+    summary["executive_exit_code"] = exit_code
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    written = [log_path, run_dir / "summary.json"]
+    if "drive" in series and "crab" in series:
+        written += figures.table1_figures({"velocity_control": {(300, 0): series["drive"]},
+                                           "no_control_no_delay": {(300, 0): series["drive"]}}, run_dir)[1:]
+        written += figures.table2_figures({"velocity_control": {(-80, 0): series["crab"]},
+                                           "no_control_no_delay": {(-80, 0): series["crab"]}}, run_dir)[1:]
+    written += plot_log(str(log_path), str(run_dir))
+    print(f"run folder {run_dir}: " + ", ".join(p.name for p in written))
+    return code if exit_code == 0 else 1

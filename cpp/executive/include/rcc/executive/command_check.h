@@ -31,6 +31,7 @@ struct CommandLimits {
   static constexpr double kMaxArmHeightM = 1.0;      // |arm_height_m| <= 1.0
   static constexpr double kMaxLeaderDelayS = 60.0;   // leader_delay_s <= 60; negative = default
   static constexpr int kMaxObserveRepeats = 100;     // observe_repeats in [0, 100]; 0 = default
+  static constexpr double kMaxFormationErrorM = 0.1; // reset_world: |formation_error_*_m| <= 0.1
 };
 
 struct CommandVerdict {
@@ -42,8 +43,7 @@ struct CommandVerdict {
   static CommandVerdict reject(int16_t code, std::string why) { return {false, code, std::move(why)}; }
 };
 
-/// True for the kinds that move the rovers or their arms (they end with a motion result and
-/// make the executive busy while they run).
+/// True for the kinds that move the rovers or their arms.
 bool is_motion_kind(int8_t kind);
 
 /// Name of a command kind for messages ("drive", "crab", ...; "unknown(42)").

@@ -1,74 +1,141 @@
-// The executive process: LCM in and out, command admission, heartbeats, the watchdog and
-// session ownership.
+// The executive process: two threads.
+//
+//   I/O thread (run()):  LCM in and out — command admission and acknowledgement, supervisor
+//                        heartbeats (the watchdog), executive heartbeats and loop status, and the
+//                        publishing of everything the control thread hands over (wrench samples,
+//                        rover status per tick, safety events, truth, results).
+//   control thread:      owns the plant (the ODE world) and the ControlLoop; executes one job at
+//                        a time (a motion, grip/release, set roles, reset world) and hands back
+//                        its outcome. Between jobs it waits and the world is frozen.
 //
 // Contract (lcm_types/command_t.lcm, command_ack_t.lcm, motion_result_t.lcm):
 //   - every command_t received gets exactly one command_ack_t, accepted or rejected with a
-//     reason code and a text naming the field, the value and what is accepted;
-//   - a message on RCC_COMMAND that does not decode as command_t gets a REASON_MALFORMED ack
-//     (session 0, seq 0) and changes nothing;
+//     reason code and a text naming the field, the value and what is accepted; a message on
+//     RCC_COMMAND that does not decode gets a REASON_MALFORMED ack (session 0, seq 0);
 //   - every accepted command other than PING gets exactly one motion_result_t;
-//   - a heartbeat on RCC_HEARTBEAT_EXECUTIVE every executive.heartbeat_period_s (wall clock);
-//   - nothing thrown inside an LCM handler escapes it (errors are counted and reported).
-// Not RT code: this is the I/O side. The fixed-rate control loop runs separately.
+//   - while a job runs only STOP and PING are accepted (REASON_BUSY);
+//   - a motion stops, and its result says why, when the supervisor's heartbeats stop for
+//     executive.watchdog_timeout_s (wall clock); nothing resumes by itself;
+//   - nothing thrown inside an LCM handler escapes it.
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include <lcm/lcm-cpp.hpp>
 
 #include "rcc/command_t.hpp"
 #include "rcc/config/rcc_config.h"
+#include "rcc/core/plant.h"
 #include "rcc/executive/command_check.h"
+#include "rcc/executive/control_loop.h"
+#include "rcc/executive/telemetry.h"
 
 namespace rcc::executive {
 
-inline constexpr const char* kExecutiveVersion = "0.1.0";
+inline constexpr const char* kExecutiveVersion = "0.2.0";
+
+struct NodeOptions {
+  std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  double realtime_factor = 0.0;  // 0: --fast
+};
 
 struct NodeCounters {
-  int64_t commands = 0;     // every message on RCC_COMMAND
-  int64_t accepted = 0;
-  int64_t rejected = 0;
-  int64_t malformed = 0;
-  int64_t handler_errors = 0;
+  std::atomic<int64_t> commands{0};  // every message on RCC_COMMAND
+  std::atomic<int64_t> accepted{0};
+  std::atomic<int64_t> rejected{0};
+  std::atomic<int64_t> malformed{0};
+  std::atomic<int64_t> handler_errors{0};
+};
+
+/// A job for the control thread and, when done, its outcome.
+struct Job {
+  rcc::command_t command;
+  MotionRequest request;   // for motion kinds
+};
+
+struct JobResult {
+  int64_t session_id = 0;
+  int64_t seq = 0;
+  int8_t kind = 0;
+  MotionOutcome outcome;
+  double wall_duration_s = 0.0;
+  int64_t steps = 0;       // physics steps the job took
 };
 
 class ExecutiveNode {
  public:
-  ExecutiveNode(config::RccConfig config, std::string lcm_url);
+  /// Builds the world (not RT: takes a moment). Throws on an invalid configuration.
+  ExecutiveNode(const config::RccConfig& config, NodeOptions options);
+  ~ExecutiveNode();
 
   /// The LCM self-test; "" on success, else the failure with the fix to print.
   std::string self_test(double timeout_s = 1.0);
 
-  /// Serves until `stop` becomes true (set by SIGINT/SIGTERM), then publishes a last heartbeat.
-  /// Returns the process exit code.
+  /// Serves until `stop` becomes true (SIGINT/SIGTERM), then stops any motion, joins the control
+  /// thread and publishes a last heartbeat. Returns the process exit code.
   int run(const std::atomic<bool>& stop);
 
   const NodeCounters& counters() const { return counters_; }
 
  private:
+  // I/O thread.
   void on_command(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void handle_command(const rcc::command_t& command);
-  void execute(const rcc::command_t& command);
   void publish_ack(const rcc::command_t& command, const CommandVerdict& verdict);
-  void publish_result(const rcc::command_t& command, int8_t status, int16_t reason_code,
-                      const std::string& reason);
+  void publish_result(const JobResult& result);
   void publish_heartbeat();
+  void publish_loop_status();
+  void drain_telemetry();
+  MotionRequest to_request(const rcc::command_t& command) const;
+
+  // Control thread.
+  void control_main();
+  JobResult execute(const Job& job);
+  void rebuild_world(int seed, double error_x_m, double error_y_m);
 
   config::RccConfig config_;
-  std::string lcm_url_;
+  NodeOptions options_;
   lcm::LCM lcm_;
   SessionTracker sessions_;
   NodeCounters counters_;
   int64_t heartbeat_count_ = 0;
-  int64_t sim_utime_ = 0;   // simulated time; frozen while idle in --fast
-  int8_t state_ = 0;        // heartbeat_t::STATE_*
+
+  // Shared between the threads.
+  Telemetry telemetry_;
+  Interrupts interrupts_;
+  SpscRing<JobResult> results_{16};
+  std::atomic<bool> busy_{false};
+  std::atomic<int64_t> sim_utime_{0};
+  std::atomic<int64_t> physics_steps_{0};
+  std::atomic<int64_t> action_ticks_{0};
+  std::atomic<double> last_real_time_factor_{0.0};
+  std::atomic<int64_t> link_sent_{0};
+  std::atomic<int64_t> link_lost_{0};
+  std::mutex job_mutex_;
+  std::condition_variable job_ready_;
+  std::optional<Job> pending_job_;
+  bool quit_ = false;
+  std::mutex pacing_mutex_;
+  PacingStats pacing_;
+
+  // Control thread only.
+  std::unique_ptr<core::Plant> plant_;
+  std::unique_ptr<ControlLoop> loop_;
+  std::unique_ptr<Pacer> pacer_;
+  std::thread control_thread_;
 };
 
 /// Wall clock in seconds (steady, for intervals) and in µs since the epoch (for messages).
 double steady_now_s();
+int64_t steady_now_ns();
 int64_t wall_utime_now();
 
 }  // namespace rcc::executive

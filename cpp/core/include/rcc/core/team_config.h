@@ -1,0 +1,55 @@
+// Parameters of the team's motions and of the link between the two rovers (our choices: the
+// paper gives none of these numbers).
+#pragma once
+
+#include "rcc/core/params.h"
+
+namespace rcc::core {
+
+/// [link]: the simulated inter-rover radio that carries the leader's action and the
+/// synchronisation signal (the only thing the rovers share).
+struct LinkConfig {
+  double latency_s = 0.02;        // one-way delivery delay
+  double loss_probability = 0.0;  // each message is lost independently with this probability
+  /// The leader repeats its current action every action tick while a motion runs, so a lost
+  /// message delays the follower by one tick instead of stranding it.
+
+  template <class V>
+  void visit(V& v) {
+    v.real("latency_s", latency_s, {0.0, 5.0}, "s");
+    v.real("loss_probability", loss_probability, {0.0, 0.9});
+  }
+};
+
+/// [motion]: how the rovers execute a motion primitive.
+struct MotionConfig {
+  /// Acceleration of the commanded speed profile (trapezoid) of drives, crabs and turns.
+  double accel_mps2 = 0.05;
+  /// Wrench statistics (Tables I, II) start this long after the leader starts moving, and end
+  /// when the leader begins to decelerate at the end of the move (§4.1: "after initial settling
+  /// time to time robot begins to stop").
+  double stats_settle_time_s = 5.0;
+  /// Arm moves end when every joint is within this of its target ...
+  double arm_tolerance_m = 0.005;
+  /// ... or fail after this long.
+  double arm_timeout_s = 30.0;
+  /// A motion fails when it runs longer than this factor times its nominal duration plus
+  /// motion_timeout_margin_s (e.g. a follower that hovers with its leader stopped).
+  double motion_timeout_factor = 3.0;
+  double motion_timeout_margin_s = 20.0;
+  /// Each action tick the simulation truth is published (SIM_TRUTH) every this many ticks.
+  int truth_every_ticks = 1;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("accel_mps2", accel_mps2, {1.0e-3, 5.0}, "m/s^2");
+    v.real("stats_settle_time_s", stats_settle_time_s, {0.0, 120.0}, "s");
+    v.real("arm_tolerance_m", arm_tolerance_m, {1.0e-4, 0.1}, "m");
+    v.real("arm_timeout_s", arm_timeout_s, {0.1, 600.0}, "s");
+    v.real("motion_timeout_factor", motion_timeout_factor, {1.0, 100.0});
+    v.real("motion_timeout_margin_s", motion_timeout_margin_s, {0.0, 600.0}, "s");
+    v.integer("truth_every_ticks", truth_every_ticks, {1, 1000});
+  }
+};
+
+}  // namespace rcc::core

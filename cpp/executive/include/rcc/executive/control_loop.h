@@ -1,0 +1,102 @@
+// The fixed-rate loop of the executive (DESIGN.md §3): both rovers' stacks against the plant.
+//
+//   every physics step (timing.physics_dt_s):       plant.step
+//   every physics_steps_per_ft_sample() steps:      each rover: read its F/T sample, safety check
+//                                                   (a trip stops that rover's wheels at once),
+//                                                   average
+//   every ft_samples_per_action samples:            action tick: the leader's action goes over the
+//                                                   inter-rover link, each stack's motion executor
+//                                                   runs and commands its wheels, telemetry
+//
+// Simulated time is the only clock the control code reads. run() executes one motion to its end
+// and returns its outcome; between motions nothing steps (the world is frozen), so a seeded run
+// is bit-for-bit repeatable in --fast whatever the machine load. With a Pacer (--realtime) each
+// F/T period is paced against an absolute wall-clock deadline.
+//
+// A motion ends when both rovers have finished it; when one rover tripped, the other has
+// finished when it tripped too or has come to rest through the beam (its measured speed below
+// 2 mm/s for 10 consecutive ticks) — the other rover is never told. It fails on a safety trip,
+// the supervisor watchdog, a stop command, shutdown, or when it runs longer than
+// motion.motion_timeout_factor × its nominal duration + motion.motion_timeout_margin_s.
+//
+// RT safe inside run() except where noted (truth snapshots allocate inside the plant).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "rcc/config/rcc_config.h"
+#include "rcc/core/plant.h"
+#include "rcc/executive/inter_rover_link.h"
+#include "rcc/executive/motion.h"
+#include "rcc/executive/pacer.h"
+#include "rcc/executive/rover_stack.h"
+#include "rcc/executive/telemetry.h"
+
+namespace rcc::executive {
+
+/// Set by the I/O thread, read by the control thread every action tick.
+struct Interrupts {
+  std::atomic<bool> stop{false};       // a STOP command
+  std::atomic<bool> shutdown{false};   // SIGINT/SIGTERM
+  /// Wall-clock time (steady_clock, ns) of the supervisor's last heartbeat; 0 = never.
+  std::atomic<int64_t> supervisor_heartbeat_ns{0};
+  double watchdog_timeout_s = 0.5;
+};
+
+class ControlLoop {
+ public:
+  /// Not RT safe. `plant` must outlive the loop.
+  ControlLoop(core::Plant& plant, const config::RccConfig& config, Telemetry& telemetry);
+
+  /// Steps the idle world for `duration_s` (rovers still) and captures both rovers' formation
+  /// references from the last averaged wrench (§4.1: references set to the initial values).
+  void settle_and_capture(double duration_s);
+
+  /// Executes one motion; `pacer` is null in --fast.
+  MotionOutcome run(const MotionRequest& request, Interrupts& interrupts, Pacer* pacer);
+
+  /// Continues with another plant (a rebuilt world), keeping both stacks and their references.
+  void rebind_plant(core::Plant& plant) noexcept { plant_ = &plant; }
+
+  void set_leader(core::RoverId leader) noexcept;
+  core::RoverId leader() const noexcept { return leader_; }
+  const RoverStack& stack(core::RoverId id) const { return stacks_[static_cast<int>(id)]; }
+  int64_t steps() const noexcept { return steps_; }
+  int64_t utime() const noexcept;
+  const InterRoverLink& link() const noexcept { return link_; }
+
+  /// Nominal duration of a motion (s), for its timeout.
+  double nominal_duration_s(const MotionRequest& request) const;
+
+ private:
+  void physics_step() noexcept;
+  void publish_truth() noexcept;
+  bool watchdog_expired(const Interrupts& interrupts) const noexcept;
+  void finish_stats(MotionOutcome& outcome, double leader_start_s, double window_end_s) const;
+
+  core::Plant* plant_;
+  config::RccConfig config_;
+  Telemetry& telemetry_;
+  double dt_s_;
+  int steps_per_sample_;
+  std::array<RoverStack, core::kRoverCount> stacks_;
+  InterRoverLink link_;
+  core::RoverId leader_ = core::RoverId::kSrr;
+  int64_t steps_ = 0;
+  int64_t samples_ = 0;
+  int64_t ticks_ = 0;
+  int64_t motion_id_ = 0;
+
+  // Per-tick averaged wrench of each rover during a motion, for the statistics (preallocated).
+  struct TickSample {
+    double time_s;
+    double torque_z_nm;
+    double force_y_n;
+  };
+  std::array<std::vector<TickSample>, core::kRoverCount> tick_samples_;
+};
+
+}  // namespace rcc::executive

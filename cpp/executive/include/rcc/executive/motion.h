@@ -1,0 +1,92 @@
+// Motion primitives of the team and their outcomes (§3.2.2): what the supervisor asks for, what
+// the leader shares with the follower, and what the executive reports when the motion ends.
+// SI units; distances along the rover frame (x forward for drive, y left for crab), angles
+// counter-clockwise about z up.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "rcc/core/plant.h"
+
+namespace rcc::executive {
+
+enum class MotionKind : int8_t {
+  kNone = 0,
+  kDrive,             // team drive in formation by distance_m
+  kCrab,              // team crab by distance_m (wheels at 90 deg)
+  kTurn,              // team Ackermann turn by angle_rad about the beam's midpoint
+  kIndependentDrive,  // each rover drives its own distance (turns under 1 deg, Eq. 1)
+  kArm,               // arm(s) to lift/extension targets
+};
+
+/// Which rovers a per-rover command addresses.
+struct RoverMask {
+  bool srr = true;
+  bool srr2k = true;
+  bool has(core::RoverId id) const { return id == core::RoverId::kSrr ? srr : srr2k; }
+};
+
+/// A motion as the supervisor requests it (after command admission).
+struct MotionRequest {
+  MotionKind kind = MotionKind::kNone;
+  double distance_m = 0.0;
+  double angle_rad = 0.0;
+  double base_speed_mps = 0.0;   // V_B; resolved from the config when the command says 0
+  bool velocity_control = true;  // the follower runs the PI law (false: the paper's baselines)
+  double leader_delay_s = 2.0;   // resolved from the config when the command says < 0
+  std::array<double, core::kRoverCount> own_distance_m{};  // independent drives
+  core::ArmCommand arm;          // arm moves
+  RoverMask rovers;              // arm moves
+};
+
+/// What the leader shares over the inter-rover link: its action and the synchronisation
+/// instant. Both rovers execute the same motion with their own odometry (the paper: "motions
+/// determined by the leader ... are always identical"); only the follower corrects its speed.
+struct TeamAction {
+  int64_t motion_id = 0;
+  MotionRequest request;
+  double sync_time_s = 0.0;  // the follower starts here, the leader leader_delay_s later
+  bool leader_done = false;  // the leader reached its target: the follower stops
+};
+
+/// Wrench statistics of one rover over the motion's steady window (Tables I and II).
+struct WrenchStats {
+  int64_t samples = 0;   // action ticks (averaged wrenches) in the window
+  double torque_z_mean_nm = 0.0;
+  double torque_z_std_nm = 0.0;
+  double force_y_mean_n = 0.0;
+  double force_y_std_n = 0.0;
+  double window_start_s = 0.0;
+  double window_end_s = 0.0;
+};
+
+enum class MotionStatus : int8_t { kDone = 0, kFailed = 1, kStopped = 2 };
+
+enum class MotionFailure : int16_t {
+  kNone = 0,
+  kSafetyStop = 1,
+  kWatchdog = 2,
+  kStopCommand = 3,
+  kNotVisible = 4,
+  kPlantFault = 5,
+  kShutdown = 6,
+  kTimeout = 7,
+  kNoBeam = 8,
+};
+
+struct MotionOutcome {
+  MotionStatus status = MotionStatus::kDone;
+  MotionFailure failure = MotionFailure::kNone;
+  char reason[192] = {};           // human-readable, fixed size (filled on the control thread)
+  int first_tripped_rover = -1;    // core::RoverId as int, -1 if none
+  double first_trip_time_s = 0.0;
+  std::array<int64_t, core::kRoverCount> trip_tick{{-1, -1}};  // action tick of each rover's trip
+  std::array<double, core::kRoverCount> achieved_m{};  // along the motion axis, odometry
+  double achieved_angle_rad = 0.0;
+  double start_time_s = 0.0;
+  double end_time_s = 0.0;
+  std::array<WrenchStats, core::kRoverCount> stats{};
+};
+
+}  // namespace rcc::executive

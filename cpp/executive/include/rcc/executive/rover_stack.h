@@ -1,0 +1,125 @@
+// One rover's real-time stack, as it would run on that rover's own computer (§3.2.2):
+//
+//   every F/T sample:  safety monitor (sustained |T_Z| > 4.0 N·m or |F_Y| > 44.6 N stops this
+//                      rover at once, on its own) and the averager (20 samples per tick);
+//   every action tick: the motion executor. The leader executes its action's speed profile; the
+//                      follower executes the same action and, on drives and crabs with velocity
+//                      control, sets its speed by the PI law (Eq. 4-7) from its own averaged
+//                      wrench; without velocity control it runs the profile open loop.
+//
+// A stack reads only its own wrench and odometry and what the inter-rover link delivered (the
+// leader's action and the sync instant); it never sees the other rover's sensors.
+//
+// Speed profile (both roles): a trapezoid with accel_mps2 toward V_B and down to zero at the
+// target, on the rover's own odometry progress. The leader starts leader_delay_s after the sync
+// instant; the follower starts as soon as the action arrives (follower first). The leader's
+// motion ends when it reaches its target; the follower stops when the leader says so (over the
+// link) — or when its own monitor trips. Turns use the formation's nominal geometry: both rovers
+// yaw at the same rate about the beam's midpoint.
+//
+// RT safe after construction: no allocation, no exceptions, no I/O.
+#pragma once
+
+#include <cstdint>
+
+#include "rcc/config/rcc_config.h"
+#include "rcc/core/follower_velocity.h"
+#include "rcc/core/ft_averager.h"
+#include "rcc/core/plant.h"
+#include "rcc/core/safety_monitor.h"
+#include "rcc/executive/motion.h"
+#include "rcc/executive/telemetry.h"
+
+namespace rcc::executive {
+
+/// Where a rover's chassis centre sits relative to the team centre (the beam's midpoint), in
+/// the rover frame, from the nominal geometry (config [world]): x = -arm reach, y = the grasp
+/// point's lateral position minus the gripper's lateral offset.
+struct FormationPlace {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  core::FollowerSide side = core::FollowerSide::kRight;  // which side of the team this rover is on
+};
+
+FormationPlace formation_place(const config::RccConfig& config, core::RoverId rover);
+
+class RoverStack {
+ public:
+  /// Not RT safe (validates, allocates).
+  RoverStack(core::RoverId id, const config::RccConfig& config);
+
+  core::RoverId id() const noexcept { return id_; }
+  Role role() const noexcept { return role_; }
+  void set_role(Role role) noexcept { role_ = role; }
+
+  /// F/T rate. Returns true on the sample that trips the monitor (the caller stops the rover's
+  /// wheels at once). Averages every sample; tick_ready() tells when a tick's mean is complete.
+  bool on_ft_sample(const core::Wrench& sample) noexcept;
+  bool tick_ready() const noexcept { return tick_ready_; }
+  const core::Wrench& mean() const noexcept { return averager_.mean(); }
+
+  /// Captures the formation reference (T_Z0, F_Y0) from the last tick's mean.
+  bool capture_reference() noexcept;
+  const core::FormationReference& reference() const noexcept { return follower_.reference(); }
+
+  /// Starts a motion: the leader from the request it was given, the follower when its action
+  /// arrives (see on_action_tick). `odometry` is this rover's at the start.
+  void begin(int64_t motion_id, const core::WheelOdometry& odometry) noexcept;
+
+  /// One action tick at simulated time now_s: returns the body velocity to command.
+  /// `action` is, for the leader, its own action; for the follower, the newest one delivered by
+  /// the link (nullptr before the first arrives).
+  core::BodyVelocityCommand on_action_tick(double now_s, const core::WheelOdometry& odometry,
+                                           const TeamAction* action,
+                                           RoverStatusRecord* status) noexcept;
+
+  /// This rover has finished the motion (target reached, told to stop, or tripped).
+  bool finished() const noexcept { return finished_; }
+  bool tripped() const noexcept { return safety_.tripped(); }
+  const core::SafetyStop& trip() const noexcept { return safety_.reason(); }
+  /// The leader has begun to decelerate (end of the statistics window), and when.
+  bool decelerating() const noexcept { return decel_started_; }
+  double decel_start_s() const noexcept { return decel_start_s_; }
+  /// When this rover started moving in this motion (negative before).
+  double start_time_s() const noexcept { return started_at_s_; }
+  double progress() const noexcept { return progress_; }
+  /// Clears a latched safety stop (only between motions, on a new command).
+  void reset_safety() noexcept { safety_.reset(); }
+  void end_motion() noexcept;
+  int64_t ticks() const noexcept { return tick_; }
+
+ private:
+  double progress_along(const TeamAction& action, const core::WheelOdometry& odometry) const noexcept;
+  double target_of(const TeamAction& action) const noexcept;
+  double profile_speed(double remaining, double max_speed, double accel) noexcept;
+  RoverMode mode_of(const TeamAction& action) const noexcept;
+
+  core::RoverId id_;
+  Role role_ = Role::kLeader;
+  core::MotionConfig motion_config_;
+  double action_period_s_;
+  FormationPlace place_;
+  double turn_radius_max_m_;  // the larger of the two rovers' distances to the team centre
+
+  core::FtAverager averager_;
+  core::SafetyMonitor safety_;
+  core::FollowerVelocityController follower_;
+  bool tick_ready_ = false;
+
+  // Per motion.
+  int64_t motion_id_ = 0;
+  int64_t tick_ = 0;
+  bool active_ = false;
+  bool moving_ = false;
+  bool finished_ = true;
+  bool decel_started_ = false;
+  double decel_start_s_ = 0.0;
+  double started_at_s_ = -1.0;
+  core::WheelOdometry start_odometry_;
+  double progress_ = 0.0;
+  double last_progress_ = 0.0;
+  double profile_speed_ = 0.0;   // the trapezoid's current speed (open loop)
+  double commanded_speed_ = 0.0;
+};
+
+}  // namespace rcc::executive

@@ -1,0 +1,298 @@
+// The executive's fixed-rate loop (see control_loop.h).
+#include "rcc/executive/control_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace rcc::executive {
+namespace {
+
+constexpr double kRestSpeedMps = 0.002;
+constexpr int kRestTicks = 10;
+constexpr double kStopSettleS = 0.5;          // wheels at zero this long before the world freezes
+constexpr std::size_t kMaxStatTicks = 200000;  // 5.5 h of action ticks at 10 Hz
+
+core::RoverId other(core::RoverId id) {
+  return id == core::RoverId::kSrr ? core::RoverId::kSrr2k : core::RoverId::kSrr;
+}
+
+int64_t to_utime(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
+
+}  // namespace
+
+ControlLoop::ControlLoop(core::Plant& plant, const config::RccConfig& config, Telemetry& telemetry)
+    : plant_(&plant),
+      config_(config),
+      telemetry_(telemetry),
+      dt_s_(config.timing.physics_dt_s),
+      steps_per_sample_(config.timing.physics_steps_per_ft_sample()),
+      stacks_{RoverStack(core::RoverId::kSrr, config), RoverStack(core::RoverId::kSrr2k, config)},
+      link_(config.link, static_cast<uint64_t>(config.world.seed)) {
+  set_leader(config.formation.leader == "srr2k" ? core::RoverId::kSrr2k : core::RoverId::kSrr);
+  for (auto& samples : tick_samples_) samples.reserve(kMaxStatTicks);
+}
+
+void ControlLoop::set_leader(core::RoverId leader) noexcept {
+  leader_ = leader;
+  stacks_[static_cast<int>(leader)].set_role(Role::kLeader);
+  stacks_[static_cast<int>(other(leader))].set_role(Role::kFollower);
+}
+
+int64_t ControlLoop::utime() const noexcept { return to_utime(plant_->time_s()); }
+
+void ControlLoop::physics_step() noexcept {
+  plant_->step(dt_s_);
+  ++steps_;
+}
+
+void ControlLoop::settle_and_capture(double duration_s) {
+  for (int r = 0; r < core::kRoverCount; ++r) {
+    plant_->command_body_velocity(static_cast<core::RoverId>(r), core::BodyVelocityCommand{});
+  }
+  const int64_t steps = std::max<int64_t>(
+      static_cast<int64_t>(std::ceil(duration_s / dt_s_)),
+      static_cast<int64_t>(steps_per_sample_) * config_.timing.ft_samples_per_action);
+  for (int64_t i = 0; i < steps; ++i) {
+    physics_step();
+    if (steps_ % steps_per_sample_ != 0) continue;
+    for (auto& stack : stacks_) stack.on_ft_sample(plant_->read_wrench(stack.id()));
+  }
+  for (auto& stack : stacks_) {
+    stack.capture_reference();
+    stack.reset_safety();  // a settling spike is not a formation failure
+  }
+}
+
+bool ControlLoop::watchdog_expired(const Interrupts& interrupts) const noexcept {
+  const int64_t last = interrupts.supervisor_heartbeat_ns.load(std::memory_order_relaxed);
+  const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::steady_clock::now().time_since_epoch())
+                          .count();
+  return last == 0 || static_cast<double>(now - last) * 1e-9 > interrupts.watchdog_timeout_s;
+}
+
+double ControlLoop::nominal_duration_s(const MotionRequest& r) const {
+  const double v = std::max(r.base_speed_mps, 1e-3);
+  const double a = config_.motion.accel_mps2;
+  switch (r.kind) {
+    case MotionKind::kDrive:
+    case MotionKind::kCrab:
+      return std::abs(r.distance_m) / v + v / a + r.leader_delay_s;
+    case MotionKind::kIndependentDrive:
+      return std::max(std::abs(r.own_distance_m[0]), std::abs(r.own_distance_m[1])) / v + v / a;
+    case MotionKind::kTurn: {
+      const FormationPlace p0 = formation_place(config_, core::RoverId::kSrr);
+      const FormationPlace p1 = formation_place(config_, core::RoverId::kSrr2k);
+      const double radius = std::max(std::hypot(p0.x_m, p0.y_m), std::hypot(p1.x_m, p1.y_m));
+      return std::abs(r.angle_rad) * radius / v + v / a;
+    }
+    case MotionKind::kArm:
+      return config_.motion.arm_timeout_s / config_.motion.motion_timeout_factor;
+    default:
+      return 0.0;
+  }
+}
+
+void ControlLoop::publish_truth() noexcept {
+  // Truth is for SIM_TRUTH only (tests, plots); the plant's snapshot allocates, at the truth rate.
+  const core::PlantTruth truth = plant_->truth();
+  TruthRecord record{};
+  record.utime = to_utime(truth.time_s);
+  record.step = steps_;
+  int n = 0;
+  auto add = [&](const char* name, const core::Pose3& pose, const Eigen::Vector3d& v,
+                 const Eigen::Vector3d& w) {
+    if (n >= TruthRecord::kMaxBodies) return;
+    std::snprintf(record.names[static_cast<std::size_t>(n)].data(), 24, "%s", name);
+    record.position_m[static_cast<std::size_t>(n)] = to_vec3(pose.position_m);
+    const auto& q = pose.orientation;
+    record.quaternion_wxyz[static_cast<std::size_t>(n)] = {q.w(), q.x(), q.y(), q.z()};
+    record.linear_velocity_mps[static_cast<std::size_t>(n)] = to_vec3(v);
+    record.angular_velocity_radps[static_cast<std::size_t>(n)] = to_vec3(w);
+    ++n;
+  };
+  for (int r = 0; r < core::kRoverCount; ++r) {
+    const core::RoverTruth& rover = truth.rovers[static_cast<std::size_t>(r)];
+    add(r == 0 ? "srr/chassis" : "srr2k/chassis", rover.chassis, rover.linear_velocity_mps,
+        rover.angular_velocity_radps);
+    add(r == 0 ? "srr/gripper" : "srr2k/gripper", rover.gripper, Eigen::Vector3d::Zero(),
+        Eigen::Vector3d::Zero());
+  }
+  for (const core::BeamState& beam : truth.beams) {
+    char name[24];
+    std::snprintf(name, sizeof name, "beam%d/%s", beam.id, beam.where.c_str());
+    add(name, beam.pose, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  }
+  record.n_bodies = n;
+  telemetry_.truth.try_push(record);
+}
+
+void ControlLoop::finish_stats(MotionOutcome& outcome, double window_start_s,
+                               double window_end_s) const {
+  for (int r = 0; r < core::kRoverCount; ++r) {
+    WrenchStats stats;
+    stats.window_start_s = window_start_s;
+    stats.window_end_s = window_end_s;
+    double sum_t = 0, sum_tt = 0, sum_f = 0, sum_ff = 0;
+    for (const TickSample& s : tick_samples_[static_cast<std::size_t>(r)]) {
+      if (s.time_s < window_start_s || s.time_s > window_end_s) continue;
+      ++stats.samples;
+      sum_t += s.torque_z_nm;
+      sum_tt += s.torque_z_nm * s.torque_z_nm;
+      sum_f += s.force_y_n;
+      sum_ff += s.force_y_n * s.force_y_n;
+    }
+    if (stats.samples > 0) {
+      const double n = static_cast<double>(stats.samples);
+      stats.torque_z_mean_nm = sum_t / n;
+      stats.force_y_mean_n = sum_f / n;
+      // Sample standard deviation (n - 1), as a table of mean ± σ reports.
+      const double denominator = std::max(1.0, n - 1.0);
+      stats.torque_z_std_nm = std::sqrt(std::max(0.0, (sum_tt - n * stats.torque_z_mean_nm * stats.torque_z_mean_nm) / denominator));
+      stats.force_y_std_n = std::sqrt(std::max(0.0, (sum_ff - n * stats.force_y_mean_n * stats.force_y_mean_n) / denominator));
+    }
+    outcome.stats[static_cast<std::size_t>(r)] = stats;
+  }
+}
+
+MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interrupts, Pacer* pacer) {
+  MotionOutcome outcome;
+  ++motion_id_;
+  link_.clear();
+  for (auto& samples : tick_samples_) samples.clear();
+  for (auto& stack : stacks_) {
+    stack.reset_safety();
+    stack.begin(motion_id_, plant_->odometry(stack.id()));
+  }
+  if (request.kind == MotionKind::kArm) {
+    for (auto& stack : stacks_) {
+      if (request.rovers.has(stack.id())) plant_->command_arm(stack.id(), request.arm);
+    }
+  }
+  TeamAction action;
+  action.motion_id = motion_id_;
+  action.request = request;
+  action.sync_time_s = plant_->time_s();
+  outcome.start_time_s = action.sync_time_s;
+  const double deadline_s = action.sync_time_s +
+                            config_.motion.motion_timeout_factor * nominal_duration_s(request) +
+                            config_.motion.motion_timeout_margin_s;
+  if (pacer != nullptr) pacer->restart();
+
+  std::array<int, core::kRoverCount> rest_ticks{};
+  std::array<bool, core::kRoverCount> done{};
+  double end_time_s = -1.0;   // both finished; the world settles kStopSettleS more
+  double leader_decel_s = -1.0;
+  const int samples_per_tick = config_.timing.ft_samples_per_action;
+
+  while (true) {
+    physics_step();
+    if (steps_ % steps_per_sample_ != 0) continue;
+    ++samples_;
+    const double now = plant_->time_s();
+    for (auto& stack : stacks_) {
+      const core::Wrench sample = plant_->read_wrench(stack.id());
+      WrenchRecord record{to_utime(now), static_cast<int8_t>(stack.id()), samples_,
+                          WrenchValues::of(sample), false};
+      telemetry_.wrenches.try_push(record);
+      if (stack.on_ft_sample(sample)) {
+        plant_->command_body_velocity(stack.id(), core::BodyVelocityCommand{});  // stop at once
+        const int r = static_cast<int>(stack.id());
+        outcome.trip_tick[static_cast<std::size_t>(r)] = ticks_;
+        if (outcome.first_tripped_rover < 0) {
+          outcome.first_tripped_rover = r;
+          outcome.first_trip_time_s = now;
+        }
+        telemetry_.safety.try_push(SafetyRecord{to_utime(now), static_cast<int8_t>(r), stack.trip()});
+      }
+    }
+    if (pacer != nullptr) pacer->wait();
+    if (samples_ % samples_per_tick != 0) continue;
+
+    // ---- action tick ----
+    ++ticks_;
+    if (end_time_s < 0.0) {
+      link_.send(action, now);  // the leader repeats its action every tick
+      for (auto& stack : stacks_) {
+        const core::WheelOdometry odometry = plant_->odometry(stack.id());
+        const TeamAction* seen = stack.role() == Role::kLeader ? &action : link_.receive(now);
+        RoverStatusRecord status{};
+        status.utime = to_utime(now);
+        const core::BodyVelocityCommand command = stack.on_action_tick(now, odometry, seen, &status);
+        if (!stack.tripped()) plant_->command_body_velocity(stack.id(), command);
+        telemetry_.statuses.try_push(status);
+        const int r = static_cast<int>(stack.id());
+        tick_samples_[static_cast<std::size_t>(r)].push_back(
+            TickSample{now, stack.mean().torque_nm.z(), stack.mean().force_n.y()});
+        rest_ticks[static_cast<std::size_t>(r)] =
+            std::abs(status.actual_velocity_mps) < kRestSpeedMps ? rest_ticks[static_cast<std::size_t>(r)] + 1 : 0;
+      }
+      const RoverStack& lead = stacks_[static_cast<int>(leader_)];
+      action.leader_done = lead.finished() && !lead.tripped();
+      if (lead.decelerating() && leader_decel_s < 0.0) leader_decel_s = lead.decel_start_s();
+
+      const bool any_tripped = stacks_[0].tripped() || stacks_[1].tripped();
+      for (int r = 0; r < core::kRoverCount; ++r) {
+        const RoverStack& stack = stacks_[static_cast<std::size_t>(r)];
+        done[static_cast<std::size_t>(r)] =
+            stack.finished() || (any_tripped && rest_ticks[static_cast<std::size_t>(r)] >= kRestTicks);
+      }
+      auto fail = [&](MotionStatus status, MotionFailure failure, const char* why) {
+        outcome.status = status;
+        outcome.failure = failure;
+        std::snprintf(outcome.reason, sizeof outcome.reason, "%s", why);
+        end_time_s = now;
+      };
+      if (interrupts.shutdown.load()) {
+        fail(MotionStatus::kFailed, MotionFailure::kShutdown, "the executive is shutting down");
+      } else if (interrupts.stop.load()) {
+        fail(MotionStatus::kStopped, MotionFailure::kStopCommand, "stopped by a stop command");
+      } else if (watchdog_expired(interrupts)) {
+        char why[128];
+        std::snprintf(why, sizeof why, "supervisor heartbeat silent for more than %.2f s: motion stopped",
+                      interrupts.watchdog_timeout_s);
+        fail(MotionStatus::kFailed, MotionFailure::kWatchdog, why);
+      } else if (done[0] && done[1]) {
+        end_time_s = now;
+      } else if (now > deadline_s) {
+        fail(MotionStatus::kFailed, MotionFailure::kTimeout, "motion timed out");
+      }
+      if (end_time_s >= 0.0) {
+        for (auto& stack : stacks_) plant_->command_body_velocity(stack.id(), core::BodyVelocityCommand{});
+      }
+      if (ticks_ % config_.motion.truth_every_ticks == 0) publish_truth();
+    } else if (now >= end_time_s + kStopSettleS) {
+      break;
+    }
+  }
+
+  for (int r = 0; r < core::kRoverCount; ++r) {
+    RoverStack& stack = stacks_[static_cast<std::size_t>(r)];
+    outcome.achieved_m[static_cast<std::size_t>(r)] = stack.progress();
+    stack.end_motion();
+  }
+  if (request.kind == MotionKind::kTurn) {
+    outcome.achieved_angle_rad = (request.angle_rad < 0 ? -1.0 : 1.0) *
+                                 stacks_[static_cast<int>(leader_)].progress();
+  }
+  outcome.end_time_s = end_time_s;
+  if (outcome.first_tripped_rover >= 0 && outcome.failure == MotionFailure::kNone) {
+    const RoverStack& first = stacks_[static_cast<std::size_t>(outcome.first_tripped_rover)];
+    outcome.status = MotionStatus::kFailed;
+    outcome.failure = MotionFailure::kSafetyStop;
+    const std::string what = core::describe(first.trip());
+    std::snprintf(outcome.reason, sizeof outcome.reason, "%s tripped first: %s",
+                  core::rover_name(first.id()), what.c_str());
+  }
+  const RoverStack& lead = stacks_[static_cast<int>(leader_)];
+  const double leader_start = lead.start_time_s() >= 0.0 ? lead.start_time_s() : outcome.start_time_s;
+  double window_end = leader_decel_s >= 0.0 ? leader_decel_s : end_time_s;
+  if (outcome.first_tripped_rover >= 0) window_end = std::min(window_end, outcome.first_trip_time_s);
+  finish_stats(outcome, leader_start + config_.motion.stats_settle_time_s, window_end);
+  return outcome;
+}
+
+}  // namespace rcc::executive

@@ -1,0 +1,264 @@
+// One rover's real-time stack (see rover_stack.h).
+#include "rcc/executive/rover_stack.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rcc::executive {
+namespace {
+
+constexpr double kTargetToleranceM = 1.0e-3;     // a drive/crab ends within 1 mm of its target
+constexpr double kTargetToleranceRad = 1.0e-3;   // a turn within 0.06 deg
+constexpr double kCreepFraction = 0.05;          // the profile never slows below 5 % of V_B short of the target
+
+double sign_of(double value) { return value < 0.0 ? -1.0 : 1.0; }
+
+}  // namespace
+
+FormationPlace formation_place(const config::RccConfig& config, core::RoverId rover) {
+  const sim::RoverConfig& geometry =
+      rover == core::RoverId::kSrr ? config.world.srr : config.world.srr2k;
+  // SRR carries the beam's left end (+y), SRR2K its right end (Fig. 1).
+  const double half_spacing = config.world.beam.grasp_spacing_m() / 2.0;
+  const double grasp_y = rover == core::RoverId::kSrr ? half_spacing : -half_spacing;
+  FormationPlace place;
+  place.x_m = -geometry.arm_reach_m;
+  place.y_m = grasp_y - geometry.gripper_offset_y_m;
+  place.side = rover == core::RoverId::kSrr ? core::FollowerSide::kLeft : core::FollowerSide::kRight;
+  return place;
+}
+
+RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config)
+    : id_(id),
+      motion_config_(config.motion),
+      action_period_s_(1.0 / config.timing.action_rate_hz),
+      place_(formation_place(config, id)),
+      averager_(config.timing.ft_samples_per_action),
+      safety_(config.safety),
+      follower_(config.control) {
+  const FormationPlace a = formation_place(config, core::RoverId::kSrr);
+  const FormationPlace b = formation_place(config, core::RoverId::kSrr2k);
+  turn_radius_max_m_ = std::max(std::hypot(a.x_m, a.y_m), std::hypot(b.x_m, b.y_m));
+}
+
+bool RoverStack::on_ft_sample(const core::Wrench& sample) noexcept {
+  const bool was_tripped = safety_.tripped();
+  const bool tripped_now = safety_.check(sample) && !was_tripped;
+  if (averager_.add(sample)) tick_ready_ = true;
+  if (tripped_now) {
+    finished_ = true;
+    moving_ = false;
+    commanded_speed_ = 0.0;
+  }
+  return tripped_now;
+}
+
+bool RoverStack::capture_reference() noexcept { return follower_.capture_reference(averager_.mean()); }
+
+void RoverStack::begin(int64_t motion_id, const core::WheelOdometry& odometry) noexcept {
+  motion_id_ = motion_id;
+  active_ = true;
+  moving_ = false;
+  finished_ = false;
+  decel_started_ = false;
+  decel_start_s_ = 0.0;
+  started_at_s_ = -1.0;
+  start_odometry_ = odometry;
+  progress_ = 0.0;
+  last_progress_ = 0.0;
+  profile_speed_ = 0.0;
+  commanded_speed_ = 0.0;
+  follower_.end_motion();
+}
+
+void RoverStack::end_motion() noexcept {
+  active_ = false;
+  moving_ = false;
+  finished_ = true;
+  commanded_speed_ = 0.0;
+  follower_.end_motion();
+}
+
+double RoverStack::progress_along(const TeamAction& action,
+                                  const core::WheelOdometry& odometry) const noexcept {
+  const double dx = odometry.x_m - start_odometry_.x_m;
+  const double dy = odometry.y_m - start_odometry_.y_m;
+  const double c = std::cos(start_odometry_.yaw_rad);
+  const double s = std::sin(start_odometry_.yaw_rad);
+  const MotionRequest& r = action.request;
+  switch (r.kind) {
+    case MotionKind::kDrive:
+      return sign_of(r.distance_m) * (dx * c + dy * s);
+    case MotionKind::kIndependentDrive:
+      return sign_of(r.own_distance_m[static_cast<int>(id_)]) * (dx * c + dy * s);
+    case MotionKind::kCrab:
+      return sign_of(r.distance_m) * (-dx * s + dy * c);
+    case MotionKind::kTurn: {
+      const double dyaw = std::remainder(odometry.yaw_rad - start_odometry_.yaw_rad, 2.0 * M_PI);
+      return sign_of(r.angle_rad) * dyaw;
+    }
+    default:
+      return 0.0;
+  }
+}
+
+double RoverStack::target_of(const TeamAction& action) const noexcept {
+  const MotionRequest& r = action.request;
+  switch (r.kind) {
+    case MotionKind::kDrive:
+    case MotionKind::kCrab: return std::abs(r.distance_m);
+    case MotionKind::kTurn: return std::abs(r.angle_rad);
+    case MotionKind::kIndependentDrive: return std::abs(r.own_distance_m[static_cast<int>(id_)]);
+    default: return 0.0;
+  }
+}
+
+RoverMode RoverStack::mode_of(const TeamAction& action) const noexcept {
+  switch (action.request.kind) {
+    case MotionKind::kDrive: return RoverMode::kDrive;
+    case MotionKind::kCrab: return RoverMode::kCrab;
+    case MotionKind::kTurn: return RoverMode::kTurn;
+    case MotionKind::kIndependentDrive: return RoverMode::kIndependentDrive;
+    case MotionKind::kArm: return RoverMode::kArm;
+    default: return RoverMode::kIdle;
+  }
+}
+
+double RoverStack::profile_speed(double remaining, double max_speed, double accel) noexcept {
+  const double stopping = std::sqrt(2.0 * accel * std::max(remaining, 0.0));
+  const double ramp = profile_speed_ + accel * action_period_s_;
+  double speed = std::min({max_speed, ramp, stopping});
+  speed = std::max(speed, std::min(kCreepFraction * max_speed, stopping));
+  profile_speed_ = speed;
+  return speed;
+}
+
+core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::WheelOdometry& odometry,
+                                                     const TeamAction* action,
+                                                     RoverStatusRecord* status) noexcept {
+  ++tick_;
+  tick_ready_ = false;
+  core::BodyVelocityCommand command;
+  RoverMode mode = RoverMode::kIdle;
+  double base_speed = 0.0;
+  core::PiStep pi;
+
+  const bool usable = active_ && action != nullptr && action->motion_id == motion_id_;
+  if (usable) {
+    const MotionRequest& r = action->request;
+    mode = mode_of(*action);
+    progress_ = progress_along(*action, odometry);
+    const double remaining = target_of(*action) - progress_;
+    const bool formation_move = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab;
+    const bool leader = role_ == Role::kLeader;
+    const double start_at =
+        action->sync_time_s + (leader && formation_move ? r.leader_delay_s : 0.0);
+
+    if (safety_.tripped()) {
+      finished_ = true;
+      mode = RoverMode::kStopped;
+    } else if (finished_) {
+      mode = RoverMode::kStopped;
+    } else if (!leader && action->leader_done && r.kind != MotionKind::kIndependentDrive) {
+      finished_ = true;  // the leader reached its target: stop with it
+      mode = RoverMode::kStopped;
+    } else if (r.kind == MotionKind::kArm) {
+      const double lift_error = std::abs(odometry.arm_position_m[0] - r.arm.lift_m);
+      const double extend_error = std::abs(odometry.arm_position_m[1] - r.arm.extend_m);
+      if (!r.rovers.has(id_) ||
+          (lift_error < motion_config_.arm_tolerance_m && extend_error < motion_config_.arm_tolerance_m)) {
+        finished_ = true;
+      }
+    } else if (now_s + 1e-9 < start_at) {
+      mode = RoverMode::kWaitingStart;
+    } else {
+      if (!moving_) {
+        moving_ = true;
+        started_at_s_ = now_s;
+      }
+      const bool turn = r.kind == MotionKind::kTurn;
+      const double max_speed = turn ? r.base_speed_mps / turn_radius_max_m_ : r.base_speed_mps;
+      const double accel = turn ? motion_config_.accel_mps2 / turn_radius_max_m_ : motion_config_.accel_mps2;
+      const double tolerance = turn ? kTargetToleranceRad : kTargetToleranceM;
+      base_speed = max_speed;
+      double speed = 0.0;
+      const bool closed_loop = !leader && formation_move && r.velocity_control;
+      if (closed_loop) {
+        if (!follower_.in_motion()) {
+          const core::MotionAxis axis =
+              r.kind == MotionKind::kDrive ? core::MotionAxis::kDrive : core::MotionAxis::kCrab;
+          const core::Direction direction =
+              r.distance_m >= 0.0 ? core::Direction::kPositive : core::Direction::kNegative;
+          follower_.begin_motion(axis, direction, place_.side, r.base_speed_mps, commanded_speed_);
+        }
+        pi = follower_.step(averager_.mean());
+        speed = pi.velocity_mps;
+      } else if (remaining <= tolerance) {
+        finished_ = true;
+        speed = 0.0;
+      } else {
+        const bool was_decelerating = decel_started_;
+        speed = profile_speed(remaining, max_speed, accel);
+        if (!was_decelerating && leader && speed < max_speed - 1e-12 &&
+            std::sqrt(2.0 * accel * remaining) < max_speed) {
+          decel_started_ = true;
+          decel_start_s_ = now_s;
+        }
+      }
+      if (finished_) speed = 0.0;
+      commanded_speed_ = speed;
+      const double direction =
+          r.kind == MotionKind::kTurn ? sign_of(r.angle_rad)
+          : r.kind == MotionKind::kIndependentDrive ? sign_of(r.own_distance_m[static_cast<int>(id_)])
+                                                     : sign_of(r.distance_m);
+      switch (r.kind) {
+        case MotionKind::kDrive:
+        case MotionKind::kIndependentDrive:
+          command.vx_mps = direction * speed;
+          break;
+        case MotionKind::kCrab:
+          command.vy_mps = direction * speed;
+          break;
+        case MotionKind::kTurn: {
+          // v = w z x (p - c): the chassis moves on a circle about the team centre.
+          const double w = direction * speed;
+          command.vx_mps = -w * place_.y_m;
+          command.vy_mps = w * place_.x_m;
+          command.yaw_rate_radps = w;
+          break;
+        }
+        default:
+          break;
+      }
+    }
+    if (finished_ || safety_.tripped()) {
+      command = core::BodyVelocityCommand{};
+      commanded_speed_ = 0.0;
+    }
+  } else if (active_) {
+    mode = RoverMode::kWaitingStart;
+  }
+
+  if (status != nullptr) {
+    status->rover = static_cast<int8_t>(id_);
+    status->role = role_;
+    status->mode = safety_.tripped() ? RoverMode::kStopped : mode;
+    status->tick = tick_;
+    status->base_velocity_mps = base_speed;
+    status->commanded_velocity_mps = commanded_speed_;
+    status->actual_velocity_mps = (progress_ - last_progress_) / action_period_s_;
+    status->pi_error = pi.status == core::PiStatus::kNotInMotion ? 0.0 : pi.error;
+    status->pi_integral = pi.integral;
+    status->pi_output_mps = pi.status == core::PiStatus::kUpdated ? pi.unlimited_mps - base_speed : 0.0;
+    status->mean = WrenchValues::of(averager_.mean());
+    status->reference_force_y_n = follower_.reference().force_y0_n;
+    status->reference_torque_z_nm = follower_.reference().torque_z0_nm;
+    status->odometry_m = progress_;
+    status->tripped = safety_.tripped();
+    status->stop = safety_.reason();
+  }
+  last_progress_ = progress_;
+  return command;
+}
+
+}  // namespace rcc::executive

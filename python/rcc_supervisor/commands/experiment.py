@@ -1,0 +1,56 @@
+"""`rcc experiment table1|table2`: §4.1's protocol through a real rcc-executive over LCM."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from .. import processes
+from ..config import load_config
+from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive
+from ..experiments import figures, transport
+
+
+def main(args) -> int:
+    spec = transport.TABLES[args.table]
+    runs = args.runs if args.runs is not None else spec.default_runs
+    overrides = [f"world.seed={args.seed}", *args.overrides]
+    load_config(args.config, overrides)
+    try:
+        link = ExecutiveLink(args.lcm_url)
+        link.self_test()
+    except LcmUnavailable as error:
+        print(f"rcc experiment: {error}", file=sys.stderr)
+        return 3
+    executive = processes.start_executive(args.lcm_url, args.config, overrides)
+    try:
+        with link:
+            try:
+                link.wait_for_executive(30.0)
+            except NoExecutive as error:
+                print(f"rcc experiment: {error}", file=sys.stderr)
+                return 1
+            link.start_heartbeat()
+            print(f"Table {spec.name}: {runs} run(s) per distance and condition, seed {args.seed}")
+            try:
+                document, series = transport.run_table(link, spec, args.seed, runs)
+            except transport.ExperimentError as error:
+                print(f"rcc experiment: {error}", file=sys.stderr)
+                return 1
+            finally:
+                link.stop_heartbeat()
+    finally:
+        code = processes.stop_process(executive)
+    print()
+    print(transport.format_table(document, spec))
+    print(f"\nwall time {document['wall_time_s']:.1f} s for {document['simulated_motion_s']:.0f} s "
+          f"of simulated motion ({document['simulated_motion_s'] / document['wall_time_s']:.1f}x real time)")
+    if args.json:
+        Path(args.json).write_text(json.dumps(document, indent=2) + "\n")
+        print(f"wrote {args.json}")
+    if args.plot:
+        make = figures.table1_figures if spec.name == "I" else figures.table2_figures
+        for path in make(series, Path(args.plot)):
+            print(f"wrote {path}")
+    return 0 if code == 0 else 1
