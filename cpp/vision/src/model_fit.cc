@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "rcc/vision/camera_model.h"
 #include "rcc/vision/observer.h"
 
 namespace rcc::vision {
@@ -56,8 +57,9 @@ bool shares_candidate(const Detection& d, const GroupFit& a, const GroupFit& b) 
 
 }  // namespace
 
-ModelFitter::ModelFitter(core::BeamGeometry geometry, ModelConfig config, double focal_px)
-    : geometry_(geometry), config_(config), focal_px_(focal_px) {
+ModelFitter::ModelFitter(core::BeamGeometry geometry, ModelConfig config,
+                         core::StereoCameraConfig camera)
+    : geometry_(geometry), config_(config), camera_(camera) {
   core::validate_fields(geometry_, "beam");
   core::validate_fields(config_, "vision.model");
   std::iota(order_.begin(), order_.end(), 0);
@@ -92,8 +94,8 @@ std::vector<GroupFit> ModelFitter::fit_groups(const Detection& d, std::string* w
   std::string fail_text;
 
   auto radius_ok = [&](const StereoMatch& sm) {
-    const double r_left = d.left[sm.left].major_px * sm.depth_m / focal_px_;
-    const double r_right = d.right[sm.right].major_px * sm.depth_m / focal_px_;
+    const double r_left = d.left[sm.left].major_px * sm.depth_m / camera_.fx_px;
+    const double r_right = d.right[sm.right].major_px * sm.depth_m / camera_.fx_px;
     const double r = 0.5 * (r_left + r_right);
     return std::abs(r / geometry_.fiducial_radius_m - 1.0) <= config_.radius_tolerance;
   };
@@ -291,6 +293,65 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end) const {
         static_cast<int>(groups.size()));
   }
   const GroupFit& g = groups[best];
+  // Hidden top course: an unexplained blob where the fiducials of the course above would be.
+  {
+    std::vector<char> explained(d.left.size(), 0);
+    for (const GroupFit& other : groups) {
+      for (int q : other.matches) explained[d.matches[q].left] = 1;
+    }
+    const Eigen::Isometry3d cam_from_rover =
+        (camera_.calibration() * camera_.chassis_from_camera(core::StereoSide::kLeft)).inverse();
+    const double sign = g.left_end ? 1.0 : -1.0;
+    const double s_outer = sign * (geometry_.length_m / 2.0 - inset_[0]);
+    const double s_inner = sign * (geometry_.length_m / 2.0 - inset_[2]);
+    const double s_lo = std::min(s_outer, s_inner) - 0.2;
+    const double s_hi = std::max(s_outer, s_inner) + 0.2;
+    const double r_px = camera_.fx_px * geometry_.fiducial_radius_m / g.depth_m;
+    std::vector<Eigen::Vector2d> band;
+    for (int k = 0; k <= 40; ++k) {
+      const double s = s_lo + (s_hi - s_lo) * k / 40.0;
+      const Eigen::Vector3d p = g.origin + s * g.direction + Eigen::Vector3d(0, 0, geometry_.height_m);
+      Eigen::Vector2d uv;
+      if (project(camera_, cam_from_rover * p, &uv)) band.push_back(uv);
+    }
+    // Too small to hide a disc, or triangulated behind the band: explained.
+    const Eigen::Vector3d band_a = g.origin + s_lo * g.direction + Eigen::Vector3d(0, 0, geometry_.height_m);
+    const Eigen::Vector3d band_b = g.origin + s_hi * g.direction + Eigen::Vector3d(0, 0, geometry_.height_m);
+    std::vector<char> elsewhere(d.left.size(), 0);
+    std::vector<char> near_band(d.left.size(), 0);
+    for (const StereoMatch& sm : d.matches) {
+      const Eigen::Vector3d ab = band_b - band_a;
+      const double t = std::clamp((sm.point_m - band_a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const double dist = (band_a + t * ab - sm.point_m).norm();
+      // Only a blob behind the band cannot hide it; one in front can, wherever it is.
+      (dist > 0.05 && sm.depth_m > g.depth_m ? elsewhere : near_band)[sm.left] = 1;
+    }
+    for (std::size_t k = 0; k < d.left.size(); ++k) {
+      if (elsewhere[k] && !near_band[k]) explained[k] = 1;
+      if (d.left[k].major_px < 0.8 * r_px) explained[k] = 1;
+    }
+    for (std::size_t k = 0; k < d.left.size(); ++k) {
+      if (explained[k]) continue;
+      const Candidate& c = d.left[k];
+      const Eigen::Vector2d q(c.u_px, c.v_px);
+      double nearest = 1e30;
+      for (std::size_t i = 0; i + 1 < band.size(); ++i) {
+        const Eigen::Vector2d a = band[i];
+        const Eigen::Vector2d ab = band[i + 1] - a;
+        const double t = std::clamp((q - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+        nearest = std::min(nearest, (a + t * ab - q).norm());
+      }
+      if (nearest < c.major_px + 1.5 * r_px + 2.0) {
+        return with_counts(
+            Observation::invalid(ReasonCode::kModelMismatch,
+                                 "a blob at (" + core::format_value(std::round(c.u_px)) + ", " +
+                                     core::format_value(std::round(c.v_px)) +
+                                     ") px lies where the fiducials of a course above the best fit "
+                                     "would be: the top of the structure may be hidden"),
+            static_cast<int>(groups.size()));
+      }
+    }
+  }
   Observation o;
   o.valid = true;
   o.reason_code = ReasonCode::kNone;
@@ -312,7 +373,7 @@ StereoObserver::StereoObserver(core::StereoCameraConfig camera, VisionConfig con
                                core::BeamGeometry geometry)
     : config_((config.validate(), config)),
       detector_(camera, config.detect),
-      fitter_(geometry, config.model, camera.fx_px) {}
+      fitter_(geometry, config.model, camera) {}
 
 Observation StereoObserver::estimate(const Detection& detection, EndSelection end) const {
   return fitter_.estimate(detection, end);

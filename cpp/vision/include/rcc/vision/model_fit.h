@@ -21,6 +21,10 @@
 // one line together are joined (heading from the 1.8 m span instead of 0.1 m).
 // Selection: groups above ignore_above_z_m are not the structure (the carried beam); of the
 // rest, the top course (highest z, within half a beam height); of its ends, the requested one.
+// Hidden top: if a blob that belongs to no fitted group lies in the left image where the
+// fiducials of a course one beam height above the selected one would be (±0.2 m along the beam),
+// the top of the structure may be hidden (a glint in front of it): "not visible" rather than
+// a pose of the course below.
 #pragma once
 
 #include <array>
@@ -30,6 +34,7 @@
 #include <Eigen/Core>
 
 #include "rcc/core/beam_geometry.h"
+#include "rcc/core/stereo_camera.h"
 #include "rcc/vision/detector.h"
 #include "rcc/vision/observation.h"
 #include "rcc/vision/vision_config.h"
@@ -51,7 +56,7 @@ struct GroupFit {
 class ModelFitter {
  public:
   /// Throws core::ConfigError for an invalid model config or a symmetric fiducial layout.
-  ModelFitter(core::BeamGeometry geometry, ModelConfig config, double focal_px);
+  ModelFitter(core::BeamGeometry geometry, ModelConfig config, core::StereoCameraConfig camera);
 
   /// Every accepted group (after the ambiguity rule). On none, *why and *code say why.
   std::vector<GroupFit> fit_groups(const Detection& detection, std::string* why,
@@ -67,7 +72,7 @@ class ModelFitter {
 
   core::BeamGeometry geometry_;
   ModelConfig config_;
-  double focal_px_;
+  core::StereoCameraConfig camera_;
   std::array<int, 3> order_{};  // fiducial indices sorted by inset
   std::array<double, 3> inset_{};  // sorted insets
 };
