@@ -4,7 +4,11 @@
 # Dependency rule (DESIGN.md §2): core <- sim, vision <- executive <- apps; config reads TOML into
 # core's plain structs; bindings wrap core, config, sim and vision. Only executive links LCM.
 cmake_minimum_required(VERSION 3.25)
-project(rcc VERSION 0.1.0 LANGUAGES CXX)
+# The version is pyproject.toml's (scikit-build-core passes it); a plain CMake build says 0.0.0.
+if(NOT DEFINED SKBUILD_PROJECT_VERSION)
+  set(SKBUILD_PROJECT_VERSION 0.0.0)
+endif()
+project(rcc VERSION ${SKBUILD_PROJECT_VERSION} LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -11,3 +11,4 @@ add_library(rcc_executive STATIC
 )
 target_include_directories(rcc_executive PUBLIC include)
 target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_sim rcc_lcmtypes_cpp lcm Threads::Threads)
+target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}")

@@ -11,4 +11,9 @@ from pkgutil import extend_path
 # when running from source; a no-op in an installed wheel.
 __path__ = extend_path(__path__, __name__)
 
-__version__ = "0.1.0"
+try:
+    from importlib.metadata import PackageNotFoundError, version
+
+    __version__ = version("rcc-supervisor")
+except PackageNotFoundError:  # running from a source tree without installing
+    __version__ = "0.0.0"

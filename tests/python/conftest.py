@@ -42,21 +42,48 @@ class RunningExecutive:
         return processes.stop_process(self.process, **kwargs)
 
 
-@pytest.fixture
-def executive(lcm_url, tmp_path):
-    """A real rcc-executive on this test's LCM URL, found over LCM before the test starts."""
-    log = open(tmp_path / "executive.log", "w")
-    process = processes.start_executive(lcm_url, stdout=log, stderr=subprocess.STDOUT)
-    running = RunningExecutive(process, lcm_url)
-    try:
+class ExecutiveFactory:
+    """Starts real rcc-executive processes (with config overrides) and stops them at teardown,
+    checking that each exited cleanly."""
+
+    def __init__(self, tmp_path):
+        self.tmp_path = tmp_path
+        self.started: list[tuple[RunningExecutive, object, object]] = []
+
+    def start(self, lcm_url: str, overrides: list[str] | None = None) -> RunningExecutive:
+        log_path = self.tmp_path / f"executive-{len(self.started)}.log"
+        log = open(log_path, "w")
+        process = processes.start_executive(lcm_url, overrides=overrides, stdout=log,
+                                            stderr=subprocess.STDOUT)
+        running = RunningExecutive(process, lcm_url)
+        self.started.append((running, log, log_path))
         with ExecutiveLink(lcm_url) as probe:
-            probe.wait_for_executive(10.0)
-        yield running
+            probe.wait_for_executive(30.0)
+        return running
+
+    def stop_all(self) -> None:
+        failures = []
+        for running, log, log_path in self.started:
+            code = running.stop()
+            log.close()
+            if code != 0:
+                failures.append(f"rcc-executive exited with {code}:\n{log_path.read_text()}")
+        assert not failures, "\n".join(failures)
+
+
+@pytest.fixture
+def executives(tmp_path):
+    factory = ExecutiveFactory(tmp_path)
+    try:
+        yield factory
     finally:
-        code = running.stop()
-        log.close()
-        output = (tmp_path / "executive.log").read_text()
-        assert code == 0, f"rcc-executive exited with {code}:\n{output}"
+        factory.stop_all()
+
+
+@pytest.fixture
+def executive(lcm_url, executives):
+    """A real rcc-executive on this test's LCM URL, found over LCM before the test starts."""
+    return executives.start(lcm_url)
 
 
 @pytest.fixture

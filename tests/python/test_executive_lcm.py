@@ -29,13 +29,20 @@ def assert_rejected(exchange, code, *words):
         assert word in exchange.ack.reason, exchange.ack.reason
 
 
+def executive_version() -> str:
+    done = subprocess.run([processes.find_executive(), "--version"], capture_output=True, text=True,
+                          timeout=10, check=True)
+    return done.stdout.split()[-1]
+
+
 def test_ping_is_acknowledged_once_with_the_executive_version(link):
+    version = executive_version()
     exchanges = [link.request(Cmd.KIND_PING) for _ in range(5)]
     link.spin(0.3)  # anything late would show up as a duplicate
     for exchange in exchanges:
         assert exchange.ack.accepted
         assert exchange.ack.reason_code == Ack.REASON_NONE
-        assert exchange.ack.executive_version == "0.1.0"
+        assert exchange.ack.executive_version == version
         assert exchange.ack.seq == exchange.command.seq
         assert exchange.result is None, "a ping has no motion result"
     assert link.counters.duplicate_acks == 0
@@ -66,6 +73,8 @@ def test_accepted_command_gets_exactly_one_result(link):
         (Cmd.KIND_ARM, {"arm_reach_m": 2.0}, Ack.REASON_OUT_OF_RANGE, ["arm_reach_m"]),
         (Cmd.KIND_OBSERVE, {"observe_repeats": 1000}, Ack.REASON_OUT_OF_RANGE, ["observe_repeats"]),
         (42, {}, Ack.REASON_UNKNOWN_KIND, ["kind = 42"]),
+        (Cmd.KIND_RESET_WORLD, {"world_seed": -1}, Ack.REASON_OUT_OF_RANGE, ["world_seed"]),
+        (Cmd.KIND_RESET_WORLD, {"formation_error_x_m": 0.5}, Ack.REASON_OUT_OF_RANGE, ["formation_error_x_m"]),
         (-3, {}, Ack.REASON_UNKNOWN_KIND, ["kind = -3"]),
         (Cmd.KIND_GRIP, {"rover": "rover3"}, Ack.REASON_UNKNOWN_ROVER, ["rover3", "srr2k"]),
         (Cmd.KIND_SET_ROLES, {"leader": "bob"}, Ack.REASON_UNKNOWN_ROVER, ["bob"]),
@@ -154,9 +163,9 @@ def test_message_of_another_type_on_the_command_channel_is_malformed(link):
     assert [a.reason_code for a in link.take_malformed_acks()] == [Ack.REASON_MALFORMED]
 
 
-def test_motion_is_refused_until_the_executive_has_a_plant(link):
-    drive = link.request(Cmd.KIND_DRIVE, distance_m=3.0)
-    assert_rejected(drive, Ack.REASON_NOT_AVAILABLE, "drive", "no plant")
+def test_observe_is_refused_until_the_executive_has_vision(link):
+    observe = link.request(Cmd.KIND_OBSERVE, rover="srr")
+    assert_rejected(observe, Ack.REASON_NOT_AVAILABLE, "observe", "no vision")
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
@@ -202,7 +211,7 @@ def test_rcc_ping_finds_the_executive(executive):
     done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "ping", "--lcm-url",
                            executive.lcm_url], capture_output=True, text=True, timeout=30)
     assert done.returncode == 0, done.stderr
-    assert "rcc-executive 0.1.0" in done.stdout and "round trip" in done.stdout
+    assert f"rcc-executive {executive_version()}" in done.stdout and "round trip" in done.stdout
 
 
 def test_rcc_ping_without_executive_fails_clearly(lcm_url):

@@ -39,7 +39,7 @@
 
 namespace rcc::executive {
 
-inline constexpr const char* kExecutiveVersion = "0.2.0";
+inline constexpr const char* kExecutiveVersion = RCC_VERSION;  // the project version (CMake)
 
 struct NodeOptions {
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";

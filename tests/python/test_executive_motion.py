@@ -1,0 +1,162 @@
+"""Cooperative transport through the real executive over LCM (§3.2.2): formation motions with the
+follower's velocity control, the safety stop through the beam, the watchdog, stop and busy
+handling, role swaps and determinism."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import lcm
+import pytest
+
+import rcc
+from rcc_supervisor.executive_link import ExecutiveLink
+
+Ack = rcc.command_ack_t
+Cmd = rcc.command_t
+Result = rcc.motion_result_t
+
+pytestmark = pytest.mark.integration
+
+SRR, SRR2K = 0, 1
+
+
+@pytest.fixture
+def team(link):
+    """The supervisor link with its heartbeat running (the executive's watchdog needs it)."""
+    link.start_heartbeat()
+    yield link
+    link.stop_heartbeat()
+
+
+def run_motion(link, kind, timeout_s=300.0, **fields):
+    exchange = link.request(kind, **fields)
+    assert exchange.ack.accepted, exchange.ack.reason
+    return link.wait_result(exchange, timeout_s)
+
+
+def test_controlled_drive_reaches_its_target_in_formation(team):
+    result = run_motion(team, Cmd.KIND_DRIVE, distance_m=0.6, velocity_control=True)
+    assert result.status == Result.STATUS_DONE, result.reason
+    # The leader ends its motion at its target, within 1 cm by its own odometry.
+    assert result.srr_achieved_m == pytest.approx(0.6, abs=0.01)
+    # The follower stays in formation: its odometry agrees with the leader's within 3 cm.
+    assert result.srr2k_achieved_m == pytest.approx(result.srr_achieved_m, abs=0.03)
+    assert result.stats_ticks[SRR2K] > 50
+    assert abs(result.torque_z_mean_nm[SRR2K]) < 0.5
+    assert result.first_tripped_rover == ""
+
+
+def test_controlled_crab_moves_the_team_sideways(team):
+    result = run_motion(team, Cmd.KIND_CRAB, distance_m=-0.3, velocity_control=True)
+    assert result.status == Result.STATUS_DONE, result.reason
+    assert result.srr_achieved_m == pytest.approx(0.3, abs=0.01)  # progress along the crab
+    assert result.srr2k_achieved_m == pytest.approx(result.srr_achieved_m, abs=0.03)
+    assert abs(result.force_y_mean_n[SRR2K]) < 10.0
+
+
+def test_forced_speed_mismatch_trips_one_rover_and_the_beam_stops_the_other(executives, lcm_url):
+    # The follower's wheels are 15 % larger than it believes: open loop it runs ahead until a
+    # monitor trips; the other rover is not told and must stop through the beam alone.
+    executives.start(lcm_url, ["world.srr2k.wheel_radius_bias=0.15"])
+    with ExecutiveLink(lcm_url) as link:
+        link.start_heartbeat()
+        result = run_motion(link, Cmd.KIND_DRIVE, distance_m=2.0, velocity_control=False,
+                            leader_delay_s=0.0)
+        link.stop_heartbeat()
+    assert result.status == Result.STATUS_FAILED
+    assert result.reason_code == Result.REASON_SAFETY_STOP
+    assert result.first_tripped_rover in ("srr", "srr2k")
+    first = SRR if result.first_tripped_rover == "srr" else SRR2K
+    other = 1 - first
+    assert result.trip_tick[first] >= 0
+    # Bound: the other rover trips within 30 action ticks (3 s) of the first, through the beam.
+    assert 0 <= result.trip_tick[other] - result.trip_tick[first] <= 30, tuple(result.trip_tick)
+    # Neither rover covered the full distance.
+    assert result.srr_achieved_m < 2.0 and result.srr2k_achieved_m < 2.0
+
+
+def test_supervisor_that_dies_mid_motion_leaves_both_rovers_stopped(executive, tmp_path):
+    script = tmp_path / "supervisor.py"
+    script.write_text(textwrap.dedent(f"""
+        import sys, time, rcc
+        from rcc_supervisor.executive_link import ExecutiveLink
+        link = ExecutiveLink({executive.lcm_url!r})
+        link.start_heartbeat()
+        exchange = link.request(rcc.command_t.KIND_DRIVE, distance_m=5.0, velocity_control=True)
+        print("accepted" if exchange.ack.accepted else exchange.ack.reason, flush=True)
+        time.sleep(600)
+    """))
+    observer = lcm.LCM(executive.lcm_url)
+    results, truths = [], []
+    observer.subscribe("RCC_MOTION_RESULT", lambda _c, d: results.append((time.monotonic(), Result.decode(d))))
+    truth_sub = observer.subscribe("SIM_TRUTH", lambda _c, d: truths.append(rcc.sim_truth_t.decode(d)))
+    truth_sub.set_queue_capacity(100000)
+    supervisor = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert supervisor.stdout.readline().strip() == "accepted"
+        observer.handle_timeout(300)
+        killed_at = time.monotonic()
+        supervisor.send_signal(signal.SIGKILL)
+        supervisor.wait()
+        deadline = time.monotonic() + 10.0
+        while not results and time.monotonic() < deadline:
+            observer.handle_timeout(50)
+    finally:
+        supervisor.kill()
+        supervisor.stdout.close()
+    assert results, "no motion result after the supervisor died"
+    arrived_at, result = results[0]
+    assert result.status == Result.STATUS_FAILED
+    assert result.reason_code == Result.REASON_WATCHDOG, result.reason
+    # Watchdog 0.5 s (wall) plus one action tick and the 0.5 s simulated settle at --fast speed.
+    assert arrived_at - killed_at < 1.5
+    observer.handle_timeout(200)
+    last = truths[-1]
+    for body in ("srr/chassis", "srr2k/chassis"):
+        velocity = last.linear_velocity_mps[last.body_names.index(body)]
+        assert max(abs(v) for v in velocity[:2]) < 0.005, f"{body} still moving: {velocity}"
+
+
+def test_stop_command_ends_the_motion_and_busy_executive_refuses_motions(team):
+    drive = team.request(Cmd.KIND_DRIVE, distance_m=5.0, velocity_control=True)
+    assert drive.ack.accepted
+    second = team.request(Cmd.KIND_CRAB, distance_m=0.1)
+    assert not second.ack.accepted and second.ack.reason_code == Ack.REASON_BUSY
+    assert team.request(Cmd.KIND_PING).ack.accepted
+    stop = team.request(Cmd.KIND_STOP)
+    assert stop.ack.accepted
+    assert team.wait_result(stop, 5.0).status == Result.STATUS_DONE
+    result = team.wait_result(drive, 30.0)
+    assert result.status == Result.STATUS_STOPPED
+    assert result.reason_code == Result.REASON_STOP_COMMAND
+    assert result.srr_achieved_m < 5.0
+
+
+def test_roles_swap_between_motions(team):
+    swap = run_motion(team, Cmd.KIND_SET_ROLES, timeout_s=10.0, leader="srr2k")
+    assert swap.status == Result.STATUS_DONE
+    result = run_motion(team, Cmd.KIND_DRIVE, distance_m=0.5, velocity_control=True)
+    assert result.status == Result.STATUS_DONE, result.reason
+    # SRR2K now leads: it ends at its own target; SRR (on the left) follows.
+    assert result.srr2k_achieved_m == pytest.approx(0.5, abs=0.01)
+    assert result.srr_achieved_m == pytest.approx(0.5, abs=0.03)
+
+
+def test_same_seed_gives_the_same_motion_bit_for_bit(executives, lcm_url):
+    outcomes = []
+    for _ in range(2):
+        running = executives.start(lcm_url, ["world.seed=11"])
+        with ExecutiveLink(lcm_url) as link:
+            link.start_heartbeat()
+            result = run_motion(link, Cmd.KIND_DRIVE, distance_m=0.4, velocity_control=True)
+            link.stop_heartbeat()
+        running.stop()
+        outcomes.append((result.duration_s, result.srr_achieved_m, result.srr2k_achieved_m,
+                         tuple(result.torque_z_mean_nm), tuple(result.torque_z_std_nm),
+                         tuple(result.force_y_mean_n), tuple(result.force_y_std_n)))
+    assert outcomes[0] == outcomes[1]
