@@ -66,6 +66,28 @@ void ControlLoop::settle_and_capture(double duration_s) {
   }
 }
 
+void ControlLoop::reposition(core::RoverId rover, double dx_m, double dy_m) {
+  constexpr double kSpeedMps = 0.01;
+  constexpr double kSettleS = 1.0;
+  const double distance = std::hypot(dx_m, dy_m);
+  core::BodyVelocityCommand move;
+  if (distance > 0.0) {
+    move.vx_mps = kSpeedMps * dx_m / distance;
+    move.vy_mps = kSpeedMps * dy_m / distance;
+  }
+  const int64_t move_steps = static_cast<int64_t>(std::llround(distance / kSpeedMps / dt_s_));
+  const int64_t settle_steps = static_cast<int64_t>(std::llround(kSettleS / dt_s_));
+  plant_->command_body_velocity(rover, move);
+  plant_->command_body_velocity(other(rover), core::BodyVelocityCommand{});
+  for (int64_t i = 0; i < move_steps + settle_steps; ++i) {
+    if (i == move_steps) plant_->command_body_velocity(rover, core::BodyVelocityCommand{});
+    physics_step();
+    if (steps_ % steps_per_sample_ != 0) continue;
+    for (auto& stack : stacks_) stack.on_ft_sample(plant_->read_wrench(stack.id()));
+  }
+  for (auto& stack : stacks_) stack.reset_safety();
+}
+
 bool ControlLoop::watchdog_expired(const Interrupts& interrupts) const noexcept {
   const int64_t last = interrupts.supervisor_heartbeat_ns.load(std::memory_order_relaxed);
   const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(

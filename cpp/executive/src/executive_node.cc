@@ -461,11 +461,12 @@ void ExecutiveNode::control_main() {
 void ExecutiveNode::rebuild_world(int seed, double error_x_m, double error_y_m) {
   sim::WorldConfig world = config_.world;
   world.seed = seed;
-  (void)error_x_m;
-  (void)error_y_m;
   auto rebuilt = std::make_unique<sim::World>(world, config_.timing.physics_dt_s);
   loop_->rebind_plant(*rebuilt);
   plant_ = std::move(rebuilt);
+  const core::RoverId follower =
+      loop_->leader() == core::RoverId::kSrr ? core::RoverId::kSrr2k : core::RoverId::kSrr;
+  loop_->reposition(follower, error_x_m, error_y_m);
 }
 
 JobResult ExecutiveNode::execute(const Job& job) {
@@ -513,7 +514,9 @@ JobResult ExecutiveNode::execute(const Job& job) {
       case Cmd::KIND_RESET_WORLD:
         rebuild_world(c.world_seed, c.formation_error_x_m, c.formation_error_y_m);
         set_reason(o, "world rebuilt with seed " + std::to_string(c.world_seed) +
-                          "; formation references kept");
+                          ", follower repositioned by (" + std::to_string(c.formation_error_x_m) +
+                          ", " + std::to_string(c.formation_error_y_m) +
+                          ") m; formation references kept");
         break;
       default:
         o.status = MotionStatus::kFailed;

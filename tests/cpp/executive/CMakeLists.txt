@@ -1,1 +1,2 @@
 rcc_add_gtest(command_check_test SOURCES command_check_test.cc LIBS rcc_executive)
+rcc_add_gtest(inter_rover_link_test SOURCES inter_rover_link_test.cc LIBS rcc_executive)

@@ -55,6 +55,11 @@ class ControlLoop {
   /// references from the last averaged wrench (§4.1: references set to the initial values).
   void settle_and_capture(double duration_s);
 
+  /// Moves one rover by (dx_m, dy_m) in its own frame at 1 cm/s with the other still, then lets
+  /// the world settle: the imperfect repositioning between repetitions of §4.1 (the references
+  /// are not re-captured). Safety and statistics are not run; the F/T stream continues.
+  void reposition(core::RoverId rover, double dx_m, double dy_m);
+
   /// Executes one motion; `pacer` is null in --fast.
   MotionOutcome run(const MotionRequest& request, Interrupts& interrupts, Pacer* pacer);
 
