@@ -99,7 +99,7 @@ def place_rover(geometry, top_beam_pose: np.ndarray, range_m: float, lateral_m: 
                            sign * (geometry.length_m / 2.0 - geometry.grasp_inset_m), 0.0, 1.0])
     grasp_world = top_beam_pose @ grasp_beam
     beam_yaw = math.atan2(top_beam_pose[1, 1], top_beam_pose[0, 1]) - math.pi / 2.0
-    rover_yaw = beam_yaw - heading_rad
+    rover_yaw = beam_yaw + heading_rad  # heading = rover yaw - beam yaw
     rotation = rot_z(rover_yaw) @ rot_y(pitch_rad) @ rot_x(roll_rad)
     # Grasp point in the rover frame: (range, lateral, z_rel); solve for the chassis position.
     z_rel = grasp_world[2] - chassis_height_m
@@ -165,7 +165,6 @@ def timing(renderer, observer, geometry, pairs, rng):
     core = _core()
     render_ms, detect_ms, aruco_ms = [], [], []
     aruco_found = 0
-    aruco_total = 0
     for _ in range(pairs):
         setup = make_setup(1.5, 10.0, rng, geometry)
         scene = core.VisionScene(setup.beams, [])
@@ -182,14 +181,11 @@ def timing(renderer, observer, geometry, pairs, rng):
         t4 = time.perf_counter()
         aruco_ms.append((t4 - t3) * 1e3)
         aruco_found += found
-    # Markers in view: those drawn (the discs that the disc detector would see), both images.
-    aruco_total = None
     return {
         "render_ms_median": statistics.median(render_ms),
         "detect_ms_median": statistics.median(detect_ms),
         "aruco_detect_ms_median": statistics.median(aruco_ms),
         "aruco_markers_found_per_pair": aruco_found / pairs if pairs else float("nan"),
-        "_unused": aruco_total,
     }
 
 
