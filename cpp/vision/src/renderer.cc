@@ -26,6 +26,7 @@ struct PlanarPatch {
   double radius = 0.0;
   double level = 0.0;  // grey levels at full coverage
   const cv::Mat* bits = nullptr;
+  int supersample = 0;  // 0: the config's
 };
 
 /// Largest normalised radius at which the distortion is still monotonic (validate() checks out
@@ -71,8 +72,9 @@ bool segment_hits_beam(const BeamInstance& beam, const Eigen::Vector3d& from,
 
 class ImageRenderer {
  public:
-  ImageRenderer(const core::StereoCameraConfig& camera, const RenderConfig& config)
-      : camera_(camera), config_(config), r_valid_(valid_radius(camera)) {
+  ImageRenderer(const core::StereoCameraConfig& camera, const RenderConfig& config,
+                const cv::Mat& lut)
+      : camera_(camera), config_(config), lut_(lut), r_valid_(valid_radius(camera)) {
     signal_.create(camera.height_px, camera.width_px, CV_32F);
     signal_.setTo(config.background_level);
   }
@@ -140,7 +142,7 @@ class ImageRenderer {
     const double jac_max = std::max(jac.col(0).norm(), jac.col(1).norm());
     const double nc = patch.normal.dot(patch.centre);
 
-    const int s = patch.bits != nullptr ? std::max(4, config_.supersample / 2) : config_.supersample;
+    const int s = patch.supersample > 0 ? patch.supersample : config_.supersample;
     auto sample = [&](const Eigen::Vector2d& q, double* rho) -> double {
       const Eigen::Vector3d ray(q.x(), q.y(), 1.0);
       const double denom = patch.normal.dot(ray);
@@ -162,7 +164,8 @@ class ImageRenderer {
     for (int v = std::max(iv0, 0); v <= std::min(iv1, camera_.height_px - 1); ++v) {
       float* row = cover.ptr<float>(v - outer.y);
       for (int u = std::max(iu0, 0); u <= std::min(iu1, camera_.width_px - 1); ++u) {
-        const Eigen::Vector2d q0 = pixel_to_normalised(camera_, Eigen::Vector2d(u, v));
+        const cv::Vec2d& lut_q = lut_.at<cv::Vec2d>(v, u);
+        const Eigen::Vector2d q0(lut_q[0], lut_q[1]);
         double value = 0.0;
         bool need_samples = patch.bits != nullptr;
         if (!need_samples) {
@@ -171,8 +174,9 @@ class ImageRenderer {
           const Eigen::Vector3d ray(q0.x(), q0.y(), 1.0);
           const double cos_ray = std::abs(patch.normal.dot(ray)) / ray.norm();
           const double t = nc / patch.normal.dot(ray);
-          // In-plane footprint of a pixel, generously: two pixel widths.
-          const double h = 2.0 * std::abs(t) * jac_max * ray.norm() / std::max(cos_ray, 0.05);
+          // In-plane reach of the pixel square from its centre (half diagonal 0.71 px, with margin
+          // for the Jacobian's variation): beyond it the pixel is wholly in or out.
+          const double h = 1.0 * std::abs(t) * jac_max * ray.norm() / std::max(cos_ray, 0.05);
           if (rho <= patch.radius - h) {
             value = 1.0;
           } else if (rho < patch.radius + h) {
@@ -231,6 +235,7 @@ class ImageRenderer {
  private:
   const core::StereoCameraConfig& camera_;
   const RenderConfig& config_;
+  const cv::Mat& lut_;  // pixel centre -> normalised ideal coordinates
   double r_valid_;
   cv::Mat signal_;
   std::vector<cv::Rect> patches_;
@@ -249,6 +254,13 @@ StereoRenderer::StereoRenderer(core::StereoCameraConfig camera, RenderConfig con
     : camera_(camera), config_(config), seed_(seed) {
   camera_.validate("camera");
   core::validate_fields(config_, "vision.render");
+  undistort_lut_.create(camera_.height_px, camera_.width_px, CV_64FC2);
+  for (int v = 0; v < camera_.height_px; ++v) {
+    for (int u = 0; u < camera_.width_px; ++u) {
+      const Eigen::Vector2d q = pixel_to_normalised(camera_, Eigen::Vector2d(u, v));
+      undistort_lut_.at<cv::Vec2d>(v, u) = cv::Vec2d(q.x(), q.y());
+    }
+  }
   cv::RNG rng(seed ^ 0x5eedf00dULL);
   for (int k = 0; k < config_.noise_frames; ++k) {
     cv::Mat frame(camera_.height_px + 2 * kNoisePad, camera_.width_px + 2 * kNoisePad, CV_32F);
@@ -312,7 +324,7 @@ StereoImages StereoRenderer::render_pair(const Eigen::Isometry3d& world_from_cha
     const Eigen::Isometry3d world_from_cam = world_from_chassis * camera_.chassis_from_camera(side);
     const Eigen::Isometry3d cam_from_world = world_from_cam.inverse();
     const Eigen::Vector3d eye = world_from_cam.translation();
-    ImageRenderer image(camera_, config_);
+    ImageRenderer image(camera_, config_, undistort_lut_);
 
     // Beam faces, far to near (painter's order).
     std::vector<std::pair<double, std::size_t>> order;
@@ -376,6 +388,7 @@ StereoImages StereoRenderer::render_pair(const Eigen::Isometry3d& world_from_cha
             patch.axis_row = cam_from_world.linear() * (beam.world_from_beam.linear() * -Eigen::Vector3d::UnitZ());
             patch.radius = aruco_side_m * 8.0 / 6.0 / 2.0;
             patch.bits = &aruco_bits_[(6 * b + 3 * e + i) % aruco_bits_.size()];
+            patch.supersample = 4;
           }
           patch.level = image.level(d, cos_obl);
           image.draw_patch(patch);
@@ -400,6 +413,7 @@ StereoImages StereoRenderer::render_pair(const Eigen::Isometry3d& world_from_cha
       patch.axis_row = bb;
       patch.radius = s.radius_m;
       patch.level = image.level(d, 1.0, s.relative_level);
+      patch.supersample = std::min(4, config_.supersample);  // clutter: no need for exact centroids
       image.draw_patch(patch);
     }
 

@@ -77,24 +77,39 @@ TEST_F(RendererTest, DiscCentroidsLieWhereTheCameraModelProjectsTheDiscCentres) 
 }
 
 TEST_F(RendererTest, SquarelyViewedDiscIsDrawnExactlyAtItsProjection) {
-  // A spot faces the camera, so its image is a circle about the projected centre (up to the
+  // A disc facing the camera squarely images as a circle about its projected centre (up to the
   // distortion's curvature): anti-aliased rendering must put the centroid there to ~0.005 px.
   StereoRenderer dut(camera, quiet, 1);
   const Eigen::Isometry3d world_from_cam = chassis * camera.chassis_from_camera(core::StereoSide::kLeft);
   for (const Eigen::Vector3d& p_cam : {Eigen::Vector3d(0.0, 0.0, 1.0), Eigen::Vector3d(0.0123, -0.0071, 1.2),
-                                      Eigen::Vector3d(0.2, 0.15, 1.1)}) {
-    Scene spot;
-    spot.clutter.push_back({world_from_cam * p_cam, 0.01, 0.5});
-    const StereoImages pair = dut.render(chassis, spot);
+                                       Eigen::Vector3d(0.2, 0.15, 1.1)}) {
+    Scene square;
+    BeamInstance beam;
+    Eigen::Matrix3d r;  // beam axes in the camera frame: x along the optical axis (face toward it)
+    r.col(0) = Eigen::Vector3d::UnitZ();
+    r.col(1) = -Eigen::Vector3d::UnitX();
+    r.col(2) = -Eigen::Vector3d::UnitY();
+    beam.world_from_beam.linear() = world_from_cam.linear() * r;
+    beam.world_from_beam.translation() =
+        world_from_cam * p_cam - beam.world_from_beam.linear() * beam.geometry.fiducial_position(true, 0);
+    square.beams.push_back(beam);
+    const StereoImages pair = dut.render(chassis, square);
     ImageStats stats;
     std::string bad;
     const std::vector<Candidate> found = find_candidates(pair.left, DetectConfig{}, &stats, &bad);
-    ASSERT_EQ(found.size(), 1u) << bad;
     Eigen::Vector2d uv;
     ASSERT_TRUE(project(camera, p_cam, &uv));
+    const Candidate* nearest = nullptr;
+    for (const Candidate& c : found) {
+      if (nearest == nullptr || std::hypot(c.u_px - uv.x(), c.v_px - uv.y()) <
+                                    std::hypot(nearest->u_px - uv.x(), nearest->v_px - uv.y())) {
+        nearest = &c;
+      }
+    }
+    ASSERT_NE(nearest, nullptr) << bad;
     const double tol = p_cam.x() > 0.1 ? 0.01 : 0.005;  // off axis: distortion bends the circle
-    EXPECT_NEAR(found[0].u_px, uv.x(), tol) << p_cam.transpose();
-    EXPECT_NEAR(found[0].v_px, uv.y(), tol) << p_cam.transpose();
+    EXPECT_NEAR(nearest->u_px, uv.x(), tol) << p_cam.transpose();
+    EXPECT_NEAR(nearest->v_px, uv.y(), tol) << p_cam.transpose();
   }
 }
 

@@ -66,6 +66,7 @@ class StereoRenderer {
   std::uint64_t frame_ = 0;
   std::vector<cv::Mat> noise_;  // CV_32F, (height + 2 pad) x (width + 2 pad)
   std::vector<cv::Mat> aruco_bits_;  // 8x8 cells (marker + 1-cell white quiet zone), 0/1
+  cv::Mat undistort_lut_;  // CV_64FC2: pixel centre -> normalised ideal coordinates (exact)
 };
 
 }  // namespace rcc::vision
