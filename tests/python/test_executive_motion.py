@@ -160,3 +160,43 @@ def test_same_seed_gives_the_same_motion_bit_for_bit(executives, lcm_url):
                          tuple(result.torque_z_mean_nm), tuple(result.torque_z_std_nm),
                          tuple(result.force_y_mean_n), tuple(result.force_y_std_n)))
     assert outcomes[0] == outcomes[1]
+
+
+def _yaw(quaternion_wxyz):
+    import math
+
+    w, x, y, z = quaternion_wxyz
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def test_ackermann_turn_yaws_the_team_about_the_beam_midpoint(team):
+    truths = []
+    subscription = team.lc.subscribe("SIM_TRUTH", lambda _c, d: truths.append(rcc.sim_truth_t.decode(d)))
+    subscription.set_queue_capacity(100000)
+    result = run_motion(team, Cmd.KIND_TURN, angle_rad=0.1, velocity_control=False)
+    team.spin(0.2)
+    team.lc.unsubscribe(subscription)
+    assert result.status == Result.STATUS_DONE, result.reason
+    assert result.achieved_angle_rad == pytest.approx(0.1, abs=0.01)
+    first, last = truths[0], truths[-1]
+    index = {name: i for i, name in enumerate(first.body_names)}
+    for rover in ("srr", "srr2k"):
+        i = index[f"{rover}/chassis"]
+        turned = _yaw(last.quaternion_wxyz[i]) - _yaw(first.quaternion_wxyz[i])
+        assert turned == pytest.approx(0.1, abs=0.02), rover  # both chassis yaw by the angle
+    # The beam's midpoint is the centre of the turn: it moves far less than the rovers do.
+    mid = [0.5 * (first.position_m[index["srr/gripper"]][k] + first.position_m[index["srr2k/gripper"]][k])
+           for k in range(2)]
+    mid_end = [0.5 * (last.position_m[index["srr/gripper"]][k] + last.position_m[index["srr2k/gripper"]][k])
+               for k in range(2)]
+    moved = sum((a - b) ** 2 for a, b in zip(mid, mid_end)) ** 0.5
+    srr_moved = sum((first.position_m[index["srr/chassis"]][k] - last.position_m[index["srr/chassis"]][k]) ** 2
+                    for k in range(2)) ** 0.5
+    assert moved < 0.3 * srr_moved
+
+
+def test_independent_drives_move_each_rover_its_own_distance(team):
+    result = run_motion(team, Cmd.KIND_INDEPENDENT_DRIVE, srr_distance_m=0.02, srr2k_distance_m=-0.01)
+    assert result.status == Result.STATUS_DONE, result.reason
+    assert result.srr_achieved_m == pytest.approx(0.02, abs=0.003)
+    assert result.srr2k_achieved_m == pytest.approx(0.01, abs=0.003)  # progress along its own -x
