@@ -334,6 +334,16 @@ void ExecutiveNode::publish_loop_status() {
 }
 
 void ExecutiveNode::drain_telemetry() {
+  drain_records();
+  JobResult result;
+  while (results_.try_pop(result)) {
+    drain_records();  // everything the job produced goes out before its result
+    publish_result(result);
+    busy_ = false;
+  }
+}
+
+void ExecutiveNode::drain_records() {
   WrenchRecord wrench;
   rcc::wrench_t wrench_message{};
   while (telemetry_.wrenches.try_pop(wrench)) {
@@ -409,12 +419,6 @@ void ExecutiveNode::drain_telemetry() {
                                                truth.angular_velocity_radps[i].end());
     }
     lcm_.publish(channels::kSIM_TRUTH, &message);
-  }
-  JobResult result;
-  while (results_.try_pop(result)) {
-    drain_telemetry();  // everything the job produced goes out before its result
-    publish_result(result);
-    busy_ = false;
   }
 }
 

@@ -216,12 +216,22 @@ struct World::Impl {
 
     const int settle_steps = static_cast<int>(std::lround(cfg.solver.settle_time_s / dt));
     for (int i = 0; i < settle_steps; ++i) step_once();
+    // The team starts "in formation with forces and torques minimized" (§4.1): the wrist springs
+    // are re-zeroed at the settled pose, so the landing's locked-in twist (held by the wheels'
+    // static friction) does not relax into a drift once the wheels roll.
+    relax_wrists();
+    for (int i = 0; i < settle_steps / 4; ++i) step_once();
     time = 0.0;
     for (int r = 0; r < core::kRoverCount; ++r) reset_odometry(r);
   }
 
   ~Impl() {
     if (contacts) dJointGroupDestroy(contacts);
+    for (Rover& rv : rovers) {
+      for (Wheel& wh : rv.wheels) {
+        if (wh.geom) dGeomDestroy(wh.geom);
+      }
+    }
     if (static_space) dSpaceDestroy(static_space);   // destroys its geoms
     if (dynamic_space) dSpaceDestroy(dynamic_space);
     if (hf_data) dGeomHeightfieldDataDestroy(hf_data);
@@ -314,7 +324,7 @@ struct World::Impl {
         wh.z_m = -c.chassis_above_axle_m;
         wh.radius_m = actual_radius;
         wh.static_load_n = (total_mass + 0.5 * cfg.beam.mass_kg) * cfg.solver.gravity_mps2 / 4.0;
-        wh.geom = dCreateSphere(dynamic_space, actual_radius);
+        wh.geom = dCreateSphere(nullptr, actual_radius);  // in no space: wheel_contacts()
         dGeomSetBody(wh.geom, rv.chassis);
         dGeomSetOffsetPosition(wh.geom, wh.x_m, wh.y_m, wh.z_m);
         wh.info = {GeomKind::kWheel, r, i, -1};
@@ -520,6 +530,23 @@ struct World::Impl {
     b.where = "carried";
   }
 
+  void relax_wrists() {
+    for (int r = 0; r < core::kRoverCount; ++r) {
+      Rover& rv = rovers[static_cast<std::size_t>(r)];
+      const double yaw = dJointGetPRAngle(rv.extend_yaw);
+      dJointSetPRParam(rv.extend_yaw, dParamLoStop2, -dInfinity);
+      dJointSetPRParam(rv.extend_yaw, dParamHiStop2, dInfinity);
+      dJointSetPRParam(rv.extend_yaw, dParamLoStop2, yaw);
+      dJointSetPRParam(rv.extend_yaw, dParamHiStop2, yaw);
+      if (rv.grasp != nullptr) {
+        const int beam = rv.grasped_beam;
+        dJointDestroy(rv.grasp);
+        rv.grasp = nullptr;
+        attach(r, beam);
+      }
+    }
+  }
+
   // ---------------------------------------------------------------- commands
   void set_wheels(int r, const core::WheelCommand& cmd) {
     Rover& rv = rovers[static_cast<std::size_t>(r)];
@@ -637,12 +664,7 @@ struct World::Impl {
     auto* ia = static_cast<GeomInfo*>(dGeomGetData(a));
     auto* ib = static_cast<GeomInfo*>(dGeomGetData(b));
     if (ia == nullptr || ib == nullptr) return;
-    if (ia->kind == GeomKind::kWheel || ib->kind == GeomKind::kWheel) {
-      if (ib->kind == GeomKind::kWheel) { std::swap(a, b); std::swap(ia, ib); }
-      if (ib->kind != GeomKind::kTerrain) return;  // wheels touch the sand only
-      wheel_contacts(a, b, *ia);
-      return;
-    }
+    if (ia->kind == GeomKind::kWheel || ib->kind == GeomKind::kWheel) return;  // see wheel_contacts
     // beams (box, cones) against terrain, supports and other beams
     if (ia->kind == GeomKind::kBeamCone && ib->kind == GeomKind::kBeamBox &&
         cone_in_hole(a, *beams[static_cast<std::size_t>(ib->beam)])) return;
@@ -662,11 +684,36 @@ struct World::Impl {
     }
   }
 
-  void wheel_contacts(dGeomID wheel_geom, dGeomID ground_geom, const GeomInfo& info) {
-    Rover& rv = rovers[static_cast<std::size_t>(info.rover)];
-    Wheel& wh = rv.wheels[static_cast<std::size_t>(info.wheel)];
+  /// Wheel–sand contact, computed from the height map rather than ODE's heightfield collider
+  /// (which let a sphere fall through at some cell edges): one contact per wheel at the point
+  /// below the wheel centre along the local terrain normal (bumps are much wider than a wheel).
+  int terrain_contact(const Wheel& wh, const Rover& rv, dContactGeom* out) const {
+    const Vector3d c = to_eigen(dBodyGetPosition(rv.chassis)) +
+                       rotation_of(rv.chassis) * Vector3d(wh.x_m, wh.y_m, wh.z_m);
+    const double e = 0.5 * height->spacing_m();
+    const double hx = (ground(c.x() + e, c.y()) - ground(c.x() - e, c.y())) / (2 * e);
+    const double hy = (ground(c.x(), c.y() + e) - ground(c.x(), c.y() - e)) / (2 * e);
+    const Vector3d n = Vector3d(-hx, -hy, 1.0).normalized();
+    const double clearance = (c.z() - ground(c.x(), c.y())) * n.z();
+    const double depth = wh.radius_m - clearance;
+    if (depth <= 0.0) return 0;
+    const Vector3d p = c - n * (wh.radius_m - 0.5 * depth);
+    *out = dContactGeom{};
+    for (int k = 0; k < 3; ++k) {
+      out->pos[k] = p[k];
+      out->normal[k] = n[k];  // points from the ground into the wheel (body1)
+    }
+    out->depth = depth;
+    out->g1 = wh.geom;
+    out->g2 = terrain;
+    return 1;
+  }
+
+  void wheel_contacts(int rover, int wheel) {
+    Rover& rv = rovers[static_cast<std::size_t>(rover)];
+    Wheel& wh = rv.wheels[static_cast<std::size_t>(wheel)];
     dContactGeom geoms[kMaxWheelContacts];
-    const int n = dCollide(wheel_geom, ground_geom, kMaxWheelContacts, geoms, sizeof(dContactGeom));
+    const int n = terrain_contact(wh, rv, geoms);
     if (n == 0) return;
     const Eigen::Matrix3d R = rotation_of(rv.chassis);
     const Vector3d roll_dir = R * Vector3d(std::cos(wh.steer_rad), std::sin(wh.steer_rad), 0.0);
@@ -704,6 +751,9 @@ struct World::Impl {
 
   void step_once() {
     apply_controls();
+    for (int r = 0; r < core::kRoverCount; ++r) {
+      for (int i = 0; i < core::kWheelCount; ++i) wheel_contacts(r, i);
+    }
     dSpaceCollide(dynamic_space, this, &near_callback);
     dSpaceCollide2(reinterpret_cast<dGeomID>(dynamic_space), reinterpret_cast<dGeomID>(static_space),
                    this, &near_callback);

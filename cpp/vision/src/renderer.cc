@@ -2,6 +2,9 @@
 #include "rcc/vision/renderer.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
+#include <mutex>
 #include <cmath>
 #include <utility>
 
@@ -241,6 +244,50 @@ class ImageRenderer {
   std::vector<cv::Rect> patches_;
 };
 
+/// Pixel centre -> normalised ideal coordinates for every pixel: exact, shared by all renderers
+/// of the same intrinsics (building one costs ~15 ms).
+cv::Mat undistortion_table(const core::StereoCameraConfig& c) {
+  static std::mutex mutex;
+  static std::map<std::array<double, 8>, cv::Mat> cache;
+  const std::array<double, 8> key{c.fx_px, c.fy_px, c.cx_px, c.cy_px, c.k1, c.k2,
+                                  static_cast<double>(c.width_px), static_cast<double>(c.height_px)};
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  cv::Mat lut(c.height_px, c.width_px, CV_64FC2);
+  for (int v = 0; v < c.height_px; ++v) {
+    for (int u = 0; u < c.width_px; ++u) {
+      const Eigen::Vector2d q = pixel_to_normalised(c, Eigen::Vector2d(u, v));
+      lut.at<cv::Vec2d>(v, u) = cv::Vec2d(q.x(), q.y());
+    }
+  }
+  if (cache.size() > 8) cache.clear();
+  cache.emplace(key, lut);
+  return lut;
+}
+
+/// Unit-Gaussian noise frames, drawn once per process from a fixed seed and shared (read-only);
+/// a renderer's seed picks the frame and the offset of each image, so its noise sequence is
+/// still a function of its seed alone.
+std::vector<cv::Mat> noise_bank(int cols, int rows, int count) {
+  static std::mutex mutex;
+  static std::map<std::array<int, 3>, std::vector<cv::Mat>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const std::array<int, 3> key{cols, rows, count};
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  cv::RNG rng(0x5eedf00dULL + static_cast<std::uint64_t>(count));
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < count; ++k) {
+    cv::Mat frame(rows, cols, CV_32F);
+    rng.fill(frame, cv::RNG::NORMAL, 0.0, 1.0);
+    frames.push_back(frame);
+  }
+  if (cache.size() > 4) cache.clear();
+  cache.emplace(key, frames);
+  return frames;
+}
+
 struct SpotCam {
   Eigen::Vector3d position_cam;
   double radius_m;
@@ -254,19 +301,9 @@ StereoRenderer::StereoRenderer(core::StereoCameraConfig camera, RenderConfig con
     : camera_(camera), config_(config), seed_(seed) {
   camera_.validate("camera");
   core::validate_fields(config_, "vision.render");
-  undistort_lut_.create(camera_.height_px, camera_.width_px, CV_64FC2);
-  for (int v = 0; v < camera_.height_px; ++v) {
-    for (int u = 0; u < camera_.width_px; ++u) {
-      const Eigen::Vector2d q = pixel_to_normalised(camera_, Eigen::Vector2d(u, v));
-      undistort_lut_.at<cv::Vec2d>(v, u) = cv::Vec2d(q.x(), q.y());
-    }
-  }
-  cv::RNG rng(seed ^ 0x5eedf00dULL);
-  for (int k = 0; k < config_.noise_frames; ++k) {
-    cv::Mat frame(camera_.height_px + 2 * kNoisePad, camera_.width_px + 2 * kNoisePad, CV_32F);
-    rng.fill(frame, cv::RNG::NORMAL, 0.0, 1.0);
-    noise_.push_back(frame);
-  }
+  undistort_lut_ = undistortion_table(camera_);
+  noise_ = noise_bank(camera_.width_px + 2 * kNoisePad, camera_.height_px + 2 * kNoisePad,
+                      config_.noise_frames);
 }
 
 StereoImages StereoRenderer::render(const Eigen::Isometry3d& world_from_chassis,

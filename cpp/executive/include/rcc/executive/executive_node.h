@@ -93,7 +93,8 @@ class ExecutiveNode {
   void publish_result(const JobResult& result);
   void publish_heartbeat();
   void publish_loop_status();
-  void drain_telemetry();
+  void drain_telemetry();  // records, then results (each result after the records before it)
+  void drain_records();
   MotionRequest to_request(const rcc::command_t& command) const;
 
   // Control thread.

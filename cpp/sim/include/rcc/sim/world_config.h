@@ -57,7 +57,7 @@ struct TerrainConfig {
   /// is set per wheel to slip_per_traction · |wheel surface speed| / static wheel load, so the
   /// slip velocity is a speed-independent fraction of the rolling speed, as on sand.
   double slip_per_traction = 0.4;          // along the rolling direction (dContactSlip2)
-  double lateral_slip_per_traction = 0.6;  // along the axle (dContactSlip1)
+  double lateral_slip_per_traction = 0.05;  // along the axle (dContactSlip1)
   /// Rolling resistance coefficient (sand): resisting torque C_rr · N · r on every wheel.
   double rolling_resistance = 0.06;
 
@@ -163,7 +163,7 @@ inline RoverConfig srr2k_defaults() {
 /// Per-rover, per-run kinematic errors drawn from the seed: the reason an open-loop rover drifts
 /// out of formation. One wheel-radius error and one steering offset per rover (all four wheels).
 struct KinematicErrorConfig {
-  double wheel_radius_sigma = 0.003;       // fraction of the nominal radius
+  double wheel_radius_sigma = 0.004;       // fraction of the nominal radius
   double steering_offset_sigma_rad = 0.003;
 
   template <class V>
@@ -177,12 +177,12 @@ struct KinematicErrorConfig {
 /// vertical (T_Z), each a physical spring–damper, plus a stiffer two-axis tilt (roll, pitch). Both
 /// pivots sit at the F/T sensor origin, sensor_to_grasp_m behind the grasp point.
 struct WristConfig {
-  double yaw_stiffness_nm_per_rad = 150.0;
+  double yaw_stiffness_nm_per_rad = 180.0;
   double yaw_damping_nms_per_rad = 20.0;
   double lateral_stiffness_n_per_m = 3000.0;
   double lateral_damping_ns_per_m = 300.0;
-  double tilt_stiffness_nm_per_rad = 400.0;
-  double tilt_damping_nms_per_rad = 20.0;
+  double tilt_stiffness_nm_per_rad = 20.0;
+  double tilt_damping_nms_per_rad = 2.0;
   /// x distance (sensor frame) from the sensor origin to the grasp point; equals
   /// control.lateral_force_lever_arm_m (Eq. 5's T_FY = l · F_Y).
   double sensor_to_grasp_m = 0.10;

@@ -11,8 +11,9 @@
 //     clutter_image_spots random spots per image (one camera only);
 //   - Gaussian blur of blur_sigma_px on the discs and spots, then sensor noise
 //     n ~ N(0, noise_sigma^2 + shot_noise_gain · signal), quantised to 8 bits with saturation.
-// Noise comes from noise_frames unit-Gaussian frames drawn once from the seed and read at a
-// random offset per image (SIM_NOTES: fresh noise per image costs ~12 ms, this ~1 ms).
+// Noise comes from noise_frames unit-Gaussian frames (drawn once per process from a fixed seed,
+// shared read-only) read at a seeded random frame and offset per image (SIM_NOTES: fresh noise
+// per image costs ~12 ms, this ~1 ms).
 //
 // Deterministic: the n-th render() of a renderer built with a given seed gives the same images.
 // Not RT safe (allocates); used on the observation path, on request.
@@ -64,7 +65,7 @@ class StereoRenderer {
   RenderConfig config_;
   std::uint64_t seed_;
   std::uint64_t frame_ = 0;
-  std::vector<cv::Mat> noise_;  // CV_32F, (height + 2 pad) x (width + 2 pad)
+  std::vector<cv::Mat> noise_;  // CV_32F, (height + 2 pad) x (width + 2 pad), shared, read-only
   std::vector<cv::Mat> aruco_bits_;  // 8x8 cells (marker + 1-cell white quiet zone), 0/1
   cv::Mat undistort_lut_;  // CV_64FC2: pixel centre -> normalised ideal coordinates (exact)
 };
