@@ -95,6 +95,7 @@ def test_duplicate_and_stale_sequence_numbers_are_rejected(link):
     first = link.send(link.make_command(Cmd.KIND_SET_ROLES, seq=5, leader="srr"))
     link.wait_ack(first, 2.0)
     assert first.ack.accepted
+    link.wait_result(first, 2.0)
     duplicate = link.send(link.make_command(Cmd.KIND_SET_ROLES, seq=5, leader="srr2k"))
     link.wait_ack(duplicate, 2.0)
     assert_rejected(duplicate, Ack.REASON_DUPLICATE_SEQ, "seq = 5", "> 5")

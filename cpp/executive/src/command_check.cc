@@ -200,12 +200,14 @@ void SessionTracker::heartbeat(int64_t session_id, double wall_now_s) {
 CommandVerdict admit(const Cmd& c, const SessionTracker& sessions, bool busy, double wall_now_s) {
   CommandVerdict verdict = check_content(c);
   if (!verdict.accepted || c.kind == Cmd::KIND_PING) return verdict;
+  verdict = sessions.check(c, wall_now_s);
+  if (!verdict.accepted) return verdict;
   if (busy && c.kind != Cmd::KIND_STOP) {
     return CommandVerdict::reject(Ack::REASON_BUSY,
                                   kind_name(c.kind) +
-                                      " refused: a motion is executing; accepted now: stop, ping");
+                                      " refused: a job is executing; accepted now: stop, ping");
   }
-  return sessions.check(c, wall_now_s);
+  return verdict;
 }
 
 }  // namespace rcc::executive

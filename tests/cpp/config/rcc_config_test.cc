@@ -106,13 +106,19 @@ TEST_F(RccConfigTest, OverridesApplyInOrderOnTopOfFiles) {
   const RccConfig config = load_config(
       {path}, {"control.crab.kp_cmps_per_n=0.8", "formation.leader=srr2k",
                "timing.ft_samples_per_action=10", "safety.sustain_samples=5",
-               "safety.sustain_samples=6", "control.lateral_force_lever_arm_m=-0.05"});
+               "safety.sustain_samples=6", "control.lateral_force_lever_arm_m=0.12",
+               "world.wrist.sensor_to_grasp_m=0.12"});
   EXPECT_EQ(config.control.crab.kp_cmps_per_unit, 0.8);
   EXPECT_EQ(config.formation.leader, "srr2k");
   EXPECT_EQ(config.timing.ft_samples_per_action, 10);
   EXPECT_EQ(config.safety.sustain_samples, 6);  // the last one wins
-  EXPECT_EQ(config.control.lateral_force_lever_arm_m, -0.05);
+  EXPECT_EQ(config.control.lateral_force_lever_arm_m, 0.12);
   EXPECT_EQ(config.control.drive.kp_cmps_per_unit, 0.4);  // untouched keys keep their defaults
+}
+
+TEST_F(RccConfigTest, LeverArmMustBeTheWristSensorToGraspDistance) {
+  RCC_EXPECT_THROW_MATCHING(load_config({}, {"control.lateral_force_lever_arm_m=0.05"}), ConfigError,
+                            R"(control\.lateral_force_lever_arm_m = 0\.05 does not match world\.wrist\.sensor_to_grasp_m = 0\.1)");
 }
 
 TEST_F(RccConfigTest, LaterFilesOverrideEarlierOnes) {

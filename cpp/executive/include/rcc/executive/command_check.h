@@ -8,7 +8,7 @@
 //   - a field the kind uses is outside the accepted range below;
 //   - a rover or leader name is not one of "srr", "srr2k" ("" = both, where allowed);
 //   - its seq is not above the last accepted seq of its session (equal: duplicate, below: stale);
-//   - a motion is executing and the command is neither STOP nor PING (busy).
+//   - a job is executing and the command is neither STOP nor PING (busy).
 // PING is answered for any session and never claims the executive or consumes a sequence number.
 //
 // Pure logic over the generated message type; time is passed in (wall-clock seconds).
@@ -78,7 +78,7 @@ class SessionTracker {
   double owner_last_seen_s_ = -1.0;
 };
 
-/// The whole admission decision: content, then busy, then session and seq.
+/// The whole admission decision: content, then session and seq, then busy.
 CommandVerdict admit(const rcc::command_t& command, const SessionTracker& sessions, bool busy,
                      double wall_now_s);
 
