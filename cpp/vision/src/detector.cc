@@ -87,6 +87,8 @@ std::vector<Candidate> find_candidates(const cv::Mat& image, const DetectConfig&
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE,
                                                    cv::Size(2 * c.halo_px + 1, 2 * c.halo_px + 1));
   std::vector<std::uint8_t> ring;
+  std::vector<float> levels;
+  const cv::Mat erode_kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
   for (std::size_t k = 0; k < contours.size(); ++k) {
     const cv::Rect box = cv::boundingRect(contours[k]);
     if (box.area() < c.min_area_px || box.area() > 4 * c.max_area_px) continue;
@@ -105,17 +107,22 @@ std::vector<Candidate> find_candidates(const cv::Mat& image, const DetectConfig&
     cv::Mat mask(ext.size(), CV_8U, cv::Scalar(0));
     cv::drawContours(mask, contours, static_cast<int>(k), cv::Scalar(255), cv::FILLED, cv::LINE_8,
                      cv::noArray(), INT_MAX, cv::Point(-ext.x, -ext.y));
+    cv::Mat inner;  // the contour's interior, 2 px in from the threshold outline
+    cv::erode(mask, inner, erode_kernel);
     if (c.halo_px > 0) cv::dilate(mask, mask, kernel);
     double m00 = 0, m10 = 0, m01 = 0, m20 = 0, m11 = 0, m02 = 0, peak = 0;
     int area = 0;
+    levels.clear();
     for (int y = 0; y < ext.height; ++y) {
       const std::uint8_t* pm = mask.ptr<std::uint8_t>(y);
+      const std::uint8_t* pn = inner.ptr<std::uint8_t>(y);
       const std::uint8_t* pi = image.ptr<std::uint8_t>(ext.y + y) + ext.x;
       for (int x = 0; x < ext.width; ++x) {
         if (pm[x] == 0) continue;
         const double level = pi[x];
         if (level > st->threshold) ++area;
         peak = std::max(peak, level - local_bg);
+        if (pn[x] != 0) levels.push_back(static_cast<float>(level - local_bg));
         const double w = level - local_bg - floor;
         if (w <= 0.0) continue;
         m00 += w;
@@ -147,6 +154,22 @@ std::vector<Candidate> find_candidates(const cv::Mat& image, const DetectConfig&
                           box.y + box.height >= image.rows - m;
     const double fill = area / (M_PI * cand.major_px * cand.minor_px);
     cand.shape_ok = cand.minor_px / cand.major_px >= c.min_axis_ratio && fill >= c.min_fill;
+    // Plateau: the interior, 2 px in from the outline. A fiducial is evenly bright there; a
+    // glint overlapping it makes a brighter patch that pulls the centroid. (Discs too small to
+    // have an interior of 8 px, beyond ~2.5 m, are not checked.)
+    if (levels.size() >= 8) {
+      const auto at = [&](double q) {
+        auto it = levels.begin() + static_cast<std::ptrdiff_t>(q * (levels.size() - 1));
+        std::nth_element(levels.begin(), it, levels.end());
+        return static_cast<double>(*it);
+      };
+      const double p95 = at(0.95);
+      const double p25 = at(0.25);
+      cand.plateau_spread = p95 - p25;
+      if (p95 - p25 > std::max(c.max_plateau_spread * p95, c.plateau_spread_sigmas * st->noise_sigma)) {
+        cand.shape_ok = false;
+      }
+    }
     out.push_back(cand);
   }
   if (static_cast<int>(out.size()) > c.max_candidates) {

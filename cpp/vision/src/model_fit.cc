@@ -115,6 +115,22 @@ std::vector<GroupFit> ModelFitter::fit_groups(const Detection& d, std::string* w
         if (b == a || b == c || !radius_good[b] || !distinct(a, b) || !distinct(b, c)) continue;
         if (std::abs((m[b].point_m - m[a].point_m).norm() - g01) > tol) continue;
         if (std::abs((m[c].point_m - m[b].point_m).norm() - g12) > tol) continue;
+        // The three discs of one end image at the same 3-D size; a blob merged with a glint
+        // does not (its centroid, and so the heading, would be off by more than the fit shows).
+        double r_min = 1e30, r_max = 0.0;
+        for (int q : {a, b, c}) {
+          const double r3 = 0.5 * (d.left[m[q].left].major_px + d.right[m[q].right].major_px) * m[q].depth_m;
+          r_min = std::min(r_min, r3);
+          r_max = std::max(r_max, r3);
+        }
+        if (r_max / r_min - 1.0 > config_.size_consistency) {
+          if (best_fail > 1.0 + 1e-9) {
+            fail_text = "a fiducial group's blobs differ in size by " + pct(r_max / r_min - 1.0) +
+                        " (limit " + pct(config_.size_consistency) + "): a glint merged with a disc?";
+            best_fail = 1.0 + 1e-9;
+          }
+          continue;
+        }
         const bool left_end = (m[c].point_m - m[a].point_m).y() < 0.0;
         const double sign = left_end ? 1.0 : -1.0;
         const std::vector<Eigen::Vector3d> pts{m[a].point_m, m[b].point_m, m[c].point_m};

@@ -11,7 +11,10 @@
 //   3. per contour: local background = median of the ring just outside its box; centroid from
 //      intensity-weighted moments with w = max(I - b_local - weight_floor_sigmas · sigma, 0) over
 //      the contour dilated by a halo (the blurred rim below the threshold), second moments for the
-//      axes; blobs touching the border margin are kept but flagged (their centroid is cut).
+//      axes; blobs touching the border margin are kept but flagged (their centroid is cut);
+//      a blob whose plateau (pixels above half its peak) is unevenly bright — p95 - p25 beyond
+//      max_plateau_spread · p95 and plateau_spread_sigmas · sigma — is not a clean disc (a glint
+//      overlaps it) and is not matched.
 // Matching (the pair is parallel by construction, so rectification = undistortion):
 //   centroids are undistorted with OpenCV (cv::undistortPoints, iterated to 1e-12); a left and a
 //   right candidate match if their normalised rows agree within epipolar_tolerance_px / fy, the
@@ -55,7 +58,8 @@ struct Candidate {
   double peak = 0.0;         // brightest pixel above local background
   double background = 0.0;   // local background
   bool touches_border = false;
-  bool shape_ok = true;      // axis ratio and fill plausible for a disc
+  double plateau_spread = 0.0;  // p95 - p25 of the pixels above half the peak
+  bool shape_ok = true;      // axis ratio, fill and an even plateau plausible for a disc
 };
 
 struct StereoMatch {

@@ -14,7 +14,8 @@
 //   |scale - 1| <= scale_tolerance · k(Z)      (a wrong baseline or focal length shows here)
 //   residual <= residual_max_m · k(Z)
 //   |direction.z| <= sin(max_tilt_rad)          (the structure's beams are level)
-//   disc radius from blob size within radius_tolerance of the model (clutter of another size)
+//   disc radius from blob size within radius_tolerance of the model (clutter of another size),
+//   and the three radii within size_consistency of each other (a disc merged with a glint)
 // with k(Z) = clamp((Z / 1 m)^2, 1, max_tolerance_scale). Two accepted groups that share a
 // candidate are the same group if their grasp points agree within ambiguity_m (the better fit
 // is kept), otherwise both are dropped as ambiguous. A left and a right end of one beam that fit

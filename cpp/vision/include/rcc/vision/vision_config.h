@@ -56,6 +56,9 @@ struct DetectConfig {
   int max_area_px = 20000;               // larger blobs are not fiducials
   double min_axis_ratio = 0.3;           // minor/major axis: fiducials up to ~70° oblique
   double min_fill = 0.6;                 // blob area / area of its moment ellipse
+  double max_plateau_spread = 0.15;      // a disc is evenly bright: (p95 - p25) of its plateau
+  double plateau_spread_sigmas = 4.0;    //   over p95, or over the noise sigma (whichever is
+                                         //   larger) beyond this: a glint overlaps it
   int border_margin_px = 2;              // blobs touching this margin are cut by the border
   double saturation_level = 250.0;       // a pixel this bright counts as saturated
   double max_saturated_fraction = 0.05;  // more saturated pixels: a bad (washed-out) image
@@ -77,6 +80,8 @@ struct DetectConfig {
     v.integer("max_area_px", max_area_px, {1, 10000000});
     v.real("min_axis_ratio", min_axis_ratio, {0.0, 1.0});
     v.real("min_fill", min_fill, {0.0, 1.0});
+    v.real("max_plateau_spread", max_plateau_spread, {0.0, 1.0});
+    v.real("plateau_spread_sigmas", plateau_spread_sigmas, {0.0, 100.0});
     v.integer("border_margin_px", border_margin_px, {0, 100});
     v.real("saturation_level", saturation_level, {1.0, 255.0}, "grey level");
     v.real("max_saturated_fraction", max_saturated_fraction, {0.0, 1.0});
@@ -97,6 +102,8 @@ struct ModelConfig {
   double residual_max_m = 0.0008;        // RMS of the line fit, at 1 m
   double scale_tolerance = 0.0025;       // |fitted span / model span - 1|, at 1 m
   double radius_tolerance = 0.5;         // disc radius from blob size vs model, fraction
+  double size_consistency = 0.05;        // the group's three radii (major axis · Z / f) agree:
+                                         // max / min - 1 (a disc merged with a glint is bigger)
   double max_tilt_rad = 0.35;            // 20°: the fiducial line must be near level
   double max_tolerance_scale = 16.0;     // cap of the (Z / 1 m)^2 growth (4 m)
   double ambiguity_m = 0.003;            // two conflicting fits farther apart: ambiguous
@@ -109,6 +116,7 @@ struct ModelConfig {
     v.real("residual_max_m", residual_max_m, {1.0e-5, 0.1}, "m");
     v.real("scale_tolerance", scale_tolerance, {1.0e-5, 0.5});
     v.real("radius_tolerance", radius_tolerance, {0.01, 10.0});
+    v.real("size_consistency", size_consistency, {0.001, 10.0});
     v.real("max_tilt_rad", max_tilt_rad, {0.0, 1.5708}, "rad");
     v.real("max_tolerance_scale", max_tolerance_scale, {1.0, 1.0e4});
     v.real("ambiguity_m", ambiguity_m, {1.0e-5, 1.0}, "m");
