@@ -404,10 +404,13 @@ struct World::Impl {
       dGeomSetBody(b.box, b.body);
       const double yc = g.length_m / 2.0 - g.cone_inset_m;
       for (int k = 0; k < 2; ++k) {
-        b.cones[static_cast<std::size_t>(k)] = dCreateSphere(space, g.cone_radius_m);
+        // A cone as its flat-topped frustum's footprint (a square pad of the cone's diameter):
+        // a beam resting on its cone tips then sits still instead of rolling off a 6 cm top.
+        b.cones[static_cast<std::size_t>(k)] =
+            dCreateBox(space, 2.0 * g.cone_radius_m, 2.0 * g.cone_radius_m, g.cone_height_m);
         dGeomSetBody(b.cones[static_cast<std::size_t>(k)], b.body);
         dGeomSetOffsetPosition(b.cones[static_cast<std::size_t>(k)], 0.0, k == 0 ? yc : -yc,
-                               -g.height_m / 2.0 - g.cone_height_m + g.cone_radius_m);
+                               -g.height_m / 2.0 - g.cone_height_m / 2.0);
         b.infos[static_cast<std::size_t>(1 + k)] = {GeomKind::kBeamCone, -1, k, b.id};
         dGeomSetData(b.cones[static_cast<std::size_t>(k)], &b.infos[static_cast<std::size_t>(1 + k)]);
       }
@@ -566,12 +569,14 @@ struct World::Impl {
       double speed = std::hypot(vx, vy);
       double steer = wh.steer_target_rad;
       if (speed > 1e-7) {
+        // of the two steer angles that give this velocity (the other one rolls backward), take
+        // the one nearer the current target: a crab left after a crab right reverses the wheels
+        // instead of turning them through 180°
         steer = std::atan2(vy, vx);
-        if (steer > M_PI / 2.0 + 1e-9) {
-          steer -= M_PI;
-          speed = -speed;
-        } else if (steer < -M_PI / 2.0 - 1e-9) {
-          steer += M_PI;
+        const double flipped = wrap_angle(steer + M_PI);
+        if (std::abs(wrap_angle(flipped - wh.steer_target_rad)) <
+            std::abs(wrap_angle(steer - wh.steer_target_rad)) - 1e-9) {
+          steer = flipped;
           speed = -speed;
         }
       } else {
@@ -758,11 +763,7 @@ struct World::Impl {
     dSpaceCollide2(reinterpret_cast<dGeomID>(dynamic_space), reinterpret_cast<dGeomID>(static_space),
                    this, &near_callback);
     dRandSetSeed(ode_seed);
-    if (cfg.solver.stepper == "direct") {
-      dWorldStep(world, dt);
-    } else {
-      dWorldQuickStep(world, dt);
-    }
+    dWorldQuickStep(world, dt);
     ode_seed = dRandGetSeed();
     dJointGroupEmpty(contacts);
     time += dt;

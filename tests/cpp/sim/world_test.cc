@@ -1,5 +1,10 @@
 // Physical checks of the ODE world (cpp/sim): each test states the physics it expects.
+//
+// Conventions (rcc/core/wrench.h): the wrench the beam exerts on the gripper, sensor frame x
+// forward, y left, z up. SRR is on the left of the beam (+y), SRR2K on the right (−y).
 #include <cmath>
+#include <limits>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -11,14 +16,95 @@ namespace {
 using core::RoverId;
 
 constexpr double kDt = 0.0025;
+constexpr double kSpeed = 0.01;  // m/s, the calibrated base speed (1 cm/s)
+
+/// A flat, error-free world: the checks of signs and kinematics then see only the commanded
+/// motion, not the seeded terrain and kinematic errors.
+WorldConfig ideal_config() {
+  WorldConfig c;
+  c.terrain.roughness_rms_m = 0.0;
+  c.kinematic_error.wheel_radius_sigma = 0.0;
+  c.kinematic_error.steering_offset_sigma_rad = 0.0;
+  c.srr.wheel_radius_bias = 0.0;
+  c.srr2k.wheel_radius_bias = 0.0;
+  return c;
+}
 
 class WorldTest : public ::testing::Test {
  protected:
-  void SetUp() override { dut = std::make_unique<World>(config, kDt); }
+  void make(const WorldConfig& c) {
+    config = c;
+    dut = std::make_unique<World>(config, kDt);
+  }
+  void SetUp() override { make(ideal_config()); }
+
   void run(double seconds) {
     const int n = static_cast<int>(std::lround(seconds / kDt));
     for (int i = 0; i < n; ++i) dut->step(kDt);
   }
+  /// True wrench of `rover` averaged over `seconds` of running (one sample per step).
+  core::Wrench averaged(RoverId rover, double seconds) {
+    core::Wrench sum;
+    const int n = static_cast<int>(std::lround(seconds / kDt));
+    for (int i = 0; i < n; ++i) {
+      dut->step(kDt);
+      const core::Wrench w = dut->true_wrench(rover);
+      sum.force_n += w.force_n / n;
+      sum.torque_nm += w.torque_nm / n;
+    }
+    return sum;
+  }
+  void drive(RoverId rover, double vx, double vy = 0.0, double w = 0.0) {
+    dut->command_body_velocity(rover, {vx, vy, w});
+  }
+  void stop_all() {
+    drive(RoverId::kSrr, 0.0);
+    drive(RoverId::kSrr2k, 0.0);
+  }
+  /// Turns all wheels of both rovers to `angle` (rad) without rolling and waits for them.
+  void steer_all(double angle) {
+    core::WheelCommand cmd;
+    cmd.steer_rad = {angle, angle, angle, angle};
+    dut->command_wheels(RoverId::kSrr, cmd);
+    dut->command_wheels(RoverId::kSrr2k, cmd);
+    run(3.0);
+  }
+  double chassis_x(RoverId r) const { return dut->chassis_pose(r).position_m.x(); }
+  double chassis_y(RoverId r) const { return dut->chassis_pose(r).position_m.y(); }
+  core::BeamState carried_beam() const {
+    for (const core::BeamState& b : dut->beams()) {
+      if (b.where == "carried") return b;
+    }
+    ADD_FAILURE() << "no carried beam";
+    return {};
+  }
+
+  /// The team starts with the beam above the front wall's next slot, offset by `offset_y`; the arms
+  /// lower it until its cone tips are 5 mm above the course below, and release it.
+  core::BeamState place_beam(double offset_y) {
+    WorldConfig c = ideal_config();
+    {
+      World probe(c, kDt);
+      const core::Pose3 slot = probe.structure_slot_pose(c.structure.courses_built);
+      c.start_x_m = slot.position_m.x();
+      c.start_y_m = slot.position_m.y() + offset_y;
+    }
+    make(c);
+    World& w = *dut;
+    const core::Pose3 slot = w.structure_slot_pose(c.structure.courses_built);
+    core::BeamState beam;
+    for (const core::BeamState& b : w.beams()) {
+      if (b.where == "carried") beam = b;
+    }
+    const double lower = slot.position_m.z() + c.beam.cone_height_m + 0.005 - beam.pose.position_m.z();
+    for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_arm(r, {lower, 0.0});
+    for (int i = 0; i < static_cast<int>(9.0 / kDt); ++i) w.step(kDt);
+    w.release(RoverId::kSrr);
+    w.release(RoverId::kSrr2k);
+    for (int i = 0; i < static_cast<int>(3.0 / kDt); ++i) w.step(kDt);
+    return w.beams()[static_cast<std::size_t>(beam.id)];
+  }
+
   WorldConfig config;
   std::unique_ptr<World> dut;
 };
@@ -26,14 +112,282 @@ class WorldTest : public ::testing::Test {
 // At rest after settling, both wrists carry the beam: the vertical forces on the grippers add up
 // to the beam's weight (the beam pulls the grippers down: F_z < 0 in the sensor frame).
 TEST_F(WorldTest, WristsCarryTheBeamWeightAtRest) {
-  run(1.0);
-  const double fz = dut->true_wrench(RoverId::kSrr).force_n.z() +
-                    dut->true_wrench(RoverId::kSrr2k).force_n.z();
+  const double fz = averaged(RoverId::kSrr, 0.5).force_n.z() + averaged(RoverId::kSrr2k, 0.5).force_n.z();
   EXPECT_NEAR(fz, -config.beam.mass_kg * config.solver.gravity_mps2, 2.0);
 }
 
 TEST_F(WorldTest, RejectsAStepOtherThanTheBuiltOne) {
   EXPECT_THROW(dut->step(0.005), std::invalid_argument);
+}
+
+TEST_F(WorldTest, RejectsAnInvalidConfigNamingTheKey) {
+  WorldConfig bad = ideal_config();
+  bad.wrist.yaw_stiffness_nm_per_rad = -1.0;
+  try {
+    World w(bad, kDt);
+    FAIL() << "expected ConfigError";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("world.wrist.yaw_stiffness_nm_per_rad"), std::string::npos)
+        << e.what();
+  }
+}
+
+// Both rovers follow the same profile (start together, same speed): the beam stays square to
+// the team, so the wrench stays near its value at rest (T_Z within 0.5 N·m, F_Y within 5 N).
+TEST_F(WorldTest, FormationHeldWhenBothFollowTheSameProfile) {
+  const core::Wrench rest_l = averaged(RoverId::kSrr, 0.5);
+  const core::Wrench rest_r = averaged(RoverId::kSrr2k, 0.5);
+  drive(RoverId::kSrr, kSpeed);
+  drive(RoverId::kSrr2k, kSpeed);
+  run(20.0);
+  const core::Wrench l = averaged(RoverId::kSrr, 1.0);
+  const core::Wrench r = averaged(RoverId::kSrr2k, 1.0);
+  EXPECT_NEAR(l.torque_nm.z(), rest_l.torque_nm.z(), 0.5);
+  EXPECT_NEAR(r.torque_nm.z(), rest_r.torque_nm.z(), 0.5);
+  EXPECT_NEAR(l.force_n.y(), rest_l.force_n.y(), 5.0);
+  EXPECT_NEAR(r.force_n.y(), rest_r.force_n.y(), 5.0);
+  EXPECT_NEAR(chassis_x(RoverId::kSrr) - chassis_x(RoverId::kSrr2k), 
+              dut->truth().rovers[0].chassis.position_m.x() - dut->truth().rovers[1].chassis.position_m.x(), 1e-12);
+}
+
+/// One rover drives alone by `distance` (m, + forward); returns T_Z of the right rover (SRR2K)
+/// and of the left rover (SRR) relative to rest, after `distance` and after twice `distance`.
+struct TorqueGrowth {
+  double right_first, right_second, left_first, left_second;
+};
+
+class TorqueSignTest : public WorldTest,
+                       public ::testing::WithParamInterface<std::tuple<RoverId, double>> {};
+
+// The beam yaws when one end runs ahead: the rover on the right (−y) ahead turns the beam
+// counter-clockwise seen from above, and the wrists resist, so the beam exerts a positive
+// (counter-clockwise) T_Z on both grippers; the right rover behind, or the left rover ahead,
+// gives a negative T_Z. The torque grows with the offset (the wrists are springs).
+TEST_P(TorqueSignTest, SignAndGrowthOfTzWhenOneRoverRunsAheadOrBehind) {
+  const auto [mover, direction] = GetParam();
+  const double rest_l = averaged(RoverId::kSrr, 0.5).torque_nm.z();
+  const double rest_r = averaged(RoverId::kSrr2k, 0.5).torque_nm.z();
+  drive(mover, direction * kSpeed);
+  run(1.0);  // 1 cm
+  stop_all();
+  const double first_l = averaged(RoverId::kSrr, 0.5).torque_nm.z() - rest_l;
+  const double first_r = averaged(RoverId::kSrr2k, 0.5).torque_nm.z() - rest_r;
+  drive(mover, direction * kSpeed);
+  run(1.0);  // 2 cm
+  stop_all();
+  const double second_l = averaged(RoverId::kSrr, 0.5).torque_nm.z() - rest_l;
+  const double second_r = averaged(RoverId::kSrr2k, 0.5).torque_nm.z() - rest_r;
+  // right rover ahead (or left behind): +; right behind (or left ahead): −
+  const double expected_sign = (mover == RoverId::kSrr2k ? 1.0 : -1.0) * direction;
+  for (double tz : {first_l, first_r, second_l, second_r}) {
+    EXPECT_GT(expected_sign * tz, 0.3) << "T_Z " << tz;
+  }
+  EXPECT_GT(expected_sign * second_r, 1.5 * expected_sign * first_r) << "T_Z grows with offset";
+  EXPECT_GT(expected_sign * second_l, 1.5 * expected_sign * first_l) << "T_Z grows with offset";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    FollowerOnEitherSide, TorqueSignTest,
+    ::testing::Values(std::make_tuple(RoverId::kSrr2k, 1.0),    // right rover ahead
+                      std::make_tuple(RoverId::kSrr2k, -1.0),   // right rover behind
+                      std::make_tuple(RoverId::kSrr, 1.0),      // left rover ahead
+                      std::make_tuple(RoverId::kSrr, -1.0)));   // left rover behind
+
+// Crab with the wheels at 90°: when the right rover crabs right alone, the spacing opens and the
+// beam, stretched, pulls each gripper toward the other rover: F_Y > 0 on the right rover (pulled
+// left), F_Y < 0 on the left rover. Closing the spacing pushes them apart: the signs flip.
+TEST_F(WorldTest, SignOfFyWhenSpacingOpensOrClosesDuringACrab) {
+  steer_all(-M_PI / 2.0);
+  const double rest_l = averaged(RoverId::kSrr, 0.5).force_n.y();
+  const double rest_r = averaged(RoverId::kSrr2k, 0.5).force_n.y();
+  drive(RoverId::kSrr2k, 0.0, -kSpeed);  // right rover crabs right: spacing opens by 1 cm
+  run(1.0);
+  stop_all();
+  const double open_l = averaged(RoverId::kSrr, 0.5).force_n.y() - rest_l;
+  const double open_r = averaged(RoverId::kSrr2k, 0.5).force_n.y() - rest_r;
+  EXPECT_GT(open_r, 3.0);
+  EXPECT_LT(open_l, -3.0);
+  drive(RoverId::kSrr2k, 0.0, kSpeed);  // back, and 1 cm further: spacing closes
+  run(2.0);
+  stop_all();
+  const double closed_l = averaged(RoverId::kSrr, 0.5).force_n.y() - rest_l;
+  const double closed_r = averaged(RoverId::kSrr2k, 0.5).force_n.y() - rest_r;
+  EXPECT_LT(closed_r, -3.0);
+  EXPECT_GT(closed_l, 3.0);
+}
+
+// Crab: both rovers with the wheels at +90° move the team sideways (+y) at the commanded speed
+// and not forward.
+TEST_F(WorldTest, CrabMovesTheTeamSideways) {
+  const double y0 = chassis_y(RoverId::kSrr), x0 = chassis_x(RoverId::kSrr);
+  const double y1 = chassis_y(RoverId::kSrr2k);
+  drive(RoverId::kSrr, 0.0, kSpeed);
+  drive(RoverId::kSrr2k, 0.0, kSpeed);
+  run(3.0 + 20.0);  // steering to 90° (rate limited), then 20 s of crab
+  const double moved = chassis_y(RoverId::kSrr) - y0;
+  EXPECT_NEAR(moved, 0.20, 0.03);
+  EXPECT_NEAR(chassis_y(RoverId::kSrr2k) - y1, moved, 0.01);
+  EXPECT_NEAR(chassis_x(RoverId::kSrr) - x0, 0.0, 0.01);
+}
+
+// Ackermann turn of the team about the beam centre: each rover drives the rigid-body velocity
+// w × (p − c), front and rear wheels counter-steered about c; the team yaws by the commanded
+// angle and the beam centre (the pivot) stays put.
+TEST_F(WorldTest, AckermannTurnYawsAboutTheExpectedPoint) {
+  const Eigen::Vector3d c = carried_beam().pose.position_m;
+  const double w = 0.01;  // rad/s
+  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) {
+    const Eigen::Vector3d p = dut->chassis_pose(r).position_m - c;  // team yaw is 0 at start
+    drive(r, -w * p.y(), w * p.x(), w);
+  }
+  const double yaw0 = dut->chassis_pose(RoverId::kSrr).yaw_rad();
+  run(3.0);  // steering settles, the wheels wait for it
+  run(8.7);  // about 5 degrees
+  stop_all();
+  run(0.5);
+  const double turned_l = dut->chassis_pose(RoverId::kSrr).yaw_rad() - yaw0;
+  const double turned_r = dut->chassis_pose(RoverId::kSrr2k).yaw_rad();
+  EXPECT_NEAR(turned_l, 0.087, 0.02);
+  EXPECT_NEAR(turned_r, turned_l, 0.01);
+  const Eigen::Vector3d moved = carried_beam().pose.position_m - c;
+  EXPECT_LT(std::hypot(moved.x(), moved.y()), 0.02) << "the pivot moved " << moved.transpose();
+}
+
+// On sand a driven wheel needs traction against rolling resistance, and traction means slip:
+// a drive the odometry measures as 300 cm covers less ground. With the seeded terrain and the
+// seeded wheel-radius errors, the shortfall is a few per cent and differs from seed to seed.
+TEST_F(WorldTest, SlipMakesACommanded300cmDriveFallShortBySeededAmount) {
+  double shortfall[2];
+  for (int k = 0; k < 2; ++k) {
+    WorldConfig c;  // the calibrated defaults
+    c.seed = 11 + k;
+    make(c);
+    const double x0 = chassis_x(RoverId::kSrr);
+    drive(RoverId::kSrr, kSpeed);
+    drive(RoverId::kSrr2k, kSpeed);
+    while (dut->odometry(RoverId::kSrr).x_m < 3.0) run(0.5);
+    stop_all();
+    run(0.5);
+    shortfall[k] = 3.0 - (chassis_x(RoverId::kSrr) - x0);
+    EXPECT_GT(shortfall[k], 0.01) << "seed " << c.seed;
+    EXPECT_LT(shortfall[k], 0.20) << "seed " << c.seed;
+  }
+  EXPECT_GT(std::abs(shortfall[0] - shortfall[1]), 1e-4) << "seeded: differs between seeds";
+}
+
+// Ten minutes of driving on the seeded terrain: no NaN, kinetic energy of a slow team (well
+// under 1 J), joint forces bounded (no solver blow-up), wrist readings within the sensor range.
+TEST_F(WorldTest, NothingExplodesOverATenMinuteDrive) {
+  make(WorldConfig{});
+  drive(RoverId::kSrr, kSpeed);
+  drive(RoverId::kSrr2k, kSpeed);
+  double max_energy = 0.0, max_force = 0.0;
+  for (int s = 0; s < 600; ++s) {
+    run(1.0);
+    const core::PlantTruth t = dut->truth();
+    max_energy = std::max(max_energy, t.kinetic_energy_j);
+    max_force = std::max(max_force, t.max_joint_force_n);
+    for (const core::RoverTruth& r : t.rovers) {
+      ASSERT_TRUE(r.chassis.position_m.allFinite());
+      ASSERT_TRUE(r.wrist_wrench.all_finite());
+      ASSERT_LT(r.wrist_wrench.force_n.norm(), 150.0) << "at " << t.time_s << " s";
+    }
+  }
+  EXPECT_LT(max_energy, 1.0);
+  EXPECT_LT(max_force, 300.0);
+}
+
+// Storage: the team stands with its grippers above a stored beam's grasp points. Lowering the
+// arms brings them within reach, grip attaches the beam and lifting carries it off the supports,
+// the grippers holding its weight (F_z sums to −m·g); release lets it drop back onto the
+// supports and the wrists read nothing.
+TEST_F(WorldTest, GraspAndRelease) {
+  WorldConfig c = ideal_config();
+  c.start_grasped = false;
+  c.start_x_m = c.storage.x_m + 0.5 * c.storage.spacing_m;  // the second of two stored beams
+  c.start_y_m = c.storage.y_m;
+  make(c);
+  int id = -1;
+  double stored_z = 0.0;
+  for (const core::BeamState& b : dut->beams()) {
+    if (b.where == "storage" && std::abs(b.pose.position_m.x() - c.start_x_m) < 0.01) {
+      id = b.id;
+      stored_z = b.pose.position_m.z();
+    }
+  }
+  ASSERT_GE(id, 0);
+  EXPECT_FALSE(dut->grip(RoverId::kSrr)) << "nothing within reach at carry height";
+  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) {
+    const double down = stored_z - dut->truth().rovers[static_cast<int>(r)].gripper.position_m.z();
+    dut->command_arm(r, {down, 0.0});
+  }
+  run(4.0);
+  ASSERT_TRUE(dut->grip(RoverId::kSrr));
+  ASSERT_TRUE(dut->grip(RoverId::kSrr2k));
+  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) dut->command_arm(r, {0.0, 0.0});
+  run(4.0);
+  const core::BeamState lifted = dut->beams()[static_cast<std::size_t>(id)];
+  EXPECT_EQ(lifted.where, "carried");
+  EXPECT_GT(lifted.pose.position_m.z(), stored_z + 0.05);
+  const double fz = averaged(RoverId::kSrr, 0.5).force_n.z() + averaged(RoverId::kSrr2k, 0.5).force_n.z();
+  EXPECT_NEAR(fz, -c.beam.mass_kg * c.solver.gravity_mps2, 3.0);
+
+  dut->release(RoverId::kSrr);
+  dut->release(RoverId::kSrr2k);
+  run(2.0);
+  const core::BeamState dropped = dut->beams()[static_cast<std::size_t>(id)];
+  EXPECT_EQ(dropped.where, "free");
+  EXPECT_NEAR(dropped.pose.position_m.z(), stored_z, 0.005) << "back on the supports";
+  EXPECT_DOUBLE_EQ(dut->true_wrench(RoverId::kSrr).force_n.norm(), 0.0);
+  EXPECT_FALSE(dut->truth().rovers[1].gripping);
+}
+
+// Within the capture tolerance (1 cm) the cones drop into the holes of the course below and the
+// beam rests flush on it: seated, one course up.
+TEST_F(WorldTest, PlacedBeamSeatsWhenAlignedWithinTolerance) {
+  const core::BeamState b = place_beam(0.004);
+  EXPECT_TRUE(b.seated);
+  EXPECT_EQ(b.course, config.structure.courses_built);
+  EXPECT_NEAR(b.pose.position_m.z(), dut->structure_slot_pose(config.structure.courses_built).position_m.z(), 0.003);
+}
+
+// 3 cm off, the cones land on the top face of the beam below: the beam rests on its cone tips,
+// a cone height too high, and is not seated.
+TEST_F(WorldTest, PlacedBeamDoesNotSeatWhen3cmOff) {
+  const core::BeamState b = place_beam(0.03);
+  EXPECT_FALSE(b.seated);
+  EXPECT_NEAR(b.pose.position_m.z() - dut->structure_slot_pose(config.structure.courses_built).position_m.z(),
+              config.beam.cone_height_m, 0.006);
+}
+
+// Same seed and config: bit-identical truth over a 60 s drive (QuickStep with fixed iterations,
+// one thread, ODE's random generator seeded per world and saved/restored around each step), even
+// with another world stepping in between.
+TEST_F(WorldTest, SameSeedGivesBitIdenticalTruth) {
+  auto run_hash = [](World& w, World* other) {
+    w.command_body_velocity(RoverId::kSrr, {kSpeed, 0.0, 0.0});
+    w.command_body_velocity(RoverId::kSrr2k, {kSpeed, 0.0, 0.0});
+    std::uint64_t h = 14695981039346656037ull;
+    for (int i = 0; i < static_cast<int>(60.0 / kDt); ++i) {
+      w.step(kDt);
+      if (other) other->step(kDt);
+      if (i % 40 == 0) h = hash_truth(w.truth(), h);
+    }
+    return h;
+  };
+  WorldConfig c;
+  World a(c, kDt);
+  World b(c, kDt);
+  WorldConfig other_config;
+  other_config.seed = 99;
+  World other(other_config, kDt);
+  const std::uint64_t ha = run_hash(a, nullptr);
+  const std::uint64_t hb = run_hash(b, &other);
+  EXPECT_EQ(ha, hb);
+  WorldConfig d = c;
+  d.seed = c.seed + 1;
+  World e(d, kDt);
+  EXPECT_NE(run_hash(e, nullptr), ha) << "a different seed gives a different world";
 }
 
 }  // namespace

@@ -18,9 +18,7 @@ namespace rcc::sim {
 /// random generator (QuickStep reorders constraints with it) seeded from `WorldConfig::seed` and
 /// saved/restored around every step, so several worlds in one process do not disturb each other.
 struct SolverConfig {
-  /// "quickstep" (iterative, fast) or "direct" (dWorldStep, exact, ~3× slower): for checks.
-  std::string stepper = "quickstep";
-  int quickstep_iterations = 20;
+  int quickstep_iterations = 40;
   double sor_w = 1.3;
   double gravity_mps2 = 9.81;
   /// Stiffness and damping of the "rigid" joint rows (arm, axles, grasp): ERP/CFM from k, c.
@@ -31,7 +29,6 @@ struct SolverConfig {
 
   template <class V>
   void visit(V& v) {
-    v.text("stepper", stepper, {"quickstep", "direct"});
     v.integer("quickstep_iterations", quickstep_iterations, {1, 500});
     v.real("sor_w", sor_w, {0.1, 2.0});
     v.real("gravity_mps2", gravity_mps2, {0.0, 30.0}, "m/s²");
@@ -45,7 +42,7 @@ struct SolverConfig {
 struct TerrainConfig {
   double size_m = 16.0;             // square, centred on the world origin
   double resolution_m = 0.1;        // heightfield sample spacing
-  double roughness_rms_m = 0.006;   // RMS height of the bumps
+  double roughness_rms_m = 0.002;   // RMS height of the bumps
   double correlation_length_m = 0.4;
   /// Radius of the flattened pads under the structure and the storage.
   double pad_radius_m = 1.8;
@@ -56,10 +53,10 @@ struct TerrainConfig {
   /// Force-dependent slip, as a slip ratio per unit traction coefficient: ODE's slip (m/s per N)
   /// is set per wheel to slip_per_traction · |wheel surface speed| / static wheel load, so the
   /// slip velocity is a speed-independent fraction of the rolling speed, as on sand.
-  double slip_per_traction = 0.4;          // along the rolling direction (dContactSlip2)
-  double lateral_slip_per_traction = 0.05;  // along the axle (dContactSlip1)
+  double slip_per_traction = 0.1;          // along the rolling direction (dContactSlip2)
+  double lateral_slip_per_traction = 0.01;  // along the axle (dContactSlip1)
   /// Rolling resistance coefficient (sand): resisting torque C_rr · N · r on every wheel.
-  double rolling_resistance = 0.06;
+  double rolling_resistance = 0.25;
 
   template <class V>
   void visit(V& v) {
@@ -140,7 +137,11 @@ struct RoverConfig {
   }
 };
 
-inline RoverConfig srr_defaults() { return RoverConfig{}; }
+inline RoverConfig srr_defaults() {
+  RoverConfig c;
+  c.wheel_radius_bias = -0.0008;
+  return c;
+}
 
 inline RoverConfig srr2k_defaults() {
   RoverConfig c;
@@ -157,14 +158,15 @@ inline RoverConfig srr2k_defaults() {
   c.arm_reach_m = 0.60;
   c.arm_mass_kg = 3.0;
   c.wheel_torque_limit_nm = 12.0;
+  c.wheel_radius_bias = 0.0008;
   return c;
 }
 
 /// Per-rover, per-run kinematic errors drawn from the seed: the reason an open-loop rover drifts
 /// out of formation. One wheel-radius error and one steering offset per rover (all four wheels).
 struct KinematicErrorConfig {
-  double wheel_radius_sigma = 0.004;       // fraction of the nominal radius
-  double steering_offset_sigma_rad = 0.003;
+  double wheel_radius_sigma = 0.0015;      // fraction of the nominal radius
+  double steering_offset_sigma_rad = 0.001;
 
   template <class V>
   void visit(V& v) {
@@ -177,7 +179,7 @@ struct KinematicErrorConfig {
 /// vertical (T_Z), each a physical spring–damper, plus a stiffer two-axis tilt (roll, pitch). Both
 /// pivots sit at the F/T sensor origin, sensor_to_grasp_m behind the grasp point.
 struct WristConfig {
-  double yaw_stiffness_nm_per_rad = 180.0;
+  double yaw_stiffness_nm_per_rad = 300.0;
   double yaw_damping_nms_per_rad = 20.0;
   double lateral_stiffness_n_per_m = 3000.0;
   double lateral_damping_ns_per_m = 300.0;
