@@ -96,13 +96,10 @@ struct RoverConfig {
   double arm_mass_kg = 2.0;
   double lift_min_m = -0.40, lift_max_m = 0.10;
   double extend_min_m = -0.05, extend_max_m = 0.35;
-  double arm_speed_mps = 0.05;       // position servo speed limit
-  double arm_gain_per_s = 5.0;       // position servo gain (target error to speed)
-  double arm_force_limit_n = 400.0;
+  double arm_speed_mps = 0.05;       // position servo rate limit (setpoint speed)
   double wheel_torque_limit_nm = 8.0;
   double steer_rate_limit_radps = 0.8;
   double steer_gain_per_s = 10.0;
-  double steer_torque_limit_nm = 20.0;
   /// Systematic effective-radius error of this rover's wheels on sand (fraction, + = rolls
   /// farther than the nominal radius says); the per-run spread adds to it.
   double wheel_radius_bias = 0.0;
@@ -127,12 +124,9 @@ struct RoverConfig {
     v.real("extend_min_m", extend_min_m, {-1.0, 0.0}, "m");
     v.real("extend_max_m", extend_max_m, {0.0, 2.0}, "m");
     v.real("arm_speed_mps", arm_speed_mps, {0.001, 2.0}, "m/s");
-    v.real("arm_gain_per_s", arm_gain_per_s, {0.1, 100.0}, "1/s");
-    v.real("arm_force_limit_n", arm_force_limit_n, {1.0, 1.0e4}, "N");
     v.real("wheel_torque_limit_nm", wheel_torque_limit_nm, {0.01, 1000.0}, "N·m");
     v.real("steer_rate_limit_radps", steer_rate_limit_radps, {0.01, 20.0}, "rad/s");
     v.real("steer_gain_per_s", steer_gain_per_s, {0.1, 200.0}, "1/s");
-    v.real("steer_torque_limit_nm", steer_torque_limit_nm, {0.01, 1000.0}, "N·m");
     v.real("wheel_radius_bias", wheel_radius_bias, {-0.2, 0.2});
   }
 };
@@ -181,7 +175,7 @@ struct KinematicErrorConfig {
 struct WristConfig {
   double yaw_stiffness_nm_per_rad = 300.0;
   double yaw_damping_nms_per_rad = 20.0;
-  double lateral_stiffness_n_per_m = 3000.0;
+  double lateral_stiffness_n_per_m = 5000.0;
   double lateral_damping_ns_per_m = 300.0;
   double tilt_stiffness_nm_per_rad = 20.0;
   double tilt_damping_nms_per_rad = 2.0;
