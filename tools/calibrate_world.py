@@ -24,8 +24,22 @@ before the motion (the paper zeroes its references at the start).
 
 Usage (from the repository root, after building build/dev-sim):
   PYTHONPATH=python:build/dev-sim/pythonpath .venv/bin/python tools/calibrate_world.py table1
-  ... tools/calibrate_world.py crab --runs 3
-  ... tools/calibrate_world.py table1 --set world.wrist.yaw_stiffness_nm_per_rad=120
+  ... tools/calibrate_world.py crab --runs 6
+  ... tools/calibrate_world.py table1 --set world.wrist.yaw_stiffness_nm_per_rad=180
+  ... tools/calibrate_world.py one --seed 3 --delay-s 2     (one drive's averaged T_Z profile)
+
+How the defaults were found (each step a `table1` or `crab` run with --set overrides, seeds 1-5
+or 1-6; config/world.toml records the figures):
+  1. the delayed-minus-undelayed difference of the run means is set by the wrist's yaw
+     stiffness (the follower runs 2 cm ahead at 1 cm/s): 180 N·m/rad gave +0.85, 300 gave +1.3;
+  2. the longitudinal slip must be small enough that the rovers do not yaw the torque away
+     (differential slip) within the drive: slip_per_traction 0.4 -> 0.1, rolling resistance 0.25
+     keeps the 300 cm drive ~2.5 % short;
+  3. the undelayed means (same sign as the delayed ones in the paper) and their spread across
+     seeds come from the wheel-radius bias (±0.08 %) and spread (0.15 %), and the terrain
+     roughness (2 mm RMS; 6 mm made ±2 N·m on its own);
+  4. the crab's lateral stiffness (5000 N/m) so that the spacing gained during the delay peaks
+     near 44.6 N (1 of 6 trips; the paper 2 of 6).
 """
 
 from __future__ import annotations
@@ -40,6 +54,15 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+# The base speed the world is calibrated for (config/world.toml explains the choice); the
+# config's control.drive.base_speed_cmps is used only when --speed-cmps says "config".
+CALIBRATED_BASE_SPEED_CMPS = 1.0
+PAPER = {
+    "drive": {"delay_0s": "means -0.06 .. -1.76 N·m, sigma 0.25-0.79, no failure",
+              "delay_2s": "means -2.03 .. -2.30 N·m, sigma 0.79-1.02, 1 Failure in 5"},
+    "crab": {"delay_0s": "means ±1.48 .. ±15.56 N, sigma 6.66-12.38, no failure",
+             "delay_2s": "means ±3.56 .. ±14.04 N, sigma 7.59-9.90, 2 Failures in 6"},
+}
 
 
 def _core():
@@ -202,7 +225,9 @@ def table(motion: str, runs: int, distance_m: float, overrides: list[str], speed
         fails = sum(r.failed for r in rows)
         means = [r.mean for r in rows]
         print(f"delay {delay:.0f} s: means {min(means):+.2f} .. {max(means):+.2f}, "
-              f"mean sigma {statistics.fmean(r.std for r in rows):.2f}, failures {fails}/{runs}")
+              f"sigma {min(r.std for r in rows):.2f}-{max(r.std for r in rows):.2f}, "
+              f"failures {fails}/{runs}   (paper: {PAPER[motion][f'delay_{delay:.0f}s']}; "
+              f"the paper's sensor has the opposite sign)")
     return out
 
 
@@ -211,11 +236,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("what", choices=["table1", "crab", "one"], help="table1: 300 cm drives; crab: ±80 cm")
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--seed", type=int, default=1, help="first seed")
-    parser.add_argument("--speed-cmps", type=float, default=None, help="default: control.drive.base_speed_cmps")
+    parser.add_argument("--speed-cmps", default=str(CALIBRATED_BASE_SPEED_CMPS),
+                        help=f"base speed V_B, cm/s, or 'config' for control.drive.base_speed_cmps "
+                             f"(default {CALIBRATED_BASE_SPEED_CMPS}, the calibrated one)")
     parser.add_argument("--delay-s", type=float, default=2.0, help="for 'one'")
     parser.add_argument("--set", action="append", default=[], help="config override key=value")
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args(argv)
+    args.speed_cmps = None if args.speed_cmps == "config" else float(args.speed_cmps)
     if args.what == "one":
         r = run_motion("drive", 3.0, args.speed_cmps, args.delay_s, args.seed, args.set, keep_series=True)
         for t, v in r.series[:: 10]:
