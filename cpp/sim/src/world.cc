@@ -24,8 +24,7 @@ constexpr int kMaxWheelContacts = 4;
 /// Wrist (gripper + sensor) body: not much lighter than the beam end it holds, or QuickStep's
 /// unconverged solution lets the chain arm–wrist–beam stretch.
 constexpr double kWristMassKg = 2.0;
-/// Sign of ODE's contact surface velocity relative to "body1 moves along the direction".
-constexpr double kMotionSign = 1.0;
+
 constexpr int kMaxBeamContacts = 8;
 constexpr double kSteerSettleRad = 3.0 * M_PI / 180.0;  // wheels wait for steering within this
 
@@ -745,7 +744,9 @@ struct World::Impl {
       c.surface.soft_cfm = wheel_contact.cfm * n;
       c.surface.slip1 = t.lateral_slip_per_traction * per_n;
       c.surface.slip2 = t.slip_per_traction * per_n;
-      c.surface.motion2 = kMotionSign * surface_speed * f2.dot(roll_dir);
+      // surface velocity of the wheel (body1) relative to the sand along f2 (checked by the
+      // tests: a forward command drives forward at the commanded speed less slip)
+      c.surface.motion2 = surface_speed * f2.dot(roll_dir);
       c.fdir1[0] = f1.x();
       c.fdir1[1] = f1.y();
       c.fdir1[2] = f1.z();

@@ -11,7 +11,11 @@
 //     speed is ~0 keeps its last steer angle. Drive: (v, 0, 0); crab: (0, v, 0), all wheels at
 //     +-90 deg; Ackermann turn about a point c (rover frame): w and (vx, vy) = w x (0 - c), i.e. front
 //     and rear wheels counter-steered about c.
+//     Of the two steer angles that give a wheel's velocity, the one nearer its current target is
+//     taken (the wheel rolls backward rather than turning through 180°).
 //   - or per-wheel steer angle and wheel speed directly (command_wheels); the last call wins.
+//   Steering is a rate-limited position servo; the wheels of a rover do not roll until all four
+//   are within 3° of their steer targets (so a crab command first turns the wheels to 90°).
 //   - arm joint targets (lift and extension of the arm, position controlled).
 //   - grip (rigid attachment of the beam end within reach, through the wrist compliance) and
 //     release.

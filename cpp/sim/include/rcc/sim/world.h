@@ -3,18 +3,28 @@
 // wrists and F/T sensors, the beam, the four-sided structure and the storage.
 //
 // Physics, in short (details in world.cc and config/world.toml):
-//   - wheel–sand contact: Coulomb friction (Approx1 pyramid), soft normal contact from a physical
-//     spring/damper (erp = h·k/(h·k+c), cfm = 1/(h·k+c)), force-dependent slip along and across
-//     the rolling direction (dContactSlip1/2, FDir1 = the axle), rolling resistance.
-//   - wheels: hinge2 (steer, spin); steering position servo with rate and torque limits; spin
-//     velocity servo with torque limit. Per-run wheel-radius error and steering offset per rover.
-//   - arm: vertical lift slider and forward extension slider, position servos; the wrist is a PR
-//     joint (slide along the beam = F_Y spring, twist about vertical = T_Z spring) and a universal
-//     joint (roll/pitch springs), all pivoting at the F/T sensor origin; grip = a fixed joint
-//     gripper–beam, whose joint feedback is the sensor reading (wrench of the beam on the gripper).
-//   - structure beams are static geoms; a free beam rests on them by contact. A beam's cone enters
-//     a hole (its contact with the lower beam is dropped) only when within the capture tolerance
-//     of the hole, so a misaligned beam rests on its cone tips and is not seated.
+//   - wheel–sand contact: one contact per wheel from the height map (the wheel a sphere of its
+//     actual radius on the chassis), Coulomb friction (Approx1), soft normal contact from a
+//     physical spring/damper (erp = h·k/(h·k+c), cfm = 1/(h·k+c)), force-dependent slip along
+//     and across the rolling direction (dContactSlip1/2, FDir1 = the axle, slip ∝ wheel speed so
+//     that the slip *ratio* is set by traction), rolling resistance as the traction demand.
+//   - wheels: the drive is the contact's surface velocity (dContactMotion2 = spin × actual
+//     radius), capped by friction and by the drive torque (mu2 = torque limit / (r·N)); the
+//     steering is a position servo with a rate limit; wheels wait for their steering before
+//     they roll. No wheel bodies: QuickStep stays well conditioned (light wheels on hinge2
+//     joints made the chassis and arm jitter by centimetres).
+//   - per-run kinematic errors per rover: wheel-radius error (bias + seeded spread) and
+//     steering offset; odometry integrates the encoders with the nominal radius.
+//   - arm: a PR joint chassis–extension (prismatic x = extension servo; rotoide about the
+//     vertical through the F/T sensor origin = the T_Z spring), a slider extension–wrist (lift
+//     servo); the servos hold a rate-limited setpoint with stiff joint stops. Grip = a PU joint
+//     wrist–beam at the grasp point (prismatic along the beam = the F_Y spring, universal = soft
+//     roll/pitch springs); its joint feedback on the wrist, about the wrist centre (the sensor
+//     origin), is the F/T reading: the wrench the beam exerts on the gripper.
+//   - structure beams are static geoms; a free beam rests on them by contact. A beam's cone (a
+//     square pad under each end) enters a hole (its contact with the lower beam is dropped) only
+//     when within the capture tolerance of the hole, so a misaligned beam rests on its cone tips,
+//     a cone height too high, and is not seated.
 //
 // Determinism: same WorldConfig and the same sequence of calls give bit-identical truth. The world
 // uses QuickStep with fixed iterations, no threading, and ODE's random generator seeded from
