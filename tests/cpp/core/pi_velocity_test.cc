@@ -46,7 +46,9 @@ class CrabPiStepLimitTest : public ::testing::Test {
 };
 
 TEST(PiGainsSiTest, ConvertsCentimetresPerSecondToMetresPerSecond) {
-  const PiGainsSi si = to_si(paper_crab_gains());
+  PiGainsConfig gains = paper_crab_gains();
+  gains.base_speed_cmps = 2.0;
+  const PiGainsSi si = to_si(gains);
   EXPECT_NEAR(si.kp_mps_per_unit, 0.006, kTol);
   EXPECT_NEAR(si.ki_mps_per_unit, 0.0005, kTol);
   EXPECT_NEAR(si.integral_max, 6.0, kTol);  // ΣE_MAX is in N, not converted
