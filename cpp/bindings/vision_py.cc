@@ -262,7 +262,8 @@ void init_vision(py::module_& m) {
       .def_readonly("n_left_candidates", &Observation::n_left_candidates)
       .def_readonly("n_right_candidates", &Observation::n_right_candidates)
       .def_readonly("n_matches", &Observation::n_matches)
-      .def_readonly("n_groups", &Observation::n_groups);
+      .def_readonly("n_groups", &Observation::n_groups)
+      .def_readonly("consistency", &Observation::consistency);
 
   py::class_<StereoObserver>(m, "StereoObserver", "Detect, match, triangulate and fit (observer.h)")
       .def(py::init<core::StereoCameraConfig, VisionConfig, core::BeamGeometry>(), py::arg("camera"),

@@ -6,6 +6,7 @@ pipeline accepts as valid is within tolerance of the truth, over random poses, n
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -93,7 +94,11 @@ def test_observe_repeated_counts_attempts_with_a_python_capture(config, geometry
     assert math.isnan(obs.range_x_m)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# Derandomized (the same examples every run); RCC_VISION_EXAMPLES=N RCC_VISION_RANDOM=1 hunts
+# with N fresh random examples.
+@settings(max_examples=int(os.environ.get("RCC_VISION_EXAMPLES", "150")), deadline=None,
+          derandomize=not os.environ.get("RCC_VISION_RANDOM"), database=None,
+          suppress_health_check=[HealthCheck.too_slow])
 @given(
     range_m=st.floats(0.5, 3.0),
     heading_deg=st.floats(-25.0, 25.0),
@@ -103,10 +108,12 @@ def test_observe_repeated_counts_attempts_with_a_python_capture(config, geometry
     seed=st.integers(0, 2**31),
     spots=st.lists(st.tuples(st.floats(-0.2, 0.05), st.floats(-0.05, 0.2), st.floats(-0.02, 0.02),
                              st.floats(0.003, 0.02)), max_size=3),
+    hidden=st.sampled_from([0, 0, 0, 1, 2, 4, 3]),
 )
 def test_every_valid_observation_is_within_tolerance_of_truth(
-        config, geometry, range_m, heading_deg, lateral_m, roll_deg, pitch_deg, seed, spots):
+        config, geometry, range_m, heading_deg, lateral_m, roll_deg, pitch_deg, seed, spots, hidden):
     beams = bench.structure_beams(geometry)
+    beams[0].hidden_fiducials = hidden  # discs of the observed end that fell off
     top = beams[0].world_from_beam
     chassis = bench.place_rover(geometry, top, range_m, lateral_m, math.radians(heading_deg),
                                 0.125, math.radians(roll_deg), math.radians(pitch_deg))
@@ -124,6 +131,7 @@ def test_every_valid_observation_is_within_tolerance_of_truth(
         assert obs.reason and obs.reason_code != core.ReasonCode.NONE
         assert math.isnan(obs.range_x_m)
         return
+    assert hidden == 0, "an end with a missing disc cannot be the observed one"
     assert abs(obs.range_x_m - truth.range_x_m) <= POSITION_TOL_M
     assert abs(obs.lateral_y_m - truth.lateral_y_m) <= POSITION_TOL_M
     assert abs(math.degrees(obs.heading_rad - truth.heading_rad)) <= heading_tol_deg(truth.range_x_m)

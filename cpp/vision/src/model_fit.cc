@@ -115,18 +115,50 @@ std::vector<GroupFit> ModelFitter::fit_groups(const Detection& d, std::string* w
         if (b == a || b == c || !radius_good[b] || !distinct(a, b) || !distinct(b, c)) continue;
         if (std::abs((m[b].point_m - m[a].point_m).norm() - g01) > tol) continue;
         if (std::abs((m[c].point_m - m[b].point_m).norm() - g12) > tol) continue;
-        // The three discs of one end image at the same 3-D size; a blob merged with a glint
-        // does not (its centroid, and so the heading, would be off by more than the fit shows).
+        // The three discs of one end look alike: the same 3-D size (blob major axis · Z / f),
+        // per image the same area · Z^2 and an equally even plateau. A glint merged with one
+        // disc (often in one image only) breaks this, and its centroid shift would tilt the
+        // heading by more than the line fit can show. Each measure is scored against its limit
+        // (1 = at the limit); any score above 1, or their sum above consistency_sum_max, rejects.
         double r_min = 1e30, r_max = 0.0;
         for (int q : {a, b, c}) {
           const double r3 = 0.5 * (d.left[m[q].left].major_px + d.right[m[q].right].major_px) * m[q].depth_m;
           r_min = std::min(r_min, r3);
           r_max = std::max(r_max, r3);
         }
-        if (r_max / r_min - 1.0 > config_.size_consistency) {
+        const double size_score = (r_max / r_min - 1.0) / config_.size_consistency;
+        double plateau_score = 0.0;
+        double area_score = 0.0;
+        for (int side = 0; side < 2; ++side) {
+          const std::vector<Candidate>& cands = side == 0 ? d.left : d.right;
+          const double sigma = side == 0 ? d.left_stats.noise_sigma : d.right_stats.noise_sigma;
+          std::array<double, 3> spread{};
+          int n = 0;
+          double area_min = 1e30, area_max = 0.0, px_min = 1e30;
+          for (int q : {a, b, c}) {
+            const Candidate& cand = cands[side == 0 ? m[q].left : m[q].right];
+            spread[n++] = cand.plateau_spread;
+            const double scaled = cand.area_px * m[q].depth_m * m[q].depth_m;  // area ~ Z^-2
+            area_min = std::min(area_min, scaled);
+            area_max = std::max(area_max, scaled);
+            px_min = std::min(px_min, cand.area_px);
+          }
+          std::sort(spread.begin(), spread.end());
+          plateau_score = std::max(plateau_score, (spread[2] - spread[1]) /
+                                                      ((config_.plateau_consistency - 1.0) * spread[1] + 3.0 * sigma));
+          // The 0.5 / sqrt(area) term is the rim's pixel-count noise.
+          area_score = std::max(area_score, (area_max / area_min - 1.0) /
+                                                (config_.area_consistency + 0.5 / std::sqrt(std::max(px_min, 1.0))));
+        }
+        const double consistency = size_score + plateau_score + area_score;
+        if (size_score > 1.0 || plateau_score > 1.0 || area_score > 1.0 ||
+            consistency > config_.consistency_sum_max) {
           if (best_fail > 1.0 + 1e-9) {
-            fail_text = "a fiducial group's blobs differ in size by " + pct(r_max / r_min - 1.0) +
-                        " (limit " + pct(config_.size_consistency) + "): a glint merged with a disc?";
+            fail_text = "the three discs of a fiducial group do not look alike (size " +
+                        core::format_value(std::round(size_score * 100) / 100) + ", plateau " +
+                        core::format_value(std::round(plateau_score * 100) / 100) + ", area " +
+                        core::format_value(std::round(area_score * 100) / 100) +
+                        " of their limits): a glint over a disc?";
             best_fail = 1.0 + 1e-9;
           }
           continue;
@@ -162,6 +194,7 @@ std::vector<GroupFit> ModelFitter::fit_groups(const Detection& d, std::string* w
         g.residual_m = f.residual;
         g.scale = f.scale;
         g.depth_m = depth;
+        g.consistency = consistency;
         g.grasp_point_m = f.origin + sign * (half - geometry_.grasp_inset_m) * f.direction;
         groups.push_back(g);
       }
@@ -324,11 +357,27 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end) const {
     const double s_hi = std::max(s_outer, s_inner) + 0.2;
     const double r_px = camera_.fx_px * geometry_.fiducial_radius_m / g.depth_m;
     std::vector<Eigen::Vector2d> band;
+    bool band_in_view = true;
     for (int k = 0; k <= 40; ++k) {
       const double s = s_lo + (s_hi - s_lo) * k / 40.0;
       const Eigen::Vector3d p = g.origin + s * g.direction + Eigen::Vector3d(0, 0, geometry_.height_m);
       Eigen::Vector2d uv;
-      if (project(camera_, cam_from_rover * p, &uv)) band.push_back(uv);
+      const bool projected = project(camera_, cam_from_rover * p, &uv);
+      if (projected) band.push_back(uv);
+      // The core of the band (the group's span ± 0.1 m, where an alternately offset course
+      // above would carry its discs) must be in the image, or the top cannot be confirmed.
+      const bool core = s >= std::min(s_outer, s_inner) - 0.1 && s <= std::max(s_outer, s_inner) + 0.1;
+      if (core && (!projected || uv.x() < r_px || uv.y() < r_px || uv.x() > camera_.width_px - 1 - r_px ||
+                   uv.y() > camera_.height_px - 1 - r_px)) {
+        band_in_view = false;
+      }
+    }
+    if (!band_in_view) {
+      return with_counts(
+          Observation::invalid(ReasonCode::kOutOfView,
+                               "the view above the best fit is cut by the image border: cannot "
+                               "confirm it is the top of the structure"),
+          static_cast<int>(groups.size()));
     }
     // Too small to hide a disc, or triangulated behind the band: explained.
     const Eigen::Vector3d band_a = g.origin + s_lo * g.direction + Eigen::Vector3d(0, 0, geometry_.height_m);
@@ -343,8 +392,11 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end) const {
       (dist > 0.05 && sm.depth_m > g.depth_m ? elsewhere : near_band)[sm.left] = 1;
     }
     for (std::size_t k = 0; k < d.left.size(); ++k) {
-      if (elsewhere[k] && !near_band[k]) explained[k] = 1;
-      if (d.left[k].major_px < 0.8 * r_px) explained[k] = 1;
+      // Behind the band, and no bigger than one disc (a blob that swallowed discs triangulates
+      // anywhere): explained.
+      if (elsewhere[k] && !near_band[k] && d.left[k].major_px < 1.5 * r_px) explained[k] = 1;
+      // (A blob cut by the border may be a fragment of a disc: never explained by its size.)
+      if (d.left[k].major_px < 0.8 * r_px && !d.left[k].touches_border) explained[k] = 1;
     }
     for (std::size_t k = 0; k < d.left.size(); ++k) {
       if (explained[k]) continue;
@@ -374,6 +426,7 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end) const {
   o.reason = "ok";
   fill_from_line(geometry_, g.origin, g.direction, g.left_end, g.partner >= 0, &o);
   o.residual_m = g.residual_m;
+  o.consistency = g.consistency;
   std::vector<const GroupFit*> used{&g};
   if (g.partner >= 0) used.push_back(&groups[g.partner]);
   for (const GroupFit* u : used) {

@@ -15,7 +15,8 @@
 //   residual <= residual_max_m · k(Z)
 //   |direction.z| <= sin(max_tilt_rad)          (the structure's beams are level)
 //   disc radius from blob size within radius_tolerance of the model (clutter of another size),
-//   and the three radii within size_consistency of each other (a disc merged with a glint)
+//   and the three radii within size_consistency of each other (a disc merged with a glint),
+//   and no disc's plateau much less even than its neighbours' (plateau_consistency)
 // with k(Z) = clamp((Z / 1 m)^2, 1, max_tolerance_scale). Two accepted groups that share a
 // candidate are the same group if their grasp points agree within ambiguity_m (the better fit
 // is kept), otherwise both are dropped as ambiguous. A left and a right end of one beam that fit
@@ -50,6 +51,7 @@ struct GroupFit {
   double residual_m = 0.0;
   double scale = 1.0;
   double depth_m = 0.0;
+  double consistency = 0.0;  // sum of the look-alike scores (size, plateau, area)
   Eigen::Vector3d grasp_point_m = Eigen::Vector3d::Zero();
   int partner = -1;  // index of the other end's group of the same beam, if joined
 };

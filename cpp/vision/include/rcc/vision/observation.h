@@ -74,6 +74,7 @@ struct Observation {
   int n_right_candidates = 0;
   int n_matches = 0;
   int n_groups = 0;  // fiducial groups that fit the model (all beams)
+  double consistency = kNaN;  // look-alike score of the selected group (model_fit.h)
 
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 

@@ -104,6 +104,12 @@ struct ModelConfig {
   double radius_tolerance = 0.5;         // disc radius from blob size vs model, fraction
   double size_consistency = 0.05;        // the group's three radii (major axis · Z / f) agree:
                                          // max / min - 1 (a disc merged with a glint is bigger)
+  double plateau_consistency = 1.5;      // per image, the largest plateau spread of a group's
+                                         // discs <= this x the median + 3 noise sigmas
+  double area_consistency = 0.10;        // per image, blob areas · Z^2 of a group: max / min - 1
+                                         // <= this + 0.5 / sqrt(smallest area in px)
+  double consistency_sum_max = 1.8;      // the three scores (1 = at its limit) may not add up
+                                         // beyond this
   double max_tilt_rad = 0.35;            // 20°: the fiducial line must be near level
   double max_tolerance_scale = 16.0;     // cap of the (Z / 1 m)^2 growth (4 m)
   double ambiguity_m = 0.003;            // two conflicting fits farther apart: ambiguous
@@ -117,6 +123,9 @@ struct ModelConfig {
     v.real("scale_tolerance", scale_tolerance, {1.0e-5, 0.5});
     v.real("radius_tolerance", radius_tolerance, {0.01, 10.0});
     v.real("size_consistency", size_consistency, {0.001, 10.0});
+    v.real("plateau_consistency", plateau_consistency, {1.0, 100.0});
+    v.real("area_consistency", area_consistency, {0.0, 10.0});
+    v.real("consistency_sum_max", consistency_sum_max, {0.0, 100.0});
     v.real("max_tilt_rad", max_tilt_rad, {0.0, 1.5708}, "rad");
     v.real("max_tolerance_scale", max_tolerance_scale, {1.0, 1.0e4});
     v.real("ambiguity_m", ambiguity_m, {1.0e-5, 1.0}, "m");
