@@ -16,7 +16,7 @@ namespace {
 using core::RoverId;
 
 constexpr double kDt = 0.0025;
-constexpr double kSpeed = 0.01;  // m/s, the calibrated base speed (1 cm/s)
+constexpr double kSpeed = 0.02;  // m/s, the calibrated base speed (2 cm/s)
 
 /// A flat, error-free world: the checks of signs and kinematics then see only the commanded
 /// motion, not the seeded terrain and kinematic errors.
@@ -168,12 +168,12 @@ TEST_P(TorqueSignTest, SignAndGrowthOfTzWhenOneRoverRunsAheadOrBehind) {
   const double rest_l = averaged(RoverId::kSrr, 0.5).torque_nm.z();
   const double rest_r = averaged(RoverId::kSrr2k, 0.5).torque_nm.z();
   drive(mover, direction * kSpeed);
-  run(1.0);  // 1 cm
+  run(0.5);  // 1 cm
   stop_all();
   const double first_l = averaged(RoverId::kSrr, 0.5).torque_nm.z() - rest_l;
   const double first_r = averaged(RoverId::kSrr2k, 0.5).torque_nm.z() - rest_r;
   drive(mover, direction * kSpeed);
-  run(1.0);  // 2 cm
+  run(0.5);  // 2 cm
   stop_all();
   const double second_l = averaged(RoverId::kSrr, 0.5).torque_nm.z() - rest_l;
   const double second_r = averaged(RoverId::kSrr2k, 0.5).torque_nm.z() - rest_r;
@@ -201,14 +201,14 @@ TEST_F(WorldTest, SignOfFyWhenSpacingOpensOrClosesDuringACrab) {
   const double rest_l = averaged(RoverId::kSrr, 0.5).force_n.y();
   const double rest_r = averaged(RoverId::kSrr2k, 0.5).force_n.y();
   drive(RoverId::kSrr2k, 0.0, -kSpeed);  // right rover crabs right: spacing opens by 1 cm
-  run(1.0);
+  run(0.5);
   stop_all();
   const double open_l = averaged(RoverId::kSrr, 0.5).force_n.y() - rest_l;
   const double open_r = averaged(RoverId::kSrr2k, 0.5).force_n.y() - rest_r;
   EXPECT_GT(open_r, 3.0);
   EXPECT_LT(open_l, -3.0);
   drive(RoverId::kSrr2k, 0.0, kSpeed);  // back, and 1 cm further: spacing closes
-  run(2.0);
+  run(1.0);
   stop_all();
   const double closed_l = averaged(RoverId::kSrr, 0.5).force_n.y() - rest_l;
   const double closed_r = averaged(RoverId::kSrr2k, 0.5).force_n.y() - rest_r;
@@ -223,7 +223,7 @@ TEST_F(WorldTest, CrabMovesTheTeamSideways) {
   const double y1 = chassis_y(RoverId::kSrr2k);
   drive(RoverId::kSrr, 0.0, kSpeed);
   drive(RoverId::kSrr2k, 0.0, kSpeed);
-  run(3.0 + 20.0);  // steering to 90° (rate limited), then 20 s of crab
+  run(3.0 + 10.0);  // steering to 90° (rate limited), then 10 s of crab
   const double moved = chassis_y(RoverId::kSrr) - y0;
   EXPECT_NEAR(moved, 0.20, 0.03);
   EXPECT_NEAR(chassis_y(RoverId::kSrr2k) - y1, moved, 0.01);
@@ -275,14 +275,16 @@ TEST_F(WorldTest, SlipMakesACommanded300cmDriveFallShortBySeededAmount) {
   EXPECT_GT(std::abs(shortfall[0] - shortfall[1]), 1e-4) << "seeded: differs between seeds";
 }
 
-// Ten minutes of driving on the seeded terrain: no NaN, kinetic energy of a slow team (well
-// under 1 J), joint forces bounded (no solver blow-up), wrist readings within the sensor range.
+// Ten minutes of driving on the seeded terrain, 300 cm forward and back twice (formation
+// open loop): no NaN, kinetic energy of a slow team (well under 1 J), joint forces bounded (no
+// solver blow-up), wrist readings within a fraction of the sensor range.
 TEST_F(WorldTest, NothingExplodesOverATenMinuteDrive) {
   make(WorldConfig{});
-  drive(RoverId::kSrr, kSpeed);
-  drive(RoverId::kSrr2k, kSpeed);
   double max_energy = 0.0, max_force = 0.0;
   for (int s = 0; s < 600; ++s) {
+    const double v = (s / 150) % 2 == 0 ? kSpeed : -kSpeed;
+    drive(RoverId::kSrr, v);
+    drive(RoverId::kSrr2k, v);
     run(1.0);
     const core::PlantTruth t = dut->truth();
     max_energy = std::max(max_energy, t.kinetic_energy_j);

@@ -133,7 +133,7 @@ struct RoverConfig {
 
 inline RoverConfig srr_defaults() {
   RoverConfig c;
-  c.wheel_radius_bias = -0.0008;
+  c.wheel_radius_bias = -0.0024;
   return c;
 }
 
@@ -152,15 +152,15 @@ inline RoverConfig srr2k_defaults() {
   c.arm_reach_m = 0.60;
   c.arm_mass_kg = 3.0;
   c.wheel_torque_limit_nm = 12.0;
-  c.wheel_radius_bias = 0.0008;
+  c.wheel_radius_bias = 0.0024;
   return c;
 }
 
 /// Per-rover, per-run kinematic errors drawn from the seed: the reason an open-loop rover drifts
 /// out of formation. One wheel-radius error and one steering offset per rover (all four wheels).
 struct KinematicErrorConfig {
-  double wheel_radius_sigma = 0.0015;      // fraction of the nominal radius
-  double steering_offset_sigma_rad = 0.001;
+  double wheel_radius_sigma = 0.0045;      // fraction of the nominal radius
+  double steering_offset_sigma_rad = 0.0005;
 
   template <class V>
   void visit(V& v) {
@@ -173,15 +173,15 @@ struct KinematicErrorConfig {
 /// vertical (T_Z), each a physical spring–damper, plus a stiffer two-axis tilt (roll, pitch). Both
 /// pivots sit at the F/T sensor origin, sensor_to_grasp_m behind the grasp point.
 struct WristConfig {
-  double yaw_stiffness_nm_per_rad = 300.0;
+  double yaw_stiffness_nm_per_rad = 120.0;
   double yaw_damping_nms_per_rad = 20.0;
-  double lateral_stiffness_n_per_m = 5000.0;
+  double lateral_stiffness_n_per_m = 2250.0;
   double lateral_damping_ns_per_m = 300.0;
   double tilt_stiffness_nm_per_rad = 20.0;
   double tilt_damping_nms_per_rad = 2.0;
   /// x distance (sensor frame) from the sensor origin to the grasp point; equals
   /// control.lateral_force_lever_arm_m (Eq. 5's T_FY = l · F_Y).
-  double sensor_to_grasp_m = 0.10;
+  double sensor_to_grasp_m = 0.04;
   /// grip() attaches a beam end whose grasp point lies within this distance of the gripper's.
   double grasp_reach_m = 0.03;
 
