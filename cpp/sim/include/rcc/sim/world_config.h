@@ -175,7 +175,7 @@ struct KinematicErrorConfig {
 struct WristConfig {
   double yaw_stiffness_nm_per_rad = 120.0;
   double yaw_damping_nms_per_rad = 20.0;
-  double lateral_stiffness_n_per_m = 2250.0;
+  double lateral_stiffness_n_per_m = 2350.0;
   double lateral_damping_ns_per_m = 300.0;
   double tilt_stiffness_nm_per_rad = 20.0;
   double tilt_damping_nms_per_rad = 2.0;
