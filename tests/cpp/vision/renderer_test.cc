@@ -150,6 +150,17 @@ TEST_F(RendererTest, BrightnessFallsWithDistance) {
   EXPECT_GT(max_far - quiet.background_level, 20.0);  // still well above the 12-level threshold
 }
 
+TEST_F(RendererTest, SceneFromThePlantsBeamsKeepsTheirPoses) {
+  core::BeamState state;
+  state.pose.position_m = Eigen::Vector3d(1.0, 2.0, 0.09);
+  state.pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  const Scene from_plant = scene_from_beams({state, state}, core::BeamGeometry{});
+  ASSERT_EQ(from_plant.beams.size(), 2u);
+  const Eigen::Vector3d p(0.1, 0.2, 0.3);
+  EXPECT_LT((from_plant.beams[0].world_from_beam * p -
+             (state.pose.position_m + state.pose.orientation * p)).norm(), 1e-12);
+}
+
 TEST_F(RendererTest, InvalidConfigIsRefused) {
   RenderConfig bad = quiet;
   bad.supersample = 0;

@@ -1,8 +1,12 @@
-// The observation pipeline the executive calls on an observe command:
+// The observation pipeline the executive calls on an observe command (one renderer and one
+// observer per rover, built once at start-up; the renderer's seed from the run's seed):
 //
+//   StereoRenderer renderer(config.cameras.of("srr"), config.vision.render, seed);
 //   StereoObserver observer(config.cameras.of("srr"), config.vision, beam_geometry);
-//   StereoImages pair = renderer.render(truth.rovers[i].chassis, scene);   // or a real grab
-//   Observation o = observer.observe(pair.left, pair.right, EndSelection::kLeft);
+//   const Scene scene = scene_from_beams(plant.beams(), beam_geometry);
+//   StereoImages pair = renderer.render(to_isometry(plant.chassis_pose(rover)), scene);
+//   Observation o = observer.observe(pair.left, pair.right, EndSelection::kLeft);  // own side
+//   // o -> fiducial_observation_t field for field (utime, rover, session_id, seq: the executive's)
 //
 // or, with the configured repeats (§3.2.1 "repeating observations as necessary"):
 //

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "rcc/core/beam_geometry.h"
+#include "rcc/core/plant.h"
 
 namespace rcc::vision {
 
@@ -40,6 +41,28 @@ inline Eigen::Vector3d fiducial_world(const BeamInstance& beam, bool left_end, i
 }
 inline Eigen::Vector3d face_normal_world(const BeamInstance& beam) {
   return beam.world_from_beam.linear() * Eigen::Vector3d(-1.0, 0.0, 0.0);
+}
+
+/// A plant pose (body to world) as an isometry.
+inline Eigen::Isometry3d to_isometry(const core::Pose3& pose) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = pose.orientation.normalized().toRotationMatrix();
+  t.translation() = pose.position_m;
+  return t;
+}
+
+/// The scene of the world's beams (core::Plant::beams(): structure, storage and carried beams —
+/// the carried ones are seen too, and the model fit ignores them by height).
+inline Scene scene_from_beams(const std::vector<core::BeamState>& beams,
+                              const core::BeamGeometry& geometry) {
+  Scene scene;
+  for (const core::BeamState& b : beams) {
+    BeamInstance instance;
+    instance.world_from_beam = to_isometry(b.pose);
+    instance.geometry = geometry;
+    scene.beams.push_back(instance);
+  }
+  return scene;
 }
 
 }  // namespace rcc::vision
