@@ -247,8 +247,11 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
         if (!stack.tripped()) plant_->command_body_velocity(stack.id(), command);
         telemetry_.statuses.try_push(status);
         const int r = static_cast<int>(stack.id());
+        // Relative to the rover's formation reference (the paper zeroes forces and torques before
+        // setting the references to the initial values, §4.1).
         tick_samples_[static_cast<std::size_t>(r)].push_back(
-            TickSample{now, stack.mean().torque_nm.z(), stack.mean().force_n.y()});
+            TickSample{now, stack.mean().torque_nm.z() - stack.reference().torque_z0_nm,
+                       stack.mean().force_n.y() - stack.reference().force_y0_n});
         rest_ticks[static_cast<std::size_t>(r)] =
             std::abs(status.actual_velocity_mps) < kRestSpeedMps ? rest_ticks[static_cast<std::size_t>(r)] + 1 : 0;
       }

@@ -31,7 +31,12 @@ Result = rcc.motion_result_t
 FOLLOWER = "srr2k"     # on the right (§4.1)
 FOLLOWER_INDEX = 1     # motion_result_t per-rover arrays: 0 = SRR, 1 = SRR2K
 LEADER = "srr"
-FORMATION_ERROR_SIGMA_M = 0.005  # the paper's "small initial offsets in formation"
+# The paper's "small initial offsets in formation" after repositioning "to reduce forces and
+# torques": mostly along the direction of travel (what the drive's velocity control corrects);
+# the spacing error is kept small since a drive cannot correct it (a 1 mm spacing error is
+# already 5 N against the wrist's 5000 N/m lateral stiffness).
+FORMATION_ERROR_SIGMA_X_M = 0.003
+FORMATION_ERROR_SIGMA_Y_M = 0.0002
 
 
 @dataclass(frozen=True)
@@ -80,7 +85,8 @@ def draw_worlds(seed: int, spec: TableSpec, runs: int) -> dict[tuple[int, int], 
     worlds = {}
     for distance in spec.distances_cm:
         for rep in range(runs):
-            error = np.clip(rng.normal(0.0, FORMATION_ERROR_SIGMA_M, 2), -0.02, 0.02)
+            error = np.clip(rng.normal(0.0, [FORMATION_ERROR_SIGMA_X_M, FORMATION_ERROR_SIGMA_Y_M]),
+                            -0.02, 0.02)
             worlds[(distance, rep)] = World(int(rng.integers(0, 2**31 - 1)), float(error[0]),
                                             float(error[1]))
     return worlds

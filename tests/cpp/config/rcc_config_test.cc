@@ -118,7 +118,7 @@ TEST_F(RccConfigTest, OverridesApplyInOrderOnTopOfFiles) {
 
 TEST_F(RccConfigTest, LeverArmMustBeTheWristSensorToGraspDistance) {
   RCC_EXPECT_THROW_MATCHING(load_config({}, {"control.lateral_force_lever_arm_m=0.05"}), ConfigError,
-                            R"(control\.lateral_force_lever_arm_m = 0\.05 does not match world\.wrist\.sensor_to_grasp_m = 0\.1)");
+                            R"(control\.lateral_force_lever_arm_m = 0\.05 does not match world\.wrist\.sensor_to_grasp_m = 0\.04)");
 }
 
 TEST_F(RccConfigTest, LaterFilesOverrideEarlierOnes) {

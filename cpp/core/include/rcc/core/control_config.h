@@ -70,7 +70,7 @@ struct ControlConfig {
   /// Lever arm l of Eq. 5's T_FY = l · F_Y: the x distance (sensor frame) from the F/T sensor
   /// origin to the grasp point where the beam's lateral force acts. A lateral force F_Y at the
   /// grasp point makes a torque l · F_Y about the sensor's z axis that is not beam misalignment.
-  double lateral_force_lever_arm_m = 0.10;
+  double lateral_force_lever_arm_m = 0.04;
 
   template <class V>
   void visit(V& v) {

@@ -95,7 +95,8 @@ class ControlLoop {
   int64_t ticks_ = 0;
   int64_t motion_id_ = 0;
 
-  // Per-tick averaged wrench of each rover during a motion, for the statistics (preallocated).
+  // Per-tick averaged wrench of each rover during a motion, relative to its formation reference,
+  // for the statistics (preallocated).
   struct TickSample {
     double time_s;
     double torque_z_nm;
