@@ -288,10 +288,9 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
       if (end_time_s >= 0.0) {
         for (auto& stack : stacks_) plant_->command_body_velocity(stack.id(), core::BodyVelocityCommand{});
       }
-      if (ticks_ % config_.motion.truth_every_ticks == 0) publish_truth();
-    } else if (now >= end_time_s + kStopSettleS) {
-      break;
     }
+    if (ticks_ % config_.motion.truth_every_ticks == 0) publish_truth();
+    if (end_time_s >= 0.0 && now >= end_time_s + kStopSettleS) break;
   }
 
   for (int r = 0; r < core::kRoverCount; ++r) {

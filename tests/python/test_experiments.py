@@ -1,0 +1,66 @@
+"""§4.1 reproduced through the real executive over LCM (`rcc experiment`): what Tables I and II
+must show, and that the same seed gives the same table digit for digit."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+pytestmark = [pytest.mark.integration, pytest.mark.slow]
+
+
+def experiment(table: str, lcm_url: str, tmp_path, *extra: str) -> tuple[dict, str]:
+    out = tmp_path / f"{table}-{len(list(tmp_path.iterdir()))}.json"
+    done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "experiment", table,
+                           "--lcm-url", lcm_url, "--json", str(out), *extra],
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stdout + done.stderr
+    return json.loads(out.read_text()), done.stdout
+
+
+def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
+    document, stdout = experiment("table1", lcm_url, tmp_path, "--plot", str(tmp_path / "plots"))
+    assert document["table"] == "I" and document["unit"] == "N·m" and document["seed"] == 7
+    conditions = document["conditions"]
+    assert [len(conditions[k]) for k in ("velocity_control", "no_control_no_delay", "no_control_delay")] == [5, 5, 5]
+    for run in conditions["velocity_control"]:
+        assert run["distance_cm"] == 300
+        assert not run["failed"], run["reason"]
+        assert abs(run["mean"]) <= 0.1 and run["std"] <= 0.25, run
+    for run in conditions["no_control_delay"]:
+        assert run["failed"] or abs(run["mean"]) >= 1.0, run
+    control_std = max(run["std"] for run in conditions["velocity_control"])
+    for run in conditions["no_control_no_delay"]:
+        assert not run["failed"], run["reason"]
+        assert run["std"] > control_std, run  # larger spread than with control
+        assert abs(run["mean"]) < 2.0, run
+    assert "Table I: Forward Drive Results" in stdout
+    assert (tmp_path / "plots" / "figure5_torque_drive.png").stat().st_size > 10_000
+    assert (tmp_path / "plots" / "figure7_velocity_drive.png").stat().st_size > 10_000
+
+
+def test_table2_velocity_control_lowers_the_lateral_force_spread(lcm_url, tmp_path):
+    document, _ = experiment("table2", lcm_url, tmp_path, "--plot", str(tmp_path / "plots"))
+    assert document["table"] == "II" and document["unit"] == "N"
+    conditions = document["conditions"]
+    controlled, baseline = conditions["velocity_control"], conditions["no_control_no_delay"]
+    assert [r["distance_cm"] for r in controlled] == [80, 80, 80, -80, -80, -80]
+    for with_control, without in zip(controlled, baseline):
+        assert not with_control["failed"], with_control["reason"]
+        assert (with_control["distance_cm"], with_control["world_seed"]) == (without["distance_cm"], without["world_seed"])
+        assert with_control["std"] < without["std"], (with_control, without)
+    delayed = conditions["no_control_delay"]
+    assert any(r["failed"] or abs(r["mean"]) >= 10.0 for r in delayed)
+    assert (tmp_path / "plots" / "figure6_force_crab.png").exists()
+    assert (tmp_path / "plots" / "figure8_velocity_crab.png").exists()
+
+
+def test_same_seed_gives_the_same_table(lcm_url, tmp_path):
+    first, first_out = experiment("table2", lcm_url, tmp_path, "--runs", "1", "--seed", "3")
+    second, second_out = experiment("table2", lcm_url, tmp_path, "--runs", "1", "--seed", "3")
+    assert first["conditions"] == second["conditions"]
+    table = lambda text: text[text.index("Table II: Crabbing"):text.index("wall time")]  # noqa: E731
+    assert table(first_out) == table(second_out)
