@@ -223,6 +223,7 @@ void init_vision(py::module_& m) {
       .def_readonly("peak", &Candidate::peak)
       .def_readonly("background", &Candidate::background)
       .def_readonly("plateau_spread", &Candidate::plateau_spread)
+      .def_readonly("saturated", &Candidate::saturated)
       .def_readonly("touches_border", &Candidate::touches_border)
       .def_readonly("shape_ok", &Candidate::shape_ok);
   py::class_<StereoMatch>(m, "StereoMatch")

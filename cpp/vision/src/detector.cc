@@ -149,6 +149,7 @@ std::vector<Candidate> find_candidates(const cv::Mat& image, const DetectConfig&
     cand.area_px = area;
     cand.peak = peak;
     cand.background = local_bg;
+    cand.saturated = local_bg + peak >= c.saturation_level;
     const int m = c.border_margin_px;
     cand.touches_border = box.x <= m || box.y <= m || box.x + box.width >= image.cols - m ||
                           box.y + box.height >= image.rows - m;

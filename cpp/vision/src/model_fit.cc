@@ -132,20 +132,23 @@ std::vector<GroupFit> ModelFitter::fit_groups(const Detection& d, std::string* w
         for (int side = 0; side < 2; ++side) {
           const std::vector<Candidate>& cands = side == 0 ? d.left : d.right;
           const double sigma = side == 0 ? d.left_stats.noise_sigma : d.right_stats.noise_sigma;
-          std::array<double, 3> spread{};
-          int n = 0;
+          std::vector<double> spread;  // of the unsaturated discs (a clipped plateau is flat)
           double area_min = 1e30, area_max = 0.0, px_min = 1e30;
           for (int q : {a, b, c}) {
             const Candidate& cand = cands[side == 0 ? m[q].left : m[q].right];
-            spread[n++] = cand.plateau_spread;
+            if (!cand.saturated) spread.push_back(cand.plateau_spread);
             const double scaled = cand.area_px * m[q].depth_m * m[q].depth_m;  // area ~ Z^-2
             area_min = std::min(area_min, scaled);
             area_max = std::max(area_max, scaled);
             px_min = std::min(px_min, cand.area_px);
           }
           std::sort(spread.begin(), spread.end());
-          plateau_score = std::max(plateau_score, (spread[2] - spread[1]) /
-                                                      ((config_.plateau_consistency - 1.0) * spread[1] + 3.0 * sigma));
+          if (spread.size() >= 2) {
+            const double top = spread.back();
+            const double next = spread[spread.size() - 2];
+            plateau_score = std::max(plateau_score, (top - next) /
+                                                        ((config_.plateau_consistency - 1.0) * next + 3.0 * sigma));
+          }
           // The 0.5 / sqrt(area) term is the rim's pixel-count noise.
           area_score = std::max(area_score, (area_max / area_min - 1.0) /
                                                 (config_.area_consistency + 0.5 / std::sqrt(std::max(px_min, 1.0))));

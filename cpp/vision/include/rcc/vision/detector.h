@@ -58,7 +58,8 @@ struct Candidate {
   double peak = 0.0;         // brightest pixel above local background
   double background = 0.0;   // local background
   bool touches_border = false;
-  double plateau_spread = 0.0;  // p95 - p25 of the pixels above half the peak
+  double plateau_spread = 0.0;  // p95 - p25 of the interior (2 px in from the outline)
+  bool saturated = false;       // its brightest pixel reaches saturation_level
   bool shape_ok = true;      // axis ratio, fill and an even plateau plausible for a disc
 };
 
