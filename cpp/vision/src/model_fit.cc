@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <opencv2/imgproc.hpp>
+
 #include "rcc/vision/camera_model.h"
 #include "rcc/vision/observer.h"
 
@@ -375,11 +377,32 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end) const {
         band_in_view = false;
       }
     }
+    // A beam whose fiducials we see above ignore_above_z_m (the carried beam) may hide the band
+    // behind its face: then the top cannot be confirmed either.
+    for (const GroupFit& other : groups) {
+      if (mean_z(other) <= config_.ignore_above_z_m || other.depth_m >= g.depth_m) continue;
+      const double half_len = geometry_.length_m / 2.0;
+      const double half_h = geometry_.height_m / 2.0;
+      std::vector<cv::Point2f> face;
+      for (const auto& [sl, zh] : {std::pair{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}}) {
+        const Eigen::Vector3d p = other.origin + sl * half_len * other.direction +
+                                  Eigen::Vector3d(0.0, 0.0, zh * half_h);
+        Eigen::Vector2d uv;
+        if (project(camera_, cam_from_rover * p, &uv)) face.emplace_back(uv.x(), uv.y());
+      }
+      if (face.size() < 4) continue;
+      for (const Eigen::Vector2d& q : band) {
+        if (cv::pointPolygonTest(face, cv::Point2f(q.x(), q.y()), true) > -r_px) {
+          band_in_view = false;
+          break;
+        }
+      }
+    }
     if (!band_in_view) {
       return with_counts(
           Observation::invalid(ReasonCode::kOutOfView,
-                               "the view above the best fit is cut by the image border: cannot "
-                               "confirm it is the top of the structure"),
+                               "the view above the best fit is cut by the image border or hidden "
+                               "by the carried beam: cannot confirm it is the top of the structure"),
           static_cast<int>(groups.size()));
     }
     // Too small to hide a disc, or triangulated behind the band: explained.
