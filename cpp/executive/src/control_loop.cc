@@ -88,6 +88,24 @@ void ControlLoop::reposition(core::RoverId rover, double dx_m, double dy_m) {
   for (auto& stack : stacks_) stack.reset_safety();
 }
 
+void ControlLoop::record_wrench(int rover, double now_s, const core::Wrench& sample,
+                                bool flush) noexcept {
+  WrenchBatchRecord& batch = wrench_batches_[static_cast<std::size_t>(rover)];
+  if (batch.n == 0) {
+    batch.rover = static_cast<int8_t>(rover);
+    batch.first_sample_index = samples_;
+  }
+  const auto i = static_cast<std::size_t>(batch.n);
+  batch.utime[i] = to_utime(now_s);
+  batch.wrench[i] = WrenchValues::of(sample);
+  batch.saturated[i] = false;
+  ++batch.n;
+  if (flush || batch.n == WrenchBatchRecord::kMaxSamples) {
+    telemetry_.wrenches.try_push(batch);
+    batch.n = 0;
+  }
+}
+
 bool ControlLoop::watchdog_expired(const Interrupts& interrupts) const noexcept {
   const int64_t last = interrupts.supervisor_heartbeat_ns.load(std::memory_order_relaxed);
   const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -217,9 +235,7 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
     const double now = plant_->time_s();
     for (auto& stack : stacks_) {
       const core::Wrench sample = plant_->read_wrench(stack.id());
-      WrenchRecord record{to_utime(now), static_cast<int8_t>(stack.id()), samples_,
-                          WrenchValues::of(sample), false};
-      telemetry_.wrenches.try_push(record);
+      record_wrench(static_cast<int>(stack.id()), now, sample, samples_ % samples_per_tick == 0);
       if (stack.on_ft_sample(sample)) {
         plant_->command_body_velocity(stack.id(), core::BodyVelocityCommand{});  // stop at once
         const int r = static_cast<int>(stack.id());

@@ -344,19 +344,25 @@ void ExecutiveNode::drain_telemetry() {
 }
 
 void ExecutiveNode::drain_records() {
-  WrenchRecord wrench;
+  WrenchBatchRecord batch;
   rcc::wrench_t wrench_message{};
-  while (telemetry_.wrenches.try_pop(wrench)) {
-    wrench_message.utime = wrench.utime;
-    wrench_message.rover = rover_label(wrench.rover);
-    wrench_message.frame = std::string(rover_label(wrench.rover)) + "/wrist_ft";
-    wrench_message.sample_index = wrench.sample_index;
-    for (int i = 0; i < 3; ++i) {
-      wrench_message.force_n[i] = wrench.wrench.force_n[static_cast<std::size_t>(i)];
-      wrench_message.torque_nm[i] = wrench.wrench.torque_nm[static_cast<std::size_t>(i)];
+  while (telemetry_.wrenches.try_pop(batch)) {
+    const auto n = static_cast<std::size_t>(batch.n);
+    wrench_message.utime = batch.utime[n - 1];
+    wrench_message.rover = rover_label(batch.rover);
+    wrench_message.frame = std::string(rover_label(batch.rover)) + "/wrist_ft";
+    wrench_message.first_sample_index = batch.first_sample_index;
+    wrench_message.n_samples = batch.n;
+    wrench_message.sample_utime.assign(batch.utime.begin(), batch.utime.begin() + batch.n);
+    wrench_message.force_n.resize(n);
+    wrench_message.torque_nm.resize(n);
+    wrench_message.saturated.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      wrench_message.force_n[i].assign(batch.wrench[i].force_n.begin(), batch.wrench[i].force_n.end());
+      wrench_message.torque_nm[i].assign(batch.wrench[i].torque_nm.begin(), batch.wrench[i].torque_nm.end());
+      wrench_message.saturated[i] = batch.saturated[i];
     }
-    wrench_message.saturated = wrench.saturated;
-    lcm_.publish(wrench_channel(wrench.rover), &wrench_message);
+    lcm_.publish(wrench_channel(batch.rover), &wrench_message);
   }
   RoverStatusRecord status;
   rcc::rover_status_t status_message{};

@@ -26,6 +26,7 @@ def read_log(path: str):
 
 def summary(path: str) -> str:
     counts = collections.Counter()
+    samples = collections.Counter()
     undecoded = collections.Counter()
     first, last = {}, {}
     results = []
@@ -35,6 +36,8 @@ def summary(path: str) -> str:
         last[channel] = stamp
         if message is None:
             undecoded[channel] += 1
+        elif isinstance(message, rcc.wrench_t):
+            samples[channel] += message.n_samples
         elif isinstance(message, rcc.motion_result_t):
             results.append(message)
     lines = [f"{path}: {sum(counts.values())} events on {len(counts)} channels", "",
@@ -42,7 +45,10 @@ def summary(path: str) -> str:
     for channel in sorted(counts):
         span = (last[channel] - first[channel]) * 1e-6
         rate = (counts[channel] - 1) / span if span > 0 else 0.0
-        lines.append(f"{channel:<26} {counts[channel]:8d} {rate:8.1f} {undecoded[channel]:9d}")
+        line = f"{channel:<26} {counts[channel]:8d} {rate:8.1f} {undecoded[channel]:9d}"
+        if samples[channel]:
+            line += f"  ({samples[channel]} F/T samples)"
+        lines.append(line)
     lines += ["", f"motion results ({len(results)}):"]
     for r in results:
         kind = KIND_NAMES.get(r.kind, str(r.kind))
@@ -69,9 +75,10 @@ def plot(path: str, out_dir: str) -> list[Path]:
     for _channel, message, _stamp in read_log(path):
         if isinstance(message, rcc.wrench_t) and message.rover in wrench:
             t, tz, fy = wrench[message.rover]
-            t.append(message.utime * 1e-6)
-            tz.append(message.torque_nm[2])
-            fy.append(message.force_n[1])
+            for i in range(message.n_samples):
+                t.append(message.sample_utime[i] * 1e-6)
+                tz.append(message.torque_nm[i][2])
+                fy.append(message.force_n[i][1])
         elif isinstance(message, rcc.rover_status_t) and message.rover in velocity:
             t, vc, va = velocity[message.rover]
             t.append(message.utime * 1e-6)

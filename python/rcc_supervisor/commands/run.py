@@ -105,7 +105,7 @@ def main(args) -> int:
         code = 1
     finally:
         exit_code = processes.stop_process(executive)
-        time.sleep(0.3)
+        time.sleep(1.0)  # let lcm-logger write what it has queued before it is told to stop
         logger.send_signal(signal.SIGINT)
         logger.wait(timeout=10)
     summary["executive_exit_code"] = exit_code

@@ -78,6 +78,8 @@ class ControlLoop {
 
  private:
   void physics_step() noexcept;
+  /// Adds one F/T sample to the rover's batch; pushes the batch when full or when `flush`.
+  void record_wrench(int rover, double now_s, const core::Wrench& sample, bool flush) noexcept;
   void publish_truth() noexcept;
   bool watchdog_expired(const Interrupts& interrupts) const noexcept;
   void finish_stats(MotionOutcome& outcome, double leader_start_s, double window_end_s) const;
@@ -103,6 +105,7 @@ class ControlLoop {
     double force_y_n;
   };
   std::array<std::vector<TickSample>, core::kRoverCount> tick_samples_;
+  std::array<WrenchBatchRecord, core::kRoverCount> wrench_batches_{};
 };
 
 }  // namespace rcc::executive

@@ -33,12 +33,15 @@ enum class RoverMode : int8_t {
   kWaitingStart = 6, kStopped = 7,
 };
 
-struct WrenchRecord {
-  int64_t utime;
+/// The F/T samples of one rover during one action tick (or kMaxSamples of them).
+struct WrenchBatchRecord {
+  static constexpr int kMaxSamples = 50;
   int8_t rover;
-  int64_t sample_index;
-  WrenchValues wrench;
-  bool saturated;
+  int64_t first_sample_index;
+  int n;
+  std::array<int64_t, kMaxSamples> utime;
+  std::array<WrenchValues, kMaxSamples> wrench;
+  std::array<bool, kMaxSamples> saturated;
 };
 
 struct RoverStatusRecord {
@@ -82,7 +85,7 @@ struct TruthRecord {
 
 /// The rings, sized for several seconds of --fast running between two drains.
 struct Telemetry {
-  SpscRing<WrenchRecord> wrenches{1 << 14};
+  SpscRing<WrenchBatchRecord> wrenches{1 << 11};
   SpscRing<RoverStatusRecord> statuses{1 << 11};
   SpscRing<SafetyRecord> safety{64};
   SpscRing<TruthRecord> truth{256};
