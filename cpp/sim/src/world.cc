@@ -81,12 +81,16 @@ double wrap_angle(double a) {
   return a;
 }
 
-void init_ode_once() {
+/// ODE's global init once per process, and its per-thread collision data once per thread that
+/// builds or steps a world (the executive steps on its own control thread).
+void init_ode_for_this_thread() {
   static std::once_flag flag;
-  std::call_once(flag, [] {
-    dInitODE2(0);
+  std::call_once(flag, [] { dInitODE2(0); });
+  thread_local bool allocated = false;
+  if (!allocated) {
     dAllocateODEDataForThread(dAllocateMaskAll);
-  });
+    allocated = true;
+  }
 }
 
 /// A wheel is a contact sphere on the chassis (no body): its steering angle is a rate-limited
@@ -180,7 +184,7 @@ struct World::Impl {
       throw core::ConfigError("physics_dt_s = " + core::format_value(physics_dt) +
                               ": accepted (0, 0.02] s");
     }
-    init_ode_once();
+    init_ode_for_this_thread();
     const std::uint64_t seed = static_cast<std::uint64_t>(cfg.seed);
     ode_seed = static_cast<unsigned long>(detail::mix_seed(seed, 6) & 0xffffffffull);
 
@@ -756,6 +760,7 @@ struct World::Impl {
   }
 
   void step_once() {
+    init_ode_for_this_thread();
     apply_controls();
     for (int r = 0; r < core::kRoverCount; ++r) {
       for (int i = 0; i < core::kWheelCount; ++i) wheel_contacts(r, i);
