@@ -153,13 +153,11 @@ struct StereoCameraConfig {
 /// SRR: the smaller rover; the rig on a mast 0.45 m above the chassis centre, 0.15 m ahead.
 inline StereoCameraConfig srr_camera_defaults() { return StereoCameraConfig{}; }
 
-/// SRR2K: the larger rover (chassis centre higher, longer arm); same camera model, rig mounted
-/// higher and farther forward, tilted a little more to see its longer reach.
+/// SRR2K: the larger rover; same camera model, rig 5 cm farther forward on its longer chassis
+/// (with 35° of tilt or 25 cm forward it loses the beam at 0.5 m or at 3 m: rcc bench vision).
 inline StereoCameraConfig srr2k_camera_defaults() {
   StereoCameraConfig c;
-  c.mount_x_m = 0.25;
-  c.mount_z_m = 0.45;
-  c.mount_pitch_rad = 0.6109;  // 35° down
+  c.mount_x_m = 0.20;
   return c;
 }
 
