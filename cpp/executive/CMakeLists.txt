@@ -7,8 +7,10 @@ add_library(rcc_executive STATIC
   src/pacer.cc
   src/rover_stack.cc
   src/control_loop.cc
+  src/observation_service.cc
   src/executive_node.cc
 )
 target_include_directories(rcc_executive PUBLIC include)
-target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_sim rcc_lcmtypes_cpp lcm Threads::Threads)
+target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_sim rcc_vision rcc_lcmtypes_cpp lcm
+  Threads::Threads PRIVATE RccOpenCV::imgcodecs)
 target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}")

@@ -124,6 +124,10 @@ CommandVerdict check_content(const Cmd& c) {
       (c.observe_repeats < 0 || c.observe_repeats > L::kMaxObserveRepeats)) {
     return out_of_range("observe_repeats", c.observe_repeats, "[0, 100] (0 = config default)");
   }
+  if (c.kind == Cmd::KIND_OBSERVE &&
+      (c.observe_images < Cmd::IMAGES_NONE || c.observe_images > Cmd::IMAGES_FULL)) {
+    return out_of_range("observe_images", c.observe_images, "0, 1 or 2 (command_t.IMAGES_*)");
+  }
   if (c.kind == Cmd::KIND_RESET_WORLD) {
     if (c.world_seed < 0) return out_of_range("world_seed", c.world_seed, ">= 0");
     if (std::abs(c.formation_error_x_m) > L::kMaxFormationErrorM) {

@@ -7,7 +7,9 @@
 #include <exception>
 
 #include "rcc/command_ack_t.hpp"
+#include "rcc/fiducial_observation_t.hpp"
 #include "rcc/heartbeat_t.hpp"
+#include "rcc/image_t.hpp"
 #include "rcc/loop_status_t.hpp"
 #include "rcc/motion_result_t.hpp"
 #include "rcc/rover_status_t.hpp"
@@ -85,6 +87,7 @@ ExecutiveNode::ExecutiveNode(const config::RccConfig& config, NodeOptions option
       lcm_(options_.lcm_url),
       sessions_(config_.executive.session_timeout_s) {
   interrupts_.watchdog_timeout_s = config_.executive.watchdog_timeout_s;
+  observation_ = std::make_unique<ObservationService>(config_);
   plant_ = std::make_unique<sim::World>(config_.world, config_.timing.physics_dt_s);
   loop_ = std::make_unique<ControlLoop>(*plant_, config_, telemetry_);
   loop_->settle_and_capture(1.0 / config_.timing.action_rate_hz);
@@ -213,12 +216,7 @@ MotionRequest ExecutiveNode::to_request(const rcc::command_t& c) const {
 
 void ExecutiveNode::handle_command(const rcc::command_t& command) {
   const double now = steady_now_s();
-  CommandVerdict verdict = admit(command, sessions_, busy_.load(), now);
-  if (verdict.accepted && command.kind == Cmd::KIND_OBSERVE) {
-    verdict = CommandVerdict::reject(rcc::command_ack_t::REASON_NOT_AVAILABLE,
-                                     "observe is a valid command but this executive has no vision "
-                                     "yet; accepted: every other kind");
-  }
+  const CommandVerdict verdict = admit(command, sessions_, busy_.load(), now);
   publish_ack(command, verdict);
   if (!verdict.accepted) {
     ++counters_.rejected;
@@ -338,8 +336,62 @@ void ExecutiveNode::drain_telemetry() {
   JobResult result;
   while (results_.try_pop(result)) {
     drain_records();  // everything the job produced goes out before its result
+    publish_observations();
     publish_result(result);
     busy_ = false;
+  }
+}
+
+void ExecutiveNode::publish_observations() {
+  std::vector<PendingObservation> pending;
+  {
+    std::lock_guard<std::mutex> lock(observations_mutex_);
+    pending.swap(observations_out_);
+  }
+  for (const PendingObservation& item : pending) {
+    const vision::Observation& o = item.observation.observation;
+    const int r = static_cast<int>(item.observation.rover);
+    rcc::fiducial_observation_t message{};
+    message.utime = to_utime(item.observation.time_s);
+    message.rover = rover_label(r);
+    message.session_id = item.session_id;
+    message.seq = item.seq;
+    message.valid = o.valid;
+    message.reason_code = static_cast<int16_t>(o.reason_code);
+    message.reason = o.reason;
+    message.attempts = o.attempts;
+    message.range_x_m = o.range_x_m;
+    message.lateral_y_m = o.lateral_y_m;
+    message.range_left_m = o.range_left_m;
+    message.range_right_m = o.range_right_m;
+    message.delta_x_t_m = o.delta_x_t_m;
+    message.delta_y_t_m = o.delta_y_t_m;
+    message.heading_rad = o.heading_rad;
+    message.residual_m = o.residual_m;
+    message.n_points = static_cast<int32_t>(o.points_m.size());
+    message.points_m.resize(o.points_m.size());
+    for (std::size_t i = 0; i < o.points_m.size(); ++i) {
+      message.points_m[i] = {o.points_m[i].x(), o.points_m[i].y(), o.points_m[i].z()};
+    }
+    lcm_.publish(r == 0 ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &message);
+    if (!item.observation.has_images) continue;
+    for (int side = 0; side < 2; ++side) {
+      const EncodedImage& encoded = side == 0 ? item.observation.left : item.observation.right;
+      rcc::image_t image{};
+      image.utime = message.utime;
+      image.rover = rover_label(r);
+      image.camera = side == 0 ? "left" : "right";
+      image.session_id = item.session_id;
+      image.seq = item.seq;
+      image.attempt = o.attempts;
+      image.width = encoded.width;
+      image.height = encoded.height;
+      image.downscale = encoded.downscale;
+      image.format = rcc::image_t::FORMAT_PNG;
+      image.size = static_cast<int32_t>(encoded.png.size());
+      image.data.assign(encoded.png.begin(), encoded.png.end());
+      lcm_.publish(r == 0 ? channels::kRCC_IMAGE_SRR : channels::kRCC_IMAGE_SRR2K, &image);
+    }
   }
 }
 
@@ -514,6 +566,31 @@ JobResult ExecutiveNode::execute(const Job& job) {
           set_reason(o, "grip: no beam end within reach of " + missed);
         } else {
           set_reason(o, c.kind == Cmd::KIND_GRIP ? "gripped" : "released");
+        }
+        break;
+      }
+      case Cmd::KIND_OBSERVE: {
+        const int downscale = c.observe_images == Cmd::IMAGES_FULL         ? 1
+                              : c.observe_images == Cmd::IMAGES_DOWNSCALED ? 4
+                                                                           : 0;
+        std::string not_visible;
+        for (int r = 0; r < core::kRoverCount; ++r) {
+          const auto id = static_cast<core::RoverId>(r);
+          if (!job.request.rovers.has(id)) continue;
+          RoverObservation seen = observation_->observe(*plant_, id, c.observe_repeats, downscale);
+          if (!seen.observation.valid) {
+            not_visible += (not_visible.empty() ? "" : "; ") + std::string(core::rover_name(id)) +
+                           ": " + seen.observation.reason;
+          }
+          std::lock_guard<std::mutex> lock(observations_mutex_);
+          observations_out_.push_back(PendingObservation{c.session_id, c.seq, std::move(seen)});
+        }
+        if (!not_visible.empty()) {
+          o.status = MotionStatus::kFailed;
+          o.failure = MotionFailure::kNotVisible;
+          set_reason(o, "not visible: " + not_visible);
+        } else {
+          set_reason(o, "observed");
         }
         break;
       }

@@ -4,9 +4,10 @@
 //                        heartbeats (the watchdog), executive heartbeats and loop status, and the
 //                        publishing of everything the control thread hands over (wrench samples,
 //                        rover status per tick, safety events, truth, results).
-//   control thread:      owns the plant (the ODE world) and the ControlLoop; executes one job at
-//                        a time (a motion, grip/release, set roles, reset world) and hands back
-//                        its outcome. Between jobs it waits and the world is frozen.
+//   control thread:      owns the plant (the ODE world), the ControlLoop and the stereo
+//                        observation; executes one job at a time (a motion, an observation,
+//                        grip/release, set roles, reset world) and hands back its outcome.
+//                        Between jobs it waits and the world is frozen.
 //
 // Contract (lcm_types/command_t.lcm, command_ack_t.lcm, motion_result_t.lcm):
 //   - every command_t received gets exactly one command_ack_t, accepted or rejected with a
@@ -35,6 +36,7 @@
 #include "rcc/core/plant.h"
 #include "rcc/executive/command_check.h"
 #include "rcc/executive/control_loop.h"
+#include "rcc/executive/observation_service.h"
 #include "rcc/executive/telemetry.h"
 
 namespace rcc::executive {
@@ -95,6 +97,7 @@ class ExecutiveNode {
   void publish_loop_status();
   void drain_telemetry();  // records, then results (each result after the records before it)
   void drain_records();
+  void publish_observations();
   MotionRequest to_request(const rcc::command_t& command) const;
 
   // Control thread.
@@ -127,7 +130,18 @@ class ExecutiveNode {
   std::mutex pacing_mutex_;
   PacingStats pacing_;
 
+  // Observations (with their images) made by the control thread, published by the I/O thread
+  // before the observe command's result. Not a real-time path.
+  struct PendingObservation {
+    int64_t session_id;
+    int64_t seq;
+    RoverObservation observation;
+  };
+  std::mutex observations_mutex_;
+  std::vector<PendingObservation> observations_out_;
+
   // Control thread only.
+  std::unique_ptr<ObservationService> observation_;
   std::unique_ptr<core::Plant> plant_;
   std::unique_ptr<ControlLoop> loop_;
   std::unique_ptr<Pacer> pacer_;

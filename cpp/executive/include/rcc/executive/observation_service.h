@@ -1,0 +1,63 @@
+// Stereo observation on request (§3.1, §3.2.1): the executive's side of the vision.
+//
+// For one rover: build the scene from the plant's beams (structure, storage and the carried one,
+// which the model fit tells apart by height), render the rover's stereo pair from its true
+// chassis pose through its camera mount (or, on a real rover, grab it), detect and fit the
+// three-fiducial model of the rover's own end of the structure beam (SRR the left, SRR2K the
+// right), and repeat up to `attempts` times until an observation is valid (vision.max_attempts
+// when the command says 0). Invalid means "not visible", with its reason —
+// never a wrong pose. Optionally the annotated images of the last attempt, PNG-encoded.
+//
+// Not RT safe (renders, allocates): runs on the control thread between motions, with the world
+// frozen. Deterministic: the renderers' noise comes from the world's seed.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "rcc/config/rcc_config.h"
+#include "rcc/core/plant.h"
+#include "rcc/vision/observation.h"
+
+namespace rcc::vision {
+class StereoRenderer;
+class StereoObserver;
+}  // namespace rcc::vision
+
+namespace rcc::executive {
+
+struct EncodedImage {
+  int width = 0;
+  int height = 0;
+  int downscale = 1;
+  std::vector<unsigned char> png;
+};
+
+struct RoverObservation {
+  core::RoverId rover = core::RoverId::kSrr;
+  double time_s = 0.0;
+  vision::Observation observation;
+  bool has_images = false;
+  EncodedImage left;
+  EncodedImage right;
+};
+
+class ObservationService {
+ public:
+  /// Throws core::ConfigError for an invalid camera or vision configuration.
+  explicit ObservationService(const config::RccConfig& config);
+  ~ObservationService();
+
+  /// `image_downscale`: 0 = no images, else the integer downscale factor of the annotated pair.
+  RoverObservation observe(core::Plant& plant, core::RoverId rover, int attempts,
+                           int image_downscale);
+
+ private:
+  config::RccConfig config_;
+  std::array<std::unique_ptr<vision::StereoRenderer>, core::kRoverCount> renderers_;
+  std::array<std::unique_ptr<vision::StereoObserver>, core::kRoverCount> observers_;
+};
+
+}  // namespace rcc::executive

@@ -1,0 +1,72 @@
+// Stereo observation on request (see observation_service.h).
+#include "rcc/executive/observation_service.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "rcc/vision/annotate.h"
+#include "rcc/vision/observer.h"
+#include "rcc/vision/renderer.h"
+#include "rcc/vision/scene.h"
+
+namespace rcc::executive {
+namespace {
+
+EncodedImage encode(const cv::Mat& image, int downscale) {
+  EncodedImage out;
+  const cv::Mat scaled = downscale > 1 ? vision::downscale(image, downscale) : image;
+  out.width = scaled.cols;
+  out.height = scaled.rows;
+  out.downscale = downscale;
+  cv::imencode(".png", scaled, out.png);
+  return out;
+}
+
+}  // namespace
+
+ObservationService::ObservationService(const config::RccConfig& config) : config_(config) {
+  for (int r = 0; r < core::kRoverCount; ++r) {
+    const auto id = static_cast<core::RoverId>(r);
+    const core::StereoCameraConfig& camera = config_.cameras.of(core::rover_name(id));
+    // One seed for the whole run: the renderers' noise streams derive from the world's seed.
+    const auto seed = static_cast<std::uint64_t>(config_.world.seed) * 2 + static_cast<std::uint64_t>(r);
+    renderers_[static_cast<std::size_t>(r)] =
+        std::make_unique<vision::StereoRenderer>(camera, config_.vision.render, seed);
+    observers_[static_cast<std::size_t>(r)] =
+        std::make_unique<vision::StereoObserver>(camera, config_.vision, config_.world.beam);
+  }
+}
+
+ObservationService::~ObservationService() = default;
+
+RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId rover, int attempts,
+                                             int image_downscale) {
+  const vision::Scene scene = vision::scene_from_beams(plant.beams(), config_.world.beam);
+  const Eigen::Isometry3d chassis = vision::to_isometry(plant.chassis_pose(rover));
+  vision::StereoRenderer& renderer = *renderers_[static_cast<std::size_t>(rover)];
+  const vision::StereoObserver& observer = *observers_[static_cast<std::size_t>(rover)];
+  vision::StereoImages last;
+  RoverObservation out;
+  out.rover = rover;
+  out.time_s = plant.time_s();
+  out.observation = vision::observe_repeated(
+      observer,
+      [&] {
+        last = renderer.render(chassis, scene);
+        return last;
+      },
+      // Each rover aligns its own side: SRR (left) the beam's left end, SRR2K its right end.
+      rover == core::RoverId::kSrr ? vision::EndSelection::kLeft : vision::EndSelection::kRight,
+      attempts > 0 ? attempts : config_.vision.max_attempts);
+  if (image_downscale > 0 && !last.left.empty()) {
+    const vision::Detection detection = observer.detect(last.left, last.right);
+    const vision::AnnotatedPair annotated =
+        vision::annotate(last.left, last.right, detection, out.observation, observer.camera(),
+                         config_.world.beam);
+    out.left = encode(annotated.left, image_downscale);
+    out.right = encode(annotated.right, image_downscale);
+    out.has_images = true;
+  }
+  return out;
+}
+
+}  // namespace rcc::executive
