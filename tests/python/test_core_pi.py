@@ -110,9 +110,14 @@ def test_correction_sign_table(axis, direction, side, sign) -> None:
 AHEAD_TORQUE = [(POS, RIGHT, +1.0), (NEG, RIGHT, -1.0), (POS, LEFT, -1.0), (NEG, LEFT, +1.0)]
 
 
+LEVER_ARM_M = 0.1  # the tests' own lever arm, so the hand-computed values do not follow the default
+
+
 @pytest.fixture
 def follower() -> _core.FollowerVelocityController:
-    dut = _core.FollowerVelocityController(_core.ControlConfig())
+    config = _core.ControlConfig()
+    config.lateral_force_lever_arm_m = LEVER_ARM_M
+    dut = _core.FollowerVelocityController(config)
     assert dut.capture_reference(wrench(f_y=-6.0, t_z=0.9))
     return dut
 
