@@ -67,6 +67,15 @@ def build_parser() -> argparse.ArgumentParser:
     experiment.add_argument("--plot", metavar="DIR", help="write the analogues of Figures 5-8 as PNG")
     experiment.set_defaults(handler="rcc_supervisor.commands.experiment:main")
 
+    observe = sub.add_parser("observe", help="one stereo observation of the fiducials by a running executive")
+    add_lcm_url(observe)
+    observe.add_argument("--rover", choices=["srr", "srr2k", "both"], default="srr")
+    observe.add_argument("--png", metavar="DIR", help="save the annotated left and right images here")
+    observe.add_argument("--repeats", type=int, default=0,
+                         help="attempts before 'not visible' (0: the config's vision.max_attempts)")
+    observe.add_argument("--timeout-s", type=float, default=5.0, help="how long to look for the executive")
+    observe.set_defaults(handler="rcc_supervisor.commands.observe:main")
+
     spy = sub.add_parser("spy", help="live terminal view of every LCM channel (rate, last message)")
     add_lcm_url(spy)
     spy.add_argument("--duration-s", type=float, default=None, help="stop after this long")

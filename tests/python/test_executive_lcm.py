@@ -164,11 +164,6 @@ def test_message_of_another_type_on_the_command_channel_is_malformed(link):
     assert [a.reason_code for a in link.take_malformed_acks()] == [Ack.REASON_MALFORMED]
 
 
-def test_observe_is_refused_until_the_executive_has_vision(link):
-    observe = link.request(Cmd.KIND_OBSERVE, rover="srr")
-    assert_rejected(observe, Ack.REASON_NOT_AVAILABLE, "observe", "no vision")
-
-
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_executive_exits_cleanly_on_signal(executive, sig):
     assert executive.stop(sig) == 0
