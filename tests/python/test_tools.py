@@ -1,0 +1,103 @@
+"""The operator tools over LCM: rcc spy, rcc log summary/plot, rcc bench executive, and the
+executive's --realtime pacing."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import lcm
+import pytest
+
+import rcc
+from rcc_supervisor.executive_link import ExecutiveLink
+
+pytestmark = pytest.mark.integration
+
+
+def rcc_cli(*args, timeout=120):
+    return subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", *args], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def test_spy_shows_every_channel_decoded(executive):
+    done = rcc_cli("spy", "--lcm-url", executive.lcm_url, "--duration-s", "1.5")
+    assert done.returncode == 0, done.stderr
+    lines = [line for line in done.stdout.splitlines() if line.startswith("RCC_")]
+    heartbeat = next(line for line in lines if line.startswith("RCC_HEARTBEAT_EXECUTIVE"))
+    assert "sender=rcc-executive" in heartbeat
+    assert any(line.startswith("RCC_LOOP_STATUS") and "mode=" in line for line in lines)
+
+
+def test_log_summary_and_plot_read_a_logged_drive(executive, link, tmp_path):
+    log_file = tmp_path / "drive.lcmlog"
+    logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"),
+                               f"--lcm-url={executive.lcm_url}", "--quiet", str(log_file)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        time.sleep(0.5)
+        link.start_heartbeat()
+        exchange = link.request(rcc.command_t.KIND_DRIVE, distance_m=0.2, velocity_control=True)
+        result = link.wait_result(exchange, 120.0)
+        link.stop_heartbeat()
+        time.sleep(1.0)
+    finally:
+        logger.send_signal(signal.SIGINT)
+        logger.wait(timeout=10)
+    assert result.status == rcc.motion_result_t.STATUS_DONE, result.reason
+    summary = rcc_cli("log", "summary", str(log_file))
+    assert summary.returncode == 0, summary.stderr
+    assert "RCC_WRENCH_SRR2K" in summary.stdout and "F/T samples" in summary.stdout
+    assert f"seq {exchange.command.seq:>4} drive" in summary.stdout
+    # Every F/T sample of the motion is in the log: 200 Hz for the motion plus its settle.
+    samples = sum(rcc.wrench_t.decode(e.data).n_samples for e in lcm.EventLog(str(log_file), "r")
+                  if e.channel == "RCC_WRENCH_SRR2K")
+    assert samples == pytest.approx((result.duration_s + 0.5) * 200, abs=25)
+    plot = rcc_cli("log", "plot", str(log_file), "--out", str(tmp_path / "plots"))
+    assert plot.returncode == 0, plot.stderr
+    assert (tmp_path / "plots" / "wrench.png").stat().st_size > 10_000
+    assert (tmp_path / "plots" / "velocity.png").stat().st_size > 10_000
+
+
+def test_bench_executive_writes_the_real_time_factor(lcm_url, tmp_path):
+    out = tmp_path / "bench.json"
+    done = rcc_cli("bench", "executive", "--lcm-url", lcm_url, "--distance-cm", "20", "--json", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    figures = json.loads(out.read_text())
+    assert set(figures) >= {"real_time_factor", "physics_dt_s", "us_per_physics_step"}
+    assert figures["physics_dt_s"] == 0.0025
+    assert figures["real_time_factor"] > 0 and figures["us_per_physics_step"] > 0
+
+
+def test_realtime_mode_paces_the_loop_and_reports_it(lcm_url, tmp_path):
+    from rcc_supervisor import processes
+
+    log = open(tmp_path / "realtime.log", "w")
+    process = processes.start_executive(lcm_url, extra=["--realtime", "4"], stdout=log,
+                                        stderr=subprocess.STDOUT)
+    statuses = []
+    try:
+        with ExecutiveLink(lcm_url) as link:
+            link.lc.subscribe("RCC_LOOP_STATUS", lambda _c, d: statuses.append(rcc.loop_status_t.decode(d)))
+            link.wait_for_executive(30.0)
+            link.start_heartbeat()
+            started = time.monotonic()
+            exchange = link.request(rcc.command_t.KIND_DRIVE, distance_m=0.04, velocity_control=True)
+            result = link.wait_result(exchange, 60.0)
+            wall = time.monotonic() - started
+            link.spin(0.6)
+            link.stop_heartbeat()
+    finally:
+        assert processes.stop_process(process) == 0
+        log.close()
+    assert result.status == rcc.motion_result_t.STATUS_DONE, result.reason
+    # Paced at 4x: the motion cannot take less wall time than a quarter of its simulated time.
+    assert wall >= 0.9 * result.duration_s / 4
+    last = statuses[-1]
+    assert last.mode == rcc.loop_status_t.MODE_REALTIME and last.realtime_factor_target == 4
+    assert last.period_p50_s > 0 and last.period_max_s >= last.period_p99_s >= last.period_p50_s
+    assert last.overruns >= 0
