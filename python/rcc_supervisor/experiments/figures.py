@@ -32,42 +32,38 @@ def _plot(path: Path, title: str, ylabel: str, curves) -> Path:
     return path
 
 
-def table1_figures(series: dict, out_dir: Path, distance_cm: int = 300) -> list[Path]:
+def _profile_figures(series: dict, out_dir: Path, distance_cm: int, motion: str, quantity: str,
+                     ylabel: str, figure_numbers: tuple[int, int], stems: tuple[str, str]) -> list[Path]:
+    """The paper's pair of figures for one motion: the follower's wrench with and without
+    velocity control, and the commanded velocities with control."""
     out_dir.mkdir(parents=True, exist_ok=True)
     controlled = series["velocity_control"][(distance_cm, 0)]
     baseline = series["no_control_no_delay"][(distance_cm, 0)]
-    paths = [_plot(out_dir / "figure5_torque_drive.png",
-                   f"Fig. 5 analogue: follower torque, {distance_cm} cm drive", "T_Z (N·m)", [
-                       (_relative_time(controlled[FOLLOWER]), controlled[FOLLOWER].torque_z_nm, "-",
+    wrench_figure, velocity_figure = figure_numbers
+    paths = [_plot(out_dir / f"{stems[0]}.png",
+                   f"Fig. {wrench_figure} analogue: follower {ylabel.split(' ')[0]}, {distance_cm} cm {motion}"
+                   + (" (follower on the right)" if motion == "crab" else ""), ylabel, [
+                       (_relative_time(controlled[FOLLOWER]), getattr(controlled[FOLLOWER], quantity), "-",
                         "velocity control, 2 s delay"),
-                       (_relative_time(baseline[FOLLOWER]), baseline[FOLLOWER].torque_z_nm, ":",
+                       (_relative_time(baseline[FOLLOWER]), getattr(baseline[FOLLOWER], quantity), ":",
                         "no control, no delay")])]
-    paths.append(_plot(out_dir / "figure7_velocity_drive.png",
-                       f"Fig. 7 analogue: velocity, {distance_cm} cm drive with velocity control",
-                       "commanded velocity (cm/s)", [
-                           (_relative_time(controlled[FOLLOWER]),
-                            [v * 100 for v in controlled[FOLLOWER].commanded_velocity_mps], "-", "follower (SRR2K)"),
-                           (_relative_time(controlled[LEADER]),
-                            [v * 100 for v in controlled[LEADER].commanded_velocity_mps], "--", "leader (SRR)")]))
+    paths.append(_plot(out_dir / f"{stems[1]}.png",
+                       f"Fig. {velocity_figure} analogue: velocity, {distance_cm} cm {motion} with velocity control",
+                       "commanded speed (cm/s)", [
+                           (_relative_time(controlled[rover]),
+                            [v * 100 for v in controlled[rover].commanded_velocity_mps], style, label)
+                           for rover, style, label in ((FOLLOWER, "-", "follower (SRR2K)"),
+                                                       (LEADER, "--", "leader (SRR)"))]))
     return paths
+
+
+def table1_figures(series: dict, out_dir: Path, distance_cm: int = 300) -> list[Path]:
+    """Figures 5 (torque with vs without control) and 7 (velocity profile) of a drive."""
+    return _profile_figures(series, out_dir, distance_cm, "drive", "torque_z_nm", "T_Z (N·m)", (5, 7),
+                            ("figure5_torque_drive", "figure7_velocity_drive"))
 
 
 def table2_figures(series: dict, out_dir: Path, distance_cm: int = -80) -> list[Path]:
-    out_dir.mkdir(parents=True, exist_ok=True)
-    controlled = series["velocity_control"][(distance_cm, 0)]
-    baseline = series["no_control_no_delay"][(distance_cm, 0)]
-    paths = [_plot(out_dir / "figure6_force_crab.png",
-                   f"Fig. 6 analogue: follower lateral force, {distance_cm} cm crab (follower on the right)",
-                   "F_Y (N)", [
-                       (_relative_time(controlled[FOLLOWER]), controlled[FOLLOWER].force_y_n, "-",
-                        "velocity control, 2 s delay"),
-                       (_relative_time(baseline[FOLLOWER]), baseline[FOLLOWER].force_y_n, ":",
-                        "no control, no delay")])]
-    paths.append(_plot(out_dir / "figure8_velocity_crab.png",
-                       f"Fig. 8 analogue: velocity, {distance_cm} cm crab with velocity control",
-                       "commanded speed (cm/s)", [
-                           (_relative_time(controlled[FOLLOWER]),
-                            [v * 100 for v in controlled[FOLLOWER].commanded_velocity_mps], "-", "follower (SRR2K)"),
-                           (_relative_time(controlled[LEADER]),
-                            [v * 100 for v in controlled[LEADER].commanded_velocity_mps], "--", "leader (SRR)")]))
-    return paths
+    """Figures 6 (lateral force with vs without control) and 8 (velocity profile) of a crab."""
+    return _profile_figures(series, out_dir, distance_cm, "crab", "force_y_n", "F_Y (N)", (6, 8),
+                            ("figure6_force_crab", "figure8_velocity_crab"))
