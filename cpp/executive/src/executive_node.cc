@@ -368,6 +368,8 @@ void ExecutiveNode::publish_observations() {
     message.delta_y_t_m = o.delta_y_t_m;
     message.heading_rad = o.heading_rad;
     message.residual_m = o.residual_m;
+    message.end = o.left_end ? rcc::fiducial_observation_t::END_LEFT : rcc::fiducial_observation_t::END_RIGHT;
+    message.both_ends = o.both_ends;
     message.n_points = static_cast<int32_t>(o.points_m.size());
     message.points_m.resize(o.points_m.size());
     for (std::size_t i = 0; i < o.points_m.size(); ++i) {
