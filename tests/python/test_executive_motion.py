@@ -137,6 +137,17 @@ def test_stop_command_ends_the_motion_and_busy_executive_refuses_motions(team):
     assert result.srr_achieved_m < 5.0
 
 
+def test_another_session_may_stop_the_rovers(executive, team):
+    drive = team.request(Cmd.KIND_DRIVE, distance_m=5.0, velocity_control=True)
+    assert drive.ack.accepted
+    with ExecutiveLink(executive.lcm_url) as console:
+        stop = console.request(Cmd.KIND_STOP)
+        assert stop.ack.accepted, stop.ack.reason
+        assert console.request(Cmd.KIND_SET_ROLES, leader="srr2k").ack.reason_code == Ack.REASON_WRONG_SESSION
+    result = team.wait_result(drive, 30.0)
+    assert result.status == Result.STATUS_STOPPED
+
+
 def test_roles_swap_between_motions(team):
     swap = run_motion(team, Cmd.KIND_SET_ROLES, timeout_s=10.0, leader="srr2k")
     assert swap.status == Result.STATUS_DONE

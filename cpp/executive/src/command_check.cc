@@ -201,9 +201,20 @@ void SessionTracker::heartbeat(int64_t session_id, double wall_now_s) {
   if (session_id != 0 && session_id == owner_) owner_last_seen_s_ = wall_now_s;
 }
 
+bool is_foreign_stop(const Cmd& c, const SessionTracker& sessions) {
+  return c.kind == Cmd::KIND_STOP && c.session_id != 0 && c.session_id != sessions.owner();
+}
+
 CommandVerdict admit(const Cmd& c, const SessionTracker& sessions, bool busy, double wall_now_s) {
   CommandVerdict verdict = check_content(c);
   if (!verdict.accepted || c.kind == Cmd::KIND_PING) return verdict;
+  if (is_foreign_stop(c, sessions)) {  // anyone may stop the rovers
+    if (c.seq <= 0) {
+      return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE,
+                                    "seq = " + std::to_string(c.seq) + " is out of range; accepted: > 0");
+    }
+    return verdict;
+  }
   verdict = sessions.check(c, wall_now_s);
   if (!verdict.accepted) return verdict;
   if (busy && c.kind != Cmd::KIND_STOP) {

@@ -224,8 +224,10 @@ void ExecutiveNode::handle_command(const rcc::command_t& command) {
   }
   ++counters_.accepted;
   if (command.kind == Cmd::KIND_PING) return;
-  sessions_.record_accepted(command, now);
-  interrupts_.supervisor_heartbeat_ns = steady_now_ns();  // a command is a sign of life too
+  if (!is_foreign_stop(command, sessions_)) {
+    sessions_.record_accepted(command, now);
+    interrupts_.supervisor_heartbeat_ns = steady_now_ns();  // a command is a sign of life too
+  }
 
   if (command.kind == Cmd::KIND_STOP) {
     JobResult result;

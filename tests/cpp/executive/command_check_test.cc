@@ -97,6 +97,15 @@ TEST_F(CommandCheckTest, PingNeedsNoSessionAndNeverConsumesASequenceNumber) {
   EXPECT_EQ(dut.owner(), 0);
 }
 
+TEST_F(CommandCheckTest, AnySessionMayStopTheRoversWithoutClaimingThem) {
+  dut.record_accepted(make(Cmd::KIND_DRIVE, 7, 3), 0.0);
+  const Cmd stop = make(Cmd::KIND_STOP, 8, 1);
+  EXPECT_TRUE(is_foreign_stop(stop, dut));
+  EXPECT_TRUE(admit(stop, dut, true, 0.1).accepted) << "a live owner does not keep others from stopping";
+  EXPECT_EQ(admit(make(Cmd::KIND_DRIVE, 8, 2), dut, false, 0.1).reason_code, Ack::REASON_WRONG_SESSION);
+  EXPECT_EQ(admit(make(Cmd::KIND_STOP, 0, 1), dut, true, 0.1).reason_code, Ack::REASON_WRONG_SESSION);
+}
+
 TEST_F(CommandCheckTest, BusyExecutiveTakesOnlyStopAndPing) {
   EXPECT_EQ(admit(make(Cmd::KIND_DRIVE), dut, true, 0.0).reason_code, Ack::REASON_BUSY);
   EXPECT_TRUE(admit(make(Cmd::KIND_STOP), dut, true, 0.0).accepted);

@@ -10,6 +10,8 @@
 //   - its seq is not above the last accepted seq of its session (equal: duplicate, below: stale);
 //   - a job is executing and the command is neither STOP nor PING (busy).
 // PING is answered for any session and never claims the executive or consumes a sequence number.
+// STOP from a session other than the owner (an operator's console, a second supervisor) is
+// accepted too — anyone may stop the rovers — and likewise claims nothing.
 //
 // Pure logic over the generated message type; time is passed in (wall-clock seconds).
 #pragma once
@@ -77,6 +79,9 @@ class SessionTracker {
   int64_t last_seq_ = 0;
   double owner_last_seen_s_ = -1.0;
 };
+
+/// A STOP from a non-zero session that does not own the executive.
+bool is_foreign_stop(const rcc::command_t& command, const SessionTracker& sessions);
 
 /// The whole admission decision: content, then session and seq, then busy.
 CommandVerdict admit(const rcc::command_t& command, const SessionTracker& sessions, bool busy,
