@@ -8,6 +8,7 @@ add_library(rcc_executive STATIC
   src/rover_stack.cc
   src/control_loop.cc
   src/observation_service.cc
+  src/lcm_messages.cc
   src/executive_node.cc
 )
 target_include_directories(rcc_executive PUBLIC include)

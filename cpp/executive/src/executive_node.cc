@@ -17,6 +17,7 @@
 #include "rcc/sim/world.h"
 #include "rcc/sim_truth_t.hpp"
 #include "rcc/wrench_t.hpp"
+#include "rcc/executive/lcm_messages.h"
 #include "rcc/executive/lcm_self_test.h"
 #include "rcc_channels.h"
 
@@ -24,7 +25,6 @@ namespace rcc::executive {
 namespace {
 
 using Cmd = rcc::command_t;
-using Result = rcc::motion_result_t;
 
 const char* wrench_channel(int rover) {
   return rover == 0 ? channels::kRCC_WRENCH_SRR : channels::kRCC_WRENCH_SRR2K;
@@ -32,33 +32,6 @@ const char* wrench_channel(int rover) {
 const char* status_channel(int rover) {
   return rover == 0 ? channels::kRCC_ROVER_STATUS_SRR : channels::kRCC_ROVER_STATUS_SRR2K;
 }
-const char* rover_label(int rover) { return rover == 0 ? "srr" : "srr2k"; }
-
-int16_t result_reason(MotionFailure failure) {
-  switch (failure) {
-    case MotionFailure::kNone: return Result::REASON_NONE;
-    case MotionFailure::kSafetyStop: return Result::REASON_SAFETY_STOP;
-    case MotionFailure::kWatchdog: return Result::REASON_WATCHDOG;
-    case MotionFailure::kStopCommand: return Result::REASON_STOP_COMMAND;
-    case MotionFailure::kNotVisible: return Result::REASON_NOT_VISIBLE;
-    case MotionFailure::kPlantFault: return Result::REASON_PLANT_FAULT;
-    case MotionFailure::kShutdown: return Result::REASON_SHUTDOWN;
-    case MotionFailure::kTimeout: return Result::REASON_TIMEOUT;
-    case MotionFailure::kNoBeam: return Result::REASON_NO_BEAM;
-  }
-  return Result::REASON_PLANT_FAULT;
-}
-
-int8_t safety_cause(core::SafetyAxis axis) {
-  switch (axis) {
-    case core::SafetyAxis::kTorqueZ: return rcc::safety_event_t::CAUSE_TORQUE_Z;
-    case core::SafetyAxis::kForceY: return rcc::safety_event_t::CAUSE_FORCE_Y;
-    default: return rcc::safety_event_t::CAUSE_NON_FINITE;
-  }
-}
-
-int64_t to_utime(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
-
 void set_reason(MotionOutcome& outcome, const std::string& text) {
   std::snprintf(outcome.reason, sizeof outcome.reason, "%s", text.c_str());
 }
@@ -265,36 +238,7 @@ void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerd
 }
 
 void ExecutiveNode::publish_result(const JobResult& job) {
-  const MotionOutcome& o = job.outcome;
-  rcc::motion_result_t result{};
-  result.utime = to_utime(o.end_time_s);
-  result.session_id = job.session_id;
-  result.seq = job.seq;
-  result.kind = job.kind;
-  result.status = static_cast<int8_t>(o.status);
-  result.reason_code = result_reason(o.failure);
-  result.reason = o.reason;
-  result.first_tripped_rover = o.first_tripped_rover >= 0 ? rover_label(o.first_tripped_rover) : "";
-  result.first_trip_utime = o.first_tripped_rover >= 0 ? to_utime(o.first_trip_time_s) : 0;
-  result.srr_achieved_m = o.achieved_m[0];
-  result.srr2k_achieved_m = o.achieved_m[1];
-  result.achieved_angle_rad = o.achieved_angle_rad;
-  result.duration_s = o.end_time_s - o.start_time_s;
-  for (int r = 0; r < core::kRoverCount; ++r) {
-    const auto i = static_cast<std::size_t>(r);
-    result.trip_tick[r] = o.trip_tick[i];
-    result.trip_utime[r] = 0;
-    result.stats_ticks[r] = static_cast<int32_t>(o.stats[i].samples);
-    result.torque_z_mean_nm[r] = o.stats[i].torque_z_mean_nm;
-    result.torque_z_std_nm[r] = o.stats[i].torque_z_std_nm;
-    result.force_y_mean_n[r] = o.stats[i].force_y_mean_n;
-    result.force_y_std_n[r] = o.stats[i].force_y_std_n;
-  }
-  if (o.first_tripped_rover >= 0) {
-    result.trip_utime[o.first_tripped_rover] = to_utime(o.first_trip_time_s);
-  }
-  result.stats_start_utime = to_utime(o.stats[0].window_start_s);
-  result.stats_end_utime = to_utime(o.stats[0].window_end_s);
+  const rcc::motion_result_t result = to_message(job);
   lcm_.publish(channels::kRCC_MOTION_RESULT, &result);
 }
 
@@ -351,135 +295,36 @@ void ExecutiveNode::publish_observations() {
     pending.swap(observations_out_);
   }
   for (const PendingObservation& item : pending) {
-    const vision::Observation& o = item.observation.observation;
-    const int r = static_cast<int>(item.observation.rover);
-    rcc::fiducial_observation_t message{};
-    message.utime = to_utime(item.observation.time_s);
-    message.rover = rover_label(r);
-    message.session_id = item.session_id;
-    message.seq = item.seq;
-    message.valid = o.valid;
-    message.reason_code = static_cast<int16_t>(o.reason_code);
-    message.reason = o.reason;
-    message.attempts = o.attempts;
-    message.range_x_m = o.range_x_m;
-    message.lateral_y_m = o.lateral_y_m;
-    message.range_left_m = o.range_left_m;
-    message.range_right_m = o.range_right_m;
-    message.delta_x_t_m = o.delta_x_t_m;
-    message.delta_y_t_m = o.delta_y_t_m;
-    message.heading_rad = o.heading_rad;
-    message.residual_m = o.residual_m;
-    message.end = o.left_end ? rcc::fiducial_observation_t::END_LEFT : rcc::fiducial_observation_t::END_RIGHT;
-    message.both_ends = o.both_ends;
-    message.n_points = static_cast<int32_t>(o.points_m.size());
-    message.points_m.resize(o.points_m.size());
-    for (std::size_t i = 0; i < o.points_m.size(); ++i) {
-      message.points_m[i] = {o.points_m[i].x(), o.points_m[i].y(), o.points_m[i].z()};
-    }
-    lcm_.publish(r == 0 ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &message);
+    const bool srr = item.observation.rover == core::RoverId::kSrr;
+    const rcc::fiducial_observation_t message = to_message(item.observation, item.session_id, item.seq);
+    lcm_.publish(srr ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &message);
     if (!item.observation.has_images) continue;
-    for (int side = 0; side < 2; ++side) {
-      const EncodedImage& encoded = side == 0 ? item.observation.left : item.observation.right;
-      rcc::image_t image{};
-      image.utime = message.utime;
-      image.rover = rover_label(r);
-      image.camera = side == 0 ? "left" : "right";
-      image.session_id = item.session_id;
-      image.seq = item.seq;
-      image.attempt = o.attempts;
-      image.width = encoded.width;
-      image.height = encoded.height;
-      image.downscale = encoded.downscale;
-      image.format = rcc::image_t::FORMAT_PNG;
-      image.size = static_cast<int32_t>(encoded.png.size());
-      image.data.assign(encoded.png.begin(), encoded.png.end());
-      lcm_.publish(r == 0 ? channels::kRCC_IMAGE_SRR : channels::kRCC_IMAGE_SRR2K, &image);
+    for (const bool left : {true, false}) {
+      const rcc::image_t image = to_image(item.observation, left, item.session_id, item.seq);
+      lcm_.publish(srr ? channels::kRCC_IMAGE_SRR : channels::kRCC_IMAGE_SRR2K, &image);
     }
   }
 }
 
 void ExecutiveNode::drain_records() {
   WrenchBatchRecord batch;
-  rcc::wrench_t wrench_message{};
   while (telemetry_.wrenches.try_pop(batch)) {
-    const auto n = static_cast<std::size_t>(batch.n);
-    wrench_message.utime = batch.utime[n - 1];
-    wrench_message.rover = rover_label(batch.rover);
-    wrench_message.frame = std::string(rover_label(batch.rover)) + "/wrist_ft";
-    wrench_message.first_sample_index = batch.first_sample_index;
-    wrench_message.n_samples = batch.n;
-    wrench_message.sample_utime.assign(batch.utime.begin(), batch.utime.begin() + batch.n);
-    wrench_message.force_n.resize(n);
-    wrench_message.torque_nm.resize(n);
-    wrench_message.saturated.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      wrench_message.force_n[i].assign(batch.wrench[i].force_n.begin(), batch.wrench[i].force_n.end());
-      wrench_message.torque_nm[i].assign(batch.wrench[i].torque_nm.begin(), batch.wrench[i].torque_nm.end());
-      wrench_message.saturated[i] = batch.saturated[i];
-    }
-    lcm_.publish(wrench_channel(batch.rover), &wrench_message);
+    const rcc::wrench_t message = to_message(batch);
+    lcm_.publish(wrench_channel(batch.rover), &message);
   }
   RoverStatusRecord status;
-  rcc::rover_status_t status_message{};
   while (telemetry_.statuses.try_pop(status)) {
-    status_message.utime = status.utime;
-    status_message.rover = rover_label(status.rover);
-    status_message.role = static_cast<int8_t>(status.role);
-    status_message.mode = static_cast<int8_t>(status.mode);
-    status_message.tick = status.tick;
-    status_message.base_velocity_mps = status.base_velocity_mps;
-    status_message.commanded_velocity_mps = status.commanded_velocity_mps;
-    status_message.actual_velocity_mps = status.actual_velocity_mps;
-    status_message.pi_error = status.pi_error;
-    status_message.pi_integral = status.pi_integral;
-    status_message.pi_output_mps = status.pi_output_mps;
-    for (int i = 0; i < 3; ++i) {
-      status_message.avg_force_n[i] = status.mean.force_n[static_cast<std::size_t>(i)];
-      status_message.avg_torque_nm[i] = status.mean.torque_nm[static_cast<std::size_t>(i)];
-    }
-    status_message.reference_force_y_n = status.reference_force_y_n;
-    status_message.reference_torque_z_nm = status.reference_torque_z_nm;
-    status_message.odometry_m = status.odometry_m;
-    status_message.safety_state = status.tripped ? rcc::rover_status_t::SAFETY_TRIPPED
-                                                 : rcc::rover_status_t::SAFETY_OK;
-    status_message.safety_reason = status.tripped ? core::describe(status.stop) : "";
-    lcm_.publish(status_channel(status.rover), &status_message);
+    const rcc::rover_status_t message = to_message(status);
+    lcm_.publish(status_channel(status.rover), &message);
   }
   SafetyRecord safety;
   while (telemetry_.safety.try_pop(safety)) {
-    rcc::safety_event_t event{};
-    event.utime = safety.utime;
-    event.rover = rover_label(safety.rover);
-    event.cause = safety_cause(safety.stop.axis);
-    event.value = safety.stop.value;
-    event.threshold = safety.stop.threshold;
-    event.sustained_samples = safety.stop.samples;
-    event.session_id = sessions_.owner();
-    event.seq = sessions_.last_seq();
-    event.description = core::describe(safety.stop);
-    lcm_.publish(channels::kRCC_SAFETY_EVENT, &event);
+    const rcc::safety_event_t message = to_message(safety, sessions_.owner(), sessions_.last_seq());
+    lcm_.publish(channels::kRCC_SAFETY_EVENT, &message);
   }
   TruthRecord truth;
   while (telemetry_.truth.try_pop(truth)) {
-    rcc::sim_truth_t message{};
-    message.utime = truth.utime;
-    message.step = truth.step;
-    message.n_bodies = truth.n_bodies;
-    const auto n = static_cast<std::size_t>(truth.n_bodies);
-    message.body_names.resize(n);
-    message.position_m.resize(n);
-    message.quaternion_wxyz.resize(n);
-    message.linear_velocity_mps.resize(n);
-    message.angular_velocity_radps.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      message.body_names[i] = truth.names[i].data();
-      message.position_m[i].assign(truth.position_m[i].begin(), truth.position_m[i].end());
-      message.quaternion_wxyz[i].assign(truth.quaternion_wxyz[i].begin(), truth.quaternion_wxyz[i].end());
-      message.linear_velocity_mps[i].assign(truth.linear_velocity_mps[i].begin(), truth.linear_velocity_mps[i].end());
-      message.angular_velocity_radps[i].assign(truth.angular_velocity_radps[i].begin(),
-                                               truth.angular_velocity_radps[i].end());
-    }
+    const rcc::sim_truth_t message = to_message(truth);
     lcm_.publish(channels::kSIM_TRUTH, &message);
   }
 }

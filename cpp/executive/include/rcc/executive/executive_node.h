@@ -56,20 +56,12 @@ struct NodeCounters {
   std::atomic<int64_t> handler_errors{0};
 };
 
-/// A job for the control thread and, when done, its outcome.
+/// A job for the control thread.
 struct Job {
   rcc::command_t command;
   MotionRequest request;   // for motion kinds
 };
 
-struct JobResult {
-  int64_t session_id = 0;
-  int64_t seq = 0;
-  int8_t kind = 0;
-  MotionOutcome outcome;
-  double wall_duration_s = 0.0;
-  int64_t steps = 0;       // physics steps the job took
-};
 
 class ExecutiveNode {
  public:

@@ -89,4 +89,14 @@ struct MotionOutcome {
   std::array<WrenchStats, core::kRoverCount> stats{};
 };
 
+/// The outcome of one job of the control thread (a motion, an observation, ...), for its result.
+struct JobResult {
+  int64_t session_id = 0;
+  int64_t seq = 0;
+  int8_t kind = 0;         // command_t::KIND_*
+  MotionOutcome outcome;
+  double wall_duration_s = 0.0;
+  int64_t steps = 0;       // physics steps the job took
+};
+
 }  // namespace rcc::executive
