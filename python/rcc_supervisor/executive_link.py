@@ -27,6 +27,18 @@ LCM_ROUTE_FIX = (
     "(`make run` and `make test` do this themselves, as root)."
 )
 
+RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024
+
+
+def with_receive_buffer(url: str, size_bytes: int = RECEIVE_BUFFER_BYTES) -> str:
+    """The URL with a large kernel receive buffer (LCM's recv_buf_size option), for receivers of
+    bursts: lcm-logger during --fast runs, images of an observation. The kernel caps it at
+    net.core.rmem_max, which tools/lcm-multicast-route.sh raises to 8 MB."""
+    if "recv_buf_size" in url or not url.startswith("udpm://"):
+        return url
+    return url + ("&" if "?" in url else "?") + f"recv_buf_size={size_bytes}"
+
+
 COMMAND_FIELDS = {
     name
     for name in rcc.command_t.__slots__
@@ -82,7 +94,9 @@ class ExecutiveLink:
                  heartbeat_period_s: float = 0.1):
         self.lcm_url = lcm_url
         try:
-            self.lc = lcm.LCM(lcm_url)
+            # A large receive buffer: an executive in --fast publishes thousands of messages per
+            # second, and the acknowledgements and results among them must not be dropped.
+            self.lc = lcm.LCM(with_receive_buffer(lcm_url))
         except (RuntimeError, OSError) as error:
             raise LcmUnavailable(f"LCM could not open {lcm_url}: {error}\n{LCM_ROUTE_FIX}") from error
         self.session_id = session_id if session_id is not None else new_session_id()

@@ -13,6 +13,7 @@ import lcm
 import pytest
 
 import rcc
+from rcc_supervisor.executive_link import with_receive_buffer
 from rcc_supervisor import _channels
 
 pytestmark = pytest.mark.integration
@@ -21,7 +22,7 @@ pytestmark = pytest.mark.integration
 def test_logged_session_decodes_with_generated_types(executive, link, tmp_path):
     logger_path = Path(sys.executable).parent / "lcm-logger"
     log_file = tmp_path / "session.lcmlog"
-    logger = subprocess.Popen([str(logger_path), f"--lcm-url={executive.lcm_url}", "--quiet",
+    logger = subprocess.Popen([str(logger_path), f"--lcm-url={with_receive_buffer(executive.lcm_url)}", "--quiet",
                                str(log_file)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         time.sleep(0.5)  # let the logger subscribe

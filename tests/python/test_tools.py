@@ -14,6 +14,7 @@ import lcm
 import pytest
 
 import rcc
+from rcc_supervisor.executive_link import with_receive_buffer
 from rcc_supervisor.executive_link import ExecutiveLink
 
 pytestmark = pytest.mark.integration
@@ -36,7 +37,7 @@ def test_spy_shows_every_channel_decoded(executive):
 def test_log_summary_and_plot_read_a_logged_drive(executive, link, tmp_path):
     log_file = tmp_path / "drive.lcmlog"
     logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"),
-                               f"--lcm-url={executive.lcm_url}", "--quiet", str(log_file)],
+                               f"--lcm-url={with_receive_buffer(executive.lcm_url)}", "--quiet", str(log_file)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         time.sleep(0.5)
@@ -101,3 +102,24 @@ def test_realtime_mode_paces_the_loop_and_reports_it(lcm_url, tmp_path):
     assert last.mode == rcc.loop_status_t.MODE_REALTIME and last.realtime_factor_target == 4
     assert last.period_p50_s > 0 and last.period_max_s >= last.period_p99_s >= last.period_p50_s
     assert last.overruns >= 0
+
+
+def test_rcc_run_writes_a_run_folder_with_log_summary_and_plots(lcm_url, tmp_path):
+    done = rcc_cli("run", "--lcm-url", lcm_url, "--runs-dir", str(tmp_path), timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "drive 300 cm: done" in done.stdout and "crab -80 cm: done" in done.stdout
+    (run_dir,) = list(tmp_path.iterdir())
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert [m["label"] for m in summary["motions"]] == ["drive 300 cm", "crab -80 cm"]
+    drive, crab = summary["motions"]
+    assert abs(drive["follower_torque_z_nm"]["mean"]) < 0.2 and abs(crab["follower_force_y_n"]["mean"]) < 2.0
+    assert summary["executive_exit_code"] == 0
+    for name in ("rcc.lcmlog", "velocity_drive.png", "velocity_crab.png", "wrench.png", "velocity.png"):
+        assert (run_dir / name).stat().st_size > 1000, name
+    results = [rcc.motion_result_t.decode(e.data) for e in lcm.EventLog(str(run_dir / "rcc.lcmlog"), "r")
+               if e.channel == "RCC_MOTION_RESULT"]
+    # lcm-logger is a UDP receiver: on a loaded machine it can miss a message of a --fast burst.
+    # rcc run then says so, and the summary (from the supervisor's own link) stays complete.
+    if len(results) < 3:
+        assert "the LCM log lacks the results" in done.stderr
+    assert len(results) >= 2

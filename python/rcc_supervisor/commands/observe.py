@@ -11,7 +11,7 @@ from pathlib import Path
 import rcc
 
 from .. import _channels as channels
-from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive
+from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive, with_receive_buffer
 
 Cmd = rcc.command_t
 OBSERVATION_CHANNELS = {"srr": channels.RCC_OBSERVATION_SRR, "srr2k": channels.RCC_OBSERVATION_SRR2K}
@@ -26,17 +26,6 @@ def format_observation(o: rcc.fiducial_observation_t) -> str:
             f"(dX_T {o.delta_x_t_m * 1000:+.1f} mm over dY_T {o.delta_y_t_m:.3f} m); "
             f"heading {math.degrees(o.heading_rad):+.2f} deg; residual {o.residual_m * 1000:.2f} mm; "
             f"{o.n_points} points, {o.attempts} attempt(s)")
-
-
-IMAGE_RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024  # four PNG images of ~0.7 MB arrive back to back
-
-
-def with_receive_buffer(url: str) -> str:
-    """The URL with a receive buffer large enough for the images (LCM's recv_buf_size option;
-    the kernel caps it at net.core.rmem_max, which tools/lcm-multicast-route.sh raises)."""
-    if "recv_buf_size" in url:
-        return url
-    return url + ("&" if "?" in url else "?") + f"recv_buf_size={IMAGE_RECEIVE_BUFFER_BYTES}"
 
 
 def main(args) -> int:

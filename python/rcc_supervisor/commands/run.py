@@ -17,7 +17,7 @@ import rcc
 
 from .. import processes
 from ..config import load_config
-from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive
+from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive, with_receive_buffer
 from ..experiments import figures
 from ..status_recorder import StatusRecorder
 from .log import plot as plot_log
@@ -44,6 +44,7 @@ def _motion(link, recorder, kind, distance_m, label):
           f"F_Y {result.force_y_mean_n[FOLLOWER_INDEX]:+.2f} ± {result.force_y_std_n[FOLLOWER_INDEX]:.2f} N")
     record = {
         "label": label,
+        "seq": exchange.command.seq,
         "distance_cm": distance_m * 100,
         "status": int(result.status),
         "reason": result.reason or None,
@@ -58,6 +59,26 @@ def _motion(link, recorder, kind, distance_m, label):
     return record, series
 
 
+def wait_until_logged(log_path: Path, session_id: int, seqs: set[int], timeout_s: float = 10.0) -> set[int]:
+    """Waits until lcm-logger (which flushes every 100 ms) has written the results of `seqs`;
+    returns the ones still missing after timeout_s."""
+    import lcm
+
+    missing = set(seqs)
+    deadline = time.monotonic() + timeout_s
+    while missing and time.monotonic() < deadline:
+        time.sleep(0.2)
+        try:
+            for event in lcm.EventLog(str(log_path), "r"):
+                if event.channel == "RCC_MOTION_RESULT":
+                    result = Result.decode(event.data)
+                    if result.session_id == session_id:
+                        missing.discard(result.seq)
+        except (OSError, ValueError):
+            continue  # a partly written last event: read again
+    return missing
+
+
 def main(args) -> int:
     overrides = [f"world.seed={args.seed}", *args.overrides]
     load_config(args.config, overrides)  # refuse a bad config before starting anything
@@ -70,10 +91,11 @@ def main(args) -> int:
     run_dir = Path(args.runs_dir) / time.strftime("%Y%m%d-%H%M%S")
     run_dir.mkdir(parents=True, exist_ok=True)
     log_path = run_dir / "rcc.lcmlog"
-    logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"), f"--lcm-url={args.lcm_url}",
+    logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"), f"--lcm-url={with_receive_buffer(args.lcm_url)}",
                                "--quiet", str(log_path)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     executive = processes.start_executive(args.lcm_url, args.config, overrides)
     summary = {"seed": args.seed, "lcm_url": args.lcm_url, "motions": []}
+    result_seqs: list[int] = []
     code = 0
     try:
         with link:
@@ -88,11 +110,13 @@ def main(args) -> int:
             try:
                 roles = link.request(Cmd.KIND_SET_ROLES, leader="srr")
                 link.wait_result(roles, 10.0)
+                result_seqs.append(roles.command.seq)
                 print("roles: SRR leads, SRR2K follows on the right")
                 series = {}
                 for kind, distance_m, label, key in ((Cmd.KIND_DRIVE, 3.0, "drive 300 cm", "drive"),
                                                      (Cmd.KIND_CRAB, -0.8, "crab -80 cm", "crab")):
                     record, series[key] = _motion(link, recorder, kind, distance_m, label)
+                    result_seqs.append(record["seq"])
                     summary["motions"].append(record)
                     if record["status"] != Result.STATUS_DONE:
                         code = 1
@@ -105,17 +129,18 @@ def main(args) -> int:
         code = 1
     finally:
         exit_code = processes.stop_process(executive)
-        time.sleep(1.0)  # let lcm-logger write what it has queued before it is told to stop
+        missing = wait_until_logged(log_path, link.session_id, set(result_seqs))
+        if missing:
+            print(f"rcc run: warning: the LCM log lacks the results of seq {sorted(missing)}", file=sys.stderr)
         logger.send_signal(signal.SIGINT)
         logger.wait(timeout=10)
     summary["executive_exit_code"] = exit_code
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     written = [log_path, run_dir / "summary.json"]
-    if "drive" in series and "crab" in series:
-        written += figures.table1_figures({"velocity_control": {(300, 0): series["drive"]},
-                                           "no_control_no_delay": {(300, 0): series["drive"]}}, run_dir)[1:]
-        written += figures.table2_figures({"velocity_control": {(-80, 0): series["crab"]},
-                                           "no_control_no_delay": {(-80, 0): series["crab"]}}, run_dir)[1:]
+    for key, title in (("drive", "velocity, 300 cm drive with velocity control"),
+                       ("crab", "velocity, -80 cm crab with velocity control")):
+        if key in series:
+            written.append(figures.velocity_figure(series[key], run_dir / f"velocity_{key}.png", title))
     written += plot_log(str(log_path), str(run_dir))
     print(f"run folder {run_dir}: " + ", ".join(p.name for p in written))
     return code if exit_code == 0 else 1

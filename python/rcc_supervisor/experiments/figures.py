@@ -39,7 +39,7 @@ def _profile_figures(series: dict, out_dir: Path, distance_cm: int, motion: str,
     out_dir.mkdir(parents=True, exist_ok=True)
     controlled = series["velocity_control"][(distance_cm, 0)]
     baseline = series["no_control_no_delay"][(distance_cm, 0)]
-    wrench_figure, velocity_figure = figure_numbers
+    wrench_figure, velocity_figure_number = figure_numbers
     paths = [_plot(out_dir / f"{stems[0]}.png",
                    f"Fig. {wrench_figure} analogue: follower {ylabel.split(' ')[0]}, {distance_cm} cm {motion}"
                    + (" (follower on the right)" if motion == "crab" else ""), ylabel, [
@@ -47,14 +47,18 @@ def _profile_figures(series: dict, out_dir: Path, distance_cm: int, motion: str,
                         "velocity control, 2 s delay"),
                        (_relative_time(baseline[FOLLOWER]), getattr(baseline[FOLLOWER], quantity), ":",
                         "no control, no delay")])]
-    paths.append(_plot(out_dir / f"{stems[1]}.png",
-                       f"Fig. {velocity_figure} analogue: velocity, {distance_cm} cm {motion} with velocity control",
-                       "commanded speed (cm/s)", [
-                           (_relative_time(controlled[rover]),
-                            [v * 100 for v in controlled[rover].commanded_velocity_mps], style, label)
-                           for rover, style, label in ((FOLLOWER, "-", "follower (SRR2K)"),
-                                                       (LEADER, "--", "leader (SRR)"))]))
+    paths.append(velocity_figure(controlled, out_dir / f"{stems[1]}.png",
+                                 f"Fig. {velocity_figure_number} analogue: velocity, {distance_cm} cm {motion} "
+                                 "with velocity control"))
     return paths
+
+
+def velocity_figure(run_series: dict, path: Path, title: str) -> Path:
+    """Commanded speeds of the follower and the leader during one motion (Figs. 7 and 8)."""
+    return _plot(path, title, "commanded speed (cm/s)", [
+        (_relative_time(run_series[rover]), [v * 100 for v in run_series[rover].commanded_velocity_mps],
+         style, label)
+        for rover, style, label in ((FOLLOWER, "-", "follower (SRR2K)"), (LEADER, "--", "leader (SRR)"))])
 
 
 def table1_figures(series: dict, out_dir: Path, distance_cm: int = 300) -> list[Path]:
