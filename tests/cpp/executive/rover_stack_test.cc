@@ -1,0 +1,128 @@
+// One rover's stack: the leader's speed profile, the start delay, the follower stopping with its
+// leader, the turn about the team centre and the safety stop. Odometry is integrated here from
+// the commanded velocity (an ideal plant), so the stack's own logic is what is tested.
+#include "rcc/executive/rover_stack.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace rcc::executive {
+namespace {
+
+constexpr double kTick = 0.1;
+
+class RoverStackTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config = config::RccConfig{};
+    action.motion_id = 1;
+    action.request.kind = MotionKind::kDrive;
+    action.request.distance_m = 0.10;
+    action.request.base_speed_mps = 0.02;
+    action.request.leader_delay_s = 2.0;
+    action.sync_time_s = 0.0;
+  }
+
+  /// One tick: the stack's command moves the ideal odometry for one tick.
+  core::BodyVelocityCommand tick(RoverStack& dut, const TeamAction* seen) {
+    const core::BodyVelocityCommand command = dut.on_action_tick(now, odometry, seen, &status);
+    odometry.x_m += command.vx_mps * kTick;
+    odometry.y_m += command.vy_mps * kTick;
+    odometry.yaw_rad += command.yaw_rate_radps * kTick;
+    now += kTick;
+    return command;
+  }
+
+  config::RccConfig config;
+  TeamAction action;
+  core::WheelOdometry odometry;
+  RoverStatusRecord status{};
+  double now = 0.0;
+};
+
+TEST_F(RoverStackTest, LeaderWaitsItsDelayThenRampsCruisesAndStopsAtTheTarget) {
+  RoverStack dut(core::RoverId::kSrr, config);
+  dut.set_role(Role::kLeader);
+  dut.begin(1, odometry);
+  double last_speed = 0.0;
+  bool saw_decel = false;
+  for (int i = 0; i < 200 && !dut.finished(); ++i) {
+    const core::BodyVelocityCommand command = tick(dut, &action);
+    if (now <= 2.0 + 1e-9) EXPECT_EQ(command.vx_mps, 0.0) << "moved before the leader delay at " << now;
+    EXPECT_LE(command.vx_mps, 0.02 + 1e-12) << "never above V_B";
+    EXPECT_LE(command.vx_mps - last_speed, config.motion.accel_mps2 * kTick + 1e-12) << "ramp";
+    saw_decel = saw_decel || dut.decelerating();
+    last_speed = command.vx_mps;
+  }
+  EXPECT_TRUE(dut.finished());
+  EXPECT_TRUE(saw_decel) << "the statistics window needs the start of the deceleration";
+  EXPECT_NEAR(odometry.x_m, 0.10, 1e-3);
+}
+
+TEST_F(RoverStackTest, NegativeDistanceDrivesBackward) {
+  action.request.distance_m = -0.05;
+  action.request.leader_delay_s = 0.0;
+  RoverStack dut(core::RoverId::kSrr, config);
+  dut.set_role(Role::kLeader);
+  dut.begin(1, odometry);
+  for (int i = 0; i < 200 && !dut.finished(); ++i) tick(dut, &action);
+  EXPECT_NEAR(odometry.x_m, -0.05, 1e-3);
+}
+
+TEST_F(RoverStackTest, FollowerStartsOnItsActionAndStopsWhenTheLeaderIsDone) {
+  action.request.velocity_control = false;
+  RoverStack dut(core::RoverId::kSrr2k, config);
+  dut.set_role(Role::kFollower);
+  dut.begin(1, odometry);
+  EXPECT_EQ(tick(dut, nullptr).vx_mps, 0.0) << "nothing arrived over the link yet";
+  EXPECT_GT(tick(dut, &action).vx_mps, 0.0) << "the follower starts first, without the delay";
+  for (int i = 0; i < 5; ++i) tick(dut, &action);
+  TeamAction done = action;
+  done.leader_done = true;
+  EXPECT_EQ(tick(dut, &done).vx_mps, 0.0);
+  EXPECT_TRUE(dut.finished());
+}
+
+TEST_F(RoverStackTest, FollowerIgnoresTheActionOfAnotherMotion) {
+  RoverStack dut(core::RoverId::kSrr2k, config);
+  dut.set_role(Role::kFollower);
+  dut.begin(2, odometry);
+  EXPECT_EQ(tick(dut, &action).vx_mps, 0.0) << "motion 1's action must not move motion 2";
+}
+
+TEST_F(RoverStackTest, TurnMovesEachChassisOnACircleAboutTheBeamMidpoint) {
+  action.request.kind = MotionKind::kTurn;
+  action.request.angle_rad = 0.1;
+  RoverStack left(core::RoverId::kSrr, config);
+  left.set_role(Role::kLeader);
+  left.begin(1, odometry);
+  const core::BodyVelocityCommand command = tick(left, &action);
+  const FormationPlace place = formation_place(config, core::RoverId::kSrr);
+  ASSERT_GT(command.yaw_rate_radps, 0.0);
+  // v = w z x (p - c): SRR sits on the left (+y) and behind the beam (-x) of the centre.
+  EXPECT_NEAR(command.vx_mps, -command.yaw_rate_radps * place.y_m, 1e-12);
+  EXPECT_NEAR(command.vy_mps, command.yaw_rate_radps * place.x_m, 1e-12);
+  EXPECT_LT(command.vx_mps, 0.0) << "the left rover backs up in a counter-clockwise turn";
+  EXPECT_GT(place.y_m, 0.0);
+  EXPECT_LT(place.x_m, 0.0);
+}
+
+TEST_F(RoverStackTest, SustainedTorqueTripsTheRoverAndStopsIt) {
+  RoverStack dut(core::RoverId::kSrr2k, config);
+  dut.set_role(Role::kFollower);
+  dut.begin(1, odometry);
+  core::Wrench over;
+  over.torque_nm.z() = config.safety.max_torque_z_nm + 0.5;
+  bool tripped = false;
+  for (int i = 0; i < config.safety.sustain_samples; ++i) tripped = dut.on_ft_sample(over) || tripped;
+  EXPECT_TRUE(tripped);
+  EXPECT_TRUE(dut.tripped());
+  const core::BodyVelocityCommand command = tick(dut, &action);
+  EXPECT_EQ(command.vx_mps, 0.0);
+  EXPECT_EQ(status.mode, RoverMode::kStopped);
+  EXPECT_TRUE(status.tripped);
+}
+
+}  // namespace
+}  // namespace rcc::executive
