@@ -28,6 +28,11 @@ CommandVerdict out_of_range(const char* field, double value, const std::string& 
                                                               accepted);
 }
 
+CommandVerdict nonpositive_seq(const Cmd& c) {
+  return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE,
+                                "seq = " + std::to_string(c.seq) + " is out of range; accepted: > 0");
+}
+
 }  // namespace
 
 bool is_motion_kind(int8_t kind) {
@@ -158,10 +163,7 @@ CommandVerdict SessionTracker::check(const Cmd& c, double wall_now_s) const {
     return CommandVerdict::reject(Ack::REASON_WRONG_SESSION,
                                   "session_id = 0 is reserved; accepted: any non-zero id");
   }
-  if (c.seq <= 0) {
-    return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE,
-                                  "seq = " + std::to_string(c.seq) + " is out of range; accepted: > 0");
-  }
+  if (c.seq <= 0) return nonpositive_seq(c);
   const bool owner_alive =
       owner_ != 0 && owner_last_seen_s_ >= 0.0 && wall_now_s - owner_last_seen_s_ < session_timeout_s_;
   if (owner_ != 0 && c.session_id != owner_) {
@@ -209,11 +211,7 @@ CommandVerdict admit(const Cmd& c, const SessionTracker& sessions, bool busy, do
   CommandVerdict verdict = check_content(c);
   if (!verdict.accepted || c.kind == Cmd::KIND_PING) return verdict;
   if (is_foreign_stop(c, sessions)) {  // anyone may stop the rovers
-    if (c.seq <= 0) {
-      return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE,
-                                    "seq = " + std::to_string(c.seq) + " is out of range; accepted: > 0");
-    }
-    return verdict;
+    return c.seq > 0 ? verdict : nonpositive_seq(c);
   }
   verdict = sessions.check(c, wall_now_s);
   if (!verdict.accepted) return verdict;

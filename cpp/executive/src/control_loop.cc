@@ -123,12 +123,8 @@ double ControlLoop::nominal_duration_s(const MotionRequest& r) const {
       return std::abs(r.distance_m) / v + v / a + r.leader_delay_s;
     case MotionKind::kIndependentDrive:
       return std::max(std::abs(r.own_distance_m[0]), std::abs(r.own_distance_m[1])) / v + v / a;
-    case MotionKind::kTurn: {
-      const FormationPlace p0 = formation_place(config_, core::RoverId::kSrr);
-      const FormationPlace p1 = formation_place(config_, core::RoverId::kSrr2k);
-      const double radius = std::max(std::hypot(p0.x_m, p0.y_m), std::hypot(p1.x_m, p1.y_m));
-      return std::abs(r.angle_rad) * radius / v + v / a;
-    }
+    case MotionKind::kTurn:
+      return std::abs(r.angle_rad) * team_turn_radius_m(config_) / v + v / a;
     case MotionKind::kArm:
       return config_.motion.arm_timeout_s / config_.motion.motion_timeout_factor;
     default:

@@ -28,18 +28,21 @@ FormationPlace formation_place(const config::RccConfig& config, core::RoverId ro
   return place;
 }
 
+double team_turn_radius_m(const config::RccConfig& config) {
+  const FormationPlace a = formation_place(config, core::RoverId::kSrr);
+  const FormationPlace b = formation_place(config, core::RoverId::kSrr2k);
+  return std::max(std::hypot(a.x_m, a.y_m), std::hypot(b.x_m, b.y_m));
+}
+
 RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config)
     : id_(id),
       motion_config_(config.motion),
       action_period_s_(1.0 / config.timing.action_rate_hz),
       place_(formation_place(config, id)),
+      turn_radius_max_m_(team_turn_radius_m(config)),
       averager_(config.timing.ft_samples_per_action),
       safety_(config.safety),
-      follower_(config.control) {
-  const FormationPlace a = formation_place(config, core::RoverId::kSrr);
-  const FormationPlace b = formation_place(config, core::RoverId::kSrr2k);
-  turn_radius_max_m_ = std::max(std::hypot(a.x_m, a.y_m), std::hypot(b.x_m, b.y_m));
-}
+      follower_(config.control) {}
 
 bool RoverStack::on_ft_sample(const core::Wrench& sample) noexcept {
   const bool was_tripped = safety_.tripped();

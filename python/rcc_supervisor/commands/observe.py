@@ -38,9 +38,12 @@ def main(args) -> int:
         return 3
     observations, images = {}, []
     with link:
+        def on_observation(_channel, data):
+            observation = rcc.fiducial_observation_t.decode(data)
+            observations.setdefault((observation.rover, observation.seq), observation)
+
         for rover in rovers:
-            link.lc.subscribe(OBSERVATION_CHANNELS[rover],
-                              lambda _c, d: observations.setdefault(*_keyed(rcc.fiducial_observation_t.decode(d))))
+            link.lc.subscribe(OBSERVATION_CHANNELS[rover], on_observation)
             link.lc.subscribe(IMAGE_CHANNELS[rover], lambda _c, d: images.append(rcc.image_t.decode(d)))
         try:
             link.wait_for_executive(args.timeout_s)
@@ -79,6 +82,3 @@ def main(args) -> int:
         print(f"result: {result.reason}")
     return 0 if valid else 1
 
-
-def _keyed(observation):
-    return (observation.rover, observation.seq), observation

@@ -49,7 +49,9 @@ TEST_F(RoverStackTest, LeaderWaitsItsDelayThenRampsCruisesAndStopsAtTheTarget) {
   bool saw_decel = false;
   for (int i = 0; i < 200 && !dut.finished(); ++i) {
     const core::BodyVelocityCommand command = tick(dut, &action);
-    if (now <= 2.0 + 1e-9) EXPECT_EQ(command.vx_mps, 0.0) << "moved before the leader delay at " << now;
+    if (now <= 2.0 + 1e-9) {
+      EXPECT_EQ(command.vx_mps, 0.0) << "moved before the leader delay at " << now;
+    }
     EXPECT_LE(command.vx_mps, 0.02 + 1e-12) << "never above V_B";
     EXPECT_LE(command.vx_mps - last_speed, config.motion.accel_mps2 * kTick + 1e-12) << "ramp";
     saw_decel = saw_decel || dut.decelerating();

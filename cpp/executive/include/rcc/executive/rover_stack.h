@@ -43,6 +43,10 @@ struct FormationPlace {
 
 FormationPlace formation_place(const config::RccConfig& config, core::RoverId rover);
 
+/// The larger of the two rovers' distances to the team centre: a team turn at yaw rate w moves
+/// the outer rover at w times this.
+double team_turn_radius_m(const config::RccConfig& config);
+
 class RoverStack {
  public:
   /// Not RT safe (validates, allocates).
@@ -99,7 +103,7 @@ class RoverStack {
   core::MotionConfig motion_config_;
   double action_period_s_;
   FormationPlace place_;
-  double turn_radius_max_m_;  // the larger of the two rovers' distances to the team centre
+  double turn_radius_max_m_;  // team_turn_radius_m()
 
   core::FtAverager averager_;
   core::SafetyMonitor safety_;
