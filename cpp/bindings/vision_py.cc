@@ -162,6 +162,9 @@ void init_vision(py::module_& m) {
       .value("NEAREST", EndSelection::kNearest)
       .value("LEFT", EndSelection::kLeft)
       .value("RIGHT", EndSelection::kRight);
+  py::enum_<ObserveTarget>(m, "ObserveTarget", "Which beam an observation is about")
+      .value("STRUCTURE", ObserveTarget::kStructure)
+      .value("STORAGE", ObserveTarget::kStorage);
 
   py::class_<BeamInstance>(m, "BeamInstance", "A beam in view: pose (beam frame to world) and geometry")
       .def(py::init([](const Eigen::Matrix4d& world_from_beam, const core::BeamGeometry& geometry,
@@ -273,10 +276,12 @@ void init_vision(py::module_& m) {
              return o.detect(as_mat(left), as_mat(right));
            }, py::arg("left"), py::arg("right"))
       .def("estimate", &StereoObserver::estimate, py::arg("detection"),
-           py::arg("end") = EndSelection::kNearest)
-      .def("observe", [](const StereoObserver& o, const GreyArray& left, const GreyArray& right, EndSelection end) {
-             return o.observe(as_mat(left), as_mat(right), end);
-           }, py::arg("left"), py::arg("right"), py::arg("end") = EndSelection::kNearest)
+           py::arg("end") = EndSelection::kNearest, py::arg("target") = ObserveTarget::kStructure)
+      .def("observe", [](const StereoObserver& o, const GreyArray& left, const GreyArray& right,
+                         EndSelection end, ObserveTarget target) {
+             return o.observe(as_mat(left), as_mat(right), end, target);
+           }, py::arg("left"), py::arg("right"), py::arg("end") = EndSelection::kNearest,
+           py::arg("target") = ObserveTarget::kStructure)
       .def_property_readonly("camera", &StereoObserver::camera)
       .def_property_readonly("config", &StereoObserver::config);
 

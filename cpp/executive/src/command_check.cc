@@ -65,15 +65,16 @@ std::string kind_name(int8_t kind) {
     case Cmd::KIND_STOP: return "stop";
     case Cmd::KIND_SET_ROLES: return "set_roles";
     case Cmd::KIND_RESET_WORLD: return "reset_world";
+    case Cmd::KIND_CAPTURE_REFERENCES: return "capture_references";
     default: return "unknown(" + std::to_string(static_cast<int>(kind)) + ")";
   }
 }
 
 CommandVerdict check_content(const Cmd& c) {
-  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_RESET_WORLD) {
+  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_CAPTURE_REFERENCES) {
     return CommandVerdict::reject(Ack::REASON_UNKNOWN_KIND,
                                   "kind = " + std::to_string(static_cast<int>(c.kind)) +
-                                      " is not a known command kind; accepted: 0..11 "
+                                      " is not a known command kind; accepted: 0..12 "
                                       "(command_t.KIND_*)");
   }
   const std::pair<const char*, double> numeric[] = {
@@ -82,7 +83,9 @@ CommandVerdict check_content(const Cmd& c) {
       {"srr2k_distance_m", c.srr2k_distance_m}, {"arm_reach_m", c.arm_reach_m},
       {"arm_height_m", c.arm_height_m},     {"leader_delay_s", c.leader_delay_s},
       {"formation_error_x_m", c.formation_error_x_m},
-      {"formation_error_y_m", c.formation_error_y_m}};
+      {"formation_error_y_m", c.formation_error_y_m},
+      {"start_x_m", c.start_x_m},           {"start_y_m", c.start_y_m},
+      {"start_yaw_rad", c.start_yaw_rad}};
   for (const auto& [field, value] : numeric) {
     if (!std::isfinite(value)) {
       return CommandVerdict::reject(Ack::REASON_NON_FINITE, std::string(field) + " = " +
@@ -133,6 +136,10 @@ CommandVerdict check_content(const Cmd& c) {
       (c.observe_images < Cmd::IMAGES_NONE || c.observe_images > Cmd::IMAGES_FULL)) {
     return out_of_range("observe_images", c.observe_images, "0, 1 or 2 (command_t.IMAGES_*)");
   }
+  if (c.kind == Cmd::KIND_OBSERVE &&
+      (c.observe_target < Cmd::TARGET_STRUCTURE || c.observe_target > Cmd::TARGET_STORAGE)) {
+    return out_of_range("observe_target", c.observe_target, "0 or 1 (command_t.TARGET_*)");
+  }
   if (c.kind == Cmd::KIND_RESET_WORLD) {
     if (c.world_seed < 0) return out_of_range("world_seed", c.world_seed, ">= 0");
     if (std::abs(c.formation_error_x_m) > L::kMaxFormationErrorM) {
@@ -140,6 +147,15 @@ CommandVerdict check_content(const Cmd& c) {
     }
     if (std::abs(c.formation_error_y_m) > L::kMaxFormationErrorM) {
       return out_of_range("formation_error_y_m", c.formation_error_y_m, "[-0.1, 0.1] m");
+    }
+    if (c.set_start && std::abs(c.start_x_m) > L::kMaxStartCoordinateM) {
+      return out_of_range("start_x_m", c.start_x_m, "[-6, 6] m (inside the sand pit)");
+    }
+    if (c.set_start && std::abs(c.start_y_m) > L::kMaxStartCoordinateM) {
+      return out_of_range("start_y_m", c.start_y_m, "[-6, 6] m (inside the sand pit)");
+    }
+    if (c.set_start && std::abs(c.start_yaw_rad) > L::kMaxAngleRad) {
+      return out_of_range("start_yaw_rad", c.start_yaw_rad, "[-pi, pi] rad");
     }
   }
   const bool per_rover = c.kind == Cmd::KIND_ARM || c.kind == Cmd::KIND_GRIP ||

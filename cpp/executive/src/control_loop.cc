@@ -140,7 +140,7 @@ void ControlLoop::publish_truth() noexcept {
   record.step = steps_;
   int n = 0;
   auto add = [&](const char* name, const core::Pose3& pose, const Eigen::Vector3d& v,
-                 const Eigen::Vector3d& w) {
+                 const Eigen::Vector3d& w, bool seated = false) {
     if (n >= TruthRecord::kMaxBodies) return;
     std::snprintf(record.names[static_cast<std::size_t>(n)].data(), 24, "%s", name);
     record.position_m[static_cast<std::size_t>(n)] = to_vec3(pose.position_m);
@@ -148,6 +148,7 @@ void ControlLoop::publish_truth() noexcept {
     record.quaternion_wxyz[static_cast<std::size_t>(n)] = {q.w(), q.x(), q.y(), q.z()};
     record.linear_velocity_mps[static_cast<std::size_t>(n)] = to_vec3(v);
     record.angular_velocity_radps[static_cast<std::size_t>(n)] = to_vec3(w);
+    record.seated[static_cast<std::size_t>(n)] = seated;
     ++n;
   };
   for (int r = 0; r < core::kRoverCount; ++r) {
@@ -160,7 +161,7 @@ void ControlLoop::publish_truth() noexcept {
   for (const core::BeamState& beam : truth.beams) {
     char name[24];
     std::snprintf(name, sizeof name, "beam%d/%s", beam.id, beam.where.c_str());
-    add(name, beam.pose, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    add(name, beam.pose, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), beam.seated);
   }
   record.n_bodies = n;
   telemetry_.truth.try_push(record);

@@ -26,6 +26,11 @@ namespace {
 
 using Cmd = rcc::command_t;
 
+/// KIND_CAPTURE_REFERENCES: the wheels stop and the world settles this long (10 action ticks)
+/// before the averaged wrench becomes the formation reference; ours (the paper zeroes the forces
+/// "in formation with minimal forces" and sets the references to the initial values, §4.1).
+constexpr double kReferenceSettleS = 1.0;
+
 const char* wrench_channel(int rover) {
   return rover == 0 ? channels::kRCC_WRENCH_SRR : channels::kRCC_WRENCH_SRR2K;
 }
@@ -369,9 +374,17 @@ void ExecutiveNode::control_main() {
   }
 }
 
-void ExecutiveNode::rebuild_world(int seed, double error_x_m, double error_y_m) {
+void ExecutiveNode::rebuild_world(const rcc::command_t& c) {
   sim::WorldConfig world = config_.world;
-  world.seed = seed;
+  world.seed = c.world_seed;
+  if (c.set_start) {
+    world.start_x_m = c.start_x_m;
+    world.start_y_m = c.start_y_m;
+    world.start_yaw_rad = c.start_yaw_rad;
+    world.start_grasped = c.start_grasped;
+  }
+  const double error_x_m = c.formation_error_x_m;
+  const double error_y_m = c.formation_error_y_m;
   auto rebuilt = std::make_unique<sim::World>(world, config_.timing.physics_dt_s);
   loop_->rebind_plant(*rebuilt);
   plant_ = std::move(rebuilt);
@@ -426,7 +439,10 @@ JobResult ExecutiveNode::execute(const Job& job) {
         for (int r = 0; r < core::kRoverCount; ++r) {
           const auto id = static_cast<core::RoverId>(r);
           if (!job.request.rovers.has(id)) continue;
-          RoverObservation seen = observation_->observe(*plant_, id, c.observe_repeats, downscale);
+          const auto target = c.observe_target == Cmd::TARGET_STORAGE ? vision::ObserveTarget::kStorage
+                                                                      : vision::ObserveTarget::kStructure;
+          RoverObservation seen =
+              observation_->observe(*plant_, id, c.observe_repeats, downscale, target);
           if (!seen.observation.valid) {
             not_visible += (not_visible.empty() ? "" : "; ") + std::string(core::rover_name(id)) +
                            ": " + seen.observation.reason;
@@ -448,12 +464,28 @@ JobResult ExecutiveNode::execute(const Job& job) {
         set_reason(o, "leader = " + c.leader);
         break;
       case Cmd::KIND_RESET_WORLD:
-        rebuild_world(c.world_seed, c.formation_error_x_m, c.formation_error_y_m);
+        rebuild_world(c);
         set_reason(o, "world rebuilt with seed " + std::to_string(c.world_seed) +
+                          (c.set_start ? ", team at (" + std::to_string(c.start_x_m) + ", " +
+                                             std::to_string(c.start_y_m) + ") m heading " +
+                                             std::to_string(c.start_yaw_rad) + " rad" +
+                                             (c.start_grasped ? " holding a beam" : " without a beam")
+                                       : std::string()) +
                           ", follower repositioned by (" + std::to_string(c.formation_error_x_m) +
                           ", " + std::to_string(c.formation_error_y_m) +
                           ") m; formation references kept");
         break;
+      case Cmd::KIND_CAPTURE_REFERENCES: {
+        loop_->settle_and_capture(kReferenceSettleS);
+        const core::FormationReference srr = loop_->stack(core::RoverId::kSrr).reference();
+        const core::FormationReference srr2k = loop_->stack(core::RoverId::kSrr2k).reference();
+        set_reason(o, "formation references captured after " + std::to_string(kReferenceSettleS) +
+                          " s at rest: srr T_Z0 " + std::to_string(srr.torque_z0_nm) + " N·m, F_Y0 " +
+                          std::to_string(srr.force_y0_n) + " N; srr2k T_Z0 " +
+                          std::to_string(srr2k.torque_z0_nm) + " N·m, F_Y0 " +
+                          std::to_string(srr2k.force_y0_n) + " N");
+        break;
+      }
       default:
         o.status = MotionStatus::kFailed;
         o.failure = MotionFailure::kPlantFault;

@@ -114,12 +114,14 @@ rcc::sim_truth_t to_message(const TruthRecord& truth) {
   message.quaternion_wxyz.resize(n);
   message.linear_velocity_mps.resize(n);
   message.angular_velocity_radps.resize(n);
+  message.seated.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     message.body_names[i] = truth.names[i].data();
     message.position_m[i] = vec(truth.position_m[i]);
     message.quaternion_wxyz[i] = vec(truth.quaternion_wxyz[i]);
     message.linear_velocity_mps[i] = vec(truth.linear_velocity_mps[i]);
     message.angular_velocity_radps[i] = vec(truth.angular_velocity_radps[i]);
+    message.seated[i] = truth.seated[i];
   }
   return message;
 }
@@ -177,6 +179,7 @@ rcc::fiducial_observation_t to_message(const RoverObservation& seen, int64_t ses
   message.residual_m = o.residual_m;
   message.end = o.left_end ? rcc::fiducial_observation_t::END_LEFT : rcc::fiducial_observation_t::END_RIGHT;
   message.both_ends = o.both_ends;
+  message.target = static_cast<int8_t>(seen.target);
   message.n_points = static_cast<int32_t>(o.points_m.size());
   message.points_m.resize(o.points_m.size());
   for (std::size_t i = 0; i < o.points_m.size(); ++i) {

@@ -39,7 +39,7 @@ ObservationService::ObservationService(const config::RccConfig& config) : config
 ObservationService::~ObservationService() = default;
 
 RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId rover, int attempts,
-                                             int image_downscale) {
+                                             int image_downscale, vision::ObserveTarget target) {
   const vision::Scene scene = vision::scene_from_beams(plant.beams(), config_.world.beam);
   const Eigen::Isometry3d chassis = vision::to_isometry(plant.chassis_pose(rover));
   vision::StereoRenderer& renderer = *renderers_[static_cast<std::size_t>(rover)];
@@ -47,6 +47,7 @@ RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId r
   vision::StereoImages last;
   RoverObservation out;
   out.rover = rover;
+  out.target = target;
   out.time_s = plant.time_s();
   out.observation = vision::observe_repeated(
       observer,
@@ -56,7 +57,7 @@ RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId r
       },
       // Each rover aligns its own side: SRR (left) the beam's left end, SRR2K its right end.
       rover == core::RoverId::kSrr ? vision::EndSelection::kLeft : vision::EndSelection::kRight,
-      attempts > 0 ? attempts : config_.vision.max_attempts);
+      attempts > 0 ? attempts : config_.vision.max_attempts, target);
   if (image_downscale > 0 && !last.left.empty()) {
     const vision::Detection detection = observer.detect(last.left, last.right);
     const vision::AnnotatedPair annotated =

@@ -297,7 +297,9 @@ std::vector<GroupFit> ModelFitter::fit_groups(const Detection& d, std::string* w
   return kept;
 }
 
-Observation ModelFitter::estimate(const Detection& d, EndSelection end) const {
+Observation ModelFitter::estimate(const Detection& d, EndSelection end,
+                                  ObserveTarget target) const {
+  const bool storage = target == ObserveTarget::kStorage;
   auto with_counts = [&](Observation o, int groups) {
     o.n_left_candidates = static_cast<int>(d.left.size());
     o.n_right_candidates = static_cast<int>(d.right.size());
@@ -321,7 +323,7 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end) const {
   std::vector<int> eligible;
   double top = -1e30;
   for (std::size_t i = 0; i < groups.size(); ++i) {
-    if (mean_z(groups[i]) > config_.ignore_above_z_m) continue;
+    if (!storage && mean_z(groups[i]) > config_.ignore_above_z_m) continue;
     eligible.push_back(static_cast<int>(i));
     top = std::max(top, mean_z(groups[i]));
   }
@@ -334,21 +336,30 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end) const {
   int best = -1;
   for (int i : eligible) {
     const GroupFit& g = groups[i];
-    if (mean_z(g) < top - 0.5 * geometry_.height_m) continue;
+    if (!storage && mean_z(g) < top - 0.5 * geometry_.height_m) continue;
     if (end == EndSelection::kLeft && !g.left_end) continue;
     if (end == EndSelection::kRight && g.left_end) continue;
-    if (best < 0 || std::abs(g.grasp_point_m.y()) < std::abs(groups[best].grasp_point_m.y())) best = i;
+    if (best < 0) {
+      best = i;
+      continue;
+    }
+    const GroupFit& held = groups[best];
+    // Storage: the nearest stored beam; structure: the end laterally nearest the rover.
+    const bool better = storage ? g.grasp_point_m.x() < held.grasp_point_m.x()
+                                : std::abs(g.grasp_point_m.y()) < std::abs(held.grasp_point_m.y());
+    if (better) best = i;
   }
   if (best < 0) {
     return with_counts(
         Observation::invalid(ReasonCode::kOutOfView,
                              std::string("the ") + (end == EndSelection::kLeft ? "left" : "right") +
-                                 " end of the structure's top beam is not in view (the other end is)"),
+                                 (storage ? " end of a stored beam is not in view (another end is)"
+                                          : " end of the structure's top beam is not in view (the other end is)")),
         static_cast<int>(groups.size()));
   }
   const GroupFit& g = groups[best];
   // Hidden top course: an unexplained blob where the fiducials of the course above would be.
-  {
+  if (!storage) {
     std::vector<char> explained(d.left.size(), 0);
     for (const GroupFit& other : groups) {
       for (int q : other.matches) explained[d.matches[q].left] = 1;
@@ -470,17 +481,18 @@ StereoObserver::StereoObserver(core::StereoCameraConfig camera, VisionConfig con
       detector_(camera, config.detect),
       fitter_(geometry, config.model, camera) {}
 
-Observation StereoObserver::estimate(const Detection& detection, EndSelection end) const {
-  return fitter_.estimate(detection, end);
+Observation StereoObserver::estimate(const Detection& detection, EndSelection end,
+                                     ObserveTarget target) const {
+  return fitter_.estimate(detection, end, target);
 }
 
 Observation observe_repeated(const StereoObserver& observer,
                              const std::function<StereoImages()>& capture, EndSelection end,
-                             int max_attempts) {
+                             int max_attempts, ObserveTarget target) {
   Observation o = Observation::invalid(ReasonCode::kNotAvailable, "no attempt made");
   for (int attempt = 1; attempt <= std::max(max_attempts, 1); ++attempt) {
     const StereoImages pair = capture();
-    o = observer.observe(pair.left, pair.right, end);
+    o = observer.observe(pair.left, pair.right, end, target);
     o.attempts = attempt;
     if (o.valid) break;
   }

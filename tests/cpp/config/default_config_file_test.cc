@@ -4,6 +4,7 @@
 // of config/*.toml loaded together change no default. So the files and the structs cannot
 // diverge silently.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -85,6 +86,38 @@ TEST_F(DefaultConfigFileTest, AllConfigFilesTogetherChangeNoDefault) {
   ASSERT_FALSE(files.empty());
   expect_same_fields(rcc::testing::collect_fields(load_config(files)),
                      rcc::testing::collect_fields(RccConfig{}), "config/*.toml");
+}
+
+TEST_F(DefaultConfigFileTest, SupervisorFileRestatesAlignmentAndMissionAndNothingElse) {
+  const std::string supervisor = dir + "/supervisor.toml";
+  const RccConfig loaded = load_config({supervisor});
+  FieldMap expected, got;
+  RccConfig defaults;
+  RccConfig copy = loaded;
+  rcc::testing::FieldCollector alignment(expected, "alignment");
+  defaults.alignment.visit(alignment);
+  rcc::testing::FieldCollector mission(expected, "mission");
+  defaults.mission.visit(mission);
+  rcc::testing::FieldCollector got_alignment(got, "alignment");
+  copy.alignment.visit(got_alignment);
+  rcc::testing::FieldCollector got_mission(got, "mission");
+  copy.mission.visit(got_mission);
+  expect_same_fields(got, expected, supervisor);
+  const toml::table table = toml::parse_file(supervisor);
+  for (const auto& [key, value] : expected) {
+    EXPECT_TRUE(static_cast<bool>(table.at_path(key))) << supervisor << " does not restate " << key;
+  }
+  for (const auto& [key, node] : table) {
+    EXPECT_TRUE(key.str() == "alignment" || key.str() == "mission")
+        << supervisor << " has section [" << key.str() << "], which belongs in its own file";
+  }
+}
+
+TEST_F(DefaultConfigFileTest, SupervisorFileHoldsThePapersAlignmentNumbers) {
+  const RccConfig loaded = load_config({dir + "/supervisor.toml"});
+  EXPECT_EQ(loaded.alignment.tolerance_m, 0.01);             // §3.2.1: within 1 cm
+  EXPECT_EQ(loaded.alignment.search_step_m, 0.05);           // §3.2.1: 5 cm increments
+  EXPECT_NEAR(loaded.alignment.min_turn_rad, M_PI / 180.0, 1e-15);  // §3.2.1: one degree
 }
 
 TEST_F(DefaultConfigFileTest, HoldsThePapersNumbers) {

@@ -12,6 +12,7 @@
 
 #include "rcc/core/control_config.h"
 #include "rcc/core/stereo_camera.h"
+#include "rcc/core/supervisor_config.h"
 #include "rcc/core/team_config.h"
 #include "rcc/sim/world_config.h"
 #include "rcc/vision/vision_config.h"
@@ -29,6 +30,8 @@ struct RccConfig {
   sim::WorldConfig world;           // [world]
   core::CamerasConfig cameras;      // [cameras.srr], [cameras.srr2k]
   vision::VisionConfig vision;      // [vision]
+  core::AlignmentConfig alignment;  // [alignment] (the supervisor's; the executive ignores it)
+  core::MissionConfig mission;      // [mission] (the supervisor's)
 
   template <class V>
   void visit(V& v) {
@@ -42,6 +45,8 @@ struct RccConfig {
     v.section("world", world);
     v.section("cameras", cameras);
     v.section("vision", vision);
+    v.section("alignment", alignment);
+    v.section("mission", mission);
   }
 
   /// Ranges of every field, then the cross-field rules (physics step divides the F/T period).
@@ -56,7 +61,7 @@ void apply_toml(RccConfig& config, const std::string& toml_text, const std::stri
 void apply_override(RccConfig& config, const std::string& assignment);
 
 /// Defaults, then each TOML file in `paths` in order (config/ holds one file per concern:
-/// rcc.toml, world.toml, vision.toml), then the overrides; validated once at the end.
+/// rcc.toml, team.toml, world.toml, vision.toml, supervisor.toml), then the overrides; validated once at the end.
 RccConfig load_config(const std::vector<std::string>& paths,
                       const std::vector<std::string>& overrides = {});
 

@@ -34,6 +34,7 @@ struct CommandLimits {
   static constexpr double kMaxLeaderDelayS = 60.0;   // leader_delay_s <= 60; negative = default
   static constexpr int kMaxObserveRepeats = 100;     // observe_repeats in [0, 100]; 0 = default
   static constexpr double kMaxFormationErrorM = 0.1; // reset_world: |formation_error_*_m| <= 0.1
+  static constexpr double kMaxStartCoordinateM = 6.0; // reset_world: |start_x_m|, |start_y_m| <= 6
 };
 
 struct CommandVerdict {

@@ -95,7 +95,9 @@ class ExecutiveNode {
   // Control thread.
   void control_main();
   JobResult execute(const Job& job);
-  void rebuild_world(int seed, double error_x_m, double error_y_m);
+  /// KIND_RESET_WORLD: a new world from the command's seed (and start pose, when set_start), then
+  /// the follower moved by the formation error; the stacks and their references are kept.
+  void rebuild_world(const rcc::command_t& command);
 
   config::RccConfig config_;
   NodeOptions options_;

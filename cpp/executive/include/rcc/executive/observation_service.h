@@ -37,6 +37,7 @@ struct EncodedImage {
 
 struct RoverObservation {
   core::RoverId rover = core::RoverId::kSrr;
+  vision::ObserveTarget target = vision::ObserveTarget::kStructure;
   double time_s = 0.0;
   vision::Observation observation;
   bool has_images = false;
@@ -51,8 +52,10 @@ class ObservationService {
   ~ObservationService();
 
   /// `image_downscale`: 0 = no images, else the integer downscale factor of the annotated pair.
+  /// `target`: the structure's top course, or the nearest stored beam.
   RoverObservation observe(core::Plant& plant, core::RoverId rover, int attempts,
-                           int image_downscale);
+                           int image_downscale,
+                           vision::ObserveTarget target = vision::ObserveTarget::kStructure);
 
  private:
   config::RccConfig config_;

@@ -81,6 +81,7 @@ struct TruthRecord {
   std::array<Quat, kMaxBodies> quaternion_wxyz;
   std::array<Vec3, kMaxBodies> linear_velocity_mps;
   std::array<Vec3, kMaxBodies> angular_velocity_radps;
+  std::array<bool, kMaxBodies> seated;  // beams: seated in the structure (core::BeamState::seated)
 };
 
 /// The rings, sized for several seconds of --fast running between two drains.

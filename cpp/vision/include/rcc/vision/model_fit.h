@@ -21,8 +21,10 @@
 // candidate are the same group if their grasp points agree within ambiguity_m (the better fit
 // is kept), otherwise both are dropped as ambiguous. A left and a right end of one beam that fit
 // one line together are joined (heading from the 1.8 m span instead of 0.1 m).
-// Selection: groups above ignore_above_z_m are not the structure (the carried beam); of the
-// rest, the top course (highest z, within half a beam height); of its ends, the requested one.
+// Selection (ObserveTarget::kStructure): groups above ignore_above_z_m are not the structure (the
+// carried beam); of the rest, the top course (highest z, within half a beam height); of its ends,
+// the requested one. (ObserveTarget::kStorage: of every group of the requested end, the one
+// nearest in range; the hidden-top check below does not apply.)
 // Hidden top: if a blob that belongs to no fitted group lies in the left image where the
 // fiducials of a course one beam height above the selected one would be (±0.2 m along the beam),
 // the top of the structure may be hidden (a glint in front of it): "not visible" rather than
@@ -66,7 +68,8 @@ class ModelFitter {
                                    ReasonCode* code) const;
 
   /// The observation of the selected end (see the header comment), or "not visible".
-  Observation estimate(const Detection& detection, EndSelection end) const;
+  Observation estimate(const Detection& detection, EndSelection end,
+                       ObserveTarget target = ObserveTarget::kStructure) const;
 
   const core::BeamGeometry& geometry() const { return geometry_; }
 

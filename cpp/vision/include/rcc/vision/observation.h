@@ -49,6 +49,13 @@ enum class ReasonCode : std::int16_t {
 /// the one whose grasp point is laterally nearest the rover.
 enum class EndSelection { kNearest, kLeft, kRight };
 
+/// Which beam an observation is about. Same values as command_t.TARGET_*.
+///   kStructure: the top course of the structure (groups above vision.model.ignore_above_z_m are
+///               the carried beam and ignored; a course hidden above the fit means "not visible").
+///   kStorage:   the nearest stored beam (the range of its grasp point is smallest); used while no
+///               beam is carried, so no height band applies and there is no course above to hide.
+enum class ObserveTarget : std::int8_t { kStructure = 0, kStorage = 1 };
+
 struct Observation {
   bool valid = false;
   ReasonCode reason_code = ReasonCode::kNotAvailable;

@@ -39,10 +39,12 @@ class StereoObserver {
   Detection detect(const cv::Mat& left, const cv::Mat& right) const {
     return detector_.detect(left, right);
   }
-  Observation estimate(const Detection& detection, EndSelection end = EndSelection::kNearest) const;
+  Observation estimate(const Detection& detection, EndSelection end = EndSelection::kNearest,
+                       ObserveTarget target = ObserveTarget::kStructure) const;
   Observation observe(const cv::Mat& left, const cv::Mat& right,
-                      EndSelection end = EndSelection::kNearest) const {
-    return estimate(detect(left, right), end);
+                      EndSelection end = EndSelection::kNearest,
+                      ObserveTarget target = ObserveTarget::kStructure) const {
+    return estimate(detect(left, right), end, target);
   }
 
   const core::StereoCameraConfig& camera() const { return detector_.camera(); }
@@ -58,6 +60,6 @@ class StereoObserver {
 /// result's `attempts` counts them. capture() may throw; the exception propagates.
 Observation observe_repeated(const StereoObserver& observer,
                              const std::function<StereoImages()>& capture, EndSelection end,
-                             int max_attempts);
+                             int max_attempts, ObserveTarget target = ObserveTarget::kStructure);
 
 }  // namespace rcc::vision

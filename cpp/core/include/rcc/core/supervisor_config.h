@@ -1,0 +1,104 @@
+// Parameters of the supervisor: the alignment state machine of §3.2.1 ([alignment]) and the
+// single-beam mission ([mission]). The supervisor is Python; these are declared here, once, so the
+// one loader validates them with the rest of RccConfig (the executive carries and ignores them).
+//
+// Ranges are along the rover's x axis, at the grasp point (Eq. 1: D_x = X - X_D). The rovers'
+// arms differ in reach, so the supervisor sets each rover's X_D from one "standoff": the distance
+// from the rover's own grasp point (carry pose) to the observed grasp point on the target beam's
+// front face, X_D = arm_reach_m (world.srr/srr2k) + standoff_m. M_Y of Eq. 1 is the rover's
+// gripper offset (world.<rover>.gripper_offset_y_m).
+#pragma once
+
+#include <string>
+
+#include "rcc/core/params.h"
+
+namespace rcc::core {
+
+/// [alignment]: the iterative alignment of §3.2.1 (Fig. 2, Fig. 3).
+struct AlignmentConfig {
+  /// An iteration whose corrections are all within this ends a phase (§3.2.1: "within 1 cm").
+  /// A correction at a grasp point is the planar distance (D_x, D_y) of Eq. 1.
+  double tolerance_m = 0.01;
+  /// Neither rover sees the target: the team drives forward this far and observes again (§3.2.1).
+  double search_step_m = 0.05;
+  /// ... at most this many times in a row; then an alignment failure (ours).
+  int search_budget_steps = 10;
+  /// Iterations allowed per phase before an alignment failure (no convergence; ours).
+  int max_iterations = 12;
+  /// Turns smaller than this are done as independent drives to each rover's range (§3.2.1: 1°).
+  double min_turn_rad = 0.017453292519943295;
+  /// Corrections smaller than this are not executed (below what the rovers' odometry resolves;
+  /// ours). They still count toward the phase-end test above.
+  double min_motion_m = 0.002;
+  /// Attempts per rover per observation before "not visible" (§3.2.1: "repeating observations as
+  /// necessary"; ours).
+  int observe_repeats = 5;
+  /// Phase 1, directly in front of the structure's fiducials: standoff of the observing range.
+  /// 1.4 m puts SRR's camera-to-grasp range at 1.9 m and SRR2K's at 2.0 m, beyond the band
+  /// (about 0.9-1.6 m) where the carried beam hides the structure's top course from both cameras
+  /// (measured with rcc observe; docs/alignment.md).
+  double phase1_standoff_m = 1.4;
+  // Phase 2 (the lateral offset for placement) and the stored beam have derived standoffs, not
+  // parameters: phase 2 the one at which the arms, extended by mission.place_extension_m, hold
+  // the beam's centre line over the course below (place_extension_m - world.beam.width_m / 2);
+  // storage the one that puts the grasp points right above the stored beam's centre line in the
+  // carry pose (-world.beam.width_m / 2).
+  /// The earlier procedure of §4.2 ("previous"): in coarse alignment the team turns by this fixed
+  /// angle toward the observed heading instead of by the local angle (the paper gives no value).
+  double previous_fixed_turn_rad = 0.08726646259971647;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("tolerance_m", tolerance_m, {1.0e-4, 0.2}, "m");
+    v.real("search_step_m", search_step_m, {0.005, 0.5}, "m");
+    v.integer("search_budget_steps", search_budget_steps, {0, 200});
+    v.integer("max_iterations", max_iterations, {1, 200});
+    v.real("min_turn_rad", min_turn_rad, {0.0, 0.2}, "rad");
+    v.real("min_motion_m", min_motion_m, {0.0, 0.05}, "m");
+    v.integer("observe_repeats", observe_repeats, {1, 100});
+    v.real("phase1_standoff_m", phase1_standoff_m, {-0.2, 3.0}, "m");
+    v.real("previous_fixed_turn_rad", previous_fixed_turn_rad, {0.0, 0.5}, "rad");
+  }
+};
+
+/// [mission]: the single-beam mission's arm moves and drives between the alignments.
+struct MissionConfig {
+  /// After gripping, the arms lift the beam this far above the carry pose: clear of the other
+  /// stored beams and their supports while the team drives over them (ours).
+  double lift_clear_m = 0.1;
+  /// The team backs out of the storage this far before transport (ours).
+  double back_out_m = 0.3;
+  /// Transport ends with the grasp points this far in front of the structure's front face (from
+  /// the site map: world.structure and world.storage), where phase 1 starts observing (ours).
+  double approach_standoff_m = 1.8;
+  /// The arms extend this far to place the beam (Fig. 3, "extend arms to place beam"; ours).
+  double place_extension_m = 0.15;
+  /// The beam is lowered to this far above its seat (from the observed course below) and released:
+  /// it drops the rest, so the arms never press it onto the structure (ours).
+  double place_clearance_m = 0.01;
+  /// After the vision check the team backs away this far (ours).
+  double depart_m = 0.5;
+  /// Vision check after release: the new top course must be one beam height above the course
+  /// observed before placement within this (a beam on its cone tips sits world.beam.cone_height_m
+  /// too high), and at the planned lateral offset and range within alignment.tolerance_m.
+  double seat_height_tolerance_m = 0.006;
+  /// Roles change at run time (§3.2.1): at the start of this mission step the other rover takes
+  /// the lead ("never": formation.leader leads throughout).
+  std::string leader_swap_at = "never";
+
+  template <class V>
+  void visit(V& v) {
+    v.real("lift_clear_m", lift_clear_m, {0.0, 0.1}, "m");
+    v.real("back_out_m", back_out_m, {0.0, 2.0}, "m");
+    v.real("approach_standoff_m", approach_standoff_m, {0.3, 4.0}, "m");
+    v.real("place_extension_m", place_extension_m, {-0.05, 0.35}, "m");
+    v.real("place_clearance_m", place_clearance_m, {0.0, 0.05}, "m");
+    v.real("depart_m", depart_m, {0.0, 3.0}, "m");
+    v.real("seat_height_tolerance_m", seat_height_tolerance_m, {0.001, 0.05}, "m");
+    v.text("leader_swap_at", leader_swap_at,
+           {"never", "storage", "transport", "phase1", "phase2", "place"});
+  }
+};
+
+}  // namespace rcc::core

@@ -1,0 +1,48 @@
+"""The team motions the alignment selects (§3.2.1, Fig. 3), in the executive's units and signs:
+drive along the rover +x (forward), crab along +y (left), turn counter-clockwise positive about
+the beam's midpoint, independent drives each along its own +x. Metres and radians."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Drive:
+    distance_m: float
+
+    def describe(self) -> str:
+        return f"drive {self.distance_m:+.3f} m"
+
+
+@dataclass(frozen=True)
+class Crab:
+    distance_m: float
+
+    def describe(self) -> str:
+        return f"crab {self.distance_m:+.3f} m"
+
+
+@dataclass(frozen=True)
+class Turn:
+    angle_rad: float
+
+    def describe(self) -> str:
+        return f"turn {math.degrees(self.angle_rad):+.2f} deg"
+
+
+@dataclass(frozen=True)
+class IndependentDrive:
+    srr_distance_m: float
+    srr2k_distance_m: float
+
+    def describe(self) -> str:
+        return f"independent drives srr {self.srr_distance_m:+.3f} m, srr2k {self.srr2k_distance_m:+.3f} m"
+
+
+Action = Drive | Crab | Turn | IndependentDrive
+
+
+def describe_actions(actions: tuple[Action, ...] | list[Action]) -> str:
+    return "; ".join(a.describe() for a in actions) if actions else "none"

@@ -1,0 +1,96 @@
+"""Eq. 1-3 of §3.2.1 and the team geometry they need, with the signs written down once.
+
+Signs (every case is tested in tests/python/test_alignment_rules.py):
+  - Rover frame x forward, y left; turns counter-clockwise positive (z up), about the beam's
+    midpoint (the executive's KIND_TURN).
+  - Eq. 1, per rover r:  D_x = X - X_D(r),  D_y = Y + offset - M_Y(r).  X, Y: the observed grasp
+    point of the rover's own end of the target beam (its front face). X_D(r) = arm reach of r +
+    the target's standoff (the rovers' reaches differ, so one X_D for both would leave the beam
+    askew). M_Y(r): r's gripper offset, + left of its centre line. offset: where the rover's
+    gripper must end relative to the observed grasp point, along the target beam (+ left): 0 in
+    phase 1, the course's alternate offset in phase 2. D_x > 0: drive forward; D_y > 0: crab left.
+  - Eq. 2: A = -atan2(ΔX_T, ΔY_T), ΔX_T = range_left - range_right of the rover's fiducial groups:
+    the left group farther means the target is turned clockwise in view, and the team turns
+    clockwise (A < 0) to square up.
+  - Eq. 3: A = atan2(ΔX, ΔY_G), ΔX = D_x(right rover) - D_x(left rover), ΔY_G the distance between
+    the beam's grasp points: the left rover farther (D_x larger) gives A < 0, a clockwise turn, in
+    which the left (farther) rover drives forward and the right (closer) one backward.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .view import RoverView
+
+ROVERS = ("srr", "srr2k")
+
+
+@dataclass(frozen=True)
+class RoverGeometry:
+    """What a rover knows of its own arm (world.<rover>: the nominal design values)."""
+
+    arm_reach_m: float         # grasp point ahead of the chassis centre in the carry pose
+    gripper_offset_y_m: float  # M_Y: gripper left of the chassis centre line
+
+
+@dataclass(frozen=True)
+class TeamGeometry:
+    rovers: dict[str, RoverGeometry]
+    grasp_spacing_m: float     # ΔY_G of Eq. 3: between the beam's grasp points
+    left_rover: str = "srr"    # SRR holds the beam's left (+y) end (world.srr)
+
+    @property
+    def right_rover(self) -> str:
+        return "srr2k" if self.left_rover == "srr" else "srr"
+
+    @staticmethod
+    def from_config(config: dict) -> TeamGeometry:
+        world = config["world"]
+        beam = world["beam"]
+        rovers = {name: RoverGeometry(world[name]["arm_reach_m"], world[name]["gripper_offset_y_m"])
+                  for name in ROVERS}
+        return TeamGeometry(rovers, beam["length_m"] - 2.0 * beam["grasp_inset_m"])
+
+
+@dataclass(frozen=True)
+class AlignmentTarget:
+    """What the team aligns with, and where each gripper must end relative to it."""
+
+    name: str                  # "structure" or "storage" (the observe command's target)
+    standoff_m: float          # X_D(r) = arm reach of r + standoff_m
+    lateral_offset_m: float = 0.0  # the gripper at Y + offset (+ along the target beam's +y)
+
+    def desired_range_m(self, rover: RoverGeometry) -> float:
+        return rover.arm_reach_m + self.standoff_m
+
+
+def correction(view: RoverView, rover: RoverGeometry, target: AlignmentTarget) -> tuple[float, float]:
+    """Eq. 1: (D_x, D_y), the drive and the crab that bring this rover's gripper to its goal."""
+    if not view.sees:
+        raise ValueError(f"{view.rover} does not see the target: no Eq. 1 correction")
+    return (view.range_x_m - target.desired_range_m(rover),
+            view.lateral_y_m + target.lateral_offset_m - rover.gripper_offset_y_m)
+
+
+def eq2_turn_rad(view: RoverView) -> float:
+    """Eq. 2: the turn that squares this rover up with the target, from its local heading."""
+    if not view.sees:
+        raise ValueError(f"{view.rover} does not see the target: no local heading")
+    return -math.atan2(view.delta_x_t_m, view.delta_y_t_m)
+
+
+def eq3_turn_rad(left_range_error_m: float, right_range_error_m: float, grasp_spacing_m: float) -> float:
+    """Eq. 3: the team turn that brings both grasp points to the same range."""
+    if grasp_spacing_m <= 0.0:
+        raise ValueError(f"grasp_spacing_m = {grasp_spacing_m}: accepted > 0")
+    return math.atan2(right_range_error_m - left_range_error_m, grasp_spacing_m)
+
+
+def shortest_drive_m(range_errors_m: list[float]) -> float:
+    """The team drive that overshoots neither rover (§3.2.1: "the shortest drive"): the smaller of
+    two same-signed ranges; zero when they disagree in sign (any drive would overshoot one)."""
+    if all(d > 0 for d in range_errors_m) or all(d < 0 for d in range_errors_m):
+        return min(range_errors_m, key=abs)
+    return 0.0

@@ -1,0 +1,200 @@
+"""The alignment state machine (Fig. 2): one decision per iteration, from both rovers' views.
+
+    neither sees  -> SEARCH: drive forward search_step_m (at most search_budget_steps in a row;
+                     the "previous" procedure of §4.2 has no such recovery: alignment failure)
+    one sees      -> COARSE: from that rover alone, crab D_y and drive D_x (Eq. 1) for the whole
+                     team, then turn A = -atan2(ΔX_T, ΔY_T) (Eq. 2) from its local heading
+                     ("previous": a fixed angle toward it)
+    both see      -> FINE: if every correction is within tolerance_m, ALIGNED (the phase ends).
+                     Else crab the average D_y; then, if the turn is under min_turn_rad, each
+                     rover drives its own D_x (independent drives); otherwise the team drives the
+                     shortest D_x (never overshooting) and turns A = atan2(ΔX, ΔY_G) (Eq. 3) -
+                     except right after a COARSE step, whose turn was planned from local angles:
+                     then A is the average of both rovers' Eq. 2 angles.
+    max_iterations COARSE/FINE decisions without ALIGNED -> alignment failure (no convergence).
+
+The leader selects every action (§3.2.1: data is shared, the leader decides and sends): the
+decision names the current leader, which may change between decisions (roles change at run time).
+Pure: no I/O and no clock; the mission executes the actions and observes again.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+
+from .actions import Action, Crab, Drive, IndependentDrive, Turn, describe_actions
+from .geometry import ROVERS, AlignmentTarget, TeamGeometry, correction, eq2_turn_rad, eq3_turn_rad, shortest_drive_m
+from .params import AlignmentParams
+from .view import RoverView
+
+
+class State(str, enum.Enum):
+    SEARCH = "SEARCH"
+    COARSE = "COARSE"
+    FINE = "FINE"
+    ALIGNED = "ALIGNED"
+    FAILED = "FAILED"
+
+
+class Procedure(str, enum.Enum):
+    DESCRIBED = "described"   # §3.2.1 as described
+    PREVIOUS = "previous"     # §4.2's earlier procedure: no search recovery, fixed coarse turn
+
+
+@dataclass(frozen=True)
+class Decision:
+    state: State
+    phase: int
+    iteration: int
+    search_steps: int
+    leader: str
+    actions: tuple[Action, ...]
+    reason: str
+    views: dict[str, RoverView] = field(default_factory=dict)
+    corrections: dict[str, tuple[float, float]] = field(default_factory=dict)
+
+    @property
+    def aligned(self) -> bool:
+        return self.state is State.ALIGNED
+
+    @property
+    def failed(self) -> bool:
+        return self.state is State.FAILED
+
+    def describe(self) -> str:
+        return f"{self.state.value}: {describe_actions(self.actions)} ({self.reason})"
+
+
+class AlignmentMachine:
+    def __init__(self, params: AlignmentParams, team: TeamGeometry, target: AlignmentTarget,
+                 phase: int = 1, procedure: Procedure = Procedure.DESCRIBED):
+        self.params = params
+        self.team = team
+        self.target = target
+        self.phase = phase
+        self.procedure = Procedure(procedure)
+        self.iteration = 0
+        self.search_steps = 0
+        self._after_local_turn = False  # the last step was COARSE: its turn came from local angles
+        self.last: Decision | None = None
+
+    # ------------------------------------------------------------------------------------------
+    def decide(self, views: dict[str, RoverView], leader: str) -> Decision:
+        if leader not in ROVERS:
+            raise ValueError(f"leader = {leader!r}: accepted one of {ROVERS}")
+        missing = [r for r in ROVERS if r not in views]
+        if missing:
+            raise ValueError(f"no view of {missing}: the leader decides from both rovers' observations")
+        if self.last is not None and (self.last.aligned or self.last.failed):
+            raise RuntimeError(f"the alignment already ended ({self.last.state.value}); start a new one")
+        seeing = [r for r in ROVERS if views[r].sees]
+        if not seeing:
+            decision = self._search(views, leader)
+        else:
+            self.search_steps = 0
+            if len(seeing) == 2:
+                decision = self._fine(views, leader)
+            else:
+                decision = self._coarse(views, leader, seeing[0])
+        self.last = decision
+        return decision
+
+    # ------------------------------------------------------------------------------------------
+    def _make(self, state, leader, actions, reason, views, corrections=None) -> Decision:
+        return Decision(state, self.phase, self.iteration, self.search_steps, leader, tuple(actions),
+                        reason, dict(views), dict(corrections or {}))
+
+    def _fail(self, leader, reason, views, corrections=None) -> Decision:
+        return self._make(State.FAILED, leader, (), reason, views, corrections)
+
+    def _over_iteration_budget(self) -> bool:
+        return self.iteration >= self.params.max_iterations
+
+    def _movement(self, distance_m: float) -> bool:
+        return abs(distance_m) >= self.params.min_motion_m
+
+    def _search(self, views, leader) -> Decision:
+        self._after_local_turn = False
+        if self.procedure is Procedure.PREVIOUS:
+            return self._fail(leader, "both rovers lost sight of the target; the previous procedure "
+                              "has no autonomous recovery (operator needed)", views)
+        if self.search_steps >= self.params.search_budget_steps:
+            return self._fail(leader, f"neither rover sees the target after {self.search_steps} search "
+                              f"steps of {self.params.search_step_m * 100:.0f} cm (search budget spent)",
+                              views)
+        self.search_steps += 1
+        return self._make(State.SEARCH, leader, [Drive(self.params.search_step_m)],
+                          f"neither rover sees the target: search step {self.search_steps} of "
+                          f"{self.params.search_budget_steps}, forward {self.params.search_step_m * 100:.0f} cm",
+                          views)
+
+    def _coarse(self, views, leader, observer: str) -> Decision:
+        d_x, d_y = correction(views[observer], self.team.rovers[observer], self.target)
+        corrections = {observer: (d_x, d_y)}
+        if self._over_iteration_budget():
+            return self._fail(leader, f"no convergence in {self.iteration} iterations (only {observer} "
+                              "sees the target)", views, corrections)
+        self.iteration += 1
+        local = eq2_turn_rad(views[observer])
+        if self.procedure is Procedure.PREVIOUS:
+            turn = math.copysign(self.params.previous_fixed_turn_rad, local) if abs(local) >= self.params.min_turn_rad else 0.0
+            turn_rule = "fixed angle toward the local heading (previous procedure)"
+        else:
+            turn = local
+            turn_rule = "Eq. 2 from its local heading"
+        actions: list[Action] = []
+        if self._movement(d_y):
+            actions.append(Crab(d_y))
+        if self._movement(d_x):
+            actions.append(Drive(d_x))
+        if abs(turn) >= self.params.min_turn_rad:
+            actions.append(Turn(turn))
+        self._after_local_turn = True
+        shared = "" if observer == leader else f", shared with the leader {leader}"
+        reason = (f"only {observer} sees the target{shared}: team crab and drive by its Eq. 1 "
+                  f"correction, turn by {turn_rule}; {leader} selects")
+        if not actions:
+            reason += f"; {observer} is within tolerance but the other rover cannot confirm"
+        return self._make(State.COARSE, leader, actions, reason, views, corrections)
+
+    def _fine(self, views, leader) -> Decision:
+        corrections = {r: correction(views[r], self.team.rovers[r], self.target) for r in ROVERS}
+        worst = max(math.hypot(*corrections[r]) for r in ROVERS)
+        if worst <= self.params.tolerance_m:
+            self._after_local_turn = False
+            return self._make(State.ALIGNED, leader, (), f"both rovers within {self.params.tolerance_m * 100:.1f} cm "
+                              f"(largest correction {worst * 1000:.1f} mm): phase {self.phase} done",
+                              views, corrections)
+        if self._over_iteration_budget():
+            return self._fail(leader, f"no convergence in {self.iteration} iterations (largest "
+                              f"correction {worst * 1000:.1f} mm)", views, corrections)
+        self.iteration += 1
+        left, right = self.team.left_rover, self.team.right_rover
+        crab = 0.5 * (corrections[left][1] + corrections[right][1])
+        if self._after_local_turn:
+            turn = 0.5 * (eq2_turn_rad(views[left]) + eq2_turn_rad(views[right]))
+            turn_rule = "the average of both local angles (Eq. 2), the step after a coarse turn"
+        else:
+            turn = eq3_turn_rad(corrections[left][0], corrections[right][0], self.team.grasp_spacing_m)
+            turn_rule = "Eq. 3 from the range difference"
+        self._after_local_turn = False
+        actions: list[Action] = []
+        if self._movement(crab):
+            actions.append(Crab(crab))
+        if abs(turn) < self.params.min_turn_rad:
+            own = {r: corrections[r][0] for r in ROVERS}
+            if any(self._movement(d) for d in own.values()):
+                actions.append(IndependentDrive(own["srr"], own["srr2k"]))
+            reason = (f"both see: crab the average lateral offset; turn by {turn_rule} is "
+                      f"{math.degrees(turn):+.2f} deg, under {math.degrees(self.params.min_turn_rad):.0f} deg: "
+                      f"independent drives to each rover's Eq. 1 range; {leader} selects")
+        else:
+            drive = shortest_drive_m([corrections[left][0], corrections[right][0]])
+            if self._movement(drive):
+                actions.append(Drive(drive))
+            actions.append(Turn(turn))
+            reason = (f"both see: crab the average lateral offset, drive the shorter range (no "
+                      f"overshoot), turn by {turn_rule}; {leader} selects")
+        return self._make(State.FINE, leader, actions, reason, views, corrections)
