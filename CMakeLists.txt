@@ -51,3 +51,7 @@ if(RCC_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests/cpp)
 endif()
+
+# The mission's scenario files travel with the package (rcc run finds them beside it when it is
+# not run from the source tree).
+install(DIRECTORY config/scenarios/ DESTINATION rcc_supervisor/scenarios FILES_MATCHING PATTERN "*.toml")

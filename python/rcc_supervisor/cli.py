@@ -47,12 +47,16 @@ def build_parser() -> argparse.ArgumentParser:
     ping.add_argument("--count", type=int, default=5, help="pings to send (median round trip)")
     ping.set_defaults(handler="rcc_supervisor.commands.ping:main")
 
-    run = sub.add_parser("run", help="the main job: start the executive and run the mission")
+    run = sub.add_parser("run", help="the main job: start the executive and run the single-beam mission")
     add_lcm_url(run)
     add_config_options(run)
     run.add_argument("--seed", type=int, default=7, help="the one seed of the run")
     run.add_argument("--timeout-s", type=float, default=30.0, help="executive start-up timeout")
     run.add_argument("--runs-dir", default="runs", help="where the run folder is written")
+    run.add_argument("--realtime", type=float, nargs="?", const=1.0, default=None, metavar="FACTOR",
+                     help="pace the executive to the wall clock (FACTOR x real time; default 1)")
+    run.add_argument("--procedure", choices=["described", "previous"], default="described",
+                     help="the alignment procedure of §4.2 (default: the described one)")
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
 
     experiment = sub.add_parser("experiment", help="reproduce the paper's Tables I and II (§4.1)")

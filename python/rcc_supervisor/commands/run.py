@@ -1,8 +1,13 @@
-"""`rcc run`: the main job. Starts lcm-logger and rcc-executive, and runs the transport mission
-through the executive over LCM: a 300 cm drive and a -80 cm crab in formation with velocity
-control, printing the follower's torque and force statistics as it goes. Writes a run folder
-runs/<time>/ with the LCM log, a JSON summary and the plots. (The supervisor's alignment and
-placement mission replaces this sequence when it lands.)"""
+"""`rcc run`: the main job, the single-beam mission of §3 with no operator (rcc_supervisor.mission).
+
+Starts lcm-logger and rcc-executive in the mission's scenario (config/scenarios/single_beam.toml:
+the team in front of the storage without a beam), then storage alignment, grasp, transport,
+alignment phases 1 and 2, placement, the vision check and departure, printing each decision. Writes
+runs/<time>/: the LCM log (rcc.lcmlog), summary.json (outcome, failure kind and reason, iterations,
+the final alignment errors at both grasp points from SIM_TRUTH, seated by vision and by truth,
+command counts, times, seed, the effective configuration) and the pictures. Exits 0 only on a
+success that the vision check confirmed; on any failure the rovers are stopped first.
+"""
 
 from __future__ import annotations
 
@@ -16,47 +21,24 @@ from pathlib import Path
 import rcc
 
 from .. import processes
-from ..config import load_config
+from ..alignment import Procedure
 from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive, with_receive_buffer
-from ..experiments import figures
-from ..status_recorder import StatusRecorder
-from .log import plot as plot_log
+from ..mission.figures import mission_figures
+from ..mission.outcome import ERROR, SUCCESS, MissionFailure
+from ..mission.sequence import Mission
+from ..mission.state_publisher import StatePublisher
+from ..mission.team_client import TeamClient
+from ..mission.truth import TruthMonitor
+from ..settings import load_settings
 
-Cmd = rcc.command_t
-Result = rcc.motion_result_t
-FOLLOWER_INDEX = 1  # SRR2K, on the right
+SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "single_beam.toml"
 
 
-def _motion(link, recorder, kind, distance_m, label):
-    exchange = link.request(kind, distance_m=distance_m, velocity_control=True)
-    if not exchange.ack.accepted:
-        raise RuntimeError(f"{label} refused: {exchange.ack.reason}")
-    print(f"{label}: running ...", flush=True)
-    result = link.wait_result(exchange, 900.0)
-    link.spin(0.05)
-    series = recorder.take()
-    status = {Result.STATUS_DONE: "done", Result.STATUS_FAILED: "FAILED", Result.STATUS_STOPPED: "stopped"}
-    print(f"{label}: {status.get(result.status, result.status)} in {result.duration_s:.1f} s simulated; "
-          f"SRR {result.srr_achieved_m * 100:.1f} cm, SRR2K {result.srr2k_achieved_m * 100:.1f} cm"
-          + (f" ({result.reason})" if result.reason else ""))
-    print(f"  follower (SRR2K) over {result.stats_ticks[FOLLOWER_INDEX]} ticks: "
-          f"T_Z {result.torque_z_mean_nm[FOLLOWER_INDEX]:+.2f} ± {result.torque_z_std_nm[FOLLOWER_INDEX]:.2f} N·m, "
-          f"F_Y {result.force_y_mean_n[FOLLOWER_INDEX]:+.2f} ± {result.force_y_std_n[FOLLOWER_INDEX]:.2f} N")
-    record = {
-        "label": label,
-        "seq": exchange.command.seq,
-        "distance_cm": distance_m * 100,
-        "status": int(result.status),
-        "reason": result.reason or None,
-        "duration_s": result.duration_s,
-        "achieved_cm": {"srr": result.srr_achieved_m * 100, "srr2k": result.srr2k_achieved_m * 100},
-        "follower_torque_z_nm": {"mean": result.torque_z_mean_nm[FOLLOWER_INDEX],
-                                 "std": result.torque_z_std_nm[FOLLOWER_INDEX]},
-        "follower_force_y_n": {"mean": result.force_y_mean_n[FOLLOWER_INDEX],
-                               "std": result.force_y_std_n[FOLLOWER_INDEX]},
-        "first_tripped_rover": result.first_tripped_rover or None,
-    }
-    return record, series
+def scenario_path() -> Path:
+    """The mission's scenario file: in the source tree's config/scenarios, or installed beside
+    the package (rcc_supervisor/scenarios)."""
+    source = Path(__file__).resolve().parents[3] / "config" / "scenarios" / "single_beam.toml"
+    return source if source.exists() else SCENARIO
 
 
 def wait_until_logged(log_path: Path, session_id: int, seqs: set[int], timeout_s: float = 10.0) -> set[int]:
@@ -71,7 +53,7 @@ def wait_until_logged(log_path: Path, session_id: int, seqs: set[int], timeout_s
         try:
             for event in lcm.EventLog(str(log_path), "r"):
                 if event.channel == "RCC_MOTION_RESULT":
-                    result = Result.decode(event.data)
+                    result = rcc.motion_result_t.decode(event.data)
                     if result.session_id == session_id:
                         missing.discard(result.seq)
         except (OSError, ValueError):
@@ -79,9 +61,18 @@ def wait_until_logged(log_path: Path, session_id: int, seqs: set[int], timeout_s
     return missing
 
 
+def _stop_rovers(link: ExecutiveLink) -> None:
+    try:
+        exchange = link.request(rcc.command_t.KIND_STOP, timeout_s=2.0)
+        link.wait_result(exchange, 5.0)
+    except Exception as error:  # the executive may be gone: nothing more to stop
+        print(f"rcc run: could not confirm the stop: {error}", file=sys.stderr)
+
+
 def main(args) -> int:
+    config_files = [str(scenario_path()), *args.config]
     overrides = [f"world.seed={args.seed}", *args.overrides]
-    load_config(args.config, overrides)  # refuse a bad config before starting anything
+    settings = load_settings(config_files, overrides)   # refuse a bad config before starting anything
     try:
         link = ExecutiveLink(args.lcm_url)
         link.self_test()
@@ -91,56 +82,89 @@ def main(args) -> int:
     run_dir = Path(args.runs_dir) / time.strftime("%Y%m%d-%H%M%S")
     run_dir.mkdir(parents=True, exist_ok=True)
     log_path = run_dir / "rcc.lcmlog"
-    logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"), f"--lcm-url={with_receive_buffer(args.lcm_url)}",
-                               "--quiet", str(log_path)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    executive = processes.start_executive(args.lcm_url, args.config, overrides)
-    summary = {"seed": args.seed, "lcm_url": args.lcm_url, "motions": []}
-    result_seqs: list[int] = []
-    code = 0
+    logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"),
+                               f"--lcm-url={with_receive_buffer(args.lcm_url)}", "--quiet", str(log_path)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    extra = ["--realtime", str(args.realtime)] if args.realtime else []
+    executive = processes.start_executive(args.lcm_url, config_files, overrides, extra=extra)
+    wall_start = time.monotonic()
+    summary = {"outcome": ERROR, "reason": "", "seated": False, "seed": args.seed,
+               "procedure": args.procedure, "lcm_url": args.lcm_url}
+    mission = None
+    truth = None
     try:
         with link:
             try:
                 beat = link.wait_for_executive(args.timeout_s)
             except NoExecutive as error:
-                print(f"rcc run: {error}", file=sys.stderr)
-                return 1
+                summary["reason"] = str(error)
+                raise MissionFailure(ERROR, str(error)) from error
             print(f"supervisor session {link.session_id:#x}: rcc-executive {beat.version} on {args.lcm_url}")
             link.start_heartbeat()
-            recorder = StatusRecorder(link.lc)
+            truth = TruthMonitor(link.lc)
+            publisher = StatePublisher(link)
+            client = TeamClient(link, observe_repeats=settings.values["alignment"]["observe_repeats"])
+            mission = Mission(client, settings.values, truth, publisher, Procedure(args.procedure))
             try:
-                roles = link.request(Cmd.KIND_SET_ROLES, leader="srr")
-                link.wait_result(roles, 10.0)
-                result_seqs.append(roles.command.seq)
-                print("roles: SRR leads, SRR2K follows on the right")
-                series = {}
-                for kind, distance_m, label, key in ((Cmd.KIND_DRIVE, 3.0, "drive 300 cm", "drive"),
-                                                     (Cmd.KIND_CRAB, -0.8, "crab -80 cm", "crab")):
-                    record, series[key] = _motion(link, recorder, kind, distance_m, label)
-                    result_seqs.append(record["seq"])
-                    summary["motions"].append(record)
-                    if record["status"] != Result.STATUS_DONE:
-                        code = 1
-                        break
+                mission.run_single_beam()
+                summary.update(outcome=SUCCESS, reason="beam placed, seated by the vision check")
+            except MissionFailure as failure:
+                summary.update(outcome=failure.kind, reason=failure.reason)
+                print(f"rcc run: {failure.kind}: {failure.reason}; stopping the rovers", file=sys.stderr)
+                _stop_rovers(link)
             finally:
-                recorder.close()
+                link.spin(0.3)
+                publisher.publish(mission.step, "END", mission.leader, summary["reason"], outcome=summary["outcome"])
+                link.spin(0.2)
+                summary["commands"] = vars(client.counts)
+                summary["seated_by_truth"] = truth.seated_placed_beams() > 0
+                truth.close()
                 link.stop_heartbeat()
-    except RuntimeError as error:
-        print(f"rcc run: {error}", file=sys.stderr)
-        code = 1
+    except MissionFailure as failure:
+        summary.update(outcome=failure.kind, reason=failure.reason)
     finally:
         exit_code = processes.stop_process(executive)
-        missing = wait_until_logged(log_path, link.session_id, set(result_seqs))
+        result_seqs = {e.command.seq for e in link.exchanges() if e.result is not None}
+        missing = wait_until_logged(log_path, link.session_id, result_seqs)
         if missing:
             print(f"rcc run: warning: the LCM log lacks the results of seq {sorted(missing)}", file=sys.stderr)
         logger.send_signal(signal.SIGINT)
         logger.wait(timeout=10)
+    summary["wall_s"] = time.monotonic() - wall_start
+    summary["simulated_s"] = link.last_executive_utime * 1e-6
     summary["executive_exit_code"] = exit_code
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    written = [log_path, run_dir / "summary.json"]
-    for key, title in (("drive", "velocity, 300 cm drive with velocity control"),
-                       ("crab", "velocity, -80 cm crab with velocity control")):
-        if key in series:
-            written.append(figures.velocity_figure(series[key], run_dir / f"velocity_{key}.png", title))
-    written += plot_log(str(log_path), str(run_dir))
+    if mission is not None:
+        record = mission.record
+        summary["seated"] = record.seated_by_vision
+        summary["iterations"] = {"storage": record.iterations.get("storage", 0),
+                                 "phase1": record.iterations.get("phase1", 0),
+                                 "phase2": record.iterations.get("phase2", 0)}
+        summary["alignment_error_m"] = record.alignment_error_m
+        summary["alignment_error_detail_m"] = record.alignment_error_detail
+        summary["seat_check"] = record.seat_check
+        summary["steps"] = record.steps
+        summary["decisions"] = record.decisions
+        summary["leader_changes"] = record.leader_changes
+        summary["lost_sight_of_both"] = record.lost_sight_of_both
+    summary["config_files"] = list(settings.files)
+    summary["overrides"] = list(settings.overrides)
+    summary["config_sha256"] = settings.digest
+    summary["config"] = settings.values
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=True) + "\n")
+    (run_dir / "config.toml").write_text(settings.toml)
+    written = [log_path, run_dir / "summary.json", run_dir / "config.toml"]
+    try:
+        written += mission_figures(str(log_path), run_dir, settings.values["world"], summary.get("steps", []))
+    except Exception as error:  # pictures must never hide the outcome
+        print(f"rcc run: warning: the pictures failed: {error}", file=sys.stderr)
+    errors = summary.get("alignment_error_m") or {}
+    print(f"outcome: {summary['outcome']}" + (f" ({summary['reason']})" if summary["reason"] else ""))
+    if errors:
+        print("final alignment error at the grasp points (SIM_TRUTH, report only): " +
+              ", ".join(f"{r} {e * 1000:.1f} mm" for r, e in errors.items()))
+    print(f"seated: vision {summary['seated']}, truth {summary.get('seated_by_truth')}; "
+          f"{summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.1f} s wall")
     print(f"run folder {run_dir}: " + ", ".join(p.name for p in written))
-    return code if exit_code == 0 else 1
+    if summary["outcome"] != SUCCESS:
+        return 1
+    return 0 if exit_code == 0 else 1

@@ -1,0 +1,228 @@
+"""The single-beam mission (§3.1, §3.2, Fig. 3, Fig. 9), step by step, with no operator:
+
+  storage    align with the nearest stored beam from its fiducials (the alignment state machine
+             with the stored beam as target; grasp points right above its centre line)
+  grasp      lower both arms to the beam's observed height, grip with both grippers, lift it clear
+             (mission.lift_clear_m), set the formation references (§4.1)
+  transport  back out (mission.back_out_m), drive in formation with velocity control to the
+             structure (the site map: world.storage, world.structure), arms back to the carry pose
+  phase1     align directly in front of the structure's fiducials (alignment.phase1_standoff_m)
+  phase2     align at the course's alternate lateral offset, at the placing range
+  place      extend the arms (mission.place_extension_m), lower the beam to just above its seat
+             (from the observed course below), release, arms back
+  verify     observe again: the new top course must be one beam height above the course below,
+             at the planned offset (else a placement failure: never a success vision did not see)
+  depart     back away (mission.depart_m)
+
+Decisions come from observations, acknowledgements and results only. SIM_TRUTH (TruthMonitor) is
+read for the report's final alignment errors, never for a decision.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+from ..alignment import AlignmentMachine, AlignmentParams, AlignmentTarget, Procedure, RoverView, TeamGeometry, describe_actions
+from .outcome import ALIGNMENT, PLACEMENT, MissionFailure
+from .state_publisher import StatePublisher
+from .team_client import TeamClient
+from .truth import Slot, TruthMonitor
+
+OTHER = {"srr": "srr2k", "srr2k": "srr"}
+
+
+@dataclass
+class MissionRecord:
+    iterations: dict[str, int] = field(default_factory=dict)
+    steps: list[dict] = field(default_factory=list)        # name, start/end simulated µs
+    decisions: list[dict] = field(default_factory=list)
+    alignment_error_m: dict[str, float] = field(default_factory=dict)
+    alignment_error_detail: dict = field(default_factory=dict)
+    seated_by_vision: bool = False
+    seat_check: dict = field(default_factory=dict)
+    lost_sight_of_both: bool = False
+    leader_changes: list[str] = field(default_factory=list)
+
+
+class Mission:
+    def __init__(self, client: TeamClient, settings: dict, truth: TruthMonitor, publisher: StatePublisher,
+                 procedure: Procedure = Procedure.DESCRIBED, progress=print):
+        self.client = client
+        self.cfg = settings
+        self.truth = truth
+        self.publisher = publisher
+        self.procedure = Procedure(procedure)
+        self.progress = progress
+        self.params = AlignmentParams.from_config(settings)
+        self.team = TeamGeometry.from_config(settings)
+        self.leader = settings["formation"]["leader"]
+        self.record = MissionRecord()
+        self.step = "start"
+        world = settings["world"]
+        self.beam = world["beam"]
+        self.course = world["structure"]["courses_built"]  # the course this beam becomes
+        offsets = [world["structure"]["lateral_offset_m"] if k % 2 == 1 else 0.0 for k in (self.course - 1, self.course)]
+        self.course_offset_m = offsets[1] - offsets[0]       # relative to the course below (± alternately)
+        self.carry_z_m = {r: world[r]["carry_height_m"] - world[r]["wheel_radius_m"] - world[r]["chassis_above_axle_m"]
+                          for r in ("srr", "srr2k")}
+
+    # -- bookkeeping ------------------------------------------------------------------------------
+    def _begin(self, step: str) -> None:
+        self.step = step
+        swap = self.cfg["mission"]["leader_swap_at"]
+        if swap == step:
+            self.leader = OTHER[self.leader]
+            self.client.set_leader(self.leader)
+            self.record.leader_changes.append(f"{step}: {self.leader} leads")
+            self.progress(f"[{step}] roles change: {self.leader} leads, {OTHER[self.leader]} follows")
+        self.record.steps.append({"step": step, "start_utime": self.client.link.last_executive_utime})
+        self.publisher.publish(step, "BEGIN", self.leader, f"{step} begins")
+
+    def _end(self) -> None:
+        self.record.steps[-1]["end_utime"] = self.client.link.last_executive_utime
+
+    # -- the alignment loop -------------------------------------------------------------------------
+    def align(self, step: str, target: AlignmentTarget, phase: int) -> dict[str, RoverView]:
+        machine = AlignmentMachine(self.params, self.team, target, phase, self.procedure)
+        while True:
+            views, _raw = self.client.observe(target.name)
+            decision = machine.decide(views, self.leader)
+            if not any(v.sees for v in views.values()):
+                self.record.lost_sight_of_both = self.record.lost_sight_of_both or decision.iteration > 0 or decision.failed
+            seen = ", ".join(v.summary() for v in views.values())
+            self.progress(f"[{step}] iteration {decision.iteration} {decision.state.value}: {seen}")
+            self.progress(f"    -> {describe_actions(decision.actions)}: {decision.reason}")
+            self.publisher.publish(step, decision.state.value, decision.leader, decision.reason,
+                                   target=target.name, decision=decision)
+            self.record.decisions.append({
+                "step": step, "phase": phase, "state": decision.state.value, "iteration": decision.iteration,
+                "utime": self.client.link.last_executive_utime, "leader": decision.leader,
+                "sees": {r: v.sees for r, v in views.items()}, "actions": describe_actions(decision.actions),
+                "reason": decision.reason})
+            self.record.iterations[step] = decision.iteration
+            if decision.failed:
+                raise MissionFailure(ALIGNMENT, f"{step}: {decision.reason}")
+            if decision.aligned:
+                return views
+            for action in decision.actions:
+                self.client.act(action)
+
+    # -- the steps -----------------------------------------------------------------------------------
+    def storage(self) -> dict[str, RoverView]:
+        self._begin("storage")
+        views = self.align("storage", AlignmentTarget("storage", -self.beam["width_m"] / 2.0), 1)
+        self._end()
+        return views
+
+    def grasp(self, storage_views: dict[str, RoverView]) -> None:
+        self._begin("grasp")
+        lift = sum(storage_views[r].height_z_m - self.carry_z_m[r] for r in storage_views) / 2.0
+        self.client.arm(f"arms down {lift * 100:+.1f} cm to the stored beam", 0.0, lift)
+        result = self.client.execute(self.client_kind("GRIP"), "grip")
+        if result.status != 0:
+            raise MissionFailure(ALIGNMENT, f"grip after the storage alignment: {result.reason}")
+        self.client.carrying = True
+        self.client.arm("lift the beam clear", 0.0, self.cfg["mission"]["lift_clear_m"])
+        self.progress(f"[grasp] gripped; {self.client.capture_references()}")
+        self._end()
+
+    def transport(self) -> None:
+        self._begin("transport")
+        m, world = self.cfg["mission"], self.cfg["world"]
+        self.client.motion(self.client_kind("DRIVE"), "back out", distance_m=-m["back_out_m"])
+        storage = world["storage"]
+        nearest_stored_x = storage["x_m"] - (storage["count"] - 1) / 2.0 * storage["spacing_m"]
+        face_x = world["structure"]["x_m"] - world["structure"]["side_m"] / 2.0 - self.beam["width_m"] / 2.0
+        distance = (face_x - m["approach_standoff_m"]) - (nearest_stored_x - m["back_out_m"])
+        self.progress(f"[transport] drive {distance:.2f} m in formation to the structure (site map)")
+        self.client.motion(self.client_kind("DRIVE"), f"transport {distance:.2f} m", distance_m=distance)
+        self.client.arm("arms to the carry pose", 0.0, 0.0)
+        self._end()
+
+    def align_structure(self) -> dict[str, RoverView]:
+        a, m = self.cfg["alignment"], self.cfg["mission"]
+        self._begin("phase1")
+        self.align("phase1", AlignmentTarget("structure", a["phase1_standoff_m"]), 1)
+        self._end()
+        self._begin("phase2")
+        standoff = m["place_extension_m"] - self.beam["width_m"] / 2.0
+        views = self.align("phase2", AlignmentTarget("structure", standoff, self.course_offset_m), 2)
+        self._end()
+        return views
+
+    def place(self, aligned: dict[str, RoverView]) -> None:
+        self._begin("place")
+        m = self.cfg["mission"]
+        self.client.arm("extend the arms", m["place_extension_m"], 0.0)
+        errors = self.truth.grasp_point_errors(Slot.front_wall(self.cfg["world"], self.course), self.team.grasp_spacing_m)
+        if errors is not None:
+            self.record.alignment_error_detail = errors
+            self.record.alignment_error_m = {r: e["distance_m"] for r, e in errors.items()}
+        seat_z = sum(aligned[r].height_z_m + self.beam["height_m"] - self.carry_z_m[r] for r in aligned) / 2.0
+        self.client.arm(f"lower the beam to {m['place_clearance_m'] * 100:.0f} cm above its seat",
+                        m["place_extension_m"], seat_z + m["place_clearance_m"])
+        self.client.execute(self.client_kind("RELEASE"), "release")
+        self.client.carrying = False
+        self.client.arm("arms back to the carry pose", 0.0, 0.0)
+        self._end()
+
+    def verify(self, before: dict[str, RoverView]) -> None:
+        self._begin("verify")
+        views, _raw = self.client.observe("structure")
+        tol = self.cfg["world"]["beam"]["capture_tolerance_m"]
+        checks, problems = {}, []
+        for r, view in views.items():
+            if not view.sees:
+                problems.append(f"{r} cannot see the structure after release ({view.reason})")
+                continue
+            dz = view.height_z_m - before[r].height_z_m
+            dy = view.lateral_y_m - before[r].lateral_y_m
+            dx = view.range_x_m - before[r].range_x_m
+            checks[r] = {"rise_m": dz, "lateral_shift_m": dy, "range_shift_m": dx}
+            if abs(dz - self.beam["height_m"]) > self.cfg["mission"]["seat_height_tolerance_m"]:
+                problems.append(f"{r}: the top course rose {dz * 100:.1f} cm, not one beam height "
+                                f"({self.beam['height_m'] * 100:.0f} cm): not seated")
+            if abs(dy - self.course_offset_m) > tol or abs(dx) > tol:
+                problems.append(f"{r}: the new course sits {dy * 100:+.1f} cm along and {dx * 100:+.1f} cm "
+                                f"across the course below, not at the planned {self.course_offset_m * 100:+.0f} cm")
+        self.record.seat_check = checks
+        self.record.seated_by_vision = not problems
+        self.publisher.publish("verify", "SEATED" if not problems else "NOT_SEATED", self.leader,
+                               "; ".join(problems) or "vision confirms the beam is seated")
+        self._end()
+        if problems:
+            raise MissionFailure(PLACEMENT, "; ".join(problems))
+        self.progress(f"[verify] vision: seated (" + ", ".join(
+            f"{r} rose {c['rise_m'] * 100:.1f} cm, offset {c['lateral_shift_m'] * 100:+.1f} cm" for r, c in checks.items()) + ")")
+
+    def depart(self) -> None:
+        self._begin("depart")
+        self.client.motion(self.client_kind("DRIVE"), "back away", distance_m=-self.cfg["mission"]["depart_m"])
+        self._end()
+
+    # -- whole runs ------------------------------------------------------------------------------------
+    def run_single_beam(self) -> MissionRecord:
+        """The whole mission. A team that starts holding a beam (world.start_grasped, e.g. a
+        scenario that begins in front of the structure) skips storage, grasp and transport."""
+        self.client.set_leader(self.leader)
+        self.client.carrying = bool(self.cfg["world"]["start_grasped"])
+        if not self.client.carrying:
+            self.grasp(self.storage())
+            self.transport()
+        self.place_and_verify()
+        self.depart()
+        return self.record
+
+    def place_and_verify(self) -> MissionRecord:
+        aligned = self.align_structure()
+        self.place(aligned)
+        self.verify(aligned)
+        return self.record
+
+    @staticmethod
+    def client_kind(name: str) -> int:
+        import rcc
+
+        return getattr(rcc.command_t, f"KIND_{name}")

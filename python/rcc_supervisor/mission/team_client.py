@@ -1,0 +1,139 @@
+"""The mission's hands and eyes: the executive's commands over LCM (rcc_supervisor.executive_link),
+as team motions, arm moves and observations, each waited for to its one result.
+
+A refused command or a missing answer is a harness error; a safety stop is a formation failure;
+an observation returns each rover's RoverView (valid, model-checked, or not visible). Counts of
+commands sent, acknowledged and answered are kept for the summary.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import rcc
+
+from .. import _channels as channels
+from ..alignment import Action, Crab, Drive, IndependentDrive, RoverView, Turn
+from ..executive_link import ExecutiveLink, NoExecutive
+from .outcome import ERROR, FORMATION, MissionFailure
+
+Cmd = rcc.command_t
+Result = rcc.motion_result_t
+TARGETS = {"structure": Cmd.TARGET_STRUCTURE, "storage": Cmd.TARGET_STORAGE}
+OBSERVATION_CHANNELS = {"srr": channels.RCC_OBSERVATION_SRR, "srr2k": channels.RCC_OBSERVATION_SRR2K}
+
+
+@dataclass
+class CommandCounts:
+    sent: int = 0
+    acknowledged: int = 0
+    accepted: int = 0
+    answered: int = 0
+
+
+@dataclass
+class TeamClient:
+    link: ExecutiveLink
+    observe_repeats: int = 5
+    motion_timeout_s: float = 900.0
+    counts: CommandCounts = field(default_factory=CommandCounts)
+    # Holding a beam: team drives and crabs run the follower's velocity law with the leader's
+    # start delay (§3.2.2). Without one there is nothing for the wrist to sense: both rovers run
+    # the same profile on their own odometry and start together.
+    carrying: bool = True
+    _observations: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for rover, channel in OBSERVATION_CHANNELS.items():
+            self.link.lc.subscribe(channel, self._on_observation)
+
+    def _on_observation(self, _channel: str, data: bytes) -> None:
+        try:
+            o = rcc.fiducial_observation_t.decode(data)
+        except Exception:  # a malformed message never takes the supervisor down
+            self.link.counters.decode_errors += 1
+            return
+        if o.session_id == self.link.session_id:
+            self._observations[(o.seq, o.rover)] = o
+
+    # -- one command, to its one result ----------------------------------------------------------
+    def execute(self, kind: int, what: str, **fields) -> rcc.motion_result_t:
+        self.counts.sent += 1
+        try:
+            exchange = self.link.request(kind, timeout_s=5.0, **fields)
+        except NoExecutive as error:
+            raise MissionFailure(ERROR, f"{what}: {error}") from error
+        self.counts.acknowledged += 1
+        if not exchange.ack.accepted:
+            raise MissionFailure(ERROR, f"{what} refused by the executive: {exchange.ack.reason}")
+        self.counts.accepted += 1
+        try:
+            result = self.link.wait_result(exchange, self.motion_timeout_s)
+        except TimeoutError as error:
+            raise MissionFailure(ERROR, f"{what}: {error}") from error
+        self.counts.answered += 1
+        return result
+
+    def motion(self, kind: int, what: str, **fields) -> rcc.motion_result_t:
+        """A team motion or arm move; a safety stop is a formation failure, any other failure an
+        error (watchdog, timeout, plant fault: the harness, not the formation)."""
+        coupling = {} if self.carrying else {"velocity_control": False, "leader_delay_s": 0.0}
+        fields = {"velocity_control": True, **fields, **coupling}
+        result = self.execute(kind, what, **fields)
+        if result.status == Result.STATUS_DONE:
+            return result
+        if result.reason_code == Result.REASON_SAFETY_STOP:
+            raise MissionFailure(FORMATION, f"{what}: {result.reason}")
+        raise MissionFailure(ERROR, f"{what} failed: {result.reason}")
+
+    def act(self, action: Action) -> rcc.motion_result_t:
+        if isinstance(action, Drive):
+            return self.motion(Cmd.KIND_DRIVE, action.describe(), distance_m=action.distance_m)
+        if isinstance(action, Crab):
+            return self.motion(Cmd.KIND_CRAB, action.describe(), distance_m=action.distance_m)
+        if isinstance(action, Turn):
+            return self.motion(Cmd.KIND_TURN, action.describe(), angle_rad=action.angle_rad)
+        if isinstance(action, IndependentDrive):
+            return self.motion(Cmd.KIND_INDEPENDENT_DRIVE, action.describe(),
+                               srr_distance_m=action.srr_distance_m, srr2k_distance_m=action.srr2k_distance_m)
+        raise TypeError(f"not an alignment action: {action!r}")
+
+    def arm(self, what: str, reach_m: float, height_m: float, rover: str = "") -> rcc.motion_result_t:
+        return self.motion(Cmd.KIND_ARM, what, arm_reach_m=reach_m, arm_height_m=height_m, rover=rover)
+
+    def set_leader(self, leader: str) -> None:
+        result = self.execute(Cmd.KIND_SET_ROLES, f"set roles ({leader} leads)", leader=leader)
+        if result.status != Result.STATUS_DONE:
+            raise MissionFailure(ERROR, f"set roles failed: {result.reason}")
+
+    def capture_references(self) -> str:
+        result = self.execute(Cmd.KIND_CAPTURE_REFERENCES, "capture formation references")
+        if result.status != Result.STATUS_DONE:
+            raise MissionFailure(ERROR, f"capture references failed: {result.reason}")
+        return result.reason
+
+    def observe(self, target: str) -> tuple[dict[str, RoverView], dict[str, rcc.fiducial_observation_t]]:
+        """Both rovers observe `target`; "not visible" is an answer, not a failure."""
+        result = self.execute(Cmd.KIND_OBSERVE, f"observe the {target}", observe_target=TARGETS[target],
+                              observe_repeats=self.observe_repeats)
+        seq = result.seq
+        deadline = time.monotonic() + 2.0
+        while time.monotonic() < deadline and not all((seq, r) in self._observations for r in OBSERVATION_CHANNELS):
+            self.link.spin(0.01)
+        views, raw = {}, {}
+        for rover in OBSERVATION_CHANNELS:
+            o = self._observations.pop((seq, rover), None)
+            if o is None:
+                raise MissionFailure(ERROR, f"the observation of {rover} (seq {seq}) never arrived")
+            raw[rover] = o
+            views[rover] = to_view(o)
+        return views, raw
+
+
+def to_view(o: rcc.fiducial_observation_t) -> RoverView:
+    if not o.valid:
+        return RoverView.blind(o.rover, o.reason or "not visible")
+    z = sum(p[2] for p in o.points_m) / len(o.points_m) if o.n_points else math.nan
+    return RoverView(o.rover, True, o.range_x_m, o.lateral_y_m, o.delta_x_t_m, o.delta_y_t_m, z)

@@ -1,0 +1,92 @@
+"""SIM_TRUTH for the report and the checks only: the supervisor never decides from it.
+
+Keeps the latest ground-truth sample and scores a placement: where the carried (or placed) beam's
+grasp points are relative to the structure slot the mission aims at, in the slot's frame
+(x: range, toward the structure; y: lateral, along the wall)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+import rcc
+
+from .. import _channels as channels
+
+
+def _yaw_of(q_wxyz) -> float:
+    w, x, y, z = q_wxyz
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def _rot(yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s], [s, c]])
+
+
+@dataclass(frozen=True)
+class Slot:
+    """The seated pose of a course of the structure's front wall (world.structure)."""
+
+    centre_xy: np.ndarray
+    yaw_rad: float
+    z_m: float | None = None
+
+    @staticmethod
+    def front_wall(world: dict, course: int) -> Slot:
+        s = world["structure"]
+        offset = s["lateral_offset_m"] if course % 2 == 1 else 0.0
+        centre = np.array([s["x_m"], s["y_m"]]) + _rot(s["yaw_rad"]) @ np.array([-s["side_m"] / 2.0, offset])
+        return Slot(centre, s["yaw_rad"])
+
+
+class TruthMonitor:
+    def __init__(self, lc):
+        self.latest: rcc.sim_truth_t | None = None
+        self.samples = 0
+        self._subscription = lc.subscribe(channels.SIM_TRUTH, self._on_truth)
+        self._lc = lc
+
+    def close(self) -> None:
+        self._lc.unsubscribe(self._subscription)
+
+    def _on_truth(self, _channel: str, data: bytes) -> None:
+        try:
+            self.latest = rcc.sim_truth_t.decode(data)
+            self.samples += 1
+        except Exception:
+            pass  # a malformed truth sample is not the mission's concern
+
+    def bodies(self) -> dict[str, tuple]:
+        t = self.latest
+        if t is None:
+            return {}
+        return {t.body_names[i]: (t.position_m[i], t.quaternion_wxyz[i], t.seated[i]) for i in range(t.n_bodies)}
+
+    def beams(self, where: str) -> list[tuple[str, tuple]]:
+        return [(name, body) for name, body in self.bodies().items()
+                if name.startswith("beam") and name.endswith("/" + where)]
+
+    def grasp_point_errors(self, slot: Slot, grasp_spacing_m: float, where: str = "carried") -> dict | None:
+        """Per rover, the (range, lateral) error of the beam's grasp point from the slot's, m.
+        SRR holds the beam's +y end (the carried beam's frame has +y toward SRR)."""
+        beams = self.beams(where)
+        if not beams:
+            return None
+        _name, (position, quaternion, _seated) = beams[-1]
+        centre = np.array(position[:2])
+        beam_rot = _rot(_yaw_of(quaternion))
+        slot_rot = _rot(slot.yaw_rad)
+        errors = {}
+        for rover, side in (("srr", 1.0), ("srr2k", -1.0)):
+            beam_point = centre + beam_rot @ np.array([0.0, side * grasp_spacing_m / 2.0])
+            slot_point = slot.centre_xy + slot_rot @ np.array([0.0, side * grasp_spacing_m / 2.0])
+            range_error, lateral_error = slot_rot.T @ (beam_point - slot_point)
+            errors[rover] = {"range_m": float(range_error), "lateral_m": float(lateral_error),
+                             "distance_m": float(math.hypot(range_error, lateral_error))}
+        return errors
+
+    def seated_placed_beams(self) -> int:
+        return sum(1 for _name, body in self.beams("free") if body[2])

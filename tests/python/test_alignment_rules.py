@@ -1,0 +1,200 @@
+"""Every rule of the alignment state machine (§3.2.1, Fig. 2) from hand-made observations.
+
+Team: SRR on the left with a 0.5 m reach and no gripper offset, SRR2K on the right with a 0.6 m
+reach and its gripper 0.15 m left of its centre line, grasp points 1.7 m apart; target standoff
+0.1 m, so X_D(SRR) = 0.6 m and X_D(SRR2K) = 0.7 m."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from rcc_supervisor.alignment import (AlignmentMachine, AlignmentParams, AlignmentTarget, Crab, Drive,
+                                      IndependentDrive, Procedure, RoverGeometry, RoverView, State,
+                                      TeamGeometry, Turn, correction, eq2_turn_rad, eq3_turn_rad)
+from rcc_supervisor.alignment.geometry import shortest_drive_m
+
+TEAM = TeamGeometry({"srr": RoverGeometry(0.5, 0.0), "srr2k": RoverGeometry(0.6, 0.15)}, 1.7)
+TARGET = AlignmentTarget("structure", standoff_m=0.1)
+PARAMS = AlignmentParams(tolerance_m=0.01, search_step_m=0.05, search_budget_steps=3, max_iterations=4,
+                         min_turn_rad=math.radians(1.0), min_motion_m=0.002,
+                         previous_fixed_turn_rad=math.radians(5.0))
+
+
+def seen(rover, x, y, heading_deg=0.0, dyt=0.1):
+    """A valid view whose local heading is heading_deg (left group farther for > 0)."""
+    return RoverView(rover, True, x, y, dyt * math.tan(math.radians(heading_deg)), dyt)
+
+
+def blind(rover):
+    return RoverView.blind(rover, "out of view")
+
+
+def machine(procedure=Procedure.DESCRIBED, target=TARGET, params=PARAMS):
+    return AlignmentMachine(params, TEAM, target, phase=1, procedure=procedure)
+
+
+def kinds(decision):
+    return [type(a) for a in decision.actions]
+
+
+# -- Eq. 1-3 and their signs -----------------------------------------------------------------------
+def test_eq1_correction_per_rover_uses_its_own_reach_and_gripper_offset():
+    assert correction(seen("srr", 0.75, 0.02), TEAM.rovers["srr"], TARGET) == pytest.approx((0.15, 0.02))
+    # SRR2K's gripper is 0.15 m left of its centre: seeing the grasp point at Y = +0.15 is aligned
+    assert correction(seen("srr2k", 0.70, 0.15), TEAM.rovers["srr2k"], TARGET) == pytest.approx((0.0, 0.0))
+    # a lateral offset target puts the gripper that far along the beam's +y from the grasp point
+    offset = AlignmentTarget("structure", 0.1, lateral_offset_m=0.1)
+    assert correction(seen("srr", 0.6, 0.0), TEAM.rovers["srr"], offset) == pytest.approx((0.0, 0.1))
+
+
+def test_eq2_turns_against_the_local_heading():
+    # left group farther (structure turned clockwise in view): turn clockwise (negative)
+    assert eq2_turn_rad(seen("srr", 1.0, 0.0, heading_deg=+3.0)) == pytest.approx(math.radians(-3.0))
+    assert eq2_turn_rad(seen("srr", 1.0, 0.0, heading_deg=-2.0)) == pytest.approx(math.radians(+2.0))
+
+
+def test_eq3_turns_the_farther_rover_forward():
+    # left rover 5 cm farther than the right: clockwise turn (the left end moves forward)
+    assert eq3_turn_rad(0.05, 0.0, 1.7) == pytest.approx(-math.atan2(0.05, 1.7))
+    assert eq3_turn_rad(0.0, 0.05, 1.7) == pytest.approx(+math.atan2(0.05, 1.7))
+    assert eq3_turn_rad(0.02, 0.02, 1.7) == 0.0
+
+
+def test_shortest_drive_never_overshoots():
+    assert shortest_drive_m([0.10, 0.04]) == pytest.approx(0.04)
+    assert shortest_drive_m([-0.10, -0.04]) == pytest.approx(-0.04)
+    assert shortest_drive_m([0.10, -0.04]) == 0.0
+
+
+# -- search -------------------------------------------------------------------------------------------
+def test_neither_sees_drives_forward_five_cm_until_the_budget_is_spent():
+    m = machine()
+    for step in range(1, PARAMS.search_budget_steps + 1):
+        d = m.decide({"srr": blind("srr"), "srr2k": blind("srr2k")}, "srr")
+        assert d.state is State.SEARCH and d.actions == (Drive(0.05),) and d.search_steps == step
+    d = m.decide({"srr": blind("srr"), "srr2k": blind("srr2k")}, "srr")
+    assert d.failed and "search budget" in d.reason and d.actions == ()
+
+
+def test_search_budget_restarts_once_the_target_is_seen():
+    m = machine()
+    m.decide({"srr": blind("srr"), "srr2k": blind("srr2k")}, "srr")
+    m.decide({"srr": seen("srr", 0.9, 0.0), "srr2k": blind("srr2k")}, "srr")
+    assert m.search_steps == 0
+    for _ in range(PARAMS.search_budget_steps):
+        assert m.decide({"srr": blind("srr"), "srr2k": blind("srr2k")}, "srr").state is State.SEARCH
+
+
+def test_previous_procedure_fails_when_both_lose_sight():
+    d = machine(Procedure.PREVIOUS).decide({"srr": blind("srr"), "srr2k": blind("srr2k")}, "srr")
+    assert d.failed and "operator" in d.reason
+
+
+# -- coarse -----------------------------------------------------------------------------------------
+@pytest.mark.parametrize("observer", ["srr", "srr2k"])
+def test_coarse_from_either_rover_crabs_drives_and_turns_from_its_local_angle(observer):
+    other = "srr2k" if observer == "srr" else "srr"
+    y = -0.03 + TEAM.rovers[observer].gripper_offset_y_m
+    x = TARGET.desired_range_m(TEAM.rovers[observer]) + 0.2
+    d = machine().decide({observer: seen(observer, x, y, heading_deg=4.0), other: blind(other)}, "srr")
+    assert d.state is State.COARSE
+    assert d.actions == (Crab(pytest.approx(-0.03)), Drive(pytest.approx(0.2)), Turn(pytest.approx(math.radians(-4.0))))
+    assert set(d.corrections) == {observer}
+
+
+def test_coarse_previous_procedure_turns_a_fixed_angle_toward_the_heading():
+    d = machine(Procedure.PREVIOUS).decide({"srr": seen("srr", 0.8, 0.0, heading_deg=2.0), "srr2k": blind("srr2k")}, "srr")
+    assert d.actions[-1] == Turn(pytest.approx(math.radians(-5.0)))
+
+
+def test_coarse_turn_under_one_degree_is_not_made():
+    d = machine().decide({"srr": seen("srr", 0.8, 0.0, heading_deg=0.5), "srr2k": blind("srr2k")}, "srr")
+    assert kinds(d) == [Drive]
+
+
+# -- fine ----------------------------------------------------------------------------------------------
+def test_fine_crabs_the_average_drives_the_shorter_range_and_turns_by_eq3():
+    views = {"srr": seen("srr", 0.6 + 0.10, 0.02), "srr2k": seen("srr2k", 0.7 + 0.04, 0.15 + 0.04)}
+    d = machine().decide(views, "srr")
+    assert d.state is State.FINE
+    crab, drive, turn = d.actions
+    assert crab == Crab(pytest.approx(0.03))                 # (0.02 + 0.04) / 2
+    assert drive == Drive(pytest.approx(0.04))               # the shorter of 0.10 and 0.04
+    assert turn == Turn(pytest.approx(math.atan2(0.04 - 0.10, 1.7)))  # left farther: clockwise
+
+
+def test_fine_right_after_a_coarse_step_turns_by_the_average_local_angle():
+    m = machine()
+    m.decide({"srr": seen("srr", 1.0, 0.0, heading_deg=6.0), "srr2k": blind("srr2k")}, "srr")
+    views = {"srr": seen("srr", 0.7, 0.0, heading_deg=3.0), "srr2k": seen("srr2k", 0.75, 0.15, heading_deg=5.0)}
+    d = m.decide(views, "srr")
+    assert d.actions[-1] == Turn(pytest.approx(math.radians(-4.0)))
+    assert "average of both local angles" in d.reason
+    # the exception holds for one step only: the next both-see step uses Eq. 3 again
+    d = m.decide(views, "srr")
+    assert d.actions[-1] == Turn(pytest.approx(math.atan2(0.05 - 0.10, 1.7)))
+
+
+def test_fine_turn_under_one_degree_becomes_independent_drives_to_each_range():
+    views = {"srr": seen("srr", 0.6 + 0.030, 0.0), "srr2k": seen("srr2k", 0.7 + 0.020, 0.15)}
+    d = machine().decide(views, "srr")       # atan2(0.01, 1.7) = 0.34 deg < 1 deg
+    assert d.actions == (IndependentDrive(pytest.approx(0.030), pytest.approx(0.020)),)
+
+
+def test_corrections_within_tolerance_end_the_phase():
+    views = {"srr": seen("srr", 0.6 + 0.005, 0.004), "srr2k": seen("srr2k", 0.7 - 0.006, 0.15 + 0.005)}
+    d = machine().decide(views, "srr")
+    assert d.aligned and d.actions == ()
+    with pytest.raises(RuntimeError):
+        machine_after = machine()
+        machine_after.decide(views, "srr")
+        machine_after.decide(views, "srr")
+
+
+def test_a_correction_just_beyond_tolerance_is_still_made():
+    # 8 mm along and 8 mm across: 11.3 mm from the goal, beyond 1 cm
+    views = {"srr": seen("srr", 0.608, 0.008), "srr2k": seen("srr2k", 0.7, 0.15)}
+    d = machine().decide(views, "srr")
+    assert d.state is State.FINE and d.actions
+
+
+def test_phase_two_aligns_to_the_lateral_offset():
+    phase2 = AlignmentTarget("structure", 0.1, lateral_offset_m=0.1)
+    aligned_in_front = {"srr": seen("srr", 0.6, 0.0), "srr2k": seen("srr2k", 0.7, 0.15)}
+    assert machine().decide(aligned_in_front, "srr").aligned
+    d = AlignmentMachine(PARAMS, TEAM, phase2, phase=2).decide(aligned_in_front, "srr")
+    assert d.phase == 2 and d.actions == (Crab(pytest.approx(0.1)),)
+    at_offset = {"srr": seen("srr", 0.6, -0.1), "srr2k": seen("srr2k", 0.7, 0.05)}
+    assert AlignmentMachine(PARAMS, TEAM, phase2, phase=2).decide(at_offset, "srr").aligned
+
+
+# -- roles and failures ---------------------------------------------------------------------------------
+def test_the_current_leader_selects_and_may_change_between_decisions():
+    m = machine()
+    views = {"srr": seen("srr", 0.9, 0.0), "srr2k": blind("srr2k")}
+    assert m.decide(views, "srr").leader == "srr"
+    d = m.decide(views, "srr2k")
+    assert d.leader == "srr2k" and "shared with the leader srr2k" in d.reason
+    assert d.actions == (Drive(pytest.approx(0.3)),)   # the same data gives the same action
+    with pytest.raises(ValueError):
+        m.decide(views, "rover3")
+
+
+def test_no_convergence_within_the_iteration_limit_is_an_alignment_failure():
+    m = machine()
+    views = {"srr": seen("srr", 0.9, 0.0), "srr2k": seen("srr2k", 1.0, 0.15)}
+    for _ in range(PARAMS.max_iterations):
+        assert m.decide(views, "srr").state is State.FINE
+    d = m.decide(views, "srr")
+    assert d.failed and "no convergence" in d.reason
+
+
+def test_views_must_name_both_rovers_and_be_finite_when_valid():
+    with pytest.raises(ValueError):
+        machine().decide({"srr": seen("srr", 0.9, 0.0)}, "srr")
+    with pytest.raises(ValueError):
+        RoverView("srr", True, math.nan, 0.0, 0.0, 0.1)
+    with pytest.raises(ValueError):
+        RoverView("srr3", False)
