@@ -59,9 +59,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="the alignment procedure of §4.2 (default: the described one)")
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
 
-    experiment = sub.add_parser("experiment", help="reproduce the paper's Tables I and II (§4.1)")
-    experiment.add_argument("table", choices=["table1", "table2"],
-                            help="table1: 300 cm drives; table2: +-80 cm crabs")
+    experiment = sub.add_parser("experiment", help="reproduce the paper's Tables I, II (§4.1) and III (§4.2)")
+    experiment.add_argument("table", choices=["table1", "table2", "table3"],
+                            help="table1: 300 cm drives; table2: +-80 cm crabs; table3: alignment and placement")
     add_lcm_url(experiment)
     add_config_options(experiment)
     experiment.add_argument("--seed", type=int, default=7, help="the one seed of the experiment")
@@ -69,6 +69,12 @@ def build_parser() -> argparse.ArgumentParser:
                             help="repetitions per distance and condition (paper: 5 drives, 3 crabs)")
     experiment.add_argument("--json", metavar="FILE", help="write every run's numbers as JSON")
     experiment.add_argument("--plot", metavar="DIR", help="write the analogues of Figures 5-8 as PNG")
+    experiment.add_argument("--trials", type=int, default=None,
+                            help="table3: alignment trials per procedure (default 17, the paper's count)")
+    experiment.add_argument("--procedure", choices=["described", "previous", "both"], default="both",
+                            help="table3: the described procedure of §3.2.1, the previous one of §4.2, or both")
+    experiment.add_argument("--max-angle-deg", type=float, default=15.0,
+                            help="table3: initial relative angle drawn from ±this (degrees)")
     experiment.set_defaults(handler="rcc_supervisor.commands.experiment:main")
 
     observe = sub.add_parser("observe", help="one stereo observation of the fiducials by a running executive")

@@ -13,6 +13,10 @@ from ..experiments import figures, transport
 
 
 def main(args) -> int:
+    if args.table == "table3":
+        from . import alignment_experiment
+
+        return alignment_experiment.main(args)
     spec = transport.TABLES[args.table]
     runs = args.runs if args.runs is not None else spec.default_runs
     overrides = [f"world.seed={args.seed}", *args.overrides]

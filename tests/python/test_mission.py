@@ -1,0 +1,77 @@
+"""The single-beam mission over real LCM: `rcc run` starts lcm-logger and rcc-executive and runs
+storage alignment, grasp, transport, alignment phases 1 and 2, placement and the vision check.
+The outcome is judged against SIM_TRUTH (summary.json's seated_by_truth and alignment errors),
+never only against the supervisor's own belief."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from rcc_supervisor import cli
+
+pytestmark = pytest.mark.integration
+
+# The team holding a beam in front of the structure (grasp midpoint 0.70 m before the structure's
+# front face at x = 4.82 m; SRR sees it at 1.2 m, SRR2K at 1.3 m): inside the band where the carried beam hides the top course from both
+# cameras, so the alignment must first search forward in 5 cm steps.
+IN_FRONT_HIDDEN = ["world.start_grasped=true", "world.start_x_m=4.12", "world.start_y_m=0.0",
+                   "world.start_yaw_rad=0.0"]
+IN_FRONT_VISIBLE = ["world.start_grasped=true", "world.start_x_m=2.6", "world.start_y_m=0.05",
+                    "world.start_yaw_rad=0.03"]
+
+
+def run_mission(lcm_url, tmp_path, overrides=()):
+    argv = ["run", "--lcm-url", lcm_url, "--runs-dir", str(tmp_path), "--seed", "7"]
+    for assignment in overrides:
+        argv += ["--set", assignment]
+    code = cli.main(argv)
+    (run_dir,) = list(Path(tmp_path).iterdir())
+    return code, json.loads((run_dir / "summary.json").read_text()), run_dir
+
+
+def test_the_mission_places_the_beam_seated_within_a_centimetre(lcm_url, tmp_path):
+    code, summary, run_dir = run_mission(lcm_url, tmp_path)
+    assert code == 0, summary["reason"]
+    assert summary["outcome"] == "success" and summary["seated"] is True
+    assert summary["seated_by_truth"] is True
+    assert set(summary["alignment_error_m"]) == {"srr", "srr2k"}
+    assert max(summary["alignment_error_m"].values()) <= 0.01
+    assert summary["iterations"]["storage"] >= 1 and summary["iterations"]["phase2"] >= 1
+    assert summary["commands"]["sent"] == summary["commands"]["answered"]
+    steps = [s["step"] for s in summary["steps"]]
+    assert steps == ["storage", "grasp", "transport", "phase1", "phase2", "place", "verify", "depart"]
+    for name in ("rcc.lcmlog", "map_topdown.png", "wrench_phases.png", "state_timeline.png", "config.toml"):
+        assert (run_dir / name).stat().st_size > 0, name
+
+
+def test_a_structure_out_of_view_at_the_start_is_found_by_the_search(lcm_url, tmp_path):
+    code, summary, _ = run_mission(lcm_url, tmp_path, IN_FRONT_HIDDEN)
+    states = [d["state"] for d in summary["decisions"]]
+    assert states[0] == "SEARCH"
+    assert code == 0 and summary["outcome"] == "success" and summary["seated_by_truth"]
+    assert max(summary["alignment_error_m"].values()) <= 0.01
+
+
+def test_roles_swapped_mid_mission_srr2k_leads_and_the_mission_succeeds(lcm_url, tmp_path):
+    code, summary, _ = run_mission(lcm_url, tmp_path, ["mission.leader_swap_at=phase1"])
+    assert summary["leader_changes"] == ["phase1: srr2k leads"]
+    leaders = {d["step"]: d["leader"] for d in summary["decisions"]}
+    assert leaders["storage"] == "srr" and leaders["phase1"] == "srr2k" and leaders["phase2"] == "srr2k"
+    assert code == 0 and summary["outcome"] == "success" and summary["seated_by_truth"]
+
+
+def test_a_two_centimetre_vision_calibration_error_is_never_reported_as_success(lcm_url, tmp_path):
+    # With the beam already in hand the error does not cancel between pick-up and placement.
+    code, summary, _ = run_mission(lcm_url, tmp_path, [*IN_FRONT_VISIBLE, "cameras.srr.calib_y_m=0.02"])
+    assert code != 0
+    assert summary["outcome"] in ("alignment_failure", "placement_failure"), summary["reason"]
+
+
+def test_a_bad_override_is_refused_before_anything_starts(lcm_url, tmp_path):
+    with pytest.raises(SystemExit) as exit_info:
+        cli.main(["run", "--lcm-url", lcm_url, "--runs-dir", str(tmp_path), "--set", "alignment.tolerance_m=nan"])
+    assert exit_info.value.code == 2
+    assert not list(Path(tmp_path).iterdir())
