@@ -107,19 +107,17 @@ def test_realtime_mode_paces_the_loop_and_reports_it(lcm_url, tmp_path):
 def test_rcc_run_writes_a_run_folder_with_log_summary_and_plots(lcm_url, tmp_path):
     done = rcc_cli("run", "--lcm-url", lcm_url, "--runs-dir", str(tmp_path), timeout=300)
     assert done.returncode == 0, done.stdout + done.stderr
-    assert "drive 300 cm: done" in done.stdout and "crab -80 cm: done" in done.stdout
+    assert "outcome: success" in done.stdout and "[phase2]" in done.stdout
     (run_dir,) = list(tmp_path.iterdir())
     summary = json.loads((run_dir / "summary.json").read_text())
-    assert [m["label"] for m in summary["motions"]] == ["drive 300 cm", "crab -80 cm"]
-    drive, crab = summary["motions"]
-    assert abs(drive["follower_torque_z_nm"]["mean"]) < 0.2 and abs(crab["follower_force_y_n"]["mean"]) < 2.0
-    assert summary["executive_exit_code"] == 0
-    for name in ("rcc.lcmlog", "velocity_drive.png", "velocity_crab.png", "wrench.png", "velocity.png"):
+    assert summary["outcome"] == "success" and summary["executive_exit_code"] == 0
+    for name in ("rcc.lcmlog", "map_topdown.png", "wrench_phases.png", "state_timeline.png"):
         assert (run_dir / name).stat().st_size > 1000, name
-    results = [rcc.motion_result_t.decode(e.data) for e in lcm.EventLog(str(run_dir / "rcc.lcmlog"), "r")
-               if e.channel == "RCC_MOTION_RESULT"]
+    events = list(lcm.EventLog(str(run_dir / "rcc.lcmlog"), "r"))
+    results = [rcc.motion_result_t.decode(e.data) for e in events if e.channel == "RCC_MOTION_RESULT"]
+    states = [rcc.supervisor_state_t.decode(e.data) for e in events if e.channel == "RCC_SUPERVISOR_STATE"]
     # lcm-logger is a UDP receiver: on a loaded machine it can miss a message of a --fast burst.
     # rcc run then says so, and the summary (from the supervisor's own link) stays complete.
-    if len(results) < 3:
+    if len(results) < summary["commands"]["answered"]:
         assert "the LCM log lacks the results" in done.stderr
-    assert len(results) >= 2
+    assert any(s.fsm_state == "ALIGNED" and s.mission_step == "phase2" for s in states)

@@ -1,6 +1,7 @@
 // Range validation of declared parameters (see params.h).
 #include "rcc/core/params.h"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -9,10 +10,15 @@ namespace rcc::core {
 std::string format_value(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  std::ostringstream out;
-  out.precision(12);
-  out << value;
-  return out.str();
+  // The shortest text that reads back to exactly this double (0.4 prints as "0.4"), so that a
+  // printed configuration reloads bit for bit.
+  char buffer[32];
+  const double magnitude = std::abs(value);
+  const bool plain = value == 0.0 || (magnitude >= 1e-4 && magnitude < 1e15);
+  const auto [end, error] = plain ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed)
+                                  : std::to_chars(buffer, buffer + sizeof buffer, value);
+  if (error != std::errc()) return "?";
+  return std::string(buffer, end);
 }
 
 std::string describe(RealRange range) {
