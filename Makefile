@@ -17,8 +17,8 @@ TEST_LCM_URL ?= udpm://239.255.76.67:7669?ttl=0
 CTEST_ARGS ?=
 PYTEST_ARGS ?=
 
-SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config 2>/dev/null; \
-                   git ls-files --others --exclude-standard cmake cpp lcm_types python config 2>/dev/null)
+SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
+                   git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
 .PHONY: run test setup build debian venv lcm-route clean help
 
