@@ -1,5 +1,5 @@
 # rcc_core: pure control logic. Depends on the standard library and Eigen only — never on ODE,
-# OpenCV, LCM or pybind11 (DESIGN.md §2).
+# OpenCV, LCM or pybind11 (docs/design.md §2).
 add_library(rcc_core STATIC
   src/params.cc
   src/control_config.cc

@@ -1,5 +1,5 @@
 # rcc_vision: synthetic stereo rendering, fiducial detection, triangulation and the model fit.
-# Depends on rcc_core and OpenCV only (DESIGN.md §2); aruco is used for the benchmark reference.
+# Depends on rcc_core and OpenCV only (docs/design.md §2); aruco is used for the benchmark reference.
 add_library(rcc_vision STATIC
   src/camera_model.cc
   src/renderer.cc

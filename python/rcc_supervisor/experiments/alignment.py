@@ -79,14 +79,9 @@ def reset(client: TeamClient, settings: dict, ic: InitialCondition) -> None:
     client.capture_references()
 
 
-def draw_trials(seed: int, trials: int, distribution: Distribution) -> list[np.random.Generator]:
-    """One generator per trial from (seed, trial) alone: a trial's draws do not depend on others."""
-    return [np.random.default_rng([seed, i]) for i in range(trials)]
-
-
 def run_trial(link, settings: dict, procedure: Procedure, trial: int, seed: int,
               distribution: Distribution, progress=print) -> dict:
-    rng = np.random.default_rng([seed, trial])
+    rng = np.random.default_rng([seed, trial])  # from (seed, trial) alone: independent of other trials
     client = TeamClient(link, observe_repeats=settings["alignment"]["observe_repeats"])
     truth = TruthMonitor(link.lc)
     started = time.monotonic()

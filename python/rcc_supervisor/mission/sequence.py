@@ -24,12 +24,15 @@ import math
 import time
 from dataclasses import dataclass, field
 
+import rcc
+
 from ..alignment import AlignmentMachine, AlignmentParams, AlignmentTarget, Procedure, RoverView, TeamGeometry, describe_actions
 from .outcome import ALIGNMENT, PLACEMENT, MissionFailure
 from .state_publisher import StatePublisher
 from .team_client import TeamClient
 from .truth import Slot, TruthMonitor
 
+Cmd = rcc.command_t
 OTHER = {"srr": "srr2k", "srr2k": "srr"}
 
 
@@ -120,7 +123,7 @@ class Mission:
         self._begin("grasp")
         lift = sum(storage_views[r].height_z_m - self.carry_z_m[r] for r in storage_views) / 2.0
         self.client.arm(f"arms down {lift * 100:+.1f} cm to the stored beam", 0.0, lift)
-        result = self.client.execute(self.client_kind("GRIP"), "grip")
+        result = self.client.execute(Cmd.KIND_GRIP, "grip")
         if result.status != 0:
             raise MissionFailure(ALIGNMENT, f"grip after the storage alignment: {result.reason}")
         self.client.carrying = True
@@ -131,13 +134,13 @@ class Mission:
     def transport(self) -> None:
         self._begin("transport")
         m, world = self.cfg["mission"], self.cfg["world"]
-        self.client.motion(self.client_kind("DRIVE"), "back out", distance_m=-m["back_out_m"])
+        self.client.motion(Cmd.KIND_DRIVE, "back out", distance_m=-m["back_out_m"])
         storage = world["storage"]
         nearest_stored_x = storage["x_m"] - (storage["count"] - 1) / 2.0 * storage["spacing_m"]
         face_x = world["structure"]["x_m"] - world["structure"]["side_m"] / 2.0 - self.beam["width_m"] / 2.0
         distance = (face_x - m["approach_standoff_m"]) - (nearest_stored_x - m["back_out_m"])
         self.progress(f"[transport] drive {distance:.2f} m in formation to the structure (site map)")
-        self.client.motion(self.client_kind("DRIVE"), f"transport {distance:.2f} m", distance_m=distance)
+        self.client.motion(Cmd.KIND_DRIVE, f"transport {distance:.2f} m", distance_m=distance)
         self.client.arm("arms to the carry pose", 0.0, 0.0)
         self._end()
 
@@ -163,7 +166,7 @@ class Mission:
         seat_z = sum(aligned[r].height_z_m + self.beam["height_m"] - self.carry_z_m[r] for r in aligned) / 2.0
         self.client.arm(f"lower the beam to {m['place_clearance_m'] * 100:.0f} cm above its seat",
                         m["place_extension_m"], seat_z + m["place_clearance_m"])
-        self.client.execute(self.client_kind("RELEASE"), "release")
+        self.client.execute(Cmd.KIND_RELEASE, "release")
         self.client.carrying = False
         self.client.arm("arms back to the carry pose", 0.0, 0.0)
         self._end()
@@ -199,7 +202,7 @@ class Mission:
 
     def depart(self) -> None:
         self._begin("depart")
-        self.client.motion(self.client_kind("DRIVE"), "back away", distance_m=-self.cfg["mission"]["depart_m"])
+        self.client.motion(Cmd.KIND_DRIVE, "back away", distance_m=-self.cfg["mission"]["depart_m"])
         self._end()
 
     # -- whole runs ------------------------------------------------------------------------------------
@@ -220,9 +223,3 @@ class Mission:
         self.place(aligned)
         self.verify(aligned)
         return self.record
-
-    @staticmethod
-    def client_kind(name: str) -> int:
-        import rcc
-
-        return getattr(rcc.command_t, f"KIND_{name}")

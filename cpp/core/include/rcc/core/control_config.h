@@ -97,7 +97,7 @@ struct SafetyConfig {
   }
 };
 
-/// [timing]: the fixed rates (DESIGN.md §3). The physics step must divide the F/T period.
+/// [timing]: the fixed rates (docs/design.md §3). The physics step must divide the F/T period.
 struct TimingConfig {
   double physics_dt_s = 0.0025;   // 400 Hz
   double action_rate_hz = 10.0;   // action selection and PI update

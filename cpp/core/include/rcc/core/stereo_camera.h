@@ -2,7 +2,7 @@
 // rig sits on the chassis, and the camera-to-arm calibration offsets (§3.2.1: "the vision is
 // calibrated relative to the arm to offset any kinematic errors in the arm control").
 //
-// Pure data plus the frame algebra (Eigen only; no OpenCV here, DESIGN.md §2).
+// Pure data plus the frame algebra (Eigen only; no OpenCV here, docs/design.md §2).
 //
 // Frames
 //   chassis  the rover frame of the plant (rcc/core/plant.h): origin at the chassis centre,

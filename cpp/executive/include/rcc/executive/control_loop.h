@@ -1,4 +1,4 @@
-// The fixed-rate loop of the executive (DESIGN.md §3): both rovers' stacks against the plant.
+// The fixed-rate loop of the executive (docs/design.md §3): both rovers' stacks against the plant.
 //
 //   every physics step (timing.physics_dt_s):       plant.step
 //   every physics_steps_per_ft_sample() steps:      each rover: read its F/T sample, safety check
