@@ -5,6 +5,7 @@ add_library(rcc_executive STATIC
   src/lcm_self_test.cc
   src/inter_rover_link.cc
   src/pacer.cc
+  src/lockstep.cc
   src/rover_stack.cc
   src/control_loop.cc
   src/observation_service.cc

@@ -60,6 +60,8 @@ class Exchange:
 
     command: rcc.command_t
     sent_monotonic_s: float
+    encoded: bytes = b""
+    resends: int = 0            # times the same bytes were published again (a lost ack or result)
     ack: rcc.command_ack_t | None = None
     ack_monotonic_s: float | None = None
     result: rcc.motion_result_t | None = None
@@ -77,6 +79,7 @@ class LinkCounters:
     unmatched_acks: int = 0
     duplicate_acks: int = 0
     duplicate_results: int = 0
+    resends: int = 0
     executive_heartbeats: int = 0
     errors: list[str] = field(default_factory=list)
 
@@ -110,6 +113,7 @@ class ExecutiveLink:
         self._heartbeat_thread: threading.Thread | None = None
         self._heartbeat_stop = threading.Event()
         self._heartbeat_count = 0
+        self._heartbeat_lock = threading.Lock()
         self._subscriptions = [
             self.lc.subscribe(channels.RCC_COMMAND_ACK, self._on_ack),
             self.lc.subscribe(channels.RCC_MOTION_RESULT, self._on_result),
@@ -164,9 +168,10 @@ class ExecutiveLink:
         self._heartbeat_thread.join()
         self._heartbeat_thread = None
 
-    def _heartbeat_loop(self) -> None:
-        next_beat = time.monotonic()
-        while not self._heartbeat_stop.is_set():
+    def _publish_heartbeat(self) -> None:
+        """One heartbeat; its utime acknowledges the newest executive time this process has
+        handled (in --fast the executive's world waits for that, executive/lockstep.h)."""
+        with self._heartbeat_lock:
             beat = rcc.heartbeat_t()
             beat.utime = self.last_executive_utime
             beat.wall_utime = time.time_ns() // 1000
@@ -176,6 +181,11 @@ class ExecutiveLink:
             self._heartbeat_count += 1
             beat.count = self._heartbeat_count
             self.lc.publish(channels.RCC_HEARTBEAT_SUPERVISOR, beat.encode())
+
+    def _heartbeat_loop(self) -> None:
+        next_beat = time.monotonic()
+        while not self._heartbeat_stop.is_set():
+            self._publish_heartbeat()
             next_beat += self.heartbeat_period_s
             self._heartbeat_stop.wait(max(0.0, next_beat - time.monotonic()))
 
@@ -225,7 +235,11 @@ class ExecutiveLink:
             return
         self.counters.executive_heartbeats += 1
         self.last_executive_heartbeat = beat
+        if beat.utime < self.last_executive_utime and beat.state == rcc.heartbeat_t.STATE_IDLE:
+            self.last_executive_utime = beat.utime  # a rebuilt world: its clock started again
         self.last_executive_utime = max(self.last_executive_utime, beat.utime)
+        if self._heartbeat_thread is not None and beat.session_id == self.session_id:
+            self._publish_heartbeat()  # echo at once: in --fast the world waits for it
 
     def spin(self, timeout_s: float) -> None:
         """Handle incoming messages for up to timeout_s."""
@@ -272,29 +286,53 @@ class ExecutiveLink:
 
     def send(self, command: rcc.command_t) -> Exchange:
         """Publish a command (built by make_command, possibly altered by a test)."""
-        exchange = Exchange(command=command, sent_monotonic_s=time.monotonic())
+        exchange = Exchange(command=command, sent_monotonic_s=time.monotonic(), encoded=command.encode())
         self._exchanges[command.seq] = exchange
-        self.lc.publish(channels.RCC_COMMAND, command.encode())
+        self.lc.publish(channels.RCC_COMMAND, exchange.encoded)
         return exchange
+
+    def resend(self, exchange: Exchange) -> None:
+        """Publish the same bytes again. The executive executes a command once: a re-sent one
+        (same session, seq and content) gets its original ack, and its result once there is one."""
+        exchange.resends += 1
+        self.counters.resends += 1
+        self.lc.publish(channels.RCC_COMMAND, exchange.encoded)
 
     def publish_raw(self, channel: str, data: bytes) -> None:
         self.lc.publish(channel, data)
 
-    def wait_ack(self, exchange: Exchange, timeout_s: float) -> rcc.command_ack_t:
-        if not self._spin_until(lambda: exchange.ack is not None, timeout_s):
-            raise NoExecutive(
-                f"no acknowledgement for seq {exchange.command.seq} on {self.lcm_url} within {timeout_s} s")
-        return exchange.ack
+    def wait_ack(self, exchange: Exchange, timeout_s: float, resend_after_s: float | None = None
+                 ) -> rcc.command_ack_t:
+        """The exchange's ack; with `resend_after_s`, the command is re-sent whenever that long
+        passes without one (UDP may drop either message), until `timeout_s`."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            slice_s = min(resend_after_s or timeout_s, deadline - time.monotonic())
+            if slice_s > 0 and self._spin_until(lambda: exchange.ack is not None, slice_s):
+                return exchange.ack
+            if time.monotonic() >= deadline:
+                raise NoExecutive(f"no acknowledgement for seq {exchange.command.seq} on {self.lcm_url} "
+                                  f"within {timeout_s} s ({exchange.resends} re-send(s))")
+            self.resend(exchange)
 
-    def wait_result(self, exchange: Exchange, timeout_s: float) -> rcc.motion_result_t:
-        if not self._spin_until(lambda: exchange.result is not None, timeout_s):
-            raise TimeoutError(f"no motion result for seq {exchange.command.seq} within {timeout_s} s")
-        return exchange.result
+    def wait_result(self, exchange: Exchange, timeout_s: float, resend_after_s: float | None = None
+                    ) -> rcc.motion_result_t:
+        """The exchange's result; with `resend_after_s`, the command is re-sent whenever that long
+        passes without one, so that a lost result is published again (never re-executed)."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            slice_s = min(resend_after_s or timeout_s, deadline - time.monotonic())
+            if slice_s > 0 and self._spin_until(lambda: exchange.result is not None, slice_s):
+                return exchange.result
+            if time.monotonic() >= deadline:
+                raise TimeoutError(f"no motion result for seq {exchange.command.seq} within {timeout_s} s")
+            self.resend(exchange)
 
-    def request(self, kind: int, timeout_s: float = 2.0, **fields) -> Exchange:
-        """Send a command and wait for its acknowledgement."""
+    def request(self, kind: int, timeout_s: float = 2.0, resend_after_s: float | None = None,
+                **fields) -> Exchange:
+        """Send a command and wait for its acknowledgement (re-sent every `resend_after_s`)."""
         exchange = self.send(self.make_command(kind, **fields))
-        self.wait_ack(exchange, timeout_s)
+        self.wait_ack(exchange, timeout_s, resend_after_s)
         return exchange
 
     def take_malformed_acks(self) -> list[rcc.command_ack_t]:

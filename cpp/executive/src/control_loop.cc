@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -33,6 +34,16 @@ ControlLoop::ControlLoop(core::Plant& plant, const config::RccConfig& config, Te
       link_(config.link, static_cast<uint64_t>(config.world.seed)) {
   set_leader(config.formation.leader == "srr2k" ? core::RoverId::kSrr2k : core::RoverId::kSrr);
   for (auto& samples : tick_samples_) samples.reserve(kMaxStatTicks);
+}
+
+void ControlLoop::rebind_plant(core::Plant& plant, uint64_t seed) {
+  plant_ = &plant;
+  link_ = InterRoverLink(config_.link, seed);
+  steps_ = 0;
+  samples_ = 0;
+  ticks_ = 0;
+  for (auto& stack : stacks_) stack.new_world();
+  for (auto& batch : wrench_batches_) batch.n = 0;
 }
 
 void ControlLoop::set_leader(core::RoverId leader) noexcept {
@@ -112,6 +123,22 @@ bool ControlLoop::watchdog_expired(const Interrupts& interrupts) const noexcept 
                           std::chrono::steady_clock::now().time_since_epoch())
                           .count();
   return last == 0 || static_cast<double>(now - last) * 1e-9 > interrupts.watchdog_timeout_s;
+}
+
+bool ControlLoop::wait_for_supervisor(Lockstep& lockstep, const Interrupts& interrupts) const noexcept {
+  const int64_t step_us = std::llround(config_.timing.ft_period_s() * 1e6);
+  while (true) {
+    const int64_t wall_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::steady_clock::now().time_since_epoch())
+                                .count();
+    switch (lockstep.gate(wall_ns, step_us)) {
+      case Lockstep::Gate::kRun: return false;
+      case Lockstep::Gate::kDead: return true;
+      case Lockstep::Gate::kWait: break;
+    }
+    if (interrupts.shutdown.load() || interrupts.stop.load()) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
 }
 
 double ControlLoop::nominal_duration_s(const MotionRequest& r) const {
@@ -195,7 +222,8 @@ void ControlLoop::finish_stats(MotionOutcome& outcome, double window_start_s,
   }
 }
 
-MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interrupts, Pacer* pacer) {
+MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interrupts, Pacer* pacer,
+                               Lockstep& lockstep) {
   MotionOutcome outcome;
   ++motion_id_;
   link_.clear();
@@ -218,6 +246,12 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
                             config_.motion.motion_timeout_factor * nominal_duration_s(request) +
                             config_.motion.motion_timeout_margin_s;
   if (pacer != nullptr) pacer->restart();
+  const bool lockstepped = pacer == nullptr;
+  bool supervisor_dead = false;  // --fast: declared dead by the liveness timeout
+  // The command that started this motion acknowledged the world's time (it was frozen since).
+  lockstep.restart(utime(), std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::steady_clock::now().time_since_epoch())
+                                .count());
 
   std::array<int, core::kRoverCount> rest_ticks{};
   std::array<bool, core::kRoverCount> done{};
@@ -245,6 +279,10 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
       }
     }
     if (pacer != nullptr) pacer->wait();
+    lockstep.set_world(to_utime(now));
+    if (lockstepped && !supervisor_dead && end_time_s < 0.0) {
+      supervisor_dead = wait_for_supervisor(lockstep, interrupts);
+    }
     if (samples_ % samples_per_tick != 0) continue;
 
     // ---- action tick ----
@@ -288,7 +326,20 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
         fail(MotionStatus::kFailed, MotionFailure::kShutdown, "the executive is shutting down");
       } else if (interrupts.stop.load()) {
         fail(MotionStatus::kStopped, MotionFailure::kStopCommand, "stopped by a stop command");
-      } else if (watchdog_expired(interrupts)) {
+      } else if (lockstepped && supervisor_dead) {
+        char why[160];
+        std::snprintf(why, sizeof why,
+                      "supervisor declared dead: no heartbeat for %.1f s of wall time while the world "
+                      "waited for it (--fast lockstep): motion stopped",
+                      lockstep.liveness_timeout_s());
+        fail(MotionStatus::kFailed, MotionFailure::kWatchdog, why);
+      } else if (lockstepped && lockstep.expired()) {
+        char why[160];
+        std::snprintf(why, sizeof why,
+                      "supervisor acknowledged nothing for more than %.2f s of simulated time: motion "
+                      "stopped", interrupts.watchdog_timeout_s);
+        fail(MotionStatus::kFailed, MotionFailure::kWatchdog, why);
+      } else if (!lockstepped && watchdog_expired(interrupts)) {
         char why[128];
         std::snprintf(why, sizeof why, "supervisor heartbeat silent for more than %.2f s: motion stopped",
                       interrupts.watchdog_timeout_s);

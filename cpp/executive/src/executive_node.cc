@@ -1,6 +1,8 @@
 // The executive process: I/O thread and control thread (see executive_node.h).
 #include "rcc/executive/executive_node.h"
 
+#include <algorithm>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -62,14 +64,17 @@ int64_t wall_utime_now() {
 ExecutiveNode::ExecutiveNode(const config::RccConfig& config, NodeOptions options)
     : config_(config),
       options_(std::move(options)),
-      lcm_(options_.lcm_url),
-      sessions_(config_.executive.session_timeout_s) {
+      lcm_(with_receive_buffer(options_.lcm_url)),
+      sessions_(config_.executive.session_timeout_s),
+      lockstep_(config_.executive.lockstep_lead_s, config_.executive.liveness_timeout_s,
+                config_.executive.watchdog_timeout_s) {
   interrupts_.watchdog_timeout_s = config_.executive.watchdog_timeout_s;
   observation_ = std::make_unique<ObservationService>(config_);
   plant_ = std::make_unique<sim::World>(config_.world, config_.timing.physics_dt_s);
   loop_ = std::make_unique<ControlLoop>(*plant_, config_, telemetry_);
   loop_->settle_and_capture(1.0 / config_.timing.action_rate_hz);
   sim_utime_ = loop_->utime();
+  lockstep_.restart(loop_->utime(), steady_now_ns());
   if (options_.realtime_factor > 0.0) {
     pacer_ = std::make_unique<Pacer>(config_.timing.ft_period_s(), options_.realtime_factor);
   }
@@ -106,7 +111,8 @@ int ExecutiveNode::run(const std::atomic<bool>& stop) {
       next_heartbeat_s += config_.executive.heartbeat_period_s;
       if (next_heartbeat_s < now) next_heartbeat_s = now + config_.executive.heartbeat_period_s;
     }
-    if (lcm_.handleTimeout(2) < 0) {
+    if (lockstep_.take_beacon_request()) publish_heartbeat();  // --fast: the world waits for its echo
+    if (lcm_.handleTimeout(1) < 0) {
       if (stop.load()) break;  // interrupted by the stop signal
       std::fprintf(stderr, "rcc-executive: LCM receive failed on %s\n", options_.lcm_url.c_str());
       code = 1;
@@ -143,7 +149,8 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
                                    "(wrong type, fingerprint or truncated)"));
       return;
     }
-    handle_command(command);
+    if (answer_resend(command, *buffer)) return;
+    handle_command(command, *buffer);
   } catch (const std::exception& error) {
     ++counters_.handler_errors;
     std::fprintf(stderr, "rcc-executive: error handling a command: %s\n", error.what());
@@ -159,7 +166,10 @@ void ExecutiveNode::on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, co
     if (heartbeat.decode(buffer->data, 0, buffer->data_size) < 0) return;
     sessions_.heartbeat(heartbeat.session_id, steady_now_s());
     if (heartbeat.session_id != 0 && heartbeat.session_id == sessions_.owner()) {
-      interrupts_.supervisor_heartbeat_ns = steady_now_ns();
+      const int64_t now_ns = steady_now_ns();
+      interrupts_.supervisor_heartbeat_ns = now_ns;
+      lockstep_.heartbeat_seen(now_ns);
+      lockstep_.acknowledge(heartbeat.utime);
     }
   } catch (...) {
     ++counters_.handler_errors;
@@ -192,7 +202,26 @@ MotionRequest ExecutiveNode::to_request(const rcc::command_t& c) const {
   return r;
 }
 
-void ExecutiveNode::handle_command(const rcc::command_t& command) {
+bool ExecutiveNode::answer_resend(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer) {
+  const LastExchange& last = last_exchange_;
+  if (last.session_id == 0 || command.session_id != last.session_id || command.seq != last.seq) {
+    return false;
+  }
+  const auto* data = static_cast<const uint8_t*>(buffer.data);
+  if (buffer.data_size != last.bytes.size() ||
+      !std::equal(last.bytes.begin(), last.bytes.end(), data)) {
+    return false;  // the same seq with other content: admission rejects it as a duplicate
+  }
+  ++counters_.resent;
+  publish_ack(command, last.verdict);
+  for (const rcc::fiducial_observation_t& o : last.observations) {
+    lcm_.publish(o.rover == "srr" ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &o);
+  }
+  if (last.result) lcm_.publish(channels::kRCC_MOTION_RESULT, &*last.result);
+  return true;
+}
+
+void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer) {
   const double now = steady_now_s();
   const CommandVerdict verdict = admit(command, sessions_, busy_.load(), now);
   publish_ack(command, verdict);
@@ -204,7 +233,13 @@ void ExecutiveNode::handle_command(const rcc::command_t& command) {
   if (command.kind == Cmd::KIND_PING) return;
   if (!is_foreign_stop(command, sessions_)) {
     sessions_.record_accepted(command, now);
+    const auto* data = static_cast<const uint8_t*>(buffer.data);
+    last_exchange_ = LastExchange{command.session_id, command.seq,
+                                  std::vector<uint8_t>(data, data + buffer.data_size), verdict,
+                                  std::nullopt};
     interrupts_.supervisor_heartbeat_ns = steady_now_ns();  // a command is a sign of life too
+    lockstep_.heartbeat_seen(steady_now_ns());
+    lockstep_.acknowledge(command.utime);
   }
 
   if (command.kind == Cmd::KIND_STOP) {
@@ -245,11 +280,14 @@ void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerd
 void ExecutiveNode::publish_result(const JobResult& job) {
   const rcc::motion_result_t result = to_message(job);
   lcm_.publish(channels::kRCC_MOTION_RESULT, &result);
+  if (job.session_id == last_exchange_.session_id && job.seq == last_exchange_.seq) {
+    last_exchange_.result = result;
+  }
 }
 
 void ExecutiveNode::publish_heartbeat() {
   rcc::heartbeat_t heartbeat{};
-  heartbeat.utime = sim_utime_.load();
+  heartbeat.utime = lockstep_.world_utime();  // the world's clock now, also mid-motion
   heartbeat.wall_utime = wall_utime_now();
   heartbeat.sender = "rcc-executive";
   heartbeat.version = kExecutiveVersion;
@@ -279,6 +317,8 @@ void ExecutiveNode::publish_loop_status() {
   status.telemetry_dropped = telemetry_.dropped();
   status.link_sent = link_sent_.load();
   status.link_lost = link_lost_.load();
+  status.commands_resent = counters_.resent.load();
+  status.lockstep_waits = lockstep_.waits();
   lcm_.publish(channels::kRCC_LOOP_STATUS, &status);
 }
 
@@ -303,6 +343,9 @@ void ExecutiveNode::publish_observations() {
     const bool srr = item.observation.rover == core::RoverId::kSrr;
     const rcc::fiducial_observation_t message = to_message(item.observation, item.session_id, item.seq);
     lcm_.publish(srr ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &message);
+    if (item.session_id == last_exchange_.session_id && item.seq == last_exchange_.seq) {
+      last_exchange_.observations.push_back(message);
+    }
     if (!item.observation.has_images) continue;
     for (const bool left : {true, false}) {
       const rcc::image_t image = to_image(item.observation, left, item.session_id, item.seq);
@@ -358,6 +401,7 @@ void ExecutiveNode::control_main() {
       last_real_time_factor_ = sim_elapsed / result.wall_duration_s;
     }
     sim_utime_ = loop_->utime();
+    lockstep_.set_world(loop_->utime());
     physics_steps_ = loop_->steps();
     action_ticks_ = loop_->stack(core::RoverId::kSrr).ticks();
     link_sent_ = loop_->link().sent();
@@ -386,8 +430,10 @@ void ExecutiveNode::rebuild_world(const rcc::command_t& c) {
   const double error_x_m = c.formation_error_x_m;
   const double error_y_m = c.formation_error_y_m;
   auto rebuilt = std::make_unique<sim::World>(world, config_.timing.physics_dt_s);
-  loop_->rebind_plant(*rebuilt);
+  loop_->rebind_plant(*rebuilt, static_cast<uint64_t>(c.world_seed));
+  observation_->reseed(static_cast<uint64_t>(c.world_seed));
   plant_ = std::move(rebuilt);
+  lockstep_.restart(loop_->utime(), steady_now_ns());  // the rebuilt world's clock starts again
   const core::RoverId follower =
       loop_->leader() == core::RoverId::kSrr ? core::RoverId::kSrr2k : core::RoverId::kSrr;
   loop_->reposition(follower, error_x_m, error_y_m);
@@ -408,7 +454,7 @@ JobResult ExecutiveNode::execute(const Job& job) {
       case Cmd::KIND_TURN:
       case Cmd::KIND_INDEPENDENT_DRIVE:
       case Cmd::KIND_ARM:
-        o = loop_->run(job.request, interrupts_, pacer_.get());
+        o = loop_->run(job.request, interrupts_, pacer_.get(), lockstep_);
         return result;
       case Cmd::KIND_GRIP:
       case Cmd::KIND_RELEASE: {

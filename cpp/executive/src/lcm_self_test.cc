@@ -9,6 +9,12 @@
 
 namespace rcc::executive {
 
+std::string with_receive_buffer(const std::string& url) {
+  if (url.rfind("udpm://", 0) != 0 || url.find("recv_buf_size") != std::string::npos) return url;
+  return url + (url.find('?') == std::string::npos ? "?" : "&") +
+         "recv_buf_size=" + std::to_string(kReceiveBufferBytes);
+}
+
 std::string lcm_self_test(lcm::LCM& lcm, const std::string& url, double timeout_s) {
   if (!lcm.good()) {
     return "LCM could not open " + url + ".\n" + kLcmRouteFix;

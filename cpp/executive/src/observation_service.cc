@@ -27,12 +27,20 @@ ObservationService::ObservationService(const config::RccConfig& config) : config
   for (int r = 0; r < core::kRoverCount; ++r) {
     const auto id = static_cast<core::RoverId>(r);
     const core::StereoCameraConfig& camera = config_.cameras.of(core::rover_name(id));
-    // One seed for the whole run: the renderers' noise streams derive from the world's seed.
-    const auto seed = static_cast<std::uint64_t>(config_.world.seed) * 2 + static_cast<std::uint64_t>(r);
-    renderers_[static_cast<std::size_t>(r)] =
-        std::make_unique<vision::StereoRenderer>(camera, config_.vision.render, seed);
     observers_[static_cast<std::size_t>(r)] =
         std::make_unique<vision::StereoObserver>(camera, config_.vision, config_.world.beam);
+  }
+  reseed(static_cast<std::uint64_t>(config_.world.seed));
+}
+
+void ObservationService::reseed(std::uint64_t world_seed) {
+  for (int r = 0; r < core::kRoverCount; ++r) {
+    const auto id = static_cast<core::RoverId>(r);
+    const core::StereoCameraConfig& camera = config_.cameras.of(core::rover_name(id));
+    // One seed per world: the renderers' noise streams derive from the world's seed.
+    const auto seed = world_seed * 2 + static_cast<std::uint64_t>(r);
+    renderers_[static_cast<std::size_t>(r)] =
+        std::make_unique<vision::StereoRenderer>(camera, config_.vision.render, seed);
   }
 }
 

@@ -56,6 +56,13 @@ bool RoverStack::on_ft_sample(const core::Wrench& sample) noexcept {
   return tripped_now;
 }
 
+void RoverStack::new_world() noexcept {
+  averager_.reset();
+  safety_.reset();
+  tick_ready_ = false;
+  tick_ = 0;
+}
+
 bool RoverStack::capture_reference() noexcept { return follower_.capture_reference(averager_.mean()); }
 
 void RoverStack::begin(int64_t motion_id, const core::WheelOdometry& odometry) noexcept {

@@ -22,6 +22,11 @@ from .outcome import ERROR, FORMATION, MissionFailure
 Cmd = rcc.command_t
 Result = rcc.motion_result_t
 TARGETS = {"structure": Cmd.TARGET_STRUCTURE, "storage": Cmd.TARGET_STORAGE}
+# UDP may drop a command, its ack or its result: a command with no ack after ACK_RESEND_S, or no
+# result after RESULT_RESEND_S, is re-sent as the same bytes (the executive answers a re-send
+# from its last exchange and never executes it twice).
+ACK_RESEND_S = 0.5
+RESULT_RESEND_S = 2.0
 OBSERVATION_CHANNELS = {"srr": channels.RCC_OBSERVATION_SRR, "srr2k": channels.RCC_OBSERVATION_SRR2K}
 
 
@@ -44,6 +49,7 @@ class TeamClient:
     # the same profile on their own odometry and start together.
     carrying: bool = True
     _observations: dict = field(default_factory=dict)
+    _last_exchange: object = None
 
     def __post_init__(self) -> None:
         for rover, channel in OBSERVATION_CHANNELS.items():
@@ -62,7 +68,7 @@ class TeamClient:
     def execute(self, kind: int, what: str, **fields) -> rcc.motion_result_t:
         self.counts.sent += 1
         try:
-            exchange = self.link.request(kind, timeout_s=5.0, **fields)
+            exchange = self.link.request(kind, timeout_s=5.0, resend_after_s=ACK_RESEND_S, **fields)
         except NoExecutive as error:
             raise MissionFailure(ERROR, f"{what}: {error}") from error
         self.counts.acknowledged += 1
@@ -70,10 +76,11 @@ class TeamClient:
             raise MissionFailure(ERROR, f"{what} refused by the executive: {exchange.ack.reason}")
         self.counts.accepted += 1
         try:
-            result = self.link.wait_result(exchange, self.motion_timeout_s)
+            result = self.link.wait_result(exchange, self.motion_timeout_s, resend_after_s=RESULT_RESEND_S)
         except TimeoutError as error:
             raise MissionFailure(ERROR, f"{what}: {error}") from error
         self.counts.answered += 1
+        self._last_exchange = exchange
         return result
 
     def motion(self, kind: int, what: str, **fields) -> rcc.motion_result_t:
@@ -119,9 +126,14 @@ class TeamClient:
         result = self.execute(Cmd.KIND_OBSERVE, f"observe the {target}", observe_target=TARGETS[target],
                               observe_repeats=self.observe_repeats)
         seq = result.seq
+        arrived = lambda: all((seq, r) in self._observations for r in OBSERVATION_CHANNELS)  # noqa: E731
         deadline = time.monotonic() + 2.0
-        while time.monotonic() < deadline and not all((seq, r) in self._observations for r in OBSERVATION_CHANNELS):
+        next_resend = time.monotonic() + ACK_RESEND_S
+        while time.monotonic() < deadline and not arrived():
             self.link.spin(0.01)
+            if not arrived() and time.monotonic() > next_resend:  # lost: the executive sends them again
+                self.link.resend(self._last_exchange)
+                next_resend += ACK_RESEND_S
         views, raw = {}, {}
         for rover in OBSERVATION_CHANNELS:
             o = self._observations.pop((seq, rover), None)

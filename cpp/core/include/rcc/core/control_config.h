@@ -128,19 +128,28 @@ struct FormationConfig {
   }
 };
 
-/// [executive]: liveness, watchdog and session ownership (wall clock).
+/// [executive]: liveness, watchdog, session ownership and the --fast lockstep.
 struct ExecutiveConfig {
   double heartbeat_period_s = 0.25;
-  /// A motion stops when no supervisor heartbeat arrived for this long.
+  /// A motion stops when no supervisor heartbeat arrived for this long: wall clock in
+  /// --realtime, simulated time (since the last acknowledged time) in --fast.
   double watchdog_timeout_s = 0.5;
-  /// Another session may claim the executive once the owner has been silent this long.
+  /// Another session may claim the executive once the owner has been silent this long (wall).
   double session_timeout_s = 2.0;
+  /// --fast: the world runs at most this far (simulated) ahead of the time the supervisor
+  /// acknowledged, then waits for it (executive/lockstep.h).
+  double lockstep_lead_s = 0.5;
+  /// --fast: a supervisor whose heartbeats stop this long (wall) while the world waits for it is
+  /// declared dead and the motion stops.
+  double liveness_timeout_s = 5.0;
 
   template <class V>
   void visit(V& v) {
     v.real("heartbeat_period_s", heartbeat_period_s, {0.01, 10.0}, "s");
     v.real("watchdog_timeout_s", watchdog_timeout_s, {0.05, 60.0}, "s");
     v.real("session_timeout_s", session_timeout_s, {0.1, 600.0}, "s");
+    v.real("lockstep_lead_s", lockstep_lead_s, {0.001, 60.0}, "s");
+    v.real("liveness_timeout_s", liveness_timeout_s, {0.1, 600.0}, "s");
   }
 };
 

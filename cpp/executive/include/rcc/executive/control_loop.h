@@ -30,6 +30,7 @@
 #include "rcc/config/rcc_config.h"
 #include "rcc/core/plant.h"
 #include "rcc/executive/inter_rover_link.h"
+#include "rcc/executive/lockstep.h"
 #include "rcc/executive/motion.h"
 #include "rcc/executive/pacer.h"
 #include "rcc/executive/rover_stack.h"
@@ -60,11 +61,19 @@ class ControlLoop {
   /// are not re-captured). Safety and statistics are not run; the F/T stream continues.
   void reposition(core::RoverId rover, double dx_m, double dy_m);
 
-  /// Executes one motion; `pacer` is null in --fast.
-  MotionOutcome run(const MotionRequest& request, Interrupts& interrupts, Pacer* pacer);
+  /// Executes one motion. `pacer` is null in --fast: then the world is held in lockstep with the
+  /// supervisor (lockstep.h) and the watchdog acts in simulated time; with a pacer the wall clock
+  /// rules and `lockstep` only carries the world's clock.
+  MotionOutcome run(const MotionRequest& request, Interrupts& interrupts, Pacer* pacer,
+                    Lockstep& lockstep);
 
-  /// Continues with another plant (a rebuilt world), keeping both stacks and their references.
-  void rebind_plant(core::Plant& plant) noexcept { plant_ = &plant; }
+  /// Continues with another plant (a rebuilt world from `seed`), keeping both stacks' roles and
+  /// references. Everything with a phase or a stream restarts: the step, sample and tick
+  /// counters (the F/T sampling and the action ticks keep their phase to the new world's clock),
+  /// the averagers and safety monitors, and the inter-rover link (empty, its loss generator
+  /// seeded from `seed`). What happens after a reset depends on the reset's seed alone, never on
+  /// the motions before it.
+  void rebind_plant(core::Plant& plant, uint64_t seed);
 
   void set_leader(core::RoverId leader) noexcept;
   core::RoverId leader() const noexcept { return leader_; }
@@ -82,6 +91,8 @@ class ControlLoop {
   void record_wrench(int rover, double now_s, const core::Wrench& sample, bool flush) noexcept;
   void publish_truth() noexcept;
   bool watchdog_expired(const Interrupts& interrupts) const noexcept;
+  /// --fast: waits while the supervisor lags (lockstep.h). True if it was declared dead.
+  bool wait_for_supervisor(Lockstep& lockstep, const Interrupts& interrupts) const noexcept;
   void finish_stats(MotionOutcome& outcome, double leader_start_s, double window_end_s) const;
 
   core::Plant* plant_;

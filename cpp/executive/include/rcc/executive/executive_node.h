@@ -13,10 +13,15 @@
 //   - every command_t received gets exactly one command_ack_t, accepted or rejected with a
 //     reason code and a text naming the field, the value and what is accepted; a message on
 //     RCC_COMMAND that does not decode gets a REASON_MALFORMED ack (session 0, seq 0);
-//   - every accepted command other than PING gets exactly one motion_result_t;
+//   - every accepted command other than PING gets exactly one motion_result_t (one execution);
+//   - a re-sent command (the owner's last accepted seq again, byte for byte the same message)
+//     is not executed again: it gets its original ack again, and its observations and result
+//     again once there are (the supervisor's remedy for a lost ack or result; counted as `resent`);
 //   - while a job runs only STOP and PING are accepted (REASON_BUSY);
 //   - a motion stops, and its result says why, when the supervisor's heartbeats stop for
-//     executive.watchdog_timeout_s (wall clock); nothing resumes by itself;
+//     executive.watchdog_timeout_s (wall clock, --realtime); in --fast the world runs in lockstep
+//     with the supervisor (lockstep.h: it waits when the supervisor lags, and the motion stops
+//     when the supervisor is silent for executive.liveness_timeout_s); nothing resumes by itself;
 //   - nothing thrown inside an LCM handler escapes it.
 #pragma once
 
@@ -28,14 +33,18 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
 #include "rcc/command_t.hpp"
+#include "rcc/fiducial_observation_t.hpp"
+#include "rcc/motion_result_t.hpp"
 #include "rcc/config/rcc_config.h"
 #include "rcc/core/plant.h"
 #include "rcc/executive/command_check.h"
 #include "rcc/executive/control_loop.h"
+#include "rcc/executive/lockstep.h"
 #include "rcc/executive/observation_service.h"
 #include "rcc/executive/telemetry.h"
 
@@ -54,6 +63,7 @@ struct NodeCounters {
   std::atomic<int64_t> rejected{0};
   std::atomic<int64_t> malformed{0};
   std::atomic<int64_t> handler_errors{0};
+  std::atomic<int64_t> resent{0};    // re-sent commands answered from the last exchange
 };
 
 /// A job for the control thread.
@@ -82,7 +92,9 @@ class ExecutiveNode {
   // I/O thread.
   void on_command(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string& channel);
-  void handle_command(const rcc::command_t& command);
+  void handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
+  /// True (and answered) when `command` re-sends the owner's last accepted command.
+  bool answer_resend(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
   void publish_ack(const rcc::command_t& command, const CommandVerdict& verdict);
   void publish_result(const JobResult& result);
   void publish_heartbeat();
@@ -106,9 +118,21 @@ class ExecutiveNode {
   NodeCounters counters_;
   int64_t heartbeat_count_ = 0;
 
+  // The owner's last accepted command (I/O thread only): what a re-send is answered with.
+  struct LastExchange {
+    int64_t session_id = 0;
+    int64_t seq = 0;
+    std::vector<uint8_t> bytes;               // the command as received
+    CommandVerdict verdict;                   // its ack
+    std::optional<rcc::motion_result_t> result;  // its result, once published
+    std::vector<rcc::fiducial_observation_t> observations;  // an observe's answers (no images)
+  };
+  LastExchange last_exchange_;
+
   // Shared between the threads.
   Telemetry telemetry_;
   Interrupts interrupts_;
+  Lockstep lockstep_;
   SpscRing<JobResult> results_{16};
   std::atomic<bool> busy_{false};
   std::atomic<int64_t> sim_utime_{0};

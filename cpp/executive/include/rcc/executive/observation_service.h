@@ -51,6 +51,10 @@ class ObservationService {
   explicit ObservationService(const config::RccConfig& config);
   ~ObservationService();
 
+  /// Restarts both renderers' noise streams from `world_seed` (a rebuilt world): the images after
+  /// a reset depend on its seed alone, never on how many were rendered before.
+  void reseed(std::uint64_t world_seed);
+
   /// `image_downscale`: 0 = no images, else the integer downscale factor of the annotated pair.
   /// `target`: the structure's top course, or the nearest stored beam.
   RoverObservation observe(core::Plant& plant, core::RoverId rover, int attempts,

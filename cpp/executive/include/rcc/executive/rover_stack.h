@@ -90,6 +90,9 @@ class RoverStack {
   /// Clears a latched safety stop (only between motions, on a new command).
   void reset_safety() noexcept { safety_.reset(); }
   void end_motion() noexcept;
+  /// A rebuilt world: the averager's tick in progress, the safety latch and the tick count
+  /// restart (the role and the formation reference are kept).
+  void new_world() noexcept;
   int64_t ticks() const noexcept { return tick_; }
 
  private:
