@@ -9,6 +9,9 @@ namespace {
 
 constexpr double kTargetToleranceM = 1.0e-3;     // a drive/crab ends within 1 mm of its target
 constexpr double kTargetToleranceRad = 1.0e-3;   // a turn within 0.06 deg
+// A rover whose progress grew by more than this in one action tick is rolling (its wheels have
+// reached the motion's steering angles: they roll only once steered, sim/world.h).
+constexpr double kRollingStepM = 1.0e-5;
 constexpr double kCreepFraction = 0.05;          // the profile never slows below 5 % of V_B short of the target
 
 double sign_of(double value) { return value < 0.0 ? -1.0 : 1.0; }
@@ -42,7 +45,8 @@ RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config)
       turn_radius_max_m_(team_turn_radius_m(config)),
       averager_(config.timing.ft_samples_per_action),
       safety_(config.safety),
-      follower_(config.control) {}
+      follower_(config.control),
+      first_step_mps_{config.control.drive.max_step_cmps * 0.01, config.control.crab.max_step_cmps * 0.01} {}
 
 bool RoverStack::on_ft_sample(const core::Wrench& sample) noexcept {
   const bool was_tripped = safety_.tripped();
@@ -76,6 +80,7 @@ void RoverStack::begin(int64_t motion_id, const core::WheelOdometry& odometry) n
   start_odometry_ = odometry;
   progress_ = 0.0;
   last_progress_ = 0.0;
+  rolling_ = false;
   profile_speed_ = 0.0;
   commanded_speed_ = 0.0;
   follower_.end_motion();
@@ -158,6 +163,7 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
     const MotionRequest& r = action->request;
     mode = mode_of(*action);
     progress_ = progress_along(*action, odometry);
+    if (std::abs(progress_ - last_progress_) > kRollingStepM) rolling_ = true;
     const double remaining = target_of(*action) - progress_;
     const bool formation_move = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab;
     const bool leader = role_ == Role::kLeader;
@@ -193,7 +199,14 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
       base_speed = max_speed;
       double speed = 0.0;
       const bool closed_loop = !leader && formation_move && r.velocity_control;
-      if (closed_loop) {
+      if (closed_loop && !rolling_) {
+        // The wheels are still steering to this motion's direction. Eq. 4 and 7 wait for them:
+        // run now, the rate limit would ramp V against wheels that cannot roll yet and release
+        // that speed at once when they do (wind-up: a follower that starts at 3.5·V_B into a
+        // residual strain and trips the F_Y limit before the leader moves). The first step from
+        // rest, ΔV_MAX, is commanded so that the wheels steer; the law starts when they roll.
+        speed = std::min(r.base_speed_mps, first_step_mps_[r.kind == MotionKind::kDrive ? 0 : 1]);
+      } else if (closed_loop) {
         if (!follower_.in_motion()) {
           const core::MotionAxis axis =
               r.kind == MotionKind::kDrive ? core::MotionAxis::kDrive : core::MotionAxis::kCrab;

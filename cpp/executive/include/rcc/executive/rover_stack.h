@@ -20,6 +20,8 @@
 // RT safe after construction: no allocation, no exceptions, no I/O.
 #pragma once
 
+#include <array>
+
 #include <cstdint>
 
 #include "rcc/config/rcc_config.h"
@@ -111,6 +113,7 @@ class RoverStack {
   core::FtAverager averager_;
   core::SafetyMonitor safety_;
   core::FollowerVelocityController follower_;
+  std::array<double, 2> first_step_mps_;  // ΔV_MAX of the drive and crab laws, m/s
   bool tick_ready_ = false;
 
   // Per motion.
@@ -125,6 +128,7 @@ class RoverStack {
   core::WheelOdometry start_odometry_;
   double progress_ = 0.0;
   double last_progress_ = 0.0;
+  bool rolling_ = false;          // the wheels have begun to roll in this motion
   double profile_speed_ = 0.0;   // the trapezoid's current speed (open loop)
   double commanded_speed_ = 0.0;
 };
