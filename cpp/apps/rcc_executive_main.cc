@@ -11,6 +11,8 @@
 // 4 the world could not be built.
 #include <atomic>
 #include <csignal>
+#include <unistd.h>
+#include <thread>
 #include <memory>
 #include <cstdio>
 #include <string>
@@ -53,6 +55,11 @@ int main(int argc, char** argv) {
       ->default_str("1")
       ->check(CLI::Range(0.01, 1000.0))
       ->excludes(fast_flag);
+  bool exit_with_stdin = false;
+  app.add_flag("--exit-with-stdin", exit_with_stdin,
+               "Stop (as on SIGTERM: motion stopped first) when standard input reaches end of file: "
+               "a parent that starts the executive with a pipe on stdin takes it down when it dies, "
+               "however it dies");
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
   app.add_flag("--version", version, "Print the version and exit");
   CLI11_PARSE(app, argc, argv);
@@ -95,6 +102,15 @@ int main(int argc, char** argv) {
               realtime_factor > 0.0 ? ("realtime x" + std::to_string(realtime_factor)).c_str() : "fast",
               config.formation.leader.c_str(), config.world.seed);
   std::fflush(stdout);
+  if (exit_with_stdin) {
+    // Blocks in read(2) until the parent's end of the pipe closes (its exit, even by SIGKILL).
+    std::thread([] {
+      char buffer[256];
+      while (::read(STDIN_FILENO, buffer, sizeof buffer) > 0) {
+      }
+      g_stop = true;
+    }).detach();
+  }
   const int code = node->run(g_stop);
   const auto& counters = node->counters();
   std::printf("rcc-executive: stopped; commands %lld (accepted %lld, rejected %lld, malformed %lld)\n",

@@ -77,6 +77,47 @@ def build_parser() -> argparse.ArgumentParser:
                             help="table3: initial relative angle drawn from ±this (degrees)")
     experiment.set_defaults(handler="rcc_supervisor.commands.experiment:main")
 
+    campaign = sub.add_parser("campaign", help="seeded trials of an experiment on Dask: run, report, replay")
+    campaign_sub = campaign.add_subparsers(dest="campaign_command", required=True, metavar="ACTION")
+    campaign_run = campaign_sub.add_parser(
+        "run", help="run (or resume) a campaign: N trials per condition into a results store")
+    campaign_run.add_argument("experiment", choices=["table1", "table2", "table3", "mission"],
+                              help="table1: 300 cm drives; table2: +-80 cm crabs; table3: alignment and "
+                                   "placement; mission: the whole single-beam mission")
+    campaign_run.add_argument("--trials", type=int, required=True,
+                              help="trials per condition (table1: 3 conditions, table2: 6, table3: 2 "
+                                   "procedures, mission: 1)")
+    campaign_run.add_argument("--seed", type=int, default=7, help="the campaign's seed; trial i derives from (seed, i)")
+    campaign_run.add_argument("--workers", type=int, default=None,
+                              help="worker processes of the local Dask cluster (default: the number of cores)")
+    campaign_run.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                              help="run on an existing Dask cluster, e.g. tcp://host:8786")
+    campaign_run.add_argument("--out", metavar="DIR", default=None,
+                              help="results directory (default campaigns/<experiment>-seed<seed>); the same "
+                                   "DIR again resumes")
+    campaign_run.add_argument("--condition", action="append", default=[], metavar="NAME",
+                              help="run only this condition (repeatable; default: all)")
+    campaign_run.add_argument("--max-angle-deg", type=float, default=15.0,
+                              help="table3: initial relative angle drawn from ±this (degrees)")
+    campaign_run.add_argument("--lcm-port-base", type=int, default=7700,
+                              help="worker k's executive listens on port base+1+k (udpm on loopback)")
+    campaign_run.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_config_options(campaign_run)
+    campaign_run.set_defaults(handler="rcc_supervisor.commands.campaign:run")
+    campaign_report = campaign_sub.add_parser("report", help="the table with intervals, and distribution plots")
+    campaign_report.add_argument("directory", metavar="DIR")
+    campaign_report.add_argument("--plot", metavar="DIR", default=None,
+                                 help="where the plots go (default: DIR)")
+    campaign_report.add_argument("--json", metavar="FILE", help="write the summary as JSON")
+    campaign_report.set_defaults(handler="rcc_supervisor.commands.campaign:report")
+    campaign_replay = campaign_sub.add_parser("replay", help="rerun one stored trial here, as a run folder")
+    campaign_replay.add_argument("directory", metavar="DIR")
+    campaign_replay.add_argument("--trial", type=int, required=True, help="the trial number")
+    campaign_replay.add_argument("--runs-dir", default="runs", help="where the run folder is written")
+    campaign_replay.add_argument("--lcm-port-base", type=int, default=None,
+                                 help="port base for the replay's executive (default: the campaign's)")
+    campaign_replay.set_defaults(handler="rcc_supervisor.commands.campaign:replay")
+
     observe = sub.add_parser("observe", help="one stereo observation of the fiducials by a running executive")
     add_lcm_url(observe)
     observe.add_argument("--rover", choices=["srr", "srr2k", "both"], default="srr")

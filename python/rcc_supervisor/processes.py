@@ -26,6 +26,20 @@ def find_executive() -> str:
         f"{sys.executable}, nor on PATH (run `make` to build and install it)")
 
 
+def find_lcm_tool(name: str) -> str:
+    """The real binary of an LCM tool (lcm-logger, lcm-spy, ...) shipped in the lcm wheel, not the
+    venv's Python shim: a signal to the shim would not reach the binary it starts (an orphan)."""
+    import lcm
+
+    binary = Path(lcm.__file__).resolve().parent.parent / "bin" / name
+    if binary.exists():
+        return str(binary)
+    found = shutil.which(name)
+    if found:
+        return found
+    raise FileNotFoundError(f"{name} not found beside the lcm package ({binary}) nor on PATH")
+
+
 def executive_command(lcm_url: str, config_files: list[str] | None = None,
                       overrides: list[str] | None = None, extra: list[str] | None = None) -> list[str]:
     command = [find_executive(), "--lcm-url", lcm_url]
@@ -37,9 +51,15 @@ def executive_command(lcm_url: str, config_files: list[str] | None = None,
 
 
 def start_executive(lcm_url: str, config_files=None, overrides=None, extra=None,
-                    stdout=None, stderr=None) -> subprocess.Popen:
+                    stdout=None, stderr=None, exit_with_parent: bool = False) -> subprocess.Popen:
+    """Start rcc-executive. With `exit_with_parent` its stdin is a pipe held by this process and
+    it runs with --exit-with-stdin: when this process ends, however it ends (SIGKILL included),
+    the pipe closes and the executive stops the rovers and exits - never an orphan."""
+    if exit_with_parent:
+        extra = [*(extra or []), "--exit-with-stdin"]
     return subprocess.Popen(executive_command(lcm_url, config_files, overrides, extra),
-                            stdout=stdout, stderr=stderr, stdin=subprocess.DEVNULL)
+                            stdout=stdout, stderr=stderr,
+                            stdin=subprocess.PIPE if exit_with_parent else subprocess.DEVNULL)
 
 
 def stop_process(process: subprocess.Popen, timeout_s: float = 5.0,

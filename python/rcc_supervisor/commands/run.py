@@ -82,7 +82,7 @@ def main(args) -> int:
     run_dir = Path(args.runs_dir) / time.strftime("%Y%m%d-%H%M%S")
     run_dir.mkdir(parents=True, exist_ok=True)
     log_path = run_dir / "rcc.lcmlog"
-    logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"),
+    logger = subprocess.Popen([processes.find_lcm_tool("lcm-logger"),
                                f"--lcm-url={with_receive_buffer(args.lcm_url)}", "--quiet", str(log_path)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     extra = ["--realtime", str(args.realtime)] if args.realtime else []

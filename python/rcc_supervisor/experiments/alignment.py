@@ -113,7 +113,8 @@ def run_trial(link, settings: dict, procedure: Procedure, trial: int, seed: int,
         truth.close()
     row = {"trial": trial, "seed": ic.world_seed if ic else None, "initial_condition": ic.as_dict() if ic else None,
            "redraws": redraws, "outcome": outcome, "reason": reason, "iterations": iterations,
-           "alignment_error_m": errors, "lost_sight_of_both": lost, "wall_s": time.monotonic() - started}
+           "alignment_error_m": errors, "lost_sight_of_both": lost, "simulated_s": client.counts.simulated_s,
+           "wall_s": time.monotonic() - started}
     progress(f"  {procedure.value:<9} trial {trial:3d}: {outcome:<18} {iterations:2d} iterations"
              + (f", error srr {errors['srr'] * 1000:.1f} / srr2k {errors['srr2k'] * 1000:.1f} mm" if errors else "")
              + (f"  ({reason})" if outcome != SUCCESS else ""))

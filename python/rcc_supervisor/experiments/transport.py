@@ -79,17 +79,15 @@ class World:
     formation_error_y_m: float
 
 
+def draw_world(rng: np.random.Generator) -> World:
+    error = np.clip(rng.normal(0.0, [FORMATION_ERROR_SIGMA_X_M, FORMATION_ERROR_SIGMA_Y_M]), -0.02, 0.02)
+    return World(int(rng.integers(0, 2**31 - 1)), float(error[0]), float(error[1]))
+
+
 def draw_worlds(seed: int, spec: TableSpec, runs: int) -> dict[tuple[int, int], World]:
     """One world per (distance, repetition), drawn from the one seed in a fixed order."""
     rng = np.random.default_rng(seed)
-    worlds = {}
-    for distance in spec.distances_cm:
-        for rep in range(runs):
-            error = np.clip(rng.normal(0.0, [FORMATION_ERROR_SIGMA_X_M, FORMATION_ERROR_SIGMA_Y_M]),
-                            -0.02, 0.02)
-            worlds[(distance, rep)] = World(int(rng.integers(0, 2**31 - 1)), float(error[0]),
-                                            float(error[1]))
-    return worlds
+    return {(distance, rep): draw_world(rng) for distance in spec.distances_cm for rep in range(runs)}
 
 
 def run_record(spec: TableSpec, distance_cm: int, result: rcc.motion_result_t, world: World) -> dict:
@@ -122,10 +120,28 @@ class ExperimentError(RuntimeError):
 
 
 def execute(link: ExecutiveLink, kind: int, timeout_s: float, **fields) -> rcc.motion_result_t:
-    exchange = link.request(kind, timeout_s=5.0, **fields)
+    """One command to its result; re-sent (same bytes, never re-executed) when UDP loses the ack
+    or the result."""
+    exchange = link.request(kind, timeout_s=5.0, resend_after_s=0.5, **fields)
     if not exchange.ack.accepted:
         raise ExperimentError(f"executive refused {fields}: {exchange.ack.reason}")
-    return link.wait_result(exchange, timeout_s)
+    return link.wait_result(exchange, timeout_s, resend_after_s=2.0)
+
+
+def run_once(link: ExecutiveLink, spec: TableSpec, condition: Condition, distance_cm: int,
+             world: World) -> dict:
+    """One run: the world rebuilt from its seed, the follower displaced by its formation error,
+    then the drive or crab under the condition. Depends on its arguments alone (a reset restarts
+    every stream of the executive from the world's seed)."""
+    reset = execute(link, Cmd.KIND_RESET_WORLD, 60.0, world_seed=world.seed,
+                    formation_error_x_m=world.formation_error_x_m,
+                    formation_error_y_m=world.formation_error_y_m)
+    if reset.status != Result.STATUS_DONE:
+        raise ExperimentError(f"world reset failed: {reset.reason}")
+    result = execute(link, spec.kind, 600.0, distance_m=distance_cm / 100.0,
+                     velocity_control=condition.velocity_control,
+                     leader_delay_s=condition.leader_delay_s)
+    return run_record(spec, distance_cm, result, world)
 
 
 def run_condition(link: ExecutiveLink, recorder: StatusRecorder, spec: TableSpec, condition: Condition,
@@ -135,17 +151,9 @@ def run_condition(link: ExecutiveLink, recorder: StatusRecorder, spec: TableSpec
     for distance in spec.distances_cm:
         for rep in range(runs):
             world = worlds[(distance, rep)]
-            reset = execute(link, Cmd.KIND_RESET_WORLD, 60.0, world_seed=world.seed,
-                            formation_error_x_m=world.formation_error_x_m,
-                            formation_error_y_m=world.formation_error_y_m)
-            if reset.status != Result.STATUS_DONE:
-                raise ExperimentError(f"world reset failed: {reset.reason}")
             recorder.take()
-            result = execute(link, spec.kind, 600.0, distance_m=distance / 100.0,
-                             velocity_control=condition.velocity_control,
-                             leader_delay_s=condition.leader_delay_s)
+            record = run_once(link, spec, condition, distance, world)
             link.spin(0.05)  # the last status ticks
-            record = run_record(spec, distance, result, world)
             records.append(record)
             series[(distance, rep)] = recorder.take()
             progress(f"  {condition.title:<22} {distance:+5d} cm run {rep + 1}: {format_cell(record)}")

@@ -36,6 +36,7 @@ class CommandCounts:
     acknowledged: int = 0
     accepted: int = 0
     answered: int = 0
+    simulated_s: float = 0.0   # simulated time of all the answered commands (their duration_s)
 
 
 @dataclass
@@ -80,6 +81,7 @@ class TeamClient:
         except TimeoutError as error:
             raise MissionFailure(ERROR, f"{what}: {error}") from error
         self.counts.answered += 1
+        self.counts.simulated_s += result.duration_s
         self._last_exchange = exchange
         return result
 

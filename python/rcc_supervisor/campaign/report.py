@@ -1,0 +1,153 @@
+"""`rcc campaign report DIR`: the paper's table layout with uncertainty, and the distributions.
+
+Per condition: trials, failures by kind and errors; the failure rate with its Wilson score
+interval (95 %); for trials with statistics (Tables I, II) the median and mean of the per-trial
+means and σ with percentile-bootstrap intervals (95 %, 2,000 resamples, seeded: the report is
+repeatable); for Table III and the mission, the mean iterations and the largest grasp-point
+error. Errors (harness problems) are listed apart and never counted as failures.
+Plots: per condition, the distribution of per-trial means and σ, with the paper's values marked.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from .store import read_table
+
+CONFIDENCE = 0.95
+RESAMPLES = 2000
+# The paper's values (§4.1, Tables I and II): range of its per-run means and σ per condition key.
+PAPER = {
+    "table1": {"velocity_control": {"mean": (-0.05, 0.02), "std": (0.16, 0.22)},
+               "no_control_no_delay": {"mean": (-1.76, -0.06), "std": (0.25, 0.79)},
+               "no_control_delay": {"mean": (-2.30, -2.03), "std": (0.79, 1.02)}},
+    "table2": {"velocity_control": {"std": (3.93, 7.16)},
+               "no_control_no_delay": {"std": (6.66, 12.38)}},
+}
+
+
+def wilson(failures: int, trials: int) -> tuple[float, float]:
+    if trials == 0:
+        return (math.nan, math.nan)
+    interval = stats.binomtest(failures, trials).proportion_ci(confidence_level=CONFIDENCE, method="wilson")
+    return (interval.low, interval.high)
+
+
+def bootstrap(values: np.ndarray, statistic) -> tuple[float, float]:
+    values = values[np.isfinite(values)]
+    if len(values) < 2 or np.all(values == values[0]):
+        return (math.nan, math.nan) if len(values) < 2 else (float(values[0]), float(values[0]))
+    result = stats.bootstrap((values,), statistic, confidence_level=CONFIDENCE, n_resamples=RESAMPLES,
+                             method="percentile", random_state=np.random.default_rng(0))
+    return (float(result.confidence_interval.low), float(result.confidence_interval.high))
+
+
+def summarize(rows: list[dict]) -> dict[str, dict]:
+    by_condition: dict[str, list[dict]] = {}
+    for row in rows:
+        by_condition.setdefault(row["condition"], []).append(row)
+    out = {}
+    for condition, group in by_condition.items():
+        valid = [r for r in group if r["outcome"] != "error"]
+        failures = [r for r in valid if r["outcome"] == "failure"]
+        kinds: dict[str, int] = {}
+        for r in failures:
+            kinds[r["failure_kind"]] = kinds.get(r["failure_kind"], 0) + 1
+        entry = {"trials": len(group), "errors": len(group) - len(valid), "failures": len(failures),
+                 "failures_by_kind": kinds, "failure_rate": len(failures) / len(valid) if valid else math.nan,
+                 "failure_rate_ci": wilson(len(failures), len(valid))}
+        ok = [r for r in valid if r["outcome"] == "ok"]
+        means = np.array([r["mean"] for r in ok], dtype=float)
+        stds = np.array([r["std"] for r in ok], dtype=float)
+        if np.isfinite(means).any():
+            entry.update(mean_median=float(np.nanmedian(means)), mean_median_ci=bootstrap(means, np.median),
+                         std_median=float(np.nanmedian(stds)), std_median_ci=bootstrap(stds, np.median),
+                         mean_max_abs=float(np.nanmax(np.abs(means))), std_max=float(np.nanmax(stds)))
+        iterations = np.array([r["iterations"] for r in valid], dtype=float)
+        if iterations.any():
+            errors = np.array([max(r["alignment_error_srr_m"], r["alignment_error_srr2k_m"]) for r in ok], dtype=float)
+            entry.update(iterations_mean=float(iterations.mean()), iterations_mean_ci=bootstrap(iterations, np.mean),
+                         largest_error_m=float(np.nanmax(errors)) if np.isfinite(errors).any() else math.nan)
+        walls = np.array([r["wall_s"] for r in valid], dtype=float)
+        entry["wall_s_per_trial"] = float(np.nanmean(walls)) if len(walls) else math.nan
+        out[condition] = entry
+    return out
+
+
+def _interval(ci) -> str:
+    low, high = ci
+    return "" if math.isnan(low) else f"[{low:.2f}, {high:.2f}]"
+
+
+def format_report(definition: dict, summary: dict[str, dict]) -> str:
+    lines = [f"Campaign {definition.get('name') or definition['experiment']}: {definition['experiment']}, "
+             f"seed {definition['seed']}, {definition['trials']} trial(s) per condition "
+             f"(95 % intervals: Wilson for rates, bootstrap for medians and means)", ""]
+    header = f"{'condition':<30}{'trials':>7}{'failures':>9}{'rate [95 % CI]':>24}{'errors':>7}"
+    statistics = any("mean_median" in s for s in summary.values())
+    if statistics:
+        header += f"{'median mean [CI]':>26}{'median σ [CI]':>24}"
+    if any("iterations_mean" in s for s in summary.values()):
+        header += f"{'iterations [CI]':>24}{'worst error':>12}"
+    lines.append(header)
+    for condition, s in summary.items():
+        rate = f"{s['failure_rate']:.3f} {_interval(s['failure_rate_ci'])}"
+        line = f"{condition:<30}{s['trials']:>7}{s['failures']:>9}{rate:>24}{s['errors']:>7}"
+        if statistics and "mean_median" in s:
+            line += (f"{s['mean_median']:>+9.3f} {_interval(s['mean_median_ci']):>16}"
+                     f"{s['std_median']:>8.3f} {_interval(s['std_median_ci']):>15}")
+        if "iterations_mean" in s:
+            line += f"{s['iterations_mean']:>8.2f} {_interval(s['iterations_mean_ci']):>15}"
+            line += f"{s['largest_error_m'] * 1000:>9.1f} mm"
+        lines.append(line)
+        if s["failures_by_kind"]:
+            lines.append(f"{'':<30}failures by kind: " + ", ".join(f"{k} {v}" for k, v in s["failures_by_kind"].items()))
+    return "\n".join(lines)
+
+
+def plot(definition: dict, rows: list[dict], out_dir: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    conditions = sorted({r["condition"] for r in rows})
+    ok = [r for r in rows if r["outcome"] == "ok" and math.isfinite(r["mean"])]
+    if not ok:
+        return []
+    paper = PAPER.get(definition["experiment"], {})
+    figure, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    for axis, quantity in zip(axes, ("mean", "std")):
+        data = [[r[quantity] for r in ok if r["condition"] == c] for c in conditions]
+        axis.boxplot(data, showfliers=True)
+        axis.set_xticks(range(1, len(conditions) + 1), conditions, rotation=20, ha="right", fontsize=8)
+        for i, condition in enumerate(conditions, start=1):
+            band = paper.get(condition.split("@")[0], {}).get(quantity)
+            if band:
+                axis.plot([i - 0.4, i + 0.4], [band[0]] * 2, "r--", linewidth=1)
+                axis.plot([i - 0.4, i + 0.4], [band[1]] * 2, "r--", linewidth=1)
+        axis.set_title(f"per-trial {quantity} (red: the paper's range)")
+        axis.grid(True, alpha=0.3)
+    figure.tight_layout()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    path = out_dir / "distributions.png"
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return [path]
+
+
+def report(directory: str) -> tuple[str, dict]:
+    from .store import ResultStore
+
+    definition = ResultStore(directory).definition()
+    table = read_table(directory).to_pylist()
+    for row in table:
+        for column in ("initial_conditions", "statistics"):
+            row[column] = json.loads(row[column]) if row[column] else {}
+    summary = summarize(table)
+    return format_report(definition, summary), {"definition": definition, "summary": summary, "rows": table}
