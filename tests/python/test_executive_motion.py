@@ -113,8 +113,10 @@ def test_supervisor_that_dies_mid_motion_leaves_both_rovers_stopped(executive, t
     arrived_at, result = results[0]
     assert result.status == Result.STATUS_FAILED
     assert result.reason_code == Result.REASON_WATCHDOG, result.reason
-    # Watchdog 0.5 s (wall) plus one action tick and the 0.5 s simulated settle at --fast speed.
-    assert arrived_at - killed_at < 1.5
+    # --fast: the world waits in lockstep for the dead supervisor, which is declared dead after
+    # executive.liveness_timeout_s (5 s wall); then one action tick and the 0.5 s simulated settle.
+    assert "declared dead" in result.reason
+    assert arrived_at - killed_at < 5.0 + 1.5
     observer.handle_timeout(200)
     last = truths[-1]
     for body in ("srr/chassis", "srr2k/chassis"):

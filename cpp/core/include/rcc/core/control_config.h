@@ -133,12 +133,12 @@ struct ExecutiveConfig {
   double heartbeat_period_s = 0.25;
   /// A motion stops when no supervisor heartbeat arrived for this long: wall clock in
   /// --realtime, simulated time (since the last acknowledged time) in --fast.
-  double watchdog_timeout_s = 0.5;
+  double watchdog_timeout_s = 0.3;
   /// Another session may claim the executive once the owner has been silent this long (wall).
   double session_timeout_s = 2.0;
   /// --fast: the world runs at most this far (simulated) ahead of the time the supervisor
   /// acknowledged, then waits for it (executive/lockstep.h).
-  double lockstep_lead_s = 0.5;
+  double lockstep_lead_s = 0.25;
   /// --fast: a supervisor whose heartbeats stop this long (wall) while the world waits for it is
   /// declared dead and the motion stops.
   double liveness_timeout_s = 5.0;
