@@ -72,4 +72,6 @@ def stop_process(process: subprocess.Popen, timeout_s: float = 5.0,
         except subprocess.TimeoutExpired:
             process.kill()
             process.wait()
+    if process.stdin is not None:  # the --exit-with-stdin pipe
+        process.stdin.close()
     return process.returncode

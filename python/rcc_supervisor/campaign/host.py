@@ -15,6 +15,7 @@ campaign workers have one thread each).
 from __future__ import annotations
 
 import os
+import subprocess
 import threading
 
 from .. import processes
@@ -59,7 +60,7 @@ class TrialHost:
         self.link = ExecutiveLink(self.lcm_url)
         self.link.self_test()
         self.executive = processes.start_executive(self.lcm_url, self.config_files, self.overrides,
-                                                   stdout=open(os.devnull, "w"), stderr=None,
+                                                   stdout=subprocess.DEVNULL, stderr=None,
                                                    exit_with_parent=True)
         try:
             self.link.wait_for_executive(30.0)

@@ -1,0 +1,113 @@
+"""Campaigns on Dask (rcc_supervisor.campaign): a trial's row depends on (seed, trial) alone - the
+same on 1 idle worker or 2 workers under CPU load -, a campaign resumes without re-running a
+trial, a killed worker costs nothing but time, and a replay reproduces a stored trial exactly."""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import psutil
+import pytest
+
+from rcc_supervisor.campaign.engine import Campaign, run_campaign
+from rcc_supervisor.campaign.replay import replay
+from rcc_supervisor.campaign.store import ResultStore, read_table
+
+pytestmark = [pytest.mark.integration]
+VOLATILE = {"wall_s", "worker", "attempts", "campaign"}
+_BASES = iter(range(0, 400, 20))
+
+
+@pytest.fixture
+def port_base() -> int:
+    """A block of 20 LCM ports no other test uses (worker k takes base + 1 + k)."""
+    url = os.environ.get("RCC_TEST_LCM_URL", "udpm://239.255.76.67:7669?ttl=0")
+    return int(re.search(r":(\d+)", url[7:]).group(1)) + 500 + next(_BASES)
+
+
+def comparable(rows: list[dict]) -> list[dict]:
+    return [{k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in r.items() if k not in VOLATILE}
+            for r in rows]
+
+
+def busy_processes(count: int) -> list[subprocess.Popen]:
+    return [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(count)]
+
+
+def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rerun_resumes(tmp_path, port_base):
+    campaign = Campaign(experiment="table1", seed=90210, trials=1, lcm_port_base=port_base)
+    alone = run_campaign(campaign, tmp_path / "one", workers=1, quiet=True)
+    load = busy_processes(2)
+    try:
+        shared = run_campaign(Campaign(experiment="table1", seed=90210, trials=1, lcm_port_base=port_base + 10),
+                              tmp_path / "two", workers=2, quiet=True)
+    finally:
+        for process in load:
+            process.kill()
+            process.wait()
+    one, two = read_table(tmp_path / "one").to_pylist(), read_table(tmp_path / "two").to_pylist()
+    assert alone["rows"] == shared["rows"] == 3
+    assert [r["outcome"] for r in one] == ["ok"] * 3, [r["reason"] for r in one]
+    assert not any("heartbeat" in r["reason"] for r in one + two)
+    assert comparable(one) == comparable(two)
+    assert {r["worker"] for r in two} != {r["worker"] for r in one} or len({r["worker"] for r in two}) == 2
+
+    resumed = run_campaign(Campaign(experiment="table1", seed=90210, trials=2, lcm_port_base=port_base),
+                           tmp_path / "one", workers=1, quiet=True)
+    assert (resumed["skipped"], resumed["ran"], resumed["rows"]) == (3, 3, 6)
+    assert sorted(r["trial"] for r in read_table(tmp_path / "one").to_pylist()) == list(range(6))
+
+    again = replay(str(tmp_path / "one"), 4, str(tmp_path / "runs"), lcm_port_base=port_base + 15)
+    assert again["identical"], again["differences"]
+    assert (tmp_path / "runs").glob("*/rcc.lcmlog")
+
+
+def worker_processes() -> list[psutil.Process]:
+    """Dask worker processes below this one: the parents of the campaign's executives."""
+    me = psutil.Process()
+    return [p.parent() for p in me.children(recursive=True)
+            if p.name() == "rcc-executive" and p.parent() is not None and p.parent().pid != me.pid]
+
+
+def test_a_worker_killed_mid_campaign_costs_no_trial_and_leaves_no_executive(tmp_path, port_base):
+    store = ResultStore(tmp_path / "killed")
+    killed: list[int] = []
+    orphans: list[int] = []
+
+    def kill_one_worker():
+        deadline = time.monotonic() + 120.0
+        while time.monotonic() < deadline and not killed:
+            rows = store.rows() if store.journal_path.exists() else []
+            workers = worker_processes()
+            if rows and workers:
+                victim = workers[0]
+                executives = [c.pid for c in victim.children() if c.name() == "rcc-executive"]
+                victim.send_signal(signal.SIGKILL)
+                killed.append(victim.pid)
+                for pid in executives:
+                    try:
+                        psutil.Process(pid).wait(timeout=10.0)
+                    except psutil.TimeoutExpired:
+                        orphans.append(pid)
+                    except psutil.NoSuchProcess:
+                        pass
+            time.sleep(0.2)
+
+    killer = threading.Thread(target=kill_one_worker)
+    killer.start()
+    summary = run_campaign(Campaign(experiment="table1", seed=5, trials=2, lcm_port_base=port_base),
+                           tmp_path / "killed", workers=2, quiet=True)
+    killer.join()
+    assert killed, "no worker was killed (the test did not exercise anything)"
+    assert not orphans, f"executives outlived their killed worker: {orphans}"
+    rows = read_table(tmp_path / "killed").to_pylist()
+    assert summary["rows"] == 6
+    assert sorted(r["trial"] for r in rows) == list(range(6)), "each trial exactly once"
+    assert all(r["outcome"] == "ok" for r in rows), [r["reason"] for r in rows]
