@@ -20,11 +20,12 @@ PYTEST_ARGS ?=
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
-.PHONY: run test setup build debian venv lcm-route clean help
+.PHONY: run test setup build debian venv lcm-route install-check clean help
 
 help:
 	@echo "make run   - set up, build and run the main job"
 	@echo "make test  - set up, build, run ctest and pytest"
+	@echo "make install-check - pip install a clean clone into a fresh venv, check rcc and rcc-executive"
 
 run: build lcm-route
 	$(VENV)/bin/rcc run --lcm-url '$(LCM_URL)'
@@ -53,10 +54,17 @@ $(STAMPS)/venv: pyproject.toml tools/requirements-build.txt $(STAMPS)/debian
 
 build: $(STAMPS)/build
 # No build isolation: the build tree in build/skbuild stays valid between runs (same compiler,
-# same pybind11 and lcm paths), so a rebuild is incremental.
+# same pybind11 and lcm paths), so a rebuild is incremental. The dev build keeps its build dir
+# and builds the GoogleTest suites; a plain `pip install .` does neither (pyproject.toml).
 $(STAMPS)/build: $(STAMPS)/venv $(SOURCES)
-	$(PY) -m pip install --quiet --no-build-isolation '.[test]'
+	$(PY) -m pip install --quiet --no-build-isolation -C build-dir=$(BUILD_DIR) \
+	    -C cmake.define.RCC_BUILD_TESTS=ON '.[test]'
 	mkdir -p $(STAMPS) && touch $@
+
+# What a user gets from `pip install <clone>` (rebuilds the C++ in a temporary dir, minutes).
+# pytest runs the same script when CI=true (tests/python/test_install.py); developers skip it.
+install-check: setup lcm-route
+	bash tools/check-install.sh 'udpm://239.255.76.67:8697?ttl=0'
 
 lcm-route:
 	bash tools/lcm-multicast-route.sh

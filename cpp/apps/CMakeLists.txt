@@ -1,9 +1,18 @@
 # rcc-executive, installed onto the environment's PATH (the venv's bin/).
+#
+# RUNPATH: relative to the installed binary ($ORIGIN), never to the build environment (pip's
+# isolated build env is deleted after the build). liblcm comes from the `lcm` wheel, which puts it
+# in <site-packages>/lib; scripts land in <prefix>/bin and site-packages in
+# <prefix>/lib/pythonX.Y/site-packages (a venv, --user or --prefix install), or
+# <prefix>/lib/python3/dist-packages (Debian's system Python).
 add_executable(rcc-executive rcc_executive_main.cc)
 target_link_libraries(rcc-executive PRIVATE rcc_executive CLI11::CLI11)
+set(_pyver python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR})
 set_target_properties(rcc-executive PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
-  INSTALL_RPATH ${RCC_LCM_LIBDIR})
+  BUILD_RPATH ${RCC_LCM_LIBDIR}
+  INSTALL_RPATH "$ORIGIN/../lib/${_pyver}/site-packages/lib;$ORIGIN/../lib/python3/dist-packages/lib")
+target_link_options(rcc-executive PRIVATE "LINKER:--enable-new-dtags")
 if(NOT DEFINED SKBUILD_SCRIPTS_DIR)
   set(SKBUILD_SCRIPTS_DIR bin)
 endif()

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Installs a clean clone of this repository (its committed HEAD) into a fresh venv with a plain
+# `pip install <clone>`, as a new user would, then checks what the user gets:
+#   - the clone is left untouched (no build dir, nothing written into the source tree),
+#   - rcc-executive's RUNPATH is relative ($ORIGIN) and `rcc-executive --help` runs,
+#   - `rcc ping` finds a running rcc-executive of that venv over LCM.
+# Prints the figures (install time, venv size) as one JSON line on stdout; exits non-zero on any
+# failure. Usage: tools/check-install.sh [LCM_URL]   (default: a port of its own, 8697)
+# Run by tests/python/test_install.py (marked `install`: CI runs it) and by `make install-check`.
+set -euo pipefail
+
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+lcm_url="${1:-udpm://239.255.76.67:8697?ttl=0}"
+work="$(mktemp -d "${TMPDIR:-/tmp}/rcc-install-check.XXXXXX")"
+executive_pid=""
+cleanup() {
+  if [[ -n "$executive_pid" ]]; then kill "$executive_pid" 2>/dev/null || true; wait "$executive_pid" 2>/dev/null || true; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+log() { echo "check-install: $*" >&2; }
+
+git clone --quiet --no-local "$repo" "$work/src"
+python3 -m venv "$work/venv"
+venv="$work/venv"
+
+log "pip install $work/src (build isolation, as a user would)"
+start=$(date +%s.%N)
+"$venv/bin/python" -m pip install --quiet "$work/src" >"$work/pip.log" 2>&1 || { cat "$work/pip.log" >&2; exit 1; }
+end=$(date +%s.%N)
+install_s=$(python3 -c "print(round($end - $start, 1))")
+
+dirty="$(git -C "$work/src" status --porcelain --ignored)"
+if [[ -n "$dirty" ]]; then
+  log "the install wrote into the source tree:"; echo "$dirty" >&2; exit 1
+fi
+
+runpath="$(readelf -d "$venv/bin/rcc-executive" | sed -n 's/.*(RUNPATH).*\[\(.*\)\]/\1/p')"
+if [[ "$runpath" != *'$ORIGIN'* || "$runpath" == *"$work/src"* || "$runpath" == *pip-build-env* ]]; then
+  log "rcc-executive's RUNPATH is not relative: '$runpath'"; exit 1
+fi
+if ldd "$venv/bin/rcc-executive" | grep -q "not found"; then
+  log "rcc-executive has unresolved libraries:"; ldd "$venv/bin/rcc-executive" >&2; exit 1
+fi
+
+"$venv/bin/rcc-executive" --help >"$work/help.txt"
+grep -q -- "--lcm-url" "$work/help.txt" || { log "rcc-executive --help lacks --lcm-url"; exit 1; }
+"$venv/bin/rcc" --version >&2
+
+# The tests must not be in the wheel's install: no GoogleTest binaries anywhere in the venv.
+if find "$venv" -name "*_test" -type f -perm -u+x | grep -q .; then
+  log "test binaries were installed"; exit 1
+fi
+
+"$venv/bin/rcc-executive" --lcm-url "$lcm_url" >"$work/executive.log" 2>&1 &
+executive_pid=$!
+"$venv/bin/rcc" ping --lcm-url "$lcm_url" --timeout-s 30 --count 3 >"$work/ping.txt" \
+  || { cat "$work/ping.txt" "$work/executive.log" >&2; exit 1; }
+cat "$work/ping.txt" >&2
+kill -TERM "$executive_pid"; wait "$executive_pid"; executive_pid=""
+
+venv_mb=$(du -sm "$venv" | cut -f1)
+site="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+rcc_kb=$(du -sk "$site/rcc_supervisor" "$site/rcc" "$venv/bin/rcc-executive" | awk '{s += $1} END {print s}')
+echo "{\"install_s\": $install_s, \"venv_mb\": $venv_mb, \"rcc_own_kb\": $rcc_kb, \"runpath\": \"$runpath\"}"
