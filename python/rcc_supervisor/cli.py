@@ -57,6 +57,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="pace the executive to the wall clock (FACTOR x real time; default 1)")
     run.add_argument("--procedure", choices=["described", "previous"], default="described",
                      help="the alignment procedure of §4.2 (default: the described one)")
+    run.add_argument("--images", choices=["none", "downscaled", "full"], default="downscaled",
+                     help="camera images of every observation into the log (default: downscaled 4x)")
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
 
     experiment = sub.add_parser("experiment", help="reproduce the paper's Tables I, II (§4.1) and III (§4.2)")
@@ -92,15 +94,26 @@ def build_parser() -> argparse.ArgumentParser:
     spy.add_argument("--period-s", type=float, default=1.0, help="screen refresh period")
     spy.set_defaults(handler="rcc_supervisor.commands.spy:main")
 
-    log = sub.add_parser("log", help="read an lcm-logger log: summary or plots")
+    log = sub.add_parser("log", help="read an lcm-logger log: summary, plots or an MCAP export")
     log_sub = log.add_subparsers(dest="log_command", required=True, metavar="ACTION")
-    log_summary = log_sub.add_parser("summary", help="per-channel counts and the motion results")
-    log_summary.add_argument("file")
+    log_summary = log_sub.add_parser("summary", help="per-channel counts, gaps and the motion results")
+    log_summary.add_argument("file", help="an lcm-logger log (e.g. runs/<time>/rcc.lcmlog)")
     log_summary.set_defaults(handler="rcc_supervisor.commands.log:main")
     log_plot = log_sub.add_parser("plot", help="wrench and velocity against time (PNG)")
-    log_plot.add_argument("file")
+    log_plot.add_argument("file", help="an lcm-logger log")
     log_plot.add_argument("--out", default=".", help="directory for the PNG files")
     log_plot.set_defaults(handler="rcc_supervisor.commands.log:main")
+    log_export = log_sub.add_parser("export", help="every channel to MCAP for Foxglove, with the 3D scene "
+                                                   "and a layout (OUT.layout.json)")
+    log_export.add_argument("file", help="an lcm-logger log")
+    log_export.add_argument("--mcap", required=True, metavar="OUT", help="the MCAP file to write")
+    log_export.set_defaults(handler="rcc_supervisor.commands.log:main")
+
+    view = sub.add_parser("view", help="a run in Rerun: writes RUN/rcc.rrd and opens the viewer when one can open")
+    view.add_argument("run", help="a run folder (runs/<time>) or an lcm-logger log")
+    view.add_argument("--out", metavar="FILE", help="where to write the recording (default: beside the log, .rrd)")
+    view.add_argument("--no-viewer", action="store_true", help="only write the recording")
+    view.set_defaults(handler="rcc_supervisor.commands.view:main")
 
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, never in tests)")
     bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCHMARK")

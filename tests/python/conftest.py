@@ -91,3 +91,20 @@ def link(executive):
     """A supervisor session talking to the executive fixture."""
     with ExecutiveLink(executive.lcm_url, heartbeat_period_s=0.1) as session:
         yield session
+
+
+@pytest.fixture(scope="session")
+def mission_run(tmp_path_factory):
+    """One `rcc run` (the `make run` mission, with its images) per test session, for the tests
+    that read a run folder (exports, Rerun, animation, gaps); the path of its run folder."""
+    import sys
+    from pathlib import Path
+
+    runs = tmp_path_factory.mktemp("mission-run")
+    url = _url_with_port_offset(_BASE_URL, next(_PORTS))
+    done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
+                           "--runs-dir", str(runs)], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    (run_dir,) = list(Path(runs).iterdir())
+    run_dir.joinpath("rcc-run.stderr").write_text(done.stderr)
+    return run_dir

@@ -30,7 +30,10 @@ from ..mission.state_publisher import StatePublisher
 from ..mission.team_client import TeamClient
 from ..mission.truth import TruthMonitor
 from ..settings import load_settings
+from ..viewers.run_folder import finish_run_folder
 
+IMAGES = {"none": rcc.command_t.IMAGES_NONE, "downscaled": rcc.command_t.IMAGES_DOWNSCALED,
+          "full": rcc.command_t.IMAGES_FULL}
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "single_beam.toml"
 
 
@@ -103,7 +106,8 @@ def main(args) -> int:
             link.start_heartbeat()
             truth = TruthMonitor(link.lc)
             publisher = StatePublisher(link)
-            client = TeamClient(link, observe_repeats=settings.values["alignment"]["observe_repeats"])
+            client = TeamClient(link, observe_repeats=settings.values["alignment"]["observe_repeats"],
+                                observe_images=IMAGES[getattr(args, "images", "none")])
             mission = Mission(client, settings.values, truth, publisher, Procedure(args.procedure))
             try:
                 mission.run_single_beam()
@@ -157,6 +161,7 @@ def main(args) -> int:
         written += mission_figures(str(log_path), run_dir, settings.values["world"], summary.get("steps", []))
     except Exception as error:  # pictures must never hide the outcome
         print(f"rcc run: warning: the pictures failed: {error}", file=sys.stderr)
+    written += finish_run_folder(log_path, run_dir)   # animation; warns when the log has gaps
     errors = summary.get("alignment_error_m") or {}
     print(f"outcome: {summary['outcome']}" + (f" ({summary['reason']})" if summary["reason"] else ""))
     if errors:

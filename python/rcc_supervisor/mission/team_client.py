@@ -37,6 +37,7 @@ class CommandCounts:
 class TeamClient:
     link: ExecutiveLink
     observe_repeats: int = 5
+    observe_images: int = 0     # command_t.IMAGES_*: annotated images of each observation into the log
     motion_timeout_s: float = 900.0
     counts: CommandCounts = field(default_factory=CommandCounts)
     # Holding a beam: team drives and crabs run the follower's velocity law with the leader's
@@ -117,7 +118,7 @@ class TeamClient:
     def observe(self, target: str) -> tuple[dict[str, RoverView], dict[str, rcc.fiducial_observation_t]]:
         """Both rovers observe `target`; "not visible" is an answer, not a failure."""
         result = self.execute(Cmd.KIND_OBSERVE, f"observe the {target}", observe_target=TARGETS[target],
-                              observe_repeats=self.observe_repeats)
+                              observe_repeats=self.observe_repeats, observe_images=self.observe_images)
         seq = result.seq
         deadline = time.monotonic() + 2.0
         while time.monotonic() < deadline and not all((seq, r) in self._observations for r in OBSERVATION_CHANNELS):

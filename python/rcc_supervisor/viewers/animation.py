@@ -1,0 +1,114 @@
+"""The top-down animation of a run (GIF, Pillow): the rovers (chassis and wheels), their arms, every
+beam, the structure's and the storage's pads, seen from above, with the simulated time, the
+mission step, the alignment state and the last action of the supervisor written on each frame.
+
+One frame per `frame_period_s` of simulated time (SIM_TRUTH sample at or before it); the
+supervisor's text is that of the last RCC_SUPERVISOR_STATE at or before the frame. The view
+fits every body the run ever had, with a margin. `write_animation(log, out)` returns the path.
+"""
+
+from __future__ import annotations
+
+import bisect
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont
+
+import rcc
+
+from . import scene
+from .run_log import RunLog
+
+WIDTH, HEIGHT = 960, 540
+BANNER = 64     # px of text at the top
+
+
+def _rgb(c) -> tuple[int, int, int]:
+    return tuple(int(round(255 * v)) for v in c[:3])
+
+
+class _View:
+    """World x-y (m) -> pixels, x to the right, y up, equal scales."""
+
+    def __init__(self, xs: np.ndarray, ys: np.ndarray):
+        margin = 0.8
+        x0, x1 = float(xs.min()) - margin, float(xs.max()) + margin
+        y0, y1 = float(ys.min()) - margin, float(ys.max()) + margin
+        self.scale = min(WIDTH / (x1 - x0), (HEIGHT - BANNER) / (y1 - y0))
+        self.cx, self.cy = (x0 + x1) / 2.0, (y0 + y1) / 2.0
+
+    def __call__(self, points) -> list[tuple[float, float]]:
+        p = np.atleast_2d(points)
+        u = WIDTH / 2.0 + (p[:, 0] - self.cx) * self.scale
+        v = BANNER + (HEIGHT - BANNER) / 2.0 - (p[:, 1] - self.cy) * self.scale
+        return list(zip(u.tolist(), v.tolist()))
+
+
+def _font(size: int):
+    try:
+        return ImageFont.load_default(size=size)
+    except TypeError:  # Pillow < 10.1 has no sized default font
+        return ImageFont.load_default()
+
+
+def write_animation(log: RunLog, out: Path, frame_period_s: float = 2.0, frame_ms: int = 60) -> Path:
+    out = Path(out)
+    truths = [e.message for e in log.of_type(rcc.sim_truth_t)]
+    if not truths:
+        raise ValueError(f"{log.path}: no SIM_TRUTH in the log, nothing to animate")
+    states = [(e.sim_utime, e.message) for e in log.of_type(rcc.supervisor_state_t)]
+    state_times = [t for t, _ in states]
+    world = log.world
+    rovers = {r: scene.rover_shapes(world, r) for r in scene.ROVERS}
+    statics = [s for s in scene.static_shapes(world) if s.entity != "terrain"]
+    all_xy = np.array([p[:2] for t in truths[:: max(1, len(truths) // 200)] for p in t.position_m])
+    view = _View(all_xy[:, 0], all_xy[:, 1])
+    big, small = _font(18), _font(14)
+
+    truth_times = [t.utime for t in truths]
+    frames = []
+    start, end = truth_times[0], truth_times[-1]
+    period = int(frame_period_s * 1e6)
+    trail = {r: [] for r in scene.ROVERS}
+    for frame_time in list(range(start, end, period)) + [end]:
+        truth = truths[max(0, bisect.bisect_right(truth_times, frame_time) - 1)]
+        bodies = scene.truth_bodies(truth)
+        image = Image.new("RGB", (WIDTH, HEIGHT), _rgb(scene.COLOURS["terrain"]))
+        draw = ImageDraw.Draw(image)
+        for shape in statics:
+            (u, v), = view([shape.position[:2]])
+            r = shape.size[0] / 2.0 * view.scale
+            draw.ellipse([u - r, v - r, u + r, v + r], fill=_rgb(scene.COLOURS["pad"]))
+        for rover in scene.ROVERS:
+            if f"{rover}/chassis" in bodies:
+                trail[rover].append(bodies[f"{rover}/chassis"][0][:2])
+                if len(trail[rover]) > 1:
+                    draw.line(view(trail[rover]), fill=_rgb(scene.COLOURS[rover]), width=1)
+        for name in bodies:
+            if name.startswith("beam"):
+                outline = scene.footprint(scene.beam_shape(world, name), bodies)
+                draw.polygon(view(outline), fill=_rgb(scene.beam_shape(world, name).colour), outline=(40, 30, 20))
+        for rover in scene.ROVERS:
+            for shape in rovers[rover]:
+                outline = scene.footprint(shape, bodies)
+                if outline is not None:
+                    draw.polygon(view(outline), fill=_rgb(shape.colour), outline=(20, 20, 20))
+            segment = scene.arm_segment(world, rover, bodies)
+            if segment is not None:
+                draw.line(view([segment[0][:2], segment[1][:2]]), fill=_rgb(scene.COLOURS["arm"]), width=4)
+            if f"{rover}/chassis" in bodies:
+                (u, v), = view([bodies[f"{rover}/chassis"][0][:2]])
+                draw.text((u + 12, v + 12), rover.upper(), fill=(0, 0, 0), font=small)
+        k = bisect.bisect_right(state_times, frame_time) - 1
+        draw.rectangle([0, 0, WIDTH, BANNER], fill=(255, 255, 255))
+        draw.text((10, 6), f"t = {frame_time * 1e-6:6.1f} s (simulated)", fill=(0, 0, 0), font=big)
+        if k >= 0:
+            s = states[k][1]
+            headline = f"{s.mission_step}  {s.fsm_state}" + (f"  -> {s.outcome}" if s.outcome else "")
+            draw.text((300, 6), headline, fill=(120, 0, 120), font=big)
+            detail = s.last_action or s.message
+            draw.text((10, 36), detail[:130], fill=(60, 60, 60), font=small)
+        frames.append(image.quantize(colors=32, method=Image.Quantize.FASTOCTREE))
+    frames[0].save(out, save_all=True, append_images=frames[1:], duration=frame_ms, loop=0, optimize=False)
+    return out

@@ -1,0 +1,56 @@
+"""The Foxglove layout that opens an exported run ready to look at (foxglove-sdk's layouts API).
+
+Left: the 3D scene (/scene, /tf) over the camera images. Right, stacked: both rovers' wrist
+wrench (T_Z, F_Y per F/T sample), the velocities along the motion (commanded and odometry), the
+supervisor's states (mission step, alignment state) and its decision log. Import it in Foxglove
+with Layouts -> Import from file, then open the .mcap.
+"""
+
+from __future__ import annotations
+
+from foxglove import layouts as L
+
+ROVERS = ("srr", "srr2k")
+COLOURS = {"srr": "#1f77b4", "srr2k": "#d62728"}
+
+
+def _plot(title: str, series: list[tuple[str, str, str]], y_label: str) -> L.PlotPanel:
+    return L.PlotPanel(title=title, config=L.PlotConfig(
+        paths=[L.PlotSeries(value=value, label=label, color=colour, timestamp_method="receiveTime")
+               for value, label, colour in series],
+        show_legend=True, legend_display="top", y_axis_label=y_label, is_synced=True))
+
+
+def build_layout(image_topics: list[str]) -> L.Layout:
+    three_d = L.ThreeDeePanel(title="scene (SIM_TRUTH)", config=L.ThreeDeeConfig(
+        topics={"/scene": L.BaseRendererSceneUpdateTopicSettings(visible=True)},
+        follow_tf="world", fixed_frame="world",
+        camera_state=L.ThreeDeeCameraState(distance=14.0, perspective=True, phi=50.0, target=(0.5, 0.0, 0.0),
+                                           theta_offset=0.0)))
+    images = [L.SplitItem(content=L.ImagePanel(title=topic, config=L.ImageConfig(
+        image_mode=L.ImageModeConfig(image_topic=topic)))) for topic in image_topics[:4]]
+    left_items = [L.SplitItem(proportion=2, content=three_d)]
+    if images:
+        left_items.append(L.SplitItem(proportion=1, content=L.SplitContainer(direction="row", items=images)))
+    wrench = _plot("wrist T_Z (N·m) and F_Y (N)",
+                   [(f"/{r}/wrench.torque_nm.z", f"{r.upper()} T_Z", COLOURS[r]) for r in ROVERS]
+                   + [(f"/{r}/wrench.force_n.y", f"{r.upper()} F_Y", COLOURS[r]) for r in ROVERS], "wrench")
+    velocity = _plot("velocity along the motion (m/s)",
+                     [(f"/{r}/velocity.commanded_mps", f"{r.upper()} commanded", COLOURS[r]) for r in ROVERS]
+                     + [(f"/{r}/velocity.actual_mps", f"{r.upper()} odometry", COLOURS[r]) for r in ROVERS], "m/s")
+    states = L.StateTransitionsPanel(title="supervisor", config=L.StateTransitionsConfig(paths=[
+        L.StateTransitionsSeries(value="/supervisor/state.mission_step", label="mission step",
+                                 timestamp_method="receiveTime"),
+        L.StateTransitionsSeries(value="/supervisor/state.fsm_state", label="alignment state",
+                                 timestamp_method="receiveTime")], is_synced=True))
+    decisions = L.LogPanel(title="decisions", config=L.LogConfig(topic_to_render="/supervisor/log", show_name=False))
+    right = L.SplitContainer(direction="column", items=[
+        L.SplitItem(content=wrench), L.SplitItem(content=velocity), L.SplitItem(content=states),
+        L.SplitItem(content=decisions)])
+    return L.Layout(content=L.SplitContainer(direction="row", items=[
+        L.SplitItem(proportion=3, content=L.SplitContainer(direction="column", items=left_items)),
+        L.SplitItem(proportion=2, content=right)]))
+
+
+def layout_json(image_topics: list[str]) -> str:
+    return build_layout(image_topics).to_json()

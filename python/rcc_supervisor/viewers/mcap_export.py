@@ -1,0 +1,236 @@
+"""`rcc log export RUN.lcmlog --mcap OUT.mcap`: a run for Foxglove.
+
+Every LCM channel of the log becomes an MCAP topic of the same name with one message per LCM
+event (JSON, with a JSON Schema generated from the LCM type; byte arrays as base64; NaN and
+infinities as null; foreign channels as their raw bytes in base64). Derived topics use Foxglove's
+well-known schemas (foxglove-sdk):
+  /scene                 foxglove.SceneUpdate     terrain, pads, rovers (chassis, wheels, arm,
+                                                  gripper), every beam; one per SIM_TRUTH sample
+  /tf                    foxglove.FrameTransforms world -> every SIM_TRUTH body
+  /camera/<rover>/<cam>  foxglove.CompressedImage the annotated observation images (PNG)
+  /supervisor/log        foxglove.Log             every decision of the supervisor, as text
+and plottable JSON: /<rover>/wrench (one message per F/T sample: force, torque),
+/<rover>/velocity (per action tick: base, commanded, actual, PI terms), /supervisor/state.
+Log time is simulated time (ns since the world started), so playback runs at simulated speed.
+A Foxglove layout (OUT.layout.json) opens the run with the 3D scene, the cameras, the wrench and
+velocity plots, the state transitions and the decision log.
+"""
+
+from __future__ import annotations
+
+import base64
+import math
+from pathlib import Path
+
+import foxglove
+from foxglove.channels import CompressedImageChannel, FrameTransformsChannel, LogChannel, SceneUpdateChannel
+from foxglove.messages import (
+    Color, CompressedImage, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, LinePrimitive,
+    LinePrimitiveLineType, Log, LogLevel, Point3, Pose, Quaternion, SceneEntity, SceneUpdate, Timestamp, Vector3,
+)
+
+import rcc
+
+from . import scene
+from .foxglove_layout import layout_json
+from .run_log import RunLog
+
+LCM_JSON_TYPES = {"boolean": "boolean", "string": "string", "double": "number", "float": "number",
+                  "int8_t": "integer", "int16_t": "integer", "int32_t": "integer", "int64_t": "integer"}
+
+
+FOREIGN_SCHEMA = {"title": "lcm.raw", "type": "object",
+                  "properties": {"lcm_base64": {"type": "string", "contentEncoding": "base64"}}}
+
+
+def _field_schema(typename: str, dims: list | None) -> dict:
+    if typename == "byte" and dims:
+        inner: dict = {"type": "string", "contentEncoding": "base64"}
+        dims = dims[:-1]
+    elif typename in LCM_JSON_TYPES:
+        inner = {"type": LCM_JSON_TYPES[typename]}
+        if inner["type"] == "number":
+            inner = {"type": ["number", "null"]}   # NaN and infinities travel as null
+    else:  # a nested LCM type: kept generic
+        inner = {"type": "object"}
+    for _ in dims or []:
+        inner = {"type": "array", "items": inner}
+    return inner
+
+
+def lcm_json_schema(lcm_type) -> dict:
+    """A JSON Schema for a generated LCM type, from its field names, types and dimensions."""
+    properties = {name: _field_schema(typename, dims)
+                  for name, typename, dims in zip(lcm_type.__slots__, lcm_type.__typenames__, lcm_type.__dimensions__)}
+    return {"title": f"rcc.{lcm_type.__name__}", "type": "object", "properties": properties}
+
+
+def _jsonable(value):
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, (bytes, bytearray)):
+        return base64.b64encode(bytes(value)).decode("ascii")
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if hasattr(value, "__slots__"):
+        return lcm_to_dict(value)
+    return value
+
+
+def lcm_to_dict(message) -> dict:
+    return {name: _jsonable(getattr(message, name)) for name in message.__slots__}
+
+
+def _ts(utime: int) -> Timestamp:
+    return Timestamp(sec=utime // 1_000_000, nsec=(utime % 1_000_000) * 1000)
+
+
+def _pose(position, q) -> Pose:
+    return Pose(position=Vector3(x=float(position[0]), y=float(position[1]), z=float(position[2])),
+                orientation=Quaternion(x=float(q[1]), y=float(q[2]), z=float(q[3]), w=float(q[0])))
+
+
+def _colour(rgba) -> Color:
+    return Color(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3])
+
+
+def _primitive(shape: scene.Shape, placed):
+    position, q = placed
+    if shape.kind == "cylinder":
+        return "cylinders", CylinderPrimitive(pose=_pose(position, q), size=Vector3(x=shape.size[0], y=shape.size[1], z=shape.size[2]),
+                                              bottom_scale=1.0, top_scale=1.0, color=_colour(shape.colour))
+    return "cubes", CubePrimitive(pose=_pose(position, q), size=Vector3(x=shape.size[0], y=shape.size[1], z=shape.size[2]),
+                                  color=_colour(shape.colour))
+
+
+def scene_update(world: dict, truth, static: list[scene.Shape], rovers: dict) -> SceneUpdate:
+    """All entities of one SIM_TRUTH sample, placed in the world frame."""
+    bodies = scene.truth_bodies(truth)
+    stamp = _ts(truth.utime)
+    groups: dict[str, dict[str, list]] = {}
+    shapes = list(static)
+    for rover in scene.ROVERS:
+        shapes += rovers[rover]
+    shapes += [scene.beam_shape(world, name) for name in bodies if name.startswith("beam")]
+    for shape in shapes:
+        placed = scene.shapes_in_world(shape, bodies)
+        if placed is None:
+            continue
+        entity = shape.entity.split("/")[0] if shape.entity.startswith(scene.ROVERS) else shape.entity
+        kind, primitive = _primitive(shape, placed)
+        groups.setdefault(entity, {}).setdefault(kind, []).append(primitive)
+    for rover in scene.ROVERS:
+        segment = scene.arm_segment(world, rover, bodies)
+        if segment is not None:
+            line = LinePrimitive(type=LinePrimitiveLineType.LineStrip, pose=_pose((0, 0, 0), scene.IDENTITY),
+                                 thickness=0.03, scale_invariant=False,
+                                 points=[Point3(x=float(p[0]), y=float(p[1]), z=float(p[2])) for p in segment],
+                                 color=_colour(scene.COLOURS["arm"]))
+            groups.setdefault(rover, {}).setdefault("lines", []).append(line)
+    entities = [SceneEntity(timestamp=stamp, frame_id="world", id=entity, frame_locked=False, **primitives)
+                for entity, primitives in groups.items()]
+    return SceneUpdate(entities=entities)
+
+
+def frame_transforms(truth) -> FrameTransforms:
+    stamp = _ts(truth.utime)
+    transforms = []
+    for name, (position, q) in scene.truth_bodies(truth).items():
+        transforms.append(FrameTransform(timestamp=stamp, parent_frame_id="world", child_frame_id=name,
+                                         translation=Vector3(x=position[0], y=position[1], z=position[2]),
+                                         rotation=Quaternion(x=q[1], y=q[2], z=q[3], w=q[0])))
+    return FrameTransforms(transforms=transforms)
+
+
+def _supervisor_text(s) -> str:
+    text = f"[{s.mission_step}] {s.fsm_state}"
+    if s.last_action:
+        text += f": {s.last_action}"
+    if s.message:
+        text += f" ({s.message})"
+    if s.outcome:
+        text += f" -> {s.outcome}"
+    return text
+
+
+def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
+    """Writes `out` (and its layout beside it); returns topic -> message count."""
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    context = foxglove.Context()
+    writer = foxglove.open_mcap(str(out), allow_overwrite=True, context=context)
+    counts: dict[str, int] = {}
+    raw_channels: dict[str, foxglove.Channel] = {}
+    json_channels: dict[str, foxglove.Channel] = {}
+    scene_channel = SceneUpdateChannel("/scene", context=context)
+    tf_channel = FrameTransformsChannel("/tf", context=context)
+    log_channel = LogChannel("/supervisor/log", context=context)
+    image_channels: dict[str, CompressedImageChannel] = {}
+    world = log.world
+    static = scene.static_shapes(world)
+    rovers = {rover: scene.rover_shapes(world, rover) for rover in scene.ROVERS}
+
+    def count(topic: str, n: int = 1) -> None:
+        counts[topic] = counts.get(topic, 0) + n
+
+    def json_log(topic: str, payload: dict, log_time: int) -> None:
+        if topic not in json_channels:
+            json_channels[topic] = foxglove.Channel(topic, message_encoding="json", context=context)
+        json_channels[topic].log(payload, log_time=log_time)
+        count(topic)
+
+    for event in log.events:
+        log_time = event.sim_utime * 1000
+        message = event.message
+        channel = raw_channels.get(event.channel)
+        if channel is None:
+            if message is not None:
+                channel = foxglove.Channel(event.channel, schema=lcm_json_schema(type(message)), context=context)
+            else:
+                channel = foxglove.Channel(event.channel, schema=FOREIGN_SCHEMA, context=context,
+                                           metadata={"note": "not an RCC message: the raw LCM bytes"})
+            raw_channels[event.channel] = channel
+        channel.log(lcm_to_dict(message) if message is not None else
+                    {"lcm_base64": base64.b64encode(event.data).decode("ascii")}, log_time=log_time)
+        count(event.channel)
+        if isinstance(message, rcc.sim_truth_t):
+            scene_channel.log(scene_update(world, message, static, rovers), log_time=log_time)
+            tf_channel.log(frame_transforms(message), log_time=log_time)
+            count("/scene")
+            count("/tf")
+        elif isinstance(message, rcc.image_t):
+            topic = f"/camera/{message.rover}/{message.camera}"
+            if topic not in image_channels:
+                image_channels[topic] = CompressedImageChannel(topic, context=context)
+            image_channels[topic].log(CompressedImage(timestamp=_ts(message.utime), frame_id=f"{message.rover}/camera_{message.camera}",
+                                                      data=bytes(message.data), format="png"), log_time=log_time)
+            count(topic)
+        elif isinstance(message, rcc.wrench_t):
+            for i in range(message.n_samples):
+                f, t = message.force_n[i], message.torque_nm[i]
+                json_log(f"/{message.rover}/wrench",
+                         {"force_n": {"x": f[0], "y": f[1], "z": f[2]}, "torque_nm": {"x": t[0], "y": t[1], "z": t[2]},
+                          "saturated": bool(message.saturated[i]), "sample_index": message.first_sample_index + i},
+                         message.sample_utime[i] * 1000)
+        elif isinstance(message, rcc.rover_status_t):
+            json_log(f"/{message.rover}/velocity",
+                     {"base_mps": message.base_velocity_mps, "commanded_mps": message.commanded_velocity_mps,
+                      "actual_mps": message.actual_velocity_mps, "pi_error": message.pi_error,
+                      "pi_integral": message.pi_integral, "pi_output_mps": message.pi_output_mps,
+                      "odometry_m": message.odometry_m, "role": message.role, "mode": message.mode,
+                      "tick": message.tick}, log_time)
+        elif isinstance(message, rcc.supervisor_state_t):
+            json_log("/supervisor/state", {"mission_step": message.mission_step, "fsm_state": message.fsm_state,
+                                           "leader": message.leader, "iteration": message.iteration,
+                                           "alignment_phase": message.alignment_phase, "outcome": message.outcome},
+                     log_time)
+            level = LogLevel.Warning if message.outcome not in ("", "success") else LogLevel.Info
+            log_channel.log(Log(timestamp=_ts(message.utime), level=level, message=_supervisor_text(message),
+                                name="rcc-supervisor", file="", line=0), log_time=log_time)
+            count("/supervisor/log")
+    writer.write_metadata("rcc", {"source_log": str(log.path), "configuration": log.config_source,
+                                  "time": "log time is simulated time, ns since the world started"})
+    writer.close()
+    layout_path = out.with_suffix(".layout.json")
+    layout_path.write_text(layout_json(sorted(image_channels)))
+    return counts

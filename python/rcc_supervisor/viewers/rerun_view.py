@@ -1,0 +1,164 @@
+"""`rcc view RUN`: a run as a Rerun recording (rerun-sdk), written to RUN/rcc.rrd.
+
+Timeline `sim_time` (simulated seconds). Entities:
+  world/terrain, world/structure_pad, world/storage_pad   static boxes and discs
+  world/<rover>/chassis (+ wheel_*), world/<rover>/gripper  Transform3D per SIM_TRUTH sample,
+                                                           boxes and cylinders in the body frame
+  world/<rover>/arm                                        the arm bar, per sample
+  world/beams/beam<i>                                      every beam's pose and box
+  camera/<rover>/<left|right>                              the annotated observation images (PNG)
+  observation/<rover>/fiducials                            triangulated fiducial centres (rover frame)
+  plots/<rover>/torque_z_nm, force_y_n                     every F/T sample
+  plots/<rover>/commanded_mps, actual_mps                  per action tick
+  supervisor/log                                           every decision, as a text log
+Large series go through send_columns (one call per series), so a 10-minute mission writes in
+seconds. The viewer is spawned only on request and only where one can open (a display).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+
+import rcc
+
+from . import scene
+from .run_log import RunLog
+
+TIMELINE = "sim_time"
+
+
+def _rgba(c) -> list[int]:
+    return [int(round(255 * v)) for v in c]
+
+
+def _log_shape(rec: rr.RecordingStream, path: str, shape: scene.Shape, static: bool = True) -> None:
+    """A shape in its own entity: placed by `path`'s transform (body frames) or in the world."""
+    q = shape.quaternion
+    rotation = rr.Quaternion(xyzw=[q[1], q[2], q[3], q[0]])
+    if shape.kind == "cylinder":
+        rec.log(path, rr.Cylinders3D(lengths=[shape.size[2]], radii=[shape.size[0] / 2.0], centers=[shape.position],
+                                     quaternions=[rotation], colors=[_rgba(shape.colour)], fill_mode="solid"),
+                static=static)
+    else:
+        rec.log(path, rr.Boxes3D(half_sizes=[[s / 2.0 for s in shape.size]], centers=[shape.position],
+                                 quaternions=[rotation], colors=[_rgba(shape.colour)], fill_mode="solid"),
+                static=static)
+
+
+def _body_entity(name: str) -> str:
+    """SIM_TRUTH body -> entity path: "srr/chassis" -> world/srr/chassis, "beam4/storage" -> world/beams/beam4."""
+    if name.startswith("beam"):
+        return f"world/beams/{name.split('/')[0]}"
+    return f"world/{name}"
+
+
+def write_recording(log: RunLog, out: Path, application_id: str = "rcc") -> Path:
+    out = Path(out)
+    rec = rr.RecordingStream(application_id, recording_id=str(log.path.resolve()))
+    rec.save(str(out))
+    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    world = log.world
+    for shape in scene.static_shapes(world):
+        _log_shape(rec, f"world/{shape.entity}", shape)
+    for rover in scene.ROVERS:
+        for shape in scene.rover_shapes(world, rover):
+            body = _body_entity(shape.frame)
+            path = body if shape.entity == shape.frame else f"{body}/{shape.entity.split('/')[1]}"
+            _log_shape(rec, path + ("/shape" if path == body else ""), shape)
+
+    # Body poses: one column per body.
+    poses: dict[str, tuple[list, list, list]] = {}
+    arms: dict[str, tuple[list, list]] = {r: ([], []) for r in scene.ROVERS}
+    beams_drawn: set[str] = set()
+    for event in log.of_type(rcc.sim_truth_t):
+        truth = event.message
+        t = truth.utime * 1e-6
+        bodies = scene.truth_bodies(truth)
+        for name, (position, q) in bodies.items():
+            entity = _body_entity(name)
+            times, translations, quaternions = poses.setdefault(entity, ([], [], []))
+            times.append(t)
+            translations.append(position)
+            quaternions.append([q[1], q[2], q[3], q[0]])
+            if name.startswith("beam") and entity not in beams_drawn:
+                beams_drawn.add(entity)
+                _log_shape(rec, f"{entity}/shape", scene.beam_shape(world, name))
+        for rover in scene.ROVERS:
+            segment = scene.arm_segment(world, rover, bodies)
+            if segment is not None:
+                arms[rover][0].append(t)
+                arms[rover][1].append(np.stack(segment))
+    for entity, (times, translations, quaternions) in poses.items():
+        rec.send_columns(entity, indexes=[rr.TimeColumn(TIMELINE, duration=times)],
+                         columns=rr.Transform3D.columns(translation=translations, quaternion=quaternions))
+    for rover, (times, strips) in arms.items():
+        for t, strip in zip(times[::5], strips[::5]):   # the arm moves slowly: 2 Hz is plenty
+            rec.set_time(TIMELINE, duration=t)
+            rec.log(f"world/{rover}/arm", rr.LineStrips3D([strip], radii=[0.015], colors=[_rgba(scene.COLOURS["arm"])]))
+
+    # Time series.
+    series: dict[str, tuple[list, list]] = {}
+
+    def add(path: str, t: float, value: float) -> None:
+        times, values = series.setdefault(path, ([], []))
+        times.append(t)
+        values.append(value)
+
+    for event in log.events:
+        m = event.message
+        if isinstance(m, rcc.wrench_t):
+            for i in range(m.n_samples):
+                t = m.sample_utime[i] * 1e-6
+                add(f"plots/{m.rover}/torque_z_nm", t, m.torque_nm[i][2])
+                add(f"plots/{m.rover}/force_y_n", t, m.force_n[i][1])
+        elif isinstance(m, rcc.rover_status_t):
+            t = m.utime * 1e-6
+            add(f"plots/{m.rover}/commanded_mps", t, m.commanded_velocity_mps)
+            add(f"plots/{m.rover}/actual_mps", t, m.actual_velocity_mps)
+        elif isinstance(m, rcc.image_t):
+            rec.set_time(TIMELINE, duration=m.utime * 1e-6)
+            rec.log(f"camera/{m.rover}/{m.camera}", rr.EncodedImage(contents=bytes(m.data), media_type="image/png"))
+        elif isinstance(m, rcc.fiducial_observation_t) and m.valid and m.n_points > 0:
+            rec.set_time(TIMELINE, duration=m.utime * 1e-6)
+            rec.log(f"observation/{m.rover}/fiducials", rr.Points3D(m.points_m, radii=[0.012],
+                                                                     colors=[_rgba(scene.COLOURS[m.rover])]))
+        elif isinstance(m, rcc.supervisor_state_t):
+            rec.set_time(TIMELINE, duration=event.sim_utime * 1e-6)
+            text = f"[{m.mission_step}] {m.fsm_state}" + (f": {m.last_action}" if m.last_action else "")
+            text += f" ({m.message})" if m.message else ""
+            text += f" -> {m.outcome}" if m.outcome else ""
+            level = rr.TextLogLevel.WARN if m.outcome not in ("", "success") else rr.TextLogLevel.INFO
+            rec.log("supervisor/log", rr.TextLog(text, level=level))
+    for path, (times, values) in series.items():
+        rec.send_columns(path, indexes=[rr.TimeColumn(TIMELINE, duration=times)],
+                         columns=rr.Scalars.columns(scalars=values))
+    rec.flush()
+    rec.disconnect()
+    return out
+
+
+def viewer_command() -> str | None:
+    """The `rerun` viewer of this environment (rerun-sdk ships it beside the Python), or None
+    where no viewer can open (no display)."""
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        return None
+    beside = Path(sys.executable).parent / "rerun"
+    return str(beside) if beside.exists() else shutil.which("rerun")
+
+
+def open_viewer(rrd: Path) -> bool:
+    """Opens the Rerun viewer on `rrd` in the background; False where no viewer can open."""
+    import subprocess
+
+    command = viewer_command()
+    if command is None:
+        return False
+    subprocess.Popen([command, str(rrd)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                     start_new_session=True)
+    return True

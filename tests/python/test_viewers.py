@@ -1,0 +1,189 @@
+"""What a roboticist opens: a `make run` mission's log exported to MCAP (read back with the mcap
+reader), written as a Rerun recording (read back with Rerun's own reader), the run folder's
+top-down animation, and the log's gaps (a copy of the log with messages removed)."""
+
+from __future__ import annotations
+
+import collections
+import json
+import subprocess
+import sys
+
+import lcm
+import pytest
+import rerun as rr
+from mcap.reader import make_reader
+from PIL import Image
+
+import rcc
+
+pytestmark = pytest.mark.integration
+
+
+def rcc_cli(*args, timeout=300):
+    return subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", *args], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def log_counts(path) -> collections.Counter:
+    return collections.Counter(e.channel for e in lcm.EventLog(str(path), "r"))
+
+
+def test_mcap_export_holds_every_channel_with_the_logs_counts_and_foxglove_schemas(mission_run, tmp_path):
+    log = mission_run / "rcc.lcmlog"
+    out = tmp_path / "run.mcap"
+    done = rcc_cli("log", "export", str(log), "--mcap", str(out))
+    assert done.returncode == 0, done.stderr
+    with open(out, "rb") as f:
+        summary = make_reader(f).get_summary()
+    topics = {c.topic: c for c in summary.channels.values()}
+    counts = {summary.channels[i].topic: n for i, n in summary.statistics.channel_message_counts.items()}
+    schema_of = {t: summary.schemas[c.schema_id].name for t, c in topics.items()}
+    expected = log_counts(log)
+    assert "RCC_IMAGE_SRR" in expected and "SIM_TRUTH" in expected
+    for channel, n in expected.items():
+        assert counts.get(channel) == n, channel
+    assert schema_of["/scene"] == "foxglove.SceneUpdate"
+    assert schema_of["/tf"] == "foxglove.FrameTransforms"
+    assert schema_of["/supervisor/log"] == "foxglove.Log"
+    for camera in ("/camera/srr/left", "/camera/srr/right", "/camera/srr2k/left", "/camera/srr2k/right"):
+        assert schema_of[camera] == "foxglove.CompressedImage", camera
+        assert counts[camera] == expected[f"RCC_IMAGE_{camera.split('/')[2].upper()}"] // 2
+    assert counts["/scene"] == expected["SIM_TRUTH"]
+    samples = sum(rcc.wrench_t.decode(e.data).n_samples for e in lcm.EventLog(str(log), "r")
+                  if e.channel == "RCC_WRENCH_SRR2K")
+    assert counts["/srr2k/wrench"] == samples
+    # The raw channels decode back to the LCM fields (JSON).
+    with open(out, "rb") as f:
+        results = [json.loads(m.data) for _s, _c, m in make_reader(f).iter_messages(topics=["RCC_MOTION_RESULT"])]
+    logged = [rcc.motion_result_t.decode(e.data) for e in lcm.EventLog(str(log), "r") if e.channel == "RCC_MOTION_RESULT"]
+    assert [r["seq"] for r in results] == [r.seq for r in logged]
+    # The layout opens the topics the file has.
+    layout = (tmp_path / "run.layout.json").read_text()
+    for topic in ("/scene", "/srr/wrench", "/srr2k/velocity", "/supervisor/state", "/supervisor/log", "/camera/srr/left"):
+        assert topic in layout and topic in topics, topic
+    json.loads(layout)
+
+
+def test_rerun_recording_has_the_scene_cameras_series_and_decisions_over_the_runs_time(mission_run):
+    done = rcc_cli("view", str(mission_run), "--no-viewer")
+    assert done.returncode == 0, done.stderr
+    rrd = mission_run / "rcc.rrd"
+    rows = collections.Counter()
+    times: dict[str, list] = collections.defaultdict(list)
+    for chunk in rr.chunk.RrdReader(rrd).stream():
+        rows[chunk.entity_path] += chunk.num_rows
+        if "sim_time" in chunk.timeline_names:
+            column = chunk.to_record_batch().column("sim_time").to_pylist()
+            times[chunk.entity_path] += [t.total_seconds() if hasattr(t, "total_seconds") else t * 1e-9 for t in column]
+    for entity in ("/world/terrain", "/world/srr/chassis", "/world/srr/chassis/wheel_fl", "/world/srr2k/chassis/shape",
+                   "/world/srr/gripper", "/world/srr/arm", "/world/beams/beam0", "/camera/srr/left",
+                   "/observation/srr2k/fiducials", "/plots/srr/torque_z_nm", "/plots/srr2k/commanded_mps",
+                   "/supervisor/log"):
+        assert rows[entity] > 0, entity
+    truth = [rcc.sim_truth_t.decode(e.data).utime * 1e-6 for e in lcm.EventLog(str(mission_run / "rcc.lcmlog"), "r")
+             if e.channel == "SIM_TRUTH"]
+    chassis = times["/world/srr/chassis"]
+    assert len(chassis) == len(truth)
+    assert min(chassis) == pytest.approx(min(truth), abs=1e-6)
+    assert max(chassis) == pytest.approx(max(truth), abs=1e-6)
+    assert max(truth) - min(truth) > 100          # the whole mission, not a slice
+    states = sum(1 for e in lcm.EventLog(str(mission_run / "rcc.lcmlog"), "r") if e.channel == "RCC_SUPERVISOR_STATE")
+    assert rows["/supervisor/log"] == states
+
+
+def test_every_run_folder_has_a_top_down_animation_over_the_whole_mission(mission_run):
+    gif = mission_run / "topdown.gif"
+    with Image.open(gif) as image:
+        frames = image.n_frames
+        image.seek(0)
+        first = image.convert("RGB").tobytes()
+        image.seek(frames - 1)
+        last = image.convert("RGB").tobytes()
+    summary = json.loads((mission_run / "summary.json").read_text())
+    assert frames >= summary["simulated_s"] / 2.0 - 2     # one frame per 2 s simulated
+    assert first != last
+
+
+def _copy_without(log, out, drop):
+    writer = lcm.EventLog(str(out), "w", overwrite=True)
+    kept = collections.Counter()
+    index = collections.Counter()
+    for e in lcm.EventLog(str(log), "r"):
+        index[e.channel] += 1
+        if drop(e.channel, index[e.channel]):
+            continue
+        writer.write_event(e.timestamp, e.channel, e.data)
+        kept[e.channel] += 1
+    writer.close()
+    return kept
+
+
+def test_log_summary_reports_gaps_by_the_messages_counters(mission_run, tmp_path):
+    from rcc_supervisor.lcm_decode import decode
+    from rcc_supervisor.log_gaps import find_gaps
+
+    log = mission_run / "rcc.lcmlog"
+    # lcm-logger may itself have missed a message of this run: the copy's gaps add to the log's own.
+    own = find_gaps((e.channel, decode(e.channel, e.data)) for e in lcm.EventLog(str(log), "r"))
+    wrench, beats = own["RCC_WRENCH_SRR2K"], own["RCC_HEARTBEAT_EXECUTIVE"]
+    gappy = tmp_path / "gappy.lcmlog"
+    # 50 wrench messages of SRR2K (1000 F/T samples) and 3 executive heartbeats lost.
+    _copy_without(log, gappy, lambda c, i: (c == "RCC_WRENCH_SRR2K" and 2001 <= i <= 2050)
+                  or (c == "RCC_HEARTBEAT_EXECUTIVE" and i in (5, 6, 20)))
+    done = rcc_cli("log", "summary", str(gappy))
+    assert done.returncode == 0, done.stderr
+    assert (f"RCC_WRENCH_SRR2K: {wrench.missing + 1000} missing in {len(wrench.gaps) + 1} gap(s) "
+            "by F/T sample index") in done.stdout
+    assert f"RCC_HEARTBEAT_EXECUTIVE: {beats.missing + 3} missing in {len(beats.gaps) + 2} gap(s) by count" in done.stdout
+    if not own["RCC_WRENCH_SRR"].gaps:
+        assert "RCC_WRENCH_SRR:" not in done.stdout.split("gaps (")[1]
+    plot = rcc_cli("log", "plot", str(gappy), "--out", str(tmp_path / "plots"))
+    assert plot.returncode == 0, plot.stderr
+
+
+def test_rcc_run_warns_when_its_log_has_gaps(mission_run, tmp_path, capsys):
+    from rcc_supervisor.viewers.run_folder import finish_run_folder
+
+    from rcc_supervisor.lcm_decode import decode
+    from rcc_supervisor.log_gaps import find_gaps, gap_lines
+
+    own = find_gaps((e.channel, decode(e.channel, e.data)) for e in lcm.EventLog(str(mission_run / "rcc.lcmlog"), "r"))
+    said = (mission_run / "rcc-run.stderr").read_text()
+    assert ("has gaps" in said) == bool(gap_lines(own))    # rcc run said so exactly when it had any
+    status = own["RCC_ROVER_STATUS_SRR"]
+    gappy = tmp_path / "rcc.lcmlog"
+    _copy_without(mission_run / "rcc.lcmlog", gappy, lambda c, i: c == "RCC_ROVER_STATUS_SRR" and i == 100)
+    written = finish_run_folder(gappy, tmp_path)
+    err = capsys.readouterr().err
+    assert "has gaps" in err
+    assert f"RCC_ROVER_STATUS_SRR: {status.missing + 1} missing in {len(status.gaps) + 1} gap(s) by tick" in err
+    assert [p.name for p in written] == ["topdown.gif"]
+
+
+def test_plot_lines_break_at_a_gap():
+    from rcc_supervisor.commands.log import _break_lines
+    from rcc_supervisor.log_gaps import ChannelGaps, Gap
+
+    t, v = [0.0, 0.1, 0.2, 1.0, 1.1], [1.0, 2.0, 3.0, 4.0, 5.0]
+    report = ChannelGaps("X", "tick", gaps=[Gap(7, 200_000, 1_000_000)])
+    _break_lines((t, v), report)
+    assert t[:3] == [0.0, 0.1, 0.2] and t[3] != t[3] and t[4:] == [1.0, 1.1]
+    assert v[3] != v[3]
+
+
+@pytest.mark.parametrize("args", [["log", "export", "{missing}", "--mcap", "{out}"],
+                                  ["log", "export", "{garbage}", "--mcap", "{out}"],
+                                  ["log", "summary", "{garbage}"],
+                                  ["view", "{empty_dir}"],
+                                  ["view", "{missing}"]])
+def test_bad_input_is_a_clear_error_without_a_traceback(args, tmp_path):
+    garbage = tmp_path / "garbage.lcmlog"
+    garbage.write_bytes(bytes(range(256)) * 20)
+    (tmp_path / "empty").mkdir()
+    names = {"missing": str(tmp_path / "nothere.lcmlog"), "garbage": str(garbage), "out": str(tmp_path / "x.mcap"),
+             "empty_dir": str(tmp_path / "empty")}
+    done = rcc_cli(*[a.format(**names) for a in args])
+    assert done.returncode == 2
+    assert "Traceback" not in done.stderr
+    assert any(name in done.stderr for name in ("nothere.lcmlog", "garbage.lcmlog", "empty")), done.stderr
