@@ -1,11 +1,12 @@
 // rcc-executive: the real-time executive of the Robotic Construction Crew.
 //
 //   rcc-executive [--config FILE]... [--set key=value]... [--lcm-url URL]
-//                 [--fast | --realtime [FACTOR]] [--print-config] [--version]
+//                 [--fast | --realtime [FACTOR]] [--print-config] [--print-schema] [--version]
 //
 // Loads and validates the configuration (the defaults are the paper's values, restated in
 // config/*.toml), builds the simulated world, runs the LCM self-test, then serves commands until
-// SIGINT or SIGTERM. --fast (default) steps as fast as possible while a motion runs and freezes
+// SIGINT or SIGTERM. The effective configuration is published once on RCC_CONFIG after the
+// self-test. --print-schema prints the configuration's JSON Schema (rcc/config/schema.h). --fast (default) steps as fast as possible while a motion runs and freezes
 // the world between commands; --realtime FACTOR paces the loop at FACTOR × real time.
 // Exit codes: 0 clean shutdown, 2 bad command line or configuration, 3 LCM unusable,
 // 4 the world could not be built.
@@ -19,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "rcc/config/rcc_config.h"
+#include "rcc/config/schema.h"
 #include "rcc/executive/executive_node.h"
 
 namespace {
@@ -36,6 +38,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   bool print_config = false;
+  bool print_schema = false;
   bool version = false;
   bool fast = false;
   double realtime_factor = 0.0;
@@ -54,12 +57,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 1000.0))
       ->excludes(fast_flag);
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
+  app.add_flag("--print-schema", print_schema,
+               "Print the JSON Schema of the configuration (key, type, unit, range, default) and exit");
   app.add_flag("--version", version, "Print the version and exit");
   CLI11_PARSE(app, argc, argv);
   if (app.count("--realtime") > 0 && realtime_factor <= 0.0) realtime_factor = 1.0;
 
   if (version) {
     std::printf("rcc-executive %s\n", rcc::executive::kExecutiveVersion);
+    return 0;
+  }
+  if (print_schema) {
+    std::fputs(rcc::config::json_schema().c_str(), stdout);
     return 0;
   }
   rcc::config::RccConfig config;
@@ -90,6 +99,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rcc-executive: %s\n", lcm_problem.c_str());
     return 3;
   }
+  node->publish_config(config_files, overrides);
   std::printf("rcc-executive %s: serving on %s (%s, leader %s, seed %d)\n",
               rcc::executive::kExecutiveVersion, lcm_url.c_str(),
               realtime_factor > 0.0 ? ("realtime x" + std::to_string(realtime_factor)).c_str() : "fast",

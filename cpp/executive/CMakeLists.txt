@@ -10,6 +10,7 @@ add_library(rcc_executive STATIC
   src/observation_service.cc
   src/lcm_messages.cc
   src/executive_node.cc
+  src/config_publisher.cc
 )
 target_include_directories(rcc_executive PUBLIC include)
 target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_sim rcc_vision rcc_lcmtypes_cpp lcm

@@ -26,6 +26,17 @@ std::string type_name(const toml::node& node) {
 
 }  // namespace
 
+[[noreturn]] void fail_at(const toml::node& node, const std::string& message) {
+  // "config/rcc.toml:12: control.drive.kp_cmps_per_nm = ..." — the file and line of the value;
+  // an override (--set) is its own source and needs no line.
+  const toml::source_region& where = node.source();
+  std::string prefix;
+  if (where.path && !where.path->empty() && where.path->rfind("--set", 0) != 0) {
+    prefix = *where.path + ":" + std::to_string(where.begin.line) + ": ";
+  }
+  throw core::ConfigError(prefix + message);
+}
+
 const toml::node* TomlReader::find(std::string_view key) {
   declared_.insert(std::string(key));
   return table_.get(key);
@@ -41,13 +52,16 @@ void TomlReader::real(std::string_view key, double& value, core::RealRange range
   } else if (auto as_int = node->value_exact<int64_t>()) {
     read = static_cast<double>(*as_int);
   } else {
-    throw core::ConfigError(core::join_key(prefix_, key) + " = " + node_text(*node) +
-                            " has the wrong type: expected a number" +
-                            (unit.empty() ? "" : " in " + std::string(unit)) + ", got " +
-                            type_name(*node));
+    fail_at(*node, core::join_key(prefix_, key) + " = " + node_text(*node) +
+                       " has the wrong type: expected a number" +
+                       (unit.empty() ? "" : " in " + std::string(unit)) + ", got " + type_name(*node));
   }
   // Range and finiteness at once, so that no invalid value is ever applied.
-  core::FieldValidator(prefix_).real(key, read, range, unit);
+  try {
+    core::FieldValidator(prefix_).real(key, read, range, unit);
+  } catch (const core::ConfigError& error) {
+    fail_at(*node, error.what());
+  }
   value = read;
 }
 
@@ -56,12 +70,12 @@ void TomlReader::integer(std::string_view key, int& value, core::IntRange range)
   if (node == nullptr) return;
   auto as_int = node->value_exact<int64_t>();
   if (!as_int) {
-    throw core::ConfigError(core::join_key(prefix_, key) + " = " + node_text(*node) +
-                            " has the wrong type: expected an integer, got " + type_name(*node));
+    fail_at(*node, core::join_key(prefix_, key) + " = " + node_text(*node) +
+                       " has the wrong type: expected an integer, got " + type_name(*node));
   }
   if (*as_int < range.min || *as_int > range.max) {
-    throw core::ConfigError(core::join_key(prefix_, key) + " = " + std::to_string(*as_int) +
-                            " is out of range; accepted: " + core::describe(range));
+    fail_at(*node, core::join_key(prefix_, key) + " = " + std::to_string(*as_int) +
+                       " is out of range; accepted: " + core::describe(range));
   }
   value = static_cast<int>(*as_int);
 }
@@ -71,22 +85,28 @@ void TomlReader::flag(std::string_view key, bool& value) {
   if (node == nullptr) return;
   auto as_bool = node->value_exact<bool>();
   if (!as_bool) {
-    throw core::ConfigError(core::join_key(prefix_, key) + " = " + node_text(*node) +
-                            " has the wrong type: expected true or false, got " + type_name(*node));
+    fail_at(*node, core::join_key(prefix_, key) + " = " + node_text(*node) +
+                       " has the wrong type: expected true or false, got " + type_name(*node));
   }
   value = *as_bool;
 }
 
 void TomlReader::text(std::string_view key, std::string& value,
-                      std::initializer_list<std::string_view>) {
+                      std::initializer_list<std::string_view> allowed) {
   const toml::node* node = find(key);
   if (node == nullptr) return;
   auto as_string = node->value_exact<std::string>();
   if (!as_string) {
-    throw core::ConfigError(core::join_key(prefix_, key) + " = " + node_text(*node) +
-                            " has the wrong type: expected a string, got " + type_name(*node));
+    fail_at(*node, core::join_key(prefix_, key) + " = " + node_text(*node) +
+                       " has the wrong type: expected a string, got " + type_name(*node));
   }
-  value = *as_string;
+  std::string read = *as_string;
+  try {
+    core::FieldValidator(prefix_).text(key, read, allowed);
+  } catch (const core::ConfigError& error) {
+    fail_at(*node, error.what());
+  }
+  value = read;
 }
 
 void TomlReader::reject_unknown_keys() const {
@@ -94,8 +114,8 @@ void TomlReader::reject_unknown_keys() const {
     if (declared_.count(key.str()) != 0) continue;
     std::string known;
     for (const std::string& name : declared_) known += (known.empty() ? "" : ", ") + name;
-    throw core::ConfigError("unknown key " + core::join_key(prefix_, key.str()) +
-                            (known.empty() ? "" : "; known keys here: " + known));
+    fail_at(node, "unknown key " + core::join_key(prefix_, key.str()) +
+                      (known.empty() ? "" : "; known keys here: " + known));
   }
 }
 

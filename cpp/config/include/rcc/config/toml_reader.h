@@ -2,7 +2,9 @@
 //
 // Keys absent from the table keep their current value. A key of the wrong type (a string where a
 // number is declared, a float where an integer is) or a key the struct does not declare throws
-// core::ConfigError naming the dotted key. Integers are accepted for real-valued fields.
+// core::ConfigError naming the dotted key, and the file and line of the value
+// ("config/rcc.toml:12: ..."; toml++ keeps each node's source). Integers are accepted for
+// real-valued fields. Ranges and allowed words are checked as each value is read.
 #pragma once
 
 #include <set>
@@ -14,6 +16,9 @@
 #include "rcc/core/params.h"
 
 namespace rcc::config {
+
+/// Throws core::ConfigError with "<file>:<line>: " of `node` before `message`.
+[[noreturn]] void fail_at(const toml::node& node, const std::string& message);
 
 class TomlReader {
  public:
@@ -33,8 +38,7 @@ class TomlReader {
     if (node == nullptr) return;
     const toml::table* inner = node->as_table();
     if (inner == nullptr) {
-      throw core::ConfigError(core::join_key(prefix_, key) + " must be a table ([" +
-                              core::join_key(prefix_, key) + "])");
+      fail_at(*node, core::join_key(prefix_, key) + " must be a table ([" + core::join_key(prefix_, key) + "])");
     }
     TomlReader reader(*inner, core::join_key(prefix_, key));
     sub.visit(reader);

@@ -28,6 +28,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -77,6 +78,9 @@ class ExecutiveNode {
   int run(const std::atomic<bool>& stop);
 
   const NodeCounters& counters() const { return counters_; }
+
+  /// Publishes the effective configuration once on RCC_CONFIG (config_t); call before run().
+  void publish_config(const std::vector<std::string>& files, const std::vector<std::string>& overrides);
 
  private:
   // I/O thread.
