@@ -1,8 +1,10 @@
 """`rcc`: the command-line front of the RCC supervisor and its tools.
 
-Every subcommand that talks to the executive takes --lcm-url; those that start one take
---config FILE (repeatable) and --set key=value (repeatable), validated exactly as the executive
-validates them, and --seed where randomness is involved.
+Every subcommand that talks to the executive takes --lcm-url; every one that loads a configuration
+takes --config FILE (repeatable) and --set key=value (repeatable), validated exactly as the
+executive validates them, and --seed where randomness is involved. One style for every option:
+help text on each; a quantity's unit ends its name, in SI (-m, -s; angles in -deg), as the
+config keys do (tests/python/test_cli_style.py checks both).
 """
 
 from __future__ import annotations
@@ -81,7 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     observe = sub.add_parser("observe", help="one stereo observation of the fiducials by a running executive")
     add_lcm_url(observe)
-    observe.add_argument("--rover", choices=["srr", "srr2k", "both"], default="srr")
+    observe.add_argument("--rover", choices=["srr", "srr2k", "both"], default="srr", help="whose cameras (default srr)")
     observe.add_argument("--png", metavar="DIR", help="save the annotated left and right images here")
     observe.add_argument("--repeats", type=int, default=0,
                          help="attempts before 'not visible' (0: the config's vision.max_attempts)")

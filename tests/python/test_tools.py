@@ -66,7 +66,7 @@ def test_log_summary_and_plot_read_a_logged_drive(executive, link, tmp_path):
 
 def test_bench_executive_writes_the_real_time_factor(lcm_url, tmp_path):
     out = tmp_path / "bench.json"
-    done = rcc_cli("bench", "executive", "--lcm-url", lcm_url, "--distance-cm", "20", "--json", str(out))
+    done = rcc_cli("bench", "executive", "--lcm-url", lcm_url, "--distance-m", "0.2", "--json", str(out))
     assert done.returncode == 0, done.stdout + done.stderr
     figures = json.loads(out.read_text())
     assert set(figures) >= {"real_time_factor", "physics_dt_s", "us_per_physics_step"}

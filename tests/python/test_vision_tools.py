@@ -25,7 +25,7 @@ def test_bench_writes_the_issue_json_shape(tmp_path):
     parser = argparse.ArgumentParser()
     bench.add_arguments(parser)
     out = tmp_path / "vision.json"
-    args = parser.parse_args(["--json", str(out), "--ranges", "1.5", "--headings", "10",
+    args = parser.parse_args(["--json", str(out), "--ranges-m", "1.5", "--headings-deg", "10",
                               "--trials", "4", "--timing-pairs", "2"])
     assert bench.run(args) == 0
     result = json.loads(out.read_text())

@@ -10,15 +10,17 @@ import time
 import rcc
 
 from .. import processes
-from ..executive_link import DEFAULT_LCM_URL, ExecutiveLink
+from ..executive_link import ExecutiveLink
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--lcm-url", default=DEFAULT_LCM_URL)
-    parser.add_argument("--config", action="append", default=[], metavar="FILE")
-    parser.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE")
-    parser.add_argument("--seed", type=int, default=7)
-    parser.add_argument("--distance-cm", type=float, default=300.0)
+    from ..cli import add_config_options, add_lcm_url
+
+    add_lcm_url(parser)
+    add_config_options(parser)
+    parser.add_argument("--seed", type=int, default=7, help="world seed (default 7)")
+    parser.add_argument("--distance-m", type=float, default=3.0,
+                        help="length of the controlled drive, m (default 3.0, the paper's 300 cm)")
     parser.add_argument("--json", metavar="FILE", help="write the figures as JSON")
 
 
@@ -33,7 +35,7 @@ def run(args) -> int:
             link.wait_for_executive(30.0)
             link.start_heartbeat()
             started = time.perf_counter()
-            exchange = link.request(rcc.command_t.KIND_DRIVE, distance_m=args.distance_cm / 100.0,
+            exchange = link.request(rcc.command_t.KIND_DRIVE, distance_m=args.distance_m,
                                     velocity_control=True)
             if not exchange.ack.accepted:
                 print(f"rcc bench executive: drive refused: {exchange.ack.reason}", file=sys.stderr)

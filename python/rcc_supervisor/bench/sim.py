@@ -44,20 +44,18 @@ def default_config_files() -> list[str]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", metavar="FILE", help="write the results as JSON to FILE")
-    parser.add_argument("--config", action="append", default=None, metavar="FILE",
-                        help="TOML config file(s) on top of the defaults (repeatable; "
-                             "default: config/rcc.toml and config/world.toml)")
-    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                        help="config override (repeatable)")
-    parser.add_argument("--distance-m", type=float, default=3.0, help="drive length (default 3.0)")
+    from ..cli import add_config_options
+
+    add_config_options(parser)   # no --config: config/rcc.toml and config/world.toml
+    parser.add_argument("--distance-m", type=float, default=3.0, help="drive length, m (default 3.0)")
     parser.add_argument("--seed", type=int, default=1, help="world seed (default 1)")
 
 
 def run(args: argparse.Namespace) -> int:
     core = _core()
     pinned = pin_one_core()
-    files = args.config if args.config is not None else default_config_files()
-    config = core.load_config(files, [f"world.seed={args.seed}"] + list(args.set))
+    files = args.config or default_config_files()
+    config = core.load_config(files, [f"world.seed={args.seed}"] + list(args.overrides))
     world = core.make_world(config)
     dt = world.physics_dt_s()
     per_ft = config.timing.physics_steps_per_ft_sample()

@@ -202,16 +202,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", metavar="FILE", help="write the results as JSON to FILE")
     parser.add_argument("--rover", choices=("srr", "srr2k"), default="srr",
                         help="whose camera (config [cameras.<rover>]); default srr")
-    parser.add_argument("--config", action="append", default=[], metavar="FILE",
-                        help="TOML config file(s) on top of the defaults (repeatable)")
+    from ..cli import add_config_options
+
+    add_config_options(parser)
     parser.add_argument("--trials", type=int, default=20, help="pairs per grid cell (default 20)")
     parser.add_argument("--timing-pairs", type=int, default=60,
                         help="pairs timed for the speed figures (default 60)")
     parser.add_argument("--seed", type=int, default=5, help="seed of poses, noise and clutter")
-    parser.add_argument("--ranges", type=float, nargs="+", default=list(DEFAULT_RANGES_M),
-                        metavar="M", help="grasp-point ranges X (m)")
-    parser.add_argument("--headings", type=float, nargs="+", default=list(DEFAULT_HEADINGS_DEG),
-                        metavar="DEG", help="structure headings (deg)")
+    parser.add_argument("--ranges-m", type=float, nargs="+", default=list(DEFAULT_RANGES_M),
+                        metavar="M", help="grasp-point ranges X, m")
+    parser.add_argument("--headings-deg", type=float, nargs="+", default=list(DEFAULT_HEADINGS_DEG),
+                        metavar="DEG", help="structure headings, degrees")
     parser.add_argument("--carried-beam", action="store_true",
                         help="include the rover's own carried beam in view (occludes at short range)")
 
@@ -220,7 +221,7 @@ def run(args: argparse.Namespace) -> int:
     core = _core()
     pinned = pin_one_core()
     core.vision_set_num_threads(1)
-    config = core.load_config(list(args.config))
+    config = core.load_config(list(args.config), list(args.overrides))
     camera = config.cameras.of(args.rover)
     geometry = core.BeamGeometry()
     renderer = core.StereoRenderer(camera, config.vision.render, args.seed)
@@ -228,8 +229,8 @@ def run(args: argparse.Namespace) -> int:
     rng = np.random.default_rng(args.seed)
 
     accuracy = []
-    for range_m in args.ranges:
-        for heading_deg in args.headings:
+    for range_m in args.ranges_m:
+        for heading_deg in args.headings_deg:
             cell = accuracy_cell(renderer, observer, geometry, range_m, heading_deg, args.trials,
                                  rng, args.carried_beam)
             accuracy.append(cell)
