@@ -150,7 +150,7 @@ def test_bench_sim_writes_the_issues_json(tmp_path: Path) -> None:
     from rcc_supervisor.bench import sim  # noqa: PLC0415
 
     out = tmp_path / "sim.json"
-    args = Namespace(json=str(out), config=[str(WORLD_TOML)], set=[], distance_m=0.02, seed=1)
+    args = Namespace(json=str(out), config=[str(WORLD_TOML)], overrides=[], distance_m=0.02, seed=1)
     assert sim.run(args) == 0
     result = json.loads(out.read_text())
     assert result["physics_dt_s"] == 0.0025
