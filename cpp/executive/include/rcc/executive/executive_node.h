@@ -88,6 +88,9 @@ class ExecutiveNode {
 
   const NodeCounters& counters() const { return counters_; }
 
+  /// Publishes the effective configuration once on RCC_CONFIG (config_t); call before run().
+  void publish_config(const std::vector<std::string>& files, const std::vector<std::string>& overrides);
+
  private:
   // I/O thread.
   void on_command(const lcm::ReceiveBuffer* buffer, const std::string& channel);
