@@ -109,13 +109,13 @@ def build_parser() -> argparse.ArgumentParser:
     add_config_options(campaign_run)
     campaign_run.set_defaults(handler="rcc_supervisor.commands.campaign:run")
     campaign_report = campaign_sub.add_parser("report", help="the table with intervals, and distribution plots")
-    campaign_report.add_argument("directory", metavar="DIR")
+    campaign_report.add_argument("directory", metavar="DIR", help="the campaign directory (its --out)")
     campaign_report.add_argument("--plot", metavar="DIR", default=None,
                                  help="where the plots go (default: DIR)")
     campaign_report.add_argument("--json", metavar="FILE", help="write the summary as JSON")
     campaign_report.set_defaults(handler="rcc_supervisor.commands.campaign:report")
     campaign_replay = campaign_sub.add_parser("replay", help="rerun one stored trial here, as a run folder")
-    campaign_replay.add_argument("directory", metavar="DIR")
+    campaign_replay.add_argument("directory", metavar="DIR", help="the campaign directory (its --out)")
     campaign_replay.add_argument("--trial", type=int, required=True, help="the trial number")
     campaign_replay.add_argument("--runs-dir", default="runs", help="where the run folder is written")
     campaign_replay.add_argument("--lcm-port-base", type=int, default=None,

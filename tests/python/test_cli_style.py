@@ -14,9 +14,11 @@ from rcc_supervisor import cli
 # Counts, seeds, factors and names: no unit.
 DIMENSIONLESS = {"seed", "runs", "trials", "count", "repeats", "timing_pairs", "realtime", "json", "plot",
                  "out", "config", "overrides", "lcm_url", "rover", "png", "procedure", "images", "mcap",
-                 "runs_dir", "no_viewer", "carried_beam", "table", "file", "run"}
+                 "runs_dir", "no_viewer", "carried_beam", "table", "file", "run",
+                 "experiment", "workers", "scheduler", "condition", "lcm_port_base", "quiet", "directory",
+                 "trial"}
 UNITS = {"m", "s", "deg"}
-LOADS_CONFIG = {"run", "experiment", "bench sim", "bench vision", "bench executive"}
+LOADS_CONFIG = {"run", "experiment", "campaign run", "bench sim", "bench vision", "bench executive"}
 
 
 def subcommands(parser: argparse.ArgumentParser, prefix: str = ""):
