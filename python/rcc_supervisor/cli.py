@@ -79,6 +79,9 @@ def build_parser() -> argparse.ArgumentParser:
                             help="table3: the described procedure of §3.2.1, the previous one of §4.2, or both")
     experiment.add_argument("--max-angle-deg", type=float, default=15.0,
                             help="table3: initial relative angle drawn from ±this (degrees)")
+    experiment.add_argument("--range-m", type=float, nargs=2, default=[1.9, 2.6], metavar=("MIN", "MAX"),
+                            help="table3: initial range of the grasp points from the structure's face, drawn "
+                                 "uniformly from [MIN, MAX] (metres)")
     experiment.set_defaults(handler="rcc_supervisor.commands.experiment:main")
 
     campaign = sub.add_parser("campaign", help="seeded trials of an experiment on Dask: run, report, replay")

@@ -17,7 +17,12 @@ def main(args) -> int:
     overrides = [f"world.seed={args.seed}", "world.start_grasped=true", *args.overrides]
     settings = load_settings(args.config, overrides)
     procedures = [Procedure.DESCRIBED, Procedure.PREVIOUS] if args.procedure == "both" else [Procedure(args.procedure)]
-    distribution = alignment.Distribution(max_yaw_rad=args.max_angle_deg * 3.141592653589793 / 180.0)
+    low, high = args.range_m
+    if not 0.0 < low <= high <= 5.0:
+        print(f"rcc experiment: --range-m {low:g} {high:g}: need 0 < MIN <= MAX <= 5", file=sys.stderr)
+        return 2
+    distribution = alignment.Distribution(max_yaw_rad=args.max_angle_deg * 3.141592653589793 / 180.0,
+                                          range_m=(low, high))
     try:
         link = ExecutiveLink(args.lcm_url)
         link.self_test()
@@ -35,7 +40,8 @@ def main(args) -> int:
                 print(f"rcc experiment: {error}", file=sys.stderr)
                 return 1
             link.start_heartbeat()
-            print(f"Table III: {trials} trial(s) per procedure, seed {args.seed}, relative angle ±{args.max_angle_deg:g}°")
+            print(f"Table III: {trials} trial(s) per procedure, seed {args.seed}, relative angle ±{args.max_angle_deg:g}°, "
+                  f"range {low:g}-{high:g} m")
             for procedure in procedures:
                 rows = [alignment.run_trial(link, settings.values, procedure, i, args.seed, distribution)
                         for i in range(trials)]
