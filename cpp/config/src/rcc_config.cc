@@ -51,6 +51,15 @@ void RccConfig::validate() const {
         core::format_value(world.wrist.sensor_to_grasp_m) +
         "; accepted: equal within 0.001 m (the lever arm of T_FY is the sensor-to-grasp distance)");
   }
+  // --fast: the world may run `lead` ahead of the supervisor's acknowledged time, and the
+  // sim-time watchdog fires `watchdog` after it; a lead beyond the watchdog would stop every
+  // motion before the supervisor could answer (executive/lockstep.h).
+  if (executive.lockstep_lead_s > executive.watchdog_timeout_s) {
+    throw core::ConfigError("executive.lockstep_lead_s = " + core::format_value(executive.lockstep_lead_s) +
+                            " exceeds executive.watchdog_timeout_s = " +
+                            core::format_value(executive.watchdog_timeout_s) +
+                            "; accepted: lockstep_lead_s <= watchdog_timeout_s");
+  }
 }
 
 void apply_toml(RccConfig& config, const std::string& toml_text, const std::string& source) {

@@ -121,6 +121,12 @@ TEST_F(RccConfigTest, LeverArmMustBeTheWristSensorToGraspDistance) {
                             R"(control\.lateral_force_lever_arm_m = 0\.05 does not match world\.wrist\.sensor_to_grasp_m = 0\.04)");
 }
 
+TEST_F(RccConfigTest, LockstepLeadMayNotExceedTheWatchdog) {
+  RCC_EXPECT_THROW_MATCHING(load_config({}, {"executive.lockstep_lead_s=0.4"}), ConfigError,
+                            R"(executive\.lockstep_lead_s = 0\.4 exceeds executive\.watchdog_timeout_s = 0\.3)");
+  EXPECT_EQ(load_config({}, {"executive.lockstep_lead_s=0.3"}).executive.lockstep_lead_s, 0.3);
+}
+
 TEST_F(RccConfigTest, LaterFilesOverrideEarlierOnes) {
   const std::string first = write_file("a.toml", "[safety]\nmax_torque_z_nm = 3.0\nmax_force_y_n = 40.0\n");
   const std::string second = write_file("b.toml", "[safety]\nmax_torque_z_nm = 5.0\n");
