@@ -511,6 +511,7 @@ JobResult ExecutiveNode::execute(const Job& job) {
         break;
       case Cmd::KIND_RESET_WORLD:
         rebuild_world(c);
+        o.start_time_s = 0.0;  // the rebuilt world's clock: its duration is the new world's settling
         set_reason(o, "world rebuilt with seed " + std::to_string(c.world_seed) +
                           (c.set_start ? ", team at (" + std::to_string(c.start_x_m) + ", " +
                                              std::to_string(c.start_y_m) + ") m heading " +
