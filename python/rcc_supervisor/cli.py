@@ -82,6 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
     experiment.add_argument("--range-m", type=float, nargs=2, default=[1.9, 2.6], metavar=("MIN", "MAX"),
                             help="table3: initial range of the grasp points from the structure's face, drawn "
                                  "uniformly from [MIN, MAX] (metres)")
+    experiment.add_argument("--max-lateral-m", type=float, default=0.2,
+                            help="table3: initial lateral offset from the wall's centre drawn from ±this (metres)")
     experiment.set_defaults(handler="rcc_supervisor.commands.experiment:main")
 
     campaign = sub.add_parser("campaign", help="seeded trials of an experiment on Dask: run, report, replay")

@@ -23,8 +23,14 @@ IN_FRONT_VISIBLE = ["world.start_grasped=true", "world.start_x_m=2.6", "world.st
                     "world.start_yaw_rad=0.03"]
 
 
-def run_mission(lcm_url, tmp_path, overrides=()):
-    argv = ["run", "--lcm-url", lcm_url, "--runs-dir", str(tmp_path), "--seed", "7"]
+# Both cameras washed out (vision.occlusion: dust or glare, fault injection) over 55-63 s of
+# simulated time: the observation after phase 1's first step (at 58.6 s) sees nothing with either
+# rover, in the middle of the alignment.
+OCCLUDED_MID_PHASE1 = [*IN_FRONT_VISIBLE, "vision.occlusion.start_s=55", "vision.occlusion.duration_s=8"]
+
+
+def run_mission(lcm_url, tmp_path, overrides=(), procedure="described"):
+    argv = ["run", "--lcm-url", lcm_url, "--runs-dir", str(tmp_path), "--seed", "7", "--procedure", procedure]
     for assignment in overrides:
         argv += ["--set", assignment]
     code = cli.main(argv)
@@ -53,6 +59,24 @@ def test_a_structure_out_of_view_at_the_start_is_found_by_the_search(lcm_url, tm
     assert states[0] == "SEARCH"
     assert code == 0 and summary["outcome"] == "success" and summary["seated_by_truth"]
     assert max(summary["alignment_error_m"].values()) <= 0.01
+
+
+def test_sight_lost_by_both_rovers_mid_alignment_is_recovered_by_the_search(lcm_url, tmp_path):
+    code, summary, _ = run_mission(lcm_url, tmp_path, OCCLUDED_MID_PHASE1)
+    states = [(d["step"], d["state"]) for d in summary["decisions"]]
+    assert states[0] == ("phase1", "FINE"), "both rovers saw the structure at the start"
+    searched = states.index(("phase1", "SEARCH"))
+    assert searched > 0 and not any(summary["decisions"][searched]["sees"].values())
+    assert states[searched + 1][1] != "SEARCH", "found again after the first 5 cm step"
+    assert code == 0 and summary["outcome"] == "success" and summary["seated_by_truth"], summary["reason"]
+    assert max(summary["alignment_error_m"].values()) <= 0.01
+
+
+def test_the_previous_procedure_has_no_recovery_when_both_lose_sight(lcm_url, tmp_path):
+    code, summary, _ = run_mission(lcm_url, tmp_path, OCCLUDED_MID_PHASE1, procedure="previous")
+    assert code != 0
+    assert summary["outcome"] == "alignment_failure"
+    assert "lost sight" in summary["reason"] and "operator" in summary["reason"]
 
 
 def test_roles_swapped_mid_mission_srr2k_leads_and_the_mission_succeeds(lcm_url, tmp_path):

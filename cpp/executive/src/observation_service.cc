@@ -61,6 +61,10 @@ RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId r
       observer,
       [&] {
         last = renderer.render(chassis, scene);
+        if (config_.vision.occlusion.covers(out.time_s)) {  // fault injection: washed-out cameras
+          last.left.setTo(config_.vision.occlusion.grey_level);
+          last.right.setTo(config_.vision.occlusion.grey_level);
+        }
         return last;
       },
       // Each rover aligns its own side: SRR (left) the beam's left end, SRR2K its right end.

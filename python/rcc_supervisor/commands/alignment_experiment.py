@@ -22,7 +22,7 @@ def main(args) -> int:
         print(f"rcc experiment: --range-m {low:g} {high:g}: need 0 < MIN <= MAX <= 5", file=sys.stderr)
         return 2
     distribution = alignment.Distribution(max_yaw_rad=args.max_angle_deg * 3.141592653589793 / 180.0,
-                                          range_m=(low, high))
+                                          range_m=(low, high), max_lateral_m=args.max_lateral_m)
     try:
         link = ExecutiveLink(args.lcm_url)
         link.self_test()

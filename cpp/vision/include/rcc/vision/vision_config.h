@@ -133,6 +133,25 @@ struct ModelConfig {
   }
 };
 
+/// [vision.occlusion]: fault injection (simulation only). Over the simulated-time window
+/// [start_s, start_s + duration_s) of the world's clock, both rovers' cameras are washed out (dust
+/// on the lenses, glare): the rendered images become a uniform grey before detection, so the real
+/// detector finds no fiducial and the observation is "not visible". duration_s = 0: no fault.
+struct OcclusionConfig {
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  int grey_level = 200;  // 8-bit grey of a washed-out image
+
+  bool covers(double time_s) const { return duration_s > 0.0 && time_s >= start_s && time_s < start_s + duration_s; }
+
+  template <class V>
+  void visit(V& v) {
+    v.real("start_s", start_s, {0.0, 1.0e6}, "s");
+    v.real("duration_s", duration_s, {0.0, 1.0e6}, "s");
+    v.integer("grey_level", grey_level, {0, 255});
+  }
+};
+
 /// [vision]
 struct VisionConfig {
   /// Observations taken before the executive reports "not visible" (§3.2.1: "repeating
@@ -141,6 +160,7 @@ struct VisionConfig {
   RenderConfig render;
   DetectConfig detect;
   ModelConfig model;
+  OcclusionConfig occlusion;
 
   template <class V>
   void visit(V& v) {
@@ -148,6 +168,7 @@ struct VisionConfig {
     v.section("render", render);
     v.section("detect", detect);
     v.section("model", model);
+    v.section("occlusion", occlusion);
   }
 
   /// Field ranges, then the cross-field rules. Throws core::ConfigError naming the keys.
