@@ -23,10 +23,11 @@ IN_FRONT_VISIBLE = ["world.start_grasped=true", "world.start_x_m=2.6", "world.st
                     "world.start_yaw_rad=0.03"]
 
 
-# Both cameras washed out (vision.occlusion: dust or glare, fault injection) over 55-63 s of
-# simulated time: the observation after phase 1's first step (at 58.6 s) sees nothing with either
-# rover, in the middle of the alignment.
-OCCLUDED_MID_PHASE1 = [*IN_FRONT_VISIBLE, "vision.occlusion.start_s=55", "vision.occlusion.duration_s=8"]
+# Both cameras washed out (vision.occlusion: dust or glare, fault injection) over 30-65 s of
+# simulated time: phase 1's first observation (at 0.1 s) sees, the one after its first step (at
+# ~59 s) sees nothing with either rover - in the middle of the alignment -, and the window ends
+# within the search budget (10 steps of 5 cm, ~3 s each).
+OCCLUDED_MID_PHASE1 = [*IN_FRONT_VISIBLE, "vision.occlusion.start_s=30", "vision.occlusion.duration_s=35"]
 
 
 def run_mission(lcm_url, tmp_path, overrides=(), procedure="described"):
@@ -67,7 +68,9 @@ def test_sight_lost_by_both_rovers_mid_alignment_is_recovered_by_the_search(lcm_
     assert states[0] == ("phase1", "FINE"), "both rovers saw the structure at the start"
     searched = states.index(("phase1", "SEARCH"))
     assert searched > 0 and not any(summary["decisions"][searched]["sees"].values())
-    assert states[searched + 1][1] != "SEARCH", "found again after the first 5 cm step"
+    steps = next(i for i, (_, state) in enumerate(states[searched:]) if state != "SEARCH")
+    assert 1 <= steps <= 10, f"{steps} search steps (budget 10)"
+    assert states[searched + steps][1] in ("FINE", "COARSE"), "found again by the search"
     assert code == 0 and summary["outcome"] == "success" and summary["seated_by_truth"], summary["reason"]
     assert max(summary["alignment_error_m"].values()) <= 0.01
 
