@@ -18,7 +18,7 @@ from rcc_supervisor.executive_link import ExecutiveLink
 
 Cmd = rcc.command_t
 pytestmark = pytest.mark.integration
-STILL_MPS = 1e-3
+STILL_MPS = 0.005  # a chassis slower than 5 mm/s is at rest (as in test_executive_motion.py)
 
 
 def drive(link: ExecutiveLink, stall_after_s: float | None = None) -> rcc.motion_result_t:

@@ -282,6 +282,9 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
     lockstep.set_world(to_utime(now));
     if (lockstepped && !supervisor_dead && end_time_s < 0.0) {
       supervisor_dead = wait_for_supervisor(lockstep, interrupts);
+      if (supervisor_dead) {  // stop at once, not at the next action tick (it records the failure)
+        for (auto& stack : stacks_) plant_->command_body_velocity(stack.id(), core::BodyVelocityCommand{});
+      }
     }
     if (samples_ % samples_per_tick != 0) continue;
 
