@@ -16,6 +16,9 @@ LCM_URL    ?= udpm://239.255.76.67:7667?ttl=0
 TEST_LCM_URL ?= udpm://239.255.76.67:7669?ttl=0
 CTEST_ARGS ?=
 PYTEST_ARGS ?=
+# The suite includes a pip install of a clean clone into a fresh venv (tests/python/test_install.py,
+# 2-4 min); `make test RCC_INSTALL_CHECK=0` skips it for a quicker local run.
+RCC_INSTALL_CHECK ?= 1
 
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
@@ -35,7 +38,8 @@ test: build lcm-route
 	echo "=== ctest ==="
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
 	echo "=== pytest ==="
-	RCC_TEST_LCM_URL='$(TEST_LCM_URL)' $(VENV)/bin/python -m pytest $(PYTEST_ARGS) || status=1
+	RCC_TEST_LCM_URL='$(TEST_LCM_URL)' RCC_INSTALL_CHECK='$(RCC_INSTALL_CHECK)' \
+	  $(VENV)/bin/python -m pytest $(PYTEST_ARGS) || status=1
 	exit $$status
 
 setup: debian venv
