@@ -21,8 +21,11 @@ def main(args) -> int:
         round_trips = []
         version = None
         try:
+            # An executive that is still starting hears nothing yet: wait for its first heartbeat,
+            # and re-send a ping whose answer UDP lost.
+            link.wait_for_executive(args.timeout_s)
             for _ in range(max(1, args.count)):
-                exchange = link.request(rcc.command_t.KIND_PING, timeout_s=args.timeout_s)
+                exchange = link.request(rcc.command_t.KIND_PING, timeout_s=args.timeout_s, resend_after_s=0.5)
                 version = exchange.ack.executive_version
                 round_trips.append(exchange.round_trip_s)
         except NoExecutive:
