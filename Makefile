@@ -59,6 +59,7 @@ build: $(STAMPS)/build
 $(STAMPS)/build: $(STAMPS)/venv $(SOURCES)
 	$(PY) -m pip install --quiet --no-build-isolation -C build-dir=$(BUILD_DIR) \
 	    -C cmake.define.RCC_BUILD_TESTS=ON '.[test]'
+	$(VENV)/bin/rcc keygen  # the shared HMAC key at the default path (kept if it exists)
 	mkdir -p $(STAMPS) && touch $@
 
 # What a user gets from `pip install <clone>` (rebuilds the C++ in a temporary dir, minutes).

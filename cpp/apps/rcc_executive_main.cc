@@ -1,20 +1,25 @@
 // rcc-executive: the real-time executive of the Robotic Construction Crew.
 //
 //   rcc-executive [--config FILE]... [--set key=value]... [--lcm-url URL]
-//                 [--fast | --realtime [FACTOR]] [--print-config] [--print-schema] [--version]
+//                 [--fast | --realtime [FACTOR]] [--key-file FILE | --insecure-no-auth]
+//                 [--exit-with-stdin] [--print-config] [--print-schema] [--version]
 //
 // Loads and validates the configuration (the defaults are the paper's values, restated in
 // config/*.toml), builds the simulated world, runs the LCM self-test, then serves commands until
 // SIGINT or SIGTERM. The effective configuration is published once on RCC_CONFIG after the
 // self-test. --print-schema prints the configuration's JSON Schema (rcc/config/schema.h). --fast (default) steps as fast as possible while a motion runs and freezes
 // the world between commands; --realtime FACTOR paces the loop at FACTOR × real time.
-// Exit codes: 0 clean shutdown, 2 bad command line or configuration, 3 LCM unusable,
+// Commands and supervisor heartbeats are authenticated (HMAC-SHA256, executive/message_auth.h)
+// with the key of --key-file, else executive.key_file, else the default path; running without a
+// key needs --insecure-no-auth and prints a warning.
+// Exit codes: 0 clean shutdown, 2 bad command line, configuration or key file, 3 LCM unusable,
 // 4 the world could not be built.
 #include <atomic>
 #include <csignal>
 #include <unistd.h>
 #include <thread>
 #include <memory>
+#include <optional>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -63,6 +68,16 @@ int main(int argc, char** argv) {
                "Stop (as on SIGTERM: motion stopped first) when standard input reaches end of file: "
                "a parent that starts the executive with a pipe on stdin takes it down when it dies, "
                "however it dies");
+  std::string key_file;
+  bool insecure_no_auth = false;
+  auto* key_option = app.add_option("--key-file", key_file,
+                                    "HMAC-SHA256 key file of commands and heartbeats (mode 0600, "
+                                    "`rcc keygen`); default: executive.key_file, else $RCC_KEY_FILE, "
+                                    "else ~/.config/rcc/rcc.key");
+  app.add_flag("--insecure-no-auth", insecure_no_auth,
+               "Run without a key: commands and heartbeats are NOT authenticated (anyone on the "
+               "LCM group can command the rovers); prints a warning")
+      ->excludes(key_option);
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
   app.add_flag("--print-schema", print_schema,
                "Print the JSON Schema of the configuration (key, type, unit, range, default) and exit");
@@ -90,13 +105,30 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  std::optional<rcc::executive::MacKey> key;
+  if (insecure_no_auth) {
+    std::fprintf(stderr,
+                 "rcc-executive: WARNING: --insecure-no-auth: commands and heartbeats are NOT "
+                 "authenticated; anyone on the LCM group can command and stop the rovers\n");
+  } else {
+    const std::string path = !key_file.empty()                   ? key_file
+                             : !config.executive.key_file.empty() ? config.executive.key_file
+                                                                   : rcc::executive::default_key_path();
+    try {
+      key = rcc::executive::load_key(path);
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "rcc-executive: %s (or run with --insecure-no-auth)\n", error.what());
+      return 2;
+    }
+  }
+
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
 
   std::unique_ptr<rcc::executive::ExecutiveNode> node;
   try {
     node = std::make_unique<rcc::executive::ExecutiveNode>(
-        config, rcc::executive::NodeOptions{lcm_url, realtime_factor});
+        config, rcc::executive::NodeOptions{lcm_url, realtime_factor, key});
   } catch (const std::exception& error) {
     std::fprintf(stderr, "rcc-executive: could not build the world: %s\n", error.what());
     return 4;
@@ -123,10 +155,13 @@ int main(int argc, char** argv) {
   }
   const int code = node->run(g_stop);
   const auto& counters = node->counters();
-  std::printf("rcc-executive: stopped; commands %lld (accepted %lld, rejected %lld, malformed %lld)\n",
+  std::printf("rcc-executive: stopped; commands %lld (accepted %lld, rejected %lld, malformed %lld); "
+              "not authentic %lld, replays %lld\n",
               static_cast<long long>(counters.commands.load()),
               static_cast<long long>(counters.accepted.load()),
               static_cast<long long>(counters.rejected.load()),
-              static_cast<long long>(counters.malformed.load()));
+              static_cast<long long>(counters.malformed.load()),
+              static_cast<long long>(counters.auth_rejected.load()),
+              static_cast<long long>(counters.replay_rejected.load()));
   return code;
 }

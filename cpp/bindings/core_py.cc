@@ -77,7 +77,13 @@ void init_params(py::module_& m) {
       .def_readwrite("watchdog_timeout_s", &core::ExecutiveConfig::watchdog_timeout_s,
                      "s without supervisor heartbeat before a motion stops")
       .def_readwrite("session_timeout_s", &core::ExecutiveConfig::session_timeout_s,
-                     "s of owner silence before another session may claim the executive");
+                     "s of owner silence before another session may claim the executive")
+      .def_readwrite("key_file", &core::ExecutiveConfig::key_file,
+                     "HMAC key file of commands and heartbeats (\"\": the default path)")
+      .def_readwrite("auth_window_s", &core::ExecutiveConfig::auth_window_s,
+                     "s: a command's or heartbeat's wall_utime must be this close to the executive's")
+      .def_readwrite("open_stop", &core::ExecutiveConfig::open_stop,
+                     "a STOP without the key is accepted too");
 }
 
 void init_formation(py::module_& m) {

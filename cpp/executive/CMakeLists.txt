@@ -2,6 +2,7 @@
 # The only library that links LCM; it drives the plant (rcc_sim) through core::Plant.
 add_library(rcc_executive STATIC
   src/command_check.cc
+  src/message_auth.cc
   src/lcm_self_test.cc
   src/inter_rover_link.cc
   src/pacer.cc
@@ -15,5 +16,5 @@ add_library(rcc_executive STATIC
 )
 target_include_directories(rcc_executive PUBLIC include)
 target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_sim rcc_vision rcc_lcmtypes_cpp lcm
-  Threads::Threads PRIVATE RccOpenCV::imgcodecs)
+  Threads::Threads PRIVATE RccOpenCV::imgcodecs OpenSSL::Crypto)
 target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}")

@@ -49,6 +49,12 @@ def build_parser() -> argparse.ArgumentParser:
     ping.add_argument("--count", type=int, default=5, help="pings to send (median round trip)")
     ping.set_defaults(handler="rcc_supervisor.commands.ping:main")
 
+    keygen = sub.add_parser("keygen", help="create the key (mode 0600) that authenticates commands and heartbeats")
+    keygen.add_argument("--key-file", default=None, metavar="FILE",
+                        help="where (default: $RCC_KEY_FILE, else ~/.config/rcc/rcc.key)")
+    keygen.add_argument("--force", action="store_true", help="replace an existing key")
+    keygen.set_defaults(handler="rcc_supervisor.commands.keygen:main")
+
     run = sub.add_parser("run", help="the main job: start the executive and run the single-beam mission")
     add_lcm_url(run)
     add_config_options(run)
@@ -178,8 +184,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     module_name, function_name = args.handler.split(":")
     handler = getattr(importlib.import_module(module_name), function_name)
+    from .auth import KeyFileError
+
     try:
         return int(handler(args) or 0)
+    except KeyFileError as error:
+        print(f"rcc: {error}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("rcc: interrupted", file=sys.stderr)
         return 130

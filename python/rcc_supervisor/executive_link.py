@@ -4,11 +4,15 @@ One `ExecutiveLink` per supervisor session: it numbers commands (session id, str
 seq), publishes them on RCC_COMMAND, collects the one acknowledgement and the one result each
 command gets, publishes the supervisor heartbeat that feeds the executive's watchdog, and never
 lets a message that fails to decode take the process down (it is counted in `decode_errors`).
+Every command and heartbeat it publishes is signed with the session's key (auth.py): by default
+the key file at the configured default path; `insecure_no_auth=True` sends zero macs (only an
+executive run with --insecure-no-auth takes them) and warns.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 import threading
 import time
 from dataclasses import dataclass, field
@@ -18,6 +22,7 @@ import lcm
 import rcc
 
 from . import _channels as channels
+from . import auth
 
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 
@@ -42,7 +47,7 @@ def with_receive_buffer(url: str, size_bytes: int = RECEIVE_BUFFER_BYTES) -> str
 COMMAND_FIELDS = {
     name
     for name in rcc.command_t.__slots__
-    if name not in ("utime", "session_id", "seq", "kind")
+    if name not in ("utime", "session_id", "seq", "kind", "wall_utime", "mac")
 }
 
 
@@ -94,8 +99,15 @@ def new_session_id() -> int:
 
 class ExecutiveLink:
     def __init__(self, lcm_url: str = DEFAULT_LCM_URL, session_id: int | None = None,
-                 heartbeat_period_s: float = 0.1):
+                 heartbeat_period_s: float = 0.1, key_file: str | None = None,
+                 insecure_no_auth: bool = False, key: bytes | None = None):
         self.lcm_url = lcm_url
+        if insecure_no_auth:
+            print("rcc: WARNING: insecure, no authentication: commands and heartbeats carry no mac "
+                  "(only an executive run with --insecure-no-auth takes them)", file=sys.stderr)
+            self.key = None
+        else:
+            self.key = key if key is not None else auth.load_key(key_file)  # KeyFileError
         try:
             # A large receive buffer: an executive in --fast publishes thousands of messages per
             # second, and the acknowledgements and results among them must not be dropped.
@@ -141,6 +153,7 @@ class ExecutiveLink:
         try:
             probe = rcc.heartbeat_t()
             probe.sender = "rcc-supervisor self-test"
+            probe.mac = auth.ZERO_MAC
             self.lc.publish(channel, probe.encode())
             deadline = time.monotonic() + timeout_s
             while not received and time.monotonic() < deadline:
@@ -180,7 +193,7 @@ class ExecutiveLink:
             beat.session_id = self.session_id
             self._heartbeat_count += 1
             beat.count = self._heartbeat_count
-            self.lc.publish(channels.RCC_HEARTBEAT_SUPERVISOR, beat.encode())
+            self.lc.publish(channels.RCC_HEARTBEAT_SUPERVISOR, auth.sign(beat, self.key))
 
     def _heartbeat_loop(self) -> None:
         next_beat = time.monotonic()
@@ -286,7 +299,8 @@ class ExecutiveLink:
 
     def send(self, command: rcc.command_t) -> Exchange:
         """Publish a command (built by make_command, possibly altered by a test)."""
-        exchange = Exchange(command=command, sent_monotonic_s=time.monotonic(), encoded=command.encode())
+        encoded = auth.sign(command, self.key, wall_utime=time.time_ns() // 1000)
+        exchange = Exchange(command=command, sent_monotonic_s=time.monotonic(), encoded=encoded)
         self._exchanges[command.seq] = exchange
         self.lc.publish(channels.RCC_COMMAND, exchange.encoded)
         return exchange

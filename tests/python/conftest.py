@@ -6,17 +6,24 @@ import itertools
 import os
 import re
 import subprocess
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
 
 import pytest
 
-from rcc_supervisor import processes
+from rcc_supervisor import auth, processes
 from rcc_supervisor.executive_link import ExecutiveLink
 
 # `make test` passes RCC_TEST_LCM_URL (its own port, never the default 7667 of `make run`);
 # each test that needs isolation takes the next port above it.
 _BASE_URL = os.environ.get("RCC_TEST_LCM_URL", "udpm://239.255.76.67:7669?ttl=0")
 _PORTS = itertools.count(1)
+
+# The tests' own HMAC key (never the user's): every executive, supervisor and `rcc` process this
+# run starts finds it through $RCC_KEY_FILE (auth.py, executive/message_auth.h).
+TEST_KEY_FILE, _ = auth.keygen(Path(tempfile.mkdtemp(prefix="rcc-test-key-")) / "rcc.key")
+os.environ["RCC_KEY_FILE"] = str(TEST_KEY_FILE)
 
 
 def _url_with_port_offset(url: str, offset: int) -> str:
@@ -50,10 +57,11 @@ class ExecutiveFactory:
         self.tmp_path = tmp_path
         self.started: list[tuple[RunningExecutive, object, object]] = []
 
-    def start(self, lcm_url: str, overrides: list[str] | None = None) -> RunningExecutive:
+    def start(self, lcm_url: str, overrides: list[str] | None = None,
+              extra: list[str] | None = None) -> RunningExecutive:
         log_path = self.tmp_path / f"executive-{len(self.started)}.log"
         log = open(log_path, "w")
-        process = processes.start_executive(lcm_url, overrides=overrides, stdout=log,
+        process = processes.start_executive(lcm_url, overrides=overrides, extra=extra, stdout=log,
                                             stderr=subprocess.STDOUT)
         running = RunningExecutive(process, lcm_url)
         self.started.append((running, log, log_path))

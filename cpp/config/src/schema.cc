@@ -91,6 +91,13 @@ class SchemaWriter {
                                  indent_ + 2));
   }
   void text(std::string_view key, std::string& value, std::initializer_list<std::string_view> allowed) {
+    if (allowed.size() == 0) {  // free text
+      properties_.member(key, leaf({{"type", quoted("string")},
+                                    {"default", quoted(value)},
+                                    {"description", quoted("any text (a path; empty: the default)")}},
+                                   indent_ + 2));
+      return;
+    }
     std::string words = "[";
     std::string listed;
     for (std::string_view word : allowed) {

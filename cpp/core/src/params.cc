@@ -58,6 +58,7 @@ void FieldValidator::integer(std::string_view key, int& value, IntRange range) {
 
 void FieldValidator::text(std::string_view key, std::string& value,
                           std::initializer_list<std::string_view> allowed) {
+  if (allowed.size() == 0) return;  // free text (a path)
   std::string accepted;
   for (std::string_view word : allowed) {
     if (value == word) return;

@@ -137,7 +137,8 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
   try {
     ++counters_.commands;
     rcc::command_t command;
-    if (command.decode(buffer->data, 0, buffer->data_size) < 0) {
+    const int used = command.decode(buffer->data, 0, buffer->data_size);
+    if (used < 0 || static_cast<uint32_t>(used) != buffer->data_size) {
       ++counters_.malformed;
       ++counters_.rejected;
       rcc::command_t unknown{};
@@ -146,10 +147,43 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
                                rcc::command_ack_t::REASON_MALFORMED,
                                "message of " + std::to_string(buffer->data_size) +
                                    " bytes on RCC_COMMAND does not decode as rcc.command_t "
-                                   "(wrong type, fingerprint or truncated)"));
+                                   "(wrong type, fingerprint, truncated or trailing bytes)"));
       return;
     }
-    if (answer_resend(command, *buffer)) return;
+    if (!authentic(*buffer)) {
+      if (config_.executive.open_stop && command.kind == Cmd::KIND_STOP) {
+        handle_command(command, *buffer, /*authenticated=*/false);
+        return;
+      }
+      ++counters_.auth_rejected;
+      ++counters_.rejected;
+      const bool missing =
+          trailing_mac_is_zero(static_cast<const uint8_t*>(buffer->data), buffer->data_size);
+      rcc::command_t anonymous{};
+      anonymous.kind = command.kind;
+      publish_ack(anonymous,
+                  CommandVerdict::reject(
+                      rcc::command_ack_t::REASON_UNAUTHENTICATED,
+                      std::string(missing ? "mac is missing (all zero)" : "mac is wrong") +
+                          " on a " + kind_name(command.kind) + " claiming session " +
+                          std::to_string(command.session_id) + " seq " +
+                          std::to_string(command.seq) +
+                          "; accepted: HMAC-SHA256 with this executive's key (rcc keygen)"));
+      return;
+    }
+    if (answer_resend(command, *buffer)) return;  // the same authentic bytes: changes nothing
+    if (const std::string why = outside_window(command.wall_utime); !why.empty()) {
+      ++counters_.replay_rejected;
+      ++counters_.rejected;
+      rcc::command_t anonymous{};
+      anonymous.kind = command.kind;
+      publish_ack(anonymous, CommandVerdict::reject(
+                                 rcc::command_ack_t::REASON_EXPIRED,
+                                 kind_name(command.kind) + " of session " +
+                                     std::to_string(command.session_id) + " seq " +
+                                     std::to_string(command.seq) + ": " + why));
+      return;
+    }
     handle_command(command, *buffer);
   } catch (const std::exception& error) {
     ++counters_.handler_errors;
@@ -160,10 +194,41 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
   }
 }
 
+bool ExecutiveNode::authentic(const lcm::ReceiveBuffer& buffer) const {
+  if (!options_.key) return true;
+  return verify_trailing_mac(*options_.key, static_cast<const uint8_t*>(buffer.data),
+                             buffer.data_size);
+}
+
+std::string ExecutiveNode::outside_window(int64_t wall_utime) const {
+  const double offset_s = static_cast<double>(wall_utime - wall_utime_now()) * 1e-6;
+  if (std::abs(offset_s) <= config_.executive.auth_window_s) return "";
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "wall_utime is %.3f s %s the executive's clock; accepted: within "
+                "executive.auth_window_s = %g s (a replayed or delayed message)",
+                std::abs(offset_s), offset_s < 0 ? "behind" : "ahead of",
+                config_.executive.auth_window_s);
+  return text;
+}
+
 void ExecutiveNode::on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string&) {
   try {
     rcc::heartbeat_t heartbeat;
-    if (heartbeat.decode(buffer->data, 0, buffer->data_size) < 0) return;
+    const int used = heartbeat.decode(buffer->data, 0, buffer->data_size);
+    if (used < 0 || static_cast<uint32_t>(used) != buffer->data_size) return;
+    if (!authentic(*buffer)) {
+      ++counters_.auth_rejected;
+      return;
+    }
+    const auto last = beat_counts_.find(heartbeat.session_id);
+    if (!outside_window(heartbeat.wall_utime).empty() ||
+        (last != beat_counts_.end() && heartbeat.count <= last->second)) {
+      ++counters_.replay_rejected;
+      return;
+    }
+    if (last == beat_counts_.end() && beat_counts_.size() >= kMaxBeatSessions) beat_counts_.clear();
+    beat_counts_[heartbeat.session_id] = heartbeat.count;
     sessions_.heartbeat(heartbeat.session_id, steady_now_s());
     if (heartbeat.session_id != 0 && heartbeat.session_id == sessions_.owner()) {
       const int64_t now_ns = steady_now_ns();
@@ -221,9 +286,12 @@ bool ExecutiveNode::answer_resend(const rcc::command_t& command, const lcm::Rece
   return true;
 }
 
-void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer) {
+void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer,
+                                   bool authenticated) {
   const double now = steady_now_s();
-  const CommandVerdict verdict = admit(command, sessions_, busy_.load(), now);
+  // An unauthenticated (open) STOP claims nothing, whatever session it names.
+  const CommandVerdict verdict = authenticated ? admit(command, sessions_, busy_.load(), now)
+                                               : check_content(command);
   publish_ack(command, verdict);
   if (!verdict.accepted) {
     ++counters_.rejected;
@@ -231,7 +299,7 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
   }
   ++counters_.accepted;
   if (command.kind == Cmd::KIND_PING) return;
-  if (!is_foreign_stop(command, sessions_)) {
+  if (authenticated && !is_foreign_stop(command, sessions_)) {
     sessions_.record_accepted(command, now);
     const auto* data = static_cast<const uint8_t*>(buffer.data);
     last_exchange_ = LastExchange{command.session_id, command.seq,
@@ -318,6 +386,8 @@ void ExecutiveNode::publish_loop_status() {
   status.link_sent = link_sent_.load();
   status.link_lost = link_lost_.load();
   status.commands_resent = counters_.resent.load();
+  status.auth_rejected = counters_.auth_rejected.load();
+  status.replay_rejected = counters_.replay_rejected.load();
   status.lockstep_waits = lockstep_.waits();
   lcm_.publish(channels::kRCC_LOOP_STATUS, &status);
 }

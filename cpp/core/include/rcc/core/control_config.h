@@ -142,6 +142,14 @@ struct ExecutiveConfig {
   /// --fast: a supervisor whose heartbeats stop this long (wall) while the world waits for it is
   /// declared dead and the motion stops.
   double liveness_timeout_s = 5.0;
+  /// The HMAC key file (executive/message_auth.h); "" means the default path: $RCC_KEY_FILE,
+  /// else $XDG_CONFIG_HOME/rcc/rcc.key, else ~/.config/rcc/rcc.key.
+  std::string key_file;
+  /// A command's or heartbeat's wall_utime must be within this of the executive's wall clock
+  /// (replay protection together with the seq and the heartbeat count).
+  double auth_window_s = 5.0;
+  /// true: a STOP without a valid mac is accepted too (an operator's console without the key).
+  bool open_stop = false;
 
   template <class V>
   void visit(V& v) {
@@ -150,6 +158,9 @@ struct ExecutiveConfig {
     v.real("session_timeout_s", session_timeout_s, {0.1, 600.0}, "s");
     v.real("lockstep_lead_s", lockstep_lead_s, {0.001, 60.0}, "s");
     v.real("liveness_timeout_s", liveness_timeout_s, {0.1, 600.0}, "s");
+    v.text("key_file", key_file, {});  // any path
+    v.real("auth_window_s", auth_window_s, {0.1, 600.0}, "s");
+    v.flag("open_stop", open_stop);
   }
 };
 

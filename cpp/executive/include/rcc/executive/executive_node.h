@@ -22,6 +22,15 @@
 //     executive.watchdog_timeout_s (wall clock, --realtime); in --fast the world runs in lockstep
 //     with the supervisor (lockstep.h: it waits when the supervisor lags, and the motion stops
 //     when the supervisor is silent for executive.liveness_timeout_s); nothing resumes by itself;
+//   - authentication (message_auth.h): with a key, a command or supervisor heartbeat whose mac
+//     is missing or wrong is rejected (REASON_UNAUTHENTICATED, ack with session 0 and seq 0, so
+//     that no session takes it for the answer to its own command) and counted (auth_rejected); an
+//     authentic one whose wall_utime is outside executive.auth_window_s, or a heartbeat whose
+//     count is not above the session's last, is rejected as a replay (REASON_EXPIRED,
+//     replay_rejected). Neither changes any state: no watchdog feed, no lockstep acknowledgement,
+//     no seq, no ownership. With executive.open_stop a STOP without a valid mac is still taken,
+//     as a foreign stop (it claims nothing). Without a key (--insecure-no-auth) macs are not
+//     checked (the replay checks still are);
 //   - nothing thrown inside an LCM handler escapes it.
 #pragma once
 
@@ -33,6 +42,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 #include <lcm/lcm-cpp.hpp>
@@ -45,6 +55,7 @@
 #include "rcc/executive/command_check.h"
 #include "rcc/executive/control_loop.h"
 #include "rcc/executive/lockstep.h"
+#include "rcc/executive/message_auth.h"
 #include "rcc/executive/observation_service.h"
 #include "rcc/executive/telemetry.h"
 
@@ -55,6 +66,7 @@ inline constexpr const char* kExecutiveVersion = RCC_VERSION;  // the project ve
 struct NodeOptions {
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   double realtime_factor = 0.0;  // 0: --fast
+  std::optional<MacKey> key;     // none: --insecure-no-auth (macs are not checked)
 };
 
 struct NodeCounters {
@@ -64,6 +76,8 @@ struct NodeCounters {
   std::atomic<int64_t> malformed{0};
   std::atomic<int64_t> handler_errors{0};
   std::atomic<int64_t> resent{0};    // re-sent commands answered from the last exchange
+  std::atomic<int64_t> auth_rejected{0};    // commands and heartbeats with a missing or wrong mac
+  std::atomic<int64_t> replay_rejected{0};  // authentic but outside the window / count not above
 };
 
 /// A job for the control thread.
@@ -95,7 +109,13 @@ class ExecutiveNode {
   // I/O thread.
   void on_command(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string& channel);
-  void handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
+  /// `authenticated` false only for an open STOP (executive.open_stop) without a valid mac.
+  void handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer,
+                      bool authenticated = true);
+  /// True when the buffer's mac is right (always, without a key).
+  bool authentic(const lcm::ReceiveBuffer& buffer) const;
+  /// "" when `wall_utime` is inside the replay window, else why not.
+  std::string outside_window(int64_t wall_utime) const;
   /// True (and answered) when `command` re-sends the owner's last accepted command.
   bool answer_resend(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
   void publish_ack(const rcc::command_t& command, const CommandVerdict& verdict);
@@ -120,6 +140,10 @@ class ExecutiveNode {
   SessionTracker sessions_;
   NodeCounters counters_;
   int64_t heartbeat_count_ = 0;
+  // Newest authentic heartbeat count per session (I/O thread): a count not above it is a replay.
+  // Only key holders can add entries; bounded (cleared at kMaxBeatSessions).
+  static constexpr std::size_t kMaxBeatSessions = 64;
+  std::unordered_map<int64_t, int64_t> beat_counts_;
 
   // The owner's last accepted command (I/O thread only): what a re-send is answered with.
   struct LastExchange {
