@@ -3,6 +3,7 @@
 add_library(rcc_executive STATIC
   src/command_check.cc
   src/message_auth.cc
+  src/seq_gaps.cc
   src/lcm_self_test.cc
   src/inter_rover_link.cc
   src/pacer.cc

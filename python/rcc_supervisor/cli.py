@@ -60,6 +60,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_config_options(run)
     run.add_argument("--seed", type=int, default=7, help="the one seed of the run")
     run.add_argument("--timeout-s", type=float, default=30.0, help="executive start-up timeout")
+    run.add_argument("--executive-silence-s", type=float, default=1.0,
+                     help="report 'executive lost' after this long without an executive heartbeat")
     run.add_argument("--runs-dir", default="runs", help="where the run folder is written")
     run.add_argument("--realtime", type=float, nargs="?", const=1.0, default=None, metavar="FACTOR",
                      help="pace the executive to the wall clock (FACTOR x real time; default 1)")

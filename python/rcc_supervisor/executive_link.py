@@ -59,6 +59,10 @@ class NoExecutive(RuntimeError):
     """No executive answered within the timeout."""
 
 
+class ExecutiveLost(NoExecutive):
+    """The watched executive exited, or its heartbeats stopped (watch_executive)."""
+
+
 @dataclass
 class Exchange:
     """One command and what came back for it."""
@@ -118,6 +122,9 @@ class ExecutiveLink:
         self.heartbeat_period_s = heartbeat_period_s
         self.counters = LinkCounters()
         self.last_executive_heartbeat: rcc.heartbeat_t | None = None
+        self._executive_process = None     # watch_executive: a child process to poll
+        self._executive_silence_s: float | None = None
+        self._last_executive_beat_s: float | None = None
         self.last_executive_utime = 0
         self._seq = 0
         self._exchanges: dict[int, Exchange] = {}
@@ -248,24 +255,52 @@ class ExecutiveLink:
             return
         self.counters.executive_heartbeats += 1
         self.last_executive_heartbeat = beat
+        self._last_executive_beat_s = time.monotonic()
         if beat.utime < self.last_executive_utime and beat.state == rcc.heartbeat_t.STATE_IDLE:
             self.last_executive_utime = beat.utime  # a rebuilt world: its clock started again
         self.last_executive_utime = max(self.last_executive_utime, beat.utime)
         if self._heartbeat_thread is not None and beat.session_id == self.session_id:
             self._publish_heartbeat()  # echo at once: in --fast the world waits for it
 
+    # -- watching the executive ----------------------------------------------------------------
+    def watch_executive(self, process=None, silence_s: float | None = 1.0) -> None:
+        """From now on every wait of this link raises ExecutiveLost as soon as `process` (a
+        subprocess.Popen, when this process started the executive) has exited, or - once a first
+        heartbeat was seen - no executive heartbeat arrived for `silence_s`. Checked every 50 ms."""
+        self._executive_process = process
+        self._executive_silence_s = silence_s
+
+    def check_executive(self) -> None:
+        process = self._executive_process
+        if process is not None and process.poll() is not None:
+            raise ExecutiveLost(f"executive lost: rcc-executive exited with code {process.returncode}"
+                                + ("" if self._last_executive_beat_s is not None else " at start-up"))
+        silence_s = self._executive_silence_s
+        if silence_s is None or self._last_executive_beat_s is None:
+            return
+        if time.monotonic() - self._last_executive_beat_s > silence_s:
+            for _ in range(10000):  # messages queued while this process was busy come first
+                if self.lc.handle_timeout(0) <= 0:
+                    break
+            silent_s = time.monotonic() - self._last_executive_beat_s
+            if silent_s > silence_s:
+                raise ExecutiveLost(f"executive lost: no rcc-executive heartbeat for {silent_s:.2f} s "
+                                    f"(watch: {silence_s} s)")
+
     def spin(self, timeout_s: float) -> None:
         """Handle incoming messages for up to timeout_s."""
         deadline = time.monotonic() + timeout_s
         while True:
+            self.check_executive()
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 return
-            self.lc.handle_timeout(max(1, int(remaining * 1000)))
+            self.lc.handle_timeout(max(1, min(50, int(remaining * 1000))))
 
     def _spin_until(self, predicate, timeout_s: float) -> bool:
         deadline = time.monotonic() + timeout_s
         while not predicate():
+            self.check_executive()
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 return False

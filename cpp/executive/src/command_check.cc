@@ -1,6 +1,7 @@
 // Admission of commands (see command_check.h).
 #include "rcc/executive/command_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -31,6 +32,48 @@ CommandVerdict out_of_range(const char* field, double value, const std::string& 
 CommandVerdict nonpositive_seq(const Cmd& c) {
   return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE,
                                 "seq = " + std::to_string(c.seq) + " is out of range; accepted: > 0");
+}
+
+/// The first field `kind` does not use that is not zero/false/empty; "" when none.
+std::string unused_field_set(const Cmd& c) {
+  const auto k = c.kind;
+  const bool drive_crab = k == Cmd::KIND_DRIVE || k == Cmd::KIND_CRAB;
+  const bool moves = drive_crab || k == Cmd::KIND_TURN || k == Cmd::KIND_INDEPENDENT_DRIVE;
+  const bool per_rover = k == Cmd::KIND_ARM || k == Cmd::KIND_GRIP || k == Cmd::KIND_RELEASE ||
+                         k == Cmd::KIND_OBSERVE;
+  const bool reset = k == Cmd::KIND_RESET_WORLD;
+  const struct {
+    bool used;
+    bool set;
+    const char* text;
+  } fields[] = {
+      {per_rover, !c.rover.empty(), "rover"},
+      {drive_crab, c.distance_m != 0.0, "distance_m"},
+      {k == Cmd::KIND_TURN, c.angle_rad != 0.0, "angle_rad"},
+      {moves, c.speed_mps != 0.0, "speed_mps"},
+      {k == Cmd::KIND_INDEPENDENT_DRIVE, c.srr_distance_m != 0.0, "srr_distance_m"},
+      {k == Cmd::KIND_INDEPENDENT_DRIVE, c.srr2k_distance_m != 0.0, "srr2k_distance_m"},
+      {k == Cmd::KIND_ARM, c.arm_reach_m != 0.0, "arm_reach_m"},
+      {k == Cmd::KIND_ARM, c.arm_height_m != 0.0, "arm_height_m"},
+      {k == Cmd::KIND_SET_ROLES, !c.leader.empty(), "leader"},
+      {is_motion_kind(k), c.velocity_control, "velocity_control"},
+      {is_motion_kind(k), c.leader_delay_s > 0.0, "leader_delay_s"},
+      {k == Cmd::KIND_OBSERVE, c.observe_repeats != 0, "observe_repeats"},
+      {k == Cmd::KIND_OBSERVE, c.observe_images != 0, "observe_images"},
+      {k == Cmd::KIND_OBSERVE, c.observe_target != 0, "observe_target"},
+      {reset, c.world_seed != 0, "world_seed"},
+      {reset, c.formation_error_x_m != 0.0, "formation_error_x_m"},
+      {reset, c.formation_error_y_m != 0.0, "formation_error_y_m"},
+      {reset, c.set_start, "set_start"},
+      {reset && c.set_start, c.start_x_m != 0.0, "start_x_m"},
+      {reset && c.set_start, c.start_y_m != 0.0, "start_y_m"},
+      {reset && c.set_start, c.start_yaw_rad != 0.0, "start_yaw_rad"},
+      {reset && c.set_start, c.start_grasped, "start_grasped"},
+  };
+  for (const auto& f : fields) {
+    if (!f.used && f.set) return f.text;
+  }
+  return "";
 }
 
 }  // namespace
@@ -93,6 +136,11 @@ CommandVerdict check_content(const Cmd& c) {
                                                                 " is not a finite number");
     }
   }
+  if (const std::string field = unused_field_set(c); !field.empty()) {
+    return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE,
+                                  field + " is set, but a " + kind_name(c.kind) +
+                                      " does not use it; accepted: 0, false or \"\" (unset)");
+  }
   using L = CommandLimits;
   const bool moves = c.kind == Cmd::KIND_DRIVE || c.kind == Cmd::KIND_CRAB ||
                      c.kind == Cmd::KIND_TURN || c.kind == Cmd::KIND_INDEPENDENT_DRIVE;
@@ -100,8 +148,21 @@ CommandVerdict check_content(const Cmd& c) {
       std::abs(c.distance_m) > L::kMaxDistanceM) {
     return out_of_range("distance_m", c.distance_m, "[-20, 20] m");
   }
+  if ((c.kind == Cmd::KIND_DRIVE || c.kind == Cmd::KIND_CRAB) &&
+      std::abs(c.distance_m) < L::kMinDistanceM) {
+    return out_of_range("distance_m", c.distance_m,
+                        "|distance_m| >= 0.001 m (less is not worth moving)");
+  }
   if (c.kind == Cmd::KIND_TURN && std::abs(c.angle_rad) > L::kMaxAngleRad) {
     return out_of_range("angle_rad", c.angle_rad, "[-pi, pi] rad");
+  }
+  if (c.kind == Cmd::KIND_TURN && std::abs(c.angle_rad) < L::kMinAngleRad) {
+    return out_of_range("angle_rad", c.angle_rad, "|angle_rad| >= 0.001 rad (less is not worth turning)");
+  }
+  if (c.kind == Cmd::KIND_INDEPENDENT_DRIVE &&
+      std::max(std::abs(c.srr_distance_m), std::abs(c.srr2k_distance_m)) < L::kMinDistanceM) {
+    return out_of_range("srr_distance_m", c.srr_distance_m,
+                        "the larger of |srr_distance_m|, |srr2k_distance_m| >= 0.001 m");
   }
   if (c.kind == Cmd::KIND_INDEPENDENT_DRIVE) {
     if (std::abs(c.srr_distance_m) > L::kMaxDistanceM) {
@@ -112,8 +173,10 @@ CommandVerdict check_content(const Cmd& c) {
     }
   }
   if (moves) {
-    if (c.speed_mps < 0.0 || c.speed_mps > L::kMaxSpeedMps) {
-      return out_of_range("speed_mps", c.speed_mps, "[0, 0.5] m/s (0 = config default)");
+    if (c.speed_mps < 0.0 || c.speed_mps > L::kMaxSpeedMps ||
+        (c.speed_mps != 0.0 && c.speed_mps < L::kMinSpeedMps)) {
+      return out_of_range("speed_mps", c.speed_mps,
+                          "0 (the config default) or [0.002, 0.5] m/s (slower never ends)");
     }
     if (c.leader_delay_s > L::kMaxLeaderDelayS) {
       return out_of_range("leader_delay_s", c.leader_delay_s,

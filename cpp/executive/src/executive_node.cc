@@ -99,8 +99,10 @@ std::string ExecutiveNode::self_test(double timeout_s) {
 // I/O thread
 
 int ExecutiveNode::run(const std::atomic<bool>& stop) {
-  lcm_.subscribe(channels::kRCC_COMMAND, &ExecutiveNode::on_command, this);
-  lcm_.subscribe(channels::kRCC_HEARTBEAT_SUPERVISOR, &ExecutiveNode::on_supervisor_heartbeat, this);
+  // Deep queues (LCM's default is 30 messages): a burst waits here rather than being dropped.
+  lcm_.subscribe(channels::kRCC_COMMAND, &ExecutiveNode::on_command, this)->setQueueCapacity(100000);
+  lcm_.subscribe(channels::kRCC_HEARTBEAT_SUPERVISOR, &ExecutiveNode::on_supervisor_heartbeat, this)
+      ->setQueueCapacity(10000);
   double next_heartbeat_s = steady_now_s();
   int code = 0;
   while (!stop.load()) {
@@ -184,6 +186,7 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
                                      std::to_string(command.seq) + ": " + why));
       return;
     }
+    seq_gaps_.observe(command.session_id, command.seq);
     handle_command(command, *buffer);
   } catch (const std::exception& error) {
     ++counters_.handler_errors;
@@ -388,6 +391,10 @@ void ExecutiveNode::publish_loop_status() {
   status.commands_resent = counters_.resent.load();
   status.auth_rejected = counters_.auth_rejected.load();
   status.replay_rejected = counters_.replay_rejected.load();
+  status.seq_gaps = seq_gaps_.gaps();
+  status.seq_gaps_recovered = seq_gaps_.recovered();
+  status.seq_gaps_open = seq_gaps_.open();
+  status.receive_overruns = udp_receive_drops();
   status.lockstep_waits = lockstep_.waits();
   lcm_.publish(channels::kRCC_LOOP_STATUS, &status);
 }

@@ -7,6 +7,13 @@ runs/<time>/: the LCM log (rcc.lcmlog), summary.json (outcome, failure kind and 
 the final alignment errors at both grasp points from SIM_TRUTH, seated by vision and by truth,
 command counts, times, seed, the effective configuration) and the pictures. Exits 0 only on a
 success that the vision check confirmed; on any failure the rovers are stopped first.
+
+Process hygiene: the executive and the logger end when this process ends, however it ends
+(processes.py: PR_SET_PDEATHSIG and the executive's stdin pipe; the executive stops the rovers
+first). The executive is watched (ExecutiveLink.watch_executive): its exit or a heartbeat silence of
+--executive-silence-s is reported as "executive lost" at once, also at start-up. summary.json is
+written on every exit path: success, failure, executive lost, SIGINT (Ctrl-C) and SIGTERM (exit
+130 and 143).
 """
 
 from __future__ import annotations
@@ -22,7 +29,7 @@ import rcc
 
 from .. import processes
 from ..alignment import Procedure
-from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive, with_receive_buffer
+from ..executive_link import ExecutiveLink, ExecutiveLost, LcmUnavailable, NoExecutive, with_receive_buffer
 from ..mission.figures import mission_figures
 from ..mission.outcome import ERROR, SUCCESS, MissionFailure
 from ..mission.sequence import Mission
@@ -72,6 +79,22 @@ def _stop_rovers(link: ExecutiveLink) -> None:
         print(f"rcc run: could not confirm the stop: {error}", file=sys.stderr)
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread like KeyboardInterrupt for SIGINT."""
+
+
+def _raise_terminated(_signum, _frame):
+    raise Terminated()
+
+
+def _spin_quietly(link: ExecutiveLink, seconds: float) -> None:
+    """Spin for the last messages; an executive already lost is no news here."""
+    try:
+        link.spin(seconds)
+    except ExecutiveLost:
+        pass
+
+
 def main(args) -> int:
     config_files = [str(scenario_path()), *args.config]
     overrides = [f"world.seed={args.seed}", *args.overrides]
@@ -85,22 +108,25 @@ def main(args) -> int:
     run_dir = Path(args.runs_dir) / time.strftime("%Y%m%d-%H%M%S")
     run_dir.mkdir(parents=True, exist_ok=True)
     log_path = run_dir / "rcc.lcmlog"
-    logger = subprocess.Popen([processes.find_lcm_tool("lcm-logger"),
-                               f"--lcm-url={with_receive_buffer(args.lcm_url)}", "--quiet", str(log_path)],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    previous_term = signal.signal(signal.SIGTERM, _raise_terminated)
+    logger = processes.start_logger(with_receive_buffer(args.lcm_url), log_path, exit_with_parent=True)
     extra = ["--realtime", str(args.realtime)] if args.realtime else []
-    executive = processes.start_executive(args.lcm_url, config_files, overrides, extra=extra)
+    executive = processes.start_executive(args.lcm_url, config_files, overrides, extra=extra,
+                                          exit_with_parent=True)
     wall_start = time.monotonic()
     summary = {"outcome": ERROR, "reason": "", "seated": False, "seed": args.seed,
                "procedure": args.procedure, "lcm_url": args.lcm_url}
     mission = None
     truth = None
+    interrupted = None   # "SIGINT" or "SIGTERM"
+    link.watch_executive(executive, silence_s=args.executive_silence_s)
     try:
         with link:
             try:
                 beat = link.wait_for_executive(args.timeout_s)
             except NoExecutive as error:
                 summary["reason"] = str(error)
+                print(f"rcc run: {error}", file=sys.stderr, flush=True)
                 raise MissionFailure(ERROR, str(error)) from error
             print(f"supervisor session {link.session_id:#x}: rcc-executive {beat.version} on {args.lcm_url}")
             link.start_heartbeat()
@@ -114,19 +140,31 @@ def main(args) -> int:
                 summary.update(outcome=SUCCESS, reason="beam placed, seated by the vision check")
             except MissionFailure as failure:
                 summary.update(outcome=failure.kind, reason=failure.reason)
-                print(f"rcc run: {failure.kind}: {failure.reason}; stopping the rovers", file=sys.stderr)
+                lost = isinstance(failure.__cause__, ExecutiveLost)
+                print(f"rcc run: {failure.kind}: {failure.reason}" + ("" if lost else "; stopping the rovers"),
+                      file=sys.stderr, flush=True)
+                if not lost:
+                    _stop_rovers(link)
+            except (KeyboardInterrupt, Terminated) as stop:
+                interrupted = "SIGINT" if isinstance(stop, KeyboardInterrupt) else "SIGTERM"
+                summary.update(outcome=ERROR, reason=f"interrupted by {interrupted}; the rovers were stopped")
+                print(f"rcc run: interrupted by {interrupted}; stopping the rovers", file=sys.stderr, flush=True)
                 _stop_rovers(link)
             finally:
-                link.spin(0.3)
+                _spin_quietly(link, 0.3)
                 publisher.publish(mission.step, "END", mission.leader, summary["reason"], outcome=summary["outcome"])
-                link.spin(0.2)
+                _spin_quietly(link, 0.2)
                 summary["commands"] = vars(client.counts)
                 summary["seated_by_truth"] = truth.seated_placed_beams() > 0
                 truth.close()
                 link.stop_heartbeat()
     except MissionFailure as failure:
         summary.update(outcome=failure.kind, reason=failure.reason)
+    except (KeyboardInterrupt, Terminated) as stop:  # before the mission started
+        interrupted = "SIGINT" if isinstance(stop, KeyboardInterrupt) else "SIGTERM"
+        summary.update(outcome=ERROR, reason=f"interrupted by {interrupted} before the mission started")
     finally:
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)  # the clean-up below runs to its end
         exit_code = processes.stop_process(executive)
         result_seqs = {e.command.seq for e in link.exchanges() if e.result is not None}
         missing = wait_until_logged(log_path, link.session_id, result_seqs)
@@ -170,6 +208,9 @@ def main(args) -> int:
     print(f"seated: vision {summary['seated']}, truth {summary.get('seated_by_truth')}; "
           f"{summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.1f} s wall")
     print(f"run folder {run_dir}: " + ", ".join(p.name for p in written))
+    signal.signal(signal.SIGTERM, previous_term)
+    if interrupted:
+        return 130 if interrupted == "SIGINT" else 143
     if summary["outcome"] != SUCCESS:
         return 1
     return 0 if exit_code == 0 else 1

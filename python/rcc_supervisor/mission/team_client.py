@@ -79,7 +79,7 @@ class TeamClient:
         self.counts.accepted += 1
         try:
             result = self.link.wait_result(exchange, self.motion_timeout_s, resend_after_s=RESULT_RESEND_S)
-        except TimeoutError as error:
+        except (TimeoutError, NoExecutive) as error:  # NoExecutive: ExecutiveLost (watch_executive)
             raise MissionFailure(ERROR, f"{what}: {error}") from error
         self.counts.answered += 1
         self.counts.simulated_s += result.duration_s

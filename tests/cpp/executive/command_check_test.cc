@@ -19,7 +19,8 @@ Cmd make(int8_t kind, int64_t session = 7, int64_t seq = 1) {
   c.session_id = session;
   c.seq = seq;
   c.leader_delay_s = -1.0;
-  c.leader = "srr";
+  if (kind == Cmd::KIND_SET_ROLES) c.leader = "srr";
+  if (kind == Cmd::KIND_DRIVE || kind == Cmd::KIND_CRAB) c.distance_m = 0.1;
   return c;
 }
 
@@ -96,6 +97,48 @@ TEST_F(CommandCheckTest, PingNeedsNoSessionAndNeverConsumesASequenceNumber) {
   Cmd ping = make(Cmd::KIND_PING, 0, 0);
   EXPECT_TRUE(admit(ping, dut, true, 0.0).accepted);
   EXPECT_EQ(dut.owner(), 0);
+}
+
+TEST_F(CommandCheckTest, MeaninglessValuesAreRejected) {
+  Cmd slow = make(Cmd::KIND_DRIVE);
+  slow.speed_mps = 1e-9;  // a motion that never ends
+  EXPECT_THAT(check_content(slow).reason, ::testing::HasSubstr("speed_mps = 1e-09 is out of range"));
+  slow.speed_mps = 0.002;
+  EXPECT_TRUE(check_content(slow).accepted);
+  Cmd tiny = make(Cmd::KIND_CRAB);
+  tiny.distance_m = 1e-300;
+  EXPECT_THAT(check_content(tiny).reason, ::testing::HasSubstr("not worth moving"));
+  Cmd turn = make(Cmd::KIND_TURN);
+  turn.angle_rad = 1e-5;
+  EXPECT_EQ(check_content(turn).reason_code, Ack::REASON_OUT_OF_RANGE);
+  Cmd both = make(Cmd::KIND_INDEPENDENT_DRIVE);
+  both.srr_distance_m = 0.0005;
+  EXPECT_FALSE(check_content(both).accepted);
+  both.srr2k_distance_m = 0.003;  // one rover's share may be small, not both
+  EXPECT_TRUE(check_content(both).accepted) << check_content(both).reason;
+}
+
+TEST_F(CommandCheckTest, FieldsAKindDoesNotUseMustBeUnset) {
+  Cmd drive = make(Cmd::KIND_DRIVE);
+  drive.rover = "srr";  // was ignored
+  const CommandVerdict verdict = check_content(drive);
+  EXPECT_EQ(verdict.reason_code, Ack::REASON_OUT_OF_RANGE);
+  EXPECT_EQ(verdict.reason, "rover is set, but a drive does not use it; accepted: 0, false or \"\" (unset)");
+  Cmd roles = make(Cmd::KIND_SET_ROLES);
+  roles.distance_m = 0.1;
+  EXPECT_THAT(check_content(roles).reason, ::testing::HasSubstr("distance_m is set"));
+  Cmd stop = make(Cmd::KIND_STOP);
+  stop.world_seed = 3;
+  EXPECT_THAT(check_content(stop).reason, ::testing::HasSubstr("world_seed is set"));
+  Cmd arm = make(Cmd::KIND_ARM);
+  arm.velocity_control = true;  // a motion option: allowed on any motion kind
+  arm.arm_reach_m = 0.5;
+  EXPECT_TRUE(check_content(arm).accepted) << check_content(arm).reason;
+  Cmd ping = make(Cmd::KIND_PING);
+  ping.leader_delay_s = -1.0;  // "the config default" marker is not a value
+  EXPECT_TRUE(check_content(ping).accepted);
+  ping.leader_delay_s = 2.0;
+  EXPECT_FALSE(check_content(ping).accepted);
 }
 
 TEST_F(CommandCheckTest, AnySessionMayStopTheRoversWithoutClaimingThem) {

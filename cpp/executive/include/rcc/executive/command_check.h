@@ -5,7 +5,12 @@
 //   - its session is 0, or another session owns the executive and is still alive;
 //   - its kind is unknown;
 //   - any numeric field is NaN or ±Inf (all are checked, used by the kind or not);
-//   - a field the kind uses is outside the accepted range below;
+//   - a field the kind uses is outside the accepted range below, or is too small to mean a
+//     motion (a speed under kMinSpeedMps never ends; a distance under kMinDistanceM or a turn under
+//     kMinAngleRad is not worth moving; 0 speed means the config default);
+//   - a field the kind does not use is not zero, false or empty (a rover name on a drive is a
+//     mistake, not something to ignore). The motion options velocity_control and leader_delay_s
+//     (<= 0 where unused) may be set on any motion kind;
 //   - a rover or leader name is not one of "srr", "srr2k" ("" = both, where allowed);
 //   - its seq is not above the last accepted seq of its session (equal: duplicate, below: stale);
 //   - a job is executing and the command is neither STOP nor PING (busy).
@@ -29,6 +34,10 @@ struct CommandLimits {
   static constexpr double kMaxDistanceM = 20.0;      // |distance_m|, |srr/srr2k_distance_m|
   static constexpr double kMaxAngleRad = 3.14159265358979323846;  // |angle_rad| <= pi
   static constexpr double kMaxSpeedMps = 0.5;        // speed_mps in [0, 0.5]; 0 = default
+  static constexpr double kMinSpeedMps = 0.002;      // speed_mps 0 or >= 2 mm/s (10 m in < 1.4 h)
+  static constexpr double kMinDistanceM = 0.001;     // |distance_m| >= 1 mm (drive, crab; the larger
+                                                     // of an independent drive's two)
+  static constexpr double kMinAngleRad = 0.001;      // |angle_rad| >= 1 mrad (0.06 deg)
   static constexpr double kMaxArmReachM = 1.5;       // arm_reach_m in [0, 1.5]
   static constexpr double kMaxArmHeightM = 1.0;      // |arm_height_m| <= 1.0
   static constexpr double kMaxLeaderDelayS = 60.0;   // leader_delay_s <= 60; negative = default

@@ -31,6 +31,8 @@
 //     no seq, no ownership. With executive.open_stop a STOP without a valid mac is still taken,
 //     as a foreign stop (it claims nothing). Without a key (--insecure-no-auth) macs are not
 //     checked (the replay checks still are);
+//   - loss is visible on RCC_LOOP_STATUS: seqs skipped in a session's commands (seq_gaps.h:
+//     opened, recovered by a re-send, still open) and the kernel's drops on the receive socket;
 //   - nothing thrown inside an LCM handler escapes it.
 #pragma once
 
@@ -56,6 +58,7 @@
 #include "rcc/executive/control_loop.h"
 #include "rcc/executive/lockstep.h"
 #include "rcc/executive/message_auth.h"
+#include "rcc/executive/seq_gaps.h"
 #include "rcc/executive/observation_service.h"
 #include "rcc/executive/telemetry.h"
 
@@ -144,6 +147,7 @@ class ExecutiveNode {
   // Only key holders can add entries; bounded (cleared at kMaxBeatSessions).
   static constexpr std::size_t kMaxBeatSessions = 64;
   std::unordered_map<int64_t, int64_t> beat_counts_;
+  SeqGaps seq_gaps_;  // authentic commands' seqs per session (I/O thread)
 
   // The owner's last accepted command (I/O thread only): what a re-send is answered with.
   struct LastExchange {
