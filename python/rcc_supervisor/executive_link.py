@@ -33,6 +33,7 @@ LCM_ROUTE_FIX = (
 )
 
 RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024
+ACK_QUEUE_CAPACITY = 100_000
 
 
 def with_receive_buffer(url: str, size_bytes: int = RECEIVE_BUFFER_BYTES) -> str:
@@ -138,6 +139,9 @@ class ExecutiveLink:
             self.lc.subscribe(channels.RCC_MOTION_RESULT, self._on_result),
             self.lc.subscribe(channels.RCC_HEARTBEAT_EXECUTIVE, self._on_heartbeat),
         ]
+        for subscription in self._subscriptions[:2]:
+            # LCM's default queue is 30 messages: a burst of acks beyond it would vanish unseen.
+            subscription.set_queue_capacity(ACK_QUEUE_CAPACITY)
 
     # -- lifecycle ---------------------------------------------------------------------------
     def close(self) -> None:
@@ -346,6 +350,22 @@ class ExecutiveLink:
         exchange.resends += 1
         self.counters.resends += 1
         self.lc.publish(channels.RCC_COMMAND, exchange.encoded)
+
+    def resend_unacked(self, timeout_s: float, window: int = 16) -> list[Exchange]:
+        """Re-send every exchange still without an ack, at most `window` outstanding at a time (a
+        burst of re-sends would be lost like the burst it repairs), until all are acked or
+        `timeout_s` passes; returns the ones still unacked. Re-sends are the same bytes, so they
+        must happen within the executive's executive.auth_window_s of the first sending."""
+        deadline = time.monotonic() + timeout_s
+        pending = [e for e in self._exchanges.values() if e.ack is None]
+        while pending and time.monotonic() < deadline:
+            batch, pending = pending[:window], pending[window:]
+            for exchange in batch:
+                self.resend(exchange)
+            self._spin_until(lambda: all(e.ack is not None for e in batch),
+                             min(0.2, max(0.0, deadline - time.monotonic())))
+            pending += [e for e in batch if e.ack is None]
+        return pending
 
     def publish_raw(self, channel: str, data: bytes) -> None:
         self.lc.publish(channel, data)

@@ -21,7 +21,7 @@ namespace rcc::executive {
 
 class SeqGaps {
  public:
-  static constexpr std::size_t kMaxOpenPerSession = 4096;
+  static constexpr std::size_t kMaxOpenPerSession = 16384;
   static constexpr std::size_t kMaxSessions = 16;
 
   void observe(int64_t session_id, int64_t seq);
