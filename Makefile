@@ -20,12 +20,14 @@ PYTEST_ARGS ?=
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
-.PHONY: run test setup build debian venv lcm-route install-check clean help
+.PHONY: run test setup build debian venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
 
 help:
 	@echo "make run   - set up, build and run the main job"
 	@echo "make test  - set up, build, run ctest and pytest"
 	@echo "make install-check - pip install a clean clone into a fresh venv, check rcc and rcc-executive"
+	@echo "make fuzz FUZZ_TIME=S - run each libFuzzer target for S seconds (default 60)"
+	@echo "make test-sanitize - build the C++ tests with ASan+UBSan (build/sanitize) and run them"
 
 run: build lcm-route
 	$(VENV)/bin/rcc run --lcm-url '$(LCM_URL)'
@@ -36,7 +38,55 @@ test: build lcm-route
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
 	echo "=== pytest ==="
 	RCC_TEST_LCM_URL='$(TEST_LCM_URL)' $(VENV)/bin/python -m pytest $(PYTEST_ARGS) || status=1
+	echo "=== fuzz smoke ==="
+	$(MAKE) --no-print-directory fuzz-smoke || status=1
 	exit $$status
+
+# libFuzzer targets (tests/fuzz): their own clang build over the main build's generated headers.
+FUZZ_DIR     := build/fuzz
+FUZZ_TIME    ?= 60
+FUZZ_TARGETS := fuzz_command_admission fuzz_toml_config
+FUZZ_CORPUS_fuzz_command_admission := tests/fuzz/corpus/command_admission
+FUZZ_CORPUS_fuzz_toml_config       := tests/fuzz/corpus/toml_config
+
+fuzz-build: $(STAMPS)/build
+	lcm_include=$$($(PY) -c "import lcm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(lcm.__file__))) + '/include')")
+	test -f $(FUZZ_DIR)/build.ninja || cmake -S tests/fuzz -B $(FUZZ_DIR) -G Ninja \
+	    -DCMAKE_MAKE_PROGRAM=$(abspath $(VENV))/bin/ninja \
+	    -DCMAKE_CXX_COMPILER=clang++-14 -DRCC_LCMGEN_DIR=$(abspath $(BUILD_DIR))/lcmgen \
+	    -DRCC_LCM_INCLUDE=$$lcm_include >/dev/null
+	cmake --build $(FUZZ_DIR) -j2 >/dev/null
+
+# Each target for FUZZ_TIME seconds from the seed corpus (a working copy in build/fuzz/corpus-*);
+# prints the executions; any crash, leak, hang (> 10 s per input) or sanitizer report fails.
+fuzz: fuzz-build
+	for target in $(FUZZ_TARGETS); do
+	  case $$target in fuzz_command_admission) seeds=$(FUZZ_CORPUS_fuzz_command_admission);; \
+	                   *) seeds=$(FUZZ_CORPUS_fuzz_toml_config);; esac
+	  work=$(FUZZ_DIR)/corpus-$$target; mkdir -p $$work $(FUZZ_DIR)/artifacts
+	  $(FUZZ_DIR)/$$target -max_total_time=$(FUZZ_TIME) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	      -artifact_prefix=$(FUZZ_DIR)/artifacts/$$target- $$work $$seeds > $(FUZZ_DIR)/$$target.log 2>&1 \
+	      || { tail -40 $(FUZZ_DIR)/$$target.log; echo "$$target: FAILED (see $(FUZZ_DIR)/$$target.log)"; exit 1; }
+	  echo "$$target: $$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$$target.log | grep -o '[0-9]*$$') executions in $(FUZZ_TIME) s, no crash"
+	done
+
+# The CI smoke: every target, 12 s each (24 s in all).
+fuzz-smoke:
+	$(MAKE) --no-print-directory fuzz FUZZ_TIME=12
+
+# The C++ tests built with ASan + UBSan (gcc) in build/sanitize, then ctest there.
+SANITIZE_DIR := build/sanitize
+test-sanitize: $(STAMPS)/build
+	test -f $(SANITIZE_DIR)/build.ninja || cmake -S . -B $(SANITIZE_DIR) -G Ninja \
+	    -DCMAKE_MAKE_PROGRAM=$(abspath $(VENV))/bin/ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	    -DPython_EXECUTABLE=$(abspath $(PY)) -Dpybind11_DIR=$$($(PY) -m pybind11 --cmakedir) \
+	    -DRCC_BUILD_TESTS=ON \
+	    "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
+	    "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
+	    "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" >/dev/null
+	cmake --build $(SANITIZE_DIR) -j2
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	    ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j2 $(CTEST_ARGS)
 
 setup: debian venv
 

@@ -53,7 +53,8 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E make_directory ${RCC_LCM_GEN_DIR}/cpp ${RCC_PYTHONPATH}
   COMMAND $<TARGET_FILE:lcm-gen> --cpp --cpp-std=c++11 --cpp-hpath ${RCC_LCM_GEN_DIR}/cpp
           --python --ppath ${RCC_PYTHONPATH} ${_java_flags} ${RCC_LCM_FILES}
-  DEPENDS ${RCC_LCM_FILES}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${RCC_LCM_GEN_DIR}/cpp -P ${CMAKE_CURRENT_LIST_DIR}/RccLcmPatch.cmake
+  DEPENDS ${RCC_LCM_FILES} ${CMAKE_CURRENT_LIST_DIR}/RccLcmPatch.cmake
   COMMENT "lcm-gen: C++, Python and (with a JDK) Java types from lcm_types/"
   VERBATIM)
 add_custom_target(rcc_lcmtypes_gen ALL DEPENDS ${_cpp_out} ${_py_out})

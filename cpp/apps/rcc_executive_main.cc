@@ -29,6 +29,7 @@
 #include "rcc/config/rcc_config.h"
 #include "rcc/config/schema.h"
 #include "rcc/executive/executive_node.h"
+#include "rcc/executive/safety_limits.h"
 
 namespace {
 
@@ -78,6 +79,10 @@ int main(int argc, char** argv) {
                "Run without a key: commands and heartbeats are NOT authenticated (anyone on the "
                "LCM group can command the rovers); prints a warning")
       ->excludes(key_option);
+  bool allow_unsafe_limits = false;
+  app.add_flag("--allow-unsafe-limits", allow_unsafe_limits,
+               "Accept safety limits above the reference values (wrench thresholds of the paper, "
+               "sustain window, watchdog, liveness); each is printed as a warning");
   app.add_flag("--print-config", print_config, "Print the effective configuration and exit");
   app.add_flag("--print-schema", print_schema,
                "Print the JSON Schema of the configuration (key, type, unit, range, default) and exit");
@@ -103,6 +108,17 @@ int main(int argc, char** argv) {
   if (print_config) {
     std::fputs(rcc::config::to_toml(config).c_str(), stdout);
     return 0;
+  }
+
+  const std::vector<std::string> unsafe = rcc::executive::unsafe_limits(config);
+  for (const std::string& limit : unsafe) {
+    std::fprintf(stderr, "rcc-executive: %s: %s\n",
+                 allow_unsafe_limits ? "WARNING: unsafe limit allowed" : "unsafe limit", limit.c_str());
+  }
+  if (!unsafe.empty() && !allow_unsafe_limits) {
+    std::fprintf(stderr, "rcc-executive: refusing %zu safety limit(s) above the reference values; "
+                         "lower them or pass --allow-unsafe-limits\n", unsafe.size());
+    return 2;
   }
 
   std::optional<rcc::executive::MacKey> key;

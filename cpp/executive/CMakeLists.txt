@@ -4,6 +4,7 @@ add_library(rcc_executive STATIC
   src/command_check.cc
   src/message_auth.cc
   src/seq_gaps.cc
+  src/safety_limits.cc
   src/lcm_self_test.cc
   src/inter_rover_link.cc
   src/pacer.cc
@@ -19,3 +20,7 @@ target_include_directories(rcc_executive PUBLIC include)
 target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_sim rcc_vision rcc_lcmtypes_cpp lcm
   Threads::Threads PRIVATE RccOpenCV::imgcodecs OpenSSL::Crypto)
 target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}")
+# lcm-gen's C++ decoders compute `length - 1` on a string length read from the message: with
+# INT32_MIN that is signed overflow (undefined; found by tests/fuzz). -fwrapv defines it (it wraps,
+# the decoder then throws std::length_error, which safe_decode.h turns into "does not decode").
+target_compile_options(rcc_executive PRIVATE -fwrapv)

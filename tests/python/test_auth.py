@@ -313,3 +313,30 @@ def test_insecure_mode_needs_its_flag_and_warns(executives, lcm_url):
     running.stop()
     log = (executives.tmp_path / "executive-0.log").read_text()
     assert "WARNING: --insecure-no-auth" in log
+
+
+def test_string_length_fields_below_one_are_malformed_not_a_crash(link):
+    # lcm-gen's decoder, unpatched, throws on length 0 and over-reads 2 GB on INT32_MIN
+    # (cmake/RccLcmPatch.cmake; found by tests/fuzz/fuzz_command_admission).
+    listener = Listener(link.lcm_url)
+    good = forged_command(link.session_id, 1, Cmd.KIND_PING, link.key)
+    offset = 8 + 8 + 8 + 8 + 1  # fingerprint, utime, session_id, seq, kind: then rover's length
+    for length in (b"\x00\x00\x00\x00", b"\x80\x00\x00\x00", b"\xff\xff\xff\xff"):
+        bad = good[:offset] + length + good[offset + 4:]
+        link.publish_raw("RCC_COMMAND", bad)
+    listener.spin(0.3)
+    assert [a.reason_code for a in listener.acks] == [Ack.REASON_MALFORMED] * 3
+    assert link.request(Cmd.KIND_PING).ack.accepted  # still serving
+
+
+def test_safety_limits_above_the_papers_need_an_explicit_flag(tmp_path, executives, lcm_url):
+    unsafe = ["--set", "safety.max_torque_z_nm=100", "--set", "executive.watchdog_timeout_s=60"]
+    done = subprocess.run([processes.find_executive(), *unsafe], capture_output=True, text=True, timeout=30)
+    assert done.returncode == 2
+    assert "safety.max_torque_z_nm = 100 N·m is above 4 N·m (paper §3.2.2)" in done.stderr
+    assert "executive.watchdog_timeout_s = 60 s is above 0.3 s" in done.stderr
+    assert "--allow-unsafe-limits" in done.stderr
+    running = executives.start(lcm_url, ["safety.sustain_samples=10000"], extra=["--allow-unsafe-limits"])
+    running.stop()
+    log = (executives.tmp_path / "executive-0.log").read_text()
+    assert "WARNING: unsafe limit allowed: safety.sustain_samples = 10000 samples is above 10 samples" in log

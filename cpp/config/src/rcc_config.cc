@@ -4,6 +4,7 @@
 #include <fstream>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "rcc/config/toml_reader.h"
@@ -53,7 +54,58 @@ void RccConfig::validate() const {
   }
 }
 
+/// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) when it tests a code point in
+/// U+00A1..U+0499, U+2D4E..U+3147 or U+FB06..U+FEFE for non-ASCII whitespace, which it does for
+/// such a character outside a comment or string (found by tests/fuzz/fuzz_toml_config). Our
+/// files need non-ASCII text only in comments and strings: anywhere else it is refused here.
+static void refuse_bare_non_ascii(const std::string& text, const std::string& source) {
+  enum class In { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral } in = In::kCode;
+  int line = 1;
+  int column = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    ++column;
+    auto at = [&](const char* word) { return text.compare(i, std::strlen(word), word) == 0; };
+    switch (in) {
+      case In::kCode:
+        if (static_cast<unsigned char>(c) >= 0x80) {
+          throw core::ConfigError(source + ": not valid TOML: a non-ASCII character outside a comment or "
+                                  "string (line " + std::to_string(line) + ", column " +
+                                  std::to_string(column) + ")");
+        }
+        if (c == '#') in = In::kComment;
+        else if (at("\"\"\"")) { in = In::kMultiBasic; i += 2; }
+        else if (at("'''")) { in = In::kMultiLiteral; i += 2; }
+        else if (c == '"') in = In::kBasic;
+        else if (c == '\'') in = In::kLiteral;
+        break;
+      case In::kComment:
+        if (c == '\n') in = In::kCode;
+        break;
+      case In::kBasic:
+        if (c == '\\') ++i;
+        else if (c == '"' || c == '\n') in = In::kCode;
+        break;
+      case In::kLiteral:
+        if (c == '\'' || c == '\n') in = In::kCode;
+        break;
+      case In::kMultiBasic:
+        if (c == '\\') ++i;
+        else if (at("\"\"\"")) { in = In::kCode; i += 2; }
+        break;
+      case In::kMultiLiteral:
+        if (at("'''")) { in = In::kCode; i += 2; }
+        break;
+    }
+    if (c == '\n') {
+      ++line;
+      column = 0;
+    }
+  }
+}
+
 void apply_toml(RccConfig& config, const std::string& toml_text, const std::string& source) {
+  refuse_bare_non_ascii(toml_text, source);
   toml::table table;
   try {
     table = toml::parse(toml_text, source);

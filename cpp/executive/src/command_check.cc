@@ -56,7 +56,7 @@ std::string unused_field_set(const Cmd& c) {
       {k == Cmd::KIND_ARM, c.arm_reach_m != 0.0, "arm_reach_m"},
       {k == Cmd::KIND_ARM, c.arm_height_m != 0.0, "arm_height_m"},
       {k == Cmd::KIND_SET_ROLES, !c.leader.empty(), "leader"},
-      {is_motion_kind(k), c.velocity_control, "velocity_control"},
+      {is_motion_kind(k), c.velocity_control != 0, "velocity_control"},
       {is_motion_kind(k), c.leader_delay_s > 0.0, "leader_delay_s"},
       {k == Cmd::KIND_OBSERVE, c.observe_repeats != 0, "observe_repeats"},
       {k == Cmd::KIND_OBSERVE, c.observe_images != 0, "observe_images"},
@@ -64,11 +64,11 @@ std::string unused_field_set(const Cmd& c) {
       {reset, c.world_seed != 0, "world_seed"},
       {reset, c.formation_error_x_m != 0.0, "formation_error_x_m"},
       {reset, c.formation_error_y_m != 0.0, "formation_error_y_m"},
-      {reset, c.set_start, "set_start"},
-      {reset && c.set_start, c.start_x_m != 0.0, "start_x_m"},
-      {reset && c.set_start, c.start_y_m != 0.0, "start_y_m"},
-      {reset && c.set_start, c.start_yaw_rad != 0.0, "start_yaw_rad"},
-      {reset && c.set_start, c.start_grasped, "start_grasped"},
+      {reset, c.set_start != 0, "set_start"},
+      {reset && c.set_start != 0, c.start_x_m != 0.0, "start_x_m"},
+      {reset && c.set_start != 0, c.start_y_m != 0.0, "start_y_m"},
+      {reset && c.set_start != 0, c.start_yaw_rad != 0.0, "start_yaw_rad"},
+      {reset && c.set_start != 0, c.start_grasped != 0, "start_grasped"},
   };
   for (const auto& f : fields) {
     if (!f.used && f.set) return f.text;

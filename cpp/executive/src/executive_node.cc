@@ -21,6 +21,7 @@
 #include "rcc/wrench_t.hpp"
 #include "rcc/executive/lcm_messages.h"
 #include "rcc/executive/lcm_self_test.h"
+#include "rcc/executive/safe_decode.h"
 #include "rcc_channels.h"
 
 namespace rcc::executive {
@@ -139,8 +140,7 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
   try {
     ++counters_.commands;
     rcc::command_t command;
-    const int used = command.decode(buffer->data, 0, buffer->data_size);
-    if (used < 0 || static_cast<uint32_t>(used) != buffer->data_size) {
+    if (!decode_whole(command, buffer->data, buffer->data_size)) {
       ++counters_.malformed;
       ++counters_.rejected;
       rcc::command_t unknown{};
@@ -218,8 +218,7 @@ std::string ExecutiveNode::outside_window(int64_t wall_utime) const {
 void ExecutiveNode::on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string&) {
   try {
     rcc::heartbeat_t heartbeat;
-    const int used = heartbeat.decode(buffer->data, 0, buffer->data_size);
-    if (used < 0 || static_cast<uint32_t>(used) != buffer->data_size) return;
+    if (!decode_whole(heartbeat, buffer->data, buffer->data_size)) return;
     if (!authentic(*buffer)) {
       ++counters_.auth_rejected;
       return;

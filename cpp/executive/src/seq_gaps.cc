@@ -2,6 +2,7 @@
 #include "rcc/executive/seq_gaps.h"
 
 #include <dirent.h>
+#include <cstdint>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,7 +22,8 @@ SeqGaps::Session& SeqGaps::find(int64_t session_id) {
     }
   }
   if (sessions_.size() >= kMaxSessions) {
-    unrecoverable_ += static_cast<int64_t>(sessions_.back().missing.size());
+    const auto forgotten = static_cast<int64_t>(sessions_.back().missing.size());
+    unrecoverable_ = unrecoverable_ > INT64_MAX - forgotten ? INT64_MAX : unrecoverable_ + forgotten;
     sessions_.pop_back();
   }
   sessions_.push_front(Session{session_id, 0, {}});
@@ -32,11 +34,12 @@ void SeqGaps::observe(int64_t session_id, int64_t seq) {
   if (seq <= 0) return;
   Session& s = find(session_id);
   if (seq > s.highest) {
-    const int64_t skipped = seq - s.highest - 1;
-    gaps_ += skipped;
+    const int64_t skipped = seq - s.highest - 1;  // no overflow: seq > highest >= 0
+    gaps_ = gaps_ > INT64_MAX - skipped ? INT64_MAX : gaps_ + skipped;  // saturates (fuzz finding)
     const int64_t room = static_cast<int64_t>(kMaxOpenPerSession - std::min(kMaxOpenPerSession, s.missing.size()));
     const int64_t remembered = std::min(skipped, room);
-    unrecoverable_ += skipped - remembered;
+    const int64_t lost = skipped - remembered;
+    unrecoverable_ = unrecoverable_ > INT64_MAX - lost ? INT64_MAX : unrecoverable_ + lost;
     for (int64_t k = seq - remembered; k < seq; ++k) s.missing.insert(k);  // the newest ones
     s.highest = seq;
   } else if (s.missing.erase(seq) > 0) {

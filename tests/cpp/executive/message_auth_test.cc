@@ -106,6 +106,10 @@ TEST(SeqGapsTest, HugeJumpsAndManySessionsStayBounded) {
   EXPECT_EQ(gaps.gaps(), (int64_t{1} << 62) - 1);
   EXPECT_EQ(gaps.open(), static_cast<int64_t>(SeqGaps::kMaxOpenPerSession));
   EXPECT_EQ(gaps.unrecoverable(), gaps.gaps() - gaps.open());
+  gaps.observe(1, INT64_MAX);
+  EXPECT_EQ(gaps.gaps(), INT64_MAX - 2);
+  gaps.observe(3, INT64_MAX);  // saturates, no overflow
+  EXPECT_EQ(gaps.gaps(), INT64_MAX);
   for (int64_t s = 2; s < 100; ++s) gaps.observe(s, 2);
   EXPECT_LE(gaps.open(), static_cast<int64_t>(SeqGaps::kMaxSessions));
   gaps.observe(5, -3);  // ignored

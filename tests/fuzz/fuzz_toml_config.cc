@@ -1,0 +1,29 @@
+// libFuzzer target: the configuration loader (cpp/config) on arbitrary text, as a TOML document
+// (--config FILE) and as a --set override. Contract checked: no crash, no sanitizer report; a bad
+// input throws ConfigError (nothing else) and leaves the configuration unchanged (it applies
+// whole documents only); an accepted one still validates.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "rcc/config/rcc_config.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  static const std::string before = rcc::config::to_toml(rcc::config::RccConfig{});
+  for (const bool as_override : {false, true}) {
+    rcc::config::RccConfig config;
+    try {
+      if (as_override) {
+        rcc::config::apply_override(config, text);
+      } else {
+        rcc::config::apply_toml(config, text, "fuzz");
+      }
+      (void)rcc::config::to_toml(config);
+    } catch (const rcc::core::ConfigError&) {
+      if (rcc::config::to_toml(config) != before) std::abort();  // a failed input changed the config
+    }
+  }
+  return 0;
+}
