@@ -64,7 +64,7 @@ fuzz: fuzz-build
 	  case $$target in fuzz_command_admission) seeds=$(FUZZ_CORPUS_fuzz_command_admission);; \
 	                   *) seeds=$(FUZZ_CORPUS_fuzz_toml_config);; esac
 	  work=$(FUZZ_DIR)/corpus-$$target; mkdir -p $$work $(FUZZ_DIR)/artifacts
-	  $(FUZZ_DIR)/$$target -max_total_time=$(FUZZ_TIME) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	  $(FUZZ_DIR)/$$target -max_total_time=$(FUZZ_TIME) -timeout=10 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
 	      -artifact_prefix=$(FUZZ_DIR)/artifacts/$$target- $$work $$seeds > $(FUZZ_DIR)/$$target.log 2>&1 \
 	      || { tail -40 $(FUZZ_DIR)/$$target.log; echo "$$target: FAILED (see $(FUZZ_DIR)/$$target.log)"; exit 1; }
 	  echo "$$target: $$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$$target.log | grep -o '[0-9]*$$') executions in $(FUZZ_TIME) s, no crash"

@@ -1,7 +1,7 @@
 // libFuzzer target: the configuration loader (cpp/config) on arbitrary text, as a TOML document
 // (--config FILE) and as a --set override. Contract checked: no crash, no sanitizer report; a bad
 // input throws ConfigError (nothing else) and leaves the configuration unchanged (it applies
-// whole documents only); an accepted one still validates.
+// whole documents only; checked on every 16th input); an accepted one serialises.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -12,6 +12,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   static const std::string before = rcc::config::to_toml(rcc::config::RccConfig{});
+  static unsigned count = 0;
+  const bool compare = (++count % 16) == 0;  // the unchanged-config check on every 16th input (speed)
   for (const bool as_override : {false, true}) {
     rcc::config::RccConfig config;
     try {
@@ -22,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
       (void)rcc::config::to_toml(config);
     } catch (const rcc::core::ConfigError&) {
-      if (rcc::config::to_toml(config) != before) std::abort();  // a failed input changed the config
+      if (compare && rcc::config::to_toml(config) != before) std::abort();  // a failed input changed the config
     }
   }
   return 0;

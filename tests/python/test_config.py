@@ -92,3 +92,13 @@ def test_torque_threshold_is_accepted_exactly_within_its_range(value) -> None:
     else:
         with pytest.raises(_core.ConfigError, match=r"safety\.max_torque_z_nm = "):
             _core.load_config([], [override])
+
+
+def test_non_ascii_outside_comments_is_refused_before_toml_parses_it():
+    # toml++ 3.3.0 reaches undefined behaviour on such a character (found by tests/fuzz).
+    config = _core.RccConfig()
+    for text in ['formation.leader = "sr\u00b7r"', "timing.physics_dt_s = 0.0025 \u00a7", 'x = "\u00e9']:
+        with pytest.raises(_core.ConfigError, match=r"non-ASCII character outside a comment \(line 1"):
+            _core.apply_toml(config, text, "test")
+    _core.apply_toml(config, "# N\u00b7m, \u00a73.2.2\nsafety.max_torque_z_nm = 3.0 # N\u00b7m\n", "test")
+    assert config.safety.max_torque_z_nm == 3.0

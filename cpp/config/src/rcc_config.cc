@@ -56,8 +56,8 @@ void RccConfig::validate() const {
 
 /// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) when it tests a code point in
 /// U+00A1..U+0499, U+2D4E..U+3147 or U+FB06..U+FEFE for non-ASCII whitespace, which it does for
-/// such a character outside a comment or string (found by tests/fuzz/fuzz_toml_config). Our
-/// files need non-ASCII text only in comments and strings: anywhere else it is refused here.
+/// such a character outside a comment, in strings too (found by tests/fuzz/fuzz_toml_config).
+/// Our files need non-ASCII text only in comments: anywhere else it is refused here.
 static void refuse_bare_non_ascii(const std::string& text, const std::string& source) {
   enum class In { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral } in = In::kCode;
   int line = 1;
@@ -66,13 +66,13 @@ static void refuse_bare_non_ascii(const std::string& text, const std::string& so
     const char c = text[i];
     ++column;
     auto at = [&](const char* word) { return text.compare(i, std::strlen(word), word) == 0; };
+    if (in != In::kComment && static_cast<unsigned char>(c) >= 0x80) {
+      throw core::ConfigError(source + ": not accepted: a non-ASCII character outside a comment "
+                              "(line " + std::to_string(line) + ", column " +
+                              std::to_string(column) + "); accepted: ASCII keys, values and strings");
+    }
     switch (in) {
       case In::kCode:
-        if (static_cast<unsigned char>(c) >= 0x80) {
-          throw core::ConfigError(source + ": not valid TOML: a non-ASCII character outside a comment or "
-                                  "string (line " + std::to_string(line) + ", column " +
-                                  std::to_string(column) + ")");
-        }
         if (c == '#') in = In::kComment;
         else if (at("\"\"\"")) { in = In::kMultiBasic; i += 2; }
         else if (at("'''")) { in = In::kMultiLiteral; i += 2; }
