@@ -345,17 +345,19 @@ class ExecutiveLink:
         return exchange
 
     def resend(self, exchange: Exchange) -> None:
-        """Publish the same bytes again. The executive executes a command once: a re-sent one
-        (same session, seq and content) gets its original ack, and its result once there is one."""
+        """Publish the same command again, signed afresh (a new wall_utime and mac, so that it is
+        inside the executive's replay window however late). The executive executes a command
+        once: a re-sent one (same session, seq and content) gets its original ack, and its result
+        once there is one."""
         exchange.resends += 1
         self.counters.resends += 1
+        exchange.encoded = auth.sign(exchange.command, self.key, wall_utime=time.time_ns() // 1000)
         self.lc.publish(channels.RCC_COMMAND, exchange.encoded)
 
     def resend_unacked(self, timeout_s: float, window: int = 16) -> list[Exchange]:
         """Re-send every exchange still without an ack, at most `window` outstanding at a time (a
         burst of re-sends would be lost like the burst it repairs), until all are acked or
-        `timeout_s` passes; returns the ones still unacked. Re-sends are the same bytes, so they
-        must happen within the executive's executive.auth_window_s of the first sending."""
+        `timeout_s` passes; returns the ones still unacked."""
         deadline = time.monotonic() + timeout_s
         pending = [e for e in self._exchanges.values() if e.ack is None]
         while pending and time.monotonic() < deadline:

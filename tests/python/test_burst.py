@@ -60,7 +60,8 @@ def check_burst(link, small: bool):
     assert first.seq_gaps_open <= BURST - acked
     assert first.seq_gaps_open == first.seq_gaps - first.seq_gaps_recovered
     assert first.receive_overruns >= 0
-    assert link.resend_unacked(3.0) == []  # the supervisor's retry: the same bytes, 16 at a time
+    # The supervisor's retry, a few at a time (16 KB holds about 16 commands); a time limit only.
+    assert link.resend_unacked(30.0, window=4 if small else 16) == []
     assert all(e.ack is not None and e.ack.accepted for e in exchanges)
     assert link.counters.duplicate_acks == 0
     after = loop_status(link.lcm_url)

@@ -1,5 +1,6 @@
-"""Re-sent commands over LCM (executive_node.h, answer_resend): a byte-identical re-send of the
-owner's last accepted command gets its original ack (and result) again, never a second execution."""
+"""Re-sent commands over LCM (executive_node.h, answer_resend): a re-send of the owner's last
+accepted command (the same bytes, or the same content signed afresh) gets its original ack (and
+result) again, never a second execution."""
 
 from __future__ import annotations
 
@@ -24,9 +25,10 @@ def test_identical_resend_of_a_drive_executes_once_and_gets_the_original_ack(lin
     observer.subscribe("RCC_LOOP_STATUS", lambda _c, d: statuses.append(rcc.loop_status_t.decode(d)))
     drive = link.request(Cmd.KIND_DRIVE, distance_m=0.1, velocity_control=True, leader_delay_s=0.0)
     assert drive.ack.accepted
-    for _ in range(2):   # while it runs
-        link.resend(drive)
-        link.spin(0.05)
+    link.publish_raw("RCC_COMMAND", drive.encoded)  # byte for byte the same, while it runs
+    link.spin(0.05)
+    link.resend(drive)   # signed afresh, while it runs
+    link.spin(0.05)
     result = link.wait_result(drive, 120.0)
     link.resend(drive)   # after its result: the result again
     link.spin(0.3)
@@ -44,4 +46,4 @@ def test_identical_resend_of_a_drive_executes_once_and_gets_the_original_ack(lin
     assert result.status == Result.STATUS_DONE
     assert result.srr_achieved_m == pytest.approx(0.1, abs=0.01)  # not 0.2: driven once
     assert statuses[-1].commands_resent == 3
-    assert link.counters.resends == 3
+    assert link.counters.resends == 2

@@ -78,6 +78,21 @@ std::string unused_field_set(const Cmd& c) {
 
 }  // namespace
 
+bool moves_hardware(int8_t kind) {
+  switch (kind) {
+    case Cmd::KIND_DRIVE:
+    case Cmd::KIND_CRAB:
+    case Cmd::KIND_TURN:
+    case Cmd::KIND_INDEPENDENT_DRIVE:
+    case Cmd::KIND_ARM:
+    case Cmd::KIND_GRIP:
+    case Cmd::KIND_RELEASE:
+      return true;
+    default:
+      return false;
+  }
+}
+
 bool is_motion_kind(int8_t kind) {
   switch (kind) {
     case Cmd::KIND_DRIVE:
@@ -109,15 +124,16 @@ std::string kind_name(int8_t kind) {
     case Cmd::KIND_SET_ROLES: return "set_roles";
     case Cmd::KIND_RESET_WORLD: return "reset_world";
     case Cmd::KIND_CAPTURE_REFERENCES: return "capture_references";
+    case Cmd::KIND_RESET_LATCH: return "reset_latch";
     default: return "unknown(" + std::to_string(static_cast<int>(kind)) + ")";
   }
 }
 
 CommandVerdict check_content(const Cmd& c) {
-  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_CAPTURE_REFERENCES) {
+  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_RESET_LATCH) {
     return CommandVerdict::reject(Ack::REASON_UNKNOWN_KIND,
                                   "kind = " + std::to_string(static_cast<int>(c.kind)) +
-                                      " is not a known command kind; accepted: 0..12 "
+                                      " is not a known command kind; accepted: 0..13 "
                                       "(command_t.KIND_*)");
   }
   const std::pair<const char*, double> numeric[] = {

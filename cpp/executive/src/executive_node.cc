@@ -274,9 +274,12 @@ bool ExecutiveNode::answer_resend(const rcc::command_t& command, const lcm::Rece
   if (last.session_id == 0 || command.session_id != last.session_id || command.seq != last.seq) {
     return false;
   }
+  // The same content: every byte but the last 40 (wall_utime and mac, the two last fields), so
+  // that a re-send may be signed afresh (inside the replay window) and still be a re-send.
+  constexpr std::size_t kSignature = 8 + kMacBytes;
   const auto* data = static_cast<const uint8_t*>(buffer.data);
-  if (buffer.data_size != last.bytes.size() ||
-      !std::equal(last.bytes.begin(), last.bytes.end(), data)) {
+  if (buffer.data_size != last.bytes.size() || buffer.data_size < kSignature ||
+      !std::equal(last.bytes.begin(), last.bytes.end() - kSignature, data)) {
     return false;  // the same seq with other content: admission rejects it as a duplicate
   }
   ++counters_.resent;
@@ -292,8 +295,14 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
                                    bool authenticated) {
   const double now = steady_now_s();
   // An unauthenticated (open) STOP claims nothing, whatever session it names.
-  const CommandVerdict verdict = authenticated ? admit(command, sessions_, busy_.load(), now)
-                                               : check_content(command);
+  CommandVerdict verdict = authenticated ? admit(command, sessions_, busy_.load(), now)
+                                         : check_content(command);
+  if (verdict.accepted && latched_ && moves_hardware(command.kind)) {
+    verdict = CommandVerdict::reject(
+        rcc::command_ack_t::REASON_LATCHED,
+        kind_name(command.kind) + " refused: a stop is latched (" + latch_reason_ +
+            "); accepted now: reset_latch (then a new motion), stop, ping, observe, reset_world");
+  }
   publish_ack(command, verdict);
   if (!verdict.accepted) {
     ++counters_.rejected;
@@ -312,6 +321,24 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
     lockstep_.acknowledge(command.utime);
   }
 
+  if (command.kind == Cmd::KIND_RESET_LATCH) {
+    JobResult result;
+    result.session_id = command.session_id;
+    result.seq = command.seq;
+    result.kind = command.kind;
+    set_reason(result.outcome, latched_ ? "latch reset (was: " + latch_reason_ +
+                                              "); the next motion starts afresh"
+                                        : std::string("nothing was latched"));
+    latched_ = false;
+    latch_reason_.clear();
+    result.outcome.end_time_s = static_cast<double>(sim_utime_.load()) * 1e-6;
+    publish_result(result);
+    return;
+  }
+  if (command.kind == Cmd::KIND_RESET_WORLD) {  // a new simulated world: no latched stop in it
+    latched_ = false;
+    latch_reason_.clear();
+  }
   if (command.kind == Cmd::KIND_STOP) {
     JobResult result;
     result.session_id = command.session_id;
@@ -349,6 +376,11 @@ void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerd
 
 void ExecutiveNode::publish_result(const JobResult& job) {
   const rcc::motion_result_t result = to_message(job);
+  if (result.reason_code == rcc::motion_result_t::REASON_SAFETY_STOP ||
+      result.reason_code == rcc::motion_result_t::REASON_WATCHDOG) {
+    latched_ = true;
+    latch_reason_ = kind_name(result.kind) + " seq " + std::to_string(result.seq) + ": " + result.reason;
+  }
   lcm_.publish(channels::kRCC_MOTION_RESULT, &result);
   if (job.session_id == last_exchange_.session_id && job.seq == last_exchange_.seq) {
     last_exchange_.result = result;
@@ -363,7 +395,9 @@ void ExecutiveNode::publish_heartbeat() {
   heartbeat.version = kExecutiveVersion;
   heartbeat.session_id = sessions_.owner();
   heartbeat.count = ++heartbeat_count_;
-  heartbeat.state = busy_.load() ? rcc::heartbeat_t::STATE_MOVING : rcc::heartbeat_t::STATE_IDLE;
+  heartbeat.state = busy_.load() ? rcc::heartbeat_t::STATE_MOVING
+                    : latched_    ? rcc::heartbeat_t::STATE_STOPPED
+                                  : rcc::heartbeat_t::STATE_IDLE;
   lcm_.publish(channels::kRCC_HEARTBEAT_EXECUTIVE, &heartbeat);
 }
 

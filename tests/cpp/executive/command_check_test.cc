@@ -58,8 +58,8 @@ TEST_F(CommandCheckTest, RangesNameTheFieldValueAndAcceptedRange) {
 }
 
 TEST_F(CommandCheckTest, UnknownKindsAndRoversAreRejected) {
-  EXPECT_EQ(check_content(make(Cmd::KIND_CAPTURE_REFERENCES + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
-  EXPECT_TRUE(check_content(make(Cmd::KIND_CAPTURE_REFERENCES)).accepted);
+  EXPECT_EQ(check_content(make(Cmd::KIND_RESET_LATCH + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
+  EXPECT_TRUE(check_content(make(Cmd::KIND_RESET_LATCH)).accepted);
   EXPECT_EQ(check_content(make(-1)).reason_code, Ack::REASON_UNKNOWN_KIND);
   Cmd grip = make(Cmd::KIND_GRIP);
   grip.rover = "SRR";  // names are case-sensitive

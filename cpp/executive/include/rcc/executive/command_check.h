@@ -58,6 +58,9 @@ struct CommandVerdict {
 /// True for the kinds that move the rovers or their arms.
 bool is_motion_kind(int8_t kind);
 
+/// The kinds a latched safety stop refuses: wheels, arms, grippers (not observe).
+bool moves_hardware(int8_t kind);
+
 /// Name of a command kind for messages ("drive", "crab", ...; "unknown(42)").
 std::string kind_name(int8_t kind);
 

@@ -14,8 +14,8 @@
 //     reason code and a text naming the field, the value and what is accepted; a message on
 //     RCC_COMMAND that does not decode gets a REASON_MALFORMED ack (session 0, seq 0);
 //   - every accepted command other than PING gets exactly one motion_result_t (one execution);
-//   - a re-sent command (the owner's last accepted seq again, byte for byte the same message)
-//     is not executed again: it gets its original ack again, and its observations and result
+//   - a re-sent command (the owner's last accepted seq again, byte for byte the same message but
+//     for wall_utime and mac, so that it may be signed afresh) is not executed again: it gets its original ack again, and its observations and result
 //     again once there are (the supervisor's remedy for a lost ack or result; counted as `resent`);
 //   - while a job runs only STOP and PING are accepted (REASON_BUSY);
 //   - a motion stops, and its result says why, when the supervisor's heartbeats stop for
@@ -33,6 +33,10 @@
 //     checked (the replay checks still are);
 //   - loss is visible on RCC_LOOP_STATUS: seqs skipped in a session's commands (seq_gaps.h:
 //     opened, recovered by a re-send, still open) and the kernel's drops on the receive socket;
+//   - safety latch: a motion that ends in a safety stop or a watchdog stop latches; until the
+//     owner's authenticated KIND_RESET_LATCH (or a KIND_RESET_WORLD: a new simulated world) every
+//     kind that moves hardware is refused (REASON_LATCHED, naming the stop) and the heartbeat
+//     says STATE_STOPPED; after the reset a new motion is needed (nothing resumes);
 //   - nothing thrown inside an LCM handler escapes it.
 #pragma once
 
@@ -148,6 +152,9 @@ class ExecutiveNode {
   static constexpr std::size_t kMaxBeatSessions = 64;
   std::unordered_map<int64_t, int64_t> beat_counts_;
   SeqGaps seq_gaps_;  // authentic commands' seqs per session (I/O thread)
+  // The safety latch (I/O thread): set by a safety or watchdog stop's result.
+  bool latched_ = false;
+  std::string latch_reason_;
 
   // The owner's last accepted command (I/O thread only): what a re-send is answered with.
   struct LastExchange {
