@@ -74,8 +74,11 @@ fuzz: fuzz-build
 fuzz-smoke:
 	$(MAKE) --no-print-directory fuzz FUZZ_TIME=12
 
-# The C++ tests built with ASan + UBSan (gcc) in build/sanitize, then ctest there.
-SANITIZE_DIR := build/sanitize
+# The C++ tests built with ASan + UBSan (gcc) in build/sanitize, then ctest there (the test
+# executables and what they link; not the Python module).
+SANITIZE_DIR   := build/sanitize
+SANITIZE_TESTS := rcc_core_test rcc_config_test rcc_sim_test rcc_vision_test command_check_test \
+                  inter_rover_link_test rover_stack_test message_auth_test
 test-sanitize: $(STAMPS)/build
 	test -f $(SANITIZE_DIR)/build.ninja || cmake -S . -B $(SANITIZE_DIR) -G Ninja \
 	    -DCMAKE_MAKE_PROGRAM=$(abspath $(VENV))/bin/ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -84,7 +87,7 @@ test-sanitize: $(STAMPS)/build
 	    "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
 	    "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
 	    "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" >/dev/null
-	cmake --build $(SANITIZE_DIR) -j2
+	cmake --build $(SANITIZE_DIR) -j2 --target $(SANITIZE_TESTS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	    ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j2 $(CTEST_ARGS)
 
