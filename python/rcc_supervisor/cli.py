@@ -49,11 +49,19 @@ def build_parser() -> argparse.ArgumentParser:
     ping.add_argument("--count", type=int, default=5, help="pings to send (median round trip)")
     ping.set_defaults(handler="rcc_supervisor.commands.ping:main")
 
+    keygen = sub.add_parser("keygen", help="create the key (mode 0600) that authenticates commands and heartbeats")
+    keygen.add_argument("--key-file", default=None, metavar="FILE",
+                        help="where (default: $RCC_KEY_FILE, else ~/.config/rcc/rcc.key)")
+    keygen.add_argument("--force", action="store_true", help="replace an existing key")
+    keygen.set_defaults(handler="rcc_supervisor.commands.keygen:main")
+
     run = sub.add_parser("run", help="the main job: start the executive and run the single-beam mission")
     add_lcm_url(run)
     add_config_options(run)
     run.add_argument("--seed", type=int, default=7, help="the one seed of the run")
     run.add_argument("--timeout-s", type=float, default=30.0, help="executive start-up timeout")
+    run.add_argument("--executive-silence-s", type=float, default=1.0,
+                     help="report 'executive lost' after this long without an executive heartbeat")
     run.add_argument("--runs-dir", default="runs", help="where the run folder is written")
     run.add_argument("--realtime", type=float, nargs="?", const=1.0, default=None, metavar="FACTOR",
                      help="pace the executive to the wall clock (FACTOR x real time; default 1)")
@@ -183,8 +191,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     module_name, function_name = args.handler.split(":")
     handler = getattr(importlib.import_module(module_name), function_name)
+    from .auth import KeyFileError
+
     try:
         return int(handler(args) or 0)
+    except KeyFileError as error:
+        print(f"rcc: {error}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("rcc: interrupted", file=sys.stderr)
         return 130

@@ -4,11 +4,15 @@ One `ExecutiveLink` per supervisor session: it numbers commands (session id, str
 seq), publishes them on RCC_COMMAND, collects the one acknowledgement and the one result each
 command gets, publishes the supervisor heartbeat that feeds the executive's watchdog, and never
 lets a message that fails to decode take the process down (it is counted in `decode_errors`).
+Every command and heartbeat it publishes is signed with the session's key (auth.py): by default
+the key file at the configured default path; `insecure_no_auth=True` sends zero macs (only an
+executive run with --insecure-no-auth takes them) and warns.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 import threading
 import time
 from dataclasses import dataclass, field
@@ -18,6 +22,7 @@ import lcm
 import rcc
 
 from . import _channels as channels
+from . import auth
 
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 
@@ -28,6 +33,7 @@ LCM_ROUTE_FIX = (
 )
 
 RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024
+ACK_QUEUE_CAPACITY = 100_000
 
 
 def with_receive_buffer(url: str, size_bytes: int = RECEIVE_BUFFER_BYTES) -> str:
@@ -42,7 +48,7 @@ def with_receive_buffer(url: str, size_bytes: int = RECEIVE_BUFFER_BYTES) -> str
 COMMAND_FIELDS = {
     name
     for name in rcc.command_t.__slots__
-    if name not in ("utime", "session_id", "seq", "kind")
+    if name not in ("utime", "session_id", "seq", "kind", "wall_utime", "mac")
 }
 
 
@@ -52,6 +58,10 @@ class LcmUnavailable(RuntimeError):
 
 class NoExecutive(RuntimeError):
     """No executive answered within the timeout."""
+
+
+class ExecutiveLost(NoExecutive):
+    """The watched executive exited, or its heartbeats stopped (watch_executive)."""
 
 
 @dataclass
@@ -94,8 +104,15 @@ def new_session_id() -> int:
 
 class ExecutiveLink:
     def __init__(self, lcm_url: str = DEFAULT_LCM_URL, session_id: int | None = None,
-                 heartbeat_period_s: float = 0.1):
+                 heartbeat_period_s: float = 0.1, key_file: str | None = None,
+                 insecure_no_auth: bool = False, key: bytes | None = None):
         self.lcm_url = lcm_url
+        if insecure_no_auth:
+            print("rcc: WARNING: insecure, no authentication: commands and heartbeats carry no mac "
+                  "(only an executive run with --insecure-no-auth takes them)", file=sys.stderr)
+            self.key = None
+        else:
+            self.key = key if key is not None else auth.load_key(key_file)  # KeyFileError
         try:
             # A large receive buffer: an executive in --fast publishes thousands of messages per
             # second, and the acknowledgements and results among them must not be dropped.
@@ -106,6 +123,9 @@ class ExecutiveLink:
         self.heartbeat_period_s = heartbeat_period_s
         self.counters = LinkCounters()
         self.last_executive_heartbeat: rcc.heartbeat_t | None = None
+        self._executive_process = None     # watch_executive: a child process to poll
+        self._executive_silence_s: float | None = None
+        self._last_executive_beat_s: float | None = None
         self.last_executive_utime = 0
         self._seq = 0
         self._exchanges: dict[int, Exchange] = {}
@@ -119,6 +139,9 @@ class ExecutiveLink:
             self.lc.subscribe(channels.RCC_MOTION_RESULT, self._on_result),
             self.lc.subscribe(channels.RCC_HEARTBEAT_EXECUTIVE, self._on_heartbeat),
         ]
+        for subscription in self._subscriptions[:2]:
+            # LCM's default queue is 30 messages: a burst of acks beyond it would vanish unseen.
+            subscription.set_queue_capacity(ACK_QUEUE_CAPACITY)
 
     # -- lifecycle ---------------------------------------------------------------------------
     def close(self) -> None:
@@ -141,6 +164,7 @@ class ExecutiveLink:
         try:
             probe = rcc.heartbeat_t()
             probe.sender = "rcc-supervisor self-test"
+            probe.mac = auth.ZERO_MAC
             self.lc.publish(channel, probe.encode())
             deadline = time.monotonic() + timeout_s
             while not received and time.monotonic() < deadline:
@@ -180,7 +204,7 @@ class ExecutiveLink:
             beat.session_id = self.session_id
             self._heartbeat_count += 1
             beat.count = self._heartbeat_count
-            self.lc.publish(channels.RCC_HEARTBEAT_SUPERVISOR, beat.encode())
+            self.lc.publish(channels.RCC_HEARTBEAT_SUPERVISOR, auth.sign(beat, self.key))
 
     def _heartbeat_loop(self) -> None:
         next_beat = time.monotonic()
@@ -235,24 +259,52 @@ class ExecutiveLink:
             return
         self.counters.executive_heartbeats += 1
         self.last_executive_heartbeat = beat
+        self._last_executive_beat_s = time.monotonic()
         if beat.utime < self.last_executive_utime and beat.state == rcc.heartbeat_t.STATE_IDLE:
             self.last_executive_utime = beat.utime  # a rebuilt world: its clock started again
         self.last_executive_utime = max(self.last_executive_utime, beat.utime)
         if self._heartbeat_thread is not None and beat.session_id == self.session_id:
             self._publish_heartbeat()  # echo at once: in --fast the world waits for it
 
+    # -- watching the executive ----------------------------------------------------------------
+    def watch_executive(self, process=None, silence_s: float | None = 1.0) -> None:
+        """From now on every wait of this link raises ExecutiveLost as soon as `process` (a
+        subprocess.Popen, when this process started the executive) has exited, or - once a first
+        heartbeat was seen - no executive heartbeat arrived for `silence_s`. Checked every 50 ms."""
+        self._executive_process = process
+        self._executive_silence_s = silence_s
+
+    def check_executive(self) -> None:
+        process = self._executive_process
+        if process is not None and process.poll() is not None:
+            raise ExecutiveLost(f"executive lost: rcc-executive exited with code {process.returncode}"
+                                + ("" if self._last_executive_beat_s is not None else " at start-up"))
+        silence_s = self._executive_silence_s
+        if silence_s is None or self._last_executive_beat_s is None:
+            return
+        if time.monotonic() - self._last_executive_beat_s > silence_s:
+            for _ in range(10000):  # messages queued while this process was busy come first
+                if self.lc.handle_timeout(0) <= 0:
+                    break
+            silent_s = time.monotonic() - self._last_executive_beat_s
+            if silent_s > silence_s:
+                raise ExecutiveLost(f"executive lost: no rcc-executive heartbeat for {silent_s:.2f} s "
+                                    f"(watch: {silence_s} s)")
+
     def spin(self, timeout_s: float) -> None:
         """Handle incoming messages for up to timeout_s."""
         deadline = time.monotonic() + timeout_s
         while True:
+            self.check_executive()
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 return
-            self.lc.handle_timeout(max(1, int(remaining * 1000)))
+            self.lc.handle_timeout(max(1, min(50, int(remaining * 1000))))
 
     def _spin_until(self, predicate, timeout_s: float) -> bool:
         deadline = time.monotonic() + timeout_s
         while not predicate():
+            self.check_executive()
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 return False
@@ -286,17 +338,36 @@ class ExecutiveLink:
 
     def send(self, command: rcc.command_t) -> Exchange:
         """Publish a command (built by make_command, possibly altered by a test)."""
-        exchange = Exchange(command=command, sent_monotonic_s=time.monotonic(), encoded=command.encode())
+        encoded = auth.sign(command, self.key, wall_utime=time.time_ns() // 1000)
+        exchange = Exchange(command=command, sent_monotonic_s=time.monotonic(), encoded=encoded)
         self._exchanges[command.seq] = exchange
         self.lc.publish(channels.RCC_COMMAND, exchange.encoded)
         return exchange
 
     def resend(self, exchange: Exchange) -> None:
-        """Publish the same bytes again. The executive executes a command once: a re-sent one
-        (same session, seq and content) gets its original ack, and its result once there is one."""
+        """Publish the same command again, signed afresh (a new wall_utime and mac, so that it is
+        inside the executive's replay window however late). The executive executes a command
+        once: a re-sent one (same session, seq and content) gets its original ack, and its result
+        once there is one."""
         exchange.resends += 1
         self.counters.resends += 1
+        exchange.encoded = auth.sign(exchange.command, self.key, wall_utime=time.time_ns() // 1000)
         self.lc.publish(channels.RCC_COMMAND, exchange.encoded)
+
+    def resend_unacked(self, timeout_s: float, window: int = 16) -> list[Exchange]:
+        """Re-send every exchange still without an ack, at most `window` outstanding at a time (a
+        burst of re-sends would be lost like the burst it repairs), until all are acked or
+        `timeout_s` passes; returns the ones still unacked."""
+        deadline = time.monotonic() + timeout_s
+        pending = [e for e in self._exchanges.values() if e.ack is None]
+        while pending and time.monotonic() < deadline:
+            batch, pending = pending[:window], pending[window:]
+            for exchange in batch:
+                self.resend(exchange)
+            self._spin_until(lambda: all(e.ack is not None for e in batch),
+                             min(0.2, max(0.0, deadline - time.monotonic())))
+            pending += [e for e in batch if e.ack is None]
+        return pending
 
     def publish_raw(self, channel: str, data: bytes) -> None:
         self.lc.publish(channel, data)
