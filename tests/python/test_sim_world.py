@@ -153,6 +153,6 @@ def test_bench_sim_writes_the_issues_json(tmp_path: Path) -> None:
     args = Namespace(json=str(out), config=[str(WORLD_TOML)], overrides=[], distance_m=0.02, seed=1)
     assert sim.run(args) == 0
     result = json.loads(out.read_text())
-    assert result["physics_dt_s"] == 0.0025
+    assert result["physics_dt_s"] == 0.005
     assert result["real_time_factor"] > 0.0
     assert result["us_per_physics_step"] > 0.0

@@ -70,7 +70,7 @@ def test_bench_executive_writes_the_real_time_factor(lcm_url, tmp_path):
     assert done.returncode == 0, done.stdout + done.stderr
     figures = json.loads(out.read_text())
     assert set(figures) >= {"real_time_factor", "physics_dt_s", "us_per_physics_step"}
-    assert figures["physics_dt_s"] == 0.0025
+    assert figures["physics_dt_s"] == 0.005
     assert figures["real_time_factor"] > 0 and figures["us_per_physics_step"] > 0
 
 

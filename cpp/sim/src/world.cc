@@ -153,7 +153,7 @@ struct Beam {
 
 struct World::Impl {
   WorldConfig cfg;
-  double dt = 0.0025;
+  double dt = 0.005;
   double time = 0.0;
   std::int64_t steps = 0;
   unsigned long ode_seed = 0;

@@ -32,7 +32,7 @@ class RccConfigTest : public ::testing::Test {
 
 TEST_F(RccConfigTest, DefaultsAreValid) {
   EXPECT_NO_THROW(dut.validate());
-  EXPECT_EQ(dut.timing.physics_steps_per_ft_sample(), 2);  // 2.5 ms into a 5 ms F/T period
+  EXPECT_EQ(dut.timing.physics_steps_per_ft_sample(), 1);  // 5 ms: one step per 5 ms F/T period
 }
 
 TEST_F(RccConfigTest, NoFilesNoOverridesGivesTheDefaults) {

@@ -15,7 +15,7 @@ namespace {
 
 using core::RoverId;
 
-constexpr double kDt = 0.0025;
+constexpr double kDt = 0.005;   // the default physics step (config/rcc.toml)
 constexpr double kSpeed = 0.02;  // m/s, the calibrated base speed (2 cm/s)
 
 /// A flat, error-free world: the checks of signs and kinematics then see only the commanded

@@ -99,7 +99,7 @@ struct SafetyConfig {
 
 /// [timing]: the fixed rates (docs/design.md §3). The physics step must divide the F/T period.
 struct TimingConfig {
-  double physics_dt_s = 0.0025;   // 400 Hz
+  double physics_dt_s = 0.005;    // 200 Hz: one ODE step per F/T sample
   double action_rate_hz = 10.0;   // action selection and PI update
   int ft_samples_per_action = 20; // F/T samples averaged per action tick (the paper's 20×)
 
