@@ -9,6 +9,7 @@ add_library(rcc_executive STATIC
   src/inter_rover_link.cc
   src/pacer.cc
   src/lockstep.cc
+  src/io_wakeup.cc
   src/rover_stack.cc
   src/control_loop.cc
   src/observation_service.cc

@@ -76,6 +76,7 @@ ExecutiveNode::ExecutiveNode(const config::RccConfig& config, NodeOptions option
   loop_->settle_and_capture(1.0 / config_.timing.action_rate_hz);
   sim_utime_ = loop_->utime();
   lockstep_.restart(loop_->utime(), steady_now_ns());
+  lockstep_.set_beacon_hook(&IoWakeup::notify_hook, &io_wakeup_);
   if (options_.realtime_factor > 0.0) {
     pacer_ = std::make_unique<Pacer>(config_.timing.ft_period_s(), options_.realtime_factor);
   }
@@ -115,7 +116,9 @@ int ExecutiveNode::run(const std::atomic<bool>& stop) {
       if (next_heartbeat_s < now) next_heartbeat_s = now + config_.executive.heartbeat_period_s;
     }
     if (lockstep_.take_beacon_request()) publish_heartbeat();  // --fast: the world waits for its echo
-    if (lcm_.handleTimeout(1) < 0) {
+    // Up to 1 ms for input; a beacon request (io_wakeup.h) ends the wait at once.
+    const IoWakeup::Wake wake = io_wakeup_.wait_for_input(lcm_.getFileno(), 1);
+    if (wake == IoWakeup::Wake::kError || (wake == IoWakeup::Wake::kInput && lcm_.handle() < 0)) {
       if (stop.load()) break;  // interrupted by the stop signal
       std::fprintf(stderr, "rcc-executive: LCM receive failed on %s\n", options_.lcm_url.c_str());
       code = 1;

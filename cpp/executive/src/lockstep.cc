@@ -47,6 +47,7 @@ Lockstep::Gate Lockstep::gate(int64_t wall_ns, int64_t step_us) noexcept {
   if (ahead > lead_us_ / 2 && beacon_requested_for_ != acked) {
     beacon_requested_for_ = acked;
     beacon_wanted_.store(true, std::memory_order_relaxed);
+    if (beacon_hook_ != nullptr) beacon_hook_(beacon_context_);
   }
   if (ahead + step_us <= lead_us_) {
     waiting_ = false;

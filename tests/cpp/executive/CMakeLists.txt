@@ -3,3 +3,4 @@ rcc_add_gtest(inter_rover_link_test SOURCES inter_rover_link_test.cc LIBS rcc_ex
 rcc_add_gtest(rover_stack_test SOURCES rover_stack_test.cc LIBS rcc_executive)
 rcc_add_gtest(lockstep_test SOURCES lockstep_test.cc LIBS rcc_executive)
 rcc_add_gtest(message_auth_test SOURCES message_auth_test.cc LIBS rcc_executive)
+rcc_add_gtest(io_wakeup_test SOURCES io_wakeup_test.cc LIBS rcc_executive)

@@ -77,5 +77,23 @@ TEST(Lockstep, TheSimTimeWatchdogCountsFromTheAcknowledgedTime) {
   EXPECT_FALSE(lockstep.expired());
 }
 
+TEST(Lockstep, EveryBeaconRequestCallsTheHookOnce) {
+  Lockstep lockstep = make();
+  int calls = 0;
+  lockstep.set_beacon_hook([](void* c) noexcept { ++*static_cast<int*>(c); }, &calls);
+  lockstep.restart(0, 0);
+  lockstep.set_world(100000);  // under half the lead: no beacon, no call
+  lockstep.gate(0, kStepUs);
+  EXPECT_EQ(calls, 0);
+  lockstep.set_world(130000);
+  lockstep.gate(0, kStepUs);
+  lockstep.gate(0, kStepUs);  // the same acknowledged time: no second request
+  EXPECT_EQ(calls, 1);
+  lockstep.acknowledge(20000);
+  lockstep.set_world(150000);
+  lockstep.gate(0, kStepUs);  // a new acknowledged time, again past half the lead
+  EXPECT_EQ(calls, 2);
+}
+
 }  // namespace
 }  // namespace rcc::executive

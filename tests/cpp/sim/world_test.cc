@@ -117,7 +117,7 @@ TEST_F(WorldTest, WristsCarryTheBeamWeightAtRest) {
 }
 
 TEST_F(WorldTest, RejectsAStepOtherThanTheBuiltOne) {
-  EXPECT_THROW(dut->step(0.005), std::invalid_argument);
+  EXPECT_THROW(dut->step(0.0025), std::invalid_argument);
 }
 
 TEST_F(WorldTest, RejectsAnInvalidConfigNamingTheKey) {

@@ -60,6 +60,7 @@
 #include "rcc/core/plant.h"
 #include "rcc/executive/command_check.h"
 #include "rcc/executive/control_loop.h"
+#include "rcc/executive/io_wakeup.h"
 #include "rcc/executive/lockstep.h"
 #include "rcc/executive/message_auth.h"
 #include "rcc/executive/seq_gaps.h"
@@ -171,6 +172,7 @@ class ExecutiveNode {
   Telemetry telemetry_;
   Interrupts interrupts_;
   Lockstep lockstep_;
+  IoWakeup io_wakeup_;  // the control thread's beacon requests wake the I/O thread at once
   SpscRing<JobResult> results_{16};
   std::atomic<bool> busy_{false};
   std::atomic<int64_t> sim_utime_{0};

@@ -8,7 +8,8 @@
 //     at restart() (a rebuilt world starts its clock again).
 //   - gate(step): kRun while world + step − acknowledged ≤ lead_s (the next step stays inside). Past half the lead it asks once per
 //     acknowledged time for a beacon (an immediate executive heartbeat), so that the echo usually
-//     arrives before the bound. Otherwise: kWait — the world waits, frozen, for the echo.
+//     arrives before the bound (and calls the beacon hook, if set, to wake the I/O thread at
+//     once). Otherwise: kWait — the world waits, frozen, for the echo.
 //     kDead when, waiting, no owner heartbeat has arrived for liveness_timeout_s of wall
 //     time: the supervisor is declared dead and the running motion stops.
 //   - The watchdog in --fast acts in simulated time: expired() when world − acknowledged exceeds
@@ -39,6 +40,13 @@ class Lockstep {
   void heartbeat_seen(int64_t wall_ns) noexcept;
   /// True once per request: publish a heartbeat now.
   bool take_beacon_request() noexcept;
+  /// Called (from the control thread, inside gate()) whenever a beacon is requested, so the
+  /// I/O thread need not wait for its next poll timeout (io_wakeup.h). Set before the loop runs.
+  using BeaconHook = void (*)(void* context) noexcept;
+  void set_beacon_hook(BeaconHook hook, void* context) noexcept {
+    beacon_hook_ = hook;
+    beacon_context_ = context;
+  }
 
   // -- control thread --
   /// The world's clock, every F/T sample.
@@ -67,6 +75,8 @@ class Lockstep {
   std::atomic<int64_t> waits_{0};     // samples at which the world had to wait (diagnostics)
   int64_t beacon_requested_for_ = -1;  // control thread: the acked time a beacon was asked for
   bool waiting_ = false;
+  BeaconHook beacon_hook_ = nullptr;
+  void* beacon_context_ = nullptr;
 };
 
 }  // namespace rcc::executive
