@@ -57,7 +57,7 @@ def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rer
     assert [r["outcome"] for r in one] == ["ok"] * 3, [r["reason"] for r in one]
     assert not any("heartbeat" in r["reason"] for r in one + two)
     assert comparable(one) == comparable(two)
-    assert {r["worker"] for r in two} != {r["worker"] for r in one} or len({r["worker"] for r in two}) == 2
+    assert len({r["worker"] for r in one}) == 1, "the idle campaign ran on one worker"
 
     resumed = run_campaign(Campaign(experiment="table1", seed=90210, trials=2, lcm_port_base=port_base),
                            tmp_path / "one", workers=1, quiet=True)
@@ -66,7 +66,7 @@ def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rer
 
     again = replay(str(tmp_path / "one"), 4, str(tmp_path / "runs"), lcm_port_base=port_base + 15)
     assert again["identical"], again["differences"]
-    assert (tmp_path / "runs").glob("*/rcc.lcmlog")
+    assert list((tmp_path / "runs").glob("*/rcc.lcmlog")), "the replay wrote no LCM log"
 
 
 def worker_processes() -> list[psutil.Process]:

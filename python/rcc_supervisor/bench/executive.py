@@ -9,8 +9,7 @@ import time
 
 import rcc
 
-from .. import processes
-from ..executive_link import ExecutiveLink
+from ..executive_session import ExecutiveSession
 
 
 def add_arguments(parser) -> None:
@@ -29,22 +28,16 @@ def run(args) -> int:
 
     overrides = [f"world.seed={args.seed}", *args.overrides]
     config = load_config(args.config, overrides)
-    executive = processes.start_executive(args.lcm_url, args.config, overrides)
-    try:
-        with ExecutiveLink(args.lcm_url) as link:
-            link.wait_for_executive(30.0)
-            link.start_heartbeat()
-            started = time.perf_counter()
-            exchange = link.request(rcc.command_t.KIND_DRIVE, distance_m=args.distance_m,
-                                    velocity_control=True)
-            if not exchange.ack.accepted:
-                print(f"rcc bench executive: drive refused: {exchange.ack.reason}", file=sys.stderr)
-                return 1
-            result = link.wait_result(exchange, 900.0)
-            wall_s = time.perf_counter() - started
-            link.stop_heartbeat()
-    finally:
-        processes.stop_process(executive)
+    with ExecutiveSession(args.lcm_url, args.config, overrides) as session:
+        link = session.link
+        started = time.perf_counter()
+        exchange = link.request(rcc.command_t.KIND_DRIVE, distance_m=args.distance_m,
+                                velocity_control=True)
+        if not exchange.ack.accepted:
+            print(f"rcc bench executive: drive refused: {exchange.ack.reason}", file=sys.stderr)
+            return 1
+        result = link.wait_result(exchange, 900.0)
+        wall_s = time.perf_counter() - started
     # The motion's simulated span plus the half second the world settles after it.
     simulated_s = result.duration_s + 0.5
     dt = config.timing.physics_dt_s

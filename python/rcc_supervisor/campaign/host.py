@@ -18,8 +18,7 @@ import os
 import subprocess
 import threading
 
-from .. import processes
-from ..executive_link import ExecutiveLink, NoExecutive
+from ..executive_session import ExecutiveSession
 from ..settings import load_settings
 
 _HOST = None
@@ -48,38 +47,32 @@ class TrialHost:
         self.lcm_url = lcm_url
         self.config_files, self.overrides = campaign.executive_arguments()
         self.settings = load_settings(self.config_files, self.overrides)
-        self.executive = None
-        self.link = None
+        self.session: ExecutiveSession | None = None
         self.starts = 0
 
+    @property
+    def link(self):
+        return self.session.link if self.session is not None else None
+
+    @property
+    def executive(self):
+        return self.session.process if self.session is not None else None
+
     def ensure_running(self) -> None:
-        if self.executive is not None and self.executive.poll() is None and self.link is not None:
+        if self.session is not None and self.session.alive():
             return
         self.close()
         self.starts += 1
-        self.link = ExecutiveLink(self.lcm_url)
-        self.link.self_test()
-        self.executive = processes.start_executive(self.lcm_url, self.config_files, self.overrides,
-                                                   stdout=subprocess.DEVNULL, stderr=None,
-                                                   exit_with_parent=True)
-        try:
-            self.link.wait_for_executive(30.0)
-        except NoExecutive:
-            self.close()
-            raise
-        self.link.start_heartbeat()
+        self.session = ExecutiveSession(self.lcm_url, self.config_files, self.overrides,
+                                        stdout=subprocess.DEVNULL, exit_with_parent=True).open()
 
     def alive(self) -> bool:
-        return self.executive is not None and self.executive.poll() is None
+        return self.session is not None and self.session.alive()
 
     def close(self) -> None:
-        if self.link is not None:
-            self.link.stop_heartbeat()
-            self.link.close()
-            self.link = None
-        if self.executive is not None:
-            processes.stop_process(self.executive)
-            self.executive = None
+        if self.session is not None:
+            self.session.close()
+            self.session = None
 
 
 def host_for(campaign) -> TrialHost:

@@ -6,9 +6,9 @@ import json
 import sys
 from pathlib import Path
 
-from .. import processes
 from ..alignment import Procedure
-from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive
+from ..executive_link import LcmUnavailable, NoExecutive
+from ..executive_session import ExecutiveSession
 from ..experiments import alignment
 from ..settings import load_settings
 
@@ -23,32 +23,24 @@ def main(args) -> int:
         return 2
     distribution = alignment.Distribution(max_yaw_rad=args.max_angle_deg * 3.141592653589793 / 180.0,
                                           range_m=(low, high), max_lateral_m=args.max_lateral_m)
-    try:
-        link = ExecutiveLink(args.lcm_url)
-        link.self_test()
-    except LcmUnavailable as error:
-        print(f"rcc experiment: {error}", file=sys.stderr)
-        return 3
     trials = args.trials if args.trials is not None else 17
-    executive = processes.start_executive(args.lcm_url, args.config, overrides)
     document = {"table": "III", "seed": args.seed, "procedures": {}}
+    session = ExecutiveSession(args.lcm_url, args.config, overrides)
     try:
-        with link:
-            try:
-                link.wait_for_executive(30.0)
-            except NoExecutive as error:
-                print(f"rcc experiment: {error}", file=sys.stderr)
-                return 1
-            link.start_heartbeat()
+        with session:
             print(f"Table III: {trials} trial(s) per procedure, seed {args.seed}, relative angle ±{args.max_angle_deg:g}°, "
                   f"range {low:g}-{high:g} m")
             for procedure in procedures:
-                rows = [alignment.run_trial(link, settings.values, procedure, i, args.seed, distribution)
+                rows = [alignment.run_trial(session.link, settings.values, procedure, i, args.seed, distribution)
                         for i in range(trials)]
                 document["procedures"][procedure.value] = alignment.tabulate(rows)
-            link.stop_heartbeat()
-    finally:
-        code = processes.stop_process(executive)
+    except LcmUnavailable as error:
+        print(f"rcc experiment: {error}", file=sys.stderr)
+        return 3
+    except NoExecutive as error:
+        print(f"rcc experiment: {error}", file=sys.stderr)
+        return 1
+    code = session.exit_code
     print()
     print(alignment.format_table(document))
     if args.json:

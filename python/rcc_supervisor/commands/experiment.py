@@ -6,9 +6,9 @@ import json
 import sys
 from pathlib import Path
 
-from .. import processes
 from ..config import load_config
-from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive
+from ..executive_link import LcmUnavailable, NoExecutive
+from ..executive_session import ExecutiveSession
 from ..experiments import figures, transport
 
 
@@ -21,31 +21,18 @@ def main(args) -> int:
     runs = args.runs if args.runs is not None else spec.default_runs
     overrides = [f"world.seed={args.seed}", *args.overrides]
     load_config(args.config, overrides)
+    session = ExecutiveSession(args.lcm_url, args.config, overrides)
     try:
-        link = ExecutiveLink(args.lcm_url)
-        link.self_test()
+        with session:
+            print(f"Table {spec.name}: {runs} run(s) per distance and condition, seed {args.seed}")
+            document, series = transport.run_table(session.link, spec, args.seed, runs)
     except LcmUnavailable as error:
         print(f"rcc experiment: {error}", file=sys.stderr)
         return 3
-    executive = processes.start_executive(args.lcm_url, args.config, overrides)
-    try:
-        with link:
-            try:
-                link.wait_for_executive(30.0)
-            except NoExecutive as error:
-                print(f"rcc experiment: {error}", file=sys.stderr)
-                return 1
-            link.start_heartbeat()
-            print(f"Table {spec.name}: {runs} run(s) per distance and condition, seed {args.seed}")
-            try:
-                document, series = transport.run_table(link, spec, args.seed, runs)
-            except transport.ExperimentError as error:
-                print(f"rcc experiment: {error}", file=sys.stderr)
-                return 1
-            finally:
-                link.stop_heartbeat()
-    finally:
-        code = processes.stop_process(executive)
+    except (NoExecutive, transport.ExperimentError) as error:
+        print(f"rcc experiment: {error}", file=sys.stderr)
+        return 1
+    code = session.exit_code
     print()
     print(transport.format_table(document, spec))
     print(f"\nwall time {document['wall_time_s']:.1f} s for {document['simulated_motion_s']:.0f} s "
