@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""How far QuickStep's unconverged solution lets one rover outrun the other.
+
+Law: on flat, error-free sand (no roughness, no radius or steering errors, no sensor noise) both
+rovers driven open loop at the same commanded speed must keep their spacing; any advance of one
+over the other is made by the solver (ODE's QuickStep stops after a fixed number of iterations).
+The converged value is ~0 (150 iterations at 5 ms: +0.02 mm per 28 s). This prints, per
+(physics step, iterations), SRR2K's advance over SRR after 28 s at 2 cm/s over three seeds, and
+the wall time per step (pinned to one core, in process, no LCM).
+
+    .venv/bin/python tools/solver_convergence.py                  # the default grid
+    .venv/bin/python tools/solver_convergence.py --grid 0.005:60 0.0025:40
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+ERROR_FREE = ["world.terrain.roughness_rms_m=0", "world.srr.wheel_radius_bias=0", "world.srr2k.wheel_radius_bias=0",
+              "world.kinematic_error.wheel_radius_sigma=0", "world.kinematic_error.steering_offset_sigma_rad=0",
+              "world.ft_sensor.force_noise_n=0", "world.ft_sensor.torque_noise_nm=0"]
+
+
+def advance_mm(core, dt_s: float, iterations: int, seed: int, drive_s: float = 28.0) -> tuple[float, float]:
+    files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
+    config = core.load_config(files, ERROR_FREE + [f"timing.physics_dt_s={dt_s}",
+                                                   f"world.solver.quickstep_iterations={iterations}",
+                                                   f"world.seed={seed}"])
+    world = core.make_world(config)
+    rovers = (core.RoverId.SRR, core.RoverId.SRR2K)
+    x0 = [world.chassis_pose(r).position_m[0] for r in rovers]
+    for r in rovers:
+        world.command_body_velocity(r, core.BodyVelocityCommand(0.02, 0.0, 0.0))
+    steps = round(drive_s / world.physics_dt_s())
+    started = time.perf_counter()
+    world.step_n(steps)
+    us_per_step = (time.perf_counter() - started) / steps * 1e6
+    x1 = [world.chassis_pose(r).position_m[0] for r in rovers]
+    return ((x1[1] - x0[1]) - (x1[0] - x0[0])) * 1000.0, us_per_step
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--grid", nargs="+", default=["0.0025:40", "0.005:40", "0.005:50", "0.005:60", "0.005:150"],
+                        metavar="DT_S:ITERATIONS", help="physics steps and iteration counts to measure")
+    parser.add_argument("--seeds", type=int, default=3, help="world seeds 1..N (default 3)")
+    args = parser.parse_args()
+    try:
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[-1]})
+    except (AttributeError, OSError):
+        pass
+    from rcc_supervisor import _core as core  # noqa: PLC0415
+
+    print(f"{'step':>8} {'iterations':>10} {'SRR2K ahead, mm / 28 s (median, seeds 1..' + str(args.seeds) + ')':>46} {'µs/step':>8}")
+    for cell in args.grid:
+        dt_text, it_text = cell.split(":")
+        rows = [advance_mm(core, float(dt_text), int(it_text), s) for s in range(1, args.seeds + 1)]
+        print(f"{float(dt_text) * 1000:6.2f}ms {int(it_text):>10} {statistics.median(r[0] for r in rows):>+46.2f} "
+              f"{statistics.median(r[1] for r in rows):>8.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
