@@ -52,6 +52,7 @@ class StatusRecorder:
         self.lc = lc
         self.series = {rover: RoverSeries() for rover in ROVERS}
         self.decode_errors = 0
+        self._raw: dict[str, list[bytes]] = {rover: [] for rover in ROVERS}
         self._subscriptions = []
         for rover, channel in STATUS_CHANNELS.items():
             subscription = lc.subscribe(channel, self._handler(rover))
@@ -59,17 +60,24 @@ class StatusRecorder:
             self._subscriptions.append(subscription)
 
     def _handler(self, rover):
+        # Only the bytes are kept on arrival (thousands of ticks per wall second in --fast, while
+        # this process also echoes the lockstep's heartbeats); take() decodes them.
         def handle(_channel, data):
-            try:
-                status = rcc.rover_status_t.decode(data)
-            except Exception:  # never let a bad message take the supervisor down
-                self.decode_errors += 1
-                return
-            self.series[rover].append(status)
+            self._raw[rover].append(data)
         return handle
 
+    def _decode_pending(self) -> None:
+        for rover, pending in self._raw.items():
+            for data in pending:
+                try:
+                    self.series[rover].append(rcc.rover_status_t.decode(data))
+                except Exception:  # never let a bad message take the supervisor down
+                    self.decode_errors += 1
+            pending.clear()
+
     def take(self) -> dict[str, RoverSeries]:
-        """The series recorded so far; the recorder starts afresh."""
+        """The series recorded so far, in arrival order; the recorder starts afresh."""
+        self._decode_pending()
         taken, self.series = self.series, {rover: RoverSeries() for rover in ROVERS}
         return taken
 

@@ -43,9 +43,15 @@ class Slot:
 
 
 class TruthMonitor:
+    """The newest SIM_TRUTH sample. The handler only keeps the message's bytes; they are decoded
+    when `latest` is read (the executive publishes truth every action tick, thousands per wall
+    second in --fast, and the mission reads it a few times per trial)."""
+
     def __init__(self, lc):
-        self.latest: rcc.sim_truth_t | None = None
         self.samples = 0
+        self.decode_errors = 0
+        self._raw: bytes | None = None
+        self._decoded: rcc.sim_truth_t | None = None
         self._subscription = lc.subscribe(channels.SIM_TRUTH, self._on_truth)
         self._lc = lc
 
@@ -53,11 +59,20 @@ class TruthMonitor:
         self._lc.unsubscribe(self._subscription)
 
     def _on_truth(self, _channel: str, data: bytes) -> None:
-        try:
-            self.latest = rcc.sim_truth_t.decode(data)
-            self.samples += 1
-        except Exception:
-            pass  # a malformed truth sample is not the mission's concern
+        self._raw = data
+        self.samples += 1
+
+    @property
+    def latest(self) -> rcc.sim_truth_t | None:
+        """The newest sample that decodes (a malformed one is counted and skipped: truth is not
+        the mission's concern, and an older good sample stays)."""
+        raw, self._raw = self._raw, None
+        if raw is not None:
+            try:
+                self._decoded = rcc.sim_truth_t.decode(raw)
+            except Exception:
+                self.decode_errors += 1
+        return self._decoded
 
     def bodies(self) -> dict[str, tuple]:
         t = self.latest
