@@ -22,6 +22,8 @@ BENCHMARKS = {
     "vision": ("rcc_supervisor.bench.vision", "stereo fiducial accuracy over range/heading, and speed"),
     "executive": ("rcc_supervisor.bench.executive",
                   "real-time factor of the executive on a 300 cm controlled drive over LCM"),
+    "campaign": ("rcc_supervisor.bench.campaign",
+                 "trials per hour of a campaign on 1, 2, ... local Dask workers"),
 }
 
 

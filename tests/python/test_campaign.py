@@ -4,6 +4,7 @@ trial, a killed worker costs nothing but time, and a replay reproduces a stored 
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
@@ -111,3 +112,18 @@ def test_a_worker_killed_mid_campaign_costs_no_trial_and_leaves_no_executive(tmp
     assert summary["rows"] == 6
     assert sorted(r["trial"] for r in rows) == list(range(6)), "each trial exactly once"
     assert all(r["outcome"] == "ok" for r in rows), [r["reason"] for r in rows]
+
+
+def test_bench_campaign_reports_trials_per_hour_and_identical_rows(tmp_path, port_base):
+    out = tmp_path / "bench.json"
+    done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "bench", "campaign", "table1", "--trials", "1",
+                           "--workers", "1", "2", "--lcm-port-base", str(port_base), "--json", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    figures = json.loads(out.read_text())
+    assert figures["rows_identical"] is True
+    assert [r["workers"] for r in figures["runs"]] == [1, 2]
+    assert [r["trials"] for r in figures["runs"]] == [3, 3]  # table1: three conditions
+    first, second = figures["runs"]
+    assert second["speedup"] == pytest.approx(second["trials_per_hour"] / first["trials_per_hour"])
+    assert first["trials_per_hour"] == pytest.approx(3 / first["wall_s"] * 3600)

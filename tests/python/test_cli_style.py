@@ -18,7 +18,8 @@ DIMENSIONLESS = {"seed", "runs", "trials", "count", "repeats", "timing_pairs", "
                  "experiment", "workers", "scheduler", "condition", "lcm_port_base", "quiet", "directory",
                  "trial", "key_file", "force"}
 UNITS = {"m", "s", "deg"}
-LOADS_CONFIG = {"run", "experiment", "campaign run", "bench sim", "bench vision", "bench executive"}
+LOADS_CONFIG = {"run", "experiment", "campaign run", "bench sim", "bench vision", "bench executive",
+                "bench campaign"}
 
 
 def subcommands(parser: argparse.ArgumentParser, prefix: str = ""):
