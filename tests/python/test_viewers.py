@@ -162,7 +162,7 @@ def test_rcc_run_warns_when_its_log_has_gaps(mission_run, tmp_path, capsys):
 
 
 def test_plot_lines_break_at_a_gap():
-    from rcc_supervisor.commands.log import _break_lines
+    from rcc_supervisor.log_series import _break_lines
     from rcc_supervisor.log_gaps import ChannelGaps, Gap
 
     t, v = [0.0, 0.1, 0.2, 1.0, 1.1], [1.0, 2.0, 3.0, 4.0, 5.0]

@@ -16,7 +16,8 @@ import lcm
 import rcc
 
 from ..lcm_decode import decode
-from ..log_gaps import break_indices, find_gaps, gap_lines
+from ..log_gaps import find_gaps, gap_lines
+from ..log_series import RoverSeries
 
 KIND_NAMES = {getattr(rcc.command_t, n): n[5:].lower() for n in dir(rcc.command_t) if n.startswith("KIND_")}
 STATUS_NAMES = {getattr(rcc.motion_result_t, n): n[7:].lower() for n in dir(rcc.motion_result_t)
@@ -86,28 +87,13 @@ def plot(path: str, out_dir: str) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    wrench = {"srr": ([], [], []), "srr2k": ([], [], [])}
-    velocity = {"srr": ([], [], []), "srr2k": ([], [], [])}
+    series = RoverSeries()
     events = []
     for channel, message, _stamp in read_log(path):
         events.append((channel, message))
-        if isinstance(message, rcc.wrench_t) and message.rover in wrench:
-            t, tz, fy = wrench[message.rover]
-            for i in range(message.n_samples):
-                t.append(message.sample_utime[i] * 1e-6)
-                tz.append(message.torque_nm[i][2])
-                fy.append(message.force_n[i][1])
-        elif isinstance(message, rcc.rover_status_t) and message.rover in velocity:
-            t, vc, va = velocity[message.rover]
-            t.append(message.utime * 1e-6)
-            vc.append(message.commanded_velocity_mps * 100)
-            va.append(message.actual_velocity_mps * 100)
-    gaps = find_gaps(events)
-    channel_of = {"srr": "SRR", "srr2k": "SRR2K"}
-    for rover, series in wrench.items():
-        _break_lines(series, gaps.get(f"RCC_WRENCH_{channel_of[rover]}"))
-    for rover, series in velocity.items():
-        _break_lines(series, gaps.get(f"RCC_ROVER_STATUS_{channel_of[rover]}"))
+        series.add(message)
+    series.break_at_gaps(find_gaps(events))
+    wrench, velocity = series.wrench, series.velocity
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -139,14 +125,6 @@ def plot(path: str, out_dir: str) -> list[Path]:
     figure.savefig(paths[-1], dpi=110)
     plt.close(figure)
     return paths
-
-
-def _break_lines(series: tuple[list, ...], gap_report) -> None:
-    """Inserts a NaN after every sample that a gap follows, so matplotlib breaks the line there."""
-    t = series[0]
-    for i in reversed(break_indices([round(x * 1e6) for x in t], gap_report)):
-        for column in series:
-            column.insert(i + 1, float("nan"))
 
 
 def export(path: str, out: str) -> int:

@@ -10,6 +10,8 @@ from pathlib import Path
 import rcc
 
 from ..commands.log import read_log
+from ..log_gaps import find_gaps
+from ..log_series import RoverSeries
 
 STATES = ["BEGIN", "SEARCH", "COARSE", "FINE", "ALIGNED", "FAILED", "SEATED", "NOT_SEATED"]
 
@@ -17,9 +19,12 @@ STATES = ["BEGIN", "SEARCH", "COARSE", "FINE", "ALIGNED", "FAILED", "SEATED", "N
 def _collect(log_path: str):
     chassis = {"srr/chassis": [], "srr2k/chassis": []}
     beams: dict[str, list] = {}
-    wrench = {"srr": ([], [], []), "srr2k": ([], [], [])}
+    series = RoverSeries()
+    events = []
     states = []
-    for _channel, message, _stamp in read_log(log_path):
+    for channel, message, _stamp in read_log(log_path):
+        events.append((channel, message))
+        series.add(message)
         if isinstance(message, rcc.sim_truth_t):
             for i, name in enumerate(message.body_names):
                 p = message.position_m[i]
@@ -28,15 +33,10 @@ def _collect(log_path: str):
                 elif name.startswith("beam"):
                     beams.setdefault(name.split("/")[0], []).append((message.utime * 1e-6, name, p[0], p[1],
                                                                      message.quaternion_wxyz[i]))
-        elif isinstance(message, rcc.wrench_t) and message.rover in wrench:
-            t, tz, fy = wrench[message.rover]
-            for i in range(message.n_samples):
-                t.append(message.sample_utime[i] * 1e-6)
-                tz.append(message.torque_nm[i][2])
-                fy.append(message.force_n[i][1])
         elif isinstance(message, rcc.supervisor_state_t):
             states.append((message.utime * 1e-6, message.mission_step, message.fsm_state))
-    return chassis, beams, wrench, states
+    series.break_at_gaps(find_gaps(events))
+    return chassis, beams, series.wrench, states
 
 
 def mission_figures(log_path: str, out_dir: Path, world: dict, steps: list[dict]) -> list[Path]:
