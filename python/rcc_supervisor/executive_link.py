@@ -34,6 +34,7 @@ LCM_ROUTE_FIX = (
 
 RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024
 ACK_QUEUE_CAPACITY = 100_000
+SILENCE_GRACE_S = 0.2  # s of listening before a silent executive is declared lost (check_executive)
 
 
 def with_receive_buffer(url: str, size_bytes: int = RECEIVE_BUFFER_BYTES) -> str:
@@ -270,7 +271,8 @@ class ExecutiveLink:
     def watch_executive(self, process=None, silence_s: float | None = 1.0) -> None:
         """From now on every wait of this link raises ExecutiveLost as soon as `process` (a
         subprocess.Popen, when this process started the executive) has exited, or - once a first
-        heartbeat was seen - no executive heartbeat arrived for `silence_s`. Checked every 50 ms."""
+        heartbeat was seen - no executive heartbeat arrived for `silence_s` and none in a
+        further SILENCE_GRACE_S of listening. Checked every 50 ms."""
         self._executive_process = process
         self._executive_silence_s = silence_s
 
@@ -283,9 +285,13 @@ class ExecutiveLink:
         if silence_s is None or self._last_executive_beat_s is None:
             return
         if time.monotonic() - self._last_executive_beat_s > silence_s:
-            for _ in range(10000):  # messages queued while this process was busy come first
-                if self.lc.handle_timeout(0) <= 0:
-                    break
+            # Messages queued while this process was busy or not scheduled come first; LCM's own
+            # receive thread may not have handed them over yet, so listen briefly before calling
+            # the executive lost (a loaded machine is not a lost executive).
+            before = self.counters.executive_heartbeats
+            grace_end = time.monotonic() + SILENCE_GRACE_S
+            while self.counters.executive_heartbeats == before and time.monotonic() < grace_end:
+                self.lc.handle_timeout(20)
             silent_s = time.monotonic() - self._last_executive_beat_s
             if silent_s > silence_s:
                 raise ExecutiveLost(f"executive lost: no rcc-executive heartbeat for {silent_s:.2f} s "
