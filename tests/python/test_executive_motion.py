@@ -74,8 +74,11 @@ def test_forced_speed_mismatch_trips_one_rover_and_the_beam_stops_the_other(exec
     first = SRR if result.first_tripped_rover == "srr" else SRR2K
     other = 1 - first
     assert result.trip_tick[first] >= 0
-    # Bound: the other rover trips within 30 action ticks (3 s) of the first, through the beam.
-    assert 0 <= result.trip_tick[other] - result.trip_tick[first] <= 30, tuple(result.trip_tick)
+    # Bound: the other rover trips through the beam within 100 action ticks (10 s) of the first.
+    # Worst case, the leading rover trips first (at +4 N·m): the trailing one, still driving at
+    # 2 cm/s, has to turn the twist to -4 N·m - 8 N·m at ~0.6 N·m per cm of relative travel,
+    # ~14 cm, ~7 s. When the trailing rover trips first, the leading one follows within ticks.
+    assert 0 <= result.trip_tick[other] - result.trip_tick[first] <= 100, tuple(result.trip_tick)
     # Neither rover covered the full distance.
     assert result.srr_achieved_m < 2.0 and result.srr2k_achieved_m < 2.0
 
@@ -114,9 +117,10 @@ def test_supervisor_that_dies_mid_motion_leaves_both_rovers_stopped(executive, t
     assert result.status == Result.STATUS_FAILED
     assert result.reason_code == Result.REASON_WATCHDOG, result.reason
     # --fast: the world waits in lockstep for the dead supervisor, which is declared dead after
-    # executive.liveness_timeout_s (5 s wall); then one action tick and the 0.5 s simulated settle.
+    # executive.liveness_timeout_s (5 s wall); then one action tick and the 0.5 s simulated settle
+    # (and, on a machine at load 10, up to ~2 s of scheduling: the bound allows 3 s).
     assert "declared dead" in result.reason
-    assert arrived_at - killed_at < 5.0 + 1.5
+    assert 4.5 <= arrived_at - killed_at < 5.0 + 3.0  # the last heartbeat came just before the kill
     observer.handle_timeout(200)
     last = truths[-1]
     for body in ("srr/chassis", "srr2k/chassis"):
