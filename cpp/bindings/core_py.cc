@@ -55,7 +55,11 @@ void init_params(py::module_& m) {
       .def_readwrite("max_torque_z_nm", &core::SafetyConfig::max_torque_z_nm, "|T_Z| limit, N·m")
       .def_readwrite("max_force_y_n", &core::SafetyConfig::max_force_y_n, "|F_Y| limit, N")
       .def_readwrite("sustain_samples", &core::SafetyConfig::sustain_samples,
-                     "consecutive over-limit samples that latch a stop");
+                     "consecutive over-limit samples that latch a stop")
+      .def_readwrite("stuck_samples", &core::SafetyConfig::stuck_samples,
+                     "identical consecutive samples that latch a stop (0 = off)")
+      .def_readwrite("stale_samples", &core::SafetyConfig::stale_samples,
+                     "F/T periods without a sample that latch a stop");
   py::class_<core::TimingConfig>(m, "TimingConfig", "[timing]: the fixed rates")
       .def(py::init<>(), "400 Hz physics, 10 Hz actions, 20 F/T samples per action")
       .def_readwrite("physics_dt_s", &core::TimingConfig::physics_dt_s, "physics step, s")
@@ -196,7 +200,10 @@ void init_ft_and_safety(py::module_& m) {
       .value("NONE", core::SafetyAxis::kNone)
       .value("TORQUE_Z", core::SafetyAxis::kTorqueZ, "|T_Z| sustained over the limit")
       .value("FORCE_Y", core::SafetyAxis::kForceY, "|F_Y| sustained over the limit")
-      .value("NON_FINITE", core::SafetyAxis::kNonFinite, "a NaN or Inf component");
+      .value("NON_FINITE", core::SafetyAxis::kNonFinite, "a NaN or Inf component")
+      .value("STUCK", core::SafetyAxis::kStuck, "safety.stuck_samples identical samples")
+      .value("STALE", core::SafetyAxis::kStale, "safety.stale_samples periods without a sample")
+      .value("LINK_SILENT", core::SafetyAxis::kLinkSilent, "the follower's link silent too long");
   py::class_<core::SafetyStop>(m, "SafetyStop", "Why the safety monitor latched")
       .def_readonly("axis", &core::SafetyStop::axis)
       .def_readonly("value", &core::SafetyStop::value, "value that latched, N·m or N (signed)")
@@ -211,6 +218,8 @@ void init_ft_and_safety(py::module_& m) {
            "Validates config as [safety]")
       .def("check", &core::SafetyMonitor::check, py::arg("sample"),
            "Check one raw F/T sample; True if tripped (now or before)")
+      .def("missing", &core::SafetyMonitor::missing,
+           "One F/T period without a sample; True if tripped (now or before)")
       .def_property_readonly("tripped", &core::SafetyMonitor::tripped)
       .def_property_readonly("reason", &core::SafetyMonitor::reason, kCopy)
       .def_property_readonly("torque_count", &core::SafetyMonitor::torque_count)

@@ -7,6 +7,7 @@ add_library(rcc_core STATIC
   src/follower_velocity.cc
   src/ft_averager.cc
   src/safety_monitor.cc
+  src/fault_schedule.cc
 )
 target_include_directories(rcc_core PUBLIC include)
 target_link_libraries(rcc_core PUBLIC Eigen3::Eigen)

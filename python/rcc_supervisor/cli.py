@@ -69,6 +69,12 @@ def build_parser() -> argparse.ArgumentParser:
                      help="the alignment procedure of §4.2 (default: the described one)")
     run.add_argument("--images", choices=["none", "downscaled", "full"], default="downscaled",
                      help="camera images of every observation into the log (default: downscaled 4x)")
+    run.add_argument("--fault", action="append", default=[], metavar="NAME:key=value,...",
+                     help="inject a fault (simulation only, authenticated KIND_INJECT_FAULT before the "
+                          "mission), e.g. ft_nan:rover=srr,start_s=30,duration_s=0.1; repeatable; "
+                          "names and keys in docs/faults.md")
+    run.add_argument("--insecure-no-auth", action="store_true",
+                     help="run executive and supervisor without a key (no mac; prints a warning)")
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
 
     experiment = sub.add_parser("experiment", help="reproduce the paper's Tables I, II (§4.1) and III (§4.2)")

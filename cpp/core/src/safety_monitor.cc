@@ -24,6 +24,9 @@ const char* to_string(SafetyAxis axis) noexcept {
     case SafetyAxis::kTorqueZ: return "torque_z";
     case SafetyAxis::kForceY: return "force_y";
     case SafetyAxis::kNonFinite: return "non_finite";
+    case SafetyAxis::kStuck: return "stuck";
+    case SafetyAxis::kStale: return "stale";
+    case SafetyAxis::kLinkSilent: return "link_silent";
   }
   return "unknown";
 }
@@ -34,6 +37,16 @@ std::string describe(const SafetyStop& stop) {
     case SafetyAxis::kNonFinite:
       return std::string("safety stop: ") + stop.component + " = " + format_value(stop.value) +
              " is not finite (sample " + std::to_string(stop.sample_index) + ")";
+    case SafetyAxis::kStuck:
+      return "safety stop: F/T sensor stuck: " + std::to_string(stop.samples) +
+             " identical samples (force_n.y = " + format_value(stop.value) + ", sample " +
+             std::to_string(stop.sample_index) + ")";
+    case SafetyAxis::kStale:
+      return "safety stop: F/T sensor stale: no sample for " + std::to_string(stop.samples) +
+             " periods (sample " + std::to_string(stop.sample_index) + ")";
+    case SafetyAxis::kLinkSilent:
+      return "safety stop: link to the leader silent for " + format_value(stop.value) +
+             " s > link.silence_timeout_s = " + format_value(stop.threshold) + " s";
     default:
       return std::string("safety stop: |") + stop.component + "| = " +
              format_value(std::abs(stop.value)) + " > " + format_value(stop.threshold) + " for " +
@@ -60,6 +73,17 @@ bool SafetyMonitor::check(const Wrench& sample) noexcept {
       return true;
     }
   }
+  missing_count_ = 0;
+  same_count_ = has_last_ && sample.force_n == last_.force_n && sample.torque_nm == last_.torque_nm
+                    ? same_count_ + 1
+                    : 1;
+  last_ = sample;
+  has_last_ = true;
+  if (config_.stuck_samples > 0 && same_count_ >= config_.stuck_samples) {
+    latch(SafetyAxis::kStuck, sample.force_n.y(), 0.0, same_count_, kComponents[1]);
+    ++samples_seen_;
+    return true;
+  }
   const double t_z = sample.torque_nm.z();
   const double f_y = sample.force_n.y();
   torque_count_ = std::abs(t_z) > config_.max_torque_z_nm ? torque_count_ + 1 : 0;
@@ -73,7 +97,24 @@ bool SafetyMonitor::check(const Wrench& sample) noexcept {
   return tripped();
 }
 
+bool SafetyMonitor::missing() noexcept {
+  if (tripped()) return true;
+  ++missing_count_;
+  if (missing_count_ >= config_.stale_samples) {
+    latch(SafetyAxis::kStale, 0.0, 0.0, missing_count_, "");
+  }
+  ++samples_seen_;
+  return tripped();
+}
+
+void SafetyMonitor::trip_link_silent(double silent_s, double timeout_s) noexcept {
+  if (!tripped()) latch(SafetyAxis::kLinkSilent, silent_s, timeout_s, 0, "");
+}
+
 void SafetyMonitor::reset() noexcept {
+  same_count_ = 0;
+  missing_count_ = 0;
+  has_last_ = false;
   torque_count_ = 0;
   force_count_ = 0;
   samples_seen_ = 0;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "rcc/core/fault_schedule.h"
+
 namespace rcc::executive {
 namespace {
 
@@ -39,8 +41,9 @@ std::string unused_field_set(const Cmd& c) {
   const auto k = c.kind;
   const bool drive_crab = k == Cmd::KIND_DRIVE || k == Cmd::KIND_CRAB;
   const bool moves = drive_crab || k == Cmd::KIND_TURN || k == Cmd::KIND_INDEPENDENT_DRIVE;
+  const bool fault = k == Cmd::KIND_INJECT_FAULT;
   const bool per_rover = k == Cmd::KIND_ARM || k == Cmd::KIND_GRIP || k == Cmd::KIND_RELEASE ||
-                         k == Cmd::KIND_OBSERVE;
+                         k == Cmd::KIND_OBSERVE || fault;
   const bool reset = k == Cmd::KIND_RESET_WORLD;
   const struct {
     bool used;
@@ -69,6 +72,10 @@ std::string unused_field_set(const Cmd& c) {
       {reset && c.set_start != 0, c.start_y_m != 0.0, "start_y_m"},
       {reset && c.set_start != 0, c.start_yaw_rad != 0.0, "start_yaw_rad"},
       {reset && c.set_start != 0, c.start_grasped != 0, "start_grasped"},
+      {fault, !c.fault.empty(), "fault"},
+      {fault, c.fault_start_s != 0.0, "fault_start_s"},
+      {fault, c.fault_duration_s != 0.0, "fault_duration_s"},
+      {fault, c.fault_magnitude != 0.0, "fault_magnitude"},
   };
   for (const auto& f : fields) {
     if (!f.used && f.set) return f.text;
@@ -125,15 +132,28 @@ std::string kind_name(int8_t kind) {
     case Cmd::KIND_RESET_WORLD: return "reset_world";
     case Cmd::KIND_CAPTURE_REFERENCES: return "capture_references";
     case Cmd::KIND_RESET_LATCH: return "reset_latch";
+    case Cmd::KIND_INJECT_FAULT: return "inject_fault";
     default: return "unknown(" + std::to_string(static_cast<int>(kind)) + ")";
   }
 }
 
+CommandVerdict check_fault_command(const Cmd& c, double world_now_s) {
+  if (core::find_fault(c.fault) == nullptr) {
+    return CommandVerdict::reject(Ack::REASON_UNKNOWN_FAULT,
+                                  "fault = \"" + c.fault.substr(0, 64) +
+                                      "\" is not a fault; accepted: " + core::fault_names());
+  }
+  const std::string why = core::check_fault(c.fault, c.rover, c.fault_start_s, c.fault_duration_s,
+                                            c.fault_magnitude, world_now_s, nullptr);
+  if (!why.empty()) return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE, why);
+  return CommandVerdict::accept();
+}
+
 CommandVerdict check_content(const Cmd& c) {
-  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_RESET_LATCH) {
+  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_INJECT_FAULT) {
     return CommandVerdict::reject(Ack::REASON_UNKNOWN_KIND,
                                   "kind = " + std::to_string(static_cast<int>(c.kind)) +
-                                      " is not a known command kind; accepted: 0..13 "
+                                      " is not a known command kind; accepted: 0..14 "
                                       "(command_t.KIND_*)");
   }
   const std::pair<const char*, double> numeric[] = {
@@ -144,7 +164,8 @@ CommandVerdict check_content(const Cmd& c) {
       {"formation_error_x_m", c.formation_error_x_m},
       {"formation_error_y_m", c.formation_error_y_m},
       {"start_x_m", c.start_x_m},           {"start_y_m", c.start_y_m},
-      {"start_yaw_rad", c.start_yaw_rad}};
+      {"start_yaw_rad", c.start_yaw_rad},     {"fault_start_s", c.fault_start_s},
+      {"fault_duration_s", c.fault_duration_s}, {"fault_magnitude", c.fault_magnitude}};
   for (const auto& [field, value] : numeric) {
     if (!std::isfinite(value)) {
       return CommandVerdict::reject(Ack::REASON_NON_FINITE, std::string(field) + " = " +
@@ -237,6 +258,7 @@ CommandVerdict check_content(const Cmd& c) {
       return out_of_range("start_yaw_rad", c.start_yaw_rad, "[-pi, pi] rad");
     }
   }
+  if (c.kind == Cmd::KIND_INJECT_FAULT) return check_fault_command(c, 0.0);
   const bool per_rover = c.kind == Cmd::KIND_ARM || c.kind == Cmd::KIND_GRIP ||
                          c.kind == Cmd::KIND_RELEASE || c.kind == Cmd::KIND_OBSERVE;
   if (per_rover && !c.rover.empty() && !known_rover(c.rover)) {

@@ -6,7 +6,10 @@
 #include <thread>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+
+#include "rcc/sim/world.h"
 
 namespace rcc::executive {
 namespace {
@@ -31,7 +34,8 @@ ControlLoop::ControlLoop(core::Plant& plant, const config::RccConfig& config, Te
       dt_s_(config.timing.physics_dt_s),
       steps_per_sample_(config.timing.physics_steps_per_ft_sample()),
       stacks_{RoverStack(core::RoverId::kSrr, config), RoverStack(core::RoverId::kSrr2k, config)},
-      link_(config.link, static_cast<uint64_t>(config.world.seed)) {
+      link_(config.link, static_cast<uint64_t>(config.world.seed)),
+      faults_(config.faults, static_cast<uint64_t>(config.world.seed)) {
   set_leader(config.formation.leader == "srr2k" ? core::RoverId::kSrr2k : core::RoverId::kSrr);
   for (auto& samples : tick_samples_) samples.reserve(kMaxStatTicks);
 }
@@ -39,6 +43,7 @@ ControlLoop::ControlLoop(core::Plant& plant, const config::RccConfig& config, Te
 void ControlLoop::rebind_plant(core::Plant& plant, uint64_t seed) {
   plant_ = &plant;
   link_ = InterRoverLink(config_.link, seed);
+  faults_.new_world(seed);
   steps_ = 0;
   samples_ = 0;
   ticks_ = 0;
@@ -57,6 +62,17 @@ int64_t ControlLoop::utime() const noexcept { return to_utime(plant_->time_s());
 void ControlLoop::physics_step() noexcept {
   plant_->step(dt_s_);
   ++steps_;
+}
+
+void ControlLoop::apply_wheel_slip() const {
+  auto* world = dynamic_cast<sim::World*>(plant_);
+  if (world == nullptr) return;
+  for (int i = 0; i < faults_.size(); ++i) {
+    const core::FaultSpec& f = faults_.at(i);
+    if (f.kind != core::FaultKind::kWheelSlip) continue;
+    world->set_traction_scale(static_cast<core::RoverId>(f.rover), f.magnitude, f.start_s,
+                              f.start_s + f.duration_s);
+  }
 }
 
 void ControlLoop::settle_and_capture(double duration_s) {
@@ -227,6 +243,7 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
   MotionOutcome outcome;
   ++motion_id_;
   link_.clear();
+  apply_wheel_slip();
   for (auto& samples : tick_samples_) samples.clear();
   for (auto& stack : stacks_) {
     stack.reset_safety();
@@ -258,25 +275,33 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
   double end_time_s = -1.0;   // both finished; the world settles kStopSettleS more
   double leader_decel_s = -1.0;
   const int samples_per_tick = config_.timing.ft_samples_per_action;
+  auto on_trip = [&](const RoverStack& stack, double now) {
+    plant_->command_body_velocity(stack.id(), core::BodyVelocityCommand{});  // stop at once
+    const int r = static_cast<int>(stack.id());
+    outcome.trip_tick[static_cast<std::size_t>(r)] = ticks_;
+    if (outcome.first_tripped_rover < 0) {
+      outcome.first_tripped_rover = r;
+      outcome.first_trip_time_s = now;
+    }
+    telemetry_.safety.try_push(SafetyRecord{to_utime(now), static_cast<int8_t>(r), stack.trip()});
+  };
 
   while (true) {
     physics_step();
     if (steps_ % steps_per_sample_ != 0) continue;
     ++samples_;
     const double now = plant_->time_s();
+    if (faults_.abort_due(now)) {  // fault injection: the executive dies as on a crash
+      std::fprintf(stderr, "rcc-executive: injected fault executive_abort at %.3f s of simulated time\n", now);
+      std::abort();
+    }
     for (auto& stack : stacks_) {
-      const core::Wrench sample = plant_->read_wrench(stack.id());
-      record_wrench(static_cast<int>(stack.id()), now, sample, samples_ % samples_per_tick == 0);
-      if (stack.on_ft_sample(sample)) {
-        plant_->command_body_velocity(stack.id(), core::BodyVelocityCommand{});  // stop at once
-        const int r = static_cast<int>(stack.id());
-        outcome.trip_tick[static_cast<std::size_t>(r)] = ticks_;
-        if (outcome.first_tripped_rover < 0) {
-          outcome.first_tripped_rover = r;
-          outcome.first_trip_time_s = now;
-        }
-        telemetry_.safety.try_push(SafetyRecord{to_utime(now), static_cast<int8_t>(r), stack.trip()});
+      core::Wrench sample = plant_->read_wrench(stack.id());
+      const bool present = faults_.apply_ft(static_cast<int>(stack.id()), now, sample);
+      if (present) {
+        record_wrench(static_cast<int>(stack.id()), now, sample, samples_ % samples_per_tick == 0);
       }
+      if (present ? stack.on_ft_sample(sample) : stack.on_ft_missing()) on_trip(stack, now);
     }
     if (pacer != nullptr) pacer->wait();
     lockstep.set_world(to_utime(now));
@@ -291,13 +316,20 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
     // ---- action tick ----
     ++ticks_;
     if (end_time_s < 0.0) {
-      link_.send(action, now);  // the leader repeats its action every tick
+      action.sent_s = now;
+      if (faults_.link_drops(now)) {
+        link_.lose();  // injected link fault
+      } else {
+        link_.send(action, now);  // the leader repeats its action every tick
+      }
       for (auto& stack : stacks_) {
         const core::WheelOdometry odometry = plant_->odometry(stack.id());
         const TeamAction* seen = stack.role() == Role::kLeader ? &action : link_.receive(now);
         RoverStatusRecord status{};
         status.utime = to_utime(now);
+        const bool was_tripped = stack.tripped();
         const core::BodyVelocityCommand command = stack.on_action_tick(now, odometry, seen, &status);
+        if (!was_tripped && stack.tripped()) on_trip(stack, now);  // link silence
         if (!stack.tripped()) plant_->command_body_velocity(stack.id(), command);
         telemetry_.statuses.try_push(status);
         const int r = static_cast<int>(stack.id());

@@ -297,6 +297,9 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
   // An unauthenticated (open) STOP claims nothing, whatever session it names.
   CommandVerdict verdict = authenticated ? admit(command, sessions_, busy_.load(), now)
                                          : check_content(command);
+  if (verdict.accepted && command.kind == Cmd::KIND_INJECT_FAULT) {  // against the world's clock
+    verdict = check_fault_command(command, static_cast<double>(sim_utime_.load()) * 1e-6);
+  }
   if (verdict.accepted && latched_ && moves_hardware(command.kind)) {
     verdict = CommandVerdict::reject(
         rcc::command_ack_t::REASON_LATCHED,
@@ -597,8 +600,8 @@ JobResult ExecutiveNode::execute(const Job& job) {
           if (!job.request.rovers.has(id)) continue;
           const auto target = c.observe_target == Cmd::TARGET_STORAGE ? vision::ObserveTarget::kStorage
                                                                       : vision::ObserveTarget::kStructure;
-          RoverObservation seen =
-              observation_->observe(*plant_, id, c.observe_repeats, downscale, target);
+          RoverObservation seen = observation_->observe(*plant_, id, c.observe_repeats, downscale,
+                                                        target, &loop_->faults());
           if (!seen.observation.valid) {
             not_visible += (not_visible.empty() ? "" : "; ") + std::string(core::rover_name(id)) +
                            ": " + seen.observation.reason;
@@ -612,6 +615,21 @@ JobResult ExecutiveNode::execute(const Job& job) {
           set_reason(o, "not visible: " + not_visible);
         } else {
           set_reason(o, "observed");
+        }
+        break;
+      }
+      case Cmd::KIND_INJECT_FAULT: {
+        core::FaultSpec spec;
+        const std::string why = core::check_fault(c.fault, c.rover, c.fault_start_s, c.fault_duration_s,
+                                                  c.fault_magnitude, plant_->time_s(), &spec);
+        if (!why.empty() || !loop_->faults().add(spec)) {
+          o.status = MotionStatus::kFailed;
+          o.failure = MotionFailure::kPlantFault;
+          set_reason(o, why.empty() ? "fault schedule full (" +
+                                          std::to_string(core::FaultSchedule::kCapacity) + " faults)"
+                                    : why);
+        } else {
+          set_reason(o, "fault scheduled: " + core::describe(spec));
         }
         break;
       }

@@ -28,6 +28,9 @@ int8_t safety_cause(core::SafetyAxis axis) {
   switch (axis) {
     case core::SafetyAxis::kTorqueZ: return rcc::safety_event_t::CAUSE_TORQUE_Z;
     case core::SafetyAxis::kForceY: return rcc::safety_event_t::CAUSE_FORCE_Y;
+    case core::SafetyAxis::kStuck: return rcc::safety_event_t::CAUSE_STUCK;
+    case core::SafetyAxis::kStale: return rcc::safety_event_t::CAUSE_STALE;
+    case core::SafetyAxis::kLinkSilent: return rcc::safety_event_t::CAUSE_LINK_SILENT;
     default: return rcc::safety_event_t::CAUSE_NON_FINITE;
   }
 }

@@ -1,7 +1,10 @@
 // Stereo observation on request (see observation_service.h).
 #include "rcc/executive/observation_service.h"
 
+#include <cmath>
+
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "rcc/vision/annotate.h"
 #include "rcc/vision/observer.h"
@@ -34,6 +37,7 @@ ObservationService::ObservationService(const config::RccConfig& config) : config
 }
 
 void ObservationService::reseed(std::uint64_t world_seed) {
+  world_seed_ = world_seed;
   for (int r = 0; r < core::kRoverCount; ++r) {
     const auto id = static_cast<core::RoverId>(r);
     const core::StereoCameraConfig& camera = config_.cameras.of(core::rover_name(id));
@@ -47,10 +51,25 @@ void ObservationService::reseed(std::uint64_t world_seed) {
 ObservationService::~ObservationService() = default;
 
 RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId rover, int attempts,
-                                             int image_downscale, vision::ObserveTarget target) {
+                                             int image_downscale, vision::ObserveTarget target,
+                                             const core::FaultSchedule* faults) {
   const vision::Scene scene = vision::scene_from_beams(plant.beams(), config_.world.beam);
   const Eigen::Isometry3d chassis = vision::to_isometry(plant.chassis_pose(rover));
-  vision::StereoRenderer& renderer = *renderers_[static_cast<std::size_t>(rover)];
+  const int r = static_cast<int>(rover);
+  const double now_s = plant.time_s();
+  const double glare_px = faults != nullptr ? faults->glare_radius_px(r, now_s) : 0.0;
+  const double yaw_error = faults != nullptr ? faults->camera_yaw_error_rad(r, now_s) : 0.0;
+  const double baseline_error = faults != nullptr ? faults->camera_baseline_error(r, now_s) : 0.0;
+  std::unique_ptr<vision::StereoRenderer> miscalibrated;
+  if (yaw_error != 0.0 || baseline_error != 0.0) {  // fault injection: the true camera differs
+    core::StereoCameraConfig truth = config_.cameras.of(core::rover_name(rover));
+    truth.mount_yaw_rad += yaw_error;
+    truth.baseline_m *= 1.0 + baseline_error;
+    miscalibrated = std::make_unique<vision::StereoRenderer>(
+        truth, config_.vision.render, (world_seed_ * 2 + static_cast<std::uint64_t>(r)) ^ 0x4D495343ULL);
+  }
+  vision::StereoRenderer& renderer =
+      miscalibrated ? *miscalibrated : *renderers_[static_cast<std::size_t>(rover)];
   const vision::StereoObserver& observer = *observers_[static_cast<std::size_t>(rover)];
   vision::StereoImages last;
   RoverObservation out;
@@ -64,6 +83,12 @@ RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId r
         if (config_.vision.occlusion.covers(out.time_s)) {  // fault injection: washed-out cameras
           last.left.setTo(config_.vision.occlusion.grey_level);
           last.right.setTo(config_.vision.occlusion.grey_level);
+        }
+        if (glare_px > 0.0) {  // fault injection: sun glare, a saturated blob at the centre
+          for (cv::Mat* image : {&last.left, &last.right}) {
+            cv::circle(*image, cv::Point(image->cols / 2, image->rows / 2),
+                       static_cast<int>(std::lround(glare_px)), cv::Scalar(255), cv::FILLED);
+          }
         }
         return last;
       },

@@ -41,6 +41,7 @@ RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config)
     : id_(id),
       motion_config_(config.motion),
       action_period_s_(1.0 / config.timing.action_rate_hz),
+      silence_timeout_s_(config.link.silence_timeout_s),
       place_(formation_place(config, id)),
       turn_radius_max_m_(team_turn_radius_m(config)),
       averager_(config.timing.ft_samples_per_action),
@@ -52,6 +53,17 @@ bool RoverStack::on_ft_sample(const core::Wrench& sample) noexcept {
   const bool was_tripped = safety_.tripped();
   const bool tripped_now = safety_.check(sample) && !was_tripped;
   if (averager_.add(sample)) tick_ready_ = true;
+  if (tripped_now) {
+    finished_ = true;
+    moving_ = false;
+    commanded_speed_ = 0.0;
+  }
+  return tripped_now;
+}
+
+bool RoverStack::on_ft_missing() noexcept {
+  const bool was_tripped = safety_.tripped();
+  const bool tripped_now = safety_.missing() && !was_tripped;
   if (tripped_now) {
     finished_ = true;
     moving_ = false;
@@ -170,6 +182,9 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
     const double start_at =
         action->sync_time_s + (leader && formation_move ? r.leader_delay_s : 0.0);
 
+    if (!leader && !safety_.tripped() && !finished_ && now_s - action->sent_s > silence_timeout_s_) {
+      safety_.trip_link_silent(now_s - action->sent_s, silence_timeout_s_);  // stale action: stop
+    }
     if (safety_.tripped()) {
       finished_ = true;
       mode = RoverMode::kStopped;

@@ -133,6 +133,7 @@ struct Rover {
   core::Wrench bias;
   detail::Gaussian noise{0};
   core::WheelOdometry odom;
+  double traction_scale = 1.0, traction_from_s = 0.0, traction_until_s = 0.0;  // slip fault
 };
 
 struct Beam {
@@ -732,6 +733,7 @@ struct World::Impl {
     const double per_n = std::abs(surface_speed) / wh.static_load_n * n;
     const double traction_mu =
         std::min(t.friction_mu, rv.cfg.wheel_torque_limit_nm / (wh.radius_m * wh.static_load_n));
+    const double slip = time >= rv.traction_from_s && time < rv.traction_until_s ? rv.traction_scale : 1.0;
     for (int i = 0; i < n; ++i) {
       dContact c{};
       c.geom = geoms[i];
@@ -742,8 +744,8 @@ struct World::Impl {
       const Vector3d f2 = normal.cross(f1);  // ODE's second friction direction
       c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM | dContactFDir1 |
                        dContactMu2 | dContactSlip1 | dContactSlip2 | dContactMotion2;
-      c.surface.mu = t.friction_mu;            // along the axle (sideways)
-      c.surface.mu2 = traction_mu;             // along the rolling direction: drive torque limit
+      c.surface.mu = t.friction_mu * slip;     // along the axle (sideways)
+      c.surface.mu2 = traction_mu * slip;      // along the rolling direction: drive torque limit
       c.surface.soft_erp = wheel_contact.erp;
       c.surface.soft_cfm = wheel_contact.cfm * n;
       c.surface.slip1 = t.lateral_slip_per_traction * per_n;
@@ -989,6 +991,13 @@ void World::step(double dt_s) {
   impl_->step_once();
 }
 double World::time_s() const { return impl_->time; }
+
+void World::set_traction_scale(RoverId rover, double scale, double from_s, double until_s) {
+  Rover& rv = impl_->rovers[static_cast<std::size_t>(index_of(rover))];
+  rv.traction_scale = std::clamp(scale, 0.0, 1.0);
+  rv.traction_from_s = from_s;
+  rv.traction_until_s = until_s;
+}
 
 core::Wrench World::read_wrench(RoverId rover) { return impl_->read_wrench(index_of(rover)); }
 core::WheelOdometry World::odometry(RoverId rover) const {

@@ -28,6 +28,7 @@ from pathlib import Path
 import rcc
 
 from .. import processes
+from ..faults import FaultSpecError, inject_fault, parse_fault_spec
 from ..alignment import Procedure
 from ..executive_link import ExecutiveLink, ExecutiveLost, LcmUnavailable, NoExecutive, with_receive_buffer
 from ..mission.figures import mission_figures
@@ -99,8 +100,14 @@ def main(args) -> int:
     config_files = [str(scenario_path()), *args.config]
     overrides = [f"world.seed={args.seed}", *args.overrides]
     settings = load_settings(config_files, overrides)   # refuse a bad config before starting anything
+    insecure = getattr(args, "insecure_no_auth", False)
     try:
-        link = ExecutiveLink(args.lcm_url)
+        faults = [parse_fault_spec(spec) for spec in getattr(args, "fault", [])]
+    except FaultSpecError as error:
+        print(f"rcc run: {error}", file=sys.stderr)
+        return 2
+    try:
+        link = ExecutiveLink(args.lcm_url, insecure_no_auth=insecure)
         link.self_test()
     except LcmUnavailable as error:
         print(f"rcc run: {error}", file=sys.stderr)
@@ -111,6 +118,8 @@ def main(args) -> int:
     previous_term = signal.signal(signal.SIGTERM, _raise_terminated)
     logger = processes.start_logger(with_receive_buffer(args.lcm_url), log_path, exit_with_parent=True)
     extra = ["--realtime", str(args.realtime)] if args.realtime else []
+    if insecure:
+        extra.append("--insecure-no-auth")
     executive = processes.start_executive(args.lcm_url, config_files, overrides, extra=extra,
                                           exit_with_parent=True)
     wall_start = time.monotonic()
@@ -130,6 +139,15 @@ def main(args) -> int:
                 raise MissionFailure(ERROR, str(error)) from error
             print(f"supervisor session {link.session_id:#x}: rcc-executive {beat.version} on {args.lcm_url}")
             link.start_heartbeat()
+            for fields in faults:
+                try:
+                    scheduled = inject_fault(link, fields)
+                except FaultSpecError as error:
+                    summary["reason"] = str(error)
+                    print(f"rcc run: {error}", file=sys.stderr, flush=True)
+                    raise MissionFailure(ERROR, str(error)) from error
+                print(f"rcc run: {scheduled.reason}", flush=True)
+                summary.setdefault("faults", []).append(scheduled.reason)
             truth = TruthMonitor(link.lc)
             publisher = StatePublisher(link)
             client = TeamClient(link, observe_repeats=settings.values["alignment"]["observe_repeats"],

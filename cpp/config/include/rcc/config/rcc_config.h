@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rcc/core/control_config.h"
+#include "rcc/core/fault_schedule.h"
 #include "rcc/core/stereo_camera.h"
 #include "rcc/core/supervisor_config.h"
 #include "rcc/core/team_config.h"
@@ -32,6 +33,7 @@ struct RccConfig {
   vision::VisionConfig vision;      // [vision]
   core::AlignmentConfig alignment;  // [alignment] (the supervisor's; the executive ignores it)
   core::MissionConfig mission;      // [mission] (the supervisor's)
+  core::FaultsConfig faults;        // [faults.<name>] (simulation only; config/faults.toml)
 
   template <class V>
   void visit(V& v) {
@@ -47,6 +49,7 @@ struct RccConfig {
     v.section("vision", vision);
     v.section("alignment", alignment);
     v.section("mission", mission);
+    v.section("faults", faults);
   }
 
   /// Ranges of every field, then the cross-field rules (physics step divides the F/T period).

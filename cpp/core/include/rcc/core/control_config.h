@@ -88,12 +88,21 @@ struct SafetyConfig {
   /// 200 Hz F/T rate, half an action tick — longer than a contact spike, short enough that the
   /// beam's load cannot double before the rover stops.
   int sustain_samples = 10;
+  /// Sensor health (ours; the paper is silent): this many consecutive bit-identical samples (all
+  /// six components) are a frozen sensor — a live one always carries noise (world.ft_sensor) —
+  /// 20 samples = 0.1 s; 0 turns the check off (a noiseless plant).
+  int stuck_samples = 20;
+  /// This many consecutive F/T periods without a sample are a stale sensor: 10 = 50 ms, as long
+  /// as sustain_samples (a stop is never later for a missing sensor than for an overload).
+  int stale_samples = 10;
 
   template <class V>
   void visit(V& v) {
     v.real("max_torque_z_nm", max_torque_z_nm, {0.01, 100.0}, "N·m");
     v.real("max_force_y_n", max_force_y_n, {0.01, 1000.0}, "N");
     v.integer("sustain_samples", sustain_samples, {1, 10000});
+    v.integer("stuck_samples", stuck_samples, {0, 10000});
+    v.integer("stale_samples", stale_samples, {1, 10000});
   }
 };
 

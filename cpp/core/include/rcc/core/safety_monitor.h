@@ -11,6 +11,11 @@
 //  - An axis reaching safety.sustain_samples consecutive over-limit samples latches a stop. A
 //    shorter excursion (a contact spike) does not.
 //  - A sample with any non-finite component (force or torque) latches a stop at once.
+//  - safety.stuck_samples consecutive samples bit-identical in all six components (a frozen
+//    sensor: a live one is noisy) latch a stop (kStuck); 0 disables the check.
+//  - missing(): a F/T period without a sample; safety.stale_samples in a row latch a stop
+//    (kStale). A sample resets the count.
+//  - trip_link_silent(): the follower heard nothing from its leader for too long (kLinkSilent).
 //  - The first stop's reason is kept (axis, value, threshold, samples); later samples change
 //    nothing until reset().
 //
@@ -29,6 +34,9 @@ enum class SafetyAxis {
   kTorqueZ,     // |T_Z| sustained over max_torque_z_nm
   kForceY,      // |F_Y| sustained over max_force_y_n
   kNonFinite,   // a NaN or Inf component
+  kStuck,       // stuck_samples identical samples: a frozen sensor
+  kStale,       // stale_samples periods without a sample: a dead sensor or its bus
+  kLinkSilent,  // the follower's link to the leader silent past link.silence_timeout_s
 };
 
 /// Why the monitor latched.
@@ -58,6 +66,10 @@ class SafetyMonitor {
 
   /// Checks one raw F/T sample; returns true if the monitor is (now or already) tripped. RT safe.
   bool check(const Wrench& sample) noexcept;
+  /// One F/T period without a sample; returns true if the monitor is (now or already) tripped.
+  bool missing() noexcept;
+  /// Latches a link-silence stop: `silent_s` since the last message, `timeout_s` allowed.
+  void trip_link_silent(double silent_s, double timeout_s) noexcept;
   bool tripped() const noexcept { return stop_.axis != SafetyAxis::kNone; }
   /// The latched reason (axis kNone while not tripped).
   const SafetyStop& reason() const noexcept { return stop_; }
@@ -77,6 +89,10 @@ class SafetyMonitor {
   int torque_count_ = 0;
   int force_count_ = 0;
   long samples_seen_ = 0;
+  int same_count_ = 0;
+  int missing_count_ = 0;
+  bool has_last_ = false;
+  Wrench last_;
   SafetyStop stop_;
 };
 

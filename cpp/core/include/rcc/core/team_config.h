@@ -13,11 +13,16 @@ struct LinkConfig {
   double loss_probability = 0.0;  // each message is lost independently with this probability
   /// The leader repeats its current action every action tick while a motion runs, so a lost
   /// message delays the follower by one tick instead of stranding it.
+  /// The follower stops (a latched safety stop, link_silent) when the newest action it holds was
+  /// sent longer ago than this: 10 action ticks. Ours: a few lost messages are ridden through
+  /// (at loss_probability 0.5, ten in a row happen once in ~1000 ticks), an outage is not.
+  double silence_timeout_s = 1.0;
 
   template <class V>
   void visit(V& v) {
     v.real("latency_s", latency_s, {0.0, 5.0}, "s");
     v.real("loss_probability", loss_probability, {0.0, 0.9});
+    v.real("silence_timeout_s", silence_timeout_s, {0.05, 60.0}, "s");
   }
 };
 

@@ -64,6 +64,12 @@ bool moves_hardware(int8_t kind);
 /// Name of a command kind for messages ("drive", "crab", ...; "unknown(42)").
 std::string kind_name(int8_t kind);
 
+/// KIND_INJECT_FAULT's own rules (core::check_fault): the fault's name (REASON_UNKNOWN_FAULT),
+/// its rover, a window starting at or after `world_now_s` (the world's clock), its magnitude's
+/// range (REASON_OUT_OF_RANGE). check_content applies it with world_now_s = 0; the executive
+/// again with the world's time.
+CommandVerdict check_fault_command(const rcc::command_t& c, double world_now_s);
+
 /// Checks the content of a command alone: kind, finiteness, ranges, names.
 CommandVerdict check_content(const rcc::command_t& command);
 

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "rcc/config/rcc_config.h"
+#include "rcc/core/fault_schedule.h"
 #include "rcc/core/plant.h"
 #include "rcc/executive/inter_rover_link.h"
 #include "rcc/executive/lockstep.h"
@@ -81,6 +82,11 @@ class ControlLoop {
   int64_t steps() const noexcept { return steps_; }
   int64_t utime() const noexcept;
   const InterRoverLink& link() const noexcept { return link_; }
+  /// Injected faults (fault_schedule.h): the config's, and those commanded (KIND_INJECT_FAULT,
+  /// added on the control thread between motions). F/T and link faults act inside run(); the
+  /// wheel slip through the simulated world's traction hook; vision faults in observe.
+  core::FaultSchedule& faults() noexcept { return faults_; }
+  const core::FaultSchedule& faults() const noexcept { return faults_; }
 
   /// Nominal duration of a motion (s), for its timeout.
   double nominal_duration_s(const MotionRequest& request) const;
@@ -90,6 +96,8 @@ class ControlLoop {
   /// Adds one F/T sample to the rover's batch; pushes the batch when full or when `flush`.
   void record_wrench(int rover, double now_s, const core::Wrench& sample, bool flush) noexcept;
   void publish_truth() noexcept;
+  /// Hands the wheel_slip faults to the simulated world (a real plant has no such hook).
+  void apply_wheel_slip() const;
   bool watchdog_expired(const Interrupts& interrupts) const noexcept;
   /// --fast: waits while the supervisor lags (lockstep.h). True if it was declared dead.
   bool wait_for_supervisor(Lockstep& lockstep, const Interrupts& interrupts) const noexcept;
@@ -102,6 +110,7 @@ class ControlLoop {
   int steps_per_sample_;
   std::array<RoverStack, core::kRoverCount> stacks_;
   InterRoverLink link_;
+  core::FaultSchedule faults_;
   core::RoverId leader_ = core::RoverId::kSrr;
   int64_t steps_ = 0;
   int64_t samples_ = 0;

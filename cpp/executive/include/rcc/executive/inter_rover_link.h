@@ -20,6 +20,11 @@ class InterRoverLink {
 
   /// Sends `action` at simulated time now_s. Returns false if this message is lost.
   bool send(const TeamAction& action, double now_s) noexcept;
+  /// Counts a message lost to an injected fault (link_outage, link_loss): sent, never delivered.
+  void lose() noexcept {
+    ++sent_;
+    ++lost_;
+  }
   /// The newest message delivered by now_s, or nullptr if none has arrived yet.
   const TeamAction* receive(double now_s) noexcept;
   /// Forgets everything in flight and delivered (between motions).

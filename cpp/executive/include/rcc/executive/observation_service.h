@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "rcc/config/rcc_config.h"
+#include "rcc/core/fault_schedule.h"
 #include "rcc/core/plant.h"
 #include "rcc/vision/observation.h"
 
@@ -56,13 +57,18 @@ class ObservationService {
   void reseed(std::uint64_t world_seed);
 
   /// `image_downscale`: 0 = no images, else the integer downscale factor of the annotated pair.
-  /// `target`: the structure's top course, or the nearest stored beam.
+  /// `target`: the structure's top course, or the nearest stored beam. `faults`: injected vision
+  /// faults at the world's time (fault_schedule.h): vision_glare draws a saturated disc over both
+  /// images; camera_yaw / camera_baseline render through a camera mounted off its calibration
+  /// (the observer keeps the calibrated model), a renderer of its own seeded from the world's.
   RoverObservation observe(core::Plant& plant, core::RoverId rover, int attempts,
                            int image_downscale,
-                           vision::ObserveTarget target = vision::ObserveTarget::kStructure);
+                           vision::ObserveTarget target = vision::ObserveTarget::kStructure,
+                           const core::FaultSchedule* faults = nullptr);
 
  private:
   config::RccConfig config_;
+  std::uint64_t world_seed_ = 0;
   std::array<std::unique_ptr<vision::StereoRenderer>, core::kRoverCount> renderers_;
   std::array<std::unique_ptr<vision::StereoObserver>, core::kRoverCount> observers_;
 };

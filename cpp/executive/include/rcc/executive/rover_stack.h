@@ -62,6 +62,9 @@ class RoverStack {
   /// wheels at once). Averages every sample; tick_ready() tells when a tick's mean is complete.
   bool on_ft_sample(const core::Wrench& sample) noexcept;
   bool tick_ready() const noexcept { return tick_ready_; }
+  /// An F/T period without a sample (dropout): returns true on the period that trips the
+  /// monitor (stale sensor).
+  bool on_ft_missing() noexcept;
   const core::Wrench& mean() const noexcept { return averager_.mean(); }
 
   /// Captures the formation reference (T_Z0, F_Y0) from the last tick's mean.
@@ -107,6 +110,7 @@ class RoverStack {
   Role role_ = Role::kLeader;
   core::MotionConfig motion_config_;
   double action_period_s_;
+  double silence_timeout_s_;  // link.silence_timeout_s
   FormationPlace place_;
   double turn_radius_max_m_;  // team_turn_radius_m()
 

@@ -79,6 +79,10 @@ class World final : public core::Plant {
   core::Wrench true_wrench(core::RoverId rover) const;
   /// Steps of physics run so far (including the settling run).
   std::int64_t step_count() const;
+  /// Fault injection (simulation only): the wheel-sand friction of `rover` (both directions) is
+  /// scaled by `scale` (clamped to [0, 1]) over [from_s, until_s) of simulated time: a slip
+  /// burst. One window per rover; a later call replaces it.
+  void set_traction_scale(core::RoverId rover, double scale, double from_s, double until_s);
 
  private:
   struct Impl;
