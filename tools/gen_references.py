@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-CONFIG_FILES = ["rcc.toml", "team.toml", "world.toml", "vision.toml", "supervisor.toml"]
+CONFIG_FILES = ["rcc.toml", "team.toml", "world.toml", "vision.toml", "supervisor.toml", "faults.toml"]
 
 
 # -- configuration ---------------------------------------------------------------------------------

@@ -26,9 +26,17 @@ def on_axis(axis: str, value: float) -> _core.Wrench:
     return wrench(t_z=value) if axis == "torque" else wrench(f_y=value)
 
 
+def threshold_config() -> _core.SafetyConfig:
+    """The defaults without the stuck-sensor check: these tests feed synthetic noiseless samples
+    (a real sensor is noisy; the stuck check has its own tests below)."""
+    config = _core.SafetyConfig()
+    config.stuck_samples = 0
+    return config
+
+
 @pytest.fixture
 def dut() -> _core.SafetyMonitor:
-    return _core.SafetyMonitor(_core.SafetyConfig())
+    return _core.SafetyMonitor(threshold_config())
 
 
 def test_defaults_are_the_papers_thresholds() -> None:
@@ -100,7 +108,7 @@ def test_invalid_config_raises_naming_the_key() -> None:
 def test_trips_on_any_sustained_excursion_and_never_on_a_shorter_one(
     axis, limit, window, before, length, excess, nominal
 ) -> None:
-    config = _core.SafetyConfig()
+    config = threshold_config()
     config.sustain_samples = window
     if axis == "torque":
         config.max_torque_z_nm = limit
@@ -126,5 +134,27 @@ def test_trips_on_any_sustained_excursion_and_never_on_a_shorter_one(
 @PROPERTY
 @given(values=st.lists(st.tuples(st.floats(-4.0, 4.0), st.floats(-44.6, 44.6)), min_size=1, max_size=300))
 def test_never_trips_within_the_limits(values) -> None:
-    dut = _core.SafetyMonitor(_core.SafetyConfig())
+    dut = _core.SafetyMonitor(threshold_config())
     assert not any(dut.check(wrench(f_y=f_y, t_z=t_z)) for t_z, f_y in values)
+
+
+def test_identical_samples_are_a_stuck_sensor_and_noise_is_not() -> None:
+    config = _core.SafetyConfig()
+    frozen = wrench(f_y=3.0, t_z=0.5)
+    dut = _core.SafetyMonitor(config)
+    assert not any(dut.check(frozen) for _ in range(config.stuck_samples - 1))
+    assert dut.check(frozen)  # the stuck_samples-th identical sample latches
+    assert dut.reason.axis == _core.SafetyAxis.STUCK and "stuck" in str(dut.reason)
+    live = _core.SafetyMonitor(config)
+    assert not any(live.check(wrench(f_y=3.0 + 1e-9 * (i % 2), t_z=0.5)) for i in range(1000))
+
+
+def test_missing_samples_are_a_stale_sensor_and_a_sample_resets_the_count() -> None:
+    config = _core.SafetyConfig()
+    dut = _core.SafetyMonitor(threshold_config())
+    for _ in range(5):
+        assert not any(dut.missing() for _ in range(config.stale_samples - 1))
+        assert not dut.check(wrench())
+    assert not any(dut.missing() for _ in range(config.stale_samples - 1))
+    assert dut.missing()
+    assert dut.reason.axis == _core.SafetyAxis.STALE and "stale" in str(dut.reason)

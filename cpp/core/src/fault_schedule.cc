@@ -81,7 +81,8 @@ std::string check_fault(std::string_view name, std::string_view rover, double st
                                      {"fault_magnitude", magnitude}}) {
     if (!std::isfinite(value)) return what + field + " = " + format_value(value) + " is not a finite number";
   }
-  if (start_s < now_s || start_s > kMaxTimeS) {
+  // 1 µs of slack: messages carry the world's time in whole µs (utime).
+  if (start_s < now_s - 1.0e-6 || start_s > kMaxTimeS) {
     return what + "fault_start_s = " + format_value(start_s) +
            " s is out of range; accepted: [" + format_value(now_s) +
            " (the world's clock now), 1e6] s";

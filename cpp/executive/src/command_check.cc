@@ -145,7 +145,10 @@ CommandVerdict check_fault_command(const Cmd& c, double world_now_s) {
   }
   const std::string why = core::check_fault(c.fault, c.rover, c.fault_start_s, c.fault_duration_s,
                                             c.fault_magnitude, world_now_s, nullptr);
-  if (!why.empty()) return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE, why);
+  if (!why.empty()) {
+    const bool bad_rover = core::find_fault(c.fault)->per_rover && !known_rover(c.rover);
+    return CommandVerdict::reject(bad_rover ? Ack::REASON_UNKNOWN_ROVER : Ack::REASON_OUT_OF_RANGE, why);
+  }
   return CommandVerdict::accept();
 }
 

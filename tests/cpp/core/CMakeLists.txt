@@ -7,4 +7,5 @@ rcc_add_gtest(rcc_core_test
     follower_velocity_test.cc
     ft_averager_test.cc
     safety_monitor_test.cc
+    fault_schedule_test.cc
   LIBS rcc_core)

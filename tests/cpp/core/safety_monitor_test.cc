@@ -41,6 +41,7 @@ class SafetyMonitorTest : public ::testing::Test {
   void SetUp() override {
     ASSERT_EQ(config.max_torque_z_nm, 4.0);
     ASSERT_EQ(config.max_force_y_n, 44.6);
+    config.stuck_samples = 0;  // synthetic noiseless samples: the stuck check has its own tests
     dut.emplace(config);
     n = config.sustain_samples;
   }

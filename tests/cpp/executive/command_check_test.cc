@@ -58,7 +58,7 @@ TEST_F(CommandCheckTest, RangesNameTheFieldValueAndAcceptedRange) {
 }
 
 TEST_F(CommandCheckTest, UnknownKindsAndRoversAreRejected) {
-  EXPECT_EQ(check_content(make(Cmd::KIND_RESET_LATCH + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
+  EXPECT_EQ(check_content(make(Cmd::KIND_INJECT_FAULT + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
   EXPECT_TRUE(check_content(make(Cmd::KIND_RESET_LATCH)).accepted);
   EXPECT_EQ(check_content(make(-1)).reason_code, Ack::REASON_UNKNOWN_KIND);
   Cmd grip = make(Cmd::KIND_GRIP);
@@ -69,6 +69,32 @@ TEST_F(CommandCheckTest, UnknownKindsAndRoversAreRejected) {
   Cmd roles = make(Cmd::KIND_SET_ROLES);
   roles.leader = "";
   EXPECT_EQ(check_content(roles).reason_code, Ack::REASON_UNKNOWN_ROVER);
+}
+
+TEST_F(CommandCheckTest, FaultCommandsNameWhatIsWrong) {
+  Cmd fault = make(Cmd::KIND_INJECT_FAULT);
+  EXPECT_EQ(check_content(fault).reason_code, Ack::REASON_UNKNOWN_FAULT);  // no name
+  fault.fault = "ft_spike_force_y";
+  fault.rover = "srr2k";
+  fault.fault_start_s = 2.0;
+  fault.fault_duration_s = 0.1;
+  fault.fault_magnitude = 80.0;
+  EXPECT_TRUE(check_content(fault).accepted) << check_content(fault).reason;
+  EXPECT_EQ(check_fault_command(fault, 3.0).reason_code, Ack::REASON_OUT_OF_RANGE);  // window in the past
+  fault.rover = "both";
+  EXPECT_EQ(check_content(fault).reason_code, Ack::REASON_UNKNOWN_ROVER);
+  fault.rover = "srr2k";
+  fault.fault_magnitude = 1.0e4;
+  EXPECT_EQ(check_content(fault).reason_code, Ack::REASON_OUT_OF_RANGE);
+  fault.fault_magnitude = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(check_content(fault).reason_code, Ack::REASON_NON_FINITE);
+  fault.fault_magnitude = 80.0;
+  fault.speed_mps = 0.1;  // a field a fault does not use
+  EXPECT_EQ(check_content(fault).reason_code, Ack::REASON_OUT_OF_RANGE);
+  Cmd drive = make(Cmd::KIND_DRIVE);
+  drive.distance_m = 0.1;
+  drive.fault = "ft_nan";  // and a fault field on a drive
+  EXPECT_NE(check_content(drive).reason.find("fault is set"), std::string::npos);
 }
 
 TEST_F(CommandCheckTest, SequenceMustIncreaseWithinASession) {
