@@ -49,9 +49,10 @@ test: build lcm-route
 # libFuzzer targets (tests/fuzz): their own clang build over the main build's generated headers.
 FUZZ_DIR     := build/fuzz
 FUZZ_TIME    ?= 60
-FUZZ_TARGETS := fuzz_command_admission fuzz_toml_config
+FUZZ_TARGETS := fuzz_command_admission fuzz_toml_config fuzz_fault_command
 FUZZ_CORPUS_fuzz_command_admission := tests/fuzz/corpus/command_admission
 FUZZ_CORPUS_fuzz_toml_config       := tests/fuzz/corpus/toml_config
+FUZZ_CORPUS_fuzz_fault_command     := tests/fuzz/corpus/fault_command
 
 fuzz-build: $(STAMPS)/build
 	lcm_include=$$($(PY) -c "import lcm, os; print(os.path.dirname(os.path.dirname(os.path.abspath(lcm.__file__))) + '/include')")
@@ -66,6 +67,7 @@ fuzz-build: $(STAMPS)/build
 fuzz: fuzz-build
 	for target in $(FUZZ_TARGETS); do
 	  case $$target in fuzz_command_admission) seeds=$(FUZZ_CORPUS_fuzz_command_admission);; \
+	                   fuzz_fault_command) seeds=$(FUZZ_CORPUS_fuzz_fault_command);; \
 	                   *) seeds=$(FUZZ_CORPUS_fuzz_toml_config);; esac
 	  work=$(FUZZ_DIR)/corpus-$$target; mkdir -p $$work $(FUZZ_DIR)/artifacts
 	  $(FUZZ_DIR)/$$target -max_total_time=$(FUZZ_TIME) -timeout=10 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
@@ -74,9 +76,9 @@ fuzz: fuzz-build
 	  echo "$$target: $$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$$target.log | grep -o '[0-9]*$$') executions in $(FUZZ_TIME) s, no crash"
 	done
 
-# The CI smoke: every target, 12 s each (24 s in all).
+# The CI smoke: every target, 9 s each (27 s in all).
 fuzz-smoke:
-	$(MAKE) --no-print-directory fuzz FUZZ_TIME=12
+	$(MAKE) --no-print-directory fuzz FUZZ_TIME=9
 
 # The C++ tests built with ASan + UBSan (gcc) in build/sanitize, then ctest there (the test
 # executables and what they link; not the Python module).

@@ -89,6 +89,8 @@ class LinkCounters:
     unmatched_acks: int = 0
     duplicate_acks: int = 0
     duplicate_results: int = 0
+    forged_acks: int = 0      # acks whose mac is not the executive's key's (dropped)
+    forged_results: int = 0   # results likewise
     resends: int = 0
     executive_heartbeats: int = 0
     errors: list[str] = field(default_factory=list)
@@ -222,9 +224,17 @@ class ExecutiveLink:
             self.counters.errors.append(f"{message_type.__name__}: {error}")
             return None
 
+    def _authentic(self, data: bytes) -> bool:
+        """The executive signs its acks and results with the shared key (executive_node.h);
+        without a key (insecure) nothing is checked."""
+        return self.key is None or auth.verify(data, self.key)
+
     def _on_ack(self, _channel: str, data: bytes) -> None:
         ack = self._decode(rcc.command_ack_t, data)
         if ack is None:
+            return
+        if not self._authentic(data):
+            self.counters.forged_acks += 1
             return
         if ack.session_id != self.session_id:
             if ack.reason_code == rcc.command_ack_t.REASON_MALFORMED:
@@ -242,7 +252,12 @@ class ExecutiveLink:
 
     def _on_result(self, _channel: str, data: bytes) -> None:
         result = self._decode(rcc.motion_result_t, data)
-        if result is None or result.session_id != self.session_id:
+        if result is None:
+            return
+        if not self._authentic(data):
+            self.counters.forged_results += 1
+            return
+        if result.session_id != self.session_id:
             return
         exchange = self._exchanges.get(result.seq)
         if exchange is None:

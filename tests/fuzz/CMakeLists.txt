@@ -6,6 +6,8 @@
 #   fuzz_command_admission  bytes on RCC_COMMAND / RCC_HEARTBEAT_SUPERVISOR: decode (whole buffer),
 #                           mac check, content check, session/seq admission, seq gaps
 #   fuzz_toml_config        a TOML document and a --set override into the configuration loader
+#   fuzz_fault_command      KIND_INJECT_FAULT: decode, content and fault checks, the schedule it
+#                           becomes and its application to samples, link and vision queries
 cmake_minimum_required(VERSION 3.25)
 project(rcc_fuzz LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
@@ -41,7 +43,7 @@ target_include_directories(rcc_fuzz_lib PUBLIC
   ${ROOT}/cpp/vision/include ${ROOT}/cpp/executive/include ${RCC_LCMGEN_DIR}/cpp ${RCC_LCM_INCLUDE})
 target_link_libraries(rcc_fuzz_lib PUBLIC OpenSSL::Crypto Eigen3::Eigen)
 
-foreach(target fuzz_command_admission fuzz_toml_config)
+foreach(target fuzz_command_admission fuzz_toml_config fuzz_fault_command)
   add_executable(${target} ${target}.cc)
   target_link_libraries(${target} PRIVATE rcc_fuzz_lib)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

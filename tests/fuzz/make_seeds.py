@@ -17,6 +17,15 @@ ROOT = HERE.parents[1]
 KEY = bytes((i * 7 + 1) % 256 for i in range(32))  # the key of fuzz_command_admission.cc
 
 
+def strip_comments(text: str) -> str:
+    lines = []
+    for line in text.splitlines():
+        code = line.split("#", 1)[0].rstrip() if '"' not in line else line.rstrip()
+        if code.strip():
+            lines.append(code)
+    return "\n".join(lines) + "\n"
+
+
 def main() -> None:
     commands = HERE / "corpus" / "command_admission"
     toml = HERE / "corpus" / "toml_config"
@@ -42,14 +51,34 @@ def main() -> None:
                 c.leader = "srr2k"
             if kind == rcc.command_t.KIND_RESET_WORLD:
                 c.world_seed, c.set_start, c.start_x_m, c.start_grasped = 7, True, 1.0, True
+            if kind == rcc.command_t.KIND_INJECT_FAULT:
+                c.leader_delay_s, c.fault, c.rover = 0.0, "ft_spike_force_y", "srr"
+                c.fault_start_s, c.fault_duration_s, c.fault_magnitude = 2.0, 0.1, 80.0
             data = auth.sign(c, KEY if signed else None, wall_utime=1_700_000_000_000_000)
             (commands / f"{name.lower()}{'-signed' if signed else ''}.bin").write_bytes(data)
     beat = rcc.heartbeat_t()
     beat.sender, beat.session_id, beat.count = "rcc-supervisor", 42, 5
     (commands / "heartbeat.bin").write_bytes(auth.sign(beat, None))
     (commands / "heartbeat-signed.bin").write_bytes(auth.sign(beat, KEY))
+    # The fault command's own corpus: one valid command per fault (and a bad name).
+    faults_dir = HERE / "corpus" / "fault_command"
+    shutil.rmtree(faults_dir, ignore_errors=True)
+    faults_dir.mkdir(parents=True)
+    from rcc_supervisor.faults import FAULTS
+    for name, (per_rover, magnitude_key) in sorted(FAULTS.items()) + [("no_such_fault", (False, None))]:
+        c = rcc.command_t()
+        c.session_id, c.seq, c.kind, c.utime = 42, 101, rcc.command_t.KIND_INJECT_FAULT, 1_000_000
+        c.fault, c.rover = name, "srr2k" if per_rover else ""
+        c.fault_start_s = 2.0
+        c.fault_duration_s = 0.0 if name == "executive_abort" else 0.5
+        c.fault_magnitude = 0.25 if magnitude_key else 0.0
+        (faults_dir / f"{name}.bin").write_bytes(auth.sign(c, KEY, wall_utime=1_700_000_000_000_000))
+    # The configuration files without their comments (every key and section kept): parsing cost
+    # grows with the input's length, and comments are most of these files. rcc.toml also whole,
+    # comments included.
     for path in sorted((ROOT / "config").glob("*.toml")) + sorted((ROOT / "config" / "scenarios").glob("*.toml")):
-        shutil.copy(path, toml / path.name)
+        (toml / path.name).write_text(strip_comments(path.read_text()))
+    shutil.copy(ROOT / "config" / "rcc.toml", toml / "rcc-with-comments.toml")
     for i, text in enumerate(["safety.max_torque_z_nm=3.5", "formation.leader=\"srr2k\"",
                               "executive.key_file=\"/tmp/k\"", "[executive]\nopen_stop = true\n",
                               "timing.physics_dt_s=0.0025"]):

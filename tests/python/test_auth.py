@@ -340,3 +340,25 @@ def test_safety_limits_above_the_papers_need_an_explicit_flag(tmp_path, executiv
     running.stop()
     log = (executives.tmp_path / "executive-0.log").read_text()
     assert "WARNING: unsafe limit allowed: safety.sustain_samples = 10000 samples is above 10 samples" in log
+
+
+def test_forged_acks_and_results_are_dropped_and_counted(executive, lcm_url):
+    # The executive signs its acks and results; a forged one (right session and seq, wrong key),
+    # sent right after the command so that it arrives before the real answer, is not taken.
+    with ExecutiveLink(lcm_url) as link:
+        link.start_heartbeat()
+        exchange = link.send(link.make_command(rcc.command_t.KIND_DRIVE, distance_m=0.05, leader_delay_s=0.0))
+        ack = rcc.command_ack_t()
+        ack.session_id, ack.seq, ack.kind = link.session_id, exchange.command.seq, exchange.command.kind
+        ack.accepted, ack.reason_code, ack.reason = False, rcc.command_ack_t.REASON_BUSY, "forged"
+        link.publish_raw("RCC_COMMAND_ACK", auth.sign(ack, bytes(32)))
+        result = rcc.motion_result_t()
+        result.session_id, result.seq, result.kind = link.session_id, exchange.command.seq, exchange.command.kind
+        result.reason_code, result.reason = rcc.motion_result_t.REASON_SAFETY_STOP, "forged"
+        link.publish_raw("RCC_MOTION_RESULT", auth.sign(result, bytes(32)))
+        link.wait_ack(exchange, 5.0)
+        real = link.wait_result(exchange, 120.0)
+        link.stop_heartbeat()
+    assert exchange.ack.accepted and exchange.ack.reason != "forged"
+    assert real.reason_code == rcc.motion_result_t.REASON_NONE and real.reason != "forged"
+    assert link.counters.forged_acks >= 1 and link.counters.forged_results >= 1

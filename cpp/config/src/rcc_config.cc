@@ -1,6 +1,7 @@
 // Loading and validating RccConfig (see rcc_config.h).
 #include "rcc/config/rcc_config.h"
 
+#include <cstdio>
 #include <fstream>
 #include <cctype>
 #include <cmath>
@@ -11,6 +12,27 @@
 
 namespace rcc::config {
 namespace {
+
+/// A TOML basic string's content: quote, backslash and control characters escaped, so that a
+/// value holding them (a key_file path with a quote) reads back as itself.
+std::string toml_escaped(const std::string& value) {
+  std::string out;
+  for (const char c : value) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\u%04X", u);
+      out += code;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 
 /// Writes "key = value" lines through the same visit() declarations.
 class TomlWriter {
@@ -26,7 +48,7 @@ class TomlWriter {
     out_ << core::join_key(prefix_, key) << " = " << (value ? "true" : "false") << "\n";
   }
   void text(std::string_view key, std::string& value, std::initializer_list<std::string_view>) {
-    out_ << core::join_key(prefix_, key) << " = \"" << value << "\"\n";
+    out_ << core::join_key(prefix_, key) << " = \"" << toml_escaped(value) << "\"\n";
   }
   template <class Section>
   void section(std::string_view key, Section& sub) {

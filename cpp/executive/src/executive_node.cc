@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <iterator>
+#include <vector>
 
 #include "rcc/command_ack_t.hpp"
 #include "rcc/fiducial_observation_t.hpp"
@@ -287,7 +289,7 @@ bool ExecutiveNode::answer_resend(const rcc::command_t& command, const lcm::Rece
   for (const rcc::fiducial_observation_t& o : last.observations) {
     lcm_.publish(o.rover == "srr" ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &o);
   }
-  if (last.result) lcm_.publish(channels::kRCC_MOTION_RESULT, &*last.result);
+  if (last.result) publish_signed(channels::kRCC_MOTION_RESULT, *last.result);
   return true;
 }
 
@@ -363,6 +365,20 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
   job_ready_.notify_one();
 }
 
+template <class Message>
+void ExecutiveNode::publish_signed(const char* channel, Message message) {
+  message.wall_utime = wall_utime_now();
+  std::fill(std::begin(message.mac), std::end(message.mac), static_cast<uint8_t>(0));
+  const int size = message.getEncodedSize();
+  std::vector<uint8_t> bytes(static_cast<std::size_t>(size));
+  if (message.encode(bytes.data(), 0, size) != size) return;
+  if (options_.key) {
+    const Mac mac = hmac_sha256(*options_.key, bytes.data(), bytes.size() - kMacBytes);
+    std::copy(mac.begin(), mac.end(), bytes.end() - static_cast<std::ptrdiff_t>(kMacBytes));
+  }
+  lcm_.publish(channel, bytes.data(), static_cast<unsigned int>(size));
+}
+
 void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerdict& verdict) {
   rcc::command_ack_t ack{};
   ack.utime = sim_utime_.load();
@@ -374,7 +390,7 @@ void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerd
   ack.reason = verdict.reason;
   ack.executive_version = kExecutiveVersion;
   ack.wall_utime = wall_utime_now();
-  lcm_.publish(channels::kRCC_COMMAND_ACK, &ack);
+  publish_signed(channels::kRCC_COMMAND_ACK, ack);
 }
 
 void ExecutiveNode::publish_result(const JobResult& job) {
@@ -384,7 +400,7 @@ void ExecutiveNode::publish_result(const JobResult& job) {
     latched_ = true;
     latch_reason_ = kind_name(result.kind) + " seq " + std::to_string(result.seq) + ": " + result.reason;
   }
-  lcm_.publish(channels::kRCC_MOTION_RESULT, &result);
+  publish_signed(channels::kRCC_MOTION_RESULT, result);
   if (job.session_id == last_exchange_.session_id && job.seq == last_exchange_.seq) {
     last_exchange_.result = result;
   }

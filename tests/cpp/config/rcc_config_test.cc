@@ -195,3 +195,19 @@ TEST_F(RccConfigTest, PrintedConfigReadsBackToTheSameValues) {
 
 }  // namespace
 }  // namespace rcc::config
+
+namespace rcc::config {
+namespace {
+
+TEST(RccConfigToTomlTest, StringsWithQuotesAndBackslashesReadBackAsThemselves) {
+  RccConfig config;
+  config.executive.key_file = "/tmp/a \"quoted\" dir\\rcc.key\t";
+  const std::string text = to_toml(config);
+  EXPECT_NE(text.find(R"(executive.key_file = "/tmp/a \"quoted\" dir\\rcc.key\u0009")"), std::string::npos);
+  RccConfig back;
+  apply_toml(back, text, "to_toml");
+  EXPECT_EQ(back.executive.key_file, config.executive.key_file);
+}
+
+}  // namespace
+}  // namespace rcc::config

@@ -127,6 +127,10 @@ class ExecutiveNode {
   bool answer_resend(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
   void publish_ack(const rcc::command_t& command, const CommandVerdict& verdict);
   void publish_result(const JobResult& result);
+  /// Publishes an ack or a result signed with the key (its trailing mac, as command_t's), so that
+  /// the supervisor can tell the executive's answers from forged ones; unsigned without a key.
+  template <class Message>
+  void publish_signed(const char* channel, Message message);
   void publish_heartbeat();
   void publish_loop_status();
   void drain_telemetry();  // records, then results (each result after the records before it)
