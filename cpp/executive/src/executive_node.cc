@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <iterator>
+#include <vector>
 
 #include "rcc/command_ack_t.hpp"
 #include "rcc/fiducial_observation_t.hpp"
@@ -290,7 +292,7 @@ bool ExecutiveNode::answer_resend(const rcc::command_t& command, const lcm::Rece
   for (const rcc::fiducial_observation_t& o : last.observations) {
     lcm_.publish(o.rover == "srr" ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &o);
   }
-  if (last.result) lcm_.publish(channels::kRCC_MOTION_RESULT, &*last.result);
+  if (last.result) publish_signed(channels::kRCC_MOTION_RESULT, *last.result);
   return true;
 }
 
@@ -300,6 +302,9 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
   // An unauthenticated (open) STOP claims nothing, whatever session it names.
   CommandVerdict verdict = authenticated ? admit(command, sessions_, busy_.load(), now)
                                          : check_content(command);
+  if (verdict.accepted && command.kind == Cmd::KIND_INJECT_FAULT) {  // against the world's clock
+    verdict = check_fault_command(command, static_cast<double>(sim_utime_.load()) * 1e-6);
+  }
   if (verdict.accepted && latched_ && moves_hardware(command.kind)) {
     verdict = CommandVerdict::reject(
         rcc::command_ack_t::REASON_LATCHED,
@@ -363,6 +368,20 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
   job_ready_.notify_one();
 }
 
+template <class Message>
+void ExecutiveNode::publish_signed(const char* channel, Message message) {
+  message.wall_utime = wall_utime_now();
+  std::fill(std::begin(message.mac), std::end(message.mac), static_cast<uint8_t>(0));
+  const int size = message.getEncodedSize();
+  std::vector<uint8_t> bytes(static_cast<std::size_t>(size));
+  if (message.encode(bytes.data(), 0, size) != size) return;
+  if (options_.key) {
+    const Mac mac = hmac_sha256(*options_.key, bytes.data(), bytes.size() - kMacBytes);
+    std::copy(mac.begin(), mac.end(), bytes.end() - static_cast<std::ptrdiff_t>(kMacBytes));
+  }
+  lcm_.publish(channel, bytes.data(), static_cast<unsigned int>(size));
+}
+
 void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerdict& verdict) {
   rcc::command_ack_t ack{};
   ack.utime = sim_utime_.load();
@@ -374,7 +393,7 @@ void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerd
   ack.reason = verdict.reason;
   ack.executive_version = kExecutiveVersion;
   ack.wall_utime = wall_utime_now();
-  lcm_.publish(channels::kRCC_COMMAND_ACK, &ack);
+  publish_signed(channels::kRCC_COMMAND_ACK, ack);
 }
 
 void ExecutiveNode::publish_result(const JobResult& job) {
@@ -384,7 +403,7 @@ void ExecutiveNode::publish_result(const JobResult& job) {
     latched_ = true;
     latch_reason_ = kind_name(result.kind) + " seq " + std::to_string(result.seq) + ": " + result.reason;
   }
-  lcm_.publish(channels::kRCC_MOTION_RESULT, &result);
+  publish_signed(channels::kRCC_MOTION_RESULT, result);
   if (job.session_id == last_exchange_.session_id && job.seq == last_exchange_.seq) {
     last_exchange_.result = result;
   }
@@ -600,8 +619,8 @@ JobResult ExecutiveNode::execute(const Job& job) {
           if (!job.request.rovers.has(id)) continue;
           const auto target = c.observe_target == Cmd::TARGET_STORAGE ? vision::ObserveTarget::kStorage
                                                                       : vision::ObserveTarget::kStructure;
-          RoverObservation seen =
-              observation_->observe(*plant_, id, c.observe_repeats, downscale, target);
+          RoverObservation seen = observation_->observe(*plant_, id, c.observe_repeats, downscale,
+                                                        target, &loop_->faults());
           if (!seen.observation.valid) {
             not_visible += (not_visible.empty() ? "" : "; ") + std::string(core::rover_name(id)) +
                            ": " + seen.observation.reason;
@@ -615,6 +634,21 @@ JobResult ExecutiveNode::execute(const Job& job) {
           set_reason(o, "not visible: " + not_visible);
         } else {
           set_reason(o, "observed");
+        }
+        break;
+      }
+      case Cmd::KIND_INJECT_FAULT: {
+        core::FaultSpec spec;
+        const std::string why = core::check_fault(c.fault, c.rover, c.fault_start_s, c.fault_duration_s,
+                                                  c.fault_magnitude, plant_->time_s(), &spec);
+        if (!why.empty() || !loop_->faults().add(spec)) {
+          o.status = MotionStatus::kFailed;
+          o.failure = MotionFailure::kPlantFault;
+          set_reason(o, why.empty() ? "fault schedule full (" +
+                                          std::to_string(core::FaultSchedule::kCapacity) + " faults)"
+                                    : why);
+        } else {
+          set_reason(o, "fault scheduled: " + core::describe(spec));
         }
         break;
       }
