@@ -141,9 +141,10 @@ def test_replayed_commands_and_heartbeats_change_nothing(executives, lcm_url):
         captured_beat = listener.supervisor_beats[-1]
         before = listener.fresh_status()
         results_before = len(listener.results)
-        # An older command again (inside the window): stale, changes nothing.
+        # An older command again, inside the window (signed afresh, so that a slow, loaded
+        # machine cannot push it past the 0.5 s window): stale, changes nothing.
         listener.acks.clear()
-        link.publish_raw("RCC_COMMAND", first.encoded)
+        link.publish_raw("RCC_COMMAND", auth.sign(first.command, link.key, wall_utime=now_utime()))
         listener.spin(0.3)
         (stale,) = listener.acks
         assert not stale.accepted and stale.reason_code == Ack.REASON_STALE_SEQ, stale.reason
