@@ -111,6 +111,7 @@ void init_sim(py::module_& m) {
       .def("time_s", &sim::World::time_s)
       .def("read_wrench", &sim::World::read_wrench, py::arg("rover"))
       .def("true_wrench", &sim::World::true_wrench, py::arg("rover"))
+      .def("joint_wrench", &sim::World::joint_wrench, py::arg("rover"))
       .def("odometry", &sim::World::odometry, py::arg("rover"))
       .def("reset_odometry", &sim::World::reset_odometry, py::arg("rover"))
       .def("chassis_pose", &sim::World::chassis_pose, py::arg("rover"))

@@ -1,10 +1,22 @@
-// The sand pit's height map: seeded, band-limited random bumps of a given RMS and correlation
-// length, flattened on pads (under the structure and the storage). Internal to rcc_sim.
+// Room: the terrain — the sand pit's shape and its soil (internal to rcc_sim).
+//
+// Shape: a seeded height map whose power spectral density falls as n^−w (n the spatial
+// frequency, w = psd_exponent; ISO 8608's form, w = 2 for natural ground) between the longest
+// and the shortest wavelength, down to below the wheels' contact length. It is built as a sum of
+// octaves of a smooth random field (wavelength λ_k = λ_max / 2^k, amplitude ∝ λ_k^((w−1)/2), so
+// each octave carries the band power of the n^−w law), scaled to roughness_rms_m, and flattened
+// on pads under the structure and the storage.
+//
+// Soil: a second seeded smooth field, the sand's looseness u(x, y) ~ N(0, 1): where it is loose
+// a wheel slips more, meets more rolling resistance and sinks deeper (factors exp(σ·u), see
+// SoilConfig). Read per wheel at its contact point.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "random.h"
 #include "rcc/sim/world_config.h"
 
 namespace rcc::sim::detail {
@@ -34,21 +46,22 @@ class HeightMap {
   std::vector<double> h_;
 };
 
-/// splitmix64: derives independent stream seeds from the one world seed.
-std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream);
+/// The soil factors at one point (1 = the nominal sand of TerrainConfig).
+struct SoilFactors {
+  double slip = 1.0;
+  double rolling_resistance = 1.0;
+  double stiffness = 1.0;
+};
 
-/// A portable seeded Gaussian source (xoshiro-free: splitmix64 + Box–Muller), so the same seed
-/// gives the same numbers with any standard library.
-class Gaussian {
+class SoilMap {
  public:
-  explicit Gaussian(std::uint64_t seed) : state_(seed) {}
-  double uniform();  // (0, 1)
-  double normal();   // N(0, 1)
+  SoilMap(const SoilConfig& config, double size_m, std::uint64_t seed);
+  SoilFactors at(double x_m, double y_m) const;
 
  private:
-  std::uint64_t state_;
-  bool have_spare_ = false;
-  double spare_ = 0.0;
+  SoilConfig cfg_;
+  std::unique_ptr<SmoothField> field_;
+  double inv_rms_ = 1.0;
 };
 
 }  // namespace rcc::sim::detail

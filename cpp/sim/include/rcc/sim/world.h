@@ -2,29 +2,20 @@
 // heterogeneous rovers (SRR, SRR2K) with four steered and driven wheels, arms with compliant
 // wrists and F/T sensors, the beam, the four-sided structure and the storage.
 //
-// Physics, in short (details in world.cc and config/world.toml):
-//   - wheel–sand contact: one contact per wheel from the height map (the wheel a sphere of its
-//     actual radius on the chassis), Coulomb friction (Approx1), soft normal contact from a
-//     physical spring/damper (erp = h·k/(h·k+c), cfm = 1/(h·k+c)), force-dependent slip along
-//     and across the rolling direction (dContactSlip1/2, FDir1 = the axle, slip ∝ wheel speed so
-//     that the slip *ratio* is set by traction), rolling resistance as the traction demand.
-//   - wheels: the drive is the contact's surface velocity (dContactMotion2 = spin × actual
-//     radius), capped by friction and by the drive torque (mu2 = torque limit / (r·N)); the
-//     steering is a position servo with a rate limit; wheels wait for their steering before
-//     they roll. No wheel bodies: QuickStep stays well conditioned (light wheels on hinge2
-//     joints made the chassis and arm jitter by centimetres).
-//   - per-run kinematic errors per rover: wheel-radius error (bias + seeded spread) and
-//     steering offset; odometry integrates the encoders with the nominal radius.
-//   - arm: a PR joint chassis–extension (prismatic x = extension servo; rotoide about the
-//     vertical through the F/T sensor origin = the T_Z spring), a slider extension–wrist (lift
-//     servo); the servos hold a rate-limited setpoint with stiff joint stops. Grip = a PU joint
-//     wrist–beam at the grasp point (prismatic along the beam = the F_Y spring, universal = soft
-//     roll/pitch springs); its joint feedback on the wrist, about the wrist centre (the sensor
-//     origin), is the F/T reading: the wrench the beam exerts on the gripper.
-//   - structure beams are static geoms; a free beam rests on them by contact. A beam's cone (a
-//     square pad under each end) enters a hole (its contact with the lower beam is dropped) only
-//     when within the capture tolerance of the hole, so a misaligned beam rests on its cone tips,
-//     a cone height too high, and is not seated.
+// Physics, in rooms (each file's header comment states its law; docs/world.md the reasoning
+// and the calibration):
+//   terrain    cpp/sim/src/terrain.*   the pit's power-law roughness and the sand's looseness
+//   rover      cpp/sim/src/rover.cc    chassis, wheels (no bodies), steering servos, drive
+//                                      ripple, kinematic errors, odometry
+//   arm, wrist cpp/sim/src/arm.cc      arm servos, the compliant wrist (T_Z twist spring, F_Y
+//                                      slide spring, soft tilt), grip; the wrench from the
+//                                      springs' deflection
+//   F/T sensor cpp/sim/src/ft_sensor.* a Mini45-class cell: bias, drift, noise density,
+//                                      quantisation, range
+//   beams      cpp/sim/src/beams.cc    beams, the structure, the storage, seating
+//   contacts   cpp/sim/src/contact.cc  wheel–sand (envelope, soil-dependent slip, sinkage and
+//                                      rolling resistance) and beam–anything
+// Every random draw comes from config.seed (cpp/sim/src/random.h).
 //
 // Determinism: same WorldConfig and the same sequence of calls give bit-identical truth. The world
 // uses QuickStep with fixed iterations, no threading, and ODE's random generator seeded from
@@ -75,8 +66,12 @@ class World final : public core::Plant {
   double terrain_height(double x_m, double y_m) const;
   /// Where a beam of course `course` of the front wall sits when seated (beam frame to world).
   core::Pose3 structure_slot_pose(int course) const;
-  /// Noiseless wrist wrench of one rover (sensor frame), as in truth().
+  /// Noiseless wrist wrench of one rover (sensor frame), as in truth(): F_Y and T_Z from the
+  /// wrist springs' deflection.
   core::Wrench true_wrench(core::RoverId rover) const;
+  /// The same wrench as ODE's joint feedback reports it (the solver's unconverged answer): for
+  /// tests that compare the two.
+  core::Wrench joint_wrench(core::RoverId rover) const;
   /// Steps of physics run so far (including the settling run).
   std::int64_t step_count() const;
 

@@ -38,12 +38,17 @@ struct SolverConfig {
   }
 };
 
-/// The sand pit: a seeded heightfield and the wheel–sand contact.
+/// The sand pit: a seeded heightfield with a power-law roughness spectrum and the wheel–sand
+/// contact. The height's power spectral density falls as (spatial frequency)^−psd_exponent
+/// between the longest and shortest wavelengths (ISO 8608's form; exponent 2 for natural
+/// ground), scaled to roughness_rms_m over that band.
 struct TerrainConfig {
   double size_m = 16.0;             // square, centred on the world origin
-  double resolution_m = 0.1;        // heightfield sample spacing
-  double roughness_rms_m = 0.002;   // RMS height of the bumps
-  double correlation_length_m = 0.4;
+  double resolution_m = 0.025;      // heightfield sample spacing (≤ shortest_wavelength_m / 2)
+  double roughness_rms_m = 0.004;   // RMS height over the band
+  double longest_wavelength_m = 3.2;
+  double shortest_wavelength_m = 0.05;
+  double psd_exponent = 2.0;
   /// Radius of the flattened pads under the structure and the storage.
   double pad_radius_m = 1.8;
   double friction_mu = 0.8;
@@ -52,10 +57,11 @@ struct TerrainConfig {
   double contact_damping_ns_per_m = 1.5e3;
   /// Force-dependent slip, as a slip ratio per unit traction coefficient: ODE's slip (m/s per N)
   /// is set per wheel to slip_per_traction · |wheel surface speed| / static wheel load, so the
-  /// slip velocity is a speed-independent fraction of the rolling speed, as on sand.
+  /// slip velocity is a speed-independent fraction of the rolling speed, as on sand. [world.soil]
+  /// varies it along the path and per wheel.
   double slip_per_traction = 0.1;          // along the rolling direction (dContactSlip2)
   double lateral_slip_per_traction = 0.01;  // along the axle (dContactSlip1)
-  /// Rolling resistance coefficient (sand): resisting torque C_rr · N · r on every wheel.
+  /// Rolling resistance coefficient (sand): resisting force C_rr · N on every wheel.
   double rolling_resistance = 0.25;
 
   template <class V>
@@ -63,7 +69,9 @@ struct TerrainConfig {
     v.real("size_m", size_m, {4.0, 100.0}, "m");
     v.real("resolution_m", resolution_m, {0.01, 1.0}, "m");
     v.real("roughness_rms_m", roughness_rms_m, {0.0, 0.1}, "m");
-    v.real("correlation_length_m", correlation_length_m, {0.05, 5.0}, "m");
+    v.real("longest_wavelength_m", longest_wavelength_m, {0.1, 20.0}, "m");
+    v.real("shortest_wavelength_m", shortest_wavelength_m, {0.02, 5.0}, "m");
+    v.real("psd_exponent", psd_exponent, {0.0, 4.0});
     v.real("pad_radius_m", pad_radius_m, {0.0, 10.0}, "m");
     v.real("friction_mu", friction_mu, {0.0, 5.0});
     v.real("contact_stiffness_n_per_m", contact_stiffness_n_per_m, {1.0e2, 1.0e8}, "N/m");
@@ -71,6 +79,43 @@ struct TerrainConfig {
     v.real("slip_per_traction", slip_per_traction, {0.0, 10.0});
     v.real("lateral_slip_per_traction", lateral_slip_per_traction, {0.0, 10.0});
     v.real("rolling_resistance", rolling_resistance, {0.0, 1.0});
+  }
+};
+
+/// Sand that is looser in some places than in others: one seeded, smooth "looseness" field
+/// u(x, y) ~ N(0, 1) with the given correlation length. Where the sand is loose (u > 0) a wheel
+/// slips more, rolls against more resistance and sinks deeper, each factor exp(σ·u) (the
+/// contact stiffness exp(−σ·u)). Each wheel reads the field where it stands, so slip and
+/// sinkage vary along the path and from wheel to wheel.
+struct SoilConfig {
+  double correlation_length_m = 0.5;
+  double slip_log_sigma = 0.4;                // σ of ln(slip factor)
+  double rolling_resistance_log_sigma = 0.2;  // σ of ln(rolling-resistance factor)
+  double sinkage_log_sigma = 0.3;             // σ of ln(1 / contact-stiffness factor)
+
+  template <class V>
+  void visit(V& v) {
+    v.real("correlation_length_m", correlation_length_m, {0.05, 10.0}, "m");
+    v.real("slip_log_sigma", slip_log_sigma, {0.0, 2.0});
+    v.real("rolling_resistance_log_sigma", rolling_resistance_log_sigma, {0.0, 2.0});
+    v.real("sinkage_log_sigma", sinkage_log_sigma, {0.0, 2.0});
+  }
+};
+
+/// The wheels' drive trains: the speed servo holds the commanded wheel speed only on average.
+/// Each wheel's speed ripples once per revolution (hub run-out, a slightly eccentric tyre) and
+/// at the gear-mesh frequency, with amplitudes and phases drawn per wheel from the seed
+/// (amplitude = the fraction here × a uniform factor in [0.5, 1.5]).
+struct WheelDriveConfig {
+  double ripple_once_per_rev = 0.02;   // fraction of the wheel speed
+  double ripple_gear_mesh = 0.01;      // fraction of the wheel speed
+  int gear_mesh_per_rev = 12;          // ripple periods per wheel revolution
+
+  template <class V>
+  void visit(V& v) {
+    v.real("ripple_once_per_rev", ripple_once_per_rev, {0.0, 0.5});
+    v.real("ripple_gear_mesh", ripple_gear_mesh, {0.0, 0.5});
+    v.integer("gear_mesh_per_rev", gear_mesh_per_rev, {1, 200});
   }
 };
 
@@ -156,16 +201,23 @@ inline RoverConfig srr2k_defaults() {
   return c;
 }
 
-/// Per-rover, per-run kinematic errors drawn from the seed: the reason an open-loop rover drifts
-/// out of formation. One wheel-radius error and one steering offset per rover (all four wheels).
+/// Per-run kinematic errors drawn from the seed: the reason an open-loop rover drifts out of
+/// formation. Per rover: one wheel-radius error (bias + spread) and one steering offset shared by
+/// its four wheels; per wheel on top: a radius error (tyre and hub tolerance) and a steering
+/// offset (toe).
 struct KinematicErrorConfig {
-  double wheel_radius_sigma = 0.0045;      // fraction of the nominal radius
-  double steering_offset_sigma_rad = 0.0005;
+  double wheel_radius_sigma = 0.0045;      // fraction of the nominal radius, per rover
+  double steering_offset_sigma_rad = 0.0005;  // per rover
+  double wheel_radius_per_wheel_sigma = 0.002;      // fraction, per wheel
+  double steering_offset_per_wheel_sigma_rad = 0.002;  // per wheel
 
   template <class V>
   void visit(V& v) {
     v.real("wheel_radius_sigma", wheel_radius_sigma, {0.0, 0.1});
     v.real("steering_offset_sigma_rad", steering_offset_sigma_rad, {0.0, 0.2}, "rad");
+    v.real("wheel_radius_per_wheel_sigma", wheel_radius_per_wheel_sigma, {0.0, 0.1});
+    v.real("steering_offset_per_wheel_sigma_rad", steering_offset_per_wheel_sigma_rad, {0.0, 0.2},
+           "rad");
   }
 };
 
@@ -198,24 +250,40 @@ struct WristConfig {
   }
 };
 
-/// The three-axis F/T sensor model: Gaussian noise per sample, a constant bias per run (both from
-/// the one seed), saturation at the range.
+/// The wrist F/T sensor, modelled on a small six-axis strain-gauge cell of the ATI Mini45 class
+/// (SI-290-10 calibration: ±290 N, ±10 N·m; counts of 1/8 N and 1/376 N·m). Per sample: the
+/// strain of the compliant element (the wrench) + a bias (drawn per run) that drifts as a random
+/// walk + white noise of the given density over the sampling band (σ = density · √(rate / 2)),
+/// quantised to the resolution and saturated at the range. All draws from the one seed.
 struct FtSensorConfig {
-  double force_noise_n = 1.5;
-  double torque_noise_nm = 0.1;
+  double force_resolution_n = 0.125;
+  double torque_resolution_nm = 1.0 / 376.0;
+  double force_noise_density_n_per_rthz = 0.01;
+  double torque_noise_density_nm_per_rthz = 0.0005;
   double force_bias_sigma_n = 0.5;
-  double torque_bias_sigma_nm = 0.05;
-  double force_range_n = 200.0;
+  double torque_bias_sigma_nm = 0.02;
+  double force_drift_n_per_rts = 0.002;      // random-walk drift of the bias, N/√s
+  double torque_drift_nm_per_rts = 0.0002;   // N·m/√s
+  double force_range_n = 290.0;
   double torque_range_nm = 10.0;
+  /// The sensor's own output rate (its filter's band is half of it); the executive reads it at
+  /// the timing's F/T rate, 200 Hz by default.
+  double sample_rate_hz = 200.0;
 
   template <class V>
   void visit(V& v) {
-    v.real("force_noise_n", force_noise_n, {0.0, 100.0}, "N");
-    v.real("torque_noise_nm", torque_noise_nm, {0.0, 10.0}, "N·m");
+    v.real("force_resolution_n", force_resolution_n, {0.0, 10.0}, "N");
+    v.real("torque_resolution_nm", torque_resolution_nm, {0.0, 1.0}, "N·m");
+    v.real("force_noise_density_n_per_rthz", force_noise_density_n_per_rthz, {0.0, 10.0}, "N/√Hz");
+    v.real("torque_noise_density_nm_per_rthz", torque_noise_density_nm_per_rthz, {0.0, 1.0},
+           "N·m/√Hz");
     v.real("force_bias_sigma_n", force_bias_sigma_n, {0.0, 100.0}, "N");
     v.real("torque_bias_sigma_nm", torque_bias_sigma_nm, {0.0, 10.0}, "N·m");
+    v.real("force_drift_n_per_rts", force_drift_n_per_rts, {0.0, 10.0}, "N/√s");
+    v.real("torque_drift_nm_per_rts", torque_drift_nm_per_rts, {0.0, 1.0}, "N·m/√s");
     v.real("force_range_n", force_range_n, {1.0, 1.0e4}, "N");
     v.real("torque_range_nm", torque_range_nm, {0.1, 1.0e3}, "N·m");
+    v.real("sample_rate_hz", sample_rate_hz, {1.0, 1.0e5}, "Hz");
   }
 };
 
@@ -269,6 +337,8 @@ struct WorldConfig {
   double start_yaw_rad = 0.0;
   SolverConfig solver;
   TerrainConfig terrain;
+  SoilConfig soil;
+  WheelDriveConfig wheel_drive;
   RoverConfig srr = srr_defaults();
   RoverConfig srr2k = srr2k_defaults();
   KinematicErrorConfig kinematic_error;
@@ -287,6 +357,8 @@ struct WorldConfig {
     v.real("start_yaw_rad", start_yaw_rad, {-3.2, 3.2}, "rad");
     v.section("solver", solver);
     v.section("terrain", terrain);
+    v.section("soil", soil);
+    v.section("wheel_drive", wheel_drive);
     v.section("srr", srr);
     v.section("srr2k", srr2k);
     v.section("kinematic_error", kinematic_error);

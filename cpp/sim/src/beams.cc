@@ -1,0 +1,158 @@
+// Room: the beams, the structure and the storage.
+//
+// A beam is a box with two cones under it (each a square pad of the cone's diameter, the
+// footprint of a flat-topped frustum: a beam resting on its cone tips sits still instead of
+// rolling off a 6 cm top). Structure beams are static geoms in four walls around the structure's
+// centre, course k offset along its wall by lateral_offset_m on odd courses; each has two holes
+// on top for the next course's cones. Storage: beams lying across two supports, disabled (at
+// rest) until a gripper or a contact wakes them. Seating: a free beam is seated when it rests on
+// a structure beam (gap under 4 mm) with both cones within the capture tolerance of the holes.
+#include <algorithm>
+#include <cmath>
+
+#include "world_impl.h"
+
+namespace rcc::sim {
+
+using detail::GeomKind;
+using Eigen::Vector3d;
+
+World::Impl::Beam& World::Impl::add_beam(const core::Pose3& pose, bool dynamic, const std::string& where) {
+  auto beam = std::make_unique<Beam>();
+  Beam& b = *beam;
+  b.id = static_cast<int>(beams.size());
+  b.where = where;
+  const core::BeamGeometry& g = cfg.beam;
+  const Eigen::Matrix3d rot = pose.orientation.toRotationMatrix();
+  dSpaceID space = dynamic ? dynamic_space : static_space;
+  b.box = dCreateBox(space, g.width_m, g.length_m, g.height_m);
+  b.infos[0] = {GeomKind::kBeamBox, -1, -1, b.id};
+  dGeomSetData(b.box, &b.infos[0]);
+  if (dynamic) {
+    b.body = detail::make_box_body(world, pose.position_m, rot, g.mass_kg, {g.width_m, g.length_m, g.height_m});
+    dGeomSetBody(b.box, b.body);
+    const double yc = g.length_m / 2.0 - g.cone_inset_m;
+    for (std::size_t k = 0; k < 2; ++k) {
+      b.cones[k] = dCreateBox(space, 2.0 * g.cone_radius_m, 2.0 * g.cone_radius_m, g.cone_height_m);
+      dGeomSetBody(b.cones[k], b.body);
+      dGeomSetOffsetPosition(b.cones[k], 0.0, k == 0 ? yc : -yc, -g.height_m / 2.0 - g.cone_height_m / 2.0);
+      b.infos[1 + k] = {GeomKind::kBeamCone, -1, static_cast<int>(k), b.id};
+      dGeomSetData(b.cones[k], &b.infos[1 + k]);
+    }
+  } else {
+    const Vector3d& p = pose.position_m;
+    dGeomSetPosition(b.box, p.x(), p.y(), p.z());
+    dMatrix3 r = {rot(0, 0), rot(0, 1), rot(0, 2), 0, rot(1, 0), rot(1, 1), rot(1, 2), 0,
+                  rot(2, 0), rot(2, 1), rot(2, 2), 0};
+    dGeomSetRotation(b.box, r);
+    b.static_pose = pose;
+  }
+  beams.push_back(std::move(beam));
+  return b;
+}
+
+double World::Impl::course_offset(int course) const {
+  return (course % 2 == 1) ? cfg.structure.lateral_offset_m : 0.0;
+}
+
+core::Pose3 World::Impl::wall_pose(int wall, int course) const {
+  const StructureConfig& s = cfg.structure;
+  const Eigen::Matrix3d R = detail::yaw_matrix(s.yaw_rad + wall * M_PI / 2.0);
+  const Vector3d c(s.x_m, s.y_m, 0.0);
+  core::Pose3 p;
+  const Vector3d local(-s.side_m / 2.0, course_offset(course), 0.0);
+  p.position_m = c + R * local;
+  p.position_m.z() = structure_base_z() + cfg.beam.height_m * (course + 0.5);
+  p.orientation = Eigen::Quaterniond(R);
+  return p;
+}
+
+void World::Impl::build_structure() {
+  const core::BeamGeometry& g = cfg.beam;
+  const double yc = g.length_m / 2.0 - g.cone_inset_m;
+  for (int course = 0; course < cfg.structure.courses_built; ++course) {
+    for (int wall = 0; wall < 4; ++wall) {
+      // All walls share course heights; the corners stay open (side_m > beam length).
+      Beam& b = add_beam(wall_pose(wall, course), false, "structure");
+      b.course = course;
+      b.has_holes = true;
+      const double shift = course_offset(course + 1) - course_offset(course);
+      b.hole_y = {yc + shift, -yc + shift};
+    }
+  }
+}
+
+void World::Impl::build_storage() {
+  const StorageConfig& s = cfg.storage;
+  const core::BeamGeometry& g = cfg.beam;
+  const double base = ground(s.x_m, s.y_m);
+  const double span = static_cast<double>(std::max(s.count, 1)) * s.spacing_m;
+  for (int k = 0; k < 2; ++k) {
+    const double y = s.y_m + (k == 0 ? 1.0 : -1.0) * (g.length_m / 2.0 - g.cone_inset_m - 0.12);
+    dGeomID box = dCreateBox(static_space, span + 0.1, 0.1, s.support_height_m);
+    dGeomSetPosition(box, s.x_m, y, base + s.support_height_m / 2.0);
+    dGeomSetData(box, &support_info);
+    supports.push_back(box);
+  }
+  for (int i = 0; i < s.count; ++i) {
+    core::Pose3 p;
+    p.position_m = Vector3d(s.x_m + (i - (s.count - 1) / 2.0) * s.spacing_m, s.y_m,
+                            base + s.support_height_m + g.height_m / 2.0 + 0.0005);
+    Beam& b = add_beam(p, true, "storage");
+    dBodyDisable(b.body);  // rests until a gripper or a contact wakes it
+  }
+}
+
+void World::Impl::build_carried_beam() {
+  const Vector3d p_left = grasp_point(rovers[0]);
+  const Vector3d p_right = grasp_point(rovers[1]);
+  Vector3d y = (p_left - p_right).normalized();
+  Vector3d x = team_rotation() * Vector3d::UnitX();
+  x = (x - x.dot(y) * y).normalized();
+  Eigen::Matrix3d rot;
+  rot.col(0) = x;
+  rot.col(1) = y;
+  rot.col(2) = x.cross(y);
+  core::Pose3 pose;
+  pose.position_m = 0.5 * (p_left + p_right);
+  pose.orientation = Eigen::Quaterniond(rot);
+  Beam& b = add_beam(pose, true, "carried");
+  for (int r = 0; r < core::kRoverCount; ++r) attach(r, b.id);
+}
+
+core::BeamState World::Impl::beam_state(const Beam& b) const {
+  core::BeamState s;
+  s.id = b.id;
+  s.where = b.where;
+  s.course = b.course;
+  s.pose = b.body ? detail::pose_of(b.body) : b.static_pose;
+  if (b.where == "structure") {
+    s.seated = true;
+  } else if (b.where == "free") {
+    const core::BeamGeometry& g = cfg.beam;
+    const double yc = g.length_m / 2.0 - g.cone_inset_m;
+    for (const auto& lower : beams) {
+      if (!lower->has_holes) continue;
+      const core::Pose3& lp = lower->static_pose;
+      const double gap = (s.pose.position_m.z() - g.height_m / 2.0) - (lp.position_m.z() + g.height_m / 2.0);
+      if (std::abs(gap) > 0.004) continue;
+      bool all = true;
+      for (double cy : {yc, -yc}) {
+        const Vector3d cone = s.pose.position_m + s.pose.orientation * Vector3d(0, cy, 0);
+        bool found = false;
+        for (double hy : lower->hole_y) {
+          const Vector3d hole = lp.position_m + lp.orientation * Vector3d(0, hy, 0);
+          found = found || std::hypot(cone.x() - hole.x(), cone.y() - hole.y()) < g.capture_tolerance_m;
+        }
+        all = all && found;
+      }
+      if (all) {
+        s.seated = true;
+        s.course = lower->course + 1;
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace rcc::sim
