@@ -14,6 +14,7 @@ void init_config(py::module_& m) {
       .def_readwrite("control", &config::RccConfig::control)
       .def_readwrite("safety", &config::RccConfig::safety)
       .def_readwrite("timing", &config::RccConfig::timing)
+      .def_readwrite("link", &config::RccConfig::link)
       .def_readwrite("formation", &config::RccConfig::formation)
       .def_readwrite("executive", &config::RccConfig::executive)
       .def("validate", &config::RccConfig::validate, "Raise ConfigError on any invalid field")

@@ -13,6 +13,7 @@
 #include "rcc/core/ft_averager.h"
 #include "rcc/core/params.h"
 #include "rcc/core/pi_velocity.h"
+#include "rcc/core/team_config.h"
 #include "rcc/core/safety_monitor.h"
 #include "rcc/core/wrench.h"
 
@@ -56,6 +57,12 @@ void init_params(py::module_& m) {
       .def_readwrite("max_force_y_n", &core::SafetyConfig::max_force_y_n, "|F_Y| limit, N")
       .def_readwrite("sustain_samples", &core::SafetyConfig::sustain_samples,
                      "consecutive over-limit samples that latch a stop");
+  py::class_<core::LinkConfig>(m, "LinkConfig", "[link]: the inter-rover radio and clocks")
+      .def(py::init<>())
+      .def_readwrite("latency_s", &core::LinkConfig::latency_s, "one-way delay, s")
+      .def_readwrite("loss_probability", &core::LinkConfig::loss_probability, "per message")
+      .def_readwrite("clock_offset_s", &core::LinkConfig::clock_offset_s, "follower clock offset, s")
+      .def_readwrite("clock_drift_ppm", &core::LinkConfig::clock_drift_ppm, "follower clock rate error, ppm");
   py::class_<core::TimingConfig>(m, "TimingConfig", "[timing]: the fixed rates")
       .def(py::init<>(), "400 Hz physics, 10 Hz actions, 20 F/T samples per action")
       .def_readwrite("physics_dt_s", &core::TimingConfig::physics_dt_s, "physics step, s")

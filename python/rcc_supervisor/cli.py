@@ -69,6 +69,9 @@ def build_parser() -> argparse.ArgumentParser:
                             help="repetitions per distance and condition (paper: 5 drives, 3 crabs)")
     experiment.add_argument("--json", metavar="FILE", help="write every run's numbers as JSON")
     experiment.add_argument("--plot", metavar="DIR", help="write the analogues of Figures 5-8 as PNG")
+    experiment.add_argument("--conditions", default=None,
+                            help="table1/2: comma-separated subset of velocity_control, "
+                                 "no_control_no_delay, no_control_delay (default: all three)")
     experiment.add_argument("--trials", type=int, default=None,
                             help="table3: alignment trials per procedure (default 17, the paper's count)")
     experiment.add_argument("--procedure", choices=["described", "previous", "both"], default="both",

@@ -253,10 +253,16 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
       link_.send(action, now);  // the leader repeats its action every tick
       for (auto& stack : stacks_) {
         const core::WheelOdometry odometry = plant_->odometry(stack.id());
-        const TeamAction* seen = stack.role() == Role::kLeader ? &action : link_.receive(now);
+        const bool leads = stack.role() == Role::kLeader;
+        const TeamAction* seen = leads ? &action : link_.receive(now);
+        // The follower acts on its own clock (link.clock_offset_s, clock_drift_ppm); the sync
+        // instant it receives is on the leader's.
+        const double local = leads ? now
+                                   : now + config_.link.clock_offset_s +
+                                         config_.link.clock_drift_ppm * 1e-6 * now;
         RoverStatusRecord status{};
         status.utime = to_utime(now);
-        const core::BodyVelocityCommand command = stack.on_action_tick(now, odometry, seen, &status);
+        const core::BodyVelocityCommand command = stack.on_action_tick(local, odometry, seen, &status);
         if (!stack.tripped()) plant_->command_body_velocity(stack.id(), command);
         telemetry_.statuses.try_push(status);
         const int r = static_cast<int>(stack.id());

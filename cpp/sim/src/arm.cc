@@ -10,11 +10,14 @@
 //
 // The wrench on the gripper (sensor frame, the wrench the beam exerts on the gripper; x forward,
 // y left, z up; rcc/core/wrench.h) is read where a strain-gauge sensor reads it, from its
-// compliant element's deflection:
-//   T_Z = k_yaw·θ + c_yaw·θ̇     θ: the twist about the vertical, + counter-clockwise from above
-//   F_Y = k_lat·s + c_lat·ṡ     s: the beam's slide toward the gripper's +y
-// which is exactly the force of the spring stops after ODE's implicit step (ode_util.h), and
-// carries none of QuickStep's unconverged residual. The stiff axes (F_X, F_Z, T_X, T_Y) are held
+// compliant element's deflection (its strain):
+//   T_Z = k_yaw·θ     θ: the twist about the vertical, + counter-clockwise from above
+//   F_Y = k_lat·s     s: the beam's slide toward the gripper's +y
+// the elastic part of the spring stops' force after ODE's implicit step (ode_util.h). The
+// deflections are smooth; the solver's unconverged residual sits in the joint feedback and in the
+// joint velocities (SRR2K's wrist rate carried ~0.3 N·m of white jitter × c_yaw), so neither the
+// feedback nor the damper term c·θ̇ is read: the elastomer's damping shapes the motion but, as in
+// a deflection-measuring compliant wrist, is not part of the reading. The stiff axes (F_X, F_Z, T_X, T_Y) are held
 // by rigid joint rows; they come from ODE's joint feedback (rcc uses them only for display).
 #include <algorithm>
 #include <cmath>
@@ -206,10 +209,8 @@ core::Wrench World::Impl::wrist_wrench(int r) const {
   if (rv.grasp == nullptr) return w;
   const WristConfig& c = cfg.wrist;
   const Eigen::Vector2d d = wrist_deflection(r);
-  const double slide_rate = rv.grasp_slide_sign * dJointGetPUPositionRate(rv.grasp);
-  const double twist_rate = rv.yaw_sign * dJointGetPRAngleRate(rv.extend_yaw);
-  w.force_n.y() = c.lateral_stiffness_n_per_m * d[0] + c.lateral_damping_ns_per_m * slide_rate;
-  w.torque_nm.z() = c.yaw_stiffness_nm_per_rad * d[1] + c.yaw_damping_nms_per_rad * twist_rate;
+  w.force_n.y() = c.lateral_stiffness_n_per_m * d[0];
+  w.torque_nm.z() = c.yaw_stiffness_nm_per_rad * d[1];
   return w;
 }
 

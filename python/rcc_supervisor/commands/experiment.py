@@ -20,7 +20,7 @@ def main(args) -> int:
     spec = transport.TABLES[args.table]
     runs = args.runs if args.runs is not None else spec.default_runs
     overrides = [f"world.seed={args.seed}", *args.overrides]
-    load_config(args.config, overrides)
+    config = load_config(args.config, overrides)
     try:
         link = ExecutiveLink(args.lcm_url)
         link.self_test()
@@ -38,7 +38,11 @@ def main(args) -> int:
             link.start_heartbeat()
             print(f"Table {spec.name}: {runs} run(s) per distance and condition, seed {args.seed}")
             try:
-                document, series = transport.run_table(link, spec, args.seed, runs)
+                wanted = tuple(args.conditions.split(",")) if getattr(args, "conditions", None) else None
+                motion = config.control.drive if spec.name == "I" else config.control.crab
+                document, series = transport.run_table(
+                    link, spec, args.seed, runs, conditions_wanted=wanted,
+                    link_conditions=link_conditions(config), base_speed_mps=motion.base_speed_cmps / 100.0)
             except transport.ExperimentError as error:
                 print(f"rcc experiment: {error}", file=sys.stderr)
                 return 1
@@ -58,3 +62,10 @@ def main(args) -> int:
         for path in make(series, Path(args.plot)):
             print(f"wrote {path}")
     return 0 if code == 0 else 1
+
+
+def link_conditions(config) -> dict:
+    link = config.link
+    return {"latency_s": link.latency_s, "loss_probability": link.loss_probability,
+            "clock_offset_s": getattr(link, "clock_offset_s", 0.0),
+            "clock_drift_ppm": getattr(link, "clock_drift_ppm", 0.0)}

@@ -7,10 +7,15 @@ the follower placed with a small random formation error — the paper's "reposit
 reference force/torque is not reset". Each condition runs the same worlds (run i of every
 condition shares its seed and formation error), so conditions are compared pairwise.
 
-Statistic: mean ± σ of the follower's averaged T_Z (Table I) or F_Y (Table II) per action tick,
-from motion.stats_settle_time_s after the leader starts until the leader begins to decelerate
-(computed by the executive and reported in the motion result). A run stopped by a safety
-monitor is a "Failure".
+Statistic: mean ± σ of the follower's averaged T_Z (Table I) or F_Y (Table II) per action tick
+(the 20-sample averages the controller sees), from motion.stats_settle_time_s after the leader
+starts until the leader begins to decelerate (computed by the executive and reported in the
+motion result). A run stopped by a safety monitor is a "Failure". Beside it, each run records the
+formation error from SIM_TRUTH (the follower's chassis relative to the leader's, along track and
+lateral in the team's start frame, its change from the start to the end of the run), and, for
+controlled runs, the Figure 7/8 numbers: the follower's lowest commanded speed during the
+leader's delay and how long after the leader starts it is back within 10 % of V_B. The document
+says under which link (latency, loss, clock skew) the table was run.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ import numpy as np
 import rcc
 
 from ..executive_link import ExecutiveLink
+from ..mission.truth import TruthMonitor
 from ..status_recorder import StatusRecorder
 
 Cmd = rcc.command_t
@@ -34,7 +40,7 @@ LEADER = "srr"
 # The paper's "small initial offsets in formation" after repositioning "to reduce forces and
 # torques": mostly along the direction of travel (what the drive's velocity control corrects);
 # the spacing error is kept small since a drive cannot correct it (a 1 mm spacing error is
-# already 5 N against the wrist's 5000 N/m lateral stiffness).
+# already 2.35 N against the wrist's 2350 N/m lateral stiffness, world.wrist).
 FORMATION_ERROR_SIGMA_X_M = 0.003
 FORMATION_ERROR_SIGMA_Y_M = 0.0002
 
@@ -92,6 +98,38 @@ def draw_worlds(seed: int, spec: TableSpec, runs: int) -> dict[tuple[int, int], 
     return worlds
 
 
+def follower_relative_xy(truth: TruthMonitor) -> tuple[float, float] | None:
+    """The follower's chassis position relative to the leader's (world x, y; the team starts at
+    yaw 0, so x is along track and y lateral), from the latest SIM_TRUTH."""
+    bodies = truth.bodies()
+    if f"{FOLLOWER}/chassis" not in bodies or f"{LEADER}/chassis" not in bodies:
+        return None
+    f, le = bodies[f"{FOLLOWER}/chassis"][0], bodies[f"{LEADER}/chassis"][0]
+    return float(f[0] - le[0]), float(f[1] - le[1])
+
+
+def speed_profile_numbers(series, delay_s: float, base_speed_mps: float) -> dict:
+    """Fig. 7/8: the follower's lowest commanded speed during the leader's delay (fraction of V_B)
+    and the time after the leader starts until it stays within 10 % of V_B for 5 s."""
+    a = series[FOLLOWER].arrays()
+    t, v = a["time_s"], np.abs(a["commanded_velocity_mps"])
+    moving = np.nonzero(v > 0.0)[0]
+    if len(moving) == 0 or base_speed_mps <= 0.0:
+        return {"min_speed_during_delay_of_vb": None, "recovery_s": None}
+    t0 = t[moving[0]]
+    during = (t >= t0 + 0.5) & (t <= t0 + delay_s + 0.3)
+    low = float(v[during].min() / base_speed_mps) if during.any() else None
+    near = np.abs(v - base_speed_mps) <= 0.1 * base_speed_mps
+    recovery = None
+    after = np.nonzero(t >= t0 + delay_s)[0]
+    for i in after:
+        window = (t >= t[i]) & (t <= t[i] + 5.0)
+        if near[window].all() and t[window][-1] >= t[i] + 4.5:
+            recovery = float(t[i] - (t0 + delay_s))
+            break
+    return {"min_speed_during_delay_of_vb": low, "recovery_s": recovery}
+
+
 def run_record(spec: TableSpec, distance_cm: int, result: rcc.motion_result_t, world: World) -> dict:
     failed = result.status != Result.STATUS_DONE
     if spec.quantity == "torque_z":
@@ -129,7 +167,8 @@ def execute(link: ExecutiveLink, kind: int, timeout_s: float, **fields) -> rcc.m
 
 
 def run_condition(link: ExecutiveLink, recorder: StatusRecorder, spec: TableSpec, condition: Condition,
-                  worlds: dict[tuple[int, int], World], runs: int, progress=print) -> tuple[list[dict], dict]:
+                  worlds: dict[tuple[int, int], World], runs: int, progress=print,
+                  truth: TruthMonitor | None = None, base_speed_mps: float = 0.0) -> tuple[list[dict], dict]:
     """Every repetition of one condition, in order. Returns the runs and their status series."""
     records, series = [], {}
     for distance in spec.distances_cm:
@@ -141,13 +180,22 @@ def run_condition(link: ExecutiveLink, recorder: StatusRecorder, spec: TableSpec
             if reset.status != Result.STATUS_DONE:
                 raise ExperimentError(f"world reset failed: {reset.reason}")
             recorder.take()
-            result = execute(link, spec.kind, 600.0, distance_m=distance / 100.0,
+            link.spin(0.05)
+            start = follower_relative_xy(truth) if truth else None
+            result = execute(link, spec.kind, 1800.0, distance_m=distance / 100.0,
                              velocity_control=condition.velocity_control,
                              leader_delay_s=condition.leader_delay_s)
-            link.spin(0.05)  # the last status ticks
+            link.spin(0.05)  # the last status ticks and truth
+            end = follower_relative_xy(truth) if truth else None
             record = run_record(spec, distance, result, world)
-            records.append(record)
+            if start is not None and end is not None:
+                record["formation_error_truth_m"] = {"along_track": end[0] - start[0],
+                                                     "lateral": end[1] - start[1]}
             series[(distance, rep)] = recorder.take()
+            if condition.velocity_control:
+                record.update(speed_profile_numbers(series[(distance, rep)], condition.leader_delay_s,
+                                                    base_speed_mps))
+            records.append(record)
             progress(f"  {condition.title:<22} {distance:+5d} cm run {rep + 1}: {format_cell(record)}")
     return records, series
 
@@ -160,9 +208,12 @@ def format_cell(record: dict) -> str:
     return f"{record['mean']:.2f} ± {record['std']:.2f}"
 
 
-def run_table(link: ExecutiveLink, spec: TableSpec, seed: int, runs: int, progress=print) -> tuple[dict, dict]:
+def run_table(link: ExecutiveLink, spec: TableSpec, seed: int, runs: int, progress=print,
+              conditions_wanted: tuple[str, ...] | None = None, link_conditions: dict | None = None,
+              base_speed_mps: float = 0.0) -> tuple[dict, dict]:
     """The whole table on one executive. Returns (the JSON document, the status series)."""
     recorder = StatusRecorder(link.lc)
+    truth = TruthMonitor(link.lc)
     try:
         roles = execute(link, Cmd.KIND_SET_ROLES, 10.0, leader=LEADER)
         if roles.status != Result.STATUS_DONE:
@@ -171,12 +222,16 @@ def run_table(link: ExecutiveLink, spec: TableSpec, seed: int, runs: int, progre
         conditions, series = {}, {}
         started = time.monotonic()
         for condition in CONDITIONS:
-            records, condition_series = run_condition(link, recorder, spec, condition, worlds, runs, progress)
+            if conditions_wanted and condition.key not in conditions_wanted:
+                continue
+            records, condition_series = run_condition(link, recorder, spec, condition, worlds, runs, progress,
+                                                      truth, base_speed_mps)
             conditions[condition.key] = records
             series[condition.key] = condition_series
         wall_s = time.monotonic() - started
     finally:
         recorder.close()
+        truth.close()
     simulated_s = sum(r["duration_s"] for records in conditions.values() for r in records)
     document = {
         "table": spec.name,
@@ -184,6 +239,8 @@ def run_table(link: ExecutiveLink, spec: TableSpec, seed: int, runs: int, progre
         "seed": seed,
         "runs_per_distance": runs,
         "follower": FOLLOWER,
+        "link": link_conditions or {},
+        "statistic": "mean and σ over the follower's 20-sample averages (one per action tick)",
         "conditions": conditions,
         # wall-clock figures stay outside "conditions" (determinism is checked on conditions)
         "wall_time_s": wall_s,
@@ -195,13 +252,48 @@ def run_table(link: ExecutiveLink, spec: TableSpec, seed: int, runs: int, progre
 def format_table(document: dict, spec: TableSpec) -> str:
     """The table in the paper's layout."""
     width = 24
+    shown = [c for c in CONDITIONS if c.key in document["conditions"]]
     lines = [f"Table {spec.name}: {spec.title} ({spec.unit.replace('·', '-')})", ""]
-    lines.append("Distance".ljust(10) + "".join(c.title.ljust(width) for c in CONDITIONS))
+    lines.append("Distance".ljust(10) + "".join(c.title.ljust(width) for c in shown))
     for distance in spec.distances_cm:
         rows = [[r for r in document["conditions"][c.key] if r["distance_cm"] == distance]
-                for c in CONDITIONS]
+                for c in shown]
         for rep in range(max(len(column) for column in rows)):
             label = f"{distance} cm" if rep == 0 else ""
             cells = [format_cell(column[rep]) if rep < len(column) else "" for column in rows]
             lines.append(label.ljust(10) + "".join(cell.ljust(width) for cell in cells))
+    lines.append("")
+    lines.append("σ over the follower's 20-sample averages; " + format_link(document.get("link", {})))
+    lines.extend(summary_lines(document))
     return "\n".join(lines)
+
+
+def format_link(link: dict) -> str:
+    if not link:
+        return "link: config defaults"
+    return ("link: latency {latency_s:g} s, loss {loss_probability:g}, follower clock skew "
+            "{clock_offset_s:g} s + {clock_drift_ppm:g} ppm").format(**link)
+
+
+def summary_lines(document: dict) -> list[str]:
+    """Per condition: medians over the runs, failures, formation error from SIM_TRUTH."""
+    out = []
+    for key, records in document["conditions"].items():
+        ok = [r for r in records if not r["failed"] and r["mean"] is not None]
+        fails = sum(r["failed"] for r in records)
+        line = f"{key}: {len(records)} runs, {fails} failed"
+        if ok:
+            line += (f"; median |mean| {np.median([abs(r['mean']) for r in ok]):.2f}, "
+                     f"median σ {np.median([r['std'] for r in ok]):.2f}, max σ {max(r['std'] for r in ok):.2f}")
+        errors = [r["formation_error_truth_m"] for r in records if "formation_error_truth_m" in r]
+        if errors:
+            line += (f"; SIM_TRUTH formation error at the end, median |along| "
+                     f"{1000 * np.median([abs(e['along_track']) for e in errors]):.1f} mm, |lateral| "
+                     f"{1000 * np.median([abs(e['lateral']) for e in errors]):.1f} mm")
+        lows = [r["min_speed_during_delay_of_vb"] for r in records if r.get("min_speed_during_delay_of_vb") is not None]
+        if lows:
+            rec = [r["recovery_s"] for r in records if r.get("recovery_s") is not None]
+            line += (f"; Fig. 7/8: lowest speed in the delay median {np.median(lows):.2f}·V_B (max {max(lows):.2f}), "
+                     f"back within 10 % in {len(rec)}/{len(lows)} runs, median {np.median(rec) if rec else float('nan'):.1f} s")
+        out.append(line)
+    return out

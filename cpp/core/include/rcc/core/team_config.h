@@ -13,11 +13,17 @@ struct LinkConfig {
   double loss_probability = 0.0;  // each message is lost independently with this probability
   /// The leader repeats its current action every action tick while a motion runs, so a lost
   /// message delays the follower by one tick instead of stranding it.
+  /// The follower's clock against the leader's (the sync instant is the leader's clock):
+  /// follower time = t + clock_offset_s + clock_drift_ppm·1e-6·t, t the leader's time.
+  double clock_offset_s = 0.0;
+  double clock_drift_ppm = 0.0;
 
   template <class V>
   void visit(V& v) {
     v.real("latency_s", latency_s, {0.0, 5.0}, "s");
     v.real("loss_probability", loss_probability, {0.0, 0.9});
+    v.real("clock_offset_s", clock_offset_s, {-5.0, 5.0}, "s");
+    v.real("clock_drift_ppm", clock_drift_ppm, {-1000.0, 1000.0}, "ppm");
   }
 };
 
