@@ -28,24 +28,11 @@ Usage (from the repository root, after building build/dev-sim):
   ... tools/calibrate_world.py table1 --set world.wrist.yaw_stiffness_nm_per_rad=180
   ... tools/calibrate_world.py one --seed 3 --delay-s 2     (one drive's averaged T_Z profile)
 
-How the defaults were found (each step a `table1` or `crab` run with --set overrides, seeds 1-5
-or 1-6; config/world.toml records the figures):
-  0. the base speed: the delay's torque is K·V_B·2 s, so K·V_B is fixed by Table I and the
-     follower's relative slow-down during the delay (K_P·K·V_B·2 s / V_B) does not depend on V_B;
-     a 1 cm/s world (K twice as stiff) tripped 4.0 N·m on the 3 cm range difference of a turn
-     under 1° done as independent drives, which the paper says is tolerated (§3.2.1). So
-     V_B = 2 cm/s (config/rcc.toml), half the simulated time of 1 cm/s;
-  1. the delayed-minus-undelayed difference of the run means is set by the wrist's yaw
-     stiffness (the follower runs 4 cm ahead at 2 cm/s): 100 N·m/rad gave +1.55, 150 gave
-     +2.2, 120 gives +1.8;
-  2. the longitudinal slip must be small enough that the rovers do not yaw the torque away
-     (differential slip) within the drive: slip_per_traction 0.4 -> 0.1, rolling resistance 0.25
-     keeps the 300 cm drive ~2.5 % short;
-  3. the undelayed means (same sign as the delayed ones in the paper) and their spread across
-     seeds come from the wheel-radius bias (±0.24 %) and spread (0.45 %), and the terrain
-     roughness (2 mm RMS; 6 mm made ±2 N·m on its own);
-  4. the crab's lateral stiffness (2250 N/m) so that the 4 cm of spacing gained during the
-     delay peaks near 44.6 N (1 of 6 trips; the paper 2 of 6; 2500 N/m tripped 6 of 6).
+The calibration report (`report`): every world parameter with its source (physical, or fitted
+and to which paper target), then every paper target measured over seeded runs through the real
+executive (`rcc experiment`, fast mode) and in-process (the sensor-noise checks), each marked in or
+out of its band. docs/world.md explains the choices; this report reproduces its numbers:
+  .venv/bin/python tools/calibrate_world.py report --runs 50 --seed 90210 --lcm-url URL
 """
 
 from __future__ import annotations
@@ -62,7 +49,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 # The base speed the world is calibrated for (config/world.toml explains the choice); the
 # config's control.drive.base_speed_cmps is used only when --speed-cmps says "config".
-CALIBRATED_BASE_SPEED_CMPS = 2.0  # what control.drive/crab.base_speed_cmps should say (rcc.toml)
+CALIBRATED_BASE_SPEED_CMPS = 0.4  # what control.drive/crab.base_speed_cmps should say (rcc.toml)
 PAPER = {
     "drive": {"delay_0s": "means -0.06 .. -1.76 N·m, sigma 0.25-0.79, no failure",
               "delay_2s": "means -2.03 .. -2.30 N·m, sigma 0.79-1.02, 1 Failure in 5"},
@@ -239,7 +226,10 @@ def table(motion: str, runs: int, distance_m: float, overrides: list[str], speed
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("what", choices=["table1", "crab", "one"], help="table1: 300 cm drives; crab: ±80 cm")
+    parser.add_argument("what", choices=["table1", "crab", "one", "report"],
+                        help="table1: 300 cm drives; crab: ±80 cm (open loop, in-process); "
+                             "report: the calibration report")
+    parser.add_argument("--lcm-url", default="udpm://239.255.76.67:7667?ttl=0", help="report: LCM URL")
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--seed", type=int, default=1, help="first seed")
     parser.add_argument("--speed-cmps", default=str(CALIBRATED_BASE_SPEED_CMPS),
@@ -250,6 +240,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path, default=None)
     args = parser.parse_args(argv)
     args.speed_cmps = None if args.speed_cmps == "config" else float(args.speed_cmps)
+    if args.what == "report":
+        import calibration_report  # noqa: PLC0415
+
+        return calibration_report.main(args)
     if args.what == "one":
         r = run_motion("drive", 3.0, args.speed_cmps, args.delay_s, args.seed, args.set, keep_series=True)
         for t, v in r.series[:: 10]:

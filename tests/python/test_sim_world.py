@@ -141,8 +141,8 @@ def test_delayed_leader_makes_positive_follower_torque() -> None:
     sys.path.insert(0, str(ROOT / "tools"))
     import calibrate_world  # noqa: PLC0415
 
-    result = calibrate_world.run_motion("drive", 0.2, 1.0, 2.0, 3, config_files=[str(WORLD_TOML)])
-    assert 0.8 < result.mean < 3.0
+    result = calibrate_world.run_motion("drive", 0.2, 0.4, 2.0, 3, config_files=[str(WORLD_TOML)])
+    assert 1.0 < result.mean < 3.0  # 0.8 cm of lead × k ≈ 2.6 N·m/cm at V_B = 0.4 cm/s
     assert not result.failed
 
 
@@ -156,3 +156,39 @@ def test_bench_sim_writes_the_issues_json(tmp_path: Path) -> None:
     assert result["physics_dt_s"] == 0.0025
     assert result["real_time_factor"] > 0.0
     assert result["us_per_physics_step"] > 0.0
+
+
+def test_terrain_roughness_spectrum_falls_with_the_configured_exponent() -> None:
+    # ISO 8608's form: the height PSD falls as n^-w. Measured along many lines of the pit (away
+    # from the flattened pads), in the middle of the band, the log-log slope is -w within 0.5.
+    import numpy as np
+
+    config, world = world_from(["world.terrain.roughness_rms_m=0.005", "world.terrain.pad_radius_m=0"])
+    dx, n = 0.025, 512
+    x = -6.4 + dx * np.arange(n)
+    spectra = []
+    for y in np.linspace(-6.0, 6.0, 40):
+        h = np.array([world.terrain_height(float(xi), float(y)) for xi in x])
+        h = (h - h.mean()) * np.hanning(n)
+        spectra.append(np.abs(np.fft.rfft(h)) ** 2)
+    psd = np.mean(spectra, axis=0)
+    freq = np.fft.rfftfreq(n, dx)                       # cycles per metre
+    band = (freq >= 1 / 1.6) & (freq <= 1 / 0.1)        # wavelengths 1.6 m .. 0.1 m
+    slope = np.polyfit(np.log(freq[band]), np.log(psd[band]), 1)[0]
+    assert abs(slope + 2.0) <= 0.5, slope
+    rms = np.std([world.terrain_height(float(a), float(b)) for a in x[::8] for b in x[::8]])
+    assert 0.003 <= rms <= 0.007, rms  # about the configured 5 mm RMS
+
+
+def test_sand_looser_in_places_changes_how_far_a_wheel_slips() -> None:
+    # The same drive on sand with and without the looseness field: a field of σ_ln = 0.5 changes
+    # the distance lost to slip (1-3 % of 40 cm) by more than 1 mm, and the ideal sand by none.
+    def shortfall(sigma):
+        _, world = world_from([f"world.soil.slip_log_sigma={sigma}", "world.terrain.roughness_rms_m=0"])
+        start = world.truth().rovers[0].chassis.position_m[0]
+        world.command_body_velocity(SRR, _core.BodyVelocityCommand(0.02, 0.0, 0.0))
+        world.step_n(8000)  # 20 s: 40 cm commanded
+        return 0.4 - (world.truth().rovers[0].chassis.position_m[0] - start)
+    base, loose = shortfall(0.0), shortfall(0.5)
+    assert 0.0 < base < 0.04
+    assert abs(loose - base) > 0.001, (base, loose)

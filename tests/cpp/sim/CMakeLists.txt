@@ -1,1 +1,4 @@
 rcc_add_gtest(rcc_sim_test SOURCES world_test.cc LIBS rcc_sim)
+# The sensor model is internal to rcc_sim: its test reads the private header.
+rcc_add_gtest(rcc_ft_sensor_test SOURCES ft_sensor_test.cc LIBS rcc_sim)
+target_include_directories(rcc_ft_sensor_test PRIVATE ${PROJECT_SOURCE_DIR}/cpp/sim/src)

@@ -3,6 +3,7 @@
 // Conventions (rcc/core/wrench.h): the wrench the beam exerts on the gripper, sensor frame x
 // forward, y left, z up. SRR is on the left of the beam (+y), SRR2K on the right (−y).
 #include <cmath>
+#include <vector>
 #include <limits>
 #include <memory>
 
@@ -16,7 +17,7 @@ namespace {
 using core::RoverId;
 
 constexpr double kDt = 0.0025;
-constexpr double kSpeed = 0.02;  // m/s, the calibrated base speed (2 cm/s)
+constexpr double kSpeed = 0.02;  // m/s: 5 × the base speed, so the kinematic checks run quickly
 
 /// A flat, error-free world: the checks of signs and kinematics then see only the commanded
 /// motion, not the seeded terrain and kinematic errors.
@@ -27,7 +28,42 @@ WorldConfig ideal_config() {
   c.kinematic_error.steering_offset_sigma_rad = 0.0;
   c.srr.wheel_radius_bias = 0.0;
   c.srr2k.wheel_radius_bias = 0.0;
+  c.kinematic_error.wheel_radius_per_wheel_sigma = 0.0;
+  c.kinematic_error.steering_offset_per_wheel_sigma_rad = 0.0;
+  c.soil.slip_log_sigma = 0.0;
+  c.soil.rolling_resistance_log_sigma = 0.0;
+  c.soil.sinkage_log_sigma = 0.0;
+  c.wheel_drive.ripple_once_per_rev = 0.0;
+  c.wheel_drive.ripple_gear_mesh = 0.0;
   return c;
+}
+
+/// The default (disturbed) world with the F/T sensor's noise, drift and quantisation off: what is
+/// left in a reading is the wrist's own deflection.
+WorldConfig quiet_sensor_config() {
+  WorldConfig c;
+  c.ft_sensor.force_noise_density_n_per_rthz = 0.0;
+  c.ft_sensor.torque_noise_density_nm_per_rthz = 0.0;
+  c.ft_sensor.force_drift_n_per_rts = 0.0;
+  c.ft_sensor.torque_drift_nm_per_rts = 0.0;
+  c.ft_sensor.force_resolution_n = 0.0;
+  c.ft_sensor.torque_resolution_nm = 0.0;
+  return c;
+}
+
+double stddev(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m += x / static_cast<double>(v.size());
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m) / static_cast<double>(v.size());
+  return std::sqrt(s);
+}
+
+/// σ of the sample-to-sample differences / √2: the white part of a series.
+double white_sigma(const std::vector<double>& v) {
+  std::vector<double> d;
+  for (std::size_t i = 1; i < v.size(); ++i) d.push_back(v[i] - v[i - 1]);
+  return stddev(d) / std::sqrt(2.0);
 }
 
 class WorldTest : public ::testing::Test {
@@ -390,6 +426,75 @@ TEST_F(WorldTest, SameSeedGivesBitIdenticalTruth) {
   d.seed = c.seed + 1;
   World e(d, kDt);
   EXPECT_NE(run_hash(e, nullptr), ha) << "a different seed gives a different world";
+}
+
+// The wrench is read from the wrist springs' deflection, not from the solver's joint feedback: at
+// rest with the sensor's own noise off, neither wrist's T_Z wanders by more than 0.02 N·m (the
+// joint feedback of SRR2K carried ~0.3 N·m of solver-made white noise).
+TEST(WristWrench, NoSolverNoiseAtRestWithTheSensorNoiseOff) {
+  World w(quiet_sensor_config(), kDt);
+  for (int i = 0; i < 1600; ++i) w.step(kDt);  // 4 s: the landing has died away
+  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) {
+    std::vector<double> tz;
+    for (int i = 0; i < 400; ++i) {  // 2 s at the F/T rate
+      w.step(kDt);
+      w.step(kDt);
+      tz.push_back(w.read_wrench(r).torque_nm.z());
+    }
+    EXPECT_LE(stddev(tz), 0.02) << "rover " << static_cast<int>(r);
+  }
+}
+
+// While driving, the white part of both wrists' T_Z (what neither the terrain nor the formation
+// makes) is of the same size on both rovers: within a factor of 1.5.
+TEST(WristWrench, BothRoversSeeTheSameNoiseWhileDriving) {
+  World w(quiet_sensor_config(), kDt);
+  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_body_velocity(r, {0.004, 0.0, 0.0});
+  for (int i = 0; i < 1600; ++i) w.step(kDt);  // 4 s: under way
+  std::vector<double> tz[2];
+  for (int i = 0; i < 2000; ++i) {  // 10 s
+    w.step(kDt);
+    w.step(kDt);
+    for (int r = 0; r < 2; ++r) tz[r].push_back(w.read_wrench(static_cast<RoverId>(r)).torque_nm.z());
+  }
+  const double a = white_sigma(tz[0]), b = white_sigma(tz[1]);
+  EXPECT_LE(std::max(a, b) / std::min(a, b), 1.5) << a << " vs " << b;
+  EXPECT_LE(std::max(a, b), 0.02);
+}
+
+// Twist spring law: the T_Z the world reports is k_yaw times the wrist's twist (its deflection).
+TEST(WristWrench, TorqueIsTheTwistSpringTimesItsDeflection) {
+  WorldConfig c = ideal_config();
+  World w(c, kDt);
+  w.command_body_velocity(RoverId::kSrr2k, {0.01, 0.0, 0.0});
+  for (int i = 0; i < 400; ++i) w.step(kDt);  // 1 s: the follower 1 cm ahead
+  w.command_body_velocity(RoverId::kSrr2k, {0.0, 0.0, 0.0});
+  for (int i = 0; i < 400; ++i) w.step(kDt);
+  const core::PlantTruth t = w.truth();
+  const double twist = t.rovers[1].wrist_deflection[1];
+  EXPECT_GT(twist, 0.0) << "the follower ahead turns the beam counter-clockwise";
+  EXPECT_NEAR(t.rovers[1].wrist_wrench.torque_nm.z(), c.wrist.yaw_stiffness_nm_per_rad * twist, 1e-9);
+  // and the solver's joint feedback agrees on the sign and within 25 % on average (it reads
+  // ~16 % lower here; the spring's deflection is what a strain-gauge cell measures)
+  double joint = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    w.step(kDt);
+    joint += w.joint_wrench(RoverId::kSrr2k).torque_nm.z() / 400.0;
+  }
+  const double spring = w.true_wrench(RoverId::kSrr2k).torque_nm.z();
+  EXPECT_NEAR(joint, spring, 0.25 * spring);
+}
+
+TEST_F(WorldTest, RejectsARoughnessBandBelowTheSamplingLimitNamingTheKey) {
+  WorldConfig c;
+  c.terrain.resolution_m = 0.05;
+  c.terrain.shortest_wavelength_m = 0.06;
+  try {
+    World w(c, kDt);
+    FAIL() << "accepted a band below 2 samples per wavelength";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("world.terrain.shortest_wavelength_m"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

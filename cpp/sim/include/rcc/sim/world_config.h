@@ -18,7 +18,7 @@ namespace rcc::sim {
 /// random generator (QuickStep reorders constraints with it) seeded from `WorldConfig::seed` and
 /// saved/restored around every step, so several worlds in one process do not disturb each other.
 struct SolverConfig {
-  int quickstep_iterations = 40;
+  int quickstep_iterations = 80;
   double sor_w = 1.3;
   double gravity_mps2 = 9.81;
   /// Stiffness and damping of the "rigid" joint rows (arm, axles, grasp): ERP/CFM from k, c.

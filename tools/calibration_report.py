@@ -1,0 +1,169 @@
+"""The world's calibration report (`tools/calibrate_world.py report`).
+
+Part 1: every [world] parameter (and V_B) with its value and its source: physical (with where it
+comes from) or fitted (to which paper target). Part 2: every paper target (Tables I and II,
+Figs. 5-8, the sensor-noise checks), measured over `--runs` seeded runs per condition through
+the real executive (`rcc experiment`, fast mode) and in-process, each marked in or out of band.
+The numbers are whatever the runs give: nothing is cached, so a clean clone reproduces them.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# Source of each parameter: (kind, note). Keys not listed take their section's entry.
+SECTION_SOURCES = {
+    "world.solver": ("numerical", "ODE stepper settings (SIM_NOTES-style measurements; world.toml)"),
+    "world.terrain": ("physical", "soft-sand values: C_rr 0.1-0.3, μ 0.8, a few mm of sinkage"),
+    "world.soil": ("physical", "ours: loose/firm patches of sand"),
+    "world.wheel_drive": ("physical", "ours: eccentric tyre / gear transmission error, 1-2 %"),
+    "world.srr": ("physical", "rover geometry and masses (Fig. 1 proportions; ours)"),
+    "world.srr2k": ("physical", "rover geometry and masses (Fig. 1 proportions; ours)"),
+    "world.kinematic_error": ("physical", "per-run tolerances"),
+    "world.wrist": ("physical", "the compliant wrist"),
+    "world.ft_sensor": ("physical", "ATI Mini45 class, SI-290-10 calibration: range, counts; noise, bias, drift ours"),
+    "world.structure": ("physical", "the structure of Fig. 1 (ours)"),
+    "world.storage": ("physical", "the storage (ours)"),
+    "world.beam": ("physical", "the beam (ours; 2 m, 5 kg)"),
+    "world": ("run", "start pose and the one seed"),
+}
+FITTED = {
+    "control.drive.base_speed_cmps": "Table I delay |mean| ≈ 2.1 N·m and Fig. 7 (with the twist stiffness)",
+    "world.wrist.yaw_stiffness_nm_per_rad": "Table I delay |mean| and Fig. 7: k ≈ 2.6 N·m/cm of lead",
+    "world.terrain.roughness_rms_m": "Table I no-delay σ (and Table II σ)",
+    "world.soil.slip_log_sigma": "Table I no-delay σ",
+    "world.kinematic_error.wheel_radius_sigma": "Table I no-delay means and σ",
+    "world.srr.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
+    "world.srr2k.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
+    "world.wrist.lateral_stiffness_n_per_m": "Table II delayed failures (kept from the 2 cm/s world)",
+    "world.solver.quickstep_iterations": "no solver noise: T_Z at rest σ ≤ 0.02 N·m",
+}
+
+
+def parameter_table() -> list[str]:
+    from rcc_supervisor import _core  # noqa: PLC0415
+
+    lines = ["| parameter | value | kind | source or target |", "| --- | --- | --- | --- |"]
+    text = _core.load_config([str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]).to_toml()
+    keys = [ln.split(" = ") for ln in text.splitlines()
+            if ln.startswith("world.") or ln.startswith("control.drive.base_speed")]
+    for key, value in keys:
+        if key in FITTED:
+            kind, note = "fitted", FITTED[key]
+        else:
+            section = key.rsplit(".", 1)[0]
+            kind, note = SECTION_SOURCES.get(section, SECTION_SOURCES["world"])
+        lines.append(f"| {key} | {value} | {kind} | {note} |")
+    return lines
+
+
+def experiment(table: str, runs: int, seed: int, lcm_url: str, extra: list[str]) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "t.json"
+        cmd = [sys.executable, "-m", "rcc_supervisor.cli", "experiment", table, "--lcm-url", lcm_url,
+               "--runs", str(runs), "--seed", str(seed), "--json", str(out), *extra]
+        done = subprocess.run(cmd, capture_output=True, text=True)
+        if done.returncode != 0 or not out.exists():
+            raise RuntimeError(f"{' '.join(cmd)} failed:\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}")
+        return json.loads(out.read_text())
+
+
+def band(value, lo, hi) -> str:
+    if value is None:
+        return "n/a"
+    return "in" if lo <= value <= hi else "OUT"
+
+
+def stats(records):
+    ok = [r for r in records if not r["failed"] and r["mean"] is not None]
+    fails = sum(r["failed"] for r in records) / max(len(records), 1)
+    mean = float(np.median([abs(r["mean"]) for r in ok])) if ok else None
+    std = float(np.median([r["std"] for r in ok])) if ok else None
+    return ok, fails, mean, std
+
+
+def noise_checks() -> list[tuple[str, float, str]]:
+    from rcc_supervisor import _core  # noqa: PLC0415
+
+    quiet = ["world.ft_sensor.force_noise_density_n_per_rthz=0", "world.ft_sensor.torque_noise_density_nm_per_rthz=0",
+             "world.ft_sensor.torque_resolution_nm=0", "world.ft_sensor.torque_drift_nm_per_rts=0"]
+    cfg = _core.load_config([str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")], quiet)
+    out = []
+    for label, speed in (("at rest", 0.0), ("driving", cfg.control.drive.base_speed_cmps / 100.0)):
+        world = _core.make_world(cfg)
+        for r in (_core.RoverId.SRR, _core.RoverId.SRR2K):
+            world.command_body_velocity(r, _core.BodyVelocityCommand(speed, 0.0, 0.0))
+        world.step_n(1600)
+        tz = {0: [], 1: []}
+        for _ in range(800):
+            world.step_n(2)
+            for r in (0, 1):
+                tz[r].append(world.read_wrench(_core.RoverId(r)).torque_nm[2])
+        if speed == 0.0:
+            for r, name in ((0, "SRR"), (1, "SRR2K")):
+                s = float(np.std(tz[r]))
+                out.append((f"raw T_Z σ at rest, sensor noise off, {name} (≤ 0.02 N·m)", s, band(s, 0.0, 0.02)))
+        else:
+            w = [float(np.std(np.diff(tz[r])) / np.sqrt(2)) for r in (0, 1)]
+            ratio = max(w) / min(w)
+            out.append(("white T_Z noise ratio SRR2K/SRR driving (≤ 1.5)", ratio, band(ratio, 0.0, 1.5)))
+    return out
+
+
+def main(args) -> int:
+    print("# Calibration report\n")
+    print("## World parameters\n")
+    print("\n".join(parameter_table()))
+    rows = []
+    for label, value, verdict in noise_checks():
+        rows.append((label, f"{value:.3f}", verdict))
+    t1 = experiment("table1", args.runs, args.seed, args.lcm_url, [])
+    c = t1["conditions"]
+    _, f, m, s = stats(c["no_control_delay"])
+    rows += [("Table I no control, delay: median |mean| (1.8-2.5 N·m)", m, band(m, 1.8, 2.5)),
+             ("Table I no control, delay: median σ (0.6-1.1 N·m)", s, band(s, 0.6, 1.1)),
+             ("Table I no control, delay: failed fraction (0.05-0.40)", f, band(f, 0.05, 0.40))]
+    _, f, m, s = stats(c["no_control_no_delay"])
+    rows += [("Table I no control, no delay: median σ (0.25-0.8 N·m)", s, band(s, 0.25, 0.8))]
+    ok, f, m, s = stats(c["velocity_control"])
+    worst_mean = max((abs(r["mean"]) for r in ok), default=None)
+    worst_std = max((r["std"] for r in ok), default=None)
+    rows += [("Table I velocity control: failed fraction (0)", f, band(f, 0.0, 0.0)),
+             ("Table I velocity control: max |mean| (≤ 0.1 N·m)", worst_mean, band(worst_mean, 0.0, 0.1)),
+             ("Table I velocity control: max σ (≤ 0.22 N·m)", worst_std, band(worst_std, 0.0, 0.22)),
+             ("Table I velocity control: median |mean|, median σ", m, f"σ {s}")]
+    lows = [r["min_speed_during_delay_of_vb"] for r in c["velocity_control"] if r.get("min_speed_during_delay_of_vb") is not None]
+    recs = [r["recovery_s"] for r in c["velocity_control"] if r.get("recovery_s") is not None]
+    low = max(lows) if lows else None
+    rows += [("Fig. 7: highest lowest-speed in the delay (< 0.2 V_B)", low, band(low, 0.0, 0.1999)),
+             ("Fig. 7: runs back within 10 % of V_B in 30 s", f"{sum(r <= 30 for r in recs)}/{len(lows)}", "")]
+    t1l = experiment("table1", args.runs, args.seed, args.lcm_url,
+                     ["--conditions", "velocity_control", "--set", "link.latency_s=0.1", "--set", "link.loss_probability=0.2"])
+    ok, f, m, s = stats(t1l["conditions"]["velocity_control"])
+    rows += [("Table I control, 100 ms latency, 20 % loss: failed fraction (0)", f, band(f, 0.0, 0.0)),
+             ("  ... max |mean| (≤ 0.1 N·m)", max((abs(r["mean"]) for r in ok), default=None), ""),
+             ("  ... max σ (≤ 0.22 N·m)", max((r["std"] for r in ok), default=None), "")]
+    t2 = experiment("table2", max(args.runs // 2, 1), args.seed, args.lcm_url, [])
+    c = t2["conditions"]
+    _, f, m, s = stats(c["no_control_no_delay"])
+    rows += [("Table II no control, no delay: median σ (6-12 N)", s, band(s, 6.0, 12.0))]
+    _, f, m, s = stats(c["no_control_delay"])
+    rows += [("Table II no control, delay: failed fraction (0.15-0.50)", f, band(f, 0.15, 0.50))]
+    ok, f, m, s = stats(c["velocity_control"])
+    worst_std = max((r["std"] for r in ok), default=None)
+    rows += [("Table II velocity control: failed fraction (0)", f, band(f, 0.0, 0.0)),
+             ("Table II velocity control: max σ (≤ 7.2 N)", worst_std, band(worst_std, 0.0, 7.2))]
+    print(f"\n## Paper targets ({args.runs} runs per condition, seed {args.seed}; Table II {max(args.runs // 2, 1)} per distance)\n")
+    print("| target | measured | band |\n| --- | --- | --- |")
+    for label, value, verdict in rows:
+        shown = f"{value:.3f}" if isinstance(value, float) else str(value)
+        print(f"| {label} | {shown} | {verdict} |")
+    return 0
