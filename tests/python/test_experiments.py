@@ -34,15 +34,14 @@ def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
         assert run["failed"] or abs(run["mean"]) >= 1.0, run
     control_std = max(run["std"] for run in conditions["velocity_control"])
     for run in conditions["no_control_no_delay"]:
-        # without control the follower drifts: a larger spread than with control, or a safety stop
-        assert (run["failed"] and "safety stop" in run["reason"]) or run["std"] > control_std, run
+        assert not run["failed"], run["reason"]
+        assert run["std"] > control_std, run  # larger spread than with control
+        assert abs(run["mean"]) < 2.0, run
     assert "Table I: Forward Drive Results" in stdout
     assert (tmp_path / "plots" / "figure5_torque_drive.png").stat().st_size > 10_000
     assert (tmp_path / "plots" / "figure7_velocity_drive.png").stat().st_size > 10_000
 
 
-@pytest.mark.xfail(strict=True, reason="issue 11 open: in the stiffer-twist world (V_B 0.4 cm/s) the "
-                   "crab trips |T_Z| > 4 N·m even with velocity control (docs/world.md, Open)")
 def test_table2_velocity_control_lowers_the_lateral_force_spread(lcm_url, tmp_path):
     document, _ = experiment("table2", lcm_url, tmp_path, "--plot", str(tmp_path / "plots"))
     assert document["table"] == "II" and document["unit"] == "N"

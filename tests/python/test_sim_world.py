@@ -141,8 +141,8 @@ def test_delayed_leader_makes_positive_follower_torque() -> None:
     sys.path.insert(0, str(ROOT / "tools"))
     import calibrate_world  # noqa: PLC0415
 
-    result = calibrate_world.run_motion("drive", 0.2, 0.4, 2.0, 3, config_files=[str(WORLD_TOML)])
-    assert 1.0 < result.mean < 3.0  # 0.8 cm of lead × k ≈ 2.6 N·m/cm at V_B = 0.4 cm/s
+    result = calibrate_world.run_motion("drive", 0.2, 1.0, 2.0, 3, config_files=[str(WORLD_TOML)])
+    assert 0.8 < result.mean < 3.0  # 2 cm of lead × k ≈ 0.7 N·m/cm
     assert not result.failed
 
 

@@ -446,8 +446,8 @@ TEST(WristWrench, NoSolverNoiseAtRestWithTheSensorNoiseOff) {
 }
 
 // While driving, neither wrist's T_Z carries white noise beyond 0.02 N·m (the solver used to add
-// ~0.3 N·m to SRR2K's). The two rovers' levels still differ: 0.011 (SRR) vs 0.0056 (SRR2K) N·m
-// on smooth sand at 80 QuickStep iterations, a factor of 2 (issue 11 asks for 1.5: open).
+// ~0.3 N·m to SRR2K's joint feedback). The two levels are compared in the calibration report
+// (issue 11 asks for a factor of 1.5; in the stiff-wrist scenario they differ by ~2).
 TEST(WristWrench, NeitherWristCarriesSolverNoiseWhileDriving) {
   WorldConfig c = quiet_sensor_config();
   c.terrain.roughness_rms_m = 0.0;
@@ -476,8 +476,8 @@ TEST(WristWrench, TorqueIsTheTwistSpringTimesItsDeflection) {
   const double twist = t.rovers[1].wrist_deflection[1];
   EXPECT_GT(twist, 0.0) << "the follower ahead turns the beam counter-clockwise";
   EXPECT_NEAR(t.rovers[1].wrist_wrench.torque_nm.z(), c.wrist.yaw_stiffness_nm_per_rad * twist, 1e-9);
-  // and the solver's joint feedback agrees on the sign and within 25 % on average (it reads
-  // ~16 % lower here; the spring's deflection is what a strain-gauge cell measures)
+  // and the solver's joint feedback agrees on the sign and within 25 % on average (at the stiff
+  // wrist it read ~16 % lower; the spring's deflection is what a strain-gauge cell measures)
   double joint = 0.0;
   for (int i = 0; i < 400; ++i) {
     w.step(kDt);

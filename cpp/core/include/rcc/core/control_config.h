@@ -30,7 +30,7 @@ struct PiGainsConfig {
   double ki_cmps_per_unit = 0.0;     // K_I, (cm/s) per unit of accumulated error
   double integral_max = 0.0;         // ΣE_MAX, unit of error
   double max_step_cmps = 0.5;        // ΔV_MAX, cm/s per action tick
-  double base_speed_cmps = 0.4;      // V_B, cm/s (the paper gives none; see config/world.toml)
+  double base_speed_cmps = 2.0;      // V_B, cm/s (the paper gives none; see config/world.toml)
   std::string_view error_unit = "nm";
 
   template <class V>

@@ -18,7 +18,7 @@ namespace rcc::sim {
 /// random generator (QuickStep reorders constraints with it) seeded from `WorldConfig::seed` and
 /// saved/restored around every step, so several worlds in one process do not disturb each other.
 struct SolverConfig {
-  int quickstep_iterations = 80;
+  int quickstep_iterations = 40;
   double sor_w = 1.3;
   double gravity_mps2 = 9.81;
   /// Stiffness and damping of the "rigid" joint rows (arm, axles, grasp): ERP/CFM from k, c.
@@ -45,7 +45,7 @@ struct SolverConfig {
 struct TerrainConfig {
   double size_m = 16.0;             // square, centred on the world origin
   double resolution_m = 0.025;      // heightfield sample spacing (≤ shortest_wavelength_m / 2)
-  double roughness_rms_m = 0.0015;   // RMS height over the band
+  double roughness_rms_m = 0.002;   // RMS height over the band
   double longest_wavelength_m = 3.2;
   double shortest_wavelength_m = 0.05;
   double psd_exponent = 2.0;
@@ -178,7 +178,7 @@ struct RoverConfig {
 
 inline RoverConfig srr_defaults() {
   RoverConfig c;
-  c.wheel_radius_bias = -0.0004;
+  c.wheel_radius_bias = -0.0024;
   return c;
 }
 
@@ -197,7 +197,7 @@ inline RoverConfig srr2k_defaults() {
   c.arm_reach_m = 0.60;
   c.arm_mass_kg = 3.0;
   c.wheel_torque_limit_nm = 12.0;
-  c.wheel_radius_bias = 0.0004;
+  c.wheel_radius_bias = 0.0024;
   return c;
 }
 
@@ -206,8 +206,8 @@ inline RoverConfig srr2k_defaults() {
 /// its four wheels; per wheel on top: a radius error (tyre and hub tolerance) and a steering
 /// offset (toe).
 struct KinematicErrorConfig {
-  double wheel_radius_sigma = 0.0006;      // fraction of the nominal radius, per rover
-  double steering_offset_sigma_rad = 0.0003;  // per rover
+  double wheel_radius_sigma = 0.0045;      // fraction of the nominal radius, per rover
+  double steering_offset_sigma_rad = 0.0005;  // per rover
   double wheel_radius_per_wheel_sigma = 0.0005;      // fraction, per wheel
   double steering_offset_per_wheel_sigma_rad = 0.0002;  // per wheel
 
@@ -225,7 +225,7 @@ struct KinematicErrorConfig {
 /// vertical (T_Z), each a physical spring–damper, plus a stiffer two-axis tilt (roll, pitch). Both
 /// pivots sit at the F/T sensor origin, sensor_to_grasp_m behind the grasp point.
 struct WristConfig {
-  double yaw_stiffness_nm_per_rad = 470.0;
+  double yaw_stiffness_nm_per_rad = 120.0;
   double yaw_damping_nms_per_rad = 20.0;
   double lateral_stiffness_n_per_m = 2350.0;
   double lateral_damping_ns_per_m = 300.0;
