@@ -90,12 +90,12 @@ def stats(records):
     return ok, fails, mean, std
 
 
-def noise_checks() -> list[tuple[str, float, str]]:
+def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
     from rcc_supervisor import _core  # noqa: PLC0415
 
     quiet = ["world.ft_sensor.force_noise_density_n_per_rthz=0", "world.ft_sensor.torque_noise_density_nm_per_rthz=0",
              "world.ft_sensor.torque_resolution_nm=0", "world.ft_sensor.torque_drift_nm_per_rts=0"]
-    cfg = _core.load_config([str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")], quiet)
+    cfg = _core.load_config([str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")] + scenario, quiet)
     out = []
     for label, speed in (("at rest", 0.0), ("driving", cfg.control.drive.base_speed_cmps / 100.0)):
         world = _core.make_world(cfg)
@@ -119,13 +119,16 @@ def noise_checks() -> list[tuple[str, float, str]]:
 
 
 def main(args) -> int:
+    extra = [f for path in (args.scenario or []) for f in ("--config", path)]
     print("# Calibration report\n")
+    if extra:
+        print(f"scenario: {' '.join(args.scenario)}\n")
     print("## World parameters\n")
     print("\n".join(parameter_table()))
     rows = []
-    for label, value, verdict in noise_checks():
+    for label, value, verdict in noise_checks(list(args.scenario or [])):
         rows.append((label, f"{value:.3f}", verdict))
-    t1 = experiment("table1", args.runs, args.seed, args.lcm_url, [])
+    t1 = experiment("table1", args.runs, args.seed, args.lcm_url, extra)
     c = t1["conditions"]
     _, f, m, s = stats(c["no_control_delay"])
     rows += [("Table I no control, delay: median |mean| (1.8-2.5 N·m)", m, band(m, 1.8, 2.5)),
@@ -146,12 +149,13 @@ def main(args) -> int:
     rows += [("Fig. 7: highest lowest-speed in the delay (< 0.2 V_B)", low, band(low, 0.0, 0.1999)),
              ("Fig. 7: runs back within 10 % of V_B in 30 s", f"{sum(r <= 30 for r in recs)}/{len(lows)}", "")]
     t1l = experiment("table1", args.runs, args.seed, args.lcm_url,
-                     ["--conditions", "velocity_control", "--set", "link.latency_s=0.1", "--set", "link.loss_probability=0.2"])
+                     [*extra, "--conditions", "velocity_control", "--set", "link.latency_s=0.1",
+                      "--set", "link.loss_probability=0.2"])
     ok, f, m, s = stats(t1l["conditions"]["velocity_control"])
     rows += [("Table I control, 100 ms latency, 20 % loss: failed fraction (0)", f, band(f, 0.0, 0.0)),
              ("  ... max |mean| (≤ 0.1 N·m)", max((abs(r["mean"]) for r in ok), default=None), ""),
              ("  ... max σ (≤ 0.22 N·m)", max((r["std"] for r in ok), default=None), "")]
-    t2 = experiment("table2", max(args.runs // 2, 1), args.seed, args.lcm_url, [])
+    t2 = experiment("table2", max(args.runs // 2, 1), args.seed, args.lcm_url, extra)
     c = t2["conditions"]
     _, f, m, s = stats(c["no_control_no_delay"])
     rows += [("Table II no control, no delay: median σ (6-12 N)", s, band(s, 6.0, 12.0))]
