@@ -36,8 +36,8 @@ SECTION_SOURCES = {
     "world": ("run", "start pose and the one seed"),
 }
 FITTED = {
-    "control.drive.base_speed_cmps": "Table I delay |mean| ≈ 2.1 N·m and Fig. 7 (with the twist stiffness)",
-    "world.wrist.yaw_stiffness_nm_per_rad": "Table I delay |mean| and Fig. 7: k ≈ 2.6 N·m/cm of lead",
+    "control.drive.base_speed_cmps": "Table I delay |mean| (k·V_B·2 s, with the twist); stiff-wrist scenario: also Fig. 7",
+    "world.wrist.yaw_stiffness_nm_per_rad": "Table I delay |mean| (k ≈ 0.7 N·m/cm; stiff-wrist scenario 2.6 for Fig. 7)",
     "world.terrain.roughness_rms_m": "Table I no-delay σ (and Table II σ)",
     "world.soil.slip_log_sigma": "Table I no-delay σ",
     "world.kinematic_error.wheel_radius_sigma": "Table I no-delay means and σ",
