@@ -89,9 +89,9 @@ struct TerrainConfig {
 /// sinkage vary along the path and from wheel to wheel.
 struct SoilConfig {
   double correlation_length_m = 0.5;
-  double slip_log_sigma = 0.0;                // σ of ln(slip factor)
-  double rolling_resistance_log_sigma = 0.0;  // σ of ln(rolling-resistance factor)
-  double sinkage_log_sigma = 0.0;             // σ of ln(1 / contact-stiffness factor)
+  double slip_log_sigma = 0.1;                // σ of ln(slip factor)
+  double rolling_resistance_log_sigma = 0.2;  // σ of ln(rolling-resistance factor)
+  double sinkage_log_sigma = 0.3;             // σ of ln(1 / contact-stiffness factor)
 
   template <class V>
   void visit(V& v) {
