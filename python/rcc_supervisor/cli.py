@@ -1,8 +1,10 @@
 """`rcc`: the command-line front of the RCC supervisor and its tools.
 
-Every subcommand that talks to the executive takes --lcm-url; those that start one take
---config FILE (repeatable) and --set key=value (repeatable), validated exactly as the executive
-validates them, and --seed where randomness is involved.
+Every subcommand that talks to the executive takes --lcm-url; every one that loads a configuration
+takes --config FILE (repeatable) and --set key=value (repeatable), validated exactly as the
+executive validates them, and --seed where randomness is involved. One style for every option:
+help text on each; a quantity's unit ends its name, in SI (-m, -s; angles in -deg), as the
+config keys do (tests/python/test_cli_style.py checks both).
 """
 
 from __future__ import annotations
@@ -47,16 +49,26 @@ def build_parser() -> argparse.ArgumentParser:
     ping.add_argument("--count", type=int, default=5, help="pings to send (median round trip)")
     ping.set_defaults(handler="rcc_supervisor.commands.ping:main")
 
+    keygen = sub.add_parser("keygen", help="create the key (mode 0600) that authenticates commands and heartbeats")
+    keygen.add_argument("--key-file", default=None, metavar="FILE",
+                        help="where (default: $RCC_KEY_FILE, else ~/.config/rcc/rcc.key)")
+    keygen.add_argument("--force", action="store_true", help="replace an existing key")
+    keygen.set_defaults(handler="rcc_supervisor.commands.keygen:main")
+
     run = sub.add_parser("run", help="the main job: start the executive and run the single-beam mission")
     add_lcm_url(run)
     add_config_options(run)
     run.add_argument("--seed", type=int, default=7, help="the one seed of the run")
     run.add_argument("--timeout-s", type=float, default=30.0, help="executive start-up timeout")
+    run.add_argument("--executive-silence-s", type=float, default=1.0,
+                     help="report 'executive lost' after this long without an executive heartbeat")
     run.add_argument("--runs-dir", default="runs", help="where the run folder is written")
     run.add_argument("--realtime", type=float, nargs="?", const=1.0, default=None, metavar="FACTOR",
                      help="pace the executive to the wall clock (FACTOR x real time; default 1)")
     run.add_argument("--procedure", choices=["described", "previous"], default="described",
                      help="the alignment procedure of §4.2 (default: the described one)")
+    run.add_argument("--images", choices=["none", "downscaled", "full"], default="downscaled",
+                     help="camera images of every observation into the log (default: downscaled 4x)")
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
 
     experiment = sub.add_parser("experiment", help="reproduce the paper's Tables I, II (§4.1) and III (§4.2)")
@@ -78,11 +90,57 @@ def build_parser() -> argparse.ArgumentParser:
                             help="table3: the described procedure of §3.2.1, the previous one of §4.2, or both")
     experiment.add_argument("--max-angle-deg", type=float, default=15.0,
                             help="table3: initial relative angle drawn from ±this (degrees)")
+    experiment.add_argument("--range-m", type=float, nargs=2, default=[1.9, 2.6], metavar=("MIN", "MAX"),
+                            help="table3: initial range of the grasp points from the structure's face, drawn "
+                                 "uniformly from [MIN, MAX] (metres)")
+    experiment.add_argument("--max-lateral-m", type=float, default=0.2,
+                            help="table3: initial lateral offset from the wall's centre drawn from ±this (metres)")
     experiment.set_defaults(handler="rcc_supervisor.commands.experiment:main")
+
+    campaign = sub.add_parser("campaign", help="seeded trials of an experiment on Dask: run, report, replay")
+    campaign_sub = campaign.add_subparsers(dest="campaign_command", required=True, metavar="ACTION")
+    campaign_run = campaign_sub.add_parser(
+        "run", help="run (or resume) a campaign: N trials per condition into a results store")
+    campaign_run.add_argument("experiment", choices=["table1", "table2", "table3", "mission"],
+                              help="table1: 300 cm drives; table2: +-80 cm crabs; table3: alignment and "
+                                   "placement; mission: the whole single-beam mission")
+    campaign_run.add_argument("--trials", type=int, required=True,
+                              help="trials per condition (table1: 3 conditions, table2: 6, table3: 2 "
+                                   "procedures, mission: 1)")
+    campaign_run.add_argument("--seed", type=int, default=7, help="the campaign's seed; trial i derives from (seed, i)")
+    campaign_run.add_argument("--workers", type=int, default=None,
+                              help="worker processes of the local Dask cluster (default: the number of cores)")
+    campaign_run.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                              help="run on an existing Dask cluster, e.g. tcp://host:8786")
+    campaign_run.add_argument("--out", metavar="DIR", default=None,
+                              help="results directory (default campaigns/<experiment>-seed<seed>); the same "
+                                   "DIR again resumes")
+    campaign_run.add_argument("--condition", action="append", default=[], metavar="NAME",
+                              help="run only this condition (repeatable; default: all)")
+    campaign_run.add_argument("--max-angle-deg", type=float, default=15.0,
+                              help="table3: initial relative angle drawn from ±this (degrees)")
+    campaign_run.add_argument("--lcm-port-base", type=int, default=7700,
+                              help="worker k's executive listens on port base+1+k (udpm on loopback)")
+    campaign_run.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_config_options(campaign_run)
+    campaign_run.set_defaults(handler="rcc_supervisor.commands.campaign:run")
+    campaign_report = campaign_sub.add_parser("report", help="the table with intervals, and distribution plots")
+    campaign_report.add_argument("directory", metavar="DIR", help="the campaign directory (its --out)")
+    campaign_report.add_argument("--plot", metavar="DIR", default=None,
+                                 help="where the plots go (default: DIR)")
+    campaign_report.add_argument("--json", metavar="FILE", help="write the summary as JSON")
+    campaign_report.set_defaults(handler="rcc_supervisor.commands.campaign:report")
+    campaign_replay = campaign_sub.add_parser("replay", help="rerun one stored trial here, as a run folder")
+    campaign_replay.add_argument("directory", metavar="DIR", help="the campaign directory (its --out)")
+    campaign_replay.add_argument("--trial", type=int, required=True, help="the trial number")
+    campaign_replay.add_argument("--runs-dir", default="runs", help="where the run folder is written")
+    campaign_replay.add_argument("--lcm-port-base", type=int, default=None,
+                                 help="port base for the replay's executive (default: the campaign's)")
+    campaign_replay.set_defaults(handler="rcc_supervisor.commands.campaign:replay")
 
     observe = sub.add_parser("observe", help="one stereo observation of the fiducials by a running executive")
     add_lcm_url(observe)
-    observe.add_argument("--rover", choices=["srr", "srr2k", "both"], default="srr")
+    observe.add_argument("--rover", choices=["srr", "srr2k", "both"], default="srr", help="whose cameras (default srr)")
     observe.add_argument("--png", metavar="DIR", help="save the annotated left and right images here")
     observe.add_argument("--repeats", type=int, default=0,
                          help="attempts before 'not visible' (0: the config's vision.max_attempts)")
@@ -95,15 +153,26 @@ def build_parser() -> argparse.ArgumentParser:
     spy.add_argument("--period-s", type=float, default=1.0, help="screen refresh period")
     spy.set_defaults(handler="rcc_supervisor.commands.spy:main")
 
-    log = sub.add_parser("log", help="read an lcm-logger log: summary or plots")
+    log = sub.add_parser("log", help="read an lcm-logger log: summary, plots or an MCAP export")
     log_sub = log.add_subparsers(dest="log_command", required=True, metavar="ACTION")
-    log_summary = log_sub.add_parser("summary", help="per-channel counts and the motion results")
-    log_summary.add_argument("file")
+    log_summary = log_sub.add_parser("summary", help="per-channel counts, gaps and the motion results")
+    log_summary.add_argument("file", help="an lcm-logger log (e.g. runs/<time>/rcc.lcmlog)")
     log_summary.set_defaults(handler="rcc_supervisor.commands.log:main")
     log_plot = log_sub.add_parser("plot", help="wrench and velocity against time (PNG)")
-    log_plot.add_argument("file")
+    log_plot.add_argument("file", help="an lcm-logger log")
     log_plot.add_argument("--out", default=".", help="directory for the PNG files")
     log_plot.set_defaults(handler="rcc_supervisor.commands.log:main")
+    log_export = log_sub.add_parser("export", help="every channel to MCAP for Foxglove, with the 3D scene "
+                                                   "and a layout (OUT.layout.json)")
+    log_export.add_argument("file", help="an lcm-logger log")
+    log_export.add_argument("--mcap", required=True, metavar="OUT", help="the MCAP file to write")
+    log_export.set_defaults(handler="rcc_supervisor.commands.log:main")
+
+    view = sub.add_parser("view", help="a run in Rerun: writes RUN/rcc.rrd and opens the viewer when one can open")
+    view.add_argument("run", help="a run folder (runs/<time>) or an lcm-logger log")
+    view.add_argument("--out", metavar="FILE", help="where to write the recording (default: beside the log, .rrd)")
+    view.add_argument("--no-viewer", action="store_true", help="only write the recording")
+    view.set_defaults(handler="rcc_supervisor.commands.view:main")
 
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, never in tests)")
     bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCHMARK")
@@ -125,8 +194,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     module_name, function_name = args.handler.split(":")
     handler = getattr(importlib.import_module(module_name), function_name)
+    from .auth import KeyFileError
+
     try:
         return int(handler(args) or 0)
+    except KeyFileError as error:
+        print(f"rcc: {error}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("rcc: interrupted", file=sys.stderr)
         return 130

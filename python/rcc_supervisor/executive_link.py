@@ -4,11 +4,15 @@ One `ExecutiveLink` per supervisor session: it numbers commands (session id, str
 seq), publishes them on RCC_COMMAND, collects the one acknowledgement and the one result each
 command gets, publishes the supervisor heartbeat that feeds the executive's watchdog, and never
 lets a message that fails to decode take the process down (it is counted in `decode_errors`).
+Every command and heartbeat it publishes is signed with the session's key (auth.py): by default
+the key file at the configured default path; `insecure_no_auth=True` sends zero macs (only an
+executive run with --insecure-no-auth takes them) and warns.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 import threading
 import time
 from dataclasses import dataclass, field
@@ -18,6 +22,7 @@ import lcm
 import rcc
 
 from . import _channels as channels
+from . import auth
 
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 
@@ -28,6 +33,7 @@ LCM_ROUTE_FIX = (
 )
 
 RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024
+ACK_QUEUE_CAPACITY = 100_000
 
 
 def with_receive_buffer(url: str, size_bytes: int = RECEIVE_BUFFER_BYTES) -> str:
@@ -42,7 +48,7 @@ def with_receive_buffer(url: str, size_bytes: int = RECEIVE_BUFFER_BYTES) -> str
 COMMAND_FIELDS = {
     name
     for name in rcc.command_t.__slots__
-    if name not in ("utime", "session_id", "seq", "kind")
+    if name not in ("utime", "session_id", "seq", "kind", "wall_utime", "mac")
 }
 
 
@@ -54,12 +60,18 @@ class NoExecutive(RuntimeError):
     """No executive answered within the timeout."""
 
 
+class ExecutiveLost(NoExecutive):
+    """The watched executive exited, or its heartbeats stopped (watch_executive)."""
+
+
 @dataclass
 class Exchange:
     """One command and what came back for it."""
 
     command: rcc.command_t
     sent_monotonic_s: float
+    encoded: bytes = b""
+    resends: int = 0            # times the same bytes were published again (a lost ack or result)
     ack: rcc.command_ack_t | None = None
     ack_monotonic_s: float | None = None
     result: rcc.motion_result_t | None = None
@@ -77,6 +89,7 @@ class LinkCounters:
     unmatched_acks: int = 0
     duplicate_acks: int = 0
     duplicate_results: int = 0
+    resends: int = 0
     executive_heartbeats: int = 0
     errors: list[str] = field(default_factory=list)
 
@@ -91,8 +104,15 @@ def new_session_id() -> int:
 
 class ExecutiveLink:
     def __init__(self, lcm_url: str = DEFAULT_LCM_URL, session_id: int | None = None,
-                 heartbeat_period_s: float = 0.1):
+                 heartbeat_period_s: float = 0.1, key_file: str | None = None,
+                 insecure_no_auth: bool = False, key: bytes | None = None):
         self.lcm_url = lcm_url
+        if insecure_no_auth:
+            print("rcc: WARNING: insecure, no authentication: commands and heartbeats carry no mac "
+                  "(only an executive run with --insecure-no-auth takes them)", file=sys.stderr)
+            self.key = None
+        else:
+            self.key = key if key is not None else auth.load_key(key_file)  # KeyFileError
         try:
             # A large receive buffer: an executive in --fast publishes thousands of messages per
             # second, and the acknowledgements and results among them must not be dropped.
@@ -103,6 +123,9 @@ class ExecutiveLink:
         self.heartbeat_period_s = heartbeat_period_s
         self.counters = LinkCounters()
         self.last_executive_heartbeat: rcc.heartbeat_t | None = None
+        self._executive_process = None     # watch_executive: a child process to poll
+        self._executive_silence_s: float | None = None
+        self._last_executive_beat_s: float | None = None
         self.last_executive_utime = 0
         self._seq = 0
         self._exchanges: dict[int, Exchange] = {}
@@ -110,11 +133,15 @@ class ExecutiveLink:
         self._heartbeat_thread: threading.Thread | None = None
         self._heartbeat_stop = threading.Event()
         self._heartbeat_count = 0
+        self._heartbeat_lock = threading.Lock()
         self._subscriptions = [
             self.lc.subscribe(channels.RCC_COMMAND_ACK, self._on_ack),
             self.lc.subscribe(channels.RCC_MOTION_RESULT, self._on_result),
             self.lc.subscribe(channels.RCC_HEARTBEAT_EXECUTIVE, self._on_heartbeat),
         ]
+        for subscription in self._subscriptions[:2]:
+            # LCM's default queue is 30 messages: a burst of acks beyond it would vanish unseen.
+            subscription.set_queue_capacity(ACK_QUEUE_CAPACITY)
 
     # -- lifecycle ---------------------------------------------------------------------------
     def close(self) -> None:
@@ -137,6 +164,7 @@ class ExecutiveLink:
         try:
             probe = rcc.heartbeat_t()
             probe.sender = "rcc-supervisor self-test"
+            probe.mac = auth.ZERO_MAC
             self.lc.publish(channel, probe.encode())
             deadline = time.monotonic() + timeout_s
             while not received and time.monotonic() < deadline:
@@ -164,9 +192,10 @@ class ExecutiveLink:
         self._heartbeat_thread.join()
         self._heartbeat_thread = None
 
-    def _heartbeat_loop(self) -> None:
-        next_beat = time.monotonic()
-        while not self._heartbeat_stop.is_set():
+    def _publish_heartbeat(self) -> None:
+        """One heartbeat; its utime acknowledges the newest executive time this process has
+        handled (in --fast the executive's world waits for that, executive/lockstep.h)."""
+        with self._heartbeat_lock:
             beat = rcc.heartbeat_t()
             beat.utime = self.last_executive_utime
             beat.wall_utime = time.time_ns() // 1000
@@ -175,7 +204,12 @@ class ExecutiveLink:
             beat.session_id = self.session_id
             self._heartbeat_count += 1
             beat.count = self._heartbeat_count
-            self.lc.publish(channels.RCC_HEARTBEAT_SUPERVISOR, beat.encode())
+            self.lc.publish(channels.RCC_HEARTBEAT_SUPERVISOR, auth.sign(beat, self.key))
+
+    def _heartbeat_loop(self) -> None:
+        next_beat = time.monotonic()
+        while not self._heartbeat_stop.is_set():
+            self._publish_heartbeat()
             next_beat += self.heartbeat_period_s
             self._heartbeat_stop.wait(max(0.0, next_beat - time.monotonic()))
 
@@ -225,20 +259,52 @@ class ExecutiveLink:
             return
         self.counters.executive_heartbeats += 1
         self.last_executive_heartbeat = beat
+        self._last_executive_beat_s = time.monotonic()
+        if beat.utime < self.last_executive_utime and beat.state == rcc.heartbeat_t.STATE_IDLE:
+            self.last_executive_utime = beat.utime  # a rebuilt world: its clock started again
         self.last_executive_utime = max(self.last_executive_utime, beat.utime)
+        if self._heartbeat_thread is not None and beat.session_id == self.session_id:
+            self._publish_heartbeat()  # echo at once: in --fast the world waits for it
+
+    # -- watching the executive ----------------------------------------------------------------
+    def watch_executive(self, process=None, silence_s: float | None = 1.0) -> None:
+        """From now on every wait of this link raises ExecutiveLost as soon as `process` (a
+        subprocess.Popen, when this process started the executive) has exited, or - once a first
+        heartbeat was seen - no executive heartbeat arrived for `silence_s`. Checked every 50 ms."""
+        self._executive_process = process
+        self._executive_silence_s = silence_s
+
+    def check_executive(self) -> None:
+        process = self._executive_process
+        if process is not None and process.poll() is not None:
+            raise ExecutiveLost(f"executive lost: rcc-executive exited with code {process.returncode}"
+                                + ("" if self._last_executive_beat_s is not None else " at start-up"))
+        silence_s = self._executive_silence_s
+        if silence_s is None or self._last_executive_beat_s is None:
+            return
+        if time.monotonic() - self._last_executive_beat_s > silence_s:
+            for _ in range(10000):  # messages queued while this process was busy come first
+                if self.lc.handle_timeout(0) <= 0:
+                    break
+            silent_s = time.monotonic() - self._last_executive_beat_s
+            if silent_s > silence_s:
+                raise ExecutiveLost(f"executive lost: no rcc-executive heartbeat for {silent_s:.2f} s "
+                                    f"(watch: {silence_s} s)")
 
     def spin(self, timeout_s: float) -> None:
         """Handle incoming messages for up to timeout_s."""
         deadline = time.monotonic() + timeout_s
         while True:
+            self.check_executive()
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 return
-            self.lc.handle_timeout(max(1, int(remaining * 1000)))
+            self.lc.handle_timeout(max(1, min(50, int(remaining * 1000))))
 
     def _spin_until(self, predicate, timeout_s: float) -> bool:
         deadline = time.monotonic() + timeout_s
         while not predicate():
+            self.check_executive()
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 return False
@@ -272,29 +338,72 @@ class ExecutiveLink:
 
     def send(self, command: rcc.command_t) -> Exchange:
         """Publish a command (built by make_command, possibly altered by a test)."""
-        exchange = Exchange(command=command, sent_monotonic_s=time.monotonic())
+        encoded = auth.sign(command, self.key, wall_utime=time.time_ns() // 1000)
+        exchange = Exchange(command=command, sent_monotonic_s=time.monotonic(), encoded=encoded)
         self._exchanges[command.seq] = exchange
-        self.lc.publish(channels.RCC_COMMAND, command.encode())
+        self.lc.publish(channels.RCC_COMMAND, exchange.encoded)
         return exchange
+
+    def resend(self, exchange: Exchange) -> None:
+        """Publish the same command again, signed afresh (a new wall_utime and mac, so that it is
+        inside the executive's replay window however late). The executive executes a command
+        once: a re-sent one (same session, seq and content) gets its original ack, and its result
+        once there is one."""
+        exchange.resends += 1
+        self.counters.resends += 1
+        exchange.encoded = auth.sign(exchange.command, self.key, wall_utime=time.time_ns() // 1000)
+        self.lc.publish(channels.RCC_COMMAND, exchange.encoded)
+
+    def resend_unacked(self, timeout_s: float, window: int = 16) -> list[Exchange]:
+        """Re-send every exchange still without an ack, at most `window` outstanding at a time (a
+        burst of re-sends would be lost like the burst it repairs), until all are acked or
+        `timeout_s` passes; returns the ones still unacked."""
+        deadline = time.monotonic() + timeout_s
+        pending = [e for e in self._exchanges.values() if e.ack is None]
+        while pending and time.monotonic() < deadline:
+            batch, pending = pending[:window], pending[window:]
+            for exchange in batch:
+                self.resend(exchange)
+            self._spin_until(lambda: all(e.ack is not None for e in batch),
+                             min(0.2, max(0.0, deadline - time.monotonic())))
+            pending += [e for e in batch if e.ack is None]
+        return pending
 
     def publish_raw(self, channel: str, data: bytes) -> None:
         self.lc.publish(channel, data)
 
-    def wait_ack(self, exchange: Exchange, timeout_s: float) -> rcc.command_ack_t:
-        if not self._spin_until(lambda: exchange.ack is not None, timeout_s):
-            raise NoExecutive(
-                f"no acknowledgement for seq {exchange.command.seq} on {self.lcm_url} within {timeout_s} s")
-        return exchange.ack
+    def wait_ack(self, exchange: Exchange, timeout_s: float, resend_after_s: float | None = None
+                 ) -> rcc.command_ack_t:
+        """The exchange's ack; with `resend_after_s`, the command is re-sent whenever that long
+        passes without one (UDP may drop either message), until `timeout_s`."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            slice_s = min(resend_after_s or timeout_s, deadline - time.monotonic())
+            if slice_s > 0 and self._spin_until(lambda: exchange.ack is not None, slice_s):
+                return exchange.ack
+            if time.monotonic() >= deadline:
+                raise NoExecutive(f"no acknowledgement for seq {exchange.command.seq} on {self.lcm_url} "
+                                  f"within {timeout_s} s ({exchange.resends} re-send(s))")
+            self.resend(exchange)
 
-    def wait_result(self, exchange: Exchange, timeout_s: float) -> rcc.motion_result_t:
-        if not self._spin_until(lambda: exchange.result is not None, timeout_s):
-            raise TimeoutError(f"no motion result for seq {exchange.command.seq} within {timeout_s} s")
-        return exchange.result
+    def wait_result(self, exchange: Exchange, timeout_s: float, resend_after_s: float | None = None
+                    ) -> rcc.motion_result_t:
+        """The exchange's result; with `resend_after_s`, the command is re-sent whenever that long
+        passes without one, so that a lost result is published again (never re-executed)."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            slice_s = min(resend_after_s or timeout_s, deadline - time.monotonic())
+            if slice_s > 0 and self._spin_until(lambda: exchange.result is not None, slice_s):
+                return exchange.result
+            if time.monotonic() >= deadline:
+                raise TimeoutError(f"no motion result for seq {exchange.command.seq} within {timeout_s} s")
+            self.resend(exchange)
 
-    def request(self, kind: int, timeout_s: float = 2.0, **fields) -> Exchange:
-        """Send a command and wait for its acknowledgement."""
+    def request(self, kind: int, timeout_s: float = 2.0, resend_after_s: float | None = None,
+                **fields) -> Exchange:
+        """Send a command and wait for its acknowledgement (re-sent every `resend_after_s`)."""
         exchange = self.send(self.make_command(kind, **fields))
-        self.wait_ack(exchange, timeout_s)
+        self.wait_ack(exchange, timeout_s, resend_after_s)
         return exchange
 
     def take_malformed_acks(self) -> list[rcc.command_ack_t]:

@@ -1,6 +1,8 @@
 // The executive process: I/O thread and control thread (see executive_node.h).
 #include "rcc/executive/executive_node.h"
 
+#include <algorithm>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +21,7 @@
 #include "rcc/wrench_t.hpp"
 #include "rcc/executive/lcm_messages.h"
 #include "rcc/executive/lcm_self_test.h"
+#include "rcc/executive/safe_decode.h"
 #include "rcc_channels.h"
 
 namespace rcc::executive {
@@ -62,14 +65,17 @@ int64_t wall_utime_now() {
 ExecutiveNode::ExecutiveNode(const config::RccConfig& config, NodeOptions options)
     : config_(config),
       options_(std::move(options)),
-      lcm_(options_.lcm_url),
-      sessions_(config_.executive.session_timeout_s) {
+      lcm_(with_receive_buffer(options_.lcm_url)),
+      sessions_(config_.executive.session_timeout_s),
+      lockstep_(config_.executive.lockstep_lead_s, config_.executive.liveness_timeout_s,
+                config_.executive.watchdog_timeout_s) {
   interrupts_.watchdog_timeout_s = config_.executive.watchdog_timeout_s;
   observation_ = std::make_unique<ObservationService>(config_);
   plant_ = std::make_unique<sim::World>(config_.world, config_.timing.physics_dt_s);
   loop_ = std::make_unique<ControlLoop>(*plant_, config_, telemetry_);
   loop_->settle_and_capture(1.0 / config_.timing.action_rate_hz);
   sim_utime_ = loop_->utime();
+  lockstep_.restart(loop_->utime(), steady_now_ns());
   if (options_.realtime_factor > 0.0) {
     pacer_ = std::make_unique<Pacer>(config_.timing.ft_period_s(), options_.realtime_factor);
   }
@@ -94,8 +100,10 @@ std::string ExecutiveNode::self_test(double timeout_s) {
 // I/O thread
 
 int ExecutiveNode::run(const std::atomic<bool>& stop) {
-  lcm_.subscribe(channels::kRCC_COMMAND, &ExecutiveNode::on_command, this);
-  lcm_.subscribe(channels::kRCC_HEARTBEAT_SUPERVISOR, &ExecutiveNode::on_supervisor_heartbeat, this);
+  // Deep queues (LCM's default is 30 messages): a burst waits here rather than being dropped.
+  lcm_.subscribe(channels::kRCC_COMMAND, &ExecutiveNode::on_command, this)->setQueueCapacity(100000);
+  lcm_.subscribe(channels::kRCC_HEARTBEAT_SUPERVISOR, &ExecutiveNode::on_supervisor_heartbeat, this)
+      ->setQueueCapacity(10000);
   double next_heartbeat_s = steady_now_s();
   int code = 0;
   while (!stop.load()) {
@@ -106,7 +114,8 @@ int ExecutiveNode::run(const std::atomic<bool>& stop) {
       next_heartbeat_s += config_.executive.heartbeat_period_s;
       if (next_heartbeat_s < now) next_heartbeat_s = now + config_.executive.heartbeat_period_s;
     }
-    if (lcm_.handleTimeout(2) < 0) {
+    if (lockstep_.take_beacon_request()) publish_heartbeat();  // --fast: the world waits for its echo
+    if (lcm_.handleTimeout(1) < 0) {
       if (stop.load()) break;  // interrupted by the stop signal
       std::fprintf(stderr, "rcc-executive: LCM receive failed on %s\n", options_.lcm_url.c_str());
       code = 1;
@@ -131,7 +140,7 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
   try {
     ++counters_.commands;
     rcc::command_t command;
-    if (command.decode(buffer->data, 0, buffer->data_size) < 0) {
+    if (!decode_whole(command, buffer->data, buffer->data_size)) {
       ++counters_.malformed;
       ++counters_.rejected;
       rcc::command_t unknown{};
@@ -140,10 +149,45 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
                                rcc::command_ack_t::REASON_MALFORMED,
                                "message of " + std::to_string(buffer->data_size) +
                                    " bytes on RCC_COMMAND does not decode as rcc.command_t "
-                                   "(wrong type, fingerprint or truncated)"));
+                                   "(wrong type, fingerprint, truncated or trailing bytes)"));
       return;
     }
-    handle_command(command);
+    if (!authentic(*buffer)) {
+      if (config_.executive.open_stop && command.kind == Cmd::KIND_STOP) {
+        handle_command(command, *buffer, /*authenticated=*/false);
+        return;
+      }
+      ++counters_.auth_rejected;
+      ++counters_.rejected;
+      const bool missing =
+          trailing_mac_is_zero(static_cast<const uint8_t*>(buffer->data), buffer->data_size);
+      rcc::command_t anonymous{};
+      anonymous.kind = command.kind;
+      publish_ack(anonymous,
+                  CommandVerdict::reject(
+                      rcc::command_ack_t::REASON_UNAUTHENTICATED,
+                      std::string(missing ? "mac is missing (all zero)" : "mac is wrong") +
+                          " on a " + kind_name(command.kind) + " claiming session " +
+                          std::to_string(command.session_id) + " seq " +
+                          std::to_string(command.seq) +
+                          "; accepted: HMAC-SHA256 with this executive's key (rcc keygen)"));
+      return;
+    }
+    if (answer_resend(command, *buffer)) return;  // the same authentic bytes: changes nothing
+    if (const std::string why = outside_window(command.wall_utime); !why.empty()) {
+      ++counters_.replay_rejected;
+      ++counters_.rejected;
+      rcc::command_t anonymous{};
+      anonymous.kind = command.kind;
+      publish_ack(anonymous, CommandVerdict::reject(
+                                 rcc::command_ack_t::REASON_EXPIRED,
+                                 kind_name(command.kind) + " of session " +
+                                     std::to_string(command.session_id) + " seq " +
+                                     std::to_string(command.seq) + ": " + why));
+      return;
+    }
+    seq_gaps_.observe(command.session_id, command.seq);
+    handle_command(command, *buffer);
   } catch (const std::exception& error) {
     ++counters_.handler_errors;
     std::fprintf(stderr, "rcc-executive: error handling a command: %s\n", error.what());
@@ -153,13 +197,46 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
   }
 }
 
+bool ExecutiveNode::authentic(const lcm::ReceiveBuffer& buffer) const {
+  if (!options_.key) return true;
+  return verify_trailing_mac(*options_.key, static_cast<const uint8_t*>(buffer.data),
+                             buffer.data_size);
+}
+
+std::string ExecutiveNode::outside_window(int64_t wall_utime) const {
+  const double offset_s = static_cast<double>(wall_utime - wall_utime_now()) * 1e-6;
+  if (std::abs(offset_s) <= config_.executive.auth_window_s) return "";
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "wall_utime is %.3f s %s the executive's clock; accepted: within "
+                "executive.auth_window_s = %g s (a replayed or delayed message)",
+                std::abs(offset_s), offset_s < 0 ? "behind" : "ahead of",
+                config_.executive.auth_window_s);
+  return text;
+}
+
 void ExecutiveNode::on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string&) {
   try {
     rcc::heartbeat_t heartbeat;
-    if (heartbeat.decode(buffer->data, 0, buffer->data_size) < 0) return;
+    if (!decode_whole(heartbeat, buffer->data, buffer->data_size)) return;
+    if (!authentic(*buffer)) {
+      ++counters_.auth_rejected;
+      return;
+    }
+    const auto last = beat_counts_.find(heartbeat.session_id);
+    if (!outside_window(heartbeat.wall_utime).empty() ||
+        (last != beat_counts_.end() && heartbeat.count <= last->second)) {
+      ++counters_.replay_rejected;
+      return;
+    }
+    if (last == beat_counts_.end() && beat_counts_.size() >= kMaxBeatSessions) beat_counts_.clear();
+    beat_counts_[heartbeat.session_id] = heartbeat.count;
     sessions_.heartbeat(heartbeat.session_id, steady_now_s());
     if (heartbeat.session_id != 0 && heartbeat.session_id == sessions_.owner()) {
-      interrupts_.supervisor_heartbeat_ns = steady_now_ns();
+      const int64_t now_ns = steady_now_ns();
+      interrupts_.supervisor_heartbeat_ns = now_ns;
+      lockstep_.heartbeat_seen(now_ns);
+      lockstep_.acknowledge(heartbeat.utime);
     }
   } catch (...) {
     ++counters_.handler_errors;
@@ -192,9 +269,40 @@ MotionRequest ExecutiveNode::to_request(const rcc::command_t& c) const {
   return r;
 }
 
-void ExecutiveNode::handle_command(const rcc::command_t& command) {
+bool ExecutiveNode::answer_resend(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer) {
+  const LastExchange& last = last_exchange_;
+  if (last.session_id == 0 || command.session_id != last.session_id || command.seq != last.seq) {
+    return false;
+  }
+  // The same content: every byte but the last 40 (wall_utime and mac, the two last fields), so
+  // that a re-send may be signed afresh (inside the replay window) and still be a re-send.
+  constexpr std::size_t kSignature = 8 + kMacBytes;
+  const auto* data = static_cast<const uint8_t*>(buffer.data);
+  if (buffer.data_size != last.bytes.size() || buffer.data_size < kSignature ||
+      !std::equal(last.bytes.begin(), last.bytes.end() - kSignature, data)) {
+    return false;  // the same seq with other content: admission rejects it as a duplicate
+  }
+  ++counters_.resent;
+  publish_ack(command, last.verdict);
+  for (const rcc::fiducial_observation_t& o : last.observations) {
+    lcm_.publish(o.rover == "srr" ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &o);
+  }
+  if (last.result) lcm_.publish(channels::kRCC_MOTION_RESULT, &*last.result);
+  return true;
+}
+
+void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer,
+                                   bool authenticated) {
   const double now = steady_now_s();
-  const CommandVerdict verdict = admit(command, sessions_, busy_.load(), now);
+  // An unauthenticated (open) STOP claims nothing, whatever session it names.
+  CommandVerdict verdict = authenticated ? admit(command, sessions_, busy_.load(), now)
+                                         : check_content(command);
+  if (verdict.accepted && latched_ && moves_hardware(command.kind)) {
+    verdict = CommandVerdict::reject(
+        rcc::command_ack_t::REASON_LATCHED,
+        kind_name(command.kind) + " refused: a stop is latched (" + latch_reason_ +
+            "); accepted now: reset_latch (then a new motion), stop, ping, observe, reset_world");
+  }
   publish_ack(command, verdict);
   if (!verdict.accepted) {
     ++counters_.rejected;
@@ -202,11 +310,35 @@ void ExecutiveNode::handle_command(const rcc::command_t& command) {
   }
   ++counters_.accepted;
   if (command.kind == Cmd::KIND_PING) return;
-  if (!is_foreign_stop(command, sessions_)) {
+  if (authenticated && !is_foreign_stop(command, sessions_)) {
     sessions_.record_accepted(command, now);
+    const auto* data = static_cast<const uint8_t*>(buffer.data);
+    last_exchange_ = LastExchange{command.session_id, command.seq,
+                                  std::vector<uint8_t>(data, data + buffer.data_size), verdict,
+                                  std::nullopt};
     interrupts_.supervisor_heartbeat_ns = steady_now_ns();  // a command is a sign of life too
+    lockstep_.heartbeat_seen(steady_now_ns());
+    lockstep_.acknowledge(command.utime);
   }
 
+  if (command.kind == Cmd::KIND_RESET_LATCH) {
+    JobResult result;
+    result.session_id = command.session_id;
+    result.seq = command.seq;
+    result.kind = command.kind;
+    set_reason(result.outcome, latched_ ? "latch reset (was: " + latch_reason_ +
+                                              "); the next motion starts afresh"
+                                        : std::string("nothing was latched"));
+    latched_ = false;
+    latch_reason_.clear();
+    result.outcome.end_time_s = static_cast<double>(sim_utime_.load()) * 1e-6;
+    publish_result(result);
+    return;
+  }
+  if (command.kind == Cmd::KIND_RESET_WORLD) {  // a new simulated world: no latched stop in it
+    latched_ = false;
+    latch_reason_.clear();
+  }
   if (command.kind == Cmd::KIND_STOP) {
     JobResult result;
     result.session_id = command.session_id;
@@ -244,18 +376,28 @@ void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerd
 
 void ExecutiveNode::publish_result(const JobResult& job) {
   const rcc::motion_result_t result = to_message(job);
+  if (result.reason_code == rcc::motion_result_t::REASON_SAFETY_STOP ||
+      result.reason_code == rcc::motion_result_t::REASON_WATCHDOG) {
+    latched_ = true;
+    latch_reason_ = kind_name(result.kind) + " seq " + std::to_string(result.seq) + ": " + result.reason;
+  }
   lcm_.publish(channels::kRCC_MOTION_RESULT, &result);
+  if (job.session_id == last_exchange_.session_id && job.seq == last_exchange_.seq) {
+    last_exchange_.result = result;
+  }
 }
 
 void ExecutiveNode::publish_heartbeat() {
   rcc::heartbeat_t heartbeat{};
-  heartbeat.utime = sim_utime_.load();
+  heartbeat.utime = lockstep_.world_utime();  // the world's clock now, also mid-motion
   heartbeat.wall_utime = wall_utime_now();
   heartbeat.sender = "rcc-executive";
   heartbeat.version = kExecutiveVersion;
   heartbeat.session_id = sessions_.owner();
   heartbeat.count = ++heartbeat_count_;
-  heartbeat.state = busy_.load() ? rcc::heartbeat_t::STATE_MOVING : rcc::heartbeat_t::STATE_IDLE;
+  heartbeat.state = busy_.load() ? rcc::heartbeat_t::STATE_MOVING
+                    : latched_    ? rcc::heartbeat_t::STATE_STOPPED
+                                  : rcc::heartbeat_t::STATE_IDLE;
   lcm_.publish(channels::kRCC_HEARTBEAT_EXECUTIVE, &heartbeat);
 }
 
@@ -279,6 +421,14 @@ void ExecutiveNode::publish_loop_status() {
   status.telemetry_dropped = telemetry_.dropped();
   status.link_sent = link_sent_.load();
   status.link_lost = link_lost_.load();
+  status.commands_resent = counters_.resent.load();
+  status.auth_rejected = counters_.auth_rejected.load();
+  status.replay_rejected = counters_.replay_rejected.load();
+  status.seq_gaps = seq_gaps_.gaps();
+  status.seq_gaps_recovered = seq_gaps_.recovered();
+  status.seq_gaps_open = seq_gaps_.open();
+  status.receive_overruns = udp_receive_drops();
+  status.lockstep_waits = lockstep_.waits();
   lcm_.publish(channels::kRCC_LOOP_STATUS, &status);
 }
 
@@ -303,6 +453,9 @@ void ExecutiveNode::publish_observations() {
     const bool srr = item.observation.rover == core::RoverId::kSrr;
     const rcc::fiducial_observation_t message = to_message(item.observation, item.session_id, item.seq);
     lcm_.publish(srr ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &message);
+    if (item.session_id == last_exchange_.session_id && item.seq == last_exchange_.seq) {
+      last_exchange_.observations.push_back(message);
+    }
     if (!item.observation.has_images) continue;
     for (const bool left : {true, false}) {
       const rcc::image_t image = to_image(item.observation, left, item.session_id, item.seq);
@@ -358,6 +511,7 @@ void ExecutiveNode::control_main() {
       last_real_time_factor_ = sim_elapsed / result.wall_duration_s;
     }
     sim_utime_ = loop_->utime();
+    lockstep_.set_world(loop_->utime());
     physics_steps_ = loop_->steps();
     action_ticks_ = loop_->stack(core::RoverId::kSrr).ticks();
     link_sent_ = loop_->link().sent();
@@ -386,8 +540,10 @@ void ExecutiveNode::rebuild_world(const rcc::command_t& c) {
   const double error_x_m = c.formation_error_x_m;
   const double error_y_m = c.formation_error_y_m;
   auto rebuilt = std::make_unique<sim::World>(world, config_.timing.physics_dt_s);
-  loop_->rebind_plant(*rebuilt);
+  loop_->rebind_plant(*rebuilt, static_cast<uint64_t>(c.world_seed));
+  observation_->reseed(static_cast<uint64_t>(c.world_seed));
   plant_ = std::move(rebuilt);
+  lockstep_.restart(loop_->utime(), steady_now_ns());  // the rebuilt world's clock starts again
   const core::RoverId follower =
       loop_->leader() == core::RoverId::kSrr ? core::RoverId::kSrr2k : core::RoverId::kSrr;
   loop_->reposition(follower, error_x_m, error_y_m);
@@ -408,7 +564,7 @@ JobResult ExecutiveNode::execute(const Job& job) {
       case Cmd::KIND_TURN:
       case Cmd::KIND_INDEPENDENT_DRIVE:
       case Cmd::KIND_ARM:
-        o = loop_->run(job.request, interrupts_, pacer_.get());
+        o = loop_->run(job.request, interrupts_, pacer_.get(), lockstep_);
         return result;
       case Cmd::KIND_GRIP:
       case Cmd::KIND_RELEASE: {
@@ -465,6 +621,7 @@ JobResult ExecutiveNode::execute(const Job& job) {
         break;
       case Cmd::KIND_RESET_WORLD:
         rebuild_world(c);
+        o.start_time_s = 0.0;  // the rebuilt world's clock: its duration is the new world's settling
         set_reason(o, "world rebuilt with seed " + std::to_string(c.world_seed) +
                           (c.set_start ? ", team at (" + std::to_string(c.start_x_m) + ", " +
                                              std::to_string(c.start_y_m) + ") m heading " +

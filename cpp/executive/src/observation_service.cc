@@ -27,12 +27,20 @@ ObservationService::ObservationService(const config::RccConfig& config) : config
   for (int r = 0; r < core::kRoverCount; ++r) {
     const auto id = static_cast<core::RoverId>(r);
     const core::StereoCameraConfig& camera = config_.cameras.of(core::rover_name(id));
-    // One seed for the whole run: the renderers' noise streams derive from the world's seed.
-    const auto seed = static_cast<std::uint64_t>(config_.world.seed) * 2 + static_cast<std::uint64_t>(r);
-    renderers_[static_cast<std::size_t>(r)] =
-        std::make_unique<vision::StereoRenderer>(camera, config_.vision.render, seed);
     observers_[static_cast<std::size_t>(r)] =
         std::make_unique<vision::StereoObserver>(camera, config_.vision, config_.world.beam);
+  }
+  reseed(static_cast<std::uint64_t>(config_.world.seed));
+}
+
+void ObservationService::reseed(std::uint64_t world_seed) {
+  for (int r = 0; r < core::kRoverCount; ++r) {
+    const auto id = static_cast<core::RoverId>(r);
+    const core::StereoCameraConfig& camera = config_.cameras.of(core::rover_name(id));
+    // One seed per world: the renderers' noise streams derive from the world's seed.
+    const auto seed = world_seed * 2 + static_cast<std::uint64_t>(r);
+    renderers_[static_cast<std::size_t>(r)] =
+        std::make_unique<vision::StereoRenderer>(camera, config_.vision.render, seed);
   }
 }
 
@@ -53,6 +61,10 @@ RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId r
       observer,
       [&] {
         last = renderer.render(chassis, scene);
+        if (config_.vision.occlusion.covers(out.time_s)) {  // fault injection: washed-out cameras
+          last.left.setTo(config_.vision.occlusion.grey_level);
+          last.right.setTo(config_.vision.occlusion.grey_level);
+        }
         return last;
       },
       // Each rover aligns its own side: SRR (left) the beam's left end, SRR2K its right end.

@@ -110,7 +110,7 @@ struct World::Impl {
   using Softness = detail::Softness;
 
   WorldConfig cfg;
-  double dt = 0.0025;
+  double dt = 0.005;
   double time = 0.0;
   std::int64_t steps = 0;
   unsigned long ode_seed = 0;

@@ -32,7 +32,7 @@ class RccConfigTest : public ::testing::Test {
 
 TEST_F(RccConfigTest, DefaultsAreValid) {
   EXPECT_NO_THROW(dut.validate());
-  EXPECT_EQ(dut.timing.physics_steps_per_ft_sample(), 2);  // 2.5 ms into a 5 ms F/T period
+  EXPECT_EQ(dut.timing.physics_steps_per_ft_sample(), 1);  // 5 ms: one step per 5 ms F/T period
 }
 
 TEST_F(RccConfigTest, NoFilesNoOverridesGivesTheDefaults) {
@@ -119,6 +119,12 @@ TEST_F(RccConfigTest, OverridesApplyInOrderOnTopOfFiles) {
 TEST_F(RccConfigTest, LeverArmMustBeTheWristSensorToGraspDistance) {
   RCC_EXPECT_THROW_MATCHING(load_config({}, {"control.lateral_force_lever_arm_m=0.05"}), ConfigError,
                             R"(control\.lateral_force_lever_arm_m = 0\.05 does not match world\.wrist\.sensor_to_grasp_m = 0\.04)");
+}
+
+TEST_F(RccConfigTest, LockstepLeadMayNotExceedTheWatchdog) {
+  RCC_EXPECT_THROW_MATCHING(load_config({}, {"executive.lockstep_lead_s=0.4"}), ConfigError,
+                            R"(executive\.lockstep_lead_s = 0\.4 exceeds executive\.watchdog_timeout_s = 0\.3)");
+  EXPECT_EQ(load_config({}, {"executive.lockstep_lead_s=0.3"}).executive.lockstep_lead_s, 0.3);
 }
 
 TEST_F(RccConfigTest, LaterFilesOverrideEarlierOnes) {

@@ -16,7 +16,7 @@ namespace {
 
 using core::RoverId;
 
-constexpr double kDt = 0.0025;
+constexpr double kDt = 0.005;   // the default physics step (config/rcc.toml)
 constexpr double kSpeed = 0.02;  // m/s: 5 × the base speed, so the kinematic checks run quickly
 
 /// A flat, error-free world: the checks of signs and kinematics then see only the commanded

@@ -99,7 +99,7 @@ struct SafetyConfig {
 
 /// [timing]: the fixed rates (docs/design.md §3). The physics step must divide the F/T period.
 struct TimingConfig {
-  double physics_dt_s = 0.0025;   // 400 Hz
+  double physics_dt_s = 0.005;    // 200 Hz: one ODE step per F/T sample
   double action_rate_hz = 10.0;   // action selection and PI update
   int ft_samples_per_action = 20; // F/T samples averaged per action tick (the paper's 20×)
 
@@ -128,19 +128,39 @@ struct FormationConfig {
   }
 };
 
-/// [executive]: liveness, watchdog and session ownership (wall clock).
+/// [executive]: liveness, watchdog, session ownership and the --fast lockstep.
 struct ExecutiveConfig {
   double heartbeat_period_s = 0.25;
-  /// A motion stops when no supervisor heartbeat arrived for this long.
-  double watchdog_timeout_s = 0.5;
-  /// Another session may claim the executive once the owner has been silent this long.
+  /// A motion stops when no supervisor heartbeat arrived for this long: wall clock in
+  /// --realtime, simulated time (since the last acknowledged time) in --fast.
+  double watchdog_timeout_s = 0.3;
+  /// Another session may claim the executive once the owner has been silent this long (wall).
   double session_timeout_s = 2.0;
+  /// --fast: the world runs at most this far (simulated) ahead of the time the supervisor
+  /// acknowledged, then waits for it (executive/lockstep.h).
+  double lockstep_lead_s = 0.25;
+  /// --fast: a supervisor whose heartbeats stop this long (wall) while the world waits for it is
+  /// declared dead and the motion stops.
+  double liveness_timeout_s = 5.0;
+  /// The HMAC key file (executive/message_auth.h); "" means the default path: $RCC_KEY_FILE,
+  /// else $XDG_CONFIG_HOME/rcc/rcc.key, else ~/.config/rcc/rcc.key.
+  std::string key_file;
+  /// A command's or heartbeat's wall_utime must be within this of the executive's wall clock
+  /// (replay protection together with the seq and the heartbeat count).
+  double auth_window_s = 5.0;
+  /// true: a STOP without a valid mac is accepted too (an operator's console without the key).
+  bool open_stop = false;
 
   template <class V>
   void visit(V& v) {
     v.real("heartbeat_period_s", heartbeat_period_s, {0.01, 10.0}, "s");
     v.real("watchdog_timeout_s", watchdog_timeout_s, {0.05, 60.0}, "s");
     v.real("session_timeout_s", session_timeout_s, {0.1, 600.0}, "s");
+    v.real("lockstep_lead_s", lockstep_lead_s, {0.001, 60.0}, "s");
+    v.real("liveness_timeout_s", liveness_timeout_s, {0.1, 600.0}, "s");
+    v.text("key_file", key_file, {});  // any path
+    v.real("auth_window_s", auth_window_s, {0.1, 600.0}, "s");
+    v.flag("open_stop", open_stop);
   }
 };
 

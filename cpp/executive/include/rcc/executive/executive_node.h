@@ -13,10 +13,30 @@
 //   - every command_t received gets exactly one command_ack_t, accepted or rejected with a
 //     reason code and a text naming the field, the value and what is accepted; a message on
 //     RCC_COMMAND that does not decode gets a REASON_MALFORMED ack (session 0, seq 0);
-//   - every accepted command other than PING gets exactly one motion_result_t;
+//   - every accepted command other than PING gets exactly one motion_result_t (one execution);
+//   - a re-sent command (the owner's last accepted seq again, byte for byte the same message but
+//     for wall_utime and mac, so that it may be signed afresh) is not executed again: it gets its original ack again, and its observations and result
+//     again once there are (the supervisor's remedy for a lost ack or result; counted as `resent`);
 //   - while a job runs only STOP and PING are accepted (REASON_BUSY);
 //   - a motion stops, and its result says why, when the supervisor's heartbeats stop for
-//     executive.watchdog_timeout_s (wall clock); nothing resumes by itself;
+//     executive.watchdog_timeout_s (wall clock, --realtime); in --fast the world runs in lockstep
+//     with the supervisor (lockstep.h: it waits when the supervisor lags, and the motion stops
+//     when the supervisor is silent for executive.liveness_timeout_s); nothing resumes by itself;
+//   - authentication (message_auth.h): with a key, a command or supervisor heartbeat whose mac
+//     is missing or wrong is rejected (REASON_UNAUTHENTICATED, ack with session 0 and seq 0, so
+//     that no session takes it for the answer to its own command) and counted (auth_rejected); an
+//     authentic one whose wall_utime is outside executive.auth_window_s, or a heartbeat whose
+//     count is not above the session's last, is rejected as a replay (REASON_EXPIRED,
+//     replay_rejected). Neither changes any state: no watchdog feed, no lockstep acknowledgement,
+//     no seq, no ownership. With executive.open_stop a STOP without a valid mac is still taken,
+//     as a foreign stop (it claims nothing). Without a key (--insecure-no-auth) macs are not
+//     checked (the replay checks still are);
+//   - loss is visible on RCC_LOOP_STATUS: seqs skipped in a session's commands (seq_gaps.h:
+//     opened, recovered by a re-send, still open) and the kernel's drops on the receive socket;
+//   - safety latch: a motion that ends in a safety stop or a watchdog stop latches; until the
+//     owner's authenticated KIND_RESET_LATCH (or a KIND_RESET_WORLD: a new simulated world) every
+//     kind that moves hardware is refused (REASON_LATCHED, naming the stop) and the heartbeat
+//     says STATE_STOPPED; after the reset a new motion is needed (nothing resumes);
 //   - nothing thrown inside an LCM handler escapes it.
 #pragma once
 
@@ -28,14 +48,21 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <unordered_map>
+#include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
 #include "rcc/command_t.hpp"
+#include "rcc/fiducial_observation_t.hpp"
+#include "rcc/motion_result_t.hpp"
 #include "rcc/config/rcc_config.h"
 #include "rcc/core/plant.h"
 #include "rcc/executive/command_check.h"
 #include "rcc/executive/control_loop.h"
+#include "rcc/executive/lockstep.h"
+#include "rcc/executive/message_auth.h"
+#include "rcc/executive/seq_gaps.h"
 #include "rcc/executive/observation_service.h"
 #include "rcc/executive/telemetry.h"
 
@@ -46,6 +73,7 @@ inline constexpr const char* kExecutiveVersion = RCC_VERSION;  // the project ve
 struct NodeOptions {
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   double realtime_factor = 0.0;  // 0: --fast
+  std::optional<MacKey> key;     // none: --insecure-no-auth (macs are not checked)
 };
 
 struct NodeCounters {
@@ -54,6 +82,9 @@ struct NodeCounters {
   std::atomic<int64_t> rejected{0};
   std::atomic<int64_t> malformed{0};
   std::atomic<int64_t> handler_errors{0};
+  std::atomic<int64_t> resent{0};    // re-sent commands answered from the last exchange
+  std::atomic<int64_t> auth_rejected{0};    // commands and heartbeats with a missing or wrong mac
+  std::atomic<int64_t> replay_rejected{0};  // authentic but outside the window / count not above
 };
 
 /// A job for the control thread.
@@ -78,11 +109,22 @@ class ExecutiveNode {
 
   const NodeCounters& counters() const { return counters_; }
 
+  /// Publishes the effective configuration once on RCC_CONFIG (config_t); call before run().
+  void publish_config(const std::vector<std::string>& files, const std::vector<std::string>& overrides);
+
  private:
   // I/O thread.
   void on_command(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string& channel);
-  void handle_command(const rcc::command_t& command);
+  /// `authenticated` false only for an open STOP (executive.open_stop) without a valid mac.
+  void handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer,
+                      bool authenticated = true);
+  /// True when the buffer's mac is right (always, without a key).
+  bool authentic(const lcm::ReceiveBuffer& buffer) const;
+  /// "" when `wall_utime` is inside the replay window, else why not.
+  std::string outside_window(int64_t wall_utime) const;
+  /// True (and answered) when `command` re-sends the owner's last accepted command.
+  bool answer_resend(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
   void publish_ack(const rcc::command_t& command, const CommandVerdict& verdict);
   void publish_result(const JobResult& result);
   void publish_heartbeat();
@@ -105,10 +147,30 @@ class ExecutiveNode {
   SessionTracker sessions_;
   NodeCounters counters_;
   int64_t heartbeat_count_ = 0;
+  // Newest authentic heartbeat count per session (I/O thread): a count not above it is a replay.
+  // Only key holders can add entries; bounded (cleared at kMaxBeatSessions).
+  static constexpr std::size_t kMaxBeatSessions = 64;
+  std::unordered_map<int64_t, int64_t> beat_counts_;
+  SeqGaps seq_gaps_;  // authentic commands' seqs per session (I/O thread)
+  // The safety latch (I/O thread): set by a safety or watchdog stop's result.
+  bool latched_ = false;
+  std::string latch_reason_;
+
+  // The owner's last accepted command (I/O thread only): what a re-send is answered with.
+  struct LastExchange {
+    int64_t session_id = 0;
+    int64_t seq = 0;
+    std::vector<uint8_t> bytes;               // the command as received
+    CommandVerdict verdict;                   // its ack
+    std::optional<rcc::motion_result_t> result;  // its result, once published
+    std::vector<rcc::fiducial_observation_t> observations;  // an observe's answers (no images)
+  };
+  LastExchange last_exchange_;
 
   // Shared between the threads.
   Telemetry telemetry_;
   Interrupts interrupts_;
+  Lockstep lockstep_;
   SpscRing<JobResult> results_{16};
   std::atomic<bool> busy_{false};
   std::atomic<int64_t> sim_utime_{0};
