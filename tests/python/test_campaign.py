@@ -37,6 +37,16 @@ def comparable(rows: list[dict]) -> list[dict]:
             for r in rows]
 
 
+def assert_no_harness_errors(rows: list[dict]) -> None:
+    """Every trial ran to a physical outcome: no harness error. The world is as hard as the paper's
+    sand (docs/world.md), so an uncontrolled run may end in a formation failure (a safety stop, as
+    in the paper's Table I "Failure"); a velocity-controlled one must not."""
+    assert all(r["outcome"] in ("ok", "failure") for r in rows), [r["reason"] for r in rows]
+    for r in rows:
+        if r["outcome"] == "failure":
+            assert r["failure_kind"] == "formation" and r["condition"] != "velocity_control", r
+
+
 def busy_processes(count: int) -> list[subprocess.Popen]:
     return [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(count)]
 
@@ -54,7 +64,7 @@ def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rer
             process.wait()
     one, two = read_table(tmp_path / "one").to_pylist(), read_table(tmp_path / "two").to_pylist()
     assert alone["rows"] == shared["rows"] == 3
-    assert [r["outcome"] for r in one] == ["ok"] * 3, [r["reason"] for r in one]
+    assert_no_harness_errors(one + two)
     assert not any("heartbeat" in r["reason"] for r in one + two)
     assert comparable(one) == comparable(two)
     assert {r["worker"] for r in two} != {r["worker"] for r in one} or len({r["worker"] for r in two}) == 2
@@ -110,4 +120,4 @@ def test_a_worker_killed_mid_campaign_costs_no_trial_and_leaves_no_executive(tmp
     rows = read_table(tmp_path / "killed").to_pylist()
     assert summary["rows"] == 6
     assert sorted(r["trial"] for r in rows) == list(range(6)), "each trial exactly once"
-    assert all(r["outcome"] == "ok" for r in rows), [r["reason"] for r in rows]
+    assert_no_harness_errors(rows)

@@ -54,9 +54,9 @@ void World::Impl::build_arm(int r, const Vector3d& grasp_p) {
   // the grasp point.
   const double l = cfg.wrist.sensor_to_grasp_m;
   const Vector3d sensor_p = grasp_p + R * Vector3d(-l, 0, 0);
-  const Vector3d small(0.08, 0.08, 0.08);
-  rv.extension = detail::make_box_body(world, sensor_p + R * Vector3d(-0.10, 0, 0), R, c.arm_mass_kg, small);
-  rv.wrist = detail::make_box_body(world, sensor_p, R, detail::kWristMassKg, small);
+  rv.extension = detail::make_box_body(world, sensor_p + R * Vector3d(-0.5 * detail::kArmLinkLengthM, 0, 0), R,
+                                       c.arm_mass_kg, Vector3d(detail::kArmLinkLengthM, 0.08, 0.08));
+  rv.wrist = detail::make_box_body(world, sensor_p, R, detail::kWristMassKg, Vector3d::Constant(detail::kWristSizeM));
 
   const Vector3d ax = R * Vector3d::UnitX();
   const Vector3d az = R * Vector3d::UnitZ();

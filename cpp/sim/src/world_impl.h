@@ -32,6 +32,11 @@ constexpr int kMaxBeamContacts = 8;
 /// Wrist (gripper + sensor) body: not much lighter than the beam end it holds, or QuickStep's
 /// unconverged solution lets the chain arm–wrist–beam stretch.
 constexpr double kWristMassKg = 2.0;
+/// The arm link (extension) is a bar of this length behind the sensor, the wrist (gripper and
+/// F/T cell) a cube of this size: their inertia about the twist axis is a real arm's, not a
+/// point's (an 8 cm cube gave the solver a 1000:1 inertia ratio to the beam; docs/world.md).
+constexpr double kArmLinkLengthM = 0.4;
+constexpr double kWristSizeM = 0.15;
 constexpr double kSteerSettleRad = 3.0 * M_PI / 180.0;  // wheels wait for steering within this
 
 enum class GeomKind { kTerrain, kWheel, kBeamBox, kBeamCone, kSupport };

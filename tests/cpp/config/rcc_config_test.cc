@@ -169,9 +169,12 @@ TEST_F(RccConfigTest, PhysicsStepMustDivideTheFtPeriod) {
   EXPECT_EQ(load_config({}, {"timing.physics_dt_s=0.005"}).timing.physics_steps_per_ft_sample(), 1);
   // Longer than the F/T period: no whole number of steps.
   EXPECT_THROW(load_config({}, {"timing.physics_dt_s=0.01"}), ConfigError);
-  // Changing the F/T rate instead: 40 samples per tick at 10 Hz is a 2.5 ms period, 1 step.
-  EXPECT_EQ(load_config({}, {"timing.ft_samples_per_action=40"}).timing.physics_steps_per_ft_sample(), 1);
-  EXPECT_THROW(load_config({}, {"timing.ft_samples_per_action=30"}), ConfigError);
+  // Changing the F/T rate instead: 40 samples per tick at 10 Hz is a 2.5 ms period, one 2.5 ms
+  // step; the default 5 ms step is longer than that period.
+  EXPECT_EQ(load_config({}, {"timing.ft_samples_per_action=40", "timing.physics_dt_s=0.0025"})
+                .timing.physics_steps_per_ft_sample(), 1);
+  EXPECT_THROW(load_config({}, {"timing.ft_samples_per_action=40"}), ConfigError);
+  EXPECT_THROW(load_config({}, {"timing.ft_samples_per_action=30", "timing.physics_dt_s=0.0025"}), ConfigError);
 }
 
 TEST_F(RccConfigTest, SyntaxErrorNamesTheSource) {

@@ -153,7 +153,7 @@ TEST_F(WorldTest, WristsCarryTheBeamWeightAtRest) {
 }
 
 TEST_F(WorldTest, RejectsAStepOtherThanTheBuiltOne) {
-  EXPECT_THROW(dut->step(0.005), std::invalid_argument);
+  EXPECT_THROW(dut->step(0.5 * kDt), std::invalid_argument);
 }
 
 TEST_F(WorldTest, RejectsAnInvalidConfigNamingTheKey) {
@@ -433,11 +433,10 @@ TEST_F(WorldTest, SameSeedGivesBitIdenticalTruth) {
 // joint feedback of SRR2K carried ~0.3 N·m of solver-made white noise).
 TEST(WristWrench, NoSolverNoiseAtRestWithTheSensorNoiseOff) {
   World w(quiet_sensor_config(), kDt);
-  for (int i = 0; i < 1600; ++i) w.step(kDt);  // 4 s: the landing has died away
+  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) w.step(kDt);  // 4 s: the landing has died away
   for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) {
     std::vector<double> tz;
-    for (int i = 0; i < 400; ++i) {  // 2 s at the F/T rate
-      w.step(kDt);
+    for (int i = 0; i < static_cast<int>(2.0 / kDt); ++i) {  // 2 s at the F/T rate (one step per sample)
       w.step(kDt);
       tz.push_back(w.read_wrench(r).torque_nm.z());
     }
@@ -453,10 +452,9 @@ TEST(WristWrench, NeitherWristCarriesSolverNoiseWhileDriving) {
   c.terrain.roughness_rms_m = 0.0;
   World w(c, kDt);
   for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_body_velocity(r, {0.004, 0.0, 0.0});
-  for (int i = 0; i < 1600; ++i) w.step(kDt);  // 4 s: under way
+  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) w.step(kDt);  // 4 s: under way
   std::vector<double> tz[2];
-  for (int i = 0; i < 2000; ++i) {  // 10 s
-    w.step(kDt);
+  for (int i = 0; i < static_cast<int>(10.0 / kDt); ++i) {  // 10 s at the F/T rate
     w.step(kDt);
     for (int r = 0; r < 2; ++r) tz[r].push_back(w.read_wrench(static_cast<RoverId>(r)).torque_nm.z());
   }
@@ -469,9 +467,9 @@ TEST(WristWrench, TorqueIsTheTwistSpringTimesItsDeflection) {
   WorldConfig c = ideal_config();
   World w(c, kDt);
   w.command_body_velocity(RoverId::kSrr2k, {0.01, 0.0, 0.0});
-  for (int i = 0; i < 400; ++i) w.step(kDt);  // 1 s: the follower 1 cm ahead
+  for (int i = 0; i < static_cast<int>(1.0 / kDt); ++i) w.step(kDt);  // 1 s: the follower 1 cm ahead
   w.command_body_velocity(RoverId::kSrr2k, {0.0, 0.0, 0.0});
-  for (int i = 0; i < 400; ++i) w.step(kDt);
+  for (int i = 0; i < static_cast<int>(1.0 / kDt); ++i) w.step(kDt);
   const core::PlantTruth t = w.truth();
   const double twist = t.rovers[1].wrist_deflection[1];
   EXPECT_GT(twist, 0.0) << "the follower ahead turns the beam counter-clockwise";
@@ -479,9 +477,10 @@ TEST(WristWrench, TorqueIsTheTwistSpringTimesItsDeflection) {
   // and the solver's joint feedback agrees on the sign and within 25 % on average (at the stiff
   // wrist it read ~16 % lower; the spring's deflection is what a strain-gauge cell measures)
   double joint = 0.0;
-  for (int i = 0; i < 400; ++i) {
+  const int n = static_cast<int>(1.0 / kDt);
+  for (int i = 0; i < n; ++i) {
     w.step(kDt);
-    joint += w.joint_wrench(RoverId::kSrr2k).torque_nm.z() / 400.0;
+    joint += w.joint_wrench(RoverId::kSrr2k).torque_nm.z() / n;
   }
   const double spring = w.true_wrench(RoverId::kSrr2k).torque_nm.z();
   EXPECT_NEAR(joint, spring, 0.25 * spring);
