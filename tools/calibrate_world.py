@@ -50,7 +50,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 # The base speed the world is calibrated for (config/world.toml explains the choice); the
 # config's control.drive.base_speed_cmps is used only when --speed-cmps says "config".
-CALIBRATED_BASE_SPEED_CMPS = 0.4  # what control.drive/crab.base_speed_cmps should say (rcc.toml)
+CALIBRATED_BASE_SPEED_CMPS = 2.0  # control.drive/crab.base_speed_cmps of the default world (rcc.toml)
 PAPER = {
     "drive": {"delay_0s": "means -0.06 .. -1.76 N·m, sigma 0.25-0.79, no failure",
               "delay_2s": "means -2.03 .. -2.30 N·m, sigma 0.79-1.02, 1 Failure in 5"},

@@ -37,14 +37,14 @@ SECTION_SOURCES = {
 }
 FITTED = {
     "control.drive.base_speed_cmps": "Table I delay |mean| (k·V_B·2 s, with the twist); stiff-wrist scenario: also Fig. 7",
-    "world.wrist.yaw_stiffness_nm_per_rad": "Table I delay |mean| (k ≈ 0.7 N·m/cm; stiff-wrist scenario 2.6 for Fig. 7)",
+    "world.wrist.yaw_stiffness_nm_per_rad": "Table I delay |mean| (measured k ≈ 0.5 N·m/cm; the stiff-wrist scenario's 470 for Fig. 7)",
     "world.terrain.roughness_rms_m": "Table I no-delay σ (and Table II σ)",
     "world.soil.slip_log_sigma": "Table I no-delay σ",
-    "world.kinematic_error.wheel_radius_sigma": "Table I no-delay means and σ",
+    "world.kinematic_error.wheel_radius_sigma": "Table I no-delay σ (≥ 0.25) against the control's max |mean| (≤ 0.1: E = Δv/K_P)",
     "world.srr.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
     "world.srr2k.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
     "world.wrist.lateral_stiffness_n_per_m": "Table II delayed failures (kept from the 2 cm/s world)",
-    "world.solver.quickstep_iterations": "no solver noise: T_Z at rest σ ≤ 0.02 N·m",
+    "world.solver.quickstep_iterations": "speed budget (≤ 40 at 5 ms); no solver noise then holds (arm link and wrist inertia)",
 }
 
 
@@ -101,10 +101,11 @@ def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
         world = _core.make_world(cfg)
         for r in (_core.RoverId.SRR, _core.RoverId.SRR2K):
             world.command_body_velocity(r, _core.BodyVelocityCommand(speed, 0.0, 0.0))
-        world.step_n(1600)
+        steps_per_sample = cfg.timing.physics_steps_per_ft_sample()
+        world.step_n(int(round(4.0 / world.physics_dt_s())))  # 4 s: landed, under way
         tz = {0: [], 1: []}
-        for _ in range(800):
-            world.step_n(2)
+        for _ in range(int(round(4.0 / (steps_per_sample * world.physics_dt_s())))):  # 4 s of F/T samples
+            world.step_n(steps_per_sample)
             for r in (0, 1):
                 tz[r].append(world.read_wrench(_core.RoverId(r)).torque_nm[2])
         if speed == 0.0:
@@ -114,7 +115,8 @@ def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
         else:
             w = [float(np.std(np.diff(tz[r])) / np.sqrt(2)) for r in (0, 1)]
             ratio = max(w) / min(w)
-            out.append(("white T_Z noise ratio SRR2K/SRR driving (≤ 1.5)", ratio, band(ratio, 0.0, 1.5)))
+            out.append((f"white T_Z σ driving, sensor noise off: SRR {w[0]:.4f}, SRR2K {w[1]:.4f} N·m; "
+                        "larger/smaller (≤ 1.5)", ratio, band(ratio, 0.0, 1.5)))
     return out
 
 

@@ -31,7 +31,7 @@ def test_defaults_hold_the_papers_numbers() -> None:
     assert config.control.crab.integral_max == 6.0
     assert (config.safety.max_torque_z_nm, config.safety.max_force_y_n) == (4.0, 44.6)
     assert config.timing.ft_samples_per_action == 20
-    assert config.timing.physics_steps_per_ft_sample() == 2
+    assert config.timing.physics_steps_per_ft_sample() == 1  # 5 ms step, 5 ms F/T period
 
 
 def test_overrides_apply_on_top_of_the_file() -> None:

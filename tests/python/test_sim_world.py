@@ -80,7 +80,7 @@ def test_odometry_counts_the_commanded_drive_and_the_truth_falls_short() -> None
     x0 = world.chassis_pose(SRR).position_m[0]
     for rover in (SRR, SRR2K):
         world.command_body_velocity(rover, _core.BodyVelocityCommand(0.01, 0.0, 0.0))
-    world.step_n(8000)
+    world.step_n(round(20.0 / world.physics_dt_s()))
     odometry = world.odometry(SRR)
     assert odometry.x_m == pytest.approx(0.20, abs=0.002)
     travelled = world.chassis_pose(SRR).position_m[0] - x0
@@ -90,7 +90,7 @@ def test_odometry_counts_the_commanded_drive_and_the_truth_falls_short() -> None
 def test_a_step_other_than_the_built_one_is_refused() -> None:
     _, world = world_from()
     with pytest.raises(ValueError):
-        world.step(0.005)
+        world.step(world.physics_dt_s() / 2)
 
 
 HASH_SCRIPT = textwrap.dedent(
@@ -187,7 +187,7 @@ def test_sand_looser_in_places_changes_how_far_a_wheel_slips() -> None:
         _, world = world_from([f"world.soil.slip_log_sigma={sigma}", "world.terrain.roughness_rms_m=0"])
         start = world.truth().rovers[0].chassis.position_m[0]
         world.command_body_velocity(SRR, _core.BodyVelocityCommand(0.02, 0.0, 0.0))
-        world.step_n(8000)  # 20 s: 40 cm commanded
+        world.step_n(round(20.0 / world.physics_dt_s()))  # 20 s: 40 cm commanded
         return 0.4 - (world.truth().rovers[0].chassis.position_m[0] - start)
     base, loose = shortfall(0.0), shortfall(0.5)
     assert 0.0 < base < 0.04

@@ -37,16 +37,19 @@ def _profile_figures(series: dict, out_dir: Path, distance_cm: int, motion: str,
     """The paper's pair of figures for one motion: the follower's wrench with and without
     velocity control, and the commanded velocities with control."""
     out_dir.mkdir(parents=True, exist_ok=True)
+    if "velocity_control" not in series:
+        return []  # a run of the uncontrolled conditions only (--conditions): nothing to compare
     controlled = series["velocity_control"][(distance_cm, 0)]
-    baseline = series["no_control_no_delay"][(distance_cm, 0)]
+    curves = [(_relative_time(controlled[FOLLOWER]), getattr(controlled[FOLLOWER], quantity), "-",
+               "velocity control, 2 s delay")]
+    if "no_control_no_delay" in series:
+        baseline = series["no_control_no_delay"][(distance_cm, 0)]
+        curves.append((_relative_time(baseline[FOLLOWER]), getattr(baseline[FOLLOWER], quantity), ":",
+                       "no control, no delay"))
     wrench_figure, velocity_figure_number = figure_numbers
     paths = [_plot(out_dir / f"{stems[0]}.png",
                    f"Fig. {wrench_figure} analogue: follower {ylabel.split(' ')[0]}, {distance_cm} cm {motion}"
-                   + (" (follower on the right)" if motion == "crab" else ""), ylabel, [
-                       (_relative_time(controlled[FOLLOWER]), getattr(controlled[FOLLOWER], quantity), "-",
-                        "velocity control, 2 s delay"),
-                       (_relative_time(baseline[FOLLOWER]), getattr(baseline[FOLLOWER], quantity), ":",
-                        "no control, no delay")])]
+                   + (" (follower on the right)" if motion == "crab" else ""), ylabel, curves)]
     paths.append(velocity_figure(controlled, out_dir / f"{stems[1]}.png",
                                  f"Fig. {velocity_figure_number} analogue: velocity, {distance_cm} cm {motion} "
                                  "with velocity control"))
