@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How far QuickStep's unconverged solution lets one rover outrun the other.
 
-Law: on flat, error-free sand (no roughness, no radius or steering errors, no sensor noise) both
+Law: on flat, error-free sand (no roughness, no soil field, no drive ripple, no radius or steering errors) both
 rovers driven open loop at the same commanded speed must keep their spacing; any advance of one
 over the other is made by the solver (ODE's QuickStep stops after a fixed number of iterations).
 The converged value is ~0 (150 iterations at 5 ms: +0.02 mm per 28 s). This prints, per
@@ -23,7 +23,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 ERROR_FREE = ["world.terrain.roughness_rms_m=0", "world.srr.wheel_radius_bias=0", "world.srr2k.wheel_radius_bias=0",
               "world.kinematic_error.wheel_radius_sigma=0", "world.kinematic_error.steering_offset_sigma_rad=0",
-              "world.ft_sensor.force_noise_n=0", "world.ft_sensor.torque_noise_nm=0"]
+              "world.kinematic_error.wheel_radius_per_wheel_sigma=0",
+              "world.kinematic_error.steering_offset_per_wheel_sigma_rad=0",
+              "world.soil.slip_log_sigma=0", "world.soil.rolling_resistance_log_sigma=0", "world.soil.sinkage_log_sigma=0",
+              "world.wheel_drive.ripple_once_per_rev=0", "world.wheel_drive.ripple_gear_mesh=0"]
 
 
 def advance_mm(core, dt_s: float, iterations: int, seed: int, drive_s: float = 28.0) -> tuple[float, float]:

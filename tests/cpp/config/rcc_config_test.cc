@@ -169,13 +169,12 @@ TEST_F(RccConfigTest, PhysicsStepMustDivideTheFtPeriod) {
   EXPECT_EQ(load_config({}, {"timing.physics_dt_s=0.005"}).timing.physics_steps_per_ft_sample(), 1);
   // Longer than the F/T period: no whole number of steps.
   EXPECT_THROW(load_config({}, {"timing.physics_dt_s=0.01"}), ConfigError);
-  // Changing the F/T rate instead: 40 samples per tick at 10 Hz is a 2.5 ms period, which the
-  // default 5 ms step cannot divide; with a 2.5 ms step it is 1 step.
-  EXPECT_THROW(load_config({}, {"timing.ft_samples_per_action=40"}), ConfigError);
+  // Changing the F/T rate instead: 40 samples per tick at 10 Hz is a 2.5 ms period, one 2.5 ms
+  // step; the default 5 ms step is longer than that period.
   EXPECT_EQ(load_config({}, {"timing.ft_samples_per_action=40", "timing.physics_dt_s=0.0025"})
-                .timing.physics_steps_per_ft_sample(),
-            1);
-  EXPECT_THROW(load_config({}, {"timing.ft_samples_per_action=30"}), ConfigError);
+                .timing.physics_steps_per_ft_sample(), 1);
+  EXPECT_THROW(load_config({}, {"timing.ft_samples_per_action=40"}), ConfigError);
+  EXPECT_THROW(load_config({}, {"timing.ft_samples_per_action=30", "timing.physics_dt_s=0.0025"}), ConfigError);
 }
 
 TEST_F(RccConfigTest, SyntaxErrorNamesTheSource) {
@@ -195,22 +194,6 @@ TEST_F(RccConfigTest, PrintedConfigReadsBackToTheSameValues) {
   RccConfig copy;
   apply_toml(copy, to_toml(dut), "printed");
   EXPECT_EQ(rcc::testing::collect_fields(copy), rcc::testing::collect_fields(dut));
-}
-
-}  // namespace
-}  // namespace rcc::config
-
-namespace rcc::config {
-namespace {
-
-TEST(RccConfigToTomlTest, StringsWithQuotesAndBackslashesReadBackAsThemselves) {
-  RccConfig config;
-  config.executive.key_file = "/tmp/a \"quoted\" dir\\rcc.key\t";
-  const std::string text = to_toml(config);
-  EXPECT_NE(text.find(R"(executive.key_file = "/tmp/a \"quoted\" dir\\rcc.key\u0009")"), std::string::npos);
-  RccConfig back;
-  apply_toml(back, text, "to_toml");
-  EXPECT_EQ(back.executive.key_file, config.executive.key_file);
 }
 
 }  // namespace

@@ -17,12 +17,18 @@ struct LinkConfig {
   /// sent longer ago than this: 10 action ticks. Ours: a few lost messages are ridden through
   /// (at loss_probability 0.5, ten in a row happen once in ~1000 ticks), an outage is not.
   double silence_timeout_s = 1.0;
+  /// The follower's clock against the leader's (the sync instant is the leader's clock):
+  /// follower time = t + clock_offset_s + clock_drift_ppm·1e-6·t, t the leader's time.
+  double clock_offset_s = 0.0;
+  double clock_drift_ppm = 0.0;
 
   template <class V>
   void visit(V& v) {
     v.real("latency_s", latency_s, {0.0, 5.0}, "s");
     v.real("loss_probability", loss_probability, {0.0, 0.9});
     v.real("silence_timeout_s", silence_timeout_s, {0.05, 60.0}, "s");
+    v.real("clock_offset_s", clock_offset_s, {-5.0, 5.0}, "s");
+    v.real("clock_drift_ppm", clock_drift_ppm, {-1000.0, 1000.0}, "ppm");
   }
 };
 
