@@ -16,7 +16,7 @@ DIMENSIONLESS = {"seed", "runs", "trials", "count", "repeats", "timing_pairs", "
                  "out", "config", "overrides", "lcm_url", "rover", "png", "procedure", "images", "mcap",
                  "runs_dir", "no_viewer", "carried_beam", "table", "file", "run",
                  "experiment", "workers", "scheduler", "condition", "lcm_port_base", "quiet", "directory",
-                 "trial", "key_file", "force", "conditions"}
+                 "trial", "key_file", "force", "conditions", "fault"}
 UNITS = {"m", "s", "deg"}
 LOADS_CONFIG = {"run", "experiment", "campaign run", "bench sim", "bench vision", "bench executive",
                 "bench campaign"}

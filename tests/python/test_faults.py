@@ -244,7 +244,10 @@ def test_wheel_slip_burst_on_the_follower_is_held_by_formation_control_or_stoppe
         assert_stops(out, out.events[0].rover, out.events[0].utime * 1e-6)
     else:
         assert out.result.reason_code == Result.REASON_NONE, out.result.reason
-        assert out.result.srr2k_achieved_m == pytest.approx(0.3, abs=0.03)
+        # The leader (no slip) drove the distance; the slipping follower's odometry counts its
+        # wheels' spin, which the slip makes longer than its ground travel, never shorter.
+        assert out.result.srr_achieved_m == pytest.approx(0.3, abs=0.03)
+        assert 0.27 <= out.result.srr2k_achieved_m <= 0.3 + 0.08
 
 
 def observe(link: ExecutiveLink, rover: str) -> tuple[rcc.motion_result_t, list]:
