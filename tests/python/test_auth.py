@@ -270,6 +270,10 @@ def test_open_stop_takes_a_stop_without_the_key_and_claims_nothing(executives, l
         assert drive.ack.accepted
         link.publish_raw("RCC_COMMAND", forged_command(link.session_id, 2**62, Cmd.KIND_STOP, None))
         assert link.wait_result(drive, 30.0).status == Result.STATUS_STOPPED
+        # Its (signed) ack answers session 0, seq 0: it cannot pass for an answer to the owner.
+        listener.spin(0.2)
+        stops = [a for a in listener.acks if a.kind == Cmd.KIND_STOP]
+        assert stops and all(a.accepted and a.session_id == 0 and a.seq == 0 for a in stops)
         # ... but a keyless drive is still refused, and the owner's seq did not jump to 2^62.
         link.publish_raw("RCC_COMMAND", forged_command(link.session_id, 2**62 + 1, Cmd.KIND_DRIVE, None,
                                                        distance_m=0.1))

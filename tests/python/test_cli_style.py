@@ -16,7 +16,8 @@ DIMENSIONLESS = {"seed", "runs", "trials", "count", "repeats", "timing_pairs", "
                  "out", "config", "overrides", "lcm_url", "rover", "png", "procedure", "images", "mcap",
                  "runs_dir", "no_viewer", "carried_beam", "table", "file", "run",
                  "experiment", "workers", "scheduler", "condition", "lcm_port_base", "quiet", "directory",
-                 "trial", "key_file", "force"}
+                 "trial", "key_file", "force",
+                 "fault", "insecure_no_auth"}  # fault: a spec whose keys carry their units
 UNITS = {"m", "s", "deg"}
 LOADS_CONFIG = {"run", "experiment", "campaign run", "bench sim", "bench vision", "bench executive"}
 

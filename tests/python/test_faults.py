@@ -357,11 +357,15 @@ def test_parse_fault_spec_names_what_is_wrong() -> None:
             parse_fault_spec(bad)
 
 
-def test_executive_abort_is_reported_as_executive_lost_within_1_s(lcm_url, tmp_path):
+@pytest.mark.parametrize("insecure", [False, True], ids=["signed", "insecure-no-auth"])
+def test_executive_abort_is_reported_as_executive_lost_within_1_s(lcm_url, tmp_path, insecure):
+    # Also with `rcc run --insecure-no-auth`: passed to the executive, both warn, the (unsigned)
+    # fault command is taken by the keyless executive.
     lines: list[tuple[float, str]] = []
     process = subprocess.Popen(
         [sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", lcm_url, "--images", "none",
-         "--runs-dir", str(tmp_path), "--fault", "executive_abort:start_s=1.0"],
+         "--runs-dir", str(tmp_path), "--fault", "executive_abort:start_s=1.0"]
+        + (["--insecure-no-auth"] if insecure else []),
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
     reader = threading.Thread(target=lambda: [lines.append((time.monotonic(), l.rstrip())) for l in process.stdout],
                               daemon=True)
@@ -381,6 +385,7 @@ def test_executive_abort_is_reported_as_executive_lost_within_1_s(lcm_url, tmp_p
     print(f"executive_abort: 'executive lost' {lost[0] - aborted[0]:.3f} s after the abort")
     assert lost[0] - aborted[0] < 1.0
     assert code == 1
+    assert ("WARNING: insecure" in text) == insecure, text
     (run_dir,) = list(tmp_path.iterdir())
     summary = json.loads((run_dir / "summary.json").read_text())
     assert "executive lost" in summary["reason"] and summary["outcome"] != "success"

@@ -83,6 +83,15 @@ void RccConfig::validate() const {
                             core::format_value(executive.watchdog_timeout_s) +
                             "; accepted: lockstep_lead_s <= watchdog_timeout_s");
   }
+  // The follower holds an action sent at most one tick plus the latency ago: a silence timeout
+  // below that would stop every follower in every motion.
+  const double period_s = 1.0 / timing.action_rate_hz;
+  if (link.silence_timeout_s <= link.latency_s + period_s) {
+    throw core::ConfigError("link.silence_timeout_s = " + core::format_value(link.silence_timeout_s) +
+                            " s is not above link.latency_s + one action period = " +
+                            core::format_value(link.latency_s + period_s) +
+                            " s; accepted: larger (the follower would stop in every motion)");
+  }
 }
 
 /// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) when it tests a code point in

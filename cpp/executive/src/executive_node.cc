@@ -308,7 +308,12 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
         kind_name(command.kind) + " refused: a stop is latched (" + latch_reason_ +
             "); accepted now: reset_latch (then a new motion), stop, ping, observe, reset_world");
   }
-  publish_ack(command, verdict);
+  // An unauthenticated (open) STOP is answered as session 0, seq 0: the executive signs its
+  // acks, so echoing a keyless sender's session and seq would let it answer another session's
+  // command in the executive's name.
+  rcc::command_t anonymous{};
+  anonymous.kind = command.kind;
+  publish_ack(authenticated ? command : anonymous, verdict);
   if (!verdict.accepted) {
     ++counters_.rejected;
     return;
@@ -346,8 +351,8 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
   }
   if (command.kind == Cmd::KIND_STOP) {
     JobResult result;
-    result.session_id = command.session_id;
-    result.seq = command.seq;
+    result.session_id = authenticated ? command.session_id : 0;
+    result.seq = authenticated ? command.seq : 0;
     result.kind = command.kind;
     set_reason(result.outcome, busy_.load() ? "stop requested: the running job stops now"
                                             : "stopped: nothing was moving");

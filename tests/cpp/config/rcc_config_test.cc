@@ -211,3 +211,20 @@ TEST(RccConfigToTomlTest, StringsWithQuotesAndBackslashesReadBackAsThemselves) {
 
 }  // namespace
 }  // namespace rcc::config
+
+namespace rcc::config {
+namespace {
+
+TEST(RccConfigLinkTest, SilenceTimeoutMustExceedLatencyPlusATick) {
+  EXPECT_NO_THROW(load_config({}, {"link.silence_timeout_s=0.2"}));
+  try {
+    load_config({}, {"link.latency_s=0.5", "link.silence_timeout_s=0.5"});
+    FAIL() << "accepted a silence timeout below the latency";
+  } catch (const core::ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("link.silence_timeout_s = 0.5 s is not above"), std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace rcc::config
