@@ -198,3 +198,36 @@ TEST_F(RccConfigTest, PrintedConfigReadsBackToTheSameValues) {
 
 }  // namespace
 }  // namespace rcc::config
+
+namespace rcc::config {
+namespace {
+
+TEST(RccConfigToTomlTest, StringsWithQuotesAndBackslashesReadBackAsThemselves) {
+  RccConfig config;
+  config.executive.key_file = "/tmp/a \"quoted\" dir\\rcc.key\t";
+  const std::string text = to_toml(config);
+  EXPECT_NE(text.find(R"(executive.key_file = "/tmp/a \"quoted\" dir\\rcc.key\u0009")"), std::string::npos);
+  RccConfig back;
+  apply_toml(back, text, "to_toml");
+  EXPECT_EQ(back.executive.key_file, config.executive.key_file);
+}
+
+}  // namespace
+}  // namespace rcc::config
+
+namespace rcc::config {
+namespace {
+
+TEST(RccConfigLinkTest, SilenceTimeoutMustExceedLatencyPlusATick) {
+  EXPECT_NO_THROW(load_config({}, {"link.silence_timeout_s=0.2"}));
+  try {
+    load_config({}, {"link.latency_s=0.5", "link.silence_timeout_s=0.5"});
+    FAIL() << "accepted a silence timeout below the latency";
+  } catch (const core::ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("link.silence_timeout_s = 0.5 s is not above"), std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace rcc::config
