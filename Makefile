@@ -83,8 +83,6 @@ fuzz-smoke:
 # The C++ tests built with ASan + UBSan (gcc) in build/sanitize, then ctest there (the test
 # executables and what they link; not the Python module).
 SANITIZE_DIR   := build/sanitize
-SANITIZE_TESTS := rcc_core_test rcc_config_test rcc_sim_test rcc_vision_test command_check_test \
-                  inter_rover_link_test rover_stack_test message_auth_test lockstep_test
 test-sanitize: $(STAMPS)/build
 	test -f $(SANITIZE_DIR)/build.ninja || cmake -S . -B $(SANITIZE_DIR) -G Ninja \
 	    -DCMAKE_MAKE_PROGRAM=$(abspath $(VENV))/bin/ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -93,7 +91,7 @@ test-sanitize: $(STAMPS)/build
 	    "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
 	    "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
 	    "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" >/dev/null
-	cmake --build $(SANITIZE_DIR) -j2 --target $(SANITIZE_TESTS)
+	cmake --build $(SANITIZE_DIR) -j2 --target rcc_cpp_tests  # every rcc_add_gtest (tests/cpp)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	    ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j2 $(CTEST_ARGS)
 
