@@ -15,6 +15,7 @@ add_library(rcc_executive STATIC
   src/observation_service.cc
   src/lcm_messages.cc
   src/executive_node.cc
+  src/executive_publish.cc
   src/config_publisher.cc
 )
 target_include_directories(rcc_executive PUBLIC include)
