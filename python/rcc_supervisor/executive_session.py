@@ -39,7 +39,10 @@ class ExecutiveSession:
             link.wait_for_executive(self.start_timeout_s)
             link.start_heartbeat()
         except BaseException:
-            link.close() if self.link is None else self.close()
+            if self.link is None:
+                link.close()
+            else:
+                self.close()
             raise
         return self
 

@@ -101,19 +101,7 @@ bool moves_hardware(int8_t kind) {
 }
 
 bool is_motion_kind(int8_t kind) {
-  switch (kind) {
-    case Cmd::KIND_DRIVE:
-    case Cmd::KIND_CRAB:
-    case Cmd::KIND_TURN:
-    case Cmd::KIND_INDEPENDENT_DRIVE:
-    case Cmd::KIND_ARM:
-    case Cmd::KIND_GRIP:
-    case Cmd::KIND_RELEASE:
-    case Cmd::KIND_OBSERVE:
-      return true;
-    default:
-      return false;
-  }
+  return moves_hardware(kind) || kind == Cmd::KIND_OBSERVE;  // an observation is a job too
 }
 
 std::string kind_name(int8_t kind) {

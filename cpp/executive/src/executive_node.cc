@@ -7,20 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <iterator>
 #include <vector>
 
 #include "rcc/command_ack_t.hpp"
 #include "rcc/fiducial_observation_t.hpp"
 #include "rcc/heartbeat_t.hpp"
-#include "rcc/image_t.hpp"
-#include "rcc/loop_status_t.hpp"
-#include "rcc/motion_result_t.hpp"
-#include "rcc/rover_status_t.hpp"
-#include "rcc/safety_event_t.hpp"
 #include "rcc/sim/world.h"
-#include "rcc/sim_truth_t.hpp"
-#include "rcc/wrench_t.hpp"
 #include "rcc/executive/lcm_messages.h"
 #include "rcc/executive/lcm_self_test.h"
 #include "rcc/executive/safe_decode.h"
