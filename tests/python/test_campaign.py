@@ -14,6 +14,7 @@ import sys
 import threading
 import time
 
+import lcm
 import psutil
 import pytest
 
@@ -69,6 +70,9 @@ def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rer
     assert not any("heartbeat" in r["reason"] for r in one + two)
     assert comparable(one) == comparable(two)
     assert len({r["worker"] for r in one}) == 1, "the idle campaign ran on one worker"
+    for r in one:  # the follower's drift relative to the leader over the drive, from SIM_TRUTH
+        assert abs(r["formation_error_along_m"]) < 0.2 and abs(r["formation_error_lateral_m"]) < 0.2, r
+        assert r["formation_error_along_m"] != 0.0, r
 
     resumed = run_campaign(Campaign(experiment="table1", seed=90210, trials=2, lcm_port_base=port_base),
                            tmp_path / "one", workers=1, quiet=True)
@@ -77,7 +81,10 @@ def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rer
 
     again = replay(str(tmp_path / "one"), 4, str(tmp_path / "runs"), lcm_port_base=port_base + 15)
     assert again["identical"], again["differences"]
-    assert list((tmp_path / "runs").glob("*/rcc.lcmlog")), "the replay wrote no LCM log"
+    (log_path,) = list((tmp_path / "runs").glob("*/rcc.lcmlog"))
+    channels = {event.channel for event in lcm.EventLog(str(log_path), "r")}
+    # The campaign's executives send no telemetry; a replay records every stream.
+    assert {"RCC_WRENCH_SRR", "RCC_ROVER_STATUS_SRR2K", "SIM_TRUTH"} <= channels, channels
 
 
 def worker_processes() -> list[psutil.Process]:

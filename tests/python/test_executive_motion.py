@@ -179,6 +179,39 @@ def test_same_seed_gives_the_same_motion_bit_for_bit(executives, lcm_url):
     assert outcomes[0] == outcomes[1]
 
 
+def test_a_quiet_executive_sends_truth_at_the_motions_ends_only_and_moves_the_same(executives, lcm_url):
+    """motion.telemetry=false, truth_every_ticks=0 (a campaign's executives): no wrench or status
+    stream, SIM_TRUTH exactly at the motion's first and last tick, and the same motion to the bit
+    as with every stream on: what the executive publishes changes nothing in the world."""
+    quiet = ["motion.telemetry=false", "motion.truth_every_ticks=0"]
+    outcomes, counts, truth_times = [], [], []
+    for overrides in (quiet, []):
+        running = executives.start(lcm_url, ["world.seed=11", *overrides])
+        seen: dict[str, int] = {}
+        times: list[int] = []
+        with ExecutiveLink(lcm_url) as link:
+            def count(channel, data):
+                seen[channel] = seen.get(channel, 0) + 1
+                if channel == "SIM_TRUTH":
+                    times.append(rcc.sim_truth_t.decode(data).utime)
+            subscription = link.lc.subscribe("RCC_WRENCH_.*|RCC_ROVER_STATUS_.*|SIM_TRUTH", count)
+            link.start_heartbeat()
+            result = run_motion(link, Cmd.KIND_DRIVE, distance_m=0.4, velocity_control=True)
+            link.stop_heartbeat()
+            link.lc.unsubscribe(subscription)
+        running.stop()
+        outcomes.append((result.duration_s, result.srr_achieved_m, result.srr2k_achieved_m,
+                         tuple(result.torque_z_mean_nm), tuple(result.torque_z_std_nm),
+                         tuple(result.force_y_mean_n), tuple(result.force_y_std_n)))
+        counts.append(seen)
+        truth_times.append(times)
+    assert counts[0] == {"SIM_TRUTH": 2}, counts[0]
+    assert truth_times[0] == [truth_times[1][0], truth_times[1][-1]], "start and end as in the full stream"
+    assert truth_times[0][1] > truth_times[0][0]
+    assert counts[1]["RCC_WRENCH_SRR"] > 50 and counts[1]["RCC_ROVER_STATUS_SRR2K"] > 50, counts[1]
+    assert outcomes[0] == outcomes[1]
+
+
 def _yaw(quaternion_wxyz):
     import math
 

@@ -128,7 +128,7 @@ void ControlLoop::record_wrench(int rover, double now_s, const core::Wrench& sam
   batch.saturated[i] = false;
   ++batch.n;
   if (flush || batch.n == WrenchBatchRecord::kMaxSamples) {
-    telemetry_.wrenches.try_push(batch);
+    if (config_.motion.telemetry) telemetry_.wrenches.try_push(batch);
     batch.n = 0;
   }
 }
@@ -286,6 +286,7 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
     telemetry_.safety.try_push(SafetyRecord{to_utime(now), static_cast<int8_t>(r), stack.trip()});
   };
 
+  publish_truth();  // the world as the motion starts (and as it ends, below)
   while (true) {
     physics_step();
     if (steps_ % steps_per_sample_ != 0) continue;
@@ -337,7 +338,7 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
         const core::BodyVelocityCommand command = stack.on_action_tick(local, odometry, seen, &status);
         if (!was_tripped && stack.tripped()) on_trip(stack, now);  // link silence
         if (!stack.tripped()) plant_->command_body_velocity(stack.id(), command);
-        telemetry_.statuses.try_push(status);
+        if (config_.motion.telemetry) telemetry_.statuses.try_push(status);
         const int r = static_cast<int>(stack.id());
         // Relative to the rover's formation reference (the paper zeroes forces and torques before
         // setting the references to the initial values, §4.1).
@@ -394,8 +395,10 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
         for (auto& stack : stacks_) plant_->command_body_velocity(stack.id(), core::BodyVelocityCommand{});
       }
     }
-    if (ticks_ % config_.motion.truth_every_ticks == 0) publish_truth();
-    if (end_time_s >= 0.0 && now >= end_time_s + kStopSettleS) break;
+    const bool last_tick = end_time_s >= 0.0 && now >= end_time_s + kStopSettleS;
+    const int every = config_.motion.truth_every_ticks;
+    if (last_tick || (every > 0 && ticks_ % every == 0)) publish_truth();
+    if (last_tick) break;
   }
 
   for (int r = 0; r < core::kRoverCount; ++r) {

@@ -56,7 +56,7 @@ ExecutiveNode::ExecutiveNode(const config::RccConfig& config, NodeOptions option
       lcm_(with_receive_buffer(options_.lcm_url)),
       sessions_(config_.executive.session_timeout_s),
       lockstep_(config_.executive.lockstep_lead_s, config_.executive.liveness_timeout_s,
-                config_.executive.watchdog_timeout_s) {
+                config_.executive.watchdog_timeout_s, config_.executive.lockstep_beacon_margin_s) {
   interrupts_.watchdog_timeout_s = config_.executive.watchdog_timeout_s;
   observation_ = std::make_unique<ObservationService>(config_);
   plant_ = std::make_unique<sim::World>(config_.world, config_.timing.physics_dt_s);

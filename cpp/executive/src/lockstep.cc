@@ -6,8 +6,10 @@
 
 namespace rcc::executive {
 
-Lockstep::Lockstep(double lead_s, double liveness_timeout_s, double watchdog_timeout_s)
+Lockstep::Lockstep(double lead_s, double liveness_timeout_s, double watchdog_timeout_s,
+                   double beacon_margin_s)
     : lead_us_(std::llround(lead_s * 1e6)),
+      beacon_at_us_(lead_us_ - std::min<int64_t>(lead_us_ / 2, std::llround(beacon_margin_s * 1e6))),
       liveness_ns_(std::llround(liveness_timeout_s * 1e9)),
       watchdog_us_(std::llround(watchdog_timeout_s * 1e6)) {}
 
@@ -44,7 +46,7 @@ Lockstep::Gate Lockstep::gate(int64_t wall_ns, int64_t step_us) noexcept {
   const int64_t world = world_utime_.load(std::memory_order_relaxed);
   const int64_t acked = acked_utime_.load(std::memory_order_relaxed);
   const int64_t ahead = world - acked;
-  if (ahead > lead_us_ / 2 && beacon_requested_for_ != acked) {
+  if (ahead > beacon_at_us_ && beacon_requested_for_ != acked) {
     beacon_requested_for_ = acked;
     beacon_wanted_.store(true, std::memory_order_relaxed);
     if (beacon_hook_ != nullptr) beacon_hook_(beacon_context_);

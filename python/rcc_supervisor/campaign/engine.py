@@ -29,6 +29,14 @@ from .experiments import EXPERIMENTS, HarnessError, timed
 from .store import ResultStore
 
 
+# What a campaign's executives publish (docs/tutorial.md §7). A trial's row is made of results,
+# acks, observations and SIM_TRUTH at each motion's start and end; the per-tick wrench and status
+# streams (50 of a drive's 64 messages per simulated second) would only cost both processes CPU.
+# A replay records everything; the user's own overrides come after these and win.
+QUIET_OVERRIDES = ("motion.telemetry=false", "motion.truth_every_ticks=0")
+RECORDING_OVERRIDES = ("motion.telemetry=true", "motion.truth_every_ticks=1")
+
+
 @dataclass(frozen=True)
 class Campaign:
     experiment: str
@@ -41,6 +49,7 @@ class Campaign:
     max_angle_deg: float = 15.0
     name: str = ""
     config_hash: str = field(default="", compare=False)
+    recording: bool = False           # every stream published (replay: the run folder's log)
 
     def chosen_conditions(self) -> tuple[str, ...]:
         return self.conditions or EXPERIMENTS[self.experiment].conditions
@@ -61,7 +70,8 @@ class Campaign:
             from ..commands.run import scenario_path
 
             files = [str(scenario_path()), *files]
-        return files, [f"world.seed={self.seed}", *experiment.executive_overrides, *self.overrides]
+        published = RECORDING_OVERRIDES if self.recording else QUIET_OVERRIDES
+        return files, [f"world.seed={self.seed}", *published, *experiment.executive_overrides, *self.overrides]
 
     def identity(self) -> str:
         return hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode()).hexdigest()
@@ -98,13 +108,25 @@ def run_trial_task(campaign: Campaign, trial: int) -> dict:
     return row
 
 
+# A local cluster's workers run one trial at a time and nobody reads their dashboard: the
+# statistical profiler (a stack walk of every thread each 10 ms) and the GIL monitor only take CPU
+# from the executives the trials wait for. A remote cluster keeps its own settings.
+LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
+                       "distributed.admin.system-monitor.gil.enabled": False}
+
+
 def open_client(workers: int | None, scheduler: str | None):
+    import dask
     from distributed import Client, LocalCluster
 
     if scheduler:
         return Client(scheduler), None
-    cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=40)
+    with dask.config.set(LOCAL_WORKER_CONFIG):
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=40,
+                               # the scheduler's HTTP endpoints on a free loopback port, not 8787:
+                               # two campaigns (or a bench's two clusters) never collide
+                               scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
     return Client(cluster), cluster
 
 

@@ -23,6 +23,7 @@ from ..alignment import Procedure
 from ..executive_link import NoExecutive
 from ..experiments import alignment, transport
 from ..mission.outcome import ERROR, SUCCESS
+from ..mission.truth import TruthMonitor
 
 NAN = math.nan
 
@@ -48,7 +49,8 @@ class Experiment:
 def base_row(condition: str, repetition: int) -> dict:
     return {"condition": condition, "repetition": repetition, "outcome": "ok", "failure_kind": "",
             "reason": "", "mean": NAN, "std": NAN, "stats_ticks": 0, "iterations": 0,
-            "alignment_error_srr_m": NAN, "alignment_error_srr2k_m": NAN, "initial_conditions": {},
+            "alignment_error_srr_m": NAN, "alignment_error_srr2k_m": NAN, "formation_error_along_m": NAN,
+            "formation_error_lateral_m": NAN, "initial_conditions": {},
             "statistics": {}, "simulated_s": NAN}
 
 
@@ -68,12 +70,19 @@ def _run_transport(spec: transport.TableSpec):
         # The world of repetition r at this distance: shared by the three conditions.
         rng = np.random.default_rng([campaign.seed, repetition, spec.distances_cm.index(distance_cm)])
         world = transport.draw_world(rng)
+        truth = TruthMonitor(host.link.lc)
         try:
             transport.execute(host.link, transport.Cmd.KIND_SET_ROLES, 10.0, leader=transport.LEADER)
-            record = transport.run_once(host.link, spec, by_key[key], distance_cm, world)
+            record = transport.run_once(host.link, spec, by_key[key], distance_cm, world, truth)
         except (transport.ExperimentError, NoExecutive, TimeoutError) as error:
             raise HarnessError(str(error)) from error
+        finally:
+            truth.close()
         row = base_row(condition_name, repetition)
+        formation = record.get("formation_error_truth_m")
+        if formation is None:
+            raise HarnessError("no SIM_TRUTH at the motion's start and end: the formation error is unknown")
+        row.update(formation_error_along_m=formation["along_track"], formation_error_lateral_m=formation["lateral"])
         row.update(seed=world.seed, mean=NAN if record["mean"] is None else record["mean"],
                    std=NAN if record["std"] is None else record["std"], stats_ticks=record["stats_ticks"],
                    simulated_s=record["duration_s"],

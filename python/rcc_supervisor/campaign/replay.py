@@ -51,6 +51,7 @@ def replay(directory: str, trial: int, out_root: str = "runs", lcm_port_base: in
                                          "config_hash")}
     fields.update(config_files=tuple(definition["config_files"]), overrides=tuple(definition["overrides"]),
                   conditions=tuple(definition["conditions"]))
+    fields["recording"] = True  # every stream into the log; the row must still equal the stored one
     if lcm_port_base is not None:
         fields["lcm_port_base"] = lcm_port_base
     campaign = Campaign(**fields)

@@ -96,10 +96,10 @@ def draw_worlds(seed: int, spec: TableSpec, runs: int) -> dict[tuple[int, int], 
     return {(distance, rep): draw_world(rng) for distance in spec.distances_cm for rep in range(runs)}
 
 
-def follower_relative_xy(truth: TruthMonitor) -> tuple[float, float] | None:
+def follower_relative_xy(truth: TruthMonitor, sample=None) -> tuple[float, float] | None:
     """The follower's chassis position relative to the leader's (world x, y; the team starts at
-    yaw 0, so x is along track and y lateral), from the latest SIM_TRUTH."""
-    bodies = truth.bodies()
+    yaw 0, so x is along track and y lateral), from `sample` or else the latest SIM_TRUTH."""
+    bodies = truth.bodies(sample)
     if f"{FOLLOWER}/chassis" not in bodies or f"{LEADER}/chassis" not in bodies:
         return None
     f, le = bodies[f"{FOLLOWER}/chassis"][0], bodies[f"{LEADER}/chassis"][0]
@@ -177,12 +177,14 @@ def run_once(link: ExecutiveLink, spec: TableSpec, condition: Condition, distanc
                     formation_error_y_m=world.formation_error_y_m)
     if reset.status != Result.STATUS_DONE:
         raise ExperimentError(f"world reset failed: {reset.reason}")
-    link.spin(0.05)
-    start = follower_relative_xy(truth) if truth else None
+    if truth:
+        truth.mark()  # the executive publishes SIM_TRUTH as the motion starts and as it ends
     result = execute(link, spec.kind, 1800.0, distance_m=distance_cm / 100.0,
                      velocity_control=condition.velocity_control,
                      leader_delay_s=condition.leader_delay_s)
-    link.spin(0.05)  # the last status ticks and truth
+    # Everything the motion published reached this LCM instance before its result (the executive
+    # drains its records first), so the last status tick and truth are in.
+    start = follower_relative_xy(truth, truth.first_since_mark) if truth and truth.first_since_mark else None
     end = follower_relative_xy(truth) if truth else None
     record = run_record(spec, distance_cm, result, world)
     if start is not None and end is not None:

@@ -52,6 +52,7 @@ class TruthMonitor:
         self.decode_errors = 0
         self._raw: bytes | None = None
         self._decoded: rcc.sim_truth_t | None = None
+        self._first_raw: bytes | None = None  # the first sample since mark()
         self._subscription = lc.subscribe(channels.SIM_TRUTH, self._on_truth)
         self._lc = lc
 
@@ -60,7 +61,24 @@ class TruthMonitor:
 
     def _on_truth(self, _channel: str, data: bytes) -> None:
         self._raw = data
+        if self._first_raw is None:
+            self._first_raw = data
         self.samples += 1
+
+    def mark(self) -> None:
+        """From now on `first_since_mark` is the first sample to arrive (the executive publishes
+        one as each motion starts)."""
+        self._first_raw = None
+
+    @property
+    def first_since_mark(self) -> rcc.sim_truth_t | None:
+        if self._first_raw is None:
+            return None
+        try:
+            return rcc.sim_truth_t.decode(self._first_raw)
+        except Exception:
+            self.decode_errors += 1
+            return None
 
     @property
     def latest(self) -> rcc.sim_truth_t | None:
@@ -74,8 +92,9 @@ class TruthMonitor:
                 self.decode_errors += 1
         return self._decoded
 
-    def bodies(self) -> dict[str, tuple]:
-        t = self.latest
+    def bodies(self, sample: rcc.sim_truth_t | None = None) -> dict[str, tuple]:
+        """Name -> (position, quaternion, seated) of `sample` (default: the latest)."""
+        t = sample if sample is not None else self.latest
         if t is None:
             return {}
         return {t.body_names[i]: (t.position_m[i], t.quaternion_wxyz[i], t.seated[i]) for i in range(t.n_bodies)}

@@ -12,7 +12,11 @@ namespace {
 constexpr int64_t kStepUs = 2500;          // one F/T sample
 constexpr int64_t kSecondNs = 1000000000;
 
-Lockstep make() { return Lockstep(/*lead_s=*/0.25, /*liveness_timeout_s=*/5.0, /*watchdog_timeout_s=*/0.3); }
+// Beacon margin 0.125 s = half the lead (the clamp); TheBeaconMarginIsClampedToHalfTheLead checks
+// a smaller one.
+Lockstep make(double beacon_margin_s = 0.125) {
+  return Lockstep(/*lead_s=*/0.25, /*liveness_timeout_s=*/5.0, /*watchdog_timeout_s=*/0.3, beacon_margin_s);
+}
 
 TEST(Lockstep, RunsWithinTheLeadAndWaitsBeyondIt) {
   Lockstep lockstep = make();
@@ -41,6 +45,26 @@ TEST(Lockstep, AsksForOneBeaconPerAcknowledgedTimePastHalfTheLead) {
   lockstep.acknowledge(10000);
   lockstep.gate(0, kStepUs);
   EXPECT_TRUE(lockstep.take_beacon_request()) << "a new acknowledged time, still behind: ask again";
+}
+
+TEST(Lockstep, TheBeaconGoesOutTheMarginBeforeTheBoundAndTheMarginIsAtMostHalfTheLead) {
+  Lockstep near = make(/*beacon_margin_s=*/0.05);
+  near.restart(0, 0);
+  near.set_world(200000);  // exactly lead - margin ahead: not past it
+  near.gate(0, kStepUs);
+  EXPECT_FALSE(near.take_beacon_request());
+  near.set_world(200001);
+  near.gate(0, kStepUs);
+  EXPECT_TRUE(near.take_beacon_request());
+
+  Lockstep wide = make(/*beacon_margin_s=*/10.0);  // clamped to half the lead
+  wide.restart(0, 0);
+  wide.set_world(125000);
+  wide.gate(0, kStepUs);
+  EXPECT_FALSE(wide.take_beacon_request()) << "a margin over half the lead acts as half the lead";
+  wide.set_world(125001);
+  wide.gate(0, kStepUs);
+  EXPECT_TRUE(wide.take_beacon_request());
 }
 
 TEST(Lockstep, AcknowledgementsAreClampedToTheWorldAndNeverGoBack) {

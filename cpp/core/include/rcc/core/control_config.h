@@ -148,6 +148,10 @@ struct ExecutiveConfig {
   /// --fast: the world runs at most this far (simulated) ahead of the time the supervisor
   /// acknowledged, then waits for it (executive/lockstep.h).
   double lockstep_lead_s = 0.25;
+  /// --fast: the beacon (an executive heartbeat the supervisor echoes at once) goes out when the
+  /// world is within this of the lead's bound (at most half the lead), so the echo usually
+  /// arrives before the world must wait: one round trip per (lead - margin) of simulated time.
+  double lockstep_beacon_margin_s = 0.05;
   /// --fast: a supervisor whose heartbeats stop this long (wall) while the world waits for it is
   /// declared dead and the motion stops.
   double liveness_timeout_s = 5.0;
@@ -166,6 +170,7 @@ struct ExecutiveConfig {
     v.real("watchdog_timeout_s", watchdog_timeout_s, {0.05, 60.0}, "s");
     v.real("session_timeout_s", session_timeout_s, {0.1, 600.0}, "s");
     v.real("lockstep_lead_s", lockstep_lead_s, {0.001, 60.0}, "s");
+    v.real("lockstep_beacon_margin_s", lockstep_beacon_margin_s, {0.0, 60.0}, "s");
     v.real("liveness_timeout_s", liveness_timeout_s, {0.1, 600.0}, "s");
     v.text("key_file", key_file, {});  // any path
     v.real("auth_window_s", auth_window_s, {0.1, 600.0}, "s");

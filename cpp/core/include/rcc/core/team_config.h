@@ -48,8 +48,13 @@ struct MotionConfig {
   /// motion_timeout_margin_s (e.g. a follower that hovers with its leader stopped).
   double motion_timeout_factor = 3.0;
   double motion_timeout_margin_s = 20.0;
-  /// Each action tick the simulation truth is published (SIM_TRUTH) every this many ticks.
+  /// SIM_TRUTH at a motion's first and last tick, and every this many action ticks in between
+  /// (0: none in between).
   int truth_every_ticks = 1;
+  /// Each action tick's wrench batches (RCC_WRENCH_*) and rover status (RCC_ROVER_STATUS_*).
+  /// Off, the executive publishes only what answers and warns: acks, results, safety events,
+  /// observations, heartbeats and loop status (a campaign whose rows need none of the rest).
+  bool telemetry = true;
 
   template <class V>
   void visit(V& v) {
@@ -59,7 +64,8 @@ struct MotionConfig {
     v.real("arm_timeout_s", arm_timeout_s, {0.1, 600.0}, "s");
     v.real("motion_timeout_factor", motion_timeout_factor, {1.0, 100.0});
     v.real("motion_timeout_margin_s", motion_timeout_margin_s, {0.0, 600.0}, "s");
-    v.integer("truth_every_ticks", truth_every_ticks, {1, 1000});
+    v.integer("truth_every_ticks", truth_every_ticks, {0, 1000});
+    v.flag("telemetry", telemetry);
   }
 };
 

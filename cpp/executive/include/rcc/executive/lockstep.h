@@ -6,10 +6,13 @@
 //     executive time the supervisor has seen) or accepted command, clamped to the world's own
 //     time: nobody acknowledges a future the world has not reached. It only moves forward, except
 //     at restart() (a rebuilt world starts its clock again).
-//   - gate(step): kRun while world + step − acknowledged ≤ lead_s (the next step stays inside). Past half the lead it asks once per
+//   - gate(step): kRun while world + step − acknowledged ≤ lead_s (the next step stays inside).
+//     Past lead_s − beacon_margin_s (the margin at most half the lead) it asks once per
 //     acknowledged time for a beacon (an immediate executive heartbeat), so that the echo usually
 //     arrives before the bound (and calls the beacon hook, if set, to wake the I/O thread at
-//     once). Otherwise: kWait — the world waits, frozen, for the echo.
+//     once). Otherwise: kWait — the world waits, frozen, for the echo. Each echo acknowledges
+//     the beacon's time, so there is one round trip per (lead − margin) of simulated time: the
+//     margin only has to cover the round trip (~0.3 ms of wall time, ~0.04 s simulated at 140x).
 //     kDead when, waiting, no owner heartbeat has arrived for liveness_timeout_s of wall
 //     time: the supervisor is declared dead and the running motion stops.
 //   - The watchdog in --fast acts in simulated time: expired() when world − acknowledged exceeds
@@ -31,7 +34,8 @@ class Lockstep {
  public:
   enum class Gate { kRun, kWait, kDead };
 
-  Lockstep(double lead_s, double liveness_timeout_s, double watchdog_timeout_s);
+  /// `beacon_margin_s` is clamped to half the lead.
+  Lockstep(double lead_s, double liveness_timeout_s, double watchdog_timeout_s, double beacon_margin_s);
 
   // -- I/O thread --
   /// The owner acknowledged simulated time `utime` (a heartbeat's or an accepted command's).
@@ -66,6 +70,7 @@ class Lockstep {
 
  private:
   int64_t lead_us_;
+  int64_t beacon_at_us_;  // ahead of the acknowledged time past which a beacon is asked for
   int64_t liveness_ns_;
   int64_t watchdog_us_;
   std::atomic<int64_t> world_utime_{0};
