@@ -210,7 +210,8 @@ void init_ft_and_safety(py::module_& m) {
       .value("NON_FINITE", core::SafetyAxis::kNonFinite, "a NaN or Inf component")
       .value("STUCK", core::SafetyAxis::kStuck, "safety.stuck_samples identical samples")
       .value("STALE", core::SafetyAxis::kStale, "safety.stale_samples periods without a sample")
-      .value("LINK_SILENT", core::SafetyAxis::kLinkSilent, "the follower's link silent too long");
+      .value("LINK_SILENT", core::SafetyAxis::kLinkSilent, "the link from the partner silent too long")
+      .value("PARTNER_STOPPED", core::SafetyAxis::kPartnerStopped, "the partner stopped on a failure (told over the link)");
   py::class_<core::SafetyStop>(m, "SafetyStop", "Why the safety monitor latched")
       .def_readonly("axis", &core::SafetyStop::axis)
       .def_readonly("value", &core::SafetyStop::value, "value that latched, N·m or N (signed)")

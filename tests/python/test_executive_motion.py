@@ -18,6 +18,7 @@ from rcc_supervisor.executive_link import ExecutiveLink
 
 Ack = rcc.command_ack_t
 Cmd = rcc.command_t
+Event = rcc.safety_event_t
 Result = rcc.motion_result_t
 
 pytestmark = pytest.mark.integration
@@ -59,28 +60,54 @@ def test_controlled_crab_moves_the_team_sideways(team):
     assert abs(result.force_y_mean_n[SRR2K]) < 10.0
 
 
-def test_forced_speed_mismatch_trips_one_rover_and_the_beam_stops_the_other(executives, lcm_url):
-    # The follower's wheels are 15 % larger than it believes: open loop it runs ahead until a
-    # monitor trips; the other rover is not told and must stop through the beam alone.
-    executives.start(lcm_url, ["world.srr2k.wheel_radius_bias=0.15"])
+def mismatched_drive(executives, lcm_url, overrides=()):
+    """The follower's wheels are 15 % larger than it believes: open loop it runs ahead until a
+    monitor trips. Returns the result and the safety events by rover."""
+    executives.start(lcm_url, ["world.srr2k.wheel_radius_bias=0.15", *overrides])
+    events = {}
     with ExecutiveLink(lcm_url) as link:
+        link.lc.subscribe("RCC_SAFETY_EVENT", lambda _c, d: events.setdefault(rcc.safety_event_t.decode(d).rover,
+                                                                              rcc.safety_event_t.decode(d)))
         link.start_heartbeat()
         result = run_motion(link, Cmd.KIND_DRIVE, distance_m=2.0, velocity_control=False,
                             leader_delay_s=0.0)
+        link.spin(0.2)
         link.stop_heartbeat()
     assert result.status == Result.STATUS_FAILED
     assert result.reason_code == Result.REASON_SAFETY_STOP
     assert result.first_tripped_rover in ("srr", "srr2k")
+    assert result.srr_achieved_m < 2.0 and result.srr2k_achieved_m < 2.0, "neither covered the distance"
+    return result, events
+
+
+def test_forced_speed_mismatch_trips_one_rover_and_the_other_stops_within_two_ticks(executives, lcm_url):
+    # The beam's twist reaches both wrists: the other rover trips on its own monitor in the same
+    # tick or is told over the link (a fault on one sensor alone: tests/python/test_faults.py).
+    result, events = mismatched_drive(executives, lcm_url)
     first = SRR if result.first_tripped_rover == "srr" else SRR2K
-    other = 1 - first
-    assert result.trip_tick[first] >= 0
+    other_name = ("srr", "srr2k")[1 - first]
+    assert events[result.first_tripped_rover].cause in (Event.CAUSE_TORQUE_Z, Event.CAUSE_FORCE_Y)
+    assert events[other_name].cause in (Event.CAUSE_TORQUE_Z, Event.CAUSE_FORCE_Y, Event.CAUSE_PARTNER_STOPPED)
+    # Told over the link: the trip at an F/T sample inside tick k goes out with tick k + 1's
+    # message and arrives link.latency_s (0.02 s) later, read at tick k + 2.
+    assert 0 <= result.trip_tick[1 - first] - result.trip_tick[first] <= 2, tuple(result.trip_tick)
+
+
+def test_with_the_radio_down_the_beam_stops_the_other_rover(executives, lcm_url):
+    # The link is out for the whole drive and the silence check waits 60 s (the mismatch trips a
+    # rover long before): the tripped rover cannot tell its partner, which must stop through the
+    # beam alone.
+    result, events = mismatched_drive(executives, lcm_url, ["faults.link_outage.start_s=0.0",
+                                                            "faults.link_outage.duration_s=600.0",
+                                                            "link.silence_timeout_s=60.0"])
+    first = SRR if result.first_tripped_rover == "srr" else SRR2K
+    other_name = ("srr", "srr2k")[1 - first]
+    assert events[other_name].cause in (Event.CAUSE_TORQUE_Z, Event.CAUSE_FORCE_Y), events[other_name].description
     # Bound: the other rover trips through the beam within 100 action ticks (10 s) of the first.
     # Worst case, the leading rover trips first (at +4 N·m): the trailing one, still driving at
     # 2 cm/s, has to turn the twist to -4 N·m - 8 N·m at ~0.6 N·m per cm of relative travel,
     # ~14 cm, ~7 s. When the trailing rover trips first, the leading one follows within ticks.
-    assert 0 <= result.trip_tick[other] - result.trip_tick[first] <= 100, tuple(result.trip_tick)
-    # Neither rover covered the full distance.
-    assert result.srr_achieved_m < 2.0 and result.srr2k_achieved_m < 2.0
+    assert 0 <= result.trip_tick[1 - first] - result.trip_tick[first] <= 100, tuple(result.trip_tick)
 
 
 def test_supervisor_that_dies_mid_motion_leaves_both_rovers_stopped(executive, tmp_path):

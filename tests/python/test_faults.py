@@ -93,16 +93,27 @@ def assert_latched(link: ExecutiveLink) -> None:
 
 
 # The faulted rover's wheels stop on the tripping sample: its chassis is at rest by the next
-# SIM_TRUTH (10 Hz) or the one after. Its partner is not told (the rovers share only the leader's
-# action, docs/design.md §1): it stops through the beam, by its own monitor or at rest; measured
-# 3.6-6.3 s at V_B = 2 cm/s, bounded here at TEAM_STOP_S.
+# SIM_TRUTH (10 Hz) or the one after. It tells its partner over the link (the leader's action or
+# the follower's notice, every tick, 0.02 s latency): the partner latches partner_stopped within
+# two ticks of the trip (the trip inside tick k goes out at tick k + 1, is read at k + 2) and is at
+# rest within TEAM_STOP_S. (Before the partner was told, it ran on 3.6-6.3 s, until the beam
+# tripped its own monitor.)
 FAULTED_STOP_S = 0.2
-TEAM_STOP_S = 8.0
+TOLD_WITHIN_S = 0.2
+TEAM_STOP_S = 0.5
 
 
-def assert_stops(out: Drive, rover: str, trip_s: float) -> None:
+def assert_stops(out: Drive, rover: str, trip_s: float, told: bool = True) -> None:
+    """`rover` stopped within FAULTED_STOP_S of `trip_s`, the team within TEAM_STOP_S; with `told`
+    the partner stopped because `rover` said so over the link."""
     assert out.last_moving_s(rover) - trip_s <= FAULTED_STOP_S
     assert out.last_moving_s() - trip_s <= TEAM_STOP_S
+    if told:
+        partner = "srr" if rover == "srr2k" else "srr2k"
+        event = out.event(partner)
+        assert event.cause == Event.CAUSE_PARTNER_STOPPED, event.description
+        assert f"{rover} stopped on a failure" in event.description
+        assert 0.0 < event.utime * 1e-6 - trip_s <= TOLD_WITHIN_S + 1e-9
 
 
 def report(name: str, onset_s: float, drive_: Drive, event=None) -> None:
@@ -188,16 +199,20 @@ def test_ft_dropout_stops_as_a_stale_sensor(lcm_url, executives):
     assert_stops(out, "srr", event.utime * 1e-6)
 
 
-def test_link_outage_stops_the_follower_after_the_silence_timeout(lcm_url, executives):
+def test_link_outage_stops_both_rovers_after_the_silence_timeout(lcm_url, executives):
     executives.start(lcm_url, [f"faults.link_outage.start_s={T0_S}", "faults.link_outage.duration_s=5.0"])
     out = drive(lcm_url, after=lambda link, _d: assert_latched(link))
-    event = out.event("srr2k")
-    report("link_outage", T0_S, out, event)
-    assert event.cause == Event.CAUSE_LINK_SILENT
-    assert "link to the leader silent" in out.result.reason and out.result.first_tripped_rover == "srr2k"
-    # The newest message was sent at most one tick before onset; silence_timeout_s = 1.0 s.
-    assert 0.9 <= event.utime * 1e-6 - T0_S <= 1.1 + 1e-9
-    assert_stops(out, "srr2k", event.utime * 1e-6)
+    follower, leader = out.event("srr2k"), out.event("srr")
+    report("link_outage", T0_S, out, follower)
+    # The radio is down both ways: each rover hears nothing from the other and stops on its own.
+    assert follower.cause == leader.cause == Event.CAUSE_LINK_SILENT
+    assert "link to the leader silent" in follower.description
+    assert "link to the follower silent" in leader.description
+    assert "silent" in out.result.reason
+    for event in (follower, leader):
+        # The newest message was sent at most one tick before onset; silence_timeout_s = 1.0 s.
+        assert 0.9 <= event.utime * 1e-6 - T0_S <= 1.1 + 1e-9, event.description
+        assert_stops(out, event.rover, event.utime * 1e-6, told=False)
 
 
 def test_link_loss_burst_is_ridden_through_and_repeatable(lcm_url, executives):

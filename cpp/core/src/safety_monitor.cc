@@ -27,6 +27,7 @@ const char* to_string(SafetyAxis axis) noexcept {
     case SafetyAxis::kStuck: return "stuck";
     case SafetyAxis::kStale: return "stale";
     case SafetyAxis::kLinkSilent: return "link_silent";
+    case SafetyAxis::kPartnerStopped: return "partner_stopped";
   }
   return "unknown";
 }
@@ -45,8 +46,10 @@ std::string describe(const SafetyStop& stop) {
       return "safety stop: F/T sensor stale: no sample for " + std::to_string(stop.samples) +
              " periods (sample " + std::to_string(stop.sample_index) + ")";
     case SafetyAxis::kLinkSilent:
-      return "safety stop: link to the leader silent for " + format_value(stop.value) +
-             " s > link.silence_timeout_s = " + format_value(stop.threshold) + " s";
+      return std::string("safety stop: link to the ") + stop.component + " silent for " +
+             format_value(stop.value) + " s > link.silence_timeout_s = " + format_value(stop.threshold) + " s";
+    case SafetyAxis::kPartnerStopped:
+      return std::string("safety stop: ") + stop.component + " stopped on a failure and said so over the link";
     default:
       return std::string("safety stop: |") + stop.component + "| = " +
              format_value(std::abs(stop.value)) + " > " + format_value(stop.threshold) + " for " +
@@ -107,8 +110,12 @@ bool SafetyMonitor::missing() noexcept {
   return tripped();
 }
 
-void SafetyMonitor::trip_link_silent(double silent_s, double timeout_s) noexcept {
-  if (!tripped()) latch(SafetyAxis::kLinkSilent, silent_s, timeout_s, 0, "");
+void SafetyMonitor::trip_link_silent(double silent_s, double timeout_s, const char* partner_role) noexcept {
+  if (!tripped()) latch(SafetyAxis::kLinkSilent, silent_s, timeout_s, 0, partner_role);
+}
+
+void SafetyMonitor::trip_partner_stopped(const char* partner) noexcept {
+  if (!tripped()) latch(SafetyAxis::kPartnerStopped, 0.0, 0.0, 0, partner);
 }
 
 void SafetyMonitor::reset() noexcept {

@@ -35,6 +35,7 @@ ControlLoop::ControlLoop(core::Plant& plant, const config::RccConfig& config, Te
       steps_per_sample_(config.timing.physics_steps_per_ft_sample()),
       stacks_{RoverStack(core::RoverId::kSrr, config), RoverStack(core::RoverId::kSrr2k, config)},
       link_(config.link, static_cast<uint64_t>(config.world.seed)),
+      notices_(config.link, static_cast<uint64_t>(config.world.seed)),
       faults_(config.faults, static_cast<uint64_t>(config.world.seed)) {
   set_leader(config.formation.leader == "srr2k" ? core::RoverId::kSrr2k : core::RoverId::kSrr);
   for (auto& samples : tick_samples_) samples.reserve(kMaxStatTicks);
@@ -43,6 +44,7 @@ ControlLoop::ControlLoop(core::Plant& plant, const config::RccConfig& config, Te
 void ControlLoop::rebind_plant(core::Plant& plant, uint64_t seed) {
   plant_ = &plant;
   link_ = InterRoverLink(config_.link, seed);
+  notices_ = FollowerNoticeLink(config_.link, seed);
   faults_.new_world(seed);
   steps_ = 0;
   samples_ = 0;
@@ -243,6 +245,7 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
   MotionOutcome outcome;
   ++motion_id_;
   link_.clear();
+  notices_.clear();
   apply_wheel_slip();
   for (auto& samples : tick_samples_) samples.clear();
   for (auto& stack : stacks_) {
@@ -317,21 +320,37 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
     // ---- action tick ----
     ++ticks_;
     if (end_time_s < 0.0) {
+      // The follower acts on its own clock (link.clock_offset_s, clock_drift_ppm); the sync
+      // instant it receives and the leader's silence check compare the two rovers' clocks.
+      const double follower_clock =
+          now + config_.link.clock_offset_s + config_.link.clock_drift_ppm * 1e-6 * now;
+      const RoverStack& lead = stacks_[static_cast<int>(leader_)];
+      const RoverStack& follow = stacks_[static_cast<int>(other(leader_))];
       action.sent_s = now;
-      if (faults_.link_drops(now)) {
-        link_.lose();  // injected link fault
+      action.leader_stopped = lead.tripped();
+      const FollowerNotice notice{motion_id_, follow.tripped(), follower_clock};
+      if (faults_.link_drops(now)) {  // injected link fault: the radio is down both ways
+        link_.lose();
+        notices_.lose();
       } else {
-        link_.send(action, now);  // the leader repeats its action every tick
+        link_.send(action, now);      // the leader repeats its action every tick
+        notices_.send(notice, now);  // the follower says every tick whether it stopped
       }
+      const FollowerNotice* heard = notices_.receive(now);
+      const bool heard_now = heard != nullptr && heard->motion_id == motion_id_;
       for (auto& stack : stacks_) {
         const core::WheelOdometry odometry = plant_->odometry(stack.id());
         const bool leads = stack.role() == Role::kLeader;
         const TeamAction* seen = leads ? &action : link_.receive(now);
-        // The follower acts on its own clock (link.clock_offset_s, clock_drift_ppm); the sync
-        // instant it receives is on the leader's.
-        const double local = leads ? now
-                                   : now + config_.link.clock_offset_s +
-                                         config_.link.clock_drift_ppm * 1e-6 * now;
+        const double local = leads ? now : follower_clock;
+        // The partner's stop, told over the link: stop too (§3.2.2, "stop both rovers upon
+        // failure"); the leader also stops when the follower falls silent.
+        const bool partner_stopped =
+            leads ? heard_now && heard->stopped
+                  : seen != nullptr && seen->motion_id == motion_id_ && seen->leader_stopped;
+        const double partner_sent_s = heard_now ? heard->sent_s : action.sync_time_s;
+        const char* partner = core::rover_name(other(stack.id()));
+        if (stack.on_partner(partner_stopped, partner, partner_sent_s, local)) on_trip(stack, now);
         RoverStatusRecord status{};
         status.utime = to_utime(now);
         const bool was_tripped = stack.tripped();
@@ -348,7 +367,6 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
         rest_ticks[static_cast<std::size_t>(r)] =
             std::abs(status.actual_velocity_mps) < kRestSpeedMps ? rest_ticks[static_cast<std::size_t>(r)] + 1 : 0;
       }
-      const RoverStack& lead = stacks_[static_cast<int>(leader_)];
       action.leader_done = lead.finished() && !lead.tripped();
       if (lead.decelerating() && leader_decel_s < 0.0) leader_decel_s = lead.decel_start_s();
 

@@ -31,6 +31,7 @@ int8_t safety_cause(core::SafetyAxis axis) {
     case core::SafetyAxis::kStuck: return rcc::safety_event_t::CAUSE_STUCK;
     case core::SafetyAxis::kStale: return rcc::safety_event_t::CAUSE_STALE;
     case core::SafetyAxis::kLinkSilent: return rcc::safety_event_t::CAUSE_LINK_SILENT;
+    case core::SafetyAxis::kPartnerStopped: return rcc::safety_event_t::CAUSE_PARTNER_STOPPED;
     default: return rcc::safety_event_t::CAUSE_NON_FINITE;
   }
 }

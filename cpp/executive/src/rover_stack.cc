@@ -81,6 +81,17 @@ void RoverStack::new_world() noexcept {
 
 bool RoverStack::capture_reference() noexcept { return follower_.capture_reference(averager_.mean()); }
 
+bool RoverStack::on_partner(bool partner_stopped, const char* partner, double partner_sent_s,
+                            double now_s) noexcept {
+  if (!active_ || finished_ || safety_.tripped()) return false;
+  if (partner_stopped) {
+    safety_.trip_partner_stopped(partner);
+  } else if (role_ == Role::kLeader && now_s - partner_sent_s > silence_timeout_s_) {
+    safety_.trip_link_silent(now_s - partner_sent_s, silence_timeout_s_, "follower");
+  }
+  return safety_.tripped();
+}
+
 void RoverStack::begin(int64_t motion_id, const core::WheelOdometry& odometry) noexcept {
   motion_id_ = motion_id;
   active_ = true;

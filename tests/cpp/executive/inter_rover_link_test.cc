@@ -1,4 +1,5 @@
-// The inter-rover link: delivery after the latency, newest message wins, seeded losses.
+// The inter-rover link: delivery after the latency, newest message wins, seeded losses; the
+// follower-to-leader direction with the same rules and a loss stream of its own.
 #include "rcc/executive/inter_rover_link.h"
 
 #include <gtest/gtest.h>
@@ -43,6 +44,27 @@ TEST(InterRoverLinkTest, LossesFollowTheSeedAndTheProbability) {
   EXPECT_EQ(same_as_b, 10000) << "same seed, same losses";
   EXPECT_LT(same_as_c, 9000) << "another seed, other losses";
   EXPECT_NEAR(static_cast<double>(a.lost()) / a.sent(), 0.3, 0.02);
+}
+
+TEST(InterRoverLinkTest, TheFollowersNoticesTakeTheLatencyAndLoseIndependentlyOfTheLeadersActions) {
+  core::LinkConfig config;
+  config.latency_s = 0.02;
+  config.loss_probability = 0.3;
+  InterRoverLink actions(config, 42);
+  FollowerNoticeLink notices(config, 42);
+  int same = 0;
+  for (int i = 0; i < 10000; ++i) {
+    same += actions.send(action(i), i) == notices.send(FollowerNotice{i, i % 2 == 0, double(i)}, i);
+  }
+  EXPECT_LT(same, 9000) << "the two directions draw their own losses from the one seed";
+  EXPECT_NEAR(static_cast<double>(notices.lost()) / notices.sent(), 0.3, 0.02);
+
+  FollowerNoticeLink clean(core::LinkConfig{}, 1);  // default latency 0.02 s, no loss
+  clean.send(FollowerNotice{5, true, 1.0}, 1.0);
+  EXPECT_EQ(clean.receive(1.019), nullptr);
+  ASSERT_NE(clean.receive(1.02), nullptr);
+  EXPECT_TRUE(clean.receive(1.02)->stopped);
+  EXPECT_EQ(clean.receive(1.02)->motion_id, 5);
 }
 
 TEST(InterRoverLinkTest, NoLossWhenTheProbabilityIsZero) {

@@ -128,3 +128,44 @@ TEST_F(RoverStackTest, SustainedTorqueTripsTheRoverAndStopsIt) {
 
 }  // namespace
 }  // namespace rcc::executive
+
+namespace rcc::executive {
+namespace {
+
+TEST_F(RoverStackTest, APartnersStopToldOverTheLinkStopsThisRoverAndLatches) {
+  action.request.velocity_control = false;
+  action.request.leader_delay_s = 0.0;
+  RoverStack dut(core::RoverId::kSrr2k, config);
+  dut.set_role(Role::kFollower);
+  dut.begin(1, odometry);
+  for (int i = 0; i < 10; ++i) tick(dut, &action);
+  EXPECT_GT(tick(dut, &action).vx_mps, 0.0) << "driving before the news";
+  EXPECT_FALSE(dut.on_partner(false, "srr", now, now));
+  EXPECT_TRUE(dut.on_partner(true, "srr", now, now));
+  EXPECT_EQ(dut.trip().axis, core::SafetyAxis::kPartnerStopped);
+  EXPECT_EQ(core::describe(dut.trip()), "safety stop: srr stopped on a failure and said so over the link");
+  EXPECT_EQ(tick(dut, &action).vx_mps, 0.0);
+  EXPECT_TRUE(dut.finished());
+  EXPECT_FALSE(dut.on_partner(true, "srr", now, now)) << "already stopped: nothing new";
+}
+
+TEST_F(RoverStackTest, TheLeaderStopsWhenTheFollowerFallsSilentAndOnlyTheLeaderChecks) {
+  const double timeout = config.link.silence_timeout_s;
+  RoverStack leader(core::RoverId::kSrr, config);
+  leader.set_role(Role::kLeader);
+  leader.begin(1, odometry);
+  EXPECT_FALSE(leader.on_partner(false, "srr2k", 0.0, timeout)) << "exactly the timeout: not yet";
+  EXPECT_TRUE(leader.on_partner(false, "srr2k", 0.0, timeout + 0.1));
+  EXPECT_EQ(leader.trip().axis, core::SafetyAxis::kLinkSilent);
+  EXPECT_NE(core::describe(leader.trip()).find("link to the follower silent"), std::string::npos)
+      << core::describe(leader.trip());
+
+  RoverStack follower(core::RoverId::kSrr2k, config);
+  follower.set_role(Role::kFollower);
+  follower.begin(1, odometry);
+  EXPECT_FALSE(follower.on_partner(false, "srr", 0.0, 10.0 * timeout))
+      << "the follower's silence check is on the leader's actions (on_action_tick)";
+}
+
+}  // namespace
+}  // namespace rcc::executive

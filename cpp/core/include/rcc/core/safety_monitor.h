@@ -15,7 +15,9 @@
 //    sensor: a live one is noisy) latch a stop (kStuck); 0 disables the check.
 //  - missing(): a F/T period without a sample; safety.stale_samples in a row latch a stop
 //    (kStale). A sample resets the count.
-//  - trip_link_silent(): the follower heard nothing from its leader for too long (kLinkSilent).
+//  - trip_link_silent(): the rover heard nothing from its partner for too long (kLinkSilent).
+//  - trip_partner_stopped(): the partner said over the link that it stopped on a failure
+//    (kPartnerStopped): "stop both rovers upon failure" (§3.2.2).
 //  - The first stop's reason is kept (axis, value, threshold, samples); later samples change
 //    nothing until reset().
 //
@@ -36,7 +38,8 @@ enum class SafetyAxis {
   kNonFinite,   // a NaN or Inf component
   kStuck,       // stuck_samples identical samples: a frozen sensor
   kStale,       // stale_samples periods without a sample: a dead sensor or its bus
-  kLinkSilent,  // the follower's link to the leader silent past link.silence_timeout_s
+  kLinkSilent,  // the link from the partner silent past link.silence_timeout_s
+  kPartnerStopped,  // the partner stopped on a failure and said so over the link
 };
 
 /// Why the monitor latched.
@@ -49,7 +52,8 @@ struct SafetyStop {
   double threshold = 0.0;
   /// Consecutive over-limit samples when it latched (sustain_samples; 1 for kNonFinite).
   int samples = 0;
-  /// Component that tripped: "torque_nm.z", "force_n.y", or for kNonFinite e.g. "force_n.x".
+  /// Component that tripped: "torque_nm.z", "force_n.y", or for kNonFinite e.g. "force_n.x";
+  /// for kLinkSilent the partner's role ("leader", "follower"), for kPartnerStopped its name.
   const char* component = "";
   /// Index of the latching sample since construction or reset (0-based).
   long sample_index = -1;
@@ -68,8 +72,11 @@ class SafetyMonitor {
   bool check(const Wrench& sample) noexcept;
   /// One F/T period without a sample; returns true if the monitor is (now or already) tripped.
   bool missing() noexcept;
-  /// Latches a link-silence stop: `silent_s` since the last message, `timeout_s` allowed.
-  void trip_link_silent(double silent_s, double timeout_s) noexcept;
+  /// Latches a link-silence stop: `silent_s` since the partner's (`partner_role`, a string
+  /// literal) last message, `timeout_s` allowed.
+  void trip_link_silent(double silent_s, double timeout_s, const char* partner_role = "leader") noexcept;
+  /// Latches a stop because the partner (`partner`, a string literal) stopped on a failure.
+  void trip_partner_stopped(const char* partner) noexcept;
   bool tripped() const noexcept { return stop_.axis != SafetyAxis::kNone; }
   /// The latched reason (axis kNone while not tripped).
   const SafetyStop& reason() const noexcept { return stop_; }

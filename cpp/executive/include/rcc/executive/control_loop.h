@@ -109,7 +109,8 @@ class ControlLoop {
   double dt_s_;
   int steps_per_sample_;
   std::array<RoverStack, core::kRoverCount> stacks_;
-  InterRoverLink link_;
+  InterRoverLink link_;          // leader to follower
+  FollowerNoticeLink notices_;   // follower to leader
   core::FaultSchedule faults_;
   core::RoverId leader_ = core::RoverId::kSrr;
   int64_t steps_ = 0;

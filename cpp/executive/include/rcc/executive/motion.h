@@ -48,6 +48,7 @@ struct TeamAction {
   MotionRequest request;
   double sync_time_s = 0.0;  // the follower starts here, the leader leader_delay_s later
   bool leader_done = false;  // the leader reached its target: the follower stops
+  bool leader_stopped = false;  // the leader stopped on a failure: the follower stops too
   double sent_s = 0.0;       // simulated time the leader sent this copy (link silence check)
 };
 

@@ -14,7 +14,8 @@
 // target, on the rover's own odometry progress. The leader starts leader_delay_s after the sync
 // instant; the follower starts as soon as the action arrives (follower first). The leader's
 // motion ends when it reaches its target; the follower stops when the leader says so (over the
-// link) — or when its own monitor trips. Turns use the formation's nominal geometry: both rovers
+// link) — or when its own monitor trips. A rover whose monitor trips tells its partner over the
+// link, and the partner stops too (on_partner; the beam stops it when the radio is down). Turns use the formation's nominal geometry: both rovers
 // yaw at the same rate about the beam's midpoint.
 //
 // RT safe after construction: no allocation, no exceptions, no I/O.
@@ -81,6 +82,14 @@ class RoverStack {
   core::BodyVelocityCommand on_action_tick(double now_s, const core::WheelOdometry& odometry,
                                            const TeamAction* action,
                                            RoverStatusRecord* status) noexcept;
+
+  /// What the link brought from the partner (named `partner`, a string literal), each action
+  /// tick before on_action_tick: latches a stop when the partner says it stopped on a failure
+  /// in this motion, and, for the leader, when the follower's newest notice was sent longer than
+  /// link.silence_timeout_s before now_s (`partner_sent_s`: the motion's start before the first
+  /// notice; the follower's own silence check is in on_action_tick). Returns true when this call
+  /// tripped the monitor (the caller stops the rover's wheels at once).
+  bool on_partner(bool partner_stopped, const char* partner, double partner_sent_s, double now_s) noexcept;
 
   /// This rover has finished the motion (target reached, told to stop, or tripped).
   bool finished() const noexcept { return finished_; }
