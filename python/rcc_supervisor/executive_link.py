@@ -35,6 +35,7 @@ LCM_ROUTE_FIX = (
 RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024
 ACK_QUEUE_CAPACITY = 100_000
 SILENCE_GRACE_S = 0.2  # s of listening before a silent executive is declared lost (check_executive)
+CHECK_PERIOD_S = 0.02  # s between looks at the executive process and its heartbeat age (check_executive)
 
 
 def with_receive_buffer(url: str, size_bytes: int = RECEIVE_BUFFER_BYTES) -> str:
@@ -128,6 +129,7 @@ class ExecutiveLink:
         self.last_executive_heartbeat: rcc.heartbeat_t | None = None
         self._executive_process = None     # watch_executive: a child process to poll
         self._executive_silence_s: float | None = None
+        self._next_check_s = 0.0
         self._last_executive_beat_s: float | None = None
         self.last_executive_utime = 0
         self._seq = 0
@@ -287,11 +289,17 @@ class ExecutiveLink:
         """From now on every wait of this link raises ExecutiveLost as soon as `process` (a
         subprocess.Popen, when this process started the executive) has exited, or - once a first
         heartbeat was seen - no executive heartbeat arrived for `silence_s` and none in a
-        further SILENCE_GRACE_S of listening. Checked every 50 ms."""
+        further SILENCE_GRACE_S of listening. Checked every CHECK_PERIOD_S while waiting."""
         self._executive_process = process
         self._executive_silence_s = silence_s
 
     def check_executive(self) -> None:
+        """Raises ExecutiveLost (see watch_executive). Cheap to call per message: it looks at
+        most every CHECK_PERIOD_S."""
+        now = time.monotonic()
+        if now < self._next_check_s:
+            return
+        self._next_check_s = now + CHECK_PERIOD_S
         process = self._executive_process
         if process is not None and process.poll() is not None:
             raise ExecutiveLost(f"executive lost: rcc-executive exited with code {process.returncode}"

@@ -287,6 +287,7 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
       outcome.first_trip_time_s = now;
     }
     telemetry_.safety.try_push(SafetyRecord{to_utime(now), static_cast<int8_t>(r), stack.trip()});
+    telemetry_.pushed();
   };
 
   publish_truth();  // the world as the motion starts (and as it ends, below)
@@ -416,6 +417,7 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
     const bool last_tick = end_time_s >= 0.0 && now >= end_time_s + kStopSettleS;
     const int every = config_.motion.truth_every_ticks;
     if (last_tick || (every > 0 && ticks_ % every == 0)) publish_truth();
+    telemetry_.pushed();
     if (last_tick) break;
   }
 

@@ -27,6 +27,9 @@ using Cmd = rcc::command_t;
 /// before the averaged wrench becomes the formation reference; ours (the paper zeroes the forces
 /// "in formation with minimal forces" and sets the references to the initial values, §4.1).
 constexpr double kReferenceSettleS = 1.0;
+// The I/O thread's longest wait with nothing to do (the control thread wakes it when it has
+// something, io_wakeup.h); a stop signal delivered to another thread is seen within this.
+constexpr int kIdleWaitMs = 50;
 
 void set_reason(MotionOutcome& outcome, const std::string& text) {
   std::snprintf(outcome.reason, sizeof outcome.reason, "%s", text.c_str());
@@ -65,6 +68,8 @@ ExecutiveNode::ExecutiveNode(const config::RccConfig& config, NodeOptions option
   sim_utime_ = loop_->utime();
   lockstep_.restart(loop_->utime(), steady_now_ns());
   lockstep_.set_beacon_hook(&IoWakeup::notify_hook, &io_wakeup_);
+  telemetry_.wake = &IoWakeup::notify_hook;
+  telemetry_.wake_context = &io_wakeup_;
   if (options_.realtime_factor > 0.0) {
     pacer_ = std::make_unique<Pacer>(config_.timing.ft_period_s(), options_.realtime_factor);
   }
@@ -104,8 +109,12 @@ int ExecutiveNode::run(const std::atomic<bool>& stop) {
       if (next_heartbeat_s < now) next_heartbeat_s = now + config_.executive.heartbeat_period_s;
     }
     if (lockstep_.take_beacon_request()) publish_heartbeat();  // --fast: the world waits for its echo
-    // Up to 1 ms for input; a beacon request (io_wakeup.h) ends the wait at once.
-    const IoWakeup::Wake wake = io_wakeup_.wait_for_input(lcm_.getFileno(), 1);
+    // Input, or the control thread's wake-up (a beacon request, a tick's records, a result:
+    // io_wakeup.h) ends the wait at once; otherwise the next heartbeat, at most kIdleWaitMs (a
+    // stop signal caught by another thread is seen within that).
+    const int until_heartbeat_ms = static_cast<int>(std::ceil((next_heartbeat_s - steady_now_s()) * 1e3));
+    const int wait_ms = std::clamp(until_heartbeat_ms, 1, kIdleWaitMs);
+    const IoWakeup::Wake wake = io_wakeup_.wait_for_input(lcm_.getFileno(), wait_ms);
     if (wake == IoWakeup::Wake::kError || (wake == IoWakeup::Wake::kInput && lcm_.handle() < 0)) {
       if (stop.load()) break;  // interrupted by the stop signal
       std::fprintf(stderr, "rcc-executive: LCM receive failed on %s\n", options_.lcm_url.c_str());
@@ -393,6 +402,7 @@ void ExecutiveNode::control_main() {
       pacing_ = pacer_->stats();
     }
     while (!results_.try_push(result)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    io_wakeup_.notify();  // the result (and the observations before it) go out at once
     if (interrupts_.shutdown.load()) {
       std::lock_guard<std::mutex> lock(job_mutex_);
       if (quit_) return;

@@ -109,10 +109,13 @@ def run_trial_task(campaign: Campaign, trial: int) -> dict:
 
 
 # A local cluster's workers run one trial at a time and nobody reads their dashboard: the
-# statistical profiler (a stack walk of every thread each 10 ms) and the GIL monitor only take CPU
-# from the executives the trials wait for. A remote cluster keeps its own settings.
+# statistical profiler (a stack walk of every thread each 10 ms), the GIL monitor and a system
+# monitor reading disk counters twice a second only take CPU from the executives the trials wait
+# for. A remote cluster keeps its own settings.
 LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
-                       "distributed.admin.system-monitor.gil.enabled": False}
+                       "distributed.admin.system-monitor.gil.enabled": False,
+                       "distributed.admin.system-monitor.disk": False,
+                       "distributed.admin.system-monitor.interval": "2s"}
 
 
 def open_client(workers: int | None, scheduler: str | None):

@@ -90,6 +90,14 @@ struct Telemetry {
   SpscRing<RoverStatusRecord> statuses{1 << 11};
   SpscRing<SafetyRecord> safety{64};
   SpscRing<TruthRecord> truth{256};
+  /// Wakes the I/O thread once records are in (io_wakeup.h): set before the control thread
+  /// runs; the control thread calls pushed() at the end of each action tick and on a trip.
+  using WakeHook = void (*)(void* context) noexcept;
+  WakeHook wake = nullptr;
+  void* wake_context = nullptr;
+  void pushed() const noexcept {
+    if (wake != nullptr) wake(wake_context);
+  }
 
   int64_t dropped() const {
     return wrenches.dropped() + statuses.dropped() + safety.dropped() + truth.dropped();
