@@ -3,8 +3,9 @@
 Per condition: trials, failures by kind and errors; the failure rate with its Wilson score
 interval (95 %); for trials with statistics (Tables I, II) the median and mean of the per-trial
 means and σ with percentile-bootstrap intervals (95 %, 2,000 resamples, seeded: the report is
-repeatable); for Table III and the mission, the mean iterations and the largest grasp-point
-error. Errors (harness problems) are listed apart and never counted as failures.
+repeatable) and, from SIM_TRUTH, the median follower formation error at the end of the run
+(along track and lateral, every trial that ran to its end); for Table III and the mission, the
+mean iterations and the largest grasp-point error. Errors (harness problems) are listed apart and never counted as failures.
 Plots: per condition, the distribution of per-trial means and σ, with the paper's values marked.
 """
 
@@ -68,6 +69,12 @@ def summarize(rows: list[dict]) -> dict[str, dict]:
             entry.update(mean_median=float(np.nanmedian(means)), mean_median_ci=bootstrap(means, np.median),
                          std_median=float(np.nanmedian(stds)), std_median_ci=bootstrap(stds, np.median),
                          mean_max_abs=float(np.nanmax(np.abs(means))), std_max=float(np.nanmax(stds)))
+        for axis in ("along", "lateral"):
+            drift = np.array([r.get(f"formation_error_{axis}_m", math.nan) for r in valid], dtype=float)
+            if np.isfinite(drift).any():
+                entry[f"formation_{axis}_median_m"] = float(np.nanmedian(drift))
+                entry[f"formation_{axis}_median_ci"] = bootstrap(drift, np.median)
+                entry[f"formation_{axis}_max_abs_m"] = float(np.nanmax(np.abs(drift)))
         iterations = np.array([r["iterations"] for r in valid], dtype=float)
         if iterations.any():
             errors = np.array([max(r["alignment_error_srr_m"], r["alignment_error_srr2k_m"]) for r in ok], dtype=float)
@@ -105,6 +112,14 @@ def format_report(definition: dict, summary: dict[str, dict]) -> str:
             line += f"{s['iterations_mean']:>8.2f} {_interval(s['iterations_mean_ci']):>15}"
             line += f"{s['largest_error_m'] * 1000:>9.1f} mm"
         lines.append(line)
+        if "formation_along_median_m" in s:
+            parts = []
+            for axis in ("along", "lateral"):
+                low, high = s[f"formation_{axis}_median_ci"]
+                ci = "" if math.isnan(low) else f" [{low * 1000:+.1f}, {high * 1000:+.1f}]"
+                parts.append(f"{axis} {s[f'formation_{axis}_median_m'] * 1000:+.1f}{ci} mm "
+                             f"(largest |{s[f'formation_{axis}_max_abs_m'] * 1000:.1f}|)")
+            lines.append(f"{'':<30}formation error at the end (truth, median): " + ", ".join(parts))
         if s["failures_by_kind"]:
             lines.append(f"{'':<30}failures by kind: " + ", ".join(f"{k} {v}" for k, v in s["failures_by_kind"].items()))
     return "\n".join(lines)

@@ -14,8 +14,9 @@
 //   ft_drift_force_y    force_n.y + force_y_rate_n_per_s · (t - start_s)   (bias drift)
 //   ft_drift_torque_z   torque_nm.z + torque_z_rate_nm_per_s · (t - start_s)
 //   ft_dropout          no sample at all reaches the rover's stack
-//   link_outage         every leader-to-follower message of the window is lost
-//   link_loss           each message is lost with loss_probability (seeded draws): a loss burst
+//   link_outage         every inter-rover message of the window is lost (both directions)
+//   link_loss           each tick's messages (both directions) are lost with loss_probability
+//                       (seeded draws): a loss burst
 //   wheel_slip          the rover's wheel-sand friction is scaled by traction_scale (sim hook)
 //   vision_glare        a saturated disc of radius_px at the centre of both images
 //   camera_yaw          the rover's camera is mounted yaw_error_rad off what its calibration says
