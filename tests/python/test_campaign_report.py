@@ -13,8 +13,9 @@ from rcc_supervisor.campaign.report import format_report, summarize
 NAN = math.nan
 
 
-def row(condition, outcome="ok", mean=NAN, std=NAN, along=NAN, lateral=NAN, kind=""):
+def row(condition, outcome="ok", mean=NAN, std=NAN, along=NAN, lateral=NAN, kind="", std_raw=NAN):
     return {"condition": condition, "outcome": outcome, "failure_kind": kind, "mean": mean, "std": std,
+            "std_raw": std_raw,
             "iterations": 0, "alignment_error_srr_m": NAN, "alignment_error_srr2k_m": NAN,
             "formation_error_along_m": along, "formation_error_lateral_m": lateral, "wall_s": 1.0}
 
@@ -32,11 +33,12 @@ def test_failure_rate_has_the_wilson_interval_and_errors_are_not_failures():
 
 
 def test_statistics_are_medians_over_the_trials_that_ended_and_the_formation_error_over_all_that_ran():
-    rows = ([row("c", mean=m, std=s, along=a, lateral=-a) for m, s, a in
+    rows = ([row("c", mean=m, std=s, along=a, lateral=-a, std_raw=4 * s) for m, s, a in
              ((1.0, 0.5, 0.001), (2.0, 0.6, 0.002), (3.0, 0.7, 0.003), (4.0, 0.8, 0.004), (5.0, 0.9, 0.005))]
             + [row("c", "failure", kind="formation", along=0.100, lateral=-0.100)])
     s = summarize(rows)["c"]
     assert s["mean_median"] == pytest.approx(3.0) and s["std_median"] == pytest.approx(0.7)
+    assert s["std_raw_median"] == pytest.approx(2.8)
     assert s["mean_max_abs"] == pytest.approx(5.0)
     low, high = s["mean_median_ci"]
     assert 1.0 <= low <= 3.0 <= high <= 5.0
@@ -47,6 +49,7 @@ def test_statistics_are_medians_over_the_trials_that_ended_and_the_formation_err
     text = format_report({"name": "t", "experiment": "table1", "seed": 1, "trials": 6}, {"c": s})
     assert "formation error at the end (truth, median): along +3.5" in text
     assert "lateral -3.5" in text and "largest |100.0|" in text
+    assert "over the raw 200 Hz samples: median 2.800" in text
 
 
 def test_rows_without_a_formation_error_print_no_formation_line():

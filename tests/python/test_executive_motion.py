@@ -50,6 +50,17 @@ def test_controlled_drive_reaches_its_target_in_formation(team):
     assert result.stats_ticks[SRR2K] > 50
     assert abs(result.torque_z_mean_nm[SRR2K]) < 0.5
     assert result.first_tripped_rover == ""
+    # σ over the raw 200 Hz samples against σ over the tick means (20 samples each) of the same
+    # window. Law of total variance: raw² (n-1)/n = means² (N-1)/N + W, W the mean variance within
+    # a tick, which holds at least the sensor's white noise, (19/20) σ_noise² in expectation
+    # (config/world.toml [world.ft_sensor]: 0.1 N and 0.005 N·m per sample at 200 Hz).
+    for rover in (SRR, SRR2K):
+        ticks = result.stats_ticks[rover]
+        samples = 20 * ticks
+        for raw, means, noise in ((result.force_y_raw_std_n[rover], result.force_y_std_n[rover], 0.1),
+                                  (result.torque_z_raw_std_nm[rover], result.torque_z_std_nm[rover], 0.005)):
+            within = raw**2 * (samples - 1) / samples - means**2 * (ticks - 1) / ticks
+            assert within >= 0.8 * (19 / 20) * noise**2, (rover, raw, means)
 
 
 def test_controlled_crab_moves_the_team_sideways(team):

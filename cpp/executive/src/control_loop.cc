@@ -219,6 +219,7 @@ void ControlLoop::finish_stats(MotionOutcome& outcome, double window_start_s,
     stats.window_start_s = window_start_s;
     stats.window_end_s = window_end_s;
     double sum_t = 0, sum_tt = 0, sum_f = 0, sum_ff = 0;
+    RawSums raw;
     for (const TickSample& s : tick_samples_[static_cast<std::size_t>(r)]) {
       if (s.time_s < window_start_s || s.time_s > window_end_s) continue;
       ++stats.samples;
@@ -226,15 +227,28 @@ void ControlLoop::finish_stats(MotionOutcome& outcome, double window_start_s,
       sum_tt += s.torque_z_nm * s.torque_z_nm;
       sum_f += s.force_y_n;
       sum_ff += s.force_y_n * s.force_y_n;
+      raw.n += s.raw.n;
+      raw.torque_z += s.raw.torque_z;
+      raw.torque_z_sq += s.raw.torque_z_sq;
+      raw.force_y += s.raw.force_y;
+      raw.force_y_sq += s.raw.force_y_sq;
+    }
+    // Sample standard deviation (n - 1), as a table of mean ± σ reports.
+    auto sample_std = [](double n, double sum, double sum_sq) {
+      const double mean = sum / n;
+      return std::sqrt(std::max(0.0, (sum_sq - n * mean * mean) / std::max(1.0, n - 1.0)));
+    };
+    if (raw.n > 0) {
+      stats.raw_samples = raw.n;
+      stats.torque_z_raw_std_nm = sample_std(static_cast<double>(raw.n), raw.torque_z, raw.torque_z_sq);
+      stats.force_y_raw_std_n = sample_std(static_cast<double>(raw.n), raw.force_y, raw.force_y_sq);
     }
     if (stats.samples > 0) {
       const double n = static_cast<double>(stats.samples);
       stats.torque_z_mean_nm = sum_t / n;
       stats.force_y_mean_n = sum_f / n;
-      // Sample standard deviation (n - 1), as a table of mean ± σ reports.
-      const double denominator = std::max(1.0, n - 1.0);
-      stats.torque_z_std_nm = std::sqrt(std::max(0.0, (sum_tt - n * stats.torque_z_mean_nm * stats.torque_z_mean_nm) / denominator));
-      stats.force_y_std_n = std::sqrt(std::max(0.0, (sum_ff - n * stats.force_y_mean_n * stats.force_y_mean_n) / denominator));
+      stats.torque_z_std_nm = sample_std(n, sum_t, sum_tt);
+      stats.force_y_std_n = sample_std(n, sum_f, sum_ff);
     }
     outcome.stats[static_cast<std::size_t>(r)] = stats;
   }
@@ -248,6 +262,7 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
   notices_.clear();
   apply_wheel_slip();
   for (auto& samples : tick_samples_) samples.clear();
+  raw_tick_ = {};
   for (auto& stack : stacks_) {
     stack.reset_safety();
     stack.begin(motion_id_, plant_->odometry(stack.id()));
@@ -305,6 +320,8 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
       const bool present = faults_.apply_ft(static_cast<int>(stack.id()), now, sample);
       if (present) {
         record_wrench(static_cast<int>(stack.id()), now, sample, samples_ % samples_per_tick == 0);
+        raw_tick_[static_cast<std::size_t>(stack.id())].add(
+            sample.torque_nm.z() - stack.reference().torque_z0_nm, sample.force_n.y() - stack.reference().force_y0_n);
       }
       if (present ? stack.on_ft_sample(sample) : stack.on_ft_missing()) on_trip(stack, now);
     }
@@ -364,7 +381,9 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
         // setting the references to the initial values, §4.1).
         tick_samples_[static_cast<std::size_t>(r)].push_back(
             TickSample{now, stack.mean().torque_nm.z() - stack.reference().torque_z0_nm,
-                       stack.mean().force_n.y() - stack.reference().force_y0_n});
+                       stack.mean().force_n.y() - stack.reference().force_y0_n,
+                       raw_tick_[static_cast<std::size_t>(r)]});
+        raw_tick_[static_cast<std::size_t>(r)] = RawSums{};
         rest_ticks[static_cast<std::size_t>(r)] =
             std::abs(status.actual_velocity_mps) < kRestSpeedMps ? rest_ticks[static_cast<std::size_t>(r)] + 1 : 0;
       }

@@ -155,6 +155,8 @@ rcc::motion_result_t to_message(const JobResult& job) {
     result.torque_z_std_nm[r] = o.stats[i].torque_z_std_nm;
     result.force_y_mean_n[r] = o.stats[i].force_y_mean_n;
     result.force_y_std_n[r] = o.stats[i].force_y_std_n;
+    result.torque_z_raw_std_nm[r] = o.stats[i].torque_z_raw_std_nm;
+    result.force_y_raw_std_n[r] = o.stats[i].force_y_raw_std_n;
   }
   if (o.first_tripped_rover >= 0) result.trip_utime[o.first_tripped_rover] = to_utime(o.first_trip_time_s);
   result.stats_start_utime = to_utime(o.stats[0].window_start_s);

@@ -2,7 +2,8 @@
 
 Per condition: trials, failures by kind and errors; the failure rate with its Wilson score
 interval (95 %); for trials with statistics (Tables I, II) the median and mean of the per-trial
-means and σ with percentile-bootstrap intervals (95 %, 2,000 resamples, seeded: the report is
+means and σ (σ over the 20-sample averages, as the paper's tables, and over the raw 200 Hz
+samples) with percentile-bootstrap intervals (95 %, 2,000 resamples, seeded: the report is
 repeatable) and, from SIM_TRUTH, the median follower formation error at the end of the run
 (along track and lateral, every trial that ran to its end); for Table III and the mission, the
 mean iterations and the largest grasp-point error. Errors (harness problems) are listed apart and never counted as failures.
@@ -69,6 +70,9 @@ def summarize(rows: list[dict]) -> dict[str, dict]:
             entry.update(mean_median=float(np.nanmedian(means)), mean_median_ci=bootstrap(means, np.median),
                          std_median=float(np.nanmedian(stds)), std_median_ci=bootstrap(stds, np.median),
                          mean_max_abs=float(np.nanmax(np.abs(means))), std_max=float(np.nanmax(stds)))
+            raw = np.array([r.get("std_raw", math.nan) for r in ok], dtype=float)
+            if np.isfinite(raw).any():
+                entry.update(std_raw_median=float(np.nanmedian(raw)), std_raw_median_ci=bootstrap(raw, np.median))
         for axis in ("along", "lateral"):
             drift = np.array([r.get(f"formation_error_{axis}_m", math.nan) for r in valid], dtype=float)
             if np.isfinite(drift).any():
@@ -112,6 +116,9 @@ def format_report(definition: dict, summary: dict[str, dict]) -> str:
             line += f"{s['iterations_mean']:>8.2f} {_interval(s['iterations_mean_ci']):>15}"
             line += f"{s['largest_error_m'] * 1000:>9.1f} mm"
         lines.append(line)
+        if "std_raw_median" in s:
+            lines.append(f"{'':<30}σ above is over the 20-sample averages (one per tick); over the raw 200 Hz "
+                         f"samples: median {s['std_raw_median']:.3f} {_interval(s['std_raw_median_ci'])}")
         if "formation_along_median_m" in s:
             parts = []
             for axis in ("along", "lateral"):

@@ -133,14 +133,17 @@ def run_record(spec: TableSpec, distance_cm: int, result: rcc.motion_result_t, w
     if spec.quantity == "torque_z":
         mean = result.torque_z_mean_nm[FOLLOWER_INDEX]
         std = result.torque_z_std_nm[FOLLOWER_INDEX]
+        std_raw = result.torque_z_raw_std_nm[FOLLOWER_INDEX]
     else:
         mean = result.force_y_mean_n[FOLLOWER_INDEX]
         std = result.force_y_std_n[FOLLOWER_INDEX]
+        std_raw = result.force_y_raw_std_n[FOLLOWER_INDEX]
     ticks = int(result.stats_ticks[FOLLOWER_INDEX])
     return {
         "distance_cm": distance_cm,
         "mean": float(mean) if ticks > 0 else None,
-        "std": float(std) if ticks > 0 else None,
+        "std": float(std) if ticks > 0 else None,  # over the 20-sample averages (one per tick)
+        "std_raw": float(std_raw) if ticks > 0 else None,  # over the raw 200 Hz samples
         "failed": failed,
         "reason": result.reason if failed else None,
         "first_tripped_rover": result.first_tripped_rover or None,

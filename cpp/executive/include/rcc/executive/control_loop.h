@@ -120,12 +120,26 @@ class ControlLoop {
 
   // Per-tick averaged wrench of each rover during a motion, relative to its formation reference,
   // for the statistics (preallocated).
+  /// Sums of one tick's raw F/T samples relative to the formation reference.
+  struct RawSums {
+    int64_t n = 0;
+    double torque_z = 0.0, torque_z_sq = 0.0, force_y = 0.0, force_y_sq = 0.0;
+    void add(double torque_z_nm, double force_y_n) noexcept {
+      ++n;
+      torque_z += torque_z_nm;
+      torque_z_sq += torque_z_nm * torque_z_nm;
+      force_y += force_y_n;
+      force_y_sq += force_y_n * force_y_n;
+    }
+  };
   struct TickSample {
     double time_s;
-    double torque_z_nm;
+    double torque_z_nm;  // the tick's averaged wrench
     double force_y_n;
+    RawSums raw;         // the tick's raw samples
   };
   std::array<std::vector<TickSample>, core::kRoverCount> tick_samples_;
+  std::array<RawSums, core::kRoverCount> raw_tick_{};  // raw samples since the last action tick
   std::array<WrenchBatchRecord, core::kRoverCount> wrench_batches_{};
 };
 

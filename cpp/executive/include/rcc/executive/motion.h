@@ -59,6 +59,9 @@ struct WrenchStats {
   double torque_z_std_nm = 0.0;
   double force_y_mean_n = 0.0;
   double force_y_std_n = 0.0;
+  int64_t raw_samples = 0;  // raw F/T samples in the window
+  double torque_z_raw_std_nm = 0.0;  // σ over the raw samples (before the 20-sample average)
+  double force_y_raw_std_n = 0.0;
   double window_start_s = 0.0;
   double window_end_s = 0.0;
 };
