@@ -321,6 +321,27 @@ def test_camera_yaw_error_is_not_detectable_by_one_observation(lcm_url, executiv
     assert 0.5 * expected_m < abs(shift_m) < 1.5 * expected_m
 
 
+@pytest.mark.parametrize("yaw_error_rad", [0.02, 0.05])
+def test_a_mission_with_a_yawed_camera_degrades_to_an_alignment_failure_and_places_nothing(lcm_url, tmp_path,
+                                                                                       yaw_error_rad):
+    # One observation cannot tell (above); the mission can: SRR's view of the structure is off
+    # by range x error against SRR2K's, the two rovers' corrections never agree within the
+    # alignment tolerance, and phase 1 ends in "no convergence" before any beam is placed
+    # (the same mission without the fault places its beam: tests/python/test_mission.py).
+    done = subprocess.run(
+        [sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", lcm_url, "--images", "none",
+         "--runs-dir", str(tmp_path), "--fault",
+         f"camera_yaw:rover=srr,start_s=1.0,duration_s=100000,yaw_error_rad={yaw_error_rad}"],
+        capture_output=True, text=True, timeout=600)
+    (run_dir,) = list(tmp_path.iterdir())
+    summary = json.loads((run_dir / "summary.json").read_text())
+    print(f"camera_yaw {yaw_error_rad} rad, mission: {summary['outcome']}: {summary['reason']}")
+    assert done.returncode != 0, done.stdout[-2000:]
+    assert summary["outcome"] == "alignment_failure", summary["reason"]
+    assert "phase1: no convergence" in summary["reason"]
+    assert "camera_yaw" in summary["faults"][0]
+
+
 def test_fault_commands_are_checked_and_authenticated(lcm_url, executives):
     executives.start(lcm_url)
     with ExecutiveLink(lcm_url, heartbeat_period_s=0.1) as link:
