@@ -90,6 +90,22 @@ def stats(records):
     return ok, fails, mean, std
 
 
+def context_rows(table: str, conditions: dict) -> list[tuple[str, object, str]]:
+    """Per condition, no band: the median σ over the raw 200 Hz samples (the rows above are over
+    the 20-sample averages, as the paper's tables) and the follower's median formation error at
+    the end of the run from SIM_TRUTH (along track / lateral, mm)."""
+    rows = []
+    for key, records in conditions.items():
+        ok = [r for r in records if not r["failed"] and r.get("std_raw") is not None]
+        raw = float(np.median([r["std_raw"] for r in ok])) if ok else None
+        drift = [r["formation_error_truth_m"] for r in records if r.get("formation_error_truth_m")]
+        along = float(np.median([d["along_track"] for d in drift])) * 1000 if drift else float("nan")
+        lateral = float(np.median([d["lateral"] for d in drift])) * 1000 if drift else float("nan")
+        rows.append((f"{table} {key}: median σ over raw samples; formation error at the end (truth)", raw,
+                     f"along {along:+.1f} mm, lateral {lateral:+.1f} mm"))
+    return rows
+
+
 def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
     from rcc_supervisor import _core  # noqa: PLC0415
 
@@ -150,6 +166,7 @@ def main(args) -> int:
     low = max(lows) if lows else None
     rows += [("Fig. 7: highest lowest-speed in the delay (< 0.2 V_B)", low, band(low, 0.0, 0.1999)),
              ("Fig. 7: runs back within 10 % of V_B in 30 s", f"{sum(r <= 30 for r in recs)}/{len(lows)}", "")]
+    rows += context_rows("Table I", c)
     t1l = experiment("table1", args.runs, args.seed, args.lcm_url,
                      [*extra, "--conditions", "velocity_control", "--set", "link.latency_s=0.1",
                       "--set", "link.loss_probability=0.2"])
@@ -167,6 +184,7 @@ def main(args) -> int:
     worst_std = max((r["std"] for r in ok), default=None)
     rows += [("Table II velocity control: failed fraction (0)", f, band(f, 0.0, 0.0)),
              ("Table II velocity control: max σ (≤ 7.2 N)", worst_std, band(worst_std, 0.0, 7.2))]
+    rows += context_rows("Table II", c)
     print(f"\n## Paper targets ({args.runs} runs per condition, seed {args.seed}; Table II {max(args.runs // 2, 1)} per distance)\n")
     print("| target | measured | band |\n| --- | --- | --- |")
     for label, value, verdict in rows:
