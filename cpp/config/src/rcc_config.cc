@@ -92,6 +92,17 @@ void RccConfig::validate() const {
                             core::format_value(link.latency_s + period_s) +
                             " s; accepted: larger (the follower would stop in every motion)");
   }
+  // Each rover's silence check compares its partner's send time with its own clock: the clock
+  // offset adds to the apparent silence in one direction (the follower's check when its clock is
+  // ahead, the leader's when it is behind), so it must leave the timeout room for a tick and the
+  // latency.
+  if (std::abs(link.clock_offset_s) + link.latency_s + period_s >= link.silence_timeout_s) {
+    throw core::ConfigError("link.clock_offset_s = " + core::format_value(link.clock_offset_s) +
+                            " s: |offset| + link.latency_s + one action period = " +
+                            core::format_value(std::abs(link.clock_offset_s) + link.latency_s + period_s) +
+                            " s reaches link.silence_timeout_s = " + core::format_value(link.silence_timeout_s) +
+                            " s; accepted: below it (a rover would stop on a silence that is only its clock)");
+  }
 }
 
 /// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) when it tests a code point in

@@ -127,6 +127,15 @@ TEST_F(RccConfigTest, LockstepLeadMayNotExceedTheWatchdog) {
   EXPECT_EQ(load_config({}, {"executive.lockstep_lead_s=0.3"}).executive.lockstep_lead_s, 0.3);
 }
 
+TEST_F(RccConfigTest, AClockOffsetMustLeaveTheSilenceTimeoutRoomEitherWay) {
+  // Defaults: latency 0.02 s, one tick 0.1 s, silence timeout 1.0 s: |offset| < 0.88 s.
+  for (const char* offset : {"link.clock_offset_s=0.9", "link.clock_offset_s=-0.9"}) {
+    RCC_EXPECT_THROW_MATCHING(load_config({}, {offset}), ConfigError,
+                              R"(link\.clock_offset_s = -?0\.9 s: .* reaches link\.silence_timeout_s = 1 s)");
+  }
+  EXPECT_EQ(load_config({}, {"link.clock_offset_s=-0.5"}).link.clock_offset_s, -0.5);
+}
+
 TEST_F(RccConfigTest, LaterFilesOverrideEarlierOnes) {
   const std::string first = write_file("a.toml", "[safety]\nmax_torque_z_nm = 3.0\nmax_force_y_n = 40.0\n");
   const std::string second = write_file("b.toml", "[safety]\nmax_torque_z_nm = 5.0\n");

@@ -13,8 +13,8 @@ struct LinkConfig {
   double loss_probability = 0.0;  // each message is lost independently with this probability
   /// The leader repeats its current action every action tick while a motion runs, so a lost
   /// message delays the follower by one tick instead of stranding it.
-  /// The follower stops (a latched safety stop, link_silent) when the newest action it holds was
-  /// sent longer ago than this: 10 action ticks. Ours: a few lost messages are ridden through
+  /// A rover stops (a latched safety stop, link_silent) when its partner's newest message (the
+  /// leader's action, the follower's notice) was sent longer ago than this: 10 action ticks. Ours: a few lost messages are ridden through
   /// (at loss_probability 0.5, ten in a row happen once in ~1000 ticks), an outage is not.
   double silence_timeout_s = 1.0;
   /// The follower's clock against the leader's (the sync instant is the leader's clock):
