@@ -83,8 +83,9 @@ std::string check_fault(std::string_view name, std::string_view rover, double st
   }
   // 1 µs of slack: messages carry the world's time in whole µs (utime).
   if (start_s < now_s - 1.0e-6 || start_s > kMaxTimeS) {
+    // The clock to the µs the messages carry (a sum of 5 ms steps is not exactly 0.1 s).
     return what + "fault_start_s = " + format_value(start_s) +
-           " s is out of range; accepted: [" + format_value(now_s) +
+           " s is out of range; accepted: [" + format_value(std::round(now_s * 1e6) / 1e6) +
            " (the world's clock now), 1e6] s";
   }
   const bool abort = info->kind == FaultKind::kExecutiveAbort;

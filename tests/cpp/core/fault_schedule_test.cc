@@ -137,6 +137,10 @@ TEST(FaultScheduleTest, CheckFaultNamesWhatIsWrong) {
             std::string::npos);
   EXPECT_NE(check_fault("ft_nan", "srr", 0.5, 0.1, 0.0, 1.0, nullptr).find("fault_start_s = 0.5 s is out of range"),
             std::string::npos);
+  double clock_s = 0.0;  // the world's clock as 20 steps of 5 ms add up: not exactly 0.1
+  for (int i = 0; i < 20; ++i) clock_s += 0.005;
+  EXPECT_NE(check_fault("ft_nan", "srr", 0.0, 0.1, 0.0, clock_s, nullptr).find("accepted: [0.1 (the world's clock now)"),
+            std::string::npos) << "the clock is shown to the µs the messages carry";
   EXPECT_NE(check_fault("ft_nan", "srr", 2.0, 0.0, 0.0, 0.0, nullptr).find("fault_duration_s = 0"),
             std::string::npos);
   EXPECT_NE(check_fault("wheel_slip", "srr", 2.0, 1.0, 1.5, 0.0, nullptr).find("traction_scale) = 1.5 is out of range"),
