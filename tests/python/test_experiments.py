@@ -94,12 +94,9 @@ def test_table2_velocity_control_lowers_the_lateral_force_spread(lcm_url, tmp_pa
     assert (tmp_path / "plots" / "figure8_velocity_crab.png").exists()
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 11: this world's uncontrolled crabs are quieter than the paper's (Table II no control "
-    "σ median 1.9 N over 50 runs at seed 90210, band 6-12 N), so a controlled crab whose start "
-    "(wheels steered to 90° with the beam held) swings F_Y can end with a larger σ than its "
-    "uncontrolled twin: at seed 7, +80 cm, 5.6 N against 2.4 N (docs/world.md)"))
 def test_table2_velocity_control_beats_no_control_in_every_run(lcm_url, tmp_path):
+    # It failed while the crab's ΔV_MAX was 0.5 cm/s per tick: the integrator wound up through
+    # the slew limit into a ±10-15 N cycle (seed 7, +80 cm: 5.6 N against 2.4 N uncontrolled).
     conditions = table2_document(lcm_url, tmp_path)["conditions"]
     for with_control, without in zip(conditions["velocity_control"], conditions["no_control_no_delay"]):
         assert with_control["std"] < without["std"], (with_control, without)
