@@ -58,7 +58,9 @@ def test_crab_gains_accumulate_and_clamp_the_integral() -> None:
 
 
 def test_step_limit_applies_in_both_directions() -> None:
-    law = _core.PiVelocityLaw(_core.paper_crab_gains())
+    gains = _core.paper_crab_gains()
+    gains.max_step_cmps = 0.5  # a 0.5 cm/s step (the crab's default is 1.0): round numbers below
+    law = _core.PiVelocityLaw(gains)
     assert law.begin(+1, VB, VB)
     up = law.step(2.0)  # wants 0.033
     assert (up.unlimited_mps, up.velocity_mps, up.rate_limited) == (
@@ -77,7 +79,7 @@ def test_gains_are_converted_to_si_once() -> None:
     assert si.kp_mps_per_unit == pytest.approx(0.006)
     assert si.ki_mps_per_unit == pytest.approx(0.0005)
     assert si.integral_max == pytest.approx(6.0)
-    assert si.max_step_mps == pytest.approx(0.005)
+    assert si.max_step_mps == pytest.approx(0.01)  # the crab's ΔV_MAX, 1.0 cm/s per tick
 
 
 def test_invalid_gain_raises_config_error_naming_the_key() -> None:

@@ -26,6 +26,7 @@ class FollowerVelocityTest : public ::testing::Test {
  protected:
   void SetUp() override {
     config.lateral_force_lever_arm_m = 0.10;
+    config.crab.max_step_cmps = 0.5;  // the crab cases below state a 0.5 cm/s step limit
     dut.emplace(config);
     ASSERT_TRUE(dut->capture_reference(initial));
   }

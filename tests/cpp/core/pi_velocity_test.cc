@@ -27,7 +27,8 @@ class DrivePiTest : public ::testing::Test {
 };
 
 // Crab: K_P 0.6 (cm/s)/N = 0.006 (m/s)/N, K_I 0.05 (cm/s)/N = 0.0005 (m/s)/N, ΣE_MAX 6 N. ΔV_MAX
-// is raised to 10 cm/s here so that Eq. 4 shows unlimited; CrabPiStepLimitTest keeps 0.5 cm/s.
+// is raised to 10 cm/s here so that Eq. 4 shows unlimited; CrabPiStepLimitTest sets 0.5 cm/s
+// (the limit's behaviour, with round numbers; the crab's default is 1.0).
 class CrabPiTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -41,7 +42,11 @@ class CrabPiTest : public ::testing::Test {
 
 class CrabPiStepLimitTest : public ::testing::Test {
  protected:
-  void SetUp() override { dut.emplace(paper_crab_gains(), "control.crab"); }
+  void SetUp() override {
+    PiGainsConfig gains = paper_crab_gains();
+    gains.max_step_cmps = 0.5;
+    dut.emplace(gains, "control.crab");
+  }
   std::optional<PiVelocityLaw> dut;
 };
 
@@ -52,7 +57,7 @@ TEST(PiGainsSiTest, ConvertsCentimetresPerSecondToMetresPerSecond) {
   EXPECT_NEAR(si.kp_mps_per_unit, 0.006, kTol);
   EXPECT_NEAR(si.ki_mps_per_unit, 0.0005, kTol);
   EXPECT_NEAR(si.integral_max, 6.0, kTol);  // ΣE_MAX is in N, not converted
-  EXPECT_NEAR(si.max_step_mps, 0.005, kTol);
+  EXPECT_NEAR(si.max_step_mps, 0.01, kTol);  // the crab's ΔV_MAX, 1.0 cm/s per tick
   EXPECT_NEAR(si.base_speed_mps, 0.02, kTol);
 }
 
