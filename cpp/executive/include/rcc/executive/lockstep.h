@@ -12,7 +12,8 @@
 //     arrives before the bound (and calls the beacon hook, if set, to wake the I/O thread at
 //     once). Otherwise: kWait — the world waits, frozen, for the echo. Each echo acknowledges
 //     the beacon's time, so there is one round trip per (lead − margin) of simulated time: the
-//     margin only has to cover the round trip (~0.3 ms of wall time, ~0.04 s simulated at 140x).
+//     margin only has to cover the round trip (`rcc ping`'s command round trip, 0.17 ms median
+//     on an idle 2-core machine: 0.02 s simulated at 140x).
 //     kDead when, waiting, no owner heartbeat has arrived for liveness_timeout_s of wall
 //     time: the supervisor is declared dead and the running motion stops.
 //   - The watchdog in --fast acts in simulated time: expired() when world − acknowledged exceeds
