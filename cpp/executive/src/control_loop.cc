@@ -227,11 +227,7 @@ void ControlLoop::finish_stats(MotionOutcome& outcome, double window_start_s,
       sum_tt += s.torque_z_nm * s.torque_z_nm;
       sum_f += s.force_y_n;
       sum_ff += s.force_y_n * s.force_y_n;
-      raw.n += s.raw.n;
-      raw.torque_z += s.raw.torque_z;
-      raw.torque_z_sq += s.raw.torque_z_sq;
-      raw.force_y += s.raw.force_y;
-      raw.force_y_sq += s.raw.force_y_sq;
+      raw += s.raw;
     }
     // Sample standard deviation (n - 1), as a table of mean ± σ reports.
     auto sample_std = [](double n, double sum, double sum_sq) {
@@ -435,8 +431,11 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
     }
     const bool last_tick = end_time_s >= 0.0 && now >= end_time_s + kStopSettleS;
     const int every = config_.motion.truth_every_ticks;
-    if (last_tick || (every > 0 && ticks_ % every == 0)) publish_truth();
-    telemetry_.pushed();
+    const bool truth_now = last_tick || (every > 0 && ticks_ % every == 0);
+    if (truth_now) publish_truth();
+    // Wake the I/O thread only when this tick left records for it (a quiet campaign executive
+    // pushes none on most ticks: no eventfd write on the control path then).
+    if (truth_now || config_.motion.telemetry) telemetry_.pushed();
     if (last_tick) break;
   }
 

@@ -72,10 +72,12 @@ class TruthMonitor:
 
     @property
     def first_since_mark(self) -> rcc.sim_truth_t | None:
-        if self._first_raw is None:
-            return None
+        return None if self._first_raw is None else self._decode(self._first_raw)
+
+    def _decode(self, raw: bytes) -> rcc.sim_truth_t | None:
+        """The sample, or None (counted) when it does not decode."""
         try:
-            return rcc.sim_truth_t.decode(self._first_raw)
+            return rcc.sim_truth_t.decode(raw)
         except Exception:
             self.decode_errors += 1
             return None
@@ -86,10 +88,7 @@ class TruthMonitor:
         the mission's concern, and an older good sample stays)."""
         raw, self._raw = self._raw, None
         if raw is not None:
-            try:
-                self._decoded = rcc.sim_truth_t.decode(raw)
-            except Exception:
-                self.decode_errors += 1
+            self._decoded = self._decode(raw) or self._decoded
         return self._decoded
 
     def bodies(self, sample: rcc.sim_truth_t | None = None) -> dict[str, tuple]:

@@ -131,6 +131,14 @@ class ControlLoop {
       force_y += force_y_n;
       force_y_sq += force_y_n * force_y_n;
     }
+    RawSums& operator+=(const RawSums& other) noexcept {
+      n += other.n;
+      torque_z += other.torque_z;
+      torque_z_sq += other.torque_z_sq;
+      force_y += other.force_y;
+      force_y_sq += other.force_y_sq;
+      return *this;
+    }
   };
   struct TickSample {
     double time_s;
