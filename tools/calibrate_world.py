@@ -48,9 +48,6 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-# The base speed the world is calibrated for (config/world.toml explains the choice); the
-# config's control.drive.base_speed_cmps is used only when --speed-cmps says "config".
-CALIBRATED_BASE_SPEED_CMPS = 2.0  # control.drive/crab.base_speed_cmps of the default world (rcc.toml)
 PAPER = {
     "drive": {"delay_0s": "means -0.06 .. -1.76 N·m, sigma 0.25-0.79, no failure",
               "delay_2s": "means -2.03 .. -2.30 N·m, sigma 0.79-1.02, 1 Failure in 5"},
@@ -101,7 +98,8 @@ def run_motion(
     dt = world.physics_dt_s()
     steps_per_ft = cfg.timing.physics_steps_per_ft_sample()
     per_action = cfg.timing.ft_samples_per_action
-    speed = (speed_cmps if speed_cmps is not None else cfg.control.drive.base_speed_cmps) / 100.0
+    configured = cfg.control.drive if motion == "drive" else cfg.control.crab
+    speed = (speed_cmps if speed_cmps is not None else configured.base_speed_cmps) / 100.0
     sign = 1.0 if distance_m >= 0 else -1.0
     follower = c.RoverId.SRR2K if cfg.formation.leader == "srr" else c.RoverId.SRR
     leader = c.RoverId.SRR if follower == c.RoverId.SRR2K else c.RoverId.SRR2K
@@ -235,9 +233,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="report: a config file over the defaults, e.g. config/scenarios/stiff_wrist.toml")
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--seed", type=int, default=1, help="first seed")
-    parser.add_argument("--speed-cmps", default=str(CALIBRATED_BASE_SPEED_CMPS),
-                        help=f"base speed V_B, cm/s, or 'config' for control.drive.base_speed_cmps "
-                             f"(default {CALIBRATED_BASE_SPEED_CMPS}, the calibrated one)")
+    parser.add_argument("--speed-cmps", default="config",
+                        help="base speed V_B, cm/s, or 'config' (the default) for the motion's "
+                             "control.drive/crab.base_speed_cmps")
     parser.add_argument("--delay-s", type=float, default=2.0, help="for 'one'")
     parser.add_argument("--set", action="append", default=[], help="config override key=value")
     parser.add_argument("--json", type=Path, default=None)

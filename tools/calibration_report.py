@@ -36,14 +36,16 @@ SECTION_SOURCES = {
     "world": ("run", "start pose and the one seed"),
 }
 FITTED = {
-    "control.drive.base_speed_cmps": "Table I delay |mean| (k·V_B·2 s, with the twist); stiff-wrist scenario: also Fig. 7",
-    "world.wrist.yaw_stiffness_nm_per_rad": "Table I delay |mean| (measured k ≈ 0.5 N·m/cm; the stiff-wrist scenario's 470 for Fig. 7)",
+    "control.drive.base_speed_cmps": "Table I delay |mean| (the 2 s lead k·V_B·2 s, k ≈ 0.5 N·m/cm with the twist)",
+    "control.crab.base_speed_cmps": "Table II delayed failures (the 2 s crab lead against the slide's stiffness)",
+    "world.wrist.yaw_stiffness_nm_per_rad": "Table I delay |mean| (k ≈ 0.5 N·m/cm); bounded by the paper's tolerated 1° independent drives",
     "world.terrain.roughness_rms_m": "Table I no-delay σ (and Table II σ)",
-    "world.soil.slip_log_sigma": "Table I no-delay σ",
-    "world.kinematic_error.wheel_radius_sigma": "Table I no-delay σ (≥ 0.25) against the control's max |mean| (≤ 0.1: E = Δv/K_P)",
+    "world.soil.correlation_length_m": "Table I delay and no-delay σ (the lead's wander) against the delayed failures",
+    "world.soil.slip_log_sigma": "Table I delay and no-delay σ (the lead's wander) against the delayed failures",
+    "world.kinematic_error.wheel_radius_sigma": "Table I no-delay means' spread (a steady drift; the soil gives the wander)",
     "world.srr.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
     "world.srr2k.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
-    "world.wrist.lateral_stiffness_n_per_m": "Table II delayed failures (kept from the 2 cm/s world)",
+    "world.wrist.lateral_stiffness_n_per_m": "Table II delayed failures; bounded by the crab loop's stability (≤ ~2350 N/m)",
     "world.solver.quickstep_iterations": "speed budget (≤ 40 at 5 ms); no solver noise then holds (arm link and wrist inertia)",
 }
 
@@ -54,7 +56,7 @@ def parameter_table() -> list[str]:
     lines = ["| parameter | value | kind | source or target |", "| --- | --- | --- | --- |"]
     text = _core.load_config([str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]).to_toml()
     keys = [ln.split(" = ") for ln in text.splitlines()
-            if ln.startswith("world.") or ln.startswith("control.drive.base_speed")]
+            if ln.startswith(("world.", "control.drive.base_speed", "control.crab.base_speed"))]
     for key, value in keys:
         if key in FITTED:
             kind, note = "fitted", FITTED[key]

@@ -18,7 +18,7 @@ from rcc_supervisor.alignment.geometry import shortest_drive_m
 TEAM = TeamGeometry({"srr": RoverGeometry(0.5, 0.0), "srr2k": RoverGeometry(0.6, 0.15)}, 1.7)
 TARGET = AlignmentTarget("structure", standoff_m=0.1)
 PARAMS = AlignmentParams(tolerance_m=0.01, search_step_m=0.05, search_budget_steps=3, max_iterations=4,
-                         min_turn_rad=math.radians(1.0), min_motion_m=0.002,
+                         min_turn_rad=math.radians(1.0), min_motion_m=0.002, max_open_loop_drive_m=0.3,
                          previous_fixed_turn_rad=math.radians(5.0))
 
 
@@ -137,10 +137,24 @@ def test_fine_right_after_a_coarse_step_turns_by_the_average_local_angle():
     assert d.actions[-1] == Turn(pytest.approx(math.atan2(0.05 - 0.10, 1.7)))
 
 
-def test_fine_turn_under_one_degree_becomes_independent_drives_to_each_range():
-    views = {"srr": seen("srr", 0.6 + 0.030, 0.0), "srr2k": seen("srr2k", 0.7 + 0.020, 0.15)}
+def test_fine_turn_under_one_degree_drives_the_shared_range_in_formation_then_each_rest():
+    views = {"srr": seen("srr", 0.6 + 0.530, 0.0), "srr2k": seen("srr2k", 0.7 + 0.520, 0.15)}
     d = machine().decide(views, "srr")       # atan2(0.01, 1.7) = 0.34 deg < 1 deg
+    # 0.52 m both need (> max_open_loop_drive_m): a team drive (velocity control); the 1 cm only
+    # srr needs: open loop
+    assert d.actions == (Drive(pytest.approx(0.520)), IndependentDrive(pytest.approx(0.010), pytest.approx(0.0)))
+
+
+def test_fine_turn_under_one_degree_becomes_independent_drives_to_each_short_range():
+    views = {"srr": seen("srr", 0.6 + 0.030, 0.0), "srr2k": seen("srr2k", 0.7 + 0.020, 0.15)}
+    d = machine().decide(views, "srr")       # atan2(0.01, 1.7) = 0.34 deg < 1 deg; 2 cm shared
     assert d.actions == (IndependentDrive(pytest.approx(0.030), pytest.approx(0.020)),)
+
+
+def test_fine_turn_under_one_degree_with_ranges_of_opposite_sign_is_independent_drives_only():
+    views = {"srr": seen("srr", 0.6 + 0.015, 0.0), "srr2k": seen("srr2k", 0.7 - 0.012, 0.15)}
+    d = machine().decide(views, "srr")       # atan2(-0.027, 1.7) = -0.91 deg: no shared range
+    assert d.actions == (IndependentDrive(pytest.approx(0.015), pytest.approx(-0.012)),)
 
 
 def test_corrections_within_tolerance_end_the_phase():

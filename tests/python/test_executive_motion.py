@@ -45,9 +45,12 @@ def test_controlled_drive_reaches_its_target_in_formation(team):
     assert result.status == Result.STATUS_DONE, result.reason
     # The leader ends its motion at its target, within 1 cm by its own odometry.
     assert result.srr_achieved_m == pytest.approx(0.6, abs=0.01)
-    # The follower stays in formation: its odometry agrees with the leader's within 3 cm.
-    assert result.srr2k_achieved_m == pytest.approx(result.srr_achieved_m, abs=0.03)
+    # The follower stays in formation by the paper's measure: its mean T_Z over the motion stays
+    # under a quarter of the 4 N·m stop (the P-only law's standing error Δv/K_P). (Its odometry differs from the leader's by its 15 % radius error
+    # and the two rovers' different slip on this sand, so it is no measure of the formation.)
     assert result.stats_ticks[SRR2K] > 50
+    assert abs(result.torque_z_mean_nm[SRR2K]) <= 1.0, result.torque_z_mean_nm
+    assert result.srr2k_achieved_m == pytest.approx(result.srr_achieved_m, abs=0.1)
     assert abs(result.torque_z_mean_nm[SRR2K]) < 0.5
     assert result.first_tripped_rover == ""
     # σ over the raw 200 Hz samples against σ over the tick means (20 samples each) of the same
@@ -197,9 +200,12 @@ def test_roles_swap_between_motions(team):
     assert swap.status == Result.STATUS_DONE
     result = run_motion(team, Cmd.KIND_DRIVE, distance_m=0.5, velocity_control=True)
     assert result.status == Result.STATUS_DONE, result.reason
-    # SRR2K now leads: it ends at its own target; SRR (on the left) follows.
+    # SRR2K now leads: it ends at its own target; SRR (on the left) follows, in formation (its
+    # mean T_Z under a quarter of the 4 N·m stop; slip on this sand is in its odometry).
     assert result.srr2k_achieved_m == pytest.approx(0.5, abs=0.01)
-    assert result.srr_achieved_m == pytest.approx(0.5, abs=0.03)
+    assert result.stats_ticks[SRR] > 50
+    assert abs(result.torque_z_mean_nm[SRR]) <= 1.0, result.torque_z_mean_nm
+    assert result.srr_achieved_m == pytest.approx(0.5, abs=0.1)
 
 
 def test_same_seed_gives_the_same_motion_bit_for_bit(executives, lcm_url):

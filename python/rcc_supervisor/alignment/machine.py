@@ -7,7 +7,10 @@
                      ("previous": a fixed angle toward it)
     both see      -> FINE: if every correction is within tolerance_m, ALIGNED (the phase ends).
                      Else crab the average D_y; then, if the turn is under min_turn_rad, each
-                     rover drives its own D_x (independent drives); otherwise the team drives the
+                     rover drives its own D_x (independent drives, open loop) - when the shared
+                     part is longer than max_open_loop_drive_m the team drives it in formation
+                     first (velocity control), then each rover the < 3 cm rest;
+                     otherwise the team drives the
                      shortest D_x (never overshooting) and turns A = atan2(ΔX, ΔY_G) (Eq. 3) -
                      except right after a COARSE step, whose turn was planned from local angles:
                      then A is the average of both rovers' Eq. 2 angles.
@@ -184,12 +187,21 @@ class AlignmentMachine:
         if self._movement(crab):
             actions.append(Crab(crab))
         if abs(turn) < self.params.min_turn_rad:
+            # A long shared range is a team drive under velocity control, then only the small
+            # difference (under 1 deg of turn: < 3 cm) is driven open loop, independently.
             own = {r: corrections[r][0] for r in ROVERS}
-            if any(self._movement(d) for d in own.values()):
-                actions.append(IndependentDrive(own["srr"], own["srr2k"]))
+            shared = shortest_drive_m([own[left], own[right]])
+            if abs(shared) > self.params.max_open_loop_drive_m:
+                actions.append(Drive(shared))
+            else:
+                shared = 0.0
+            rest = {r: own[r] - shared for r in ROVERS}
+            if any(self._movement(d) for d in rest.values()):
+                actions.append(IndependentDrive(rest["srr"], rest["srr2k"]))
+            first = "drive the shorter range in formation, then " if shared else ""
             reason = (f"both see: crab the average lateral offset; turn by {turn_rule} is "
                       f"{math.degrees(turn):+.2f} deg, under {math.degrees(self.params.min_turn_rad):.0f} deg: "
-                      f"independent drives to each rover's Eq. 1 range; {leader} selects")
+                      f"{first}independent drives to each rover's Eq. 1 range; {leader} selects")
         else:
             drive = shortest_drive_m([corrections[left][0], corrections[right][0]])
             if self._movement(drive):

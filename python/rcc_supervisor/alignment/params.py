@@ -15,6 +15,7 @@ class AlignmentParams:
     max_iterations: int = 12
     min_turn_rad: float = math.radians(1.0)
     min_motion_m: float = 0.002
+    max_open_loop_drive_m: float = 0.3
     previous_fixed_turn_rad: float = math.radians(5.0)
 
     @staticmethod
@@ -25,4 +26,5 @@ class AlignmentParams:
             tolerance_m=a["tolerance_m"], search_step_m=a["search_step_m"],
             search_budget_steps=a["search_budget_steps"], max_iterations=a["max_iterations"],
             min_turn_rad=a["min_turn_rad"], min_motion_m=a["min_motion_m"],
+            max_open_loop_drive_m=a["max_open_loop_drive_m"],
             previous_fixed_turn_rad=a["previous_fixed_turn_rad"])

@@ -31,6 +31,12 @@ struct AlignmentConfig {
   /// Corrections smaller than this are not executed (below what the rovers' odometry resolves;
   /// ours). They still count toward the phase-end test above.
   double min_motion_m = 0.002;
+  /// An independent drive (open loop) longer than this drives the part both rovers share as a
+  /// team drive under velocity control first: open loop, the sand's slip walks the lead by
+  /// ~1-3 % of the distance, and a metre of it can twist the beam past the 4 N·m stop (ours;
+  /// docs/alignment.md). Shorter shared parts stay open loop: a formation drive restores the
+  /// reference twist, which would undo the small rotation an independent drive makes.
+  double max_open_loop_drive_m = 0.3;
   /// Attempts per rover per observation before "not visible" (§3.2.1: "repeating observations as
   /// necessary"; ours).
   int observe_repeats = 5;
@@ -56,6 +62,7 @@ struct AlignmentConfig {
     v.integer("max_iterations", max_iterations, {1, 200});
     v.real("min_turn_rad", min_turn_rad, {0.0, 0.2}, "rad");
     v.real("min_motion_m", min_motion_m, {0.0, 0.05}, "m");
+    v.real("max_open_loop_drive_m", max_open_loop_drive_m, {0.0, 20.0}, "m");
     v.integer("observe_repeats", observe_repeats, {1, 100});
     v.real("phase1_standoff_m", phase1_standoff_m, {-0.2, 3.0}, "m");
     v.real("previous_fixed_turn_rad", previous_fixed_turn_rad, {0.0, 0.5}, "rad");

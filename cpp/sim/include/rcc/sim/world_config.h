@@ -88,8 +88,8 @@ struct TerrainConfig {
 /// contact stiffness exp(−σ·u)). Each wheel reads the field where it stands, so slip and
 /// sinkage vary along the path and from wheel to wheel.
 struct SoilConfig {
-  double correlation_length_m = 0.5;
-  double slip_log_sigma = 0.1;                // σ of ln(slip factor)
+  double correlation_length_m = 1.5;
+  double slip_log_sigma = 0.25;               // σ of ln(slip factor)
   double rolling_resistance_log_sigma = 0.2;  // σ of ln(rolling-resistance factor)
   double sinkage_log_sigma = 0.3;             // σ of ln(1 / contact-stiffness factor)
 
@@ -178,7 +178,7 @@ struct RoverConfig {
 
 inline RoverConfig srr_defaults() {
   RoverConfig c;
-  c.wheel_radius_bias = -0.0015;
+  c.wheel_radius_bias = -0.0006;
   return c;
 }
 
@@ -197,7 +197,7 @@ inline RoverConfig srr2k_defaults() {
   c.arm_reach_m = 0.60;
   c.arm_mass_kg = 3.0;
   c.wheel_torque_limit_nm = 12.0;
-  c.wheel_radius_bias = 0.0015;
+  c.wheel_radius_bias = 0.0006;
   return c;
 }
 
@@ -206,7 +206,7 @@ inline RoverConfig srr2k_defaults() {
 /// its four wheels; per wheel on top: a radius error (tyre and hub tolerance) and a steering
 /// offset (toe).
 struct KinematicErrorConfig {
-  double wheel_radius_sigma = 0.0025;      // fraction of the nominal radius, per rover
+  double wheel_radius_sigma = 0.001;       // fraction of the nominal radius, per rover
   double steering_offset_sigma_rad = 0.0005;  // per rover
   double wheel_radius_per_wheel_sigma = 0.0005;      // fraction, per wheel
   double steering_offset_per_wheel_sigma_rad = 0.0002;  // per wheel
