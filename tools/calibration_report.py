@@ -108,33 +108,49 @@ def context_rows(table: str, conditions: dict) -> list[tuple[str, object, str]]:
     return rows
 
 
+def _wrist_torque_series(cfg, speed_mps: float) -> dict[int, list[float]]:
+    """Both rovers driven open loop at speed_mps: 4 s to land and get under way, then 4 s of raw
+    F/T samples of T_Z per rover (0 SRR, 1 SRR2K), N·m."""
+    from rcc_supervisor import _core  # noqa: PLC0415
+
+    world = _core.make_world(cfg)
+    for r in (_core.RoverId.SRR, _core.RoverId.SRR2K):
+        world.command_body_velocity(r, _core.BodyVelocityCommand(speed_mps, 0.0, 0.0))
+    steps_per_sample = cfg.timing.physics_steps_per_ft_sample()
+    world.step_n(int(round(4.0 / world.physics_dt_s())))
+    tz = {0: [], 1: []}
+    for _ in range(int(round(4.0 / (steps_per_sample * world.physics_dt_s())))):
+        world.step_n(steps_per_sample)
+        for r in (0, 1):
+            tz[r].append(world.read_wrench(_core.RoverId(r)).torque_nm[2])
+    return tz
+
+
+def _white_sigma(series: list[float]) -> float:
+    """σ of the sample-to-sample part (differences / √2): the white noise, not the slow wander."""
+    return float(np.std(np.diff(series)) / np.sqrt(2))
+
+
 def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
     from rcc_supervisor import _core  # noqa: PLC0415
 
+    files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")] + scenario
     quiet = ["world.ft_sensor.force_noise_density_n_per_rthz=0", "world.ft_sensor.torque_noise_density_nm_per_rthz=0",
              "world.ft_sensor.torque_resolution_nm=0", "world.ft_sensor.torque_drift_nm_per_rts=0"]
-    cfg = _core.load_config([str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")] + scenario, quiet)
+    cfg_quiet = _core.load_config(files, quiet)
+    cfg = _core.load_config(files, [])
+    driving = cfg.control.drive.base_speed_cmps / 100.0
     out = []
-    for label, speed in (("at rest", 0.0), ("driving", cfg.control.drive.base_speed_cmps / 100.0)):
-        world = _core.make_world(cfg)
-        for r in (_core.RoverId.SRR, _core.RoverId.SRR2K):
-            world.command_body_velocity(r, _core.BodyVelocityCommand(speed, 0.0, 0.0))
-        steps_per_sample = cfg.timing.physics_steps_per_ft_sample()
-        world.step_n(int(round(4.0 / world.physics_dt_s())))  # 4 s: landed, under way
-        tz = {0: [], 1: []}
-        for _ in range(int(round(4.0 / (steps_per_sample * world.physics_dt_s())))):  # 4 s of F/T samples
-            world.step_n(steps_per_sample)
-            for r in (0, 1):
-                tz[r].append(world.read_wrench(_core.RoverId(r)).torque_nm[2])
-        if speed == 0.0:
-            for r, name in ((0, "SRR"), (1, "SRR2K")):
-                s = float(np.std(tz[r]))
-                out.append((f"raw T_Z σ at rest, sensor noise off, {name} (≤ 0.02 N·m)", s, band(s, 0.0, 0.02)))
-        else:
-            w = [float(np.std(np.diff(tz[r])) / np.sqrt(2)) for r in (0, 1)]
-            ratio = max(w) / min(w)
-            out.append((f"white T_Z σ driving, sensor noise off: SRR {w[0]:.4f}, SRR2K {w[1]:.4f} N·m; "
-                        "larger/smaller (≤ 1.5)", ratio, band(ratio, 0.0, 1.5)))
+    tz = _wrist_torque_series(cfg_quiet, 0.0)
+    for r, name in ((0, "SRR"), (1, "SRR2K")):
+        s = float(np.std(tz[r]))
+        out.append((f"raw T_Z σ at rest, sensor noise off, {name} (≤ 0.02 N·m)", s, band(s, 0.0, 0.02)))
+    for label, c in (("sensor noise off", cfg_quiet), ("sensor model on", cfg)):
+        tz = _wrist_torque_series(c, driving)
+        w = [_white_sigma(tz[r]) for r in (0, 1)]
+        ratio = max(w) / min(w)
+        out.append((f"white T_Z σ driving, {label}: SRR {w[0]:.4f}, SRR2K {w[1]:.4f} N·m; "
+                    "larger/smaller (≤ 1.5)", ratio, band(ratio, 0.0, 1.5)))
     return out
 
 

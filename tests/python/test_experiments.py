@@ -58,8 +58,9 @@ def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
 @pytest.mark.xfail(strict=True, reason=(
     "issue 11: the paper's P-only drive law (K_I = 0) holds E_D = Δv/K_P for a speed difference Δv "
     "between the rovers, and its T_FY term turns the drive's lateral-force wander (±3-5 N) into "
-    "l·F_Y = ±0.1-0.2 N·m of T_Z; at seed 7 the controlled means are 0.04-0.16 N·m (median 0.13), "
-    "over 50 runs at seed 90210 median 0.12, max 0.36 (docs/world.md, Calibration table)"))
+    "l·F_Y of T_Z, and the sand's patches make Δv ±1-2 %; at seed 7 the controlled means are "
+    "0.00-0.21 N·m (median 0.12), over 50 runs at seed 90210 median 0.11, max 0.45 "
+    "(docs/world.md, Calibration table)"))
 def test_table1_velocity_control_mean_is_within_the_papers_bound_in_every_run(lcm_url, tmp_path):
     document, _ = table1_document(lcm_url, tmp_path)
     means = [abs(r["mean"]) for r in document["conditions"]["velocity_control"]]
