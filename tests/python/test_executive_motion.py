@@ -45,11 +45,10 @@ def test_controlled_drive_reaches_its_target_in_formation(team):
     assert result.status == Result.STATUS_DONE, result.reason
     # The leader ends its motion at its target, within 1 cm by its own odometry.
     assert result.srr_achieved_m == pytest.approx(0.6, abs=0.01)
-    # The follower stays in formation by the paper's measure: its mean T_Z over the motion stays
-    # under a quarter of the 4 N·m stop (the P-only law's standing error Δv/K_P). (Its odometry differs from the leader's by its 15 % radius error
-    # and the two rovers' different slip on this sand, so it is no measure of the formation.)
+    # The follower stays in formation by the paper's measure, its mean T_Z (below). Its odometry
+    # differs from the leader's by the two rovers' different slip on this sand, so it only has
+    # to agree roughly.
     assert result.stats_ticks[SRR2K] > 50
-    assert abs(result.torque_z_mean_nm[SRR2K]) <= 1.0, result.torque_z_mean_nm
     assert result.srr2k_achieved_m == pytest.approx(result.srr_achieved_m, abs=0.1)
     assert abs(result.torque_z_mean_nm[SRR2K]) < 0.5
     assert result.first_tripped_rover == ""

@@ -191,10 +191,10 @@ class AlignmentMachine:
             # difference (under 1 deg of turn: < 3 cm) is driven open loop, independently.
             own = {r: corrections[r][0] for r in ROVERS}
             shared = shortest_drive_m([own[left], own[right]])
-            if abs(shared) > self.params.max_open_loop_drive_m:
-                actions.append(Drive(shared))
-            else:
+            if abs(shared) <= self.params.max_open_loop_drive_m:
                 shared = 0.0
+            if shared:
+                actions.append(Drive(shared))
             rest = {r: own[r] - shared for r in ROVERS}
             if any(self._movement(d) for d in rest.values()):
                 actions.append(IndependentDrive(rest["srr"], rest["srr2k"]))
