@@ -4,9 +4,12 @@
 Law: on flat, error-free sand (no roughness, no soil field, no drive ripple, no radius or steering errors) both
 rovers driven open loop at the same commanded speed must keep their spacing; any advance of one
 over the other is made by the solver (ODE's QuickStep stops after a fixed number of iterations).
-The converged value is ~0 (150 iterations at 5 ms: +0.02 mm per 28 s). This prints, per
-(physics step, iterations), SRR2K's advance over SRR after 28 s at 2 cm/s over three seeds, and
-the wall time per step (pinned to one core, in process, no LCM).
+The converged value is ~0 (150 iterations at 5 ms: +0.02 mm per 28 s). Nor may either chassis
+turn: both yaw the same way when QuickStep splits the wheels' traction unevenly between left and
+right (the force-dependent slip makes that a speed difference), and the wrists read the creep as
+twist. This prints, per (physics step, iterations), SRR2K's advance over SRR and the two chassis'
+mean yaw change after 28 s at 2 cm/s over three seeds, and the wall time per step (pinned to one
+core, in process, no LCM).
 
     .venv/bin/python tools/solver_convergence.py                  # the default grid
     .venv/bin/python tools/solver_convergence.py --grid 0.005:60 0.0025:40
@@ -29,7 +32,7 @@ ERROR_FREE = ["world.terrain.roughness_rms_m=0", "world.srr.wheel_radius_bias=0"
               "world.wheel_drive.ripple_once_per_rev=0", "world.wheel_drive.ripple_gear_mesh=0"]
 
 
-def advance_mm(core, dt_s: float, iterations: int, seed: int, drive_s: float = 28.0) -> tuple[float, float]:
+def advance_mm(core, dt_s: float, iterations: int, seed: int, drive_s: float = 28.0) -> tuple[float, float, float]:
     files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
     config = core.load_config(files, ERROR_FREE + [f"timing.physics_dt_s={dt_s}",
                                                    f"world.solver.quickstep_iterations={iterations}",
@@ -37,6 +40,7 @@ def advance_mm(core, dt_s: float, iterations: int, seed: int, drive_s: float = 2
     world = core.make_world(config)
     rovers = (core.RoverId.SRR, core.RoverId.SRR2K)
     x0 = [world.chassis_pose(r).position_m[0] for r in rovers]
+    yaw0 = [world.chassis_pose(r).yaw_rad() for r in rovers]
     for r in rovers:
         world.command_body_velocity(r, core.BodyVelocityCommand(0.02, 0.0, 0.0))
     steps = round(drive_s / world.physics_dt_s())
@@ -44,7 +48,9 @@ def advance_mm(core, dt_s: float, iterations: int, seed: int, drive_s: float = 2
     world.step_n(steps)
     us_per_step = (time.perf_counter() - started) / steps * 1e6
     x1 = [world.chassis_pose(r).position_m[0] for r in rovers]
-    return ((x1[1] - x0[1]) - (x1[0] - x0[0])) * 1000.0, us_per_step
+    yaw1 = [world.chassis_pose(r).yaw_rad() for r in rovers]
+    yaw_mrad = sum(b - a for a, b in zip(yaw0, yaw1)) / 2 * 1000.0
+    return ((x1[1] - x0[1]) - (x1[0] - x0[0])) * 1000.0, us_per_step, yaw_mrad
 
 
 def main() -> int:
@@ -59,12 +65,13 @@ def main() -> int:
         pass
     from rcc_supervisor import _core as core  # noqa: PLC0415
 
-    print(f"{'step':>8} {'iterations':>10} {'SRR2K ahead, mm / 28 s (median, seeds 1..' + str(args.seeds) + ')':>46} {'µs/step':>8}")
+    print(f"{'step':>8} {'iterations':>10} {'SRR2K ahead, mm / 28 s (median, seeds 1..' + str(args.seeds) + ')':>46} "
+          f"{'chassis yaw, mrad / 28 s':>25} {'µs/step':>8}")
     for cell in args.grid:
         dt_text, it_text = cell.split(":")
         rows = [advance_mm(core, float(dt_text), int(it_text), s) for s in range(1, args.seeds + 1)]
         print(f"{float(dt_text) * 1000:6.2f}ms {int(it_text):>10} {statistics.median(r[0] for r in rows):>+46.2f} "
-              f"{statistics.median(r[1] for r in rows):>8.1f}")
+              f"{statistics.median(r[2] for r in rows):>+25.2f} {statistics.median(r[1] for r in rows):>8.1f}")
     return 0
 
 

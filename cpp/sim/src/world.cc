@@ -145,8 +145,16 @@ void World::Impl::step_once() {
     rolling_resistance(rv);
     apply_arm_servos(rv);
   }
+  // The wheel contacts go to QuickStep in the reverse order every other step. Its projected
+  // Gauss-Seidel sweep, stopped after 40 iterations, splits a rover's traction unevenly between
+  // the wheels it visits first and last; with the force-dependent slip that is a left/right
+  // speed difference, and both chassis crept clockwise at 0.09 mrad/s on flat, error-free sand
+  // (a steady +0.7 N·m of wrist twist over a 150 s drive). Alternating the order cancels the
+  // bias step to step: -0.4 to -0.7 mrad in 60 s, against -0.1 converged at 150 iterations
+  // (tools/solver_convergence.py prints the creep; docs/world.md). Deterministic: step parity.
+  const bool reversed = steps % 2 == 1;
   for (int r = 0; r < core::kRoverCount; ++r) {
-    for (int i = 0; i < core::kWheelCount; ++i) wheel_contacts(r, i);
+    for (int k = 0; k < core::kWheelCount; ++k) wheel_contacts(r, reversed ? core::kWheelCount - 1 - k : k);
   }
   dSpaceCollide(dynamic_space, this, &near_callback);
   dSpaceCollide2(reinterpret_cast<dGeomID>(dynamic_space), reinterpret_cast<dGeomID>(static_space),

@@ -50,6 +50,7 @@ inline PiGainsConfig paper_drive_gains() {
   gains.kp_cmps_per_unit = 0.4;
   gains.ki_cmps_per_unit = 0.0;
   gains.integral_max = 0.0;
+  gains.base_speed_cmps = 2.6;  // V_B of a drive, ours: fitted to Table I's delayed mean (docs/world.md)
   gains.error_unit = "nm";
   return gains;
 }
