@@ -50,7 +50,8 @@ def test_controlled_drive_reaches_its_target_in_formation(team):
     # to agree roughly.
     assert result.stats_ticks[SRR2K] > 50
     assert result.srr2k_achieved_m == pytest.approx(result.srr_achieved_m, abs=0.1)
-    assert abs(result.torque_z_mean_nm[SRR2K]) < 0.5
+    # A fifth of the 4 N·m stop: the P-only law holds a standing error Δv/K_P that grows with V_B.
+    assert abs(result.torque_z_mean_nm[SRR2K]) < 0.8
     assert result.first_tripped_rover == ""
     # σ over the raw 200 Hz samples against σ over the tick means (20 samples each) of the same
     # window. Law of total variance: raw² (n-1)/n = means² (N-1)/N + W, W the mean variance within

@@ -138,7 +138,7 @@ def _run_mission(host, campaign, trial: int) -> dict:
 
     condition, repetition = EXPERIMENTS[campaign.experiment].locate(trial)
     world_seed = int(np.random.default_rng([campaign.seed, repetition]).integers(0, 2**31 - 1))
-    client = TeamClient(host.link, observe_repeats=host.settings.values["alignment"]["observe_repeats"])
+    client = TeamClient.from_settings(host.link, host.settings.values)
     truth = TruthMonitor(host.link.lc)
     try:
         client.execute(transport.Cmd.KIND_RESET_WORLD, "reset the world", world_seed=world_seed)

@@ -150,8 +150,8 @@ def main(args) -> int:
                 summary.setdefault("faults", []).append(scheduled.reason)
             truth = TruthMonitor(link.lc)
             publisher = StatePublisher(link)
-            client = TeamClient(link, observe_repeats=settings.values["alignment"]["observe_repeats"],
-                                observe_images=IMAGES[getattr(args, "images", "none")])
+            client = TeamClient.from_settings(link, settings.values,
+                                              observe_images=IMAGES[getattr(args, "images", "none")])
             mission = Mission(client, settings.values, truth, publisher, Procedure(args.procedure))
             try:
                 mission.run_single_beam()

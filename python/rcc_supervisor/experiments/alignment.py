@@ -82,7 +82,7 @@ def reset(client: TeamClient, settings: dict, ic: InitialCondition) -> None:
 def run_trial(link, settings: dict, procedure: Procedure, trial: int, seed: int,
               distribution: Distribution, progress=print) -> dict:
     rng = np.random.default_rng([seed, trial])  # from (seed, trial) alone: independent of other trials
-    client = TeamClient(link, observe_repeats=settings["alignment"]["observe_repeats"])
+    client = TeamClient.from_settings(link, settings)
     truth = TruthMonitor(link.lc)
     started = time.monotonic()
     redraws = 0

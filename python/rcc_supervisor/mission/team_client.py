@@ -27,6 +27,7 @@ TARGETS = {"structure": Cmd.TARGET_STRUCTURE, "storage": Cmd.TARGET_STORAGE}
 # from its last exchange and never executes it twice).
 ACK_RESEND_S = 0.5
 RESULT_RESEND_S = 2.0
+HEAD_START_FRACTION = 0.5   # of a short move, the most the follower covers before the leader starts (ours)
 OBSERVATION_CHANNELS = {"srr": channels.RCC_OBSERVATION_SRR, "srr2k": channels.RCC_OBSERVATION_SRR2K}
 
 
@@ -50,8 +51,25 @@ class TeamClient:
     # start delay (§3.2.2). Without one there is nothing for the wrist to sense: both rovers run
     # the same profile on their own odometry and start together.
     carrying: bool = True
+    # The leader's start delay (formation.leader_delay_s) gives the follower's velocity law a head
+    # start (§3.2.2: forces must not build up before it can compensate). A move shorter than the
+    # follower covers in that delay would end before the leader starts, a whole move's lead on
+    # the wrist (a 5 cm search step at 2.6 cm/s tripped 4 N·m): its delay is capped so that the
+    # head start is at most HEAD_START_FRACTION of the move. Speeds: control.drive/crab.base_speed.
+    leader_delay_s: float = 2.0
+    drive_speed_mps: float = 0.026
+    crab_speed_mps: float = 0.02
     _observations: dict = field(default_factory=dict)
     _last_exchange: object = None
+
+    @classmethod
+    def from_settings(cls, link: ExecutiveLink, values: dict, **kwargs) -> TeamClient:
+        """The client with the configuration's observation repeats, leader delay and speeds."""
+        control = values["control"]
+        return cls(link, observe_repeats=values["alignment"]["observe_repeats"],
+                   leader_delay_s=values["formation"]["leader_delay_s"],
+                   drive_speed_mps=control["drive"]["base_speed_cmps"] / 100.0,
+                   crab_speed_mps=control["crab"]["base_speed_cmps"] / 100.0, **kwargs)
 
     def __post_init__(self) -> None:
         for rover, channel in OBSERVATION_CHANNELS.items():
@@ -90,6 +108,10 @@ class TeamClient:
         """A team motion or arm move; a safety stop is a formation failure, any other failure an
         error (watchdog, timeout, plant fault: the harness, not the formation)."""
         coupling = {} if self.carrying else {"velocity_control": False, "leader_delay_s": 0.0}
+        if self.carrying and kind in (Cmd.KIND_DRIVE, Cmd.KIND_CRAB) and "leader_delay_s" not in fields:
+            speed = self.drive_speed_mps if kind == Cmd.KIND_DRIVE else self.crab_speed_mps
+            head_start_s = HEAD_START_FRACTION * abs(fields.get("distance_m", 0.0)) / speed
+            coupling = {"leader_delay_s": min(self.leader_delay_s, head_start_s)}
         fields = {"velocity_control": True, **fields, **coupling}
         result = self.execute(kind, what, **fields)
         if result.status == Result.STATUS_DONE:
