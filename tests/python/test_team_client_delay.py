@@ -1,0 +1,71 @@
+"""The supervisor's team motions while carrying: the follower's head start (the leader's start
+delay, formation.leader_delay_s) is capped at half of a short move, and a long move keeps the
+configured delay (mission/team_client.py). A recording stand-in for the executive link: this is
+about which fields the supervisor sends, not about the executive."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import pytest
+
+import rcc
+from rcc_supervisor.alignment import Crab, Drive, IndependentDrive
+from rcc_supervisor.mission.team_client import HEAD_START_FRACTION, TeamClient
+
+Cmd = rcc.command_t
+
+
+class RecordingLink:
+    session_id = 1
+
+    def __init__(self):
+        self.sent = []
+        self.lc = SimpleNamespace(subscribe=lambda *_: None)
+        self.counters = SimpleNamespace(decode_errors=0)
+
+    def request(self, kind, timeout_s, resend_after_s, **fields):
+        self.sent.append((kind, fields))
+        return SimpleNamespace(ack=SimpleNamespace(accepted=True, reason=""))
+
+    def wait_result(self, exchange, timeout_s, resend_after_s):
+        result = rcc.motion_result_t()
+        result.status = rcc.motion_result_t.STATUS_DONE
+        return result
+
+
+def client(carrying=True):
+    link = RecordingLink()
+    values = {"alignment": {"observe_repeats": 5}, "formation": {"leader_delay_s": 2.0},
+              "control": {"drive": {"base_speed_cmps": 2.6}, "crab": {"base_speed_cmps": 2.0}}}
+    c = TeamClient.from_settings(link, values)
+    c.carrying = carrying
+    return c, link
+
+
+def test_a_short_carried_drive_gives_the_follower_a_head_start_of_half_the_move():
+    c, link = client()
+    c.act(Drive(0.05))                       # 5 cm at 2.6 cm/s: 1.9 s, under the 2 s delay
+    kind, fields = link.sent[-1]
+    assert kind == Cmd.KIND_DRIVE and fields["velocity_control"] is True
+    assert fields["leader_delay_s"] == pytest.approx(HEAD_START_FRACTION * 0.05 / 0.026)
+    assert fields["leader_delay_s"] * 0.026 <= 0.5 * 0.05 + 1e-12
+
+
+def test_a_long_carried_drive_or_crab_keeps_the_configured_delay():
+    c, link = client()
+    c.act(Drive(-3.0))
+    assert link.sent[-1][1]["leader_delay_s"] == 2.0
+    c.act(Crab(0.8))                          # 0.5 * 0.8 m / 0.02 m/s = 20 s > 2 s
+    assert link.sent[-1][0] == Cmd.KIND_CRAB and link.sent[-1][1]["leader_delay_s"] == 2.0
+    c.act(Crab(-0.03))                        # 0.75 s
+    assert link.sent[-1][1]["leader_delay_s"] == pytest.approx(0.75)
+
+
+def test_without_a_beam_motions_start_together_open_loop_and_independent_drives_are_untouched():
+    c, link = client(carrying=False)
+    c.act(Drive(0.05))
+    assert link.sent[-1][1]["leader_delay_s"] == 0.0 and link.sent[-1][1]["velocity_control"] is False
+    c, link = client()
+    c.act(IndependentDrive(0.02, 0.01))
+    assert "leader_delay_s" not in link.sent[-1][1]
