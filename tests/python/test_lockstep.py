@@ -62,7 +62,7 @@ SUPERVISOR = textwrap.dedent("""
     from rcc_supervisor.executive_link import ExecutiveLink
     link = ExecutiveLink(sys.argv[1], heartbeat_period_s=0.1)
     link.start_heartbeat()
-    exchange = link.request(rcc.command_t.KIND_DRIVE, timeout_s=5.0, distance_m=3.0, velocity_control=True,
+    exchange = link.request(rcc.command_t.KIND_DRIVE, timeout_s=5.0, distance_m=4.0, velocity_control=True,
                             leader_delay_s=0.0)
     print("driving", flush=True)
     link.spin(600.0)
@@ -70,7 +70,7 @@ SUPERVISOR = textwrap.dedent("""
 
 
 def kill_mid_drive(lcm_url: str, moving_for_s: float):
-    """Starts a supervisor process that commands a 3 m drive, SIGKILLs it once the rovers have
+    """Starts a supervisor process that commands a 4 m drive, SIGKILLs it once the rovers have
     moved for `moving_for_s` of wall time, and records everything until the motion's result.
     Returns (truth messages, supervisor heartbeats, result, wall time of the kill, and the
     (wall time received, simulated utime) of every truth message)."""
@@ -105,7 +105,9 @@ def last_motion_utime(truths: list) -> int:
 
 def test_a_killed_supervisor_stops_both_rovers_within_half_a_second_of_simulated_time(lcm_url, executives):
     executives.start(lcm_url)
-    truths, beats, result, _killed_at, _ = kill_mid_drive(lcm_url, moving_for_s=1.0)
+    # 0.3 s of wall time: in --fast a 4 m drive at 2.6 cm/s (154 s simulated) must still be under
+    # way when the supervisor dies (the executive runs >100x real time when unhindered).
+    truths, beats, result, _killed_at, _ = kill_mid_drive(lcm_url, moving_for_s=0.3)
     assert result.reason_code == rcc.motion_result_t.REASON_WATCHDOG, result.reason
     assert "declared dead" in result.reason
     acknowledged = max(b.utime for b in beats)  # the last simulated time the supervisor vouched for
