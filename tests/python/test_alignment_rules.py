@@ -174,6 +174,34 @@ def test_a_correction_just_beyond_tolerance_is_still_made():
     assert d.state is State.FINE and d.actions
 
 
+def test_an_average_crab_under_the_smallest_motion_is_made_when_it_lowers_the_largest_correction():
+    # Lateral corrections -10.4 and +6.5 mm (a campaign's table3 trial 22): their average, -1.95 mm,
+    # is under min_motion_m; not driven, neither rover would ever come within 1 cm. A 2 mm crab
+    # leaves -8.4 and +8.5 mm.
+    views = {"srr": seen("srr", 0.6, -0.0104), "srr2k": seen("srr2k", 0.7, 0.15 + 0.0065)}
+    d = machine().decide(views, "srr")
+    assert d.state is State.FINE and d.actions == (Crab(pytest.approx(-0.002)),)
+
+
+def test_a_step_where_no_motion_lowers_the_largest_correction_fails_at_once_and_says_why():
+    # -10.4 and +10.0 mm: the average (-0.2 mm) is not worth a crab and a 2 mm crab makes srr2k's
+    # correction worse; every range is within a millimetre.
+    views = {"srr": seen("srr", 0.6005, -0.0104), "srr2k": seen("srr2k", 0.7, 0.15 + 0.010)}
+    d = machine().decide(views, "srr")
+    assert d.failed and d.actions == ()
+    assert "no team motion reduces the largest correction (10.4 mm" in d.reason
+    assert "differ by 20.4 mm" in d.reason
+
+
+def test_a_target_with_its_own_tolerance_ends_the_phase_by_it():
+    # Phase 1 from 1.4 m: a 0.5 deg twist of each chassis against the beam reads as -11.6 and
+    # +12.5 mm (a campaign's table3 trial 24); within phase 1's 2 cm, beyond the default 1 cm.
+    views = {"srr": seen("srr", 0.6, -0.0116), "srr2k": seen("srr2k", 0.7, 0.15 + 0.0125)}
+    far = AlignmentTarget("structure", standoff_m=0.1, tolerance_m=0.02)
+    assert AlignmentMachine(PARAMS, TEAM, far, phase=1).decide(views, "srr").aligned
+    assert machine().decide(views, "srr").failed   # 1 cm: no crab brings both within it
+
+
 def test_phase_two_aligns_to_the_lateral_offset():
     phase2 = AlignmentTarget("structure", 0.1, lateral_offset_m=0.1)
     aligned_in_front = {"srr": seen("srr", 0.6, 0.0), "srr2k": seen("srr2k", 0.7, 0.15)}

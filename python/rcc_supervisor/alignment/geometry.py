@@ -61,6 +61,7 @@ class AlignmentTarget:
     name: str                  # "structure" or "storage" (the observe command's target)
     standoff_m: float          # X_D(r) = arm reach of r + standoff_m
     lateral_offset_m: float = 0.0  # the gripper at Y + offset (+ along the target beam's +y)
+    tolerance_m: float | None = None  # this target's phase-end tolerance; None: alignment.tolerance_m
 
     def desired_range_m(self, rover: RoverGeometry) -> float:
         return rover.arm_reach_m + self.standoff_m

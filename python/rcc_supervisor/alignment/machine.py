@@ -5,7 +5,8 @@
     one sees      -> COARSE: from that rover alone, crab D_y and drive D_x (Eq. 1) for the whole
                      team, then turn A = -atan2(ΔX_T, ΔY_T) (Eq. 2) from its local heading
                      ("previous": a fixed angle toward it)
-    both see      -> FINE: if every correction is within tolerance_m, ALIGNED (the phase ends).
+    both see      -> FINE: if every correction is within tolerance_m (or the target's own
+                     tolerance: phase 1's, seen from 1.4 m), ALIGNED (the phase ends).
                      Else crab the average D_y; then, if the turn is under min_turn_rad, each
                      rover drives its own D_x (independent drives, open loop) - when the shared
                      part is longer than max_open_loop_drive_m the team drives it in formation
@@ -15,6 +16,9 @@
                      except right after a COARSE step, whose turn was planned from local angles:
                      then A is the average of both rovers' Eq. 2 angles.
     max_iterations COARSE/FINE decisions without ALIGNED -> alignment failure (no convergence).
+    A FINE step beyond tolerance whose every motion is under min_motion_m fails at once (observing
+    again would see the same); an average crab under min_motion_m is made as a min_motion_m crab
+    when that lowers the largest correction.
 
 The leader selects every action (§3.2.1: data is shared, the leader decides and sends): the
 decision names the current leader, which may change between decisions (roles change at run time).
@@ -165,9 +169,10 @@ class AlignmentMachine:
     def _fine(self, views, leader) -> Decision:
         corrections = {r: correction(views[r], self.team.rovers[r], self.target) for r in ROVERS}
         worst = max(math.hypot(*corrections[r]) for r in ROVERS)
-        if worst <= self.params.tolerance_m:
+        tolerance = self.params.tolerance_m if self.target.tolerance_m is None else self.target.tolerance_m
+        if worst <= tolerance:
             self._after_local_turn = False
-            return self._make(State.ALIGNED, leader, (), f"both rovers within {self.params.tolerance_m * 100:.1f} cm "
+            return self._make(State.ALIGNED, leader, (), f"both rovers within {tolerance * 100:.1f} cm "
                               f"(largest correction {worst * 1000:.1f} mm): phase {self.phase} done",
                               views, corrections)
         if self._over_iteration_budget():
@@ -175,7 +180,7 @@ class AlignmentMachine:
                               f"correction {worst * 1000:.1f} mm)", views, corrections)
         self.iteration += 1
         left, right = self.team.left_rover, self.team.right_rover
-        crab = 0.5 * (corrections[left][1] + corrections[right][1])
+        crab = self._fine_crab(corrections, worst)
         if self._after_local_turn:
             turn = 0.5 * (eq2_turn_rad(views[left]) + eq2_turn_rad(views[right]))
             turn_rule = "the average of both local angles (Eq. 2), the step after a coarse turn"
@@ -209,4 +214,25 @@ class AlignmentMachine:
             actions.append(Turn(turn))
             reason = (f"both see: crab the average lateral offset, drive the shorter range (no "
                       f"overshoot), turn by {turn_rule}; {leader} selects")
+        if not actions:
+            # Observing again would see the same: fail now, and say why.
+            ys = {r: corrections[r][1] * 1000.0 for r in ROVERS}
+            return self._fail(leader, f"no convergence: no team motion reduces the largest correction "
+                              f"({worst * 1000:.1f} mm; every motion it needs is under "
+                              f"{self.params.min_motion_m * 1000:.0f} mm). The lateral corrections, srr "
+                              f"{ys['srr']:+.1f} mm and srr2k {ys['srr2k']:+.1f} mm, differ by "
+                              f"{abs(ys['srr'] - ys['srr2k']):.1f} mm, which no crab of the team removes",
+                              views, corrections)
         return self._make(State.FINE, leader, actions, reason, views, corrections)
+
+    def _fine_crab(self, corrections, worst: float) -> float:
+        """The team's crab: the average of both rovers' lateral corrections (Eq. 1). If that is under
+        min_motion_m it is not driven, unless a crab of min_motion_m toward it lowers the largest
+        correction: when the two lateral corrections differ by nearly 2 cm (formation spacing,
+        vision), their small average is the only motion that brings both within tolerance."""
+        crab = 0.5 * sum(corrections[r][1] for r in ROVERS)
+        if crab == 0.0 or self._movement(crab):
+            return crab
+        nudged = math.copysign(self.params.min_motion_m, crab)
+        after = max(math.hypot(corrections[r][0], corrections[r][1] - nudged) for r in ROVERS)
+        return nudged if after < worst else crab

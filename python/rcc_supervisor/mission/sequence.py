@@ -147,7 +147,8 @@ class Mission:
     def align_structure(self) -> dict[str, RoverView]:
         a, m = self.cfg["alignment"], self.cfg["mission"]
         self._begin("phase1")
-        self.align("phase1", AlignmentTarget("structure", a["phase1_standoff_m"]), 1)
+        self.align("phase1", AlignmentTarget("structure", a["phase1_standoff_m"],
+                                             tolerance_m=a["phase1_tolerance_m"]), 1)
         self._end()
         self._begin("phase2")
         standoff = m["place_extension_m"] - self.beam["width_m"] / 2.0

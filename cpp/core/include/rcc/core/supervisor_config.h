@@ -45,6 +45,13 @@ struct AlignmentConfig {
   /// (about 0.9-1.6 m) where the carried beam hides the structure's top course from both cameras
   /// (measured with rcc observe; docs/alignment.md).
   double phase1_standoff_m = 1.4;
+  /// Phase 1's tolerance (replaces tolerance_m there). At the 1.4 m standoff a rover's own yaw
+  /// against the beam moves the grasp-point correction it sees sideways by 1.4 m × the yaw: the
+  /// wrists' 0.5° twist after the turns (about 1 N·m) reads as ±12 mm, opposite on the two rovers,
+  /// which no team crab removes. Phase 1 only has to bring the team square in front of the
+  /// fiducials; the 1 cm of placement is phase 2's, at a 0.12 m standoff where the same twist reads
+  /// as ~1 mm (ours; docs/alignment.md).
+  double phase1_tolerance_m = 0.02;
   // Phase 2 (the lateral offset for placement) and the stored beam have derived standoffs, not
   // parameters: phase 2 the one at which the arms, extended by mission.place_extension_m, hold
   // the beam's centre line over the course below (place_extension_m - world.beam.width_m / 2);
@@ -65,6 +72,7 @@ struct AlignmentConfig {
     v.real("max_open_loop_drive_m", max_open_loop_drive_m, {0.0, 20.0}, "m");
     v.integer("observe_repeats", observe_repeats, {1, 100});
     v.real("phase1_standoff_m", phase1_standoff_m, {-0.2, 3.0}, "m");
+    v.real("phase1_tolerance_m", phase1_tolerance_m, {1.0e-4, 0.2}, "m");
     v.real("previous_fixed_turn_rad", previous_fixed_turn_rad, {0.0, 0.5}, "rad");
   }
 };
