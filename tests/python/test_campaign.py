@@ -131,6 +131,15 @@ def test_a_worker_killed_mid_campaign_costs_no_trial_and_leaves_no_executive(tmp
     assert_no_harness_errors(rows)
 
 
+def test_bench_campaign_refuses_a_bad_override_before_it_starts_a_worker(tmp_path, port_base):
+    done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "bench", "campaign", "table1", "--trials", "1",
+                           "--lcm-port-base", str(port_base), "--set", "executive.lockstep_lead_s=0.4"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert "executive.lockstep_lead_s = 0.4 exceeds executive.watchdog_timeout_s" in done.stderr
+    assert "Traceback" not in done.stderr and "worker" not in done.stdout + done.stderr
+
+
 def test_bench_campaign_reports_trials_per_hour_and_identical_rows(tmp_path, port_base):
     out = tmp_path / "bench.json"
     done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "bench", "campaign", "table1", "--trials", "1",

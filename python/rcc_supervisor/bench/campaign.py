@@ -20,6 +20,7 @@ from ..campaign.engine import Campaign, run_campaign
 from ..campaign.experiments import EXPERIMENTS
 from ..campaign.replay import comparable
 from ..campaign.store import read_table
+from ..settings import load_settings
 
 
 def add_arguments(parser) -> None:
@@ -40,12 +41,16 @@ def run(args) -> int:
     if args.trials < 1 or any(k < 1 for k in args.workers):
         print("rcc bench campaign: --trials and every --workers count must be >= 1")
         return 2
+    probe = Campaign(experiment=args.experiment, seed=args.seed, trials=args.trials,
+                     config_files=tuple(args.config), overrides=tuple(args.overrides))
+    digest = load_settings(*probe.executive_arguments()).digest  # a bad config stops here, with its message
     runs, tables = [], []
     with tempfile.TemporaryDirectory(prefix="rcc-bench-campaign-") as scratch:
         for k, workers in enumerate(args.workers):
             campaign = Campaign(experiment=args.experiment, seed=args.seed, trials=args.trials,
                                 config_files=tuple(args.config), overrides=tuple(args.overrides),
-                                lcm_port_base=args.lcm_port_base + k * (max(args.workers) + 1), name=f"bench-{workers}")
+                                lcm_port_base=args.lcm_port_base + k * (max(args.workers) + 1), name=f"bench-{workers}",
+                                config_hash=digest)
             out = Path(scratch) / f"workers-{workers}"
             summary = run_campaign(campaign, str(out), workers=workers, quiet=True)
             rows = read_table(out).to_pylist()

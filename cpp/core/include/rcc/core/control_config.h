@@ -152,11 +152,11 @@ struct ExecutiveConfig {
   double session_timeout_s = 2.0;
   /// --fast: the world runs at most this far (simulated) ahead of the time the supervisor
   /// acknowledged, then waits for it (executive/lockstep.h).
-  double lockstep_lead_s = 0.25;
+  double lockstep_lead_s = 0.3;
   /// --fast: the beacon (an executive heartbeat the supervisor echoes at once) goes out when the
   /// world is within this of the lead's bound (at most half the lead), so the echo usually
   /// arrives before the world must wait: one round trip per (lead - margin) of simulated time.
-  double lockstep_beacon_margin_s = 0.05;
+  double lockstep_beacon_margin_s = 0.03;
   /// --fast: a supervisor whose heartbeats stop this long (wall) while the world waits for it is
   /// declared dead and the motion stops.
   double liveness_timeout_s = 5.0;

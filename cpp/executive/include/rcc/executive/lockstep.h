@@ -17,7 +17,7 @@
 //     kDead when, waiting, no owner heartbeat has arrived for liveness_timeout_s of wall
 //     time: the supervisor is declared dead and the running motion stops.
 //   - The watchdog in --fast acts in simulated time: expired() when world − acknowledged exceeds
-//     watchdog_timeout_s (with the defaults, lead 0.25 s ≤ watchdog 0.5 s, the world waits before
+//     watchdog_timeout_s (with the defaults, lead 0.3 s ≤ watchdog 0.3 s, the world waits before
 //     the watchdog could fire, and liveness decides).
 // Result: a seeded --fast run gives the same numbers on an idle or a loaded machine and with a
 // slow supervisor. In --realtime no Lockstep is used: the wall clock rules.
