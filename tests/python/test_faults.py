@@ -321,13 +321,7 @@ def test_camera_yaw_error_is_not_detectable_by_one_observation(lcm_url, executiv
     assert 0.5 * expected_m < abs(shift_m) < 1.5 * expected_m
 
 
-@pytest.mark.parametrize("yaw_error_rad", [0.02, 0.05])
-def test_a_mission_with_a_yawed_camera_degrades_to_an_alignment_failure_and_places_nothing(lcm_url, tmp_path,
-                                                                                       yaw_error_rad):
-    # One observation cannot tell (above); the mission can: SRR's view of the structure is off
-    # by range x error against SRR2K's, the two rovers' corrections never agree within the
-    # alignment tolerance, and phase 1 ends in "no convergence" before any beam is placed
-    # (the same mission without the fault places its beam: tests/python/test_mission.py).
+def _mission_with_a_yawed_camera(lcm_url, tmp_path, yaw_error_rad):
     done = subprocess.run(
         [sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", lcm_url, "--images", "none",
          "--runs-dir", str(tmp_path), "--fault",
@@ -335,11 +329,33 @@ def test_a_mission_with_a_yawed_camera_degrades_to_an_alignment_failure_and_plac
         capture_output=True, text=True, timeout=600)
     (run_dir,) = list(tmp_path.iterdir())
     summary = json.loads((run_dir / "summary.json").read_text())
-    print(f"camera_yaw {yaw_error_rad} rad, mission: {summary['outcome']}: {summary['reason']}")
+    print(f"camera_yaw {yaw_error_rad} rad, mission: {summary['outcome']}: {summary['reason']}; "
+          f"truth error at the grasp points {summary.get('alignment_error_m')}")
+    assert "camera_yaw" in summary["faults"][0]
+    return done, summary
+
+
+def test_a_mission_with_a_camera_yawed_by_0_02_rad_still_places_its_beam_within_a_centimetre(lcm_url, tmp_path):
+    # From phase 1's 1.4 m standoff SRR's view is off by ~1.4 m x 0.02 = 28 mm against SRR2K's;
+    # phase 1's 2 cm tolerance (docs/alignment.md) lets the team on, and at phase 2's 0.12 m
+    # standoff the same yaw costs ~2.4 mm: the beam is placed, within 1 cm by truth.
+    done, summary = _mission_with_a_yawed_camera(lcm_url, tmp_path, 0.02)
+    assert done.returncode == 0, done.stdout[-2000:]
+    assert summary["outcome"] == "success", summary["reason"]
+    assert max(summary["alignment_error_m"].values()) < 0.01
+
+
+def test_a_mission_with_a_camera_yawed_by_0_05_rad_degrades_to_an_alignment_failure_and_places_nothing(
+        lcm_url, tmp_path):
+    # One observation cannot tell (above); the mission can: SRR's view of the structure is off
+    # by range x error against SRR2K's, the two rovers' lateral corrections disagree by far more
+    # than any crab can split, and phase 1 fails, naming the disagreement, before any beam is
+    # placed (the same mission without the fault places its beam: tests/python/test_mission.py).
+    done, summary = _mission_with_a_yawed_camera(lcm_url, tmp_path, 0.05)
     assert done.returncode != 0, done.stdout[-2000:]
     assert summary["outcome"] == "alignment_failure", summary["reason"]
-    assert "phase1: no convergence" in summary["reason"]
-    assert "camera_yaw" in summary["faults"][0]
+    assert "phase1: no convergence" in summary["reason"] and "lateral corrections" in summary["reason"]
+    assert not summary["seated_by_truth"]
 
 
 def test_fault_commands_are_checked_and_authenticated(lcm_url, executives):
