@@ -12,6 +12,7 @@ JSON: {"experiment", "trials", "seed", "runs": [{"workers", "trials", "wall_s",
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import tempfile
 from pathlib import Path
@@ -41,16 +42,15 @@ def run(args) -> int:
     if args.trials < 1 or any(k < 1 for k in args.workers):
         print("rcc bench campaign: --trials and every --workers count must be >= 1")
         return 2
-    probe = Campaign(experiment=args.experiment, seed=args.seed, trials=args.trials,
-                     config_files=tuple(args.config), overrides=tuple(args.overrides))
-    digest = load_settings(*probe.executive_arguments()).digest  # a bad config stops here, with its message
+    base = Campaign(experiment=args.experiment, seed=args.seed, trials=args.trials,
+                    config_files=tuple(args.config), overrides=tuple(args.overrides))
+    settings = load_settings(*base.executive_arguments())  # a bad config stops here, with its message
+    base = dataclasses.replace(base, config_hash=settings.digest)
     runs, tables = [], []
     with tempfile.TemporaryDirectory(prefix="rcc-bench-campaign-") as scratch:
         for k, workers in enumerate(args.workers):
-            campaign = Campaign(experiment=args.experiment, seed=args.seed, trials=args.trials,
-                                config_files=tuple(args.config), overrides=tuple(args.overrides),
-                                lcm_port_base=args.lcm_port_base + k * (max(args.workers) + 1), name=f"bench-{workers}",
-                                config_hash=digest)
+            campaign = dataclasses.replace(base, lcm_port_base=args.lcm_port_base + k * (max(args.workers) + 1),
+                                           name=f"bench-{workers}")
             out = Path(scratch) / f"workers-{workers}"
             summary = run_campaign(campaign, str(out), workers=workers, quiet=True)
             rows = read_table(out).to_pylist()

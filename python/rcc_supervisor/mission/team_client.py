@@ -43,7 +43,16 @@ class CommandCounts:
 @dataclass
 class TeamClient:
     link: ExecutiveLink
-    observe_repeats: int = 5
+    # From the configuration (from_settings): alignment.observe_repeats, formation.leader_delay_s,
+    # control.drive/crab.base_speed_cmps. The leader's start delay gives the follower's velocity
+    # law a head start (§3.2.2: forces must not build up before it can compensate). A move
+    # shorter than the follower covers in that delay would end before the leader starts, a whole
+    # move's lead on the wrist (a 5 cm search step at 2.6 cm/s tripped 4 N·m): its delay is capped
+    # so that the head start is at most HEAD_START_FRACTION of the move.
+    observe_repeats: int
+    leader_delay_s: float
+    drive_speed_mps: float
+    crab_speed_mps: float
     observe_images: int = 0     # command_t.IMAGES_*: annotated images of each observation into the log
     motion_timeout_s: float = 900.0
     counts: CommandCounts = field(default_factory=CommandCounts)
@@ -51,14 +60,6 @@ class TeamClient:
     # start delay (§3.2.2). Without one there is nothing for the wrist to sense: both rovers run
     # the same profile on their own odometry and start together.
     carrying: bool = True
-    # The leader's start delay (formation.leader_delay_s) gives the follower's velocity law a head
-    # start (§3.2.2: forces must not build up before it can compensate). A move shorter than the
-    # follower covers in that delay would end before the leader starts, a whole move's lead on
-    # the wrist (a 5 cm search step at 2.6 cm/s tripped 4 N·m): its delay is capped so that the
-    # head start is at most HEAD_START_FRACTION of the move. Speeds: control.drive/crab.base_speed.
-    leader_delay_s: float = 2.0
-    drive_speed_mps: float = 0.026
-    crab_speed_mps: float = 0.02
     _observations: dict = field(default_factory=dict)
     _last_exchange: object = None
 
