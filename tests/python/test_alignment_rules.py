@@ -1,8 +1,8 @@
 """Every rule of the alignment state machine (§3.2.1, Fig. 2) from hand-made observations.
 
 Team: SRR on the left with a 0.5 m reach and no gripper offset, SRR2K on the right with a 0.6 m
-reach and its gripper 0.15 m left of its centre line, grasp points 1.7 m apart; target standoff
-0.1 m, so X_D(SRR) = 0.6 m and X_D(SRR2K) = 0.7 m."""
+reach and its gripper 0.15 m left of its centre line, grasp points 1.7 m apart and 0.275 / 0.24 m
+above the chassis centres; target standoff 0.1 m, so X_D(SRR) = 0.6 m and X_D(SRR2K) = 0.7 m."""
 
 from __future__ import annotations
 
@@ -15,16 +15,21 @@ from rcc_supervisor.alignment import (AlignmentMachine, AlignmentParams, Alignme
                                       TeamGeometry, Turn, correction, eq2_turn_rad, eq3_turn_rad)
 from rcc_supervisor.alignment.geometry import shortest_drive_m
 
-TEAM = TeamGeometry({"srr": RoverGeometry(0.5, 0.0), "srr2k": RoverGeometry(0.6, 0.15)}, 1.7)
+TEAM = TeamGeometry({"srr": RoverGeometry(0.5, 0.0, 0.275), "srr2k": RoverGeometry(0.6, 0.15, 0.24)}, 1.7)
 TARGET = AlignmentTarget("structure", standoff_m=0.1)
 PARAMS = AlignmentParams(tolerance_m=0.01, search_step_m=0.05, search_budget_steps=3, max_iterations=4,
                          min_turn_rad=math.radians(1.0), min_motion_m=0.002, max_open_loop_drive_m=0.3,
                          previous_fixed_turn_rad=math.radians(5.0))
 
 
-def seen(rover, x, y, heading_deg=0.0, dyt=0.1):
-    """A valid view whose local heading is heading_deg (left group farther for > 0)."""
-    return RoverView(rover, True, x, y, dyt * math.tan(math.radians(heading_deg)), dyt)
+def seen(rover, x, y, heading_deg=0.0, dyt=0.1, z=None, roll_deg=0.0):
+    """A valid view whose local heading is heading_deg (left group farther for > 0), of a level
+    target beam from a rover rolled by roll_deg (+: about its x axis, its left side up), with the
+    target at height z in the rover frame (default: the rover's own grasp height)."""
+    h, r = math.radians(heading_deg), math.radians(roll_deg)
+    direction = (math.sin(h), math.cos(h) * math.cos(r), -math.cos(h) * math.sin(r))
+    z = TEAM.rovers[rover].grasp_height_m if z is None else z
+    return RoverView(rover, True, x, y, dyt * math.tan(h), dyt, z, direction)
 
 
 def blind(rover):
@@ -47,6 +52,63 @@ def test_eq1_correction_per_rover_uses_its_own_reach_and_gripper_offset():
     # a lateral offset target puts the gripper that far along the beam's +y from the grasp point
     offset = AlignmentTarget("structure", 0.1, lateral_offset_m=0.1)
     assert correction(seen("srr", 0.6, 0.0), TEAM.rovers["srr"], offset) == pytest.approx((0.0, 0.1))
+
+
+def view_from_rolled_rover(rover, along_m, drop_m, roll_deg, x):
+    """What a rover rolled by roll_deg (+: left side up) sees of a level target beam whose grasp
+    point is along_m along the beam (+y) and drop_m below the rover's held grasp point."""
+    g, phi = TEAM.rovers[rover], math.radians(roll_deg)
+    # the world vector (along the beam, down) in the rolled rover's frame: R_x(phi)^T (0, a, -h)
+    y = g.gripper_offset_y_m + along_m * math.cos(phi) - drop_m * math.sin(phi)
+    z = g.grasp_height_m - along_m * math.sin(phi) - drop_m * math.cos(phi)
+    return seen(rover, x, y, z=z, roll_deg=roll_deg)
+
+
+@pytest.mark.parametrize("rover", ["srr", "srr2k"])
+@pytest.mark.parametrize("roll_deg", [+1.9, -1.9])
+def test_eq1_lateral_correction_is_measured_level_on_a_rolled_rover(rover, roll_deg):
+    # the held beam 0.38 m above the target, the gripper 4 mm short of it along the beam: the
+    # rover-frame Y alone would read 4 mm ∓ 12.6 mm; Eq. 1 measured level reads the 4 mm
+    view = view_from_rolled_rover(rover, 0.004, 0.38, roll_deg, x=0.9)
+    paper_d_y = view.lateral_y_m - TEAM.rovers[rover].gripper_offset_y_m
+    assert abs(paper_d_y - 0.004) > 0.012
+    assert correction(view, TEAM.rovers[rover], TARGET)[1] == pytest.approx(0.004, abs=1e-9)
+
+
+@pytest.mark.parametrize("roll_deg", [+1.9, -1.9])
+def test_eq1_for_a_placement_is_where_the_lift_lowers_the_gripper_on_a_rolled_rover(roll_deg):
+    # The lift moves along the chassis' z: lowered to 7 cm above the target's point (the beam's
+    # height + the clearance), a rolled rover's gripper ends 0.31 m × sin(roll) sideways of where
+    # it stood; Eq. 1 for the placement is the along-beam offset from there, in the world.
+    phi = math.radians(roll_deg)
+    view = view_from_rolled_rover("srr", 0.004, 0.38, roll_deg, x=0.6)
+    g = TEAM.rovers["srr"]
+    d_y, d_z = view.lateral_y_m - g.gripper_offset_y_m, -0.07   # target - lowered gripper, rover frame
+    world_along = math.cos(phi) * d_y - math.sin(phi) * d_z     # R_x(phi) applied, its y part
+    place = AlignmentTarget("structure", 0.1, held_above_target_m=0.07)
+    assert correction(view, g, place)[1] == pytest.approx(world_along, abs=1e-9)
+    assert abs(world_along - 0.004) > 0.009   # not the carry pose's level offset
+    assert correction(view, g, AlignmentTarget("storage", 0.1, held_above_target_m=0.0))[1] == \
+        pytest.approx(math.cos(phi) * d_y, abs=1e-9)
+
+
+def test_fine_aligns_two_rovers_rolled_differently_whose_grippers_agree():
+    # phase 2 on a rough pit: SRR rolled -1.9 deg, SRR2K +0.3, both grippers 3 mm from their
+    # targets; in the rover frame SRR would read 15.6 mm (beyond the 1 cm tolerance) and SRR2K 1 mm
+    views = {"srr": view_from_rolled_rover("srr", 0.003, 0.38, -1.9, x=0.6),
+             "srr2k": view_from_rolled_rover("srr2k", 0.003, 0.38, +0.3, x=0.7)}
+    rover_frame = [views[r].lateral_y_m - TEAM.rovers[r].gripper_offset_y_m for r in ("srr", "srr2k")]
+    assert abs(rover_frame[0] - rover_frame[1]) > 0.014
+    d = machine().decide(views, "srr")
+    assert d.aligned, d.reason
+
+
+def test_views_reject_a_direction_that_is_not_the_target_beams_unit_axis():
+    for direction in [(0.0, -1.0, 0.0), (math.nan, 1.0, 0.0), (0.0, 2.0, 0.0), (1.0, 0.0, 0.0)]:
+        with pytest.raises(ValueError, match="direction"):
+            RoverView("srr", True, 0.9, 0.0, 0.0, 0.1, 0.1, direction)
+    with pytest.raises(ValueError, match="height_z_m"):
+        RoverView("srr", True, 0.9, 0.0, 0.0, 0.1, math.nan, (0.0, 1.0, 0.0))
 
 
 def test_eq2_turns_against_the_local_heading():

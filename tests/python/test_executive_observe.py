@@ -4,6 +4,7 @@ and the annotated images as PNG."""
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 
@@ -56,3 +57,39 @@ def test_bad_image_request_is_rejected(link):
     assert not exchange.ack.accepted
     assert exchange.ack.reason_code == rcc.command_ack_t.REASON_OUT_OF_RANGE
     assert "observe_images" in exchange.ack.reason
+
+
+def test_the_fitted_beam_axis_is_a_unit_vector_that_carries_the_heading_and_the_rovers_roll(executives, lcm_url):
+    # A rough pit (8 mm RMS) tilts the chassis at rest (here SRR by 1.9 deg, SRR2K by -0.6); the
+    # structure's course is level, so the fitted axis' z part is -sin(roll) of the rover, seen at
+    # 2.3 m within 0.13 deg (Eq. 1 measures the lateral correction level along it: geometry.py).
+    executives.start(lcm_url, ["world.start_x_m=3.0", "world.terrain.roughness_rms_m=0.008"])
+    from rcc_supervisor.executive_link import ExecutiveLink
+    with ExecutiveLink(lcm_url, heartbeat_period_s=0.1) as link:
+        link.start_heartbeat()
+        seen, truth = {}, []
+        for rover in ("srr", "srr2k"):
+            link.lc.subscribe(f"RCC_OBSERVATION_{rover.upper()}",
+                              lambda _c, d: seen.__setitem__((o := rcc.fiducial_observation_t.decode(d)).rover, o))
+        link.lc.subscribe("SIM_TRUTH", lambda _c, d: truth.append(rcc.sim_truth_t.decode(d)))
+        settle = link.request(rcc.command_t.KIND_ARM, arm_reach_m=0.0, arm_height_m=0.0)  # truth as it starts
+        assert link.wait_result(settle, 60.0).status == rcc.motion_result_t.STATUS_DONE
+        exchange = link.request(rcc.command_t.KIND_OBSERVE, rover="", observe_repeats=1)  # "": both
+        assert exchange.ack.accepted, exchange.ack.reason
+        link.wait_result(exchange, 60.0)
+        link.spin(0.3)
+        link.stop_heartbeat()
+    assert truth, "no SIM_TRUTH sample"
+    bodies = {name: i for i, name in enumerate(truth[-1].body_names)}
+    rolls = []
+    for rover in ("srr", "srr2k"):
+        o = seen[rover]
+        assert o.valid, o.reason
+        u = o.line_direction
+        assert math.sqrt(sum(c * c for c in u)) == pytest.approx(1.0, abs=1e-9)
+        assert math.atan2(u[0], u[1]) == pytest.approx(o.heading_rad, abs=1e-9)
+        w, x, y, z = truth[-1].quaternion_wxyz[bodies[f"{rover}/chassis"]]
+        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        rolls.append(roll)
+        assert -math.asin(u[2]) == pytest.approx(roll, abs=math.radians(0.25)), rover  # 1.7 mm at 0.38 m
+    assert max(abs(r) for r in rolls) > math.radians(0.3)  # the check is not of two level rovers

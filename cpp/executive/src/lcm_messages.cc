@@ -182,6 +182,7 @@ rcc::fiducial_observation_t to_message(const RoverObservation& seen, int64_t ses
   message.delta_x_t_m = o.delta_x_t_m;
   message.delta_y_t_m = o.delta_y_t_m;
   message.heading_rad = o.heading_rad;
+  for (int i = 0; i < 3; ++i) message.line_direction[i] = o.line_direction[i];  // NaN when not valid
   message.residual_m = o.residual_m;
   message.end = o.left_end ? rcc::fiducial_observation_t::END_LEFT : rcc::fiducial_observation_t::END_RIGHT;
   message.both_ends = o.both_ends;

@@ -3,12 +3,23 @@
 Signs (every case is tested in tests/python/test_alignment_rules.py):
   - Rover frame x forward, y left; turns counter-clockwise positive (z up), about the beam's
     midpoint (the executive's KIND_TURN).
-  - Eq. 1, per rover r:  D_x = X - X_D(r),  D_y = Y + offset - M_Y(r).  X, Y: the observed grasp
-    point of the rover's own end of the target beam (its front face). X_D(r) = arm reach of r +
-    the target's standoff (the rovers' reaches differ, so one X_D for both would leave the beam
-    askew). M_Y(r): r's gripper offset, + left of its centre line. offset: where the rover's
-    gripper must end relative to the observed grasp point, along the target beam (+ left): 0 in
-    phase 1, the course's alternate offset in phase 2. D_x > 0: drive forward; D_y > 0: crab left.
+  - Eq. 1, per rover r:  D_x = X - X_D(r),  D_y = (P - G(r))·v + offset.  P = (X, Y, Z): the
+    observed grasp point of the rover's own end of the target beam (its front face; Z the
+    fiducials' height). G(r) = (arm reach, M_Y(r), z_G): the held grasp point, at the carry
+    pose's height, or, for a target whose next step lowers the arms (the grip at the storage,
+    the placement), at the height they lower it to: the lift moves along the chassis' z, so a
+    rolled rover's gripper moves sideways as it lowers. v = (0, u_y, u_z)/|(0, u_y, u_z)|, u the
+    observed target beam's unit axis toward its +y end: v is the rover's y axis turned level
+    about its x axis by the rover's roll against the (level) target beam. With the rover level,
+    v = (0, 1, 0) and D_y is the paper's Y - M_Y; rolled by φ, the paper's D_y misses by the
+    height of G over P times sin φ (phase 1: 0.37 m; at 1.9°, 12 mm). Yaw is left to Eq. 2/3:
+    the team drives along its own heading, so the rover-frame Y is the crab that the following
+    drive keeps.
+    X_D(r) = arm reach of r + the target's standoff (the rovers' reaches differ, so one X_D for
+    both would leave the beam askew). M_Y(r): r's gripper offset, + left of its centre line.
+    offset: where the rover's gripper must end relative to the observed grasp point, along the
+    target beam (+ left): 0 in phase 1, the course's alternate offset in phase 2. D_x > 0: drive
+    forward; D_y > 0: crab left.
   - Eq. 2: A = -atan2(ΔX_T, ΔY_T), ΔX_T = range_left - range_right of the rover's fiducial groups:
     the left group farther means the target is turned clockwise in view, and the team turns
     clockwise (A < 0) to square up.
@@ -33,6 +44,11 @@ class RoverGeometry:
 
     arm_reach_m: float         # grasp point ahead of the chassis centre in the carry pose
     gripper_offset_y_m: float  # M_Y: gripper left of the chassis centre line
+    grasp_height_m: float      # grasp point above the chassis centre in the carry pose
+
+    def grasp_point_m(self) -> tuple[float, float, float]:
+        """G of Eq. 1: the held grasp point in the rover frame, carry pose."""
+        return (self.arm_reach_m, self.gripper_offset_y_m, self.grasp_height_m)
 
 
 @dataclass(frozen=True)
@@ -49,7 +65,9 @@ class TeamGeometry:
     def from_config(config: dict) -> TeamGeometry:
         world = config["world"]
         beam = world["beam"]
-        rovers = {name: RoverGeometry(world[name]["arm_reach_m"], world[name]["gripper_offset_y_m"])
+        rovers = {name: RoverGeometry(world[name]["arm_reach_m"], world[name]["gripper_offset_y_m"],
+                                      world[name]["carry_height_m"] - world[name]["wheel_radius_m"]
+                                      - world[name]["chassis_above_axle_m"])
                   for name in ROVERS}
         return TeamGeometry(rovers, beam["length_m"] - 2.0 * beam["grasp_inset_m"])
 
@@ -62,6 +80,10 @@ class AlignmentTarget:
     standoff_m: float          # X_D(r) = arm reach of r + standoff_m
     lateral_offset_m: float = 0.0  # the gripper at Y + offset (+ along the target beam's +y)
     tolerance_m: float | None = None  # this target's phase-end tolerance; None: alignment.tolerance_m
+    # z_G of Eq. 1 as the height above the target's point P when the step after the alignment
+    # acts (the grip at the storage: 0; the placement: the beam's height + the release
+    # clearance); None: the carry pose, as the rover stands.
+    held_above_target_m: float | None = None
 
     def desired_range_m(self, rover: RoverGeometry) -> float:
         return rover.arm_reach_m + self.standoff_m
@@ -71,8 +93,14 @@ def correction(view: RoverView, rover: RoverGeometry, target: AlignmentTarget) -
     """Eq. 1: (D_x, D_y), the drive and the crab that bring this rover's gripper to its goal."""
     if not view.sees:
         raise ValueError(f"{view.rover} does not see the target: no Eq. 1 correction")
-    return (view.range_x_m - target.desired_range_m(rover),
-            view.lateral_y_m + target.lateral_offset_m - rover.gripper_offset_y_m)
+    _ux, u_y, u_z = view.direction
+    level = math.hypot(u_y, u_z)  # > 0: RoverView holds u_y > 0
+    _px, p_y, p_z = view.range_x_m, view.lateral_y_m, view.height_z_m
+    _gx, g_y, g_z = rover.grasp_point_m()
+    if target.held_above_target_m is not None:
+        g_z = p_z + target.held_above_target_m
+    lateral = ((p_y - g_y) * u_y + (p_z - g_z) * u_z) / level
+    return (view.range_x_m - target.desired_range_m(rover), lateral + target.lateral_offset_m)
 
 
 def eq2_turn_rad(view: RoverView) -> float:

@@ -68,8 +68,7 @@ class Mission:
         self.course = world["structure"]["courses_built"]  # the course this beam becomes
         offsets = [world["structure"]["lateral_offset_m"] if k % 2 == 1 else 0.0 for k in (self.course - 1, self.course)]
         self.course_offset_m = offsets[1] - offsets[0]       # relative to the course below (± alternately)
-        self.carry_z_m = {r: world[r]["carry_height_m"] - world[r]["wheel_radius_m"] - world[r]["chassis_above_axle_m"]
-                          for r in ("srr", "srr2k")}
+        self.carry_z_m = {r: g.grasp_height_m for r, g in self.team.rovers.items()}
 
     # -- bookkeeping ------------------------------------------------------------------------------
     def _begin(self, step: str) -> None:
@@ -115,7 +114,8 @@ class Mission:
     # -- the steps -----------------------------------------------------------------------------------
     def storage(self) -> dict[str, RoverView]:
         self._begin("storage")
-        views = self.align("storage", AlignmentTarget("storage", -self.beam["width_m"] / 2.0), 1)
+        views = self.align("storage", AlignmentTarget("storage", -self.beam["width_m"] / 2.0,
+                                                      held_above_target_m=0.0), 1)
         self._end()
         return views
 
@@ -152,7 +152,9 @@ class Mission:
         self._end()
         self._begin("phase2")
         standoff = m["place_extension_m"] - self.beam["width_m"] / 2.0
-        views = self.align("phase2", AlignmentTarget("structure", standoff, self.course_offset_m), 2)
+        release_above_m = self.beam["height_m"] + m["place_clearance_m"]  # place() lowers the arms to it
+        views = self.align("phase2", AlignmentTarget("structure", standoff, self.course_offset_m,
+                                                     held_above_target_m=release_above_m), 2)
         self._end()
         return views
 

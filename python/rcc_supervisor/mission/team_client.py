@@ -174,4 +174,8 @@ def to_view(o: rcc.fiducial_observation_t) -> RoverView:
     if not o.valid:
         return RoverView.blind(o.rover, o.reason or "not visible")
     z = sum(p[2] for p in o.points_m) / len(o.points_m) if o.n_points else math.nan
-    return RoverView(o.rover, True, o.range_x_m, o.lateral_y_m, o.delta_x_t_m, o.delta_y_t_m, z)
+    try:
+        return RoverView(o.rover, True, o.range_x_m, o.lateral_y_m, o.delta_x_t_m, o.delta_y_t_m, z,
+                         tuple(o.line_direction))
+    except ValueError as error:  # a valid flag on a malformed fit: not a view to align from
+        return RoverView.blind(o.rover, f"observation rejected: {error}")
