@@ -302,3 +302,18 @@ def test_views_must_name_both_rovers_and_be_finite_when_valid():
         RoverView("srr", True, math.nan, 0.0, 0.0, 0.1)
     with pytest.raises(ValueError):
         RoverView("srr3", False)
+
+
+def test_a_rover_that_fits_the_next_stored_beam_is_set_aside_and_the_nearer_view_leads():
+    # The storage's beams lie 0.4 m apart: SRR's range error +0.45 m against SRR2K's +0.05 m means
+    # SRR fitted the farther beam; a team turn by Eq. 3 from that would yaw the team ~15°.
+    storage = AlignmentTarget("storage", standoff_m=0.1, same_beam_range_m=0.2)
+    views = {"srr": seen("srr", 0.6 + 0.45, 0.0), "srr2k": seen("srr2k", 0.7 + 0.05, 0.15)}
+    d = AlignmentMachine(PARAMS, TEAM, storage).decide(views, "srr")
+    assert d.state is State.COARSE
+    assert not d.views["srr"].sees and "another beam" in d.views["srr"].reason
+    assert d.actions == (Drive(pytest.approx(0.05)),)  # from SRR2K's own range (no crab, no turn needed)
+    # within the limit both views count (FINE), and a single-beam target never sets one aside
+    close = {"srr": seen("srr", 0.6 + 0.15, 0.0), "srr2k": seen("srr2k", 0.7 + 0.05, 0.15)}
+    assert AlignmentMachine(PARAMS, TEAM, storage).decide(close, "srr").state is State.FINE
+    assert AlignmentMachine(PARAMS, TEAM, TARGET).decide(views, "srr").state is State.FINE

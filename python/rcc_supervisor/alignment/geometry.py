@@ -84,6 +84,9 @@ class AlignmentTarget:
     # acts (the grip at the storage: 0; the placement: the beam's height + the release
     # clearance); None: the carry pose, as the rover stands.
     held_above_target_m: float | None = None
+    # Views whose range errors differ by more than this see two different beams (the storage's
+    # beams lie parallel, spacing apart: half of it); the farther is set aside. None: one beam.
+    same_beam_range_m: float | None = None
 
     def desired_range_m(self, rover: RoverGeometry) -> float:
         return rover.arm_reach_m + self.standoff_m

@@ -96,6 +96,7 @@ class AlignmentMachine:
             raise ValueError(f"no view of {missing}: the leader decides from both rovers' observations")
         if self.last is not None and (self.last.aligned or self.last.failed):
             raise RuntimeError(f"the alignment already ended ({self.last.state.value}); start a new one")
+        views = self._one_beam(views)
         seeing = [r for r in ROVERS if views[r].sees]
         if not seeing:
             decision = self._search(views, leader)
@@ -107,6 +108,23 @@ class AlignmentMachine:
                 decision = self._coarse(views, leader, seeing[0])
         self.last = decision
         return decision
+
+    def _one_beam(self, views: dict[str, RoverView]) -> dict[str, RoverView]:
+        """Both rovers must see the same beam. Among parallel stored beams a rover whose nearer
+        beam is not in view fits the next one: its range error then differs from its partner's
+        by about the beams' spacing, and a team turn by Eq. 3 from that would yaw the team by
+        ~15° against the beam. The farther view is set aside ("not visible", with the reason)."""
+        limit = self.target.same_beam_range_m
+        if limit is None or not all(views[r].sees for r in ROVERS):
+            return views
+        ranges = {r: views[r].range_x_m - self.target.desired_range_m(self.team.rovers[r]) for r in ROVERS}
+        farther, nearer = sorted(ROVERS, key=lambda r: ranges[r], reverse=True)
+        difference = ranges[farther] - ranges[nearer]
+        if difference <= limit:
+            return views
+        reason = (f"sees a {self.target.name} beam {difference * 100:.0f} cm farther than {nearer}'s "
+                  f"(more than {limit * 100:.0f} cm): another beam, set aside")
+        return {**views, farther: RoverView.blind(farther, reason)}
 
     # ------------------------------------------------------------------------------------------
     def _make(self, state, leader, actions, reason, views, corrections=None) -> Decision:

@@ -114,8 +114,9 @@ class Mission:
     # -- the steps -----------------------------------------------------------------------------------
     def storage(self) -> dict[str, RoverView]:
         self._begin("storage")
+        spacing = self.cfg["world"]["storage"]["spacing_m"]
         views = self.align("storage", AlignmentTarget("storage", -self.beam["width_m"] / 2.0,
-                                                      held_above_target_m=0.0), 1)
+                                                      held_above_target_m=0.0, same_beam_range_m=spacing / 2.0), 1)
         self._end()
         return views
 
