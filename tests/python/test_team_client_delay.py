@@ -1,5 +1,5 @@
 """The supervisor's team motions while carrying: the follower's head start (the leader's start
-delay, formation.leader_delay_s) is capped at half of a short move, and a long move keeps the
+delay, mission.leader_delay_s) is capped at half of a short move, and a long move keeps the
 configured delay (mission/team_client.py). A recording stand-in for the executive link: this is
 about which fields the supervisor sends, not about the executive."""
 
@@ -36,7 +36,8 @@ class RecordingLink:
 
 def client(carrying=True):
     link = RecordingLink()
-    values = {"alignment": {"observe_repeats": 5}, "formation": {"leader_delay_s": 2.0},
+    values = {"alignment": {"observe_repeats": 5}, "mission": {"leader_delay_s": 2.0},
+              "formation": {"leader_delay_s": 9.0},  # the executive's default: not the mission's
               "control": {"drive": {"base_speed_cmps": 2.6}, "crab": {"base_speed_cmps": 2.0}}}
     c = TeamClient.from_settings(link, values)
     c.carrying = carrying

@@ -43,8 +43,9 @@ class CommandCounts:
 @dataclass
 class TeamClient:
     link: ExecutiveLink
-    # From the configuration (from_settings): alignment.observe_repeats, formation.leader_delay_s,
-    # control.drive/crab.base_speed_cmps. The leader's start delay gives the follower's velocity
+    # From the configuration (from_settings): alignment.observe_repeats, mission.leader_delay_s (the
+    # mission's head start; formation.leader_delay_s, the paper's 2 s, is the executive's own
+    # default and what Tables I and II send), control.drive/crab.base_speed_cmps. The leader's start delay gives the follower's velocity
     # law a head start (§3.2.2: forces must not build up before it can compensate). A move
     # shorter than the follower covers in that delay would end before the leader starts, a whole
     # move's lead on the wrist (a 5 cm search step at 2.6 cm/s tripped 4 N·m): its delay is capped
@@ -68,7 +69,7 @@ class TeamClient:
         """The client with the configuration's observation repeats, leader delay and speeds."""
         control = values["control"]
         return cls(link, observe_repeats=values["alignment"]["observe_repeats"],
-                   leader_delay_s=values["formation"]["leader_delay_s"],
+                   leader_delay_s=values["mission"]["leader_delay_s"],
                    drive_speed_mps=control["drive"]["base_speed_cmps"] / 100.0,
                    crab_speed_mps=control["crab"]["base_speed_cmps"] / 100.0, **kwargs)
 

@@ -82,6 +82,11 @@ struct MissionConfig {
   /// After gripping, the arms lift the beam this far above the carry pose: clear of the other
   /// stored beams and their supports while the team drives over them (ours).
   double lift_clear_m = 0.1;
+  /// The leader's start delay in the mission's carried drives and crabs, s (ours; Tables I and II
+  /// keep formation.leader_delay_s, the paper's 2 s). The alignment's sub-degree turns are
+  /// independent drives that leave both wrists twisted (±2-3 N·m); a 2 s head start then adds the
+  /// follower's V_B·2 s of lead, which tripped 4 N·m in 9 of 1,000 Table III trials (0.5 s: 0).
+  double leader_delay_s = 0.5;
   /// The team backs out of the storage this far before transport (ours).
   double back_out_m = 0.3;
   /// Transport ends with the grasp points this far in front of the structure's front face (from
@@ -105,6 +110,7 @@ struct MissionConfig {
   template <class V>
   void visit(V& v) {
     v.real("lift_clear_m", lift_clear_m, {0.0, 0.1}, "m");
+    v.real("leader_delay_s", leader_delay_s, {0.0, 10.0}, "s");
     v.real("back_out_m", back_out_m, {0.0, 2.0}, "m");
     v.real("approach_standoff_m", approach_standoff_m, {0.3, 4.0}, "m");
     v.real("place_extension_m", place_extension_m, {-0.05, 0.35}, "m");
