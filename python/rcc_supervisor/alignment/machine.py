@@ -112,8 +112,8 @@ class AlignmentMachine:
     def _one_beam(self, views: dict[str, RoverView]) -> dict[str, RoverView]:
         """Both rovers must see the same beam. Among parallel stored beams a rover whose nearer
         beam is not in view fits the next one: its range error then differs from its partner's
-        by about the beams' spacing, and a team turn by Eq. 3 from that would yaw the team by
-        ~15° against the beam. The farther view is set aside ("not visible", with the reason)."""
+        by about the beams' spacing, and a team turn by Eq. 3 from that yawed the team by
+        ~13° against the beam (docs/alignment.md). The farther view is set aside ("not visible", with the reason)."""
         limit = self.target.same_beam_range_m
         if limit is None or not all(views[r].sees for r in ROVERS):
             return views

@@ -45,11 +45,12 @@ class TeamClient:
     link: ExecutiveLink
     # From the configuration (from_settings): alignment.observe_repeats, mission.leader_delay_s (the
     # mission's head start; formation.leader_delay_s, the paper's 2 s, is the executive's own
-    # default and what Tables I and II send), control.drive/crab.base_speed_cmps. The leader's start delay gives the follower's velocity
-    # law a head start (§3.2.2: forces must not build up before it can compensate). A move
-    # shorter than the follower covers in that delay would end before the leader starts, a whole
-    # move's lead on the wrist (a 5 cm search step at 2.6 cm/s tripped 4 N·m): its delay is capped
-    # so that the head start is at most HEAD_START_FRACTION of the move.
+    # default and what Tables I and II send), control.drive/crab.base_speed_cmps. The leader's
+    # start delay gives the follower's velocity law a head start (§3.2.2: forces must not build
+    # up before it can compensate). A move shorter than the follower covers in that delay would
+    # end before the leader starts, a whole move's lead on the wrist (a 5 cm search step at
+    # 2.6 cm/s tripped 4 N·m): its delay is capped so that the head start is at most
+    # HEAD_START_FRACTION of the move.
     observe_repeats: int
     leader_delay_s: float
     drive_speed_mps: float
