@@ -46,10 +46,6 @@ class RoverGeometry:
     gripper_offset_y_m: float  # M_Y: gripper left of the chassis centre line
     grasp_height_m: float      # grasp point above the chassis centre in the carry pose
 
-    def grasp_point_m(self) -> tuple[float, float, float]:
-        """G of Eq. 1: the held grasp point in the rover frame, carry pose."""
-        return (self.arm_reach_m, self.gripper_offset_y_m, self.grasp_height_m)
-
 
 @dataclass(frozen=True)
 class TeamGeometry:
@@ -96,13 +92,10 @@ def correction(view: RoverView, rover: RoverGeometry, target: AlignmentTarget) -
     """Eq. 1: (D_x, D_y), the drive and the crab that bring this rover's gripper to its goal."""
     if not view.sees:
         raise ValueError(f"{view.rover} does not see the target: no Eq. 1 correction")
-    _ux, u_y, u_z = view.direction
-    level = math.hypot(u_y, u_z)  # > 0: RoverView holds u_y > 0
-    _px, p_y, p_z = view.range_x_m, view.lateral_y_m, view.height_z_m
-    _gx, g_y, g_z = rover.grasp_point_m()
-    if target.held_above_target_m is not None:
-        g_z = p_z + target.held_above_target_m
-    lateral = ((p_y - g_y) * u_y + (p_z - g_z) * u_z) / level
+    _u_x, u_y, u_z = view.direction
+    g_z = rover.grasp_height_m if target.held_above_target_m is None else view.height_z_m + target.held_above_target_m
+    lateral = ((view.lateral_y_m - rover.gripper_offset_y_m) * u_y + (view.height_z_m - g_z) * u_z) \
+        / math.hypot(u_y, u_z)  # > 0: RoverView holds u_y > 0
     return (view.range_x_m - target.desired_range_m(rover), lateral + target.lateral_offset_m)
 
 

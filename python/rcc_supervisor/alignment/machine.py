@@ -117,7 +117,7 @@ class AlignmentMachine:
         limit = self.target.same_beam_range_m
         if limit is None or not all(views[r].sees for r in ROVERS):
             return views
-        ranges = {r: views[r].range_x_m - self.target.desired_range_m(self.team.rovers[r]) for r in ROVERS}
+        ranges = {r: correction(views[r], self.team.rovers[r], self.target)[0] for r in ROVERS}  # D_x
         farther, nearer = sorted(ROVERS, key=lambda r: ranges[r], reverse=True)
         difference = ranges[farther] - ranges[nearer]
         if difference <= limit:

@@ -21,7 +21,6 @@ from ..campaign.engine import Campaign, run_campaign
 from ..campaign.experiments import EXPERIMENTS
 from ..campaign.replay import comparable
 from ..campaign.store import read_table
-from ..settings import load_settings
 
 
 def add_arguments(parser) -> None:
@@ -43,9 +42,7 @@ def run(args) -> int:
         print("rcc bench campaign: --trials and every --workers count must be >= 1")
         return 2
     base = Campaign(experiment=args.experiment, seed=args.seed, trials=args.trials,
-                    config_files=tuple(args.config), overrides=tuple(args.overrides))
-    settings = load_settings(*base.executive_arguments())  # a bad config stops here, with its message
-    base = dataclasses.replace(base, config_hash=settings.digest)
+                    config_files=tuple(args.config), overrides=tuple(args.overrides)).validated()
     runs, tables = [], []
     with tempfile.TemporaryDirectory(prefix="rcc-bench-campaign-") as scratch:
         for k, workers in enumerate(args.workers):

@@ -22,7 +22,7 @@ import json
 import os
 import time
 from collections import Counter
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 from .. import __version__
 from .experiments import EXPERIMENTS, HarnessError, timed
@@ -72,6 +72,13 @@ class Campaign:
             files = [str(scenario_path()), *files]
         published = RECORDING_OVERRIDES if self.recording else QUIET_OVERRIDES
         return files, [f"world.seed={self.seed}", *published, *experiment.executive_overrides, *self.overrides]
+
+    def validated(self) -> Campaign:
+        """This campaign with its configuration loaded once here: a bad file or override raises the
+        configuration's own error before any worker starts; the digest becomes config_hash."""
+        from ..settings import load_settings
+
+        return replace(self, config_hash=load_settings(*self.executive_arguments()).digest)
 
     def identity(self) -> str:
         return hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode()).hexdigest()

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -11,7 +10,6 @@ from ..campaign.engine import Campaign, run_campaign
 from ..campaign.experiments import EXPERIMENTS
 from ..campaign.store import CampaignMismatch
 from ..executive_link import ExecutiveLink, LcmUnavailable
-from ..settings import load_settings
 
 
 def run(args) -> int:
@@ -29,9 +27,7 @@ def run(args) -> int:
                         config_files=tuple(args.config), overrides=tuple(args.overrides),
                         conditions=tuple(args.condition), lcm_port_base=args.lcm_port_base,
                         max_angle_deg=args.max_angle_deg, name=Path(out).name)
-    files, overrides = campaign.executive_arguments()
-    settings = load_settings(files, overrides)  # a bad config stops here, with its message
-    campaign = dataclasses.replace(campaign, config_hash=settings.digest)
+    campaign = campaign.validated()  # a bad config stops here, with its message
     try:
         ExecutiveLink(f"udpm://239.255.76.67:{args.lcm_port_base}?ttl=0").self_test()
     except LcmUnavailable as error:

@@ -68,7 +68,6 @@ class Mission:
         self.course = world["structure"]["courses_built"]  # the course this beam becomes
         offsets = [world["structure"]["lateral_offset_m"] if k % 2 == 1 else 0.0 for k in (self.course - 1, self.course)]
         self.course_offset_m = offsets[1] - offsets[0]       # relative to the course below (± alternately)
-        self.carry_z_m = {r: g.grasp_height_m for r, g in self.team.rovers.items()}
 
     # -- bookkeeping ------------------------------------------------------------------------------
     def _begin(self, step: str) -> None:
@@ -122,7 +121,7 @@ class Mission:
 
     def grasp(self, storage_views: dict[str, RoverView]) -> None:
         self._begin("grasp")
-        lift = sum(storage_views[r].height_z_m - self.carry_z_m[r] for r in storage_views) / 2.0
+        lift = sum(storage_views[r].height_z_m - self.team.rovers[r].grasp_height_m for r in storage_views) / 2.0
         self.client.arm(f"arms down {lift * 100:+.1f} cm to the stored beam", 0.0, lift)
         result = self.client.execute(Cmd.KIND_GRIP, "grip")
         if result.status != 0:
@@ -167,7 +166,7 @@ class Mission:
         if errors is not None:
             self.record.alignment_error_detail = errors
             self.record.alignment_error_m = {r: e["distance_m"] for r, e in errors.items()}
-        seat_z = sum(aligned[r].height_z_m + self.beam["height_m"] - self.carry_z_m[r] for r in aligned) / 2.0
+        seat_z = sum(aligned[r].height_z_m + self.beam["height_m"] - self.team.rovers[r].grasp_height_m for r in aligned) / 2.0
         self.client.arm(f"lower the beam to {m['place_clearance_m'] * 100:.0f} cm above its seat",
                         m["place_extension_m"], seat_z + m["place_clearance_m"])
         self.client.execute(Cmd.KIND_RELEASE, "release")
