@@ -23,6 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SECTION_SOURCES = {
     "world.solver": ("numerical", "ODE stepper settings (SIM_NOTES-style measurements; world.toml)"),
     "world.terrain": ("physical", "soft-sand values: C_rr 0.1-0.3, μ 0.8, a few mm of sinkage"),
+    "world.furrows": ("physical", "ours: a groomed pit's ridges, running along the drives' direction"),
     "world.soil": ("physical", "ours: loose/firm patches of sand"),
     "world.wheel_drive": ("physical", "ours: eccentric tyre / gear transmission error, 1-2 %"),
     "world.srr": ("physical", "rover geometry and masses (Fig. 1 proportions; ours)"),
@@ -36,10 +37,11 @@ SECTION_SOURCES = {
     "world": ("run", "start pose and the one seed"),
 }
 FITTED = {
-    "control.drive.base_speed_cmps": "Table I delay |mean| (the 2 s lead k·V_B·2 s, k ≈ 0.5 N·m/cm with the twist)",
-    "control.crab.base_speed_cmps": "Table II delayed failures (the 2 s crab lead against the slide's stiffness)",
+    "control.drive.base_speed_cmps": "Table I delay |mean| and failures (the 2 s lead k·V_B·2 s, k ≈ 0.5 N·m/cm with the twist)",
+    "control.crab.base_speed_cmps": "Table II delayed failures (the 2 s crab lead against the slide's stiffness, with the furrows)",
+    "world.furrows.rms_m": "Table II no-delay σ (a crab crosses the furrows; a drive runs along them)",
     "world.wrist.yaw_stiffness_nm_per_rad": "Table I delay |mean| (k ≈ 0.5 N·m/cm); bounded by the paper's tolerated 1° independent drives",
-    "world.terrain.roughness_rms_m": "Table I no-delay σ (and Table II σ)",
+    "world.terrain.roughness_rms_m": "Table I no-delay σ",
     "world.soil.correlation_length_m": "Table I delay and no-delay σ (the lead's wander) against the delayed failures",
     "world.soil.slip_log_sigma": "Table I delay and no-delay σ (the lead's wander) against the delayed failures",
     "world.kinematic_error.wheel_radius_sigma": "Table I no-delay means' spread (a steady drift; the soil gives the wander)",

@@ -8,6 +8,7 @@ SRR on the left of the beam, SRR2K (the follower) on the right.
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 import textwrap
@@ -163,7 +164,8 @@ def test_terrain_roughness_spectrum_falls_with_the_configured_exponent() -> None
     # from the flattened pads), in the middle of the band, the log-log slope is -w within 0.5.
     import numpy as np
 
-    config, world = world_from(["world.terrain.roughness_rms_m=0.005", "world.terrain.pad_radius_m=0"])
+    config, world = world_from(["world.terrain.roughness_rms_m=0.005", "world.terrain.pad_radius_m=0",
+                                "world.furrows.rms_m=0"])
     dx, n = 0.025, 512
     x = -6.4 + dx * np.arange(n)
     spectra = []
@@ -180,11 +182,60 @@ def test_terrain_roughness_spectrum_falls_with_the_configured_exponent() -> None
     assert 0.003 <= rms <= 0.007, rms  # about the configured 5 mm RMS
 
 
+def test_furrows_vary_across_their_heading_only() -> None:
+    # A groomed pit's furrows run along their heading: the height is the same all along a furrow
+    # and varies across it with the configured RMS; turned by 90°, the pattern turns with it.
+    import numpy as np
+
+    flat = ["world.terrain.roughness_rms_m=0", "world.terrain.pad_radius_m=0", "world.furrows.rms_m=0.004"]
+    line = np.linspace(-6.0, 6.0, 241)
+    for heading, along_x in ((0.0, True), (math.pi / 2, False)):
+        _, world = world_from([*flat, f"world.furrows.heading_rad={heading}"])
+        grid = np.array([[world.terrain_height(float(a), float(b)) if along_x else
+                          world.terrain_height(float(b), float(a)) for a in line[::10]] for b in line])
+        along = grid.std(axis=1).max()   # along each furrow
+        across = grid[:, 0].std()        # across the furrows, 12 m
+        assert along < 1e-4, (heading, along)
+        assert 0.003 <= across <= 0.005, (heading, across)
+
+
+def _chassis_roll_spread_deg(furrows_m: float, velocity_mps: tuple[float, float]) -> float:
+    """σ of SRR's chassis roll over 30 s of a team motion on otherwise ideal sand."""
+    import numpy as np
+
+    _, world = world_from(["world.terrain.roughness_rms_m=0", f"world.furrows.rms_m={furrows_m}",
+                           "world.soil.slip_log_sigma=0", "world.kinematic_error.wheel_radius_sigma=0",
+                           "world.srr.wheel_radius_bias=0", "world.srr2k.wheel_radius_bias=0"])
+    for rover in (SRR, SRR2K):
+        world.command_body_velocity(rover, _core.BodyVelocityCommand(*velocity_mps, 0.0))
+    steps = round(0.1 / world.physics_dt_s())
+    world.step_n(60 * steps)  # 6 s: wheels steered, under way
+    rolls = []
+    for _ in range(300):
+        world.step_n(steps)
+        r = world.truth().rovers[0].chassis.rotation
+        rolls.append(math.degrees(math.atan2(r[2][1], r[2][2])))
+    return float(np.std(rolls))
+
+
+def test_a_crab_across_the_furrows_rolls_the_rovers_and_a_drive_along_them_does_not() -> None:
+    # The crab-specific disturbance (docs/world.md, "Furrows"): crabbing at 2 cm/s across 4 mm
+    # furrows the left and right wheels stand on different heights, and the chassis rolls by
+    # ~1° (which moves the gripper along the beam by h·φ); driving along them it does not.
+    crab_across = _chassis_roll_spread_deg(0.004, (0.0, 0.02))
+    drive_along = _chassis_roll_spread_deg(0.004, (0.02, 0.0))
+    crab_smooth = _chassis_roll_spread_deg(0.0, (0.0, 0.02))
+    assert crab_across > 0.3, crab_across
+    assert drive_along < 0.1, drive_along
+    assert crab_smooth < 0.1, crab_smooth
+
+
 def test_sand_looser_in_places_changes_how_far_a_wheel_slips() -> None:
     # The same drive on sand with and without the looseness field: a field of σ_ln = 0.5 changes
     # the distance lost to slip (1-3 % of 40 cm) by more than 1 mm, and the ideal sand by none.
     def shortfall(sigma):
-        _, world = world_from([f"world.soil.slip_log_sigma={sigma}", "world.terrain.roughness_rms_m=0"])
+        _, world = world_from([f"world.soil.slip_log_sigma={sigma}", "world.terrain.roughness_rms_m=0",
+                               "world.furrows.rms_m=0"])
         start = world.truth().rovers[0].chassis.position_m[0]
         world.command_body_velocity(SRR, _core.BodyVelocityCommand(0.02, 0.0, 0.0))
         world.step_n(round(20.0 / world.physics_dt_s()))  # 20 s: 40 cm commanded

@@ -21,6 +21,7 @@ enum Stream : std::uint64_t {
   kStreamOde = 6,
   kStreamSoil = 7,
   kStreamDriveRipple = 8,
+  kStreamFurrows = 9,
 };
 
 /// A portable seeded Gaussian source (splitmix64 + Box–Muller), so the same seed gives the same

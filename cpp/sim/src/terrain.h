@@ -7,6 +7,11 @@
 // each octave carries the band power of the n^−w law), scaled to roughness_rms_m, and flattened
 // on pads under the structure and the storage.
 //
+// Furrows (FurrowConfig): a groomed pit's ridges along one heading. A one-dimensional seeded
+// profile of the distance across the furrows, s = −x·sin ψ + y·cos ψ, built from octaves of equal
+// power between the furrows' longest and shortest wavelength, scaled to its own RMS and added to
+// the isotropic height before the pads are flattened.
+//
 // Soil: a second seeded smooth field, the sand's looseness u(x, y) ~ N(0, 1): where it is loose
 // a wheel slips more, meets more rolling resistance and sinks deeper (factors exp(σ·u), see
 // SoilConfig). Read per wheel at its contact point.
@@ -29,7 +34,8 @@ struct Pad {
 
 class HeightMap {
  public:
-  HeightMap(const TerrainConfig& config, std::uint64_t seed, const std::vector<Pad>& pads);
+  HeightMap(const TerrainConfig& config, const FurrowConfig& furrows, std::uint64_t seed,
+            std::uint64_t furrow_seed, const std::vector<Pad>& pads);
 
   int samples() const { return n_; }
   double spacing_m() const { return spacing_; }

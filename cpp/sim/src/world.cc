@@ -33,6 +33,19 @@ void check_cross_field(const WorldConfig& c) {
                             ": accepted at least world.terrain.shortest_wavelength_m = " +
                             core::format_value(t.shortest_wavelength_m) + " m");
   }
+  const FurrowConfig& f = c.furrows;
+  if (f.shortest_wavelength_m < 2.0 * t.resolution_m) {
+    throw core::ConfigError("world.furrows.shortest_wavelength_m = " +
+                            core::format_value(f.shortest_wavelength_m) +
+                            ": accepted at least 2 × world.terrain.resolution_m = " +
+                            core::format_value(2.0 * t.resolution_m) + " m (the sampling limit)");
+  }
+  if (f.longest_wavelength_m < f.shortest_wavelength_m) {
+    throw core::ConfigError("world.furrows.longest_wavelength_m = " +
+                            core::format_value(f.longest_wavelength_m) +
+                            ": accepted at least world.furrows.shortest_wavelength_m = " +
+                            core::format_value(f.shortest_wavelength_m) + " m");
+  }
 }
 
 }  // namespace
@@ -70,7 +83,8 @@ World::Impl::Impl(const WorldConfig& config, double physics_dt) : cfg(config), d
   wrist_tilt = soft(w.tilt_stiffness_nm_per_rad, w.tilt_damping_nms_per_rad, dt);
   arm_servo = joint_rows;
 
-  build_terrain(detail::mix_seed(seed, detail::kStreamTerrain));
+  build_terrain(detail::mix_seed(seed, detail::kStreamTerrain),
+                detail::mix_seed(seed, detail::kStreamFurrows));
   soil = std::make_unique<detail::SoilMap>(cfg.soil, t.size_m,
                                            detail::mix_seed(seed, detail::kStreamSoil));
   build_rovers(detail::mix_seed(seed, detail::kStreamKinematic),
@@ -108,11 +122,11 @@ World::Impl::~Impl() {
   if (world) dWorldDestroy(world);  // destroys bodies and joints
 }
 
-void World::Impl::build_terrain(std::uint64_t seed) {
+void World::Impl::build_terrain(std::uint64_t seed, std::uint64_t furrow_seed) {
   const TerrainConfig& t = cfg.terrain;
   std::vector<detail::Pad> pads = {{cfg.structure.x_m, cfg.structure.y_m, t.pad_radius_m},
                                    {cfg.storage.x_m, cfg.storage.y_m, t.pad_radius_m}};
-  height = std::make_unique<detail::HeightMap>(t, seed, pads);
+  height = std::make_unique<detail::HeightMap>(t, cfg.furrows, seed, furrow_seed, pads);
   const int n = height->samples();
   // ODE's heightfield is y-up, width along local x, depth along local z; rotated +90° about x
   // so local y -> world z and local z -> world -y. Sample (i along x, k along depth) is at

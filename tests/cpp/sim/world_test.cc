@@ -6,6 +6,8 @@
 #include <vector>
 #include <limits>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -24,6 +26,7 @@ constexpr double kSpeed = 0.02;  // m/s: 5 × the base speed, so the kinematic c
 WorldConfig ideal_config() {
   WorldConfig c;
   c.terrain.roughness_rms_m = 0.0;
+  c.furrows.rms_m = 0.0;
   c.kinematic_error.wheel_radius_sigma = 0.0;
   c.kinematic_error.steering_offset_sigma_rad = 0.0;
   c.srr.wheel_radius_bias = 0.0;
@@ -450,6 +453,7 @@ TEST(WristWrench, NoSolverNoiseAtRestWithTheSensorNoiseOff) {
 TEST(WristWrench, NeitherWristCarriesSolverNoiseWhileDriving) {
   WorldConfig c = quiet_sensor_config();
   c.terrain.roughness_rms_m = 0.0;
+  c.furrows.rms_m = 0.0;
   World w(c, kDt);
   for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_body_velocity(r, {0.004, 0.0, 0.0});
   for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) w.step(kDt);  // 4 s: under way
@@ -495,6 +499,23 @@ TEST_F(WorldTest, RejectsARoughnessBandBelowTheSamplingLimitNamingTheKey) {
     FAIL() << "accepted a band below 2 samples per wavelength";
   } catch (const core::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("world.terrain.shortest_wavelength_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(WorldTest, RejectsFurrowsBelowTheSamplingLimitOrWithAnInvertedBandNamingTheKey) {
+  WorldConfig below;
+  below.furrows.shortest_wavelength_m = 0.04;  // < 2 × the 0.025 m resolution
+  WorldConfig inverted;
+  inverted.furrows.longest_wavelength_m = 0.1;  // < the 0.2 m shortest
+  const std::pair<WorldConfig, std::string> cases[] = {
+      {below, "world.furrows.shortest_wavelength_m"}, {inverted, "world.furrows.longest_wavelength_m"}};
+  for (const auto& [config, key] : cases) {
+    try {
+      World w(config, kDt);
+      ADD_FAILURE() << "accepted a furrow band that should name " << key;
+    } catch (const core::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -82,6 +82,27 @@ struct TerrainConfig {
   }
 };
 
+/// Furrows left by grooming the pit: ridges that run along one heading (heading_rad from world
+/// x, counter-clockwise), so the height varies across them only. A seeded one-dimensional random
+/// profile across the furrows, equal power per octave between the longest and the shortest
+/// wavelength, scaled to rms_m; it adds to [world.terrain]'s isotropic roughness and is
+/// flattened on the same pads. Along the furrows a wheel meets no bump; across them the rover
+/// rolls and pitches. rms_m = 0 turns the furrows off.
+struct FurrowConfig {
+  double rms_m = 0.004;  // fitted to Table II's no-delay σ (docs/world.md)
+  double heading_rad = 0.0;
+  double longest_wavelength_m = 0.8;
+  double shortest_wavelength_m = 0.2;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("rms_m", rms_m, {0.0, 0.05}, "m");
+    v.real("heading_rad", heading_rad, {-3.2, 3.2}, "rad");
+    v.real("longest_wavelength_m", longest_wavelength_m, {0.05, 10.0}, "m");
+    v.real("shortest_wavelength_m", shortest_wavelength_m, {0.05, 10.0}, "m");
+  }
+};
+
 /// Sand that is looser in some places than in others: one seeded, smooth "looseness" field
 /// u(x, y) ~ N(0, 1) with the given correlation length. Where the sand is loose (u > 0) a wheel
 /// slips more, rolls against more resistance and sinks deeper, each factor exp(σ·u) (the
@@ -337,6 +358,7 @@ struct WorldConfig {
   double start_yaw_rad = 0.0;
   SolverConfig solver;
   TerrainConfig terrain;
+  FurrowConfig furrows;
   SoilConfig soil;
   WheelDriveConfig wheel_drive;
   RoverConfig srr = srr_defaults();
@@ -357,6 +379,7 @@ struct WorldConfig {
     v.real("start_yaw_rad", start_yaw_rad, {-3.2, 3.2}, "rad");
     v.section("solver", solver);
     v.section("terrain", terrain);
+    v.section("furrows", furrows);
     v.section("soil", soil);
     v.section("wheel_drive", wheel_drive);
     v.section("srr", srr);
