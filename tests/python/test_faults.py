@@ -336,11 +336,12 @@ def _mission_with_a_yawed_camera(lcm_url, tmp_path, yaw_error_rad):
 
 
 def test_a_mission_with_a_camera_yawed_by_0_01_rad_still_places_its_beam_within_a_centimetre(lcm_url, tmp_path):
-    # From phase 1's 1.4 m standoff SRR's view is off by ~1.4 m x 0.01 = 14 mm against SRR2K's;
-    # phase 1's 2 cm tolerance (docs/alignment.md) lets the team on, and at phase 2's 0.12 m
+    # At phase 1's end the cameras see the structure ~1.9 m away: SRR's view is off by ~1.9 m x
+    # 0.01 = 19 mm against SRR2K's, a crab of the average leaves each rover ~10 mm, phase 1's
+    # 2 cm tolerance (docs/alignment.md) lets the team on, and at phase 2's 0.12 m
     # standoff the same yaw costs ~1.2 mm: the beam is placed, within 1 cm by truth. (0.02 rad
-    # placed in 3 of 8 seeds on the furrowed pit, and at seed 7 without the furrows: the rovers'
-    # roll on the furrows adds its own disagreement, docs/alignment.md.)
+    # is at the edge of the 2 cm: it placed at seed 7 before the furrows, with 19.8 mm left, and
+    # places in 3 of 8 seeds on the furrowed pit; docs/faults.md.)
     done, summary = _mission_with_a_yawed_camera(lcm_url, tmp_path, 0.01)
     assert done.returncode == 0, done.stdout[-2000:]
     assert summary["outcome"] == "success", summary["reason"]

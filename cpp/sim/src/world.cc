@@ -19,33 +19,27 @@ using Eigen::Vector3d;
 
 namespace {
 
+/// A height band [shortest, longest] of section `key` (world.terrain, world.furrows) must be
+/// sampled at least twice per shortest wavelength and not be inverted.
+void check_wavelength_band(const std::string& key, double shortest_m, double longest_m,
+                           double resolution_m) {
+  if (shortest_m < 2.0 * resolution_m) {
+    throw core::ConfigError(key + ".shortest_wavelength_m = " + core::format_value(shortest_m) +
+                            ": accepted at least 2 × world.terrain.resolution_m = " +
+                            core::format_value(2.0 * resolution_m) + " m (the sampling limit)");
+  }
+  if (longest_m < shortest_m) {
+    throw core::ConfigError(key + ".longest_wavelength_m = " + core::format_value(longest_m) +
+                            ": accepted at least " + key + ".shortest_wavelength_m = " +
+                            core::format_value(shortest_m) + " m");
+  }
+}
+
 void check_cross_field(const WorldConfig& c) {
   const TerrainConfig& t = c.terrain;
-  if (t.shortest_wavelength_m < 2.0 * t.resolution_m) {
-    throw core::ConfigError("world.terrain.shortest_wavelength_m = " +
-                            core::format_value(t.shortest_wavelength_m) +
-                            ": accepted at least 2 × world.terrain.resolution_m = " +
-                            core::format_value(2.0 * t.resolution_m) + " m (the sampling limit)");
-  }
-  if (t.longest_wavelength_m < t.shortest_wavelength_m) {
-    throw core::ConfigError("world.terrain.longest_wavelength_m = " +
-                            core::format_value(t.longest_wavelength_m) +
-                            ": accepted at least world.terrain.shortest_wavelength_m = " +
-                            core::format_value(t.shortest_wavelength_m) + " m");
-  }
+  check_wavelength_band("world.terrain", t.shortest_wavelength_m, t.longest_wavelength_m, t.resolution_m);
   const FurrowConfig& f = c.furrows;
-  if (f.shortest_wavelength_m < 2.0 * t.resolution_m) {
-    throw core::ConfigError("world.furrows.shortest_wavelength_m = " +
-                            core::format_value(f.shortest_wavelength_m) +
-                            ": accepted at least 2 × world.terrain.resolution_m = " +
-                            core::format_value(2.0 * t.resolution_m) + " m (the sampling limit)");
-  }
-  if (f.longest_wavelength_m < f.shortest_wavelength_m) {
-    throw core::ConfigError("world.furrows.longest_wavelength_m = " +
-                            core::format_value(f.longest_wavelength_m) +
-                            ": accepted at least world.furrows.shortest_wavelength_m = " +
-                            core::format_value(f.shortest_wavelength_m) + " m");
-  }
+  check_wavelength_band("world.furrows", f.shortest_wavelength_m, f.longest_wavelength_m, t.resolution_m);
 }
 
 }  // namespace
