@@ -27,9 +27,12 @@ IDEAL_SAND = ["world.terrain.roughness_rms_m=0", "world.soil.slip_log_sigma=0",
 MOTIONS = {"drive along": (0.02, 0.0), "crab across": (0.0, 0.02)}
 
 
-def spreads(seed: int, furrows_m: float, velocity_mps: tuple[float, float]) -> tuple[float, float, float]:
+def spreads(seed: int | None, furrows_m: float, velocity_mps: tuple[float, float]) -> tuple[float, float, float]:
+    """σ of SRR's chassis roll and pitch (degrees) and of SRR2K's wrist F_Y (N) over 30 s of a team
+    motion at `velocity_mps` (x, y) on otherwise ideal sand; seed None keeps config/world.toml's."""
+    seed_override = [] if seed is None else [f"world.seed={seed}"]
     config = _core.load_config([str(ROOT / "config" / "world.toml")],
-                               [*IDEAL_SAND, f"world.furrows.rms_m={furrows_m}", f"world.seed={seed}"])
+                               [*IDEAL_SAND, f"world.furrows.rms_m={furrows_m}", *seed_override])
     world = _core.make_world(config)
     for rover in (_core.RoverId.SRR, _core.RoverId.SRR2K):
         world.command_body_velocity(rover, _core.BodyVelocityCommand(*velocity_mps, 0.0))

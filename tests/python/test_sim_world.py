@@ -200,22 +200,12 @@ def test_furrows_vary_across_their_heading_only() -> None:
 
 
 def _chassis_roll_spread_deg(furrows_m: float, velocity_mps: tuple[float, float]) -> float:
-    """σ of SRR's chassis roll over 30 s of a team motion on otherwise ideal sand."""
-    import numpy as np
+    """σ of SRR's chassis roll over 30 s of a team motion on otherwise ideal sand, measured as
+    tools/furrow_roll.py measures it (the world's own seed)."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    import furrow_roll  # noqa: PLC0415
 
-    _, world = world_from(["world.terrain.roughness_rms_m=0", f"world.furrows.rms_m={furrows_m}",
-                           "world.soil.slip_log_sigma=0", "world.kinematic_error.wheel_radius_sigma=0",
-                           "world.srr.wheel_radius_bias=0", "world.srr2k.wheel_radius_bias=0"])
-    for rover in (SRR, SRR2K):
-        world.command_body_velocity(rover, _core.BodyVelocityCommand(*velocity_mps, 0.0))
-    steps = round(0.1 / world.physics_dt_s())
-    world.step_n(60 * steps)  # 6 s: wheels steered, under way
-    rolls = []
-    for _ in range(300):
-        world.step_n(steps)
-        r = world.truth().rovers[0].chassis.rotation
-        rolls.append(math.degrees(math.atan2(r[2][1], r[2][2])))
-    return float(np.std(rolls))
+    return furrow_roll.spreads(None, furrows_m, velocity_mps)[0]
 
 
 def test_a_crab_across_the_furrows_rolls_the_rovers_and_a_drive_along_them_does_not() -> None:
