@@ -13,12 +13,13 @@ import pytest
 from rcc_supervisor.alignment import (AlignmentMachine, AlignmentParams, AlignmentTarget, Crab, Drive,
                                       IndependentDrive, Procedure, RoverGeometry, RoverView, State,
                                       TeamGeometry, Turn, correction, eq2_turn_rad, eq3_turn_rad)
-from rcc_supervisor.alignment.geometry import shortest_drive_m
+from rcc_supervisor.alignment.geometry import beam_lateral_error_m, level_along_up_m, shortest_drive_m, spacing_error_m
 
 TEAM = TeamGeometry({"srr": RoverGeometry(0.5, 0.0, 0.275), "srr2k": RoverGeometry(0.6, 0.15, 0.24)}, 1.7)
 TARGET = AlignmentTarget("structure", standoff_m=0.1)
 PARAMS = AlignmentParams(tolerance_m=0.01, search_step_m=0.05, search_budget_steps=3, max_iterations=4,
                          min_turn_rad=math.radians(1.0), min_motion_m=0.002, max_open_loop_drive_m=0.3,
+                         max_spacing_error_m=0.03,
                          previous_fixed_turn_rad=math.radians(5.0))
 
 
@@ -90,6 +91,20 @@ def test_eq1_for_a_placement_is_where_the_lift_lowers_the_gripper_on_a_rolled_ro
     assert abs(world_along - 0.004) > 0.009   # not the carry pose's level offset
     assert correction(view, g, AlignmentTarget("storage", 0.1, held_above_target_m=0.0))[1] == \
         pytest.approx(math.cos(phi) * d_y, abs=1e-9)
+
+
+@pytest.mark.parametrize("roll_deg", [+2.0, -2.0])
+def test_a_course_seated_on_top_rises_one_beam_height_measured_level_on_a_rolled_rover(roll_deg):
+    # The vision check after release (mission verify): the new course sits 0.1 m along and 6 cm
+    # above the one seen before. In the rover frame the rise reads 6 cm ∓ 0.1 m × sin 2° (3.5 mm,
+    # past the 6 mm seat tolerance with the furrows' 1-2° of roll); measured level it is 6 cm.
+    before = view_from_rolled_rover("srr", 0.004, 0.38, roll_deg, x=0.6)
+    after = view_from_rolled_rover("srr", 0.104, 0.32, roll_deg, x=0.6)
+    assert abs((after.height_z_m - before.height_z_m) - 0.06) > 0.003
+    (along, up), (along0, up0) = level_along_up_m(after), level_along_up_m(before)
+    assert (along - along0, up - up0) == (pytest.approx(0.1, abs=1e-12), pytest.approx(0.06, abs=1e-12))
+    with pytest.raises(ValueError, match="does not see"):
+        level_along_up_m(blind("srr"))
 
 
 def test_fine_aligns_two_rovers_rolled_differently_whose_grippers_agree():
@@ -253,6 +268,47 @@ def test_a_step_where_no_motion_lowers_the_largest_correction_fails_at_once_and_
     assert d.failed and d.actions == ()
     assert "no team motion reduces the largest correction (10.4 mm" in d.reason
     assert "differ by 20.4 mm" in d.reason
+
+
+# -- a carried beam: its ends go where the grippers' midpoint goes -------------------------------------
+CARRIED = AlignmentTarget("structure", standoff_m=0.1, lateral_offset_m=0.1, carries_beam=True)
+
+
+def test_spacing_error_is_positive_when_the_grippers_stand_closer_than_the_grasp_points():
+    # SRR (left, +y) must move left and SRR2K right: the grippers are 22 mm too close together
+    assert spacing_error_m({"srr": (0.0, +0.011), "srr2k": (0.0, -0.011)}, "srr", "srr2k") == pytest.approx(0.022)
+    assert spacing_error_m({"srr": (0.0, -0.011), "srr2k": (0.0, +0.011)}, "srr", "srr2k") == pytest.approx(-0.022)
+    assert beam_lateral_error_m({"srr": (0.0, +0.011), "srr2k": (0.0, -0.007)}) == pytest.approx(0.002)
+
+
+@pytest.mark.parametrize("sign", [+1, -1])
+def test_a_carried_beam_whose_rovers_disagree_by_its_spacing_error_is_aligned(sign):
+    # Phase 2 on furrowed sand (Table III, seed 3, trial 42): the rovers rolled -0.87 and +0.97 deg
+    # read +11.0 and -11.1 mm, the lift lowering each gripper 5 mm inward; the beam's ends truly
+    # 1.4 mm from their marks. Judged per rover, no crab brings both within 1 cm.
+    views = {"srr": seen("srr", 0.6, -0.1 + sign * 0.0110), "srr2k": seen("srr2k", 0.7, 0.05 - sign * 0.0111)}
+    d = AlignmentMachine(PARAMS, TEAM, CARRIED, phase=2).decide(views, "srr")
+    assert d.aligned and d.actions == () and "carried beam" in d.reason
+    loose = AlignmentTarget("structure", standoff_m=0.1, lateral_offset_m=0.1)
+    assert AlignmentMachine(PARAMS, TEAM, loose, phase=2).decide(views, "srr").failed
+
+
+def test_a_carried_beam_crabs_by_the_average_and_judges_the_tolerance_on_it():
+    # +20 and 0 mm: the beam's ends 10 mm off (at the edge), the spacing 20 mm; a 1 cm crab
+    views = {"srr": seen("srr", 0.6, -0.1 + 0.0205), "srr2k": seen("srr2k", 0.7, 0.05 + 0.0005)}
+    d = AlignmentMachine(PARAMS, TEAM, CARRIED, phase=2).decide(views, "srr")
+    assert d.state is State.FINE and d.actions == (Crab(pytest.approx(0.0105)),)
+    after = {"srr": seen("srr", 0.6, -0.1 + 0.010), "srr2k": seen("srr2k", 0.7, 0.05 - 0.010)}
+    assert AlignmentMachine(PARAMS, TEAM, CARRIED, phase=2).decide(after, "srr").aligned
+
+
+def test_a_carried_beam_beyond_the_slides_spacing_fails_at_once_and_names_it():
+    # the beam's ends on their marks, the grippers 36 mm too close: more than the slides take up
+    views = {"srr": seen("srr", 0.6, -0.1 + 0.018), "srr2k": seen("srr2k", 0.7, 0.05 - 0.018)}
+    d = AlignmentMachine(PARAMS, TEAM, CARRIED, phase=2).decide(views, "srr")
+    assert d.failed and d.actions == ()
+    assert "formation spacing error" in d.reason and "differ by 36.0 mm" in d.reason
+    assert "30 mm the wrists' slides take up" in d.reason
 
 
 def test_a_target_with_its_own_tolerance_ends_the_phase_by_it():

@@ -83,6 +83,13 @@ class AlignmentTarget:
     # Views whose range errors differ by more than this see two different beams (the storage's
     # beams lie parallel, spacing apart: half of it); the farther is set aside. None: one beam.
     same_beam_range_m: float | None = None
+    # The team carries a beam between its grippers (the structure's phases; not the storage, where
+    # each gripper must reach its own grasp point). The beam is rigid and each wrist's slide along
+    # it is the same spring (world.wrist.lateral_stiffness_n_per_m), so the beam's ends go where
+    # the midpoint of the grippers goes along it: the lateral error that counts is the average of
+    # the two rovers' D_y, and their difference is the formation's spacing error, which the slides
+    # take up (half each) and no team crab changes.
+    carries_beam: bool = False
 
     def desired_range_m(self, rover: RoverGeometry) -> float:
         return rover.arm_reach_m + self.standoff_m
@@ -97,6 +104,29 @@ def correction(view: RoverView, rover: RoverGeometry, target: AlignmentTarget) -
     lateral = ((view.lateral_y_m - rover.gripper_offset_y_m) * u_y + (view.height_z_m - g_z) * u_z) \
         / math.hypot(u_y, u_z)  # > 0: RoverView holds u_y > 0
     return (view.range_x_m - target.desired_range_m(rover), lateral + target.lateral_offset_m)
+
+
+def level_along_up_m(view: RoverView) -> tuple[float, float]:
+    """The observed point P's (Y, Z) in the rover frame turned level about its x axis, as Eq. 1
+    measures D_y: (along the target beam, up). The target beam lies level, so its fitted axis u
+    gives the rover's roll; pitch stays in (the fit of one beam's front face does not show it)."""
+    if not view.sees:
+        raise ValueError(f"{view.rover} does not see the target: no levelled point")
+    _u_x, u_y, u_z = view.direction
+    h = math.hypot(u_y, u_z)
+    return ((view.lateral_y_m * u_y + view.height_z_m * u_z) / h, (view.height_z_m * u_y - view.lateral_y_m * u_z) / h)
+
+
+def beam_lateral_error_m(corrections: dict[str, tuple[float, float]]) -> float:
+    """A carried beam's lateral error: the average of both rovers' Eq. 1 D_y (equal slides)."""
+    return 0.5 * sum(d_y for _d_x, d_y in corrections.values())
+
+
+def spacing_error_m(corrections: dict[str, tuple[float, float]], left_rover: str, right_rover: str) -> float:
+    """The formation's spacing error along the beam: D_y(left) - D_y(right). > 0: the grippers
+    stand closer together than the beam's grasp points (each must move outward), the slides
+    compressed by half of it each."""
+    return corrections[left_rover][1] - corrections[right_rover][1]
 
 
 def eq2_turn_rad(view: RoverView) -> float:

@@ -32,7 +32,8 @@ import math
 from dataclasses import dataclass, field
 
 from .actions import Action, Crab, Drive, IndependentDrive, Turn, describe_actions
-from .geometry import ROVERS, AlignmentTarget, TeamGeometry, correction, eq2_turn_rad, eq3_turn_rad, shortest_drive_m
+from .geometry import (ROVERS, AlignmentTarget, TeamGeometry, beam_lateral_error_m, correction, eq2_turn_rad,
+                       eq3_turn_rad, shortest_drive_m, spacing_error_m)
 from .params import AlignmentParams
 from .view import RoverView
 
@@ -184,21 +185,46 @@ class AlignmentMachine:
             reason += f"; {observer} is within tolerance but the other rover cannot confirm"
         return self._make(State.COARSE, leader, actions, reason, views, corrections)
 
+    def _goals(self, corrections: dict[str, tuple[float, float]]) -> dict[str, tuple[float, float]]:
+        """What the tolerance is judged on, per rover: its own (D_x, D_y); with a carried beam,
+        (D_x, the beam's lateral error), since a rigid beam's ends go where the grippers'
+        midpoint goes (AlignmentTarget.carries_beam)."""
+        if not self.target.carries_beam:
+            return corrections
+        beam = beam_lateral_error_m(corrections)
+        return {r: (corrections[r][0], beam) for r in ROVERS}
+
+    def _spacing_report(self, corrections) -> str:
+        left, right = self.team.left_rover, self.team.right_rover
+        return (f"lateral corrections, {left} {corrections[left][1] * 1000:+.1f} mm and {right} "
+                f"{corrections[right][1] * 1000:+.1f} mm, differ by "
+                f"{abs(spacing_error_m(corrections, left, right)) * 1000:.1f} mm")
+
     def _fine(self, views, leader) -> Decision:
         corrections = {r: correction(views[r], self.team.rovers[r], self.target) for r in ROVERS}
-        worst = max(math.hypot(*corrections[r]) for r in ROVERS)
+        goals = self._goals(corrections)
+        worst = max(math.hypot(*goals[r]) for r in ROVERS)
         tolerance = self.params.tolerance_m if self.target.tolerance_m is None else self.target.tolerance_m
-        if worst <= tolerance:
+        spacing = abs(spacing_error_m(corrections, self.team.left_rover, self.team.right_rover))
+        spacing_ok = not self.target.carries_beam or spacing <= self.params.max_spacing_error_m
+        if worst <= tolerance and spacing_ok:
             self._after_local_turn = False
-            return self._make(State.ALIGNED, leader, (), f"both rovers within {tolerance * 100:.1f} cm "
+            what = "the carried beam's ends" if self.target.carries_beam else "both rovers"
+            return self._make(State.ALIGNED, leader, (), f"{what} within {tolerance * 100:.1f} cm "
                               f"(largest correction {worst * 1000:.1f} mm): phase {self.phase} done",
+                              views, corrections)
+        if worst <= tolerance:
+            # The beam is in place; the spacing is the formation's, which no team motion changes.
+            return self._fail(leader, f"formation spacing error: the beam is within {tolerance * 100:.1f} cm "
+                              f"but the {self._spacing_report(corrections)}, more than the "
+                              f"{self.params.max_spacing_error_m * 1000:.0f} mm the wrists' slides take up",
                               views, corrections)
         if self._over_iteration_budget():
             return self._fail(leader, f"no convergence in {self.iteration} iterations (largest "
                               f"correction {worst * 1000:.1f} mm)", views, corrections)
         self.iteration += 1
         left, right = self.team.left_rover, self.team.right_rover
-        crab = self._fine_crab(corrections, worst)
+        crab = self._fine_crab(goals, worst)
         if self._after_local_turn:
             turn = 0.5 * (eq2_turn_rad(views[left]) + eq2_turn_rad(views[right]))
             turn_rule = "the average of both local angles (Eq. 2), the step after a coarse turn"
@@ -234,23 +260,21 @@ class AlignmentMachine:
                       f"overshoot), turn by {turn_rule}; {leader} selects")
         if not actions:
             # Observing again would see the same: fail now, and say why.
-            ys = {r: corrections[r][1] * 1000.0 for r in ROVERS}
             return self._fail(leader, f"no convergence: no team motion reduces the largest correction "
                               f"({worst * 1000:.1f} mm; every motion it needs is under "
-                              f"{self.params.min_motion_m * 1000:.0f} mm). The lateral corrections, srr "
-                              f"{ys['srr']:+.1f} mm and srr2k {ys['srr2k']:+.1f} mm, differ by "
-                              f"{abs(ys['srr'] - ys['srr2k']):.1f} mm, which no crab of the team removes",
+                              f"{self.params.min_motion_m * 1000:.0f} mm). The {self._spacing_report(corrections)}, which no crab of the team removes",
                               views, corrections)
         return self._make(State.FINE, leader, actions, reason, views, corrections)
 
-    def _fine_crab(self, corrections, worst: float) -> float:
+    def _fine_crab(self, goals, worst: float) -> float:
         """The team's crab: the average of both rovers' lateral corrections (Eq. 1). If that is under
         min_motion_m it is not driven, unless a crab of min_motion_m toward it lowers the largest
-        correction: when the two lateral corrections differ by nearly 2 cm (formation spacing,
-        vision), their small average is the only motion that brings both within tolerance."""
-        crab = 0.5 * sum(corrections[r][1] for r in ROVERS)
+        correction judged (goals: _goals): when the two lateral corrections differ by nearly 2 cm
+        (formation spacing, vision), their small average is the only motion that brings both
+        within tolerance."""
+        crab = 0.5 * sum(goals[r][1] for r in ROVERS)
         if crab == 0.0 or self._movement(crab):
             return crab
         nudged = math.copysign(self.params.min_motion_m, crab)
-        after = max(math.hypot(corrections[r][0], corrections[r][1] - nudged) for r in ROVERS)
+        after = max(math.hypot(goals[r][0], goals[r][1] - nudged) for r in ROVERS)
         return nudged if after < worst else crab

@@ -16,6 +16,7 @@ class AlignmentParams:
     min_turn_rad: float = math.radians(1.0)
     min_motion_m: float = 0.002
     max_open_loop_drive_m: float = 0.3
+    max_spacing_error_m: float = 0.03
     previous_fixed_turn_rad: float = math.radians(5.0)
 
     @staticmethod
@@ -26,5 +27,5 @@ class AlignmentParams:
             tolerance_m=a["tolerance_m"], search_step_m=a["search_step_m"],
             search_budget_steps=a["search_budget_steps"], max_iterations=a["max_iterations"],
             min_turn_rad=a["min_turn_rad"], min_motion_m=a["min_motion_m"],
-            max_open_loop_drive_m=a["max_open_loop_drive_m"],
+            max_open_loop_drive_m=a["max_open_loop_drive_m"], max_spacing_error_m=a["max_spacing_error_m"],
             previous_fixed_turn_rad=a["previous_fixed_turn_rad"])

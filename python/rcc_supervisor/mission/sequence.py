@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import rcc
 
 from ..alignment import AlignmentMachine, AlignmentParams, AlignmentTarget, Procedure, RoverView, TeamGeometry, describe_actions
+from ..alignment.geometry import level_along_up_m
 from .outcome import ALIGNMENT, PLACEMENT, MissionFailure
 from .state_publisher import StatePublisher
 from .team_client import TeamClient
@@ -151,10 +152,15 @@ class Mission:
                                              tolerance_m=a["phase1_tolerance_m"]), 1)
         self._end()
         self._begin("phase2")
+        # Phase 2 judges the carried beam's ends (AlignmentTarget.carries_beam): the lift lowers
+        # each gripper along its own chassis' z, and two rovers rolled against each other end
+        # with opposite lateral corrections that the slides take up. Phase 1 keeps each rover's
+        # own correction within its 2 cm: there a difference between the two is mostly each
+        # chassis' yaw × the 1.4 m range (docs/alignment.md), not the formation's spacing.
         standoff = m["place_extension_m"] - self.beam["width_m"] / 2.0
         release_above_m = self.beam["height_m"] + m["place_clearance_m"]  # place() lowers the arms to it
         views = self.align("phase2", AlignmentTarget("structure", standoff, self.course_offset_m,
-                                                     held_above_target_m=release_above_m), 2)
+                                                     held_above_target_m=release_above_m, carries_beam=True), 2)
         self._end()
         return views
 
@@ -183,8 +189,10 @@ class Mission:
             if not view.sees:
                 problems.append(f"{r} cannot see the structure after release ({view.reason})")
                 continue
-            dz = view.height_z_m - before[r].height_z_m
-            dy = view.lateral_y_m - before[r].lateral_y_m
+            # Measured level (Eq. 1's frame): in the rover frame a rover rolled by φ would read a
+            # course offset 0.1 m along as 0.1·sin φ of rise (3.5 mm at 2°).
+            (along, up), (along_before, up_before) = level_along_up_m(view), level_along_up_m(before[r])
+            dz, dy = up - up_before, along - along_before
             dx = view.range_x_m - before[r].range_x_m
             checks[r] = {"rise_m": dz, "lateral_shift_m": dy, "range_shift_m": dx}
             if abs(dz - self.beam["height_m"]) > self.cfg["mission"]["seat_height_tolerance_m"]:

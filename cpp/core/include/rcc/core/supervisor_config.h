@@ -37,6 +37,14 @@ struct AlignmentConfig {
   /// docs/alignment.md). Shorter shared parts stay open loop: a formation drive restores the
   /// reference twist, which would undo the small rotation an independent drive makes.
   double max_open_loop_drive_m = 0.3;
+  /// With a beam carried, the largest difference between the two rovers' lateral corrections
+  /// (the formation's spacing error along the beam) that still ends a phase. The rigid beam's ends
+  /// go where the grippers' midpoint goes, so the tolerance is judged on the average; the
+  /// difference is taken up by the two wrists' slides, half each: 15 mm × 2350 N/m = 35 N of F_Y,
+  /// under the 44.6 N lateral stop (ours; docs/alignment.md). Phase 2 on the furrowed sand ends
+  /// with the two rovers rolled against each other by ~1-2°, and the lift lowering the grippers
+  /// along their chassis' z makes ~20 mm of it.
+  double max_spacing_error_m = 0.03;
   /// Attempts per rover per observation before "not visible" (§3.2.1: "repeating observations as
   /// necessary"; ours).
   int observe_repeats = 5;
@@ -70,6 +78,7 @@ struct AlignmentConfig {
     v.real("min_turn_rad", min_turn_rad, {0.0, 0.2}, "rad");
     v.real("min_motion_m", min_motion_m, {0.0, 0.05}, "m");
     v.real("max_open_loop_drive_m", max_open_loop_drive_m, {0.0, 20.0}, "m");
+    v.real("max_spacing_error_m", max_spacing_error_m, {0.0, 0.2}, "m");
     v.integer("observe_repeats", observe_repeats, {1, 100});
     v.real("phase1_standoff_m", phase1_standoff_m, {-0.2, 3.0}, "m");
     v.real("phase1_tolerance_m", phase1_tolerance_m, {1.0e-4, 0.2}, "m");
