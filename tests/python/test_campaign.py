@@ -153,3 +153,25 @@ def test_bench_campaign_reports_trials_per_hour_and_identical_rows(tmp_path, por
     first, second = figures["runs"]
     assert second["speedup"] == pytest.approx(second["trials_per_hour"] / first["trials_per_hour"])
     assert first["trials_per_hour"] == pytest.approx(3 / first["wall_s"] * 3600)
+
+
+def test_an_experiment_and_a_campaign_of_one_seed_measure_the_same_worlds(tmp_path, port_base, lcm_url):
+    # The calibration report runs `rcc experiment`; a campaign's trial i draws its world from
+    # (seed, repetition, distance) alone. Both must measure the same worlds, run for run, or the
+    # report and `rcc campaign run` print two different draws for one seed.
+    run_campaign(Campaign(experiment="table1", seed=4242, trials=1, lcm_port_base=port_base), tmp_path / "c",
+                 workers=1, quiet=True)
+    rows = {r["condition"].split("@")[0]: r for r in read_table(tmp_path / "c").to_pylist()}
+    out = tmp_path / "t1.json"
+    done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "experiment", "table1", "--runs", "1",
+                           "--seed", "4242", "--lcm-url", lcm_url, "--json", str(out)],
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    conditions = json.loads(out.read_text())["conditions"]
+    assert set(conditions) == set(rows)
+    for key, (run,) in conditions.items():
+        row = rows[key]
+        assert run["world_seed"] == row["seed"] == row["initial_conditions"]["world_seed"], (key, run, row)
+        assert run["failed"] == (row["outcome"] == "failure"), (key, run, row)
+        if not run["failed"]:
+            assert (run["mean"], run["std"]) == (row["mean"], row["std"]), (key, run, row)

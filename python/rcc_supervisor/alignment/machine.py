@@ -15,6 +15,10 @@
                      shortest D_x (never overshooting) and turns A = atan2(ΔX, ΔY_G) (Eq. 3) -
                      except right after a COARSE step, whose turn was planned from local angles:
                      then A is the average of both rovers' Eq. 2 angles.
+                     With a carried beam (AlignmentTarget.carries_beam: phase 2) the tolerance is
+                     judged on each rover's D_x and the two D_y's average, where the rigid beam's
+                     ends go; their difference (the formation's spacing error, taken up by the
+                     wrists' slides) must be within max_spacing_error_m, or the phase fails.
     max_iterations COARSE/FINE decisions without ALIGNED -> alignment failure (no convergence).
     A FINE step beyond tolerance whose every motion is under min_motion_m fails at once (observing
     again would see the same); an average crab under min_motion_m is made as a min_motion_m crab

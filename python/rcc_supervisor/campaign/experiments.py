@@ -68,8 +68,7 @@ def _run_transport(spec: transport.TableSpec):
         key, distance_text = condition_name.split("@")
         distance_cm = int(distance_text.removesuffix("cm"))
         # The world of repetition r at this distance: shared by the three conditions.
-        rng = np.random.default_rng([campaign.seed, repetition, spec.distances_cm.index(distance_cm)])
-        world = transport.draw_world(rng)
+        world = transport.world_of(campaign.seed, spec, distance_cm, repetition)
         truth = TruthMonitor(host.link.lc)
         try:
             transport.execute(host.link, transport.Cmd.KIND_SET_ROLES, 10.0, leader=transport.LEADER)

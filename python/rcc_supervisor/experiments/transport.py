@@ -90,10 +90,16 @@ def draw_world(rng: np.random.Generator) -> World:
     return World(int(rng.integers(0, 2**31 - 1)), float(error[0]), float(error[1]))
 
 
+def world_of(seed: int, spec: TableSpec, distance_cm: int, repetition: int) -> World:
+    """The world of one (distance, repetition), from the one seed and those two alone: the same
+    world in `rcc experiment` and in a campaign's trial (campaign/experiments.py), so the
+    calibration report and `rcc campaign run` measure the same 50 worlds for a seed."""
+    return draw_world(np.random.default_rng([seed, repetition, spec.distances_cm.index(distance_cm)]))
+
+
 def draw_worlds(seed: int, spec: TableSpec, runs: int) -> dict[tuple[int, int], World]:
-    """One world per (distance, repetition), drawn from the one seed in a fixed order."""
-    rng = np.random.default_rng(seed)
-    return {(distance, rep): draw_world(rng) for distance in spec.distances_cm for rep in range(runs)}
+    """One world per (distance, repetition) (world_of)."""
+    return {(distance, rep): world_of(seed, spec, distance, rep) for distance in spec.distances_cm for rep in range(runs)}
 
 
 def follower_relative_xy(truth: TruthMonitor, sample=None) -> tuple[float, float] | None:
