@@ -180,7 +180,7 @@ def main(args) -> int:
     rows += [("Table I velocity control: failed fraction (0)", f, band(f, 0.0, 0.0)),
              ("Table I velocity control: max |mean| (≤ 0.1 N·m)", worst_mean, band(worst_mean, 0.0, 0.1)),
              ("Table I velocity control: max σ (≤ 0.22 N·m)", worst_std, band(worst_std, 0.0, 0.22)),
-             ("Table I velocity control: median |mean|, median σ", m, f"σ {s}")]
+             ("Table I velocity control: median |mean|, median σ", m, f"σ {s:.3f}" if s is not None else "σ n/a")]
     lows = [r["min_speed_during_delay_of_vb"] for r in c["velocity_control"] if r.get("min_speed_during_delay_of_vb") is not None]
     recs = [r["recovery_s"] for r in c["velocity_control"] if r.get("recovery_s") is not None]
     low = max(lows) if lows else None

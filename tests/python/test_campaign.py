@@ -171,7 +171,7 @@ def test_an_experiment_and_a_campaign_of_one_seed_measure_the_same_worlds(tmp_pa
     assert set(conditions) == set(rows)
     for key, (run,) in conditions.items():
         row = rows[key]
-        assert run["world_seed"] == row["seed"] == row["initial_conditions"]["world_seed"], (key, run, row)
+        assert run["world_seed"] == row["seed"] == json.loads(row["initial_conditions"])["world_seed"], (key, run, row)
         assert run["failed"] == (row["outcome"] == "failure"), (key, run, row)
         if not run["failed"]:
             assert (run["mean"], run["std"]) == (row["mean"], row["std"]), (key, run, row)

@@ -90,11 +90,20 @@ def test_roles_swapped_mid_mission_srr2k_leads_and_the_mission_succeeds(lcm_url,
     assert code == 0 and summary["outcome"] == "success" and summary["seated_by_truth"]
 
 
-def test_a_two_centimetre_vision_calibration_error_is_never_reported_as_success(lcm_url, tmp_path):
+def test_one_rovers_vision_calibration_error_is_split_by_the_carried_beam_and_a_larger_one_fails(lcm_url, tmp_path):
     # With the beam already in hand the error does not cancel between pick-up and placement.
-    code, summary, _ = run_mission(lcm_url, tmp_path, [*IN_FRONT_VISIBLE, "cameras.srr.calib_y_m=0.02"])
-    assert code != 0
-    assert summary["outcome"] in ("alignment_failure", "placement_failure"), summary["reason"]
+    # SRR's camera 2 cm off sideways: phase 2 judges the rigid beam's ends, the average of the two
+    # rovers' corrections, so the team can only split the error - the beam lands about 1 cm off
+    # (half of it, plus the world's few mm) and is truly seated; the difference, 2 cm, is within
+    # the 30 mm the wrists' slides take up (docs/alignment.md). 4 cm is more than any crab of the
+    # team splits: an alignment failure, and no beam is reported placed.
+    code, summary, _ = run_mission(lcm_url, tmp_path / "2cm", [*IN_FRONT_VISIBLE, "cameras.srr.calib_y_m=0.02"])
+    assert code == 0 and summary["outcome"] == "success", summary["reason"]
+    assert summary["seated_by_truth"]
+    assert 0.008 <= max(summary["alignment_error_m"].values()) <= 0.016, summary["alignment_error_m"]
+    code, summary, _ = run_mission(lcm_url, tmp_path / "4cm", [*IN_FRONT_VISIBLE, "cameras.srr.calib_y_m=0.04"])
+    assert code != 0 and summary["outcome"] == "alignment_failure", summary["reason"]
+    assert "lateral corrections" in summary["reason"] and not summary["seated_by_truth"]
 
 
 def test_a_bad_override_is_refused_before_anything_starts(lcm_url, tmp_path):

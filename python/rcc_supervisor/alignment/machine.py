@@ -266,7 +266,8 @@ class AlignmentMachine:
             # Observing again would see the same: fail now, and say why.
             return self._fail(leader, f"no convergence: no team motion reduces the largest correction "
                               f"({worst * 1000:.1f} mm; every motion it needs is under "
-                              f"{self.params.min_motion_m * 1000:.0f} mm). The {self._spacing_report(corrections)}, which no crab of the team removes",
+                              f"{self.params.min_motion_m * 1000:.0f} mm). The {self._spacing_report(corrections)}, "
+                              "which no crab of the team removes",
                               views, corrections)
         return self._make(State.FINE, leader, actions, reason, views, corrections)
 

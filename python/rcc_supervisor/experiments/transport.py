@@ -99,7 +99,8 @@ def world_of(seed: int, spec: TableSpec, distance_cm: int, repetition: int) -> W
 
 def draw_worlds(seed: int, spec: TableSpec, runs: int) -> dict[tuple[int, int], World]:
     """One world per (distance, repetition) (world_of)."""
-    return {(distance, rep): world_of(seed, spec, distance, rep) for distance in spec.distances_cm for rep in range(runs)}
+    return {(distance, rep): world_of(seed, spec, distance, rep)
+            for distance in spec.distances_cm for rep in range(runs)}
 
 
 def follower_relative_xy(truth: TruthMonitor, sample=None) -> tuple[float, float] | None:
