@@ -42,8 +42,9 @@ struct AlignmentConfig {
   /// go where the grippers' midpoint goes, so the tolerance is judged on the average; the
   /// difference is taken up by the two wrists' slides, half each: 15 mm × 2350 N/m = 35 N of F_Y,
   /// under the 44.6 N lateral stop (ours; docs/alignment.md). Phase 2 on the furrowed sand ends
-  /// with the two rovers rolled against each other by ~1-2°, and the lift lowering the grippers
-  /// along their chassis' z makes ~20 mm of it.
+  /// with the two rovers rolled against each other by ~1°: their grippers stand a few mm inside
+  /// the beam's grasp points and the lift lowers them further inward along their chassis' z,
+  /// 18.8-22.6 mm in all (the 11 of 1,000 Table III trials at seed 3 that failed so before).
   double max_spacing_error_m = 0.03;
   /// Attempts per rover per observation before "not visible" (§3.2.1: "repeating observations as
   /// necessary"; ours).
