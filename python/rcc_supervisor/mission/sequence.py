@@ -27,8 +27,8 @@ from dataclasses import dataclass, field
 import rcc
 
 from ..alignment import AlignmentMachine, AlignmentParams, AlignmentTarget, Procedure, RoverView, TeamGeometry, describe_actions
-from ..alignment.geometry import level_along_up_m
 from .outcome import ALIGNMENT, PLACEMENT, MissionFailure
+from .seat_check import seat_check
 from .state_publisher import StatePublisher
 from .team_client import TeamClient
 from .truth import Slot, TruthMonitor
@@ -183,24 +183,9 @@ class Mission:
     def verify(self, before: dict[str, RoverView]) -> None:
         self._begin("verify")
         views, _raw = self.client.observe("structure")
-        tol = self.cfg["world"]["beam"]["capture_tolerance_m"]
-        checks, problems = {}, []
-        for r, view in views.items():
-            if not view.sees:
-                problems.append(f"{r} cannot see the structure after release ({view.reason})")
-                continue
-            # Measured level (Eq. 1's frame): in the rover frame a rover rolled by φ would read a
-            # course offset 0.1 m along as 0.1·sin φ of rise (3.5 mm at 2°).
-            (along, up), (along_before, up_before) = level_along_up_m(view), level_along_up_m(before[r])
-            dz, dy = up - up_before, along - along_before
-            dx = view.range_x_m - before[r].range_x_m
-            checks[r] = {"rise_m": dz, "lateral_shift_m": dy, "range_shift_m": dx}
-            if abs(dz - self.beam["height_m"]) > self.cfg["mission"]["seat_height_tolerance_m"]:
-                problems.append(f"{r}: the top course rose {dz * 100:.1f} cm, not one beam height "
-                                f"({self.beam['height_m'] * 100:.0f} cm): not seated")
-            if abs(dy - self.course_offset_m) > tol or abs(dx) > tol:
-                problems.append(f"{r}: the new course sits {dy * 100:+.1f} cm along and {dx * 100:+.1f} cm "
-                                f"across the course below, not at the planned {self.course_offset_m * 100:+.0f} cm")
+        checks, problems = seat_check(before, views, self.beam["height_m"], self.course_offset_m,
+                                      self.cfg["mission"]["seat_height_tolerance_m"],
+                                      self.cfg["world"]["beam"]["capture_tolerance_m"])
         self.record.seat_check = checks
         self.record.seated_by_vision = not problems
         self.publisher.publish("verify", "SEATED" if not problems else "NOT_SEATED", self.leader,
