@@ -95,26 +95,30 @@ class AlignmentTarget:
         return rover.arm_reach_m + self.standoff_m
 
 
+def levelled(view: RoverView, y_m: float, z_m: float) -> tuple[float, float]:
+    """A rover-frame (y, z) turned level about the rover's x axis: (along the target beam, up).
+    The target beam lies level, so its fitted axis u gives the rover's roll: along = (y, z)·v,
+    up = (y, z)·n, v = (u_y, u_z)/|.|, n = (-u_z, u_y)/|.|. Pitch stays in (the fit of one beam's
+    front face does not show it)."""
+    _u_x, u_y, u_z = view.direction
+    h = math.hypot(u_y, u_z)  # > 0: RoverView holds u_y > 0
+    return ((y_m * u_y + z_m * u_z) / h, (z_m * u_y - y_m * u_z) / h)
+
+
 def correction(view: RoverView, rover: RoverGeometry, target: AlignmentTarget) -> tuple[float, float]:
     """Eq. 1: (D_x, D_y), the drive and the crab that bring this rover's gripper to its goal."""
     if not view.sees:
         raise ValueError(f"{view.rover} does not see the target: no Eq. 1 correction")
-    _u_x, u_y, u_z = view.direction
     g_z = rover.grasp_height_m if target.held_above_target_m is None else view.height_z_m + target.held_above_target_m
-    lateral = ((view.lateral_y_m - rover.gripper_offset_y_m) * u_y + (view.height_z_m - g_z) * u_z) \
-        / math.hypot(u_y, u_z)  # > 0: RoverView holds u_y > 0
+    lateral, _up = levelled(view, view.lateral_y_m - rover.gripper_offset_y_m, view.height_z_m - g_z)
     return (view.range_x_m - target.desired_range_m(rover), lateral + target.lateral_offset_m)
 
 
 def level_along_up_m(view: RoverView) -> tuple[float, float]:
-    """The observed point P's (Y, Z) in the rover frame turned level about its x axis, as Eq. 1
-    measures D_y: (along the target beam, up). The target beam lies level, so its fitted axis u
-    gives the rover's roll; pitch stays in (the fit of one beam's front face does not show it)."""
+    """The observed point P = (Y, Z) levelled as Eq. 1 measures D_y: (along the target beam, up)."""
     if not view.sees:
         raise ValueError(f"{view.rover} does not see the target: no levelled point")
-    _u_x, u_y, u_z = view.direction
-    h = math.hypot(u_y, u_z)
-    return ((view.lateral_y_m * u_y + view.height_z_m * u_z) / h, (view.height_z_m * u_y - view.lateral_y_m * u_z) / h)
+    return levelled(view, view.lateral_y_m, view.height_z_m)
 
 
 def beam_lateral_error_m(corrections: dict[str, tuple[float, float]]) -> float:
