@@ -125,6 +125,9 @@ def _wrist_torque_series(cfg, speed_mps: float) -> dict[int, list[float]]:
         world.step_n(steps_per_sample)
         for r in (0, 1):
             tz[r].append(world.read_wrench(_core.RoverId(r)).torque_nm[2])
+    if world.solver_failed_steps():
+        raise RuntimeError(f"the direct stepper's LCP failed on {world.solver_failed_steps()} of "
+                           f"{world.step_count()} steps: no noise row is measured on a failed solve")
     return tz
 
 
@@ -147,11 +150,15 @@ def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
     for r, name in ((0, "SRR"), (1, "SRR2K")):
         s = float(np.std(tz[r]))
         out.append((f"raw T_Z σ at rest, sensor noise off, {name} (≤ 0.02 N·m)", s, band(s, 0.0, 0.02)))
-    for label, c in (("sensor noise off", cfg_quiet), ("sensor model on", cfg)):
+    # The converged solve, measured beside the default (docs/world.md, "A converged solve"): its
+    # first differences are the twist's slope alone (the second differences are ~1e-6 N·m).
+    cfg_direct = _core.load_config(files, quiet + ["world.solver.stepper=direct"])
+    for label, c in (("sensor noise off", cfg_quiet), ("sensor noise off, direct stepper", cfg_direct),
+                     ("sensor model on", cfg)):
         tz = _wrist_torque_series(c, driving)
         w = [_white_sigma(tz[r]) for r in (0, 1)]
         ratio = max(w) / min(w)
-        out.append((f"white T_Z σ driving, {label}: SRR {w[0]:.4f}, SRR2K {w[1]:.4f} N·m; "
+        out.append((f"white T_Z σ driving, {label}: SRR {w[0]:.5f}, SRR2K {w[1]:.5f} N·m; "
                     "larger/smaller (≤ 1.5)", ratio, band(ratio, 0.0, 1.5)))
     return out
 

@@ -9,10 +9,11 @@ turn: both yaw the same way when QuickStep splits the wheels' traction unevenly 
 right (the force-dependent slip makes that a speed difference), and the wrists read the creep as
 twist. This prints, per (physics step, iterations), SRR2K's advance over SRR and the two chassis'
 mean yaw change after 28 s at 2 cm/s over three seeds, and the wall time per step (pinned to one
-core, in process, no LCM).
+core, in process, no LCM). An iteration count of "direct" steps with dWorldStep (ODE's Dantzig
+LCP, world.solver.stepper = "direct"): the converged reference.
 
     .venv/bin/python tools/solver_convergence.py                  # the default grid
-    .venv/bin/python tools/solver_convergence.py --grid 0.005:60 0.0025:40
+    .venv/bin/python tools/solver_convergence.py --grid 0.005:60 0.0025:40 0.005:direct
 """
 
 from __future__ import annotations
@@ -29,14 +30,14 @@ ERROR_FREE = ["world.terrain.roughness_rms_m=0", "world.srr.wheel_radius_bias=0"
               "world.kinematic_error.wheel_radius_per_wheel_sigma=0",
               "world.kinematic_error.steering_offset_per_wheel_sigma_rad=0",
               "world.soil.slip_log_sigma=0", "world.soil.rolling_resistance_log_sigma=0", "world.soil.sinkage_log_sigma=0",
-              "world.wheel_drive.ripple_once_per_rev=0", "world.wheel_drive.ripple_gear_mesh=0"]
+              "world.wheel_drive.ripple_once_per_rev=0", "world.wheel_drive.ripple_gear_mesh=0", "world.furrows.rms_m=0"]
 
 
-def advance_mm(core, dt_s: float, iterations: int, seed: int, drive_s: float = 28.0) -> tuple[float, float, float]:
+def advance_mm(core, dt_s: float, iterations: str, seed: int, drive_s: float = 28.0) -> tuple[float, float, float]:
     files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
-    config = core.load_config(files, ERROR_FREE + [f"timing.physics_dt_s={dt_s}",
-                                                   f"world.solver.quickstep_iterations={iterations}",
-                                                   f"world.seed={seed}"])
+    solver = (["world.solver.stepper=direct"] if iterations == "direct"
+              else [f"world.solver.quickstep_iterations={iterations}"])
+    config = core.load_config(files, ERROR_FREE + solver + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"])
     world = core.make_world(config)
     rovers = (core.RoverId.SRR, core.RoverId.SRR2K)
     x0 = [world.chassis_pose(r).position_m[0] for r in rovers]
@@ -55,8 +56,9 @@ def advance_mm(core, dt_s: float, iterations: int, seed: int, drive_s: float = 2
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--grid", nargs="+", default=["0.0025:40", "0.005:40", "0.005:50", "0.005:60", "0.005:150"],
-                        metavar="DT_S:ITERATIONS", help="physics steps and iteration counts to measure")
+    parser.add_argument("--grid", nargs="+",
+                        default=["0.0025:40", "0.005:40", "0.005:50", "0.005:60", "0.005:150", "0.005:direct"],
+                        metavar="DT_S:ITERATIONS", help="physics steps and iteration counts (or 'direct') to measure")
     parser.add_argument("--seeds", type=int, default=3, help="world seeds 1..N (default 3)")
     args = parser.parse_args()
     try:
@@ -69,8 +71,8 @@ def main() -> int:
           f"{'chassis yaw, mrad / 28 s':>25} {'µs/step':>8}")
     for cell in args.grid:
         dt_text, it_text = cell.split(":")
-        rows = [advance_mm(core, float(dt_text), int(it_text), s) for s in range(1, args.seeds + 1)]
-        print(f"{float(dt_text) * 1000:6.2f}ms {int(it_text):>10} {statistics.median(r[0] for r in rows):>+46.2f} "
+        rows = [advance_mm(core, float(dt_text), it_text, s) for s in range(1, args.seeds + 1)]
+        print(f"{float(dt_text) * 1000:6.2f}ms {it_text:>10} {statistics.median(r[0] for r in rows):>+46.2f} "
               f"{statistics.median(r[2] for r in rows):>+25.2f} {statistics.median(r[1] for r in rows):>8.1f}")
     return 0
 

@@ -120,7 +120,8 @@ void init_sim(py::module_& m) {
       .def("physics_dt_s", &sim::World::physics_dt_s)
       .def("terrain_height", &sim::World::terrain_height, py::arg("x_m"), py::arg("y_m"))
       .def("structure_slot_pose", &sim::World::structure_slot_pose, py::arg("course"))
-      .def("step_count", &sim::World::step_count);
+      .def("step_count", &sim::World::step_count)
+      .def("solver_failed_steps", &sim::World::solver_failed_steps);
 
   m.def("make_world", [](const config::RccConfig& config) {
         return std::make_unique<sim::World>(config.world, config.timing.physics_dt_s);

@@ -9,6 +9,9 @@
 #pragma once
 
 #include <cmath>
+#include <cstdarg>
+#include <cstdint>
+#include <cstdio>
 #include <mutex>
 
 #include <Eigen/Geometry>
@@ -61,11 +64,34 @@ inline double wrap_angle(double a) {
   return a;
 }
 
+/// ODE's "LCP internal error" messages (dWorldStep's Dantzig solver gave up and zeroed the rows
+/// it had not solved) counted on the calling thread, the one that steps the world.
+inline std::int64_t& lcp_failure_counter() {
+  thread_local std::int64_t count = 0;
+  return count;
+}
+inline std::int64_t lcp_failures_on_this_thread() { return lcp_failure_counter(); }
+
+/// ODE's message handler: LCP failures are counted (World::solver_failed_steps reports them);
+/// every other message is printed as ODE's default handler prints it.
+inline void count_or_print_ode_message(int errnum, const char* msg, va_list ap) {
+  if (errnum == d_ERR_LCP) {
+    ++lcp_failure_counter();
+    return;
+  }
+  std::fprintf(stderr, "ODE Message %d: ", errnum);
+  std::vfprintf(stderr, msg, ap);
+  std::fprintf(stderr, "\n");
+}
+
 /// ODE's global init once per process, and its per-thread collision data once per thread that
 /// builds or steps a world (the executive steps on its own control thread).
 inline void init_ode_for_this_thread() {
   static std::once_flag flag;
-  std::call_once(flag, [] { dInitODE2(0); });
+  std::call_once(flag, [] {
+    dInitODE2(0);
+    dSetMessageHandler(&count_or_print_ode_message);
+  });
   thread_local bool allocated = false;
   if (!allocated) {
     dAllocateODEDataForThread(dAllocateMaskAll);

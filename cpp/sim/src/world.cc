@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -42,6 +43,11 @@ void check_cross_field(const WorldConfig& c) {
   check_wavelength_band("world.furrows", f.shortest_wavelength_m, f.longest_wavelength_m, t.resolution_m);
 }
 
+bool is_power_of_ten(std::int64_t n) {
+  while (n >= 10 && n % 10 == 0) n /= 10;
+  return n == 1;
+}
+
 }  // namespace
 
 World::Impl::Impl(const WorldConfig& config, double physics_dt) : cfg(config), dt(physics_dt) {
@@ -57,6 +63,7 @@ World::Impl::Impl(const WorldConfig& config, double physics_dt) : cfg(config), d
 
   world = dWorldCreate();
   dWorldSetGravity(world, 0, 0, -cfg.solver.gravity_mps2);
+  direct_stepper = cfg.solver.stepper == "direct";
   dWorldSetQuickStepNumIterations(world, cfg.solver.quickstep_iterations);
   dWorldSetQuickStepW(world, cfg.solver.sor_w);
   joint_rows = soft(cfg.solver.joint_stiffness_n_per_m, cfg.solver.joint_damping_ns_per_m, dt);
@@ -168,7 +175,21 @@ void World::Impl::step_once() {
   dSpaceCollide2(reinterpret_cast<dGeomID>(dynamic_space), reinterpret_cast<dGeomID>(static_space),
                  this, &near_callback);
   dRandSetSeed(ode_seed);
-  dWorldQuickStep(world, dt);
+  if (direct_stepper) {
+    const std::int64_t before = detail::lcp_failures_on_this_thread();
+    dWorldStep(world, dt);
+    if (detail::lcp_failures_on_this_thread() != before) {
+      ++solver_failed_steps;
+      // Said, not hidden: the 1st, 10th, 100th, ... failure goes to stderr with the step.
+      if (is_power_of_ten(solver_failed_steps)) {
+        std::fprintf(stderr, "rcc sim: ODE's direct LCP failed on step %lld (%lld failed steps so far; "
+                     "the rows it had not solved were zeroed)\n",
+                     static_cast<long long>(steps), static_cast<long long>(solver_failed_steps));
+      }
+    }
+  } else {
+    dWorldQuickStep(world, dt);
+  }
   ode_seed = dRandGetSeed();
   dJointGroupEmpty(contacts);
   time += dt;
@@ -283,6 +304,7 @@ core::Pose3 World::structure_slot_pose(int course) const { return impl_->wall_po
 core::Wrench World::true_wrench(RoverId rover) const { return impl_->wrist_wrench(index_of(rover)); }
 core::Wrench World::joint_wrench(RoverId rover) const { return impl_->joint_wrench(index_of(rover)); }
 std::int64_t World::step_count() const { return impl_->steps; }
+std::int64_t World::solver_failed_steps() const { return impl_->solver_failed_steps; }
 
 namespace {
 void mix(std::uint64_t& h, double value) {

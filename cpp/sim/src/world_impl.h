@@ -140,6 +140,8 @@ struct World::Impl {
   Softness wheel_contact, beam_contact, joint_rows, arm_servo;
   Softness wrist_yaw, wrist_lateral, wrist_tilt;
   double max_joint_force = 0.0;
+  bool direct_stepper = false;           // cfg.solver.stepper == "direct": dWorldStep
+  std::int64_t solver_failed_steps = 0;  // direct steps whose LCP failed
 
   Impl(const WorldConfig& config, double physics_dt);
   ~Impl();

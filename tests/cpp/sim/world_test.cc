@@ -466,6 +466,28 @@ TEST(WristWrench, NeitherWristCarriesSolverNoiseWhileDriving) {
   EXPECT_LE(white_sigma(tz[1]), 0.02);
 }
 
+// A converged solve leaves the twist smooth. With world.solver.stepper = "direct" (dWorldStep) and
+// the sensor's noise off, the second differences of each wrist's T_Z while driving at V_B on the
+// default sand are ~1e-6 N·m: the deflection is a smooth function of time (the first differences
+// are its slope). QuickStep at 40 sweeps leaves 3-7e-4 N·m there (docs/world.md).
+TEST(WristWrench, TheDirectStepperLeavesTheTwistSmoothWhileDriving) {
+  WorldConfig c = quiet_sensor_config();
+  c.solver.stepper = "direct";
+  World w(c, kDt);
+  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_body_velocity(r, {0.023, 0.0, 0.0});
+  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) w.step(kDt);  // 4 s: under way
+  std::vector<double> tz[2];
+  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) {
+    w.step(kDt);
+    for (int r = 0; r < 2; ++r) tz[r].push_back(w.read_wrench(static_cast<RoverId>(r)).torque_nm.z());
+  }
+  for (int r = 0; r < 2; ++r) {
+    std::vector<double> slope;
+    for (std::size_t i = 1; i < tz[r].size(); ++i) slope.push_back(tz[r][i] - tz[r][i - 1]);
+    EXPECT_LE(white_sigma(slope) * std::sqrt(2.0 / 6.0), 5e-5) << "rover " << r;
+  }
+}
+
 // Twist spring law: the T_Z the world reports is k_yaw times the wrist's twist (its deflection).
 TEST(WristWrench, TorqueIsTheTwistSpringTimesItsDeflection) {
   WorldConfig c = ideal_config();

@@ -74,6 +74,9 @@ class World final : public core::Plant {
   core::Wrench joint_wrench(core::RoverId rover) const;
   /// Steps of physics run so far (including the settling run).
   std::int64_t step_count() const;
+  /// Of those, the steps on which the direct stepper's LCP failed (ODE's "LCP internal error":
+  /// it zeroes the rows it had not solved). Always 0 with QuickStep.
+  std::int64_t solver_failed_steps() const;
   /// Fault injection (simulation only): the wheel-sand friction of `rover` (both directions) is
   /// scaled by `scale` (clamped to [0, 1]) over [from_s, until_s) of simulated time: a slip
   /// burst. One window per rover; a later call replaces it.

@@ -17,7 +17,14 @@ namespace rcc::sim {
 /// ODE stepper settings. Determinism needs: fixed QuickStep iterations, one thread, and ODE's
 /// random generator (QuickStep reorders constraints with it) seeded from `WorldConfig::seed` and
 /// saved/restored around every step, so several worlds in one process do not disturb each other.
+/// stepper: "quickstep" (projected Gauss-Seidel, quickstep_iterations sweeps: an unconverged
+/// answer) or "direct" (dWorldStep: ODE's Dantzig LCP, converged when it succeeds; a step on
+/// which it fails is counted, World::solver_failed_steps, docs/world.md).
+/// direct_rest_slip_speed_mps: with the direct stepper, the least speed a wheel's force-dependent
+/// slip is computed at (contact.cc), so that a wheel at rest keeps a regularised friction row.
 struct SolverConfig {
+  std::string stepper = "quickstep";
+  double direct_rest_slip_speed_mps = 1.0e-5;
   int quickstep_iterations = 40;
   double sor_w = 1.3;
   double gravity_mps2 = 9.81;
@@ -29,6 +36,8 @@ struct SolverConfig {
 
   template <class V>
   void visit(V& v) {
+    v.text("stepper", stepper, {"quickstep", "direct"});
+    v.real("direct_rest_slip_speed_mps", direct_rest_slip_speed_mps, {0.0, 0.01}, "m/s");
     v.integer("quickstep_iterations", quickstep_iterations, {1, 500});
     v.real("sor_w", sor_w, {0.1, 2.0});
     v.real("gravity_mps2", gravity_mps2, {0.0, 30.0}, "m/s²");
