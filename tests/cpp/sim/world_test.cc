@@ -488,6 +488,23 @@ TEST(WristWrench, TheDirectStepperLeavesTheTwistSmoothWhileDriving) {
   }
 }
 
+// Dantzig's LCP needs every friction row regularised: a team at rest with the direct stepper fails
+// no step with the rest-slip floor (direct_rest_slip_speed_mps), and without it the failures are
+// counted (6 % of the steps at rest, seeds 1-12; docs/world.md), not hidden.
+TEST(DirectStepper, TheRestSlipFloorKeepsTheLcpSolvableAndFailuresAreCounted) {
+  WorldConfig c;
+  c.seed = 3;
+  c.solver.stepper = "direct";
+  World floored(c, kDt);
+  for (int i = 0; i < static_cast<int>(10.0 / kDt); ++i) floored.step(kDt);
+  EXPECT_EQ(floored.solver_failed_steps(), 0);
+  c.solver.direct_rest_slip_speed_mps = 0.0;
+  World bare(c, kDt);
+  for (int i = 0; i < static_cast<int>(10.0 / kDt); ++i) bare.step(kDt);
+  EXPECT_GT(bare.solver_failed_steps(), 0);
+  EXPECT_LT(bare.solver_failed_steps(), bare.step_count());
+}
+
 // Twist spring law: the T_Z the world reports is k_yaw times the wrist's twist (its deflection).
 TEST(WristWrench, TorqueIsTheTwistSpringTimesItsDeflection) {
   WorldConfig c = ideal_config();
