@@ -12,8 +12,14 @@ mean yaw change after 28 s at 2 cm/s over three seeds, and the wall time per ste
 core, in process, no LCM). An iteration count of "direct" steps with dWorldStep (ODE's Dantzig
 LCP, world.solver.stepper = "direct"): the converged reference.
 
+`--relaxation` measures instead how fast a held twist relaxes: the follower drives 2 s alone (a
+~4.6 cm lead, ~3 N·m of T_Z), then both drive on at V_B for 120 s on the same error-free sand. A
+chassis under a steady wrist torque yaws on its lateral slip and unwinds the twist; this prints
+the follower's T_Z and both chassis' yaw every 30 s, per cell.
+
     .venv/bin/python tools/solver_convergence.py                  # the default grid
     .venv/bin/python tools/solver_convergence.py --grid 0.005:60 0.0025:40 0.005:direct
+    .venv/bin/python tools/solver_convergence.py --relaxation --grid 0.005:40 0.005:direct
 """
 
 from __future__ import annotations
@@ -54,12 +60,35 @@ def advance_mm(core, dt_s: float, iterations: str, seed: int, drive_s: float = 2
     return ((x1[1] - x0[1]) - (x1[0] - x0[0])) * 1000.0, us_per_step, yaw_mrad
 
 
+def relaxation(core, dt_s: float, iterations: str, seed: int = 1) -> list[str]:
+    files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
+    solver = (["world.solver.stepper=direct"] if iterations == "direct"
+              else [f"world.solver.quickstep_iterations={iterations}"])
+    config = core.load_config(files, ERROR_FREE + solver + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"])
+    world = core.make_world(config)
+    v = config.control.drive.base_speed_cmps / 100.0
+    leader, follower = core.RoverId.SRR, core.RoverId.SRR2K
+    world.command_body_velocity(follower, core.BodyVelocityCommand(v, 0.0, 0.0))
+    world.step_n(round(2.0 / world.physics_dt_s()))
+    world.command_body_velocity(leader, core.BodyVelocityCommand(v, 0.0, 0.0))
+    out = []
+    for k in range(5):
+        yaw = [world.chassis_pose(r).yaw_rad() * 1000.0 for r in (leader, follower)]
+        out.append(f"{30 * k:3d} s: T_Z {world.true_wrench(follower).torque_nm[2]:+.2f} N·m, "
+                   f"yaw {yaw[0]:+.1f} / {yaw[1]:+.1f} mrad")
+        if k < 4:
+            world.step_n(round(30.0 / world.physics_dt_s()))
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--grid", nargs="+",
                         default=["0.0025:40", "0.005:40", "0.005:50", "0.005:60", "0.005:150", "0.005:direct"],
                         metavar="DT_S:ITERATIONS", help="physics steps and iteration counts (or 'direct') to measure")
     parser.add_argument("--seeds", type=int, default=3, help="world seeds 1..N (default 3)")
+    parser.add_argument("--relaxation", action="store_true",
+                        help="how fast a held twist relaxes (world seed 1) instead of the advance")
     args = parser.parse_args()
     try:
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[-1]})
@@ -67,6 +96,11 @@ def main() -> int:
         pass
     from rcc_supervisor import _core as core  # noqa: PLC0415
 
+    if args.relaxation:
+        for cell in args.grid:
+            dt_text, it_text = cell.split(":")
+            print(f"{float(dt_text) * 1000:.2f} ms, {it_text}: " + "; ".join(relaxation(core, float(dt_text), it_text)))
+        return 0
     print(f"{'step':>8} {'iterations':>10} {'SRR2K ahead, mm / 28 s (median, seeds 1..' + str(args.seeds) + ')':>46} "
           f"{'chassis yaw, mrad / 28 s':>25} {'µs/step':>8}")
     for cell in args.grid:
