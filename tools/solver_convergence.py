@@ -20,6 +20,14 @@ the follower's T_Z and both chassis' yaw every 30 s, per cell.
     .venv/bin/python tools/solver_convergence.py                  # the default grid
     .venv/bin/python tools/solver_convergence.py --grid 0.005:60 0.0025:40 0.005:direct
     .venv/bin/python tools/solver_convergence.py --relaxation --grid 0.005:40 0.005:direct
+
+`--rest` measures a team at rest on the default sand for 20 s, per cell and seed: the steps on
+which the direct stepper's LCP failed (World::solver_failed_steps) and how far either chassis
+crept. `--set KEY=VALUE` overrides config for every cell (e.g. the direct step's rest-slip floor).
+
+    .venv/bin/python tools/solver_convergence.py --rest --seeds 12 --grid 0.005:40 0.005:direct
+    .venv/bin/python tools/solver_convergence.py --rest --seeds 12 --grid 0.005:direct \
+        --set world.solver.direct_rest_slip_speed_mps=0
 """
 
 from __future__ import annotations
@@ -39,11 +47,16 @@ ERROR_FREE = ["world.terrain.roughness_rms_m=0", "world.srr.wheel_radius_bias=0"
               "world.wheel_drive.ripple_once_per_rev=0", "world.wheel_drive.ripple_gear_mesh=0", "world.furrows.rms_m=0"]
 
 
+def solver_settings(iterations: str) -> list[str]:
+    """A grid cell's solver: QuickStep with that many iterations, or "direct" (dWorldStep)."""
+    return (["world.solver.stepper=direct"] if iterations == "direct"
+            else [f"world.solver.quickstep_iterations={iterations}"])
+
+
 def advance_mm(core, dt_s: float, iterations: str, seed: int, drive_s: float = 28.0) -> tuple[float, float, float]:
     files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
-    solver = (["world.solver.stepper=direct"] if iterations == "direct"
-              else [f"world.solver.quickstep_iterations={iterations}"])
-    config = core.load_config(files, ERROR_FREE + solver + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"])
+    config = core.load_config(files, ERROR_FREE + solver_settings(iterations)
+                              + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"])
     world = core.make_world(config)
     rovers = (core.RoverId.SRR, core.RoverId.SRR2K)
     x0 = [world.chassis_pose(r).position_m[0] for r in rovers]
@@ -60,11 +73,25 @@ def advance_mm(core, dt_s: float, iterations: str, seed: int, drive_s: float = 2
     return ((x1[1] - x0[1]) - (x1[0] - x0[0])) * 1000.0, us_per_step, yaw_mrad
 
 
+def at_rest(core, dt_s: float, iterations: str, seed: int, extra: list[str]) -> tuple[int, int, float]:
+    """(failed steps, steps, the larger chassis' creep in mm) over 20 s at rest after settling."""
+    files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
+    config = core.load_config(files, solver_settings(iterations) + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"]
+                              + extra)
+    world = core.make_world(config)
+    rovers = (core.RoverId.SRR, core.RoverId.SRR2K)
+    start = [world.chassis_pose(r).position_m for r in rovers]
+    failed0, steps0 = world.solver_failed_steps(), world.step_count()
+    world.step_n(round(20.0 / world.physics_dt_s()))
+    creep = max(((world.chassis_pose(r).position_m[0] - p[0]) ** 2 + (world.chassis_pose(r).position_m[1] - p[1]) ** 2)
+                ** 0.5 for r, p in zip(rovers, start))
+    return world.solver_failed_steps() - failed0, world.step_count() - steps0, creep * 1000.0
+
+
 def relaxation(core, dt_s: float, iterations: str, seed: int = 1) -> list[str]:
     files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
-    solver = (["world.solver.stepper=direct"] if iterations == "direct"
-              else [f"world.solver.quickstep_iterations={iterations}"])
-    config = core.load_config(files, ERROR_FREE + solver + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"])
+    config = core.load_config(files, ERROR_FREE + solver_settings(iterations)
+                              + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"])
     world = core.make_world(config)
     v = config.control.drive.base_speed_cmps / 100.0
     leader, follower = core.RoverId.SRR, core.RoverId.SRR2K
@@ -89,6 +116,10 @@ def main() -> int:
     parser.add_argument("--seeds", type=int, default=3, help="world seeds 1..N (default 3)")
     parser.add_argument("--relaxation", action="store_true",
                         help="how fast a held twist relaxes (world seed 1) instead of the advance")
+    parser.add_argument("--rest", action="store_true",
+                        help="a team at rest for 20 s: failed LCP steps and creep, instead of the advance")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="config override for --rest (repeatable)")
     args = parser.parse_args()
     try:
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[-1]})
@@ -96,6 +127,16 @@ def main() -> int:
         pass
     from rcc_supervisor import _core as core  # noqa: PLC0415
 
+    if args.rest:
+        for cell in args.grid:
+            dt_text, it_text = cell.split(":")
+            rows = [at_rest(core, float(dt_text), it_text, s, args.set) for s in range(1, args.seeds + 1)]
+            failed, steps = sum(r[0] for r in rows), sum(r[1] for r in rows)
+            creeps = [r[2] for r in rows]
+            print(f"{float(dt_text) * 1000:.2f} ms, {it_text}: LCP failed on {failed} of {steps} steps "
+                  f"({100.0 * failed / steps:.2f} %); creep in 20 s {min(creeps):.2f}-{max(creeps):.2f} mm "
+                  f"(seeds 1..{args.seeds})")
+        return 0
     if args.relaxation:
         for cell in args.grid:
             dt_text, it_text = cell.split(":")
