@@ -47,17 +47,18 @@ ERROR_FREE = ["world.terrain.roughness_rms_m=0", "world.srr.wheel_radius_bias=0"
               "world.wheel_drive.ripple_once_per_rev=0", "world.wheel_drive.ripple_gear_mesh=0", "world.furrows.rms_m=0"]
 
 
-def solver_settings(iterations: str) -> list[str]:
-    """A grid cell's solver: QuickStep with that many iterations, or "direct" (dWorldStep)."""
-    return (["world.solver.stepper=direct"] if iterations == "direct"
-            else [f"world.solver.quickstep_iterations={iterations}"])
+def cell_world(core, dt_s: float, iterations: str, seed: int, overrides: list[str]):
+    """The world of one grid cell: QuickStep with that many iterations, or "direct" (dWorldStep),
+    at step dt_s and world seed `seed`, with `overrides` on the defaults. Returns (config, world)."""
+    files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
+    solver = (["world.solver.stepper=direct"] if iterations == "direct"
+              else [f"world.solver.quickstep_iterations={iterations}"])
+    config = core.load_config(files, overrides + solver + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"])
+    return config, core.make_world(config)
 
 
 def advance_mm(core, dt_s: float, iterations: str, seed: int, drive_s: float = 28.0) -> tuple[float, float, float]:
-    files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
-    config = core.load_config(files, ERROR_FREE + solver_settings(iterations)
-                              + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"])
-    world = core.make_world(config)
+    _config, world = cell_world(core, dt_s, iterations, seed, ERROR_FREE)
     rovers = (core.RoverId.SRR, core.RoverId.SRR2K)
     x0 = [world.chassis_pose(r).position_m[0] for r in rovers]
     yaw0 = [world.chassis_pose(r).yaw_rad() for r in rovers]
@@ -75,10 +76,7 @@ def advance_mm(core, dt_s: float, iterations: str, seed: int, drive_s: float = 2
 
 def at_rest(core, dt_s: float, iterations: str, seed: int, extra: list[str]) -> tuple[int, int, float]:
     """(failed steps, steps, the larger chassis' creep in mm) over 20 s at rest after settling."""
-    files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
-    config = core.load_config(files, solver_settings(iterations) + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"]
-                              + extra)
-    world = core.make_world(config)
+    _config, world = cell_world(core, dt_s, iterations, seed, extra)
     rovers = (core.RoverId.SRR, core.RoverId.SRR2K)
     start = [world.chassis_pose(r).position_m for r in rovers]
     failed0, steps0 = world.solver_failed_steps(), world.step_count()
@@ -89,10 +87,7 @@ def at_rest(core, dt_s: float, iterations: str, seed: int, extra: list[str]) -> 
 
 
 def relaxation(core, dt_s: float, iterations: str, seed: int = 1) -> list[str]:
-    files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]
-    config = core.load_config(files, ERROR_FREE + solver_settings(iterations)
-                              + [f"timing.physics_dt_s={dt_s}", f"world.seed={seed}"])
-    world = core.make_world(config)
+    config, world = cell_world(core, dt_s, iterations, seed, ERROR_FREE)
     v = config.control.drive.base_speed_cmps / 100.0
     leader, follower = core.RoverId.SRR, core.RoverId.SRR2K
     world.command_body_velocity(follower, core.BodyVelocityCommand(v, 0.0, 0.0))

@@ -125,13 +125,8 @@ void World::Impl::wheel_contacts(int rover, int wheel) {
   const detail::Softness contact =
       detail::soft(t.contact_stiffness_n_per_m * soil_here.stiffness, t.contact_damping_ns_per_m, dt);
   // ODE slip is a velocity per unit force; the n contacts of a wheel act in parallel.
-  // The direct stepper's Dantzig LCP needs every friction row regularised: a wheel at rest
-  // (slip 0) on a rover tied to the other by the beam makes the rows redundant and the LCP
-  // fails, so its slip is taken at no less than solver.direct_rest_slip_speed_mps.
-  const double slip_speed = direct_stepper
-                                ? std::max(std::abs(surface_speed), cfg.solver.direct_rest_slip_speed_mps)
-                                : std::abs(surface_speed);
-  const double per_n = slip_speed / wh.static_load_n * n;
+  // The slip is taken at no less than rest_slip_speed_mps (0 with QuickStep; world_impl.h).
+  const double per_n = std::max(std::abs(surface_speed), rest_slip_speed_mps) / wh.static_load_n * n;
   const double traction_mu =
       std::min(t.friction_mu, rv.cfg.wheel_torque_limit_nm / (wh.radius_m * wh.static_load_n));
   // Injected slip burst (fault injection, World::set_traction_scale): friction scaled down.

@@ -70,7 +70,6 @@ inline std::int64_t& lcp_failure_counter() {
   thread_local std::int64_t count = 0;
   return count;
 }
-inline std::int64_t lcp_failures_on_this_thread() { return lcp_failure_counter(); }
 
 /// ODE's message handler: LCP failures are counted (World::solver_failed_steps reports them);
 /// every other message is printed as ODE's default handler prints it.

@@ -64,6 +64,7 @@ World::Impl::Impl(const WorldConfig& config, double physics_dt) : cfg(config), d
   world = dWorldCreate();
   dWorldSetGravity(world, 0, 0, -cfg.solver.gravity_mps2);
   direct_stepper = cfg.solver.stepper == "direct";
+  rest_slip_speed_mps = direct_stepper ? cfg.solver.direct_rest_slip_speed_mps : 0.0;
   dWorldSetQuickStepNumIterations(world, cfg.solver.quickstep_iterations);
   dWorldSetQuickStepW(world, cfg.solver.sor_w);
   joint_rows = soft(cfg.solver.joint_stiffness_n_per_m, cfg.solver.joint_damping_ns_per_m, dt);
@@ -176,9 +177,9 @@ void World::Impl::step_once() {
                  this, &near_callback);
   dRandSetSeed(ode_seed);
   if (direct_stepper) {
-    const std::int64_t before = detail::lcp_failures_on_this_thread();
+    const std::int64_t before = detail::lcp_failure_counter();
     dWorldStep(world, dt);
-    if (detail::lcp_failures_on_this_thread() != before) {
+    if (detail::lcp_failure_counter() != before) {
       ++solver_failed_steps;
       // Said, not hidden: the 1st, 10th, 100th, ... failure goes to stderr with the step.
       if (is_power_of_ten(solver_failed_steps)) {

@@ -141,6 +141,11 @@ struct World::Impl {
   Softness wrist_yaw, wrist_lateral, wrist_tilt;
   double max_joint_force = 0.0;
   bool direct_stepper = false;           // cfg.solver.stepper == "direct": dWorldStep
+  // Least speed a wheel's force-dependent slip is computed at: the direct stepper's Dantzig LCP
+  // needs every friction row regularised (a wheel at rest on a rover tied to the other by the
+  // beam makes the rows redundant and the LCP fails), so solver.direct_rest_slip_speed_mps with
+  // it, 0 with QuickStep (contact.cc).
+  double rest_slip_speed_mps = 0.0;
   std::int64_t solver_failed_steps = 0;  // direct steps whose LCP failed
 
   Impl(const WorldConfig& config, double physics_dt);
