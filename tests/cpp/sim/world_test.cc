@@ -2,6 +2,7 @@
 //
 // Conventions (rcc/core/wrench.h): the wrench the beam exerts on the gripper, sensor frame x
 // forward, y left, z up. SRR is on the left of the beam (+y), SRR2K on the right (−y).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 #include <limits>
@@ -20,6 +21,7 @@ using core::RoverId;
 
 constexpr double kDt = 0.005;   // the default physics step (config/rcc.toml)
 constexpr double kSpeed = 0.02;  // m/s: 5 × the base speed, so the kinematic checks run quickly
+constexpr double kLiveTwistChangeNm = 0.1;  // N·m: a twist that moves (~0.5 N·m in 4 s under way at V_B)
 
 /// A flat, error-free world: the checks of signs and kinematics then see only the commanded
 /// motion, not the seeded terrain and kinematic errors.
@@ -469,21 +471,32 @@ TEST(WristWrench, NeitherWristCarriesSolverNoiseWhileDriving) {
 // A converged solve leaves the twist smooth. With world.solver.stepper = "direct" (dWorldStep) and
 // the sensor's noise off, the second differences of each wrist's T_Z while driving at V_B on the
 // default sand are ~1e-6 N·m: the deflection is a smooth function of time (the first differences
-// are its slope). QuickStep at 40 sweeps leaves 3-7e-4 N·m there (docs/world.md).
+// are its slope). QuickStep at 40 sweeps leaves 3-7e-4 N·m there (docs/world.md). The reading
+// is live: it follows the twist spring's torque sample by sample, and that torque moves.
 TEST(WristWrench, TheDirectStepperLeavesTheTwistSmoothWhileDriving) {
   WorldConfig c = quiet_sensor_config();
   c.solver.stepper = "direct";
   World w(c, kDt);
   for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_body_velocity(r, {0.023, 0.0, 0.0});
   for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) w.step(kDt);  // 4 s: under way
-  std::vector<double> tz[2];
+  std::vector<double> tz[2], spring_tz[2];
   for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) {
     w.step(kDt);
-    for (int r = 0; r < 2; ++r) tz[r].push_back(w.read_wrench(static_cast<RoverId>(r)).torque_nm.z());
+    const core::PlantTruth t = w.truth();
+    for (int r = 0; r < 2; ++r) {
+      tz[r].push_back(w.read_wrench(static_cast<RoverId>(r)).torque_nm.z());
+      spring_tz[r].push_back(t.rovers[static_cast<std::size_t>(r)].wrist_wrench.torque_nm.z());
+    }
   }
   for (int r = 0; r < 2; ++r) {
     std::vector<double> slope;
-    for (std::size_t i = 1; i < tz[r].size(); ++i) slope.push_back(tz[r][i] - tz[r][i - 1]);
+    for (std::size_t i = 1; i < tz[r].size(); ++i) {
+      slope.push_back(tz[r][i] - tz[r][i - 1]);
+      // the sensor's bias is constant with its drift off: the reading moves as the spring's torque
+      ASSERT_NEAR(tz[r][i] - tz[r][0], spring_tz[r][i] - spring_tz[r][0], 1e-9) << "rover " << r << ", sample " << i;
+    }
+    const auto [lo, hi] = std::minmax_element(spring_tz[r].begin(), spring_tz[r].end());
+    EXPECT_GT(*hi - *lo, kLiveTwistChangeNm) << "rover " << r << ": the twist moves while driving";
     EXPECT_LE(white_sigma(slope) * std::sqrt(2.0 / 6.0), 5e-5) << "rover " << r;
   }
 }
