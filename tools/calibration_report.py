@@ -48,7 +48,6 @@ FITTED = {
     "world.srr.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
     "world.srr2k.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
     "world.wrist.lateral_stiffness_n_per_m": "Table II delayed failures; bounded by the crab loop's stability (≤ ~2350 N/m)",
-    "world.solver.quickstep_iterations": "speed budget (≤ 40 at 5 ms); no solver noise then holds (arm link and wrist inertia)",
 }
 
 
@@ -136,6 +135,20 @@ def _white_sigma(series: list[float]) -> float:
     return float(np.std(np.diff(series)) / np.sqrt(2))
 
 
+def _config_value(cfg, key: str) -> str:
+    """One value of the effective configuration, as its TOML text (the world's sections have no
+    Python binding of their own)."""
+    for line in cfg.to_toml().splitlines():
+        if line.startswith(f"{key} = "):
+            return line.split(" = ", 1)[1]
+    raise KeyError(f"{key} is not in the configuration")
+
+
+def _curvature_sigma(series: list[float]) -> float:
+    """σ of the second differences / √6: white noise with the twist's slope taken out as well."""
+    return float(np.std(np.diff(series, n=2)) / np.sqrt(6))
+
+
 def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
     from rcc_supervisor import _core  # noqa: PLC0415
 
@@ -150,16 +163,25 @@ def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
     for r, name in ((0, "SRR"), (1, "SRR2K")):
         s = float(np.std(tz[r]))
         out.append((f"raw T_Z σ at rest, sensor noise off, {name} (≤ 0.02 N·m)", s, band(s, 0.0, 0.02)))
-    # The converged solve, measured beside the default (docs/world.md, "A converged solve"): its
-    # first differences are the twist's slope alone (the second differences are ~1e-6 N·m).
-    cfg_direct = _core.load_config(files, quiet + ["world.solver.stepper=direct"])
-    for label, c in (("sensor noise off", cfg_quiet), ("sensor noise off, direct stepper", cfg_direct),
-                     ("sensor model on", cfg)):
+    # The other stepper, measured beside the default (docs/world.md, "A converged solve"). With the
+    # direct step the first differences are the twist's slope alone (its second differences are
+    # ~1e-6 N·m); with QuickStep at 40 sweeps they carry its residual.
+    stepper = _config_value(cfg, "world.solver.stepper").strip('"')
+    other = "quickstep" if stepper == "direct" else "direct"
+    cfg_other = _core.load_config(files, quiet + [f"world.solver.stepper={other}"])
+    count = float(_config_value(cfg, "world.ft_sensor.torque_resolution_nm"))
+    for label, c in ((f"sensor noise off ({stepper}, as configured)", cfg_quiet),
+                     (f"sensor noise off, {other} stepper beside it", cfg_other), ("sensor model on", cfg)):
         tz = _wrist_torque_series(c, driving)
-        w = [_white_sigma(tz[r]) for r in (0, 1)]
-        ratio = max(w) / min(w)
-        out.append((f"white T_Z σ driving, {label}: SRR {w[0]:.5f}, SRR2K {w[1]:.5f} N·m; "
-                    "larger/smaller (≤ 1.5)", ratio, band(ratio, 0.0, 1.5)))
+        w = [_curvature_sigma(tz[r]) for r in (0, 1)]
+        first = [_white_sigma(tz[r]) for r in (0, 1)]
+        # Two levels under 1 % of a sensor count are no noise to compare (a ratio of two zeros).
+        silent = max(w) < 0.01 * count
+        ratio = max(w) / min(w) if min(w) > 0.0 else float("inf")
+        out.append((f"white T_Z σ driving, {label}: second differences/√6 SRR {w[0]:.6f}, SRR2K {w[1]:.6f} N·m "
+                    f"(first differences/√2, which carry the twist's slope: {first[0]:.5f}, {first[1]:.5f}); "
+                    f"larger/smaller (≤ 1.5, or both under 1 % of a count, {0.01 * count:.6f} N·m)",
+                    ratio, "in (both under 1 % of a count)" if silent else band(ratio, 0.0, 1.5)))
     return out
 
 

@@ -501,6 +501,27 @@ TEST(WristWrench, TheDirectStepperLeavesTheTwistSmoothWhileDriving) {
   }
 }
 
+// The stepper switch works both ways: QuickStep at its 40 sweeps (the default) leaves its residual
+// in the same drive (second differences of T_Z 3-7e-4 N·m, seeds 1-12; docs/world.md), more than
+// the direct step leaves by over an order of magnitude.
+TEST(WristWrench, QuickStepLeavesItsResidualInTheTwistWhileDriving) {
+  WorldConfig c = quiet_sensor_config();
+  c.solver.stepper = "quickstep";
+  World w(c, kDt);
+  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_body_velocity(r, {0.023, 0.0, 0.0});
+  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) w.step(kDt);  // 4 s: under way
+  std::vector<double> tz[2];
+  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) {
+    w.step(kDt);
+    for (int r = 0; r < 2; ++r) tz[r].push_back(w.read_wrench(static_cast<RoverId>(r)).torque_nm.z());
+  }
+  for (int r = 0; r < 2; ++r) {
+    std::vector<double> slope;
+    for (std::size_t i = 1; i < tz[r].size(); ++i) slope.push_back(tz[r][i] - tz[r][i - 1]);
+    EXPECT_GE(white_sigma(slope) * std::sqrt(2.0 / 6.0), 1e-4) << "rover " << r;
+  }
+}
+
 // Dantzig's LCP needs every friction row regularised: a team at rest with the direct stepper fails
 // no step with the rest-slip floor (direct_rest_slip_speed_mps), and without it the failures are
 // counted (6 % of the steps at rest, seeds 1-12; docs/world.md), not hidden.
