@@ -71,6 +71,39 @@ double white_sigma(const std::vector<double>& v) {
   return stddev(d) / std::sqrt(2.0);
 }
 
+/// σ of the second differences / √6: the white part with the series' slope taken out too.
+double curvature_sigma(const std::vector<double>& v) {
+  std::vector<double> slope;
+  for (std::size_t i = 1; i < v.size(); ++i) slope.push_back(v[i] - v[i - 1]);
+  return white_sigma(slope) * std::sqrt(2.0 / 6.0);
+}
+
+/// Both wrists' T_Z while the team drives at V_B (2.3 cm/s) with the given stepper and the
+/// sensor's noise off: 4 s to get under way, then 4 s at the F/T rate of the reading and of the
+/// twist spring's own torque (truth), per rover (0 SRR, 1 SRR2K).
+struct DrivingTwist {
+  std::vector<double> reading[2];
+  std::vector<double> spring[2];
+};
+
+DrivingTwist twist_while_driving(const std::string& stepper) {
+  WorldConfig c = quiet_sensor_config();
+  c.solver.stepper = stepper;
+  World w(c, kDt);
+  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_body_velocity(r, {0.023, 0.0, 0.0});
+  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) w.step(kDt);  // 4 s: under way
+  DrivingTwist out;
+  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) {
+    w.step(kDt);
+    const core::PlantTruth t = w.truth();
+    for (int r = 0; r < 2; ++r) {
+      out.reading[r].push_back(w.read_wrench(static_cast<RoverId>(r)).torque_nm.z());
+      out.spring[r].push_back(t.rovers[static_cast<std::size_t>(r)].wrist_wrench.torque_nm.z());
+    }
+  }
+  return out;
+}
+
 class WorldTest : public ::testing::Test {
  protected:
   void make(const WorldConfig& c) {
@@ -474,30 +507,17 @@ TEST(WristWrench, NeitherWristCarriesSolverNoiseWhileDriving) {
 // are its slope). QuickStep at 40 sweeps leaves 3-7e-4 N·m there (docs/world.md). The reading
 // is live: it follows the twist spring's torque sample by sample, and that torque moves.
 TEST(WristWrench, TheDirectStepperLeavesTheTwistSmoothWhileDriving) {
-  WorldConfig c = quiet_sensor_config();
-  c.solver.stepper = "direct";
-  World w(c, kDt);
-  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_body_velocity(r, {0.023, 0.0, 0.0});
-  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) w.step(kDt);  // 4 s: under way
-  std::vector<double> tz[2], spring_tz[2];
-  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) {
-    w.step(kDt);
-    const core::PlantTruth t = w.truth();
-    for (int r = 0; r < 2; ++r) {
-      tz[r].push_back(w.read_wrench(static_cast<RoverId>(r)).torque_nm.z());
-      spring_tz[r].push_back(t.rovers[static_cast<std::size_t>(r)].wrist_wrench.torque_nm.z());
-    }
-  }
+  const DrivingTwist twist = twist_while_driving("direct");
   for (int r = 0; r < 2; ++r) {
-    std::vector<double> slope;
-    for (std::size_t i = 1; i < tz[r].size(); ++i) {
-      slope.push_back(tz[r][i] - tz[r][i - 1]);
+    const std::vector<double>& tz = twist.reading[r];
+    const std::vector<double>& spring_tz = twist.spring[r];
+    for (std::size_t i = 1; i < tz.size(); ++i) {
       // the sensor's bias is constant with its drift off: the reading moves as the spring's torque
-      ASSERT_NEAR(tz[r][i] - tz[r][0], spring_tz[r][i] - spring_tz[r][0], 1e-9) << "rover " << r << ", sample " << i;
+      ASSERT_NEAR(tz[i] - tz[0], spring_tz[i] - spring_tz[0], 1e-9) << "rover " << r << ", sample " << i;
     }
-    const auto [lo, hi] = std::minmax_element(spring_tz[r].begin(), spring_tz[r].end());
+    const auto [lo, hi] = std::minmax_element(spring_tz.begin(), spring_tz.end());
     EXPECT_GT(*hi - *lo, kLiveTwistChangeNm) << "rover " << r << ": the twist moves while driving";
-    EXPECT_LE(white_sigma(slope) * std::sqrt(2.0 / 6.0), 5e-5) << "rover " << r;
+    EXPECT_LE(curvature_sigma(tz), 5e-5) << "rover " << r;
   }
 }
 
@@ -505,21 +525,8 @@ TEST(WristWrench, TheDirectStepperLeavesTheTwistSmoothWhileDriving) {
 // in the same drive (second differences of T_Z 3-7e-4 N·m, seeds 1-12; docs/world.md), more than
 // the direct step leaves by over an order of magnitude.
 TEST(WristWrench, QuickStepLeavesItsResidualInTheTwistWhileDriving) {
-  WorldConfig c = quiet_sensor_config();
-  c.solver.stepper = "quickstep";
-  World w(c, kDt);
-  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) w.command_body_velocity(r, {0.023, 0.0, 0.0});
-  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) w.step(kDt);  // 4 s: under way
-  std::vector<double> tz[2];
-  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) {
-    w.step(kDt);
-    for (int r = 0; r < 2; ++r) tz[r].push_back(w.read_wrench(static_cast<RoverId>(r)).torque_nm.z());
-  }
-  for (int r = 0; r < 2; ++r) {
-    std::vector<double> slope;
-    for (std::size_t i = 1; i < tz[r].size(); ++i) slope.push_back(tz[r][i] - tz[r][i - 1]);
-    EXPECT_GE(white_sigma(slope) * std::sqrt(2.0 / 6.0), 1e-4) << "rover " << r;
-  }
+  const DrivingTwist twist = twist_while_driving("quickstep");
+  for (int r = 0; r < 2; ++r) EXPECT_GE(curvature_sigma(twist.reading[r]), 1e-4) << "rover " << r;
 }
 
 // Dantzig's LCP needs every friction row regularised: a team at rest with the direct stepper fails
