@@ -38,13 +38,9 @@ import statistics
 import time
 from pathlib import Path
 
+from disturbance_overrides import ERROR_FREE  # tools/ is on sys.path when this runs as a script
+
 ROOT = Path(__file__).resolve().parents[1]
-ERROR_FREE = ["world.terrain.roughness_rms_m=0", "world.srr.wheel_radius_bias=0", "world.srr2k.wheel_radius_bias=0",
-              "world.kinematic_error.wheel_radius_sigma=0", "world.kinematic_error.steering_offset_sigma_rad=0",
-              "world.kinematic_error.wheel_radius_per_wheel_sigma=0",
-              "world.kinematic_error.steering_offset_per_wheel_sigma_rad=0",
-              "world.soil.slip_log_sigma=0", "world.soil.rolling_resistance_log_sigma=0", "world.soil.sinkage_log_sigma=0",
-              "world.wheel_drive.ripple_once_per_rev=0", "world.wheel_drive.ripple_gear_mesh=0", "world.furrows.rms_m=0"]
 
 
 def cell_world(core, dt_s: float, iterations: str, seed: int, overrides: list[str]):
