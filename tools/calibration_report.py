@@ -13,6 +13,7 @@ import json
 import subprocess
 import sys
 import tempfile
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -135,13 +136,13 @@ def _white_sigma(series: list[float]) -> float:
     return float(np.std(np.diff(series)) / np.sqrt(2))
 
 
-def _config_value(cfg, key: str) -> str:
-    """One value of the effective configuration, as its TOML text (the world's sections have no
+def _config_value(cfg, key: str):
+    """One value of the effective configuration, read from its TOML (the world's sections have no
     Python binding of their own)."""
-    for line in cfg.to_toml().splitlines():
-        if line.startswith(f"{key} = "):
-            return line.split(" = ", 1)[1]
-    raise KeyError(f"{key} is not in the configuration")
+    value = tomllib.loads(cfg.to_toml())
+    for part in key.split("."):
+        value = value[part]
+    return value
 
 
 def _curvature_sigma(series: list[float]) -> float:
@@ -166,7 +167,7 @@ def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
     # The other stepper, measured beside the default (docs/world.md, "A converged solve"). With the
     # direct step the first differences are the twist's slope alone (its second differences are
     # ~1e-6 N·m); with QuickStep at 40 sweeps they carry its residual.
-    stepper = _config_value(cfg, "world.solver.stepper").strip('"')
+    stepper = _config_value(cfg, "world.solver.stepper")
     other = "quickstep" if stepper == "direct" else "direct"
     cfg_other = _core.load_config(files, quiet + [f"world.solver.stepper={other}"])
     count = float(_config_value(cfg, "world.ft_sensor.torque_resolution_nm"))

@@ -23,7 +23,8 @@ the follower's T_Z and both chassis' yaw every 30 s, per cell.
 
 `--rest` measures a team at rest on the default sand for 20 s, per cell and seed: the steps on
 which the direct stepper's LCP failed (World::solver_failed_steps) and how far either chassis
-crept. `--set KEY=VALUE` overrides config for every cell (e.g. the direct step's rest-slip floor).
+crept. `--set KEY=VALUE` overrides config for every cell in every mode (e.g. the direct step's
+rest-slip floor).
 
     .venv/bin/python tools/solver_convergence.py --rest --seeds 12 --grid 0.005:40 0.005:direct
     .venv/bin/python tools/solver_convergence.py --rest --seeds 12 --grid 0.005:direct \
@@ -53,8 +54,9 @@ def cell_world(core, dt_s: float, iterations: str, seed: int, overrides: list[st
     return config, core.make_world(config)
 
 
-def advance_mm(core, dt_s: float, iterations: str, seed: int, drive_s: float = 28.0) -> tuple[float, float, float]:
-    _config, world = cell_world(core, dt_s, iterations, seed, ERROR_FREE)
+def advance_mm(core, dt_s: float, iterations: str, seed: int, extra: list[str],
+               drive_s: float = 28.0) -> tuple[float, float, float]:
+    _config, world = cell_world(core, dt_s, iterations, seed, ERROR_FREE + extra)
     rovers = (core.RoverId.SRR, core.RoverId.SRR2K)
     x0 = [world.chassis_pose(r).position_m[0] for r in rovers]
     yaw0 = [world.chassis_pose(r).yaw_rad() for r in rovers]
@@ -82,8 +84,8 @@ def at_rest(core, dt_s: float, iterations: str, seed: int, extra: list[str]) -> 
     return world.solver_failed_steps() - failed0, world.step_count() - steps0, creep * 1000.0
 
 
-def relaxation(core, dt_s: float, iterations: str, seed: int = 1) -> list[str]:
-    config, world = cell_world(core, dt_s, iterations, seed, ERROR_FREE)
+def relaxation(core, dt_s: float, iterations: str, extra: list[str], seed: int = 1) -> list[str]:
+    config, world = cell_world(core, dt_s, iterations, seed, ERROR_FREE + extra)
     v = config.control.drive.base_speed_cmps / 100.0
     leader, follower = core.RoverId.SRR, core.RoverId.SRR2K
     world.command_body_velocity(follower, core.BodyVelocityCommand(v, 0.0, 0.0))
@@ -110,7 +112,7 @@ def main() -> int:
     parser.add_argument("--rest", action="store_true",
                         help="a team at rest for 20 s: failed LCP steps and creep, instead of the advance")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                        help="config override for --rest (repeatable)")
+                        help="config override for every cell, in every mode (repeatable)")
     args = parser.parse_args()
     try:
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[-1]})
@@ -131,13 +133,13 @@ def main() -> int:
     if args.relaxation:
         for cell in args.grid:
             dt_text, it_text = cell.split(":")
-            print(f"{float(dt_text) * 1000:.2f} ms, {it_text}: " + "; ".join(relaxation(core, float(dt_text), it_text)))
+            print(f"{float(dt_text) * 1000:.2f} ms, {it_text}: " + "; ".join(relaxation(core, float(dt_text), it_text, args.set)))
         return 0
     print(f"{'step':>8} {'iterations':>10} {'SRR2K ahead, mm / 28 s (median, seeds 1..' + str(args.seeds) + ')':>46} "
           f"{'chassis yaw, mrad / 28 s':>25} {'µs/step':>8}")
     for cell in args.grid:
         dt_text, it_text = cell.split(":")
-        rows = [advance_mm(core, float(dt_text), it_text, s) for s in range(1, args.seeds + 1)]
+        rows = [advance_mm(core, float(dt_text), it_text, s, args.set) for s in range(1, args.seeds + 1)]
         print(f"{float(dt_text) * 1000:6.2f}ms {it_text:>10} {statistics.median(r[0] for r in rows):>+46.2f} "
               f"{statistics.median(r[2] for r in rows):>+25.2f} {statistics.median(r[1] for r in rows):>8.1f}")
     return 0
