@@ -41,7 +41,7 @@ def main() -> None:
                 c.distance_m, c.velocity_control = 0.1, True
             if kind == rcc.command_t.KIND_TURN:
                 c.angle_rad = 0.1
-            if kind == rcc.command_t.KIND_INDEPENDENT_DRIVE:
+            if kind in (rcc.command_t.KIND_INDEPENDENT_DRIVE, rcc.command_t.KIND_INDEPENDENT_CRAB):
                 c.srr_distance_m, c.srr2k_distance_m = 0.01, -0.01
             if kind == rcc.command_t.KIND_ARM:
                 c.rover, c.arm_reach_m, c.arm_height_m = "srr", 0.5, 0.1

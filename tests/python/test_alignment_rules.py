@@ -11,7 +11,7 @@ import math
 import pytest
 
 from rcc_supervisor.alignment import (AlignmentMachine, AlignmentParams, AlignmentTarget, Crab, Drive,
-                                      IndependentDrive, Procedure, RoverGeometry, RoverView, State,
+                                      IndependentCrab, IndependentDrive, Procedure, RoverGeometry, RoverView, State,
                                       TeamGeometry, Turn, correction, eq2_turn_rad, eq3_turn_rad)
 from rcc_supervisor.alignment.geometry import beam_lateral_error_m, level_along_up_m, shortest_drive_m, spacing_error_m
 
@@ -268,6 +268,33 @@ def test_a_step_where_no_motion_lowers_the_largest_correction_fails_at_once_and_
     assert d.failed and d.actions == ()
     assert "no team motion reduces the largest correction (10.4 mm" in d.reason
     assert "differ by 20.4 mm" in d.reason
+
+
+# -- free rovers (no beam between the grippers): each crabs its own lateral correction ----------------
+FREE = AlignmentTarget("storage", standoff_m=0.1, free_rovers=True)
+
+
+def test_free_rovers_whose_lateral_corrections_differ_each_crab_their_own():
+    # -10.4 and +10.0 mm: the case a tied team cannot mend (above); free, each rover takes its own
+    views = {"srr": seen("srr", 0.6005, -0.0104), "srr2k": seen("srr2k", 0.7, 0.15 + 0.010)}
+    d = machine(target=FREE).decide(views, "srr")
+    assert d.state is State.FINE
+    assert d.actions == (IndependentCrab(pytest.approx(-0.0104), pytest.approx(0.010)),)
+    assert "each rover crabs its own lateral offset" in d.reason
+
+
+def test_free_rovers_crab_as_a_team_when_their_lateral_corrections_agree_within_the_smallest_motion():
+    # +20.0 and +21.5 mm: 1.5 mm apart, under min_motion_m; the team crab by the average (Eq. 1)
+    views = {"srr": seen("srr", 0.6, 0.020), "srr2k": seen("srr2k", 0.7, 0.15 + 0.0215)}
+    d = machine(target=FREE).decide(views, "srr")
+    assert d.actions == (Crab(pytest.approx(0.02075)),)
+
+
+def test_free_rovers_crab_independently_then_drive_and_turn_as_before():
+    views = {"srr": seen("srr", 0.6 + 0.10, 0.02), "srr2k": seen("srr2k", 0.7 + 0.04, 0.15 + 0.04)}
+    crab, drive, turn = machine(target=FREE).decide(views, "srr").actions
+    assert crab == IndependentCrab(pytest.approx(0.02), pytest.approx(0.04))
+    assert drive == Drive(pytest.approx(0.04)) and turn == Turn(pytest.approx(math.atan2(0.04 - 0.10, 1.7)))
 
 
 # -- a carried beam: its ends go where the grippers' midpoint goes -------------------------------------

@@ -78,6 +78,9 @@ def test_accepted_command_gets_exactly_one_result(link):
         (-3, {}, Ack.REASON_UNKNOWN_KIND, ["kind = -3"]),
         (Cmd.KIND_GRIP, {"rover": "rover3"}, Ack.REASON_UNKNOWN_ROVER, ["rover3", "srr2k"]),
         (Cmd.KIND_SET_ROLES, {"leader": "bob"}, Ack.REASON_UNKNOWN_ROVER, ["bob"]),
+        # the executive starts with the beam in both grippers: unequal crabs would shear it
+        (Cmd.KIND_INDEPENDENT_CRAB, {"srr_distance_m": 0.03}, Ack.REASON_HOLDING_BEAM,
+         ["independent_crab refused", "srr and srr2k hold a beam", "release first"]),
     ],
 )
 def test_bad_command_is_rejected_with_its_reason_and_changes_nothing(link, kind, fields, code, words):

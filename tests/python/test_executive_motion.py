@@ -4,6 +4,7 @@ handling, role swaps and determinism."""
 
 from __future__ import annotations
 
+import math
 import signal
 import subprocess
 import sys
@@ -257,8 +258,6 @@ def test_a_quiet_executive_sends_truth_at_the_motions_ends_only_and_moves_the_sa
 
 
 def _yaw(quaternion_wxyz):
-    import math
-
     w, x, y, z = quaternion_wxyz
     return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
@@ -294,3 +293,29 @@ def test_independent_drives_move_each_rover_its_own_distance(team):
     assert result.status == Result.STATUS_DONE, result.reason
     assert result.srr_achieved_m == pytest.approx(0.02, abs=0.003)
     assert result.srr2k_achieved_m == pytest.approx(0.01, abs=0.003)  # progress along its own -x
+
+
+def test_independent_crabs_move_each_free_rover_its_own_distance_sideways(team):
+    # Held, the beam ties the rovers: unequal crabs would shear it, and the executive refuses them
+    # (test_executive_lcm.py). Released, each rover crabs its own distance along its own +y.
+    released = run_motion(team, Cmd.KIND_RELEASE)
+    assert released.status == Result.STATUS_DONE, released.reason
+    truths = []
+    subscription = team.lc.subscribe("SIM_TRUTH", lambda _c, d: truths.append(rcc.sim_truth_t.decode(d)))
+    subscription.set_queue_capacity(100000)
+    result = run_motion(team, Cmd.KIND_INDEPENDENT_CRAB, srr_distance_m=0.04, srr2k_distance_m=-0.03)
+    team.spin(0.2)
+    team.lc.unsubscribe(subscription)
+    assert result.status == Result.STATUS_DONE, result.reason
+    assert result.srr_achieved_m == pytest.approx(0.04, abs=0.003)    # progress along its own +y
+    assert result.srr2k_achieved_m == pytest.approx(0.03, abs=0.003)  # ... and along its own -y
+    first, last = truths[0], truths[-1]
+    index = {name: i for i, name in enumerate(first.body_names)}
+    for rover, distance in (("srr", 0.04), ("srr2k", -0.03)):
+        i = index[f"{rover}/chassis"]
+        yaw = _yaw(first.quaternion_wxyz[i])
+        dx, dy = (last.position_m[i][k] - first.position_m[i][k] for k in range(2))
+        sideways = -dx * math.sin(yaw) + dy * math.cos(yaw)   # along the chassis' own +y (left)
+        along = dx * math.cos(yaw) + dy * math.sin(yaw)
+        assert sideways == pytest.approx(distance, abs=0.01), rover  # the sand's slip: 1 cm
+        assert abs(along) < 0.01, rover

@@ -10,7 +10,7 @@ from types import SimpleNamespace
 import pytest
 
 import rcc
-from rcc_supervisor.alignment import Crab, Drive, IndependentDrive
+from rcc_supervisor.alignment import Crab, Drive, IndependentCrab, IndependentDrive
 from rcc_supervisor.mission.team_client import HEAD_START_FRACTION, TeamClient
 
 Cmd = rcc.command_t
@@ -70,3 +70,12 @@ def test_without_a_beam_motions_start_together_open_loop_and_independent_drives_
     c, link = client()
     c.act(IndependentDrive(0.02, 0.01))
     assert "leader_delay_s" not in link.sent[-1][1]
+
+
+def test_independent_crabs_go_out_as_one_command_with_each_rovers_own_distance_open_loop():
+    c, link = client(carrying=False)
+    c.act(IndependentCrab(0.012, -0.008))
+    kind, fields = link.sent[-1]
+    assert kind == Cmd.KIND_INDEPENDENT_CRAB
+    assert (fields["srr_distance_m"], fields["srr2k_distance_m"]) == (0.012, -0.008)
+    assert fields["velocity_control"] is False and fields["leader_delay_s"] == 0.0

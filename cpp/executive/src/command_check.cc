@@ -40,7 +40,8 @@ CommandVerdict nonpositive_seq(const Cmd& c) {
 std::string unused_field_set(const Cmd& c) {
   const auto k = c.kind;
   const bool drive_crab = k == Cmd::KIND_DRIVE || k == Cmd::KIND_CRAB;
-  const bool moves = drive_crab || k == Cmd::KIND_TURN || k == Cmd::KIND_INDEPENDENT_DRIVE;
+  const bool own = is_independent_kind(k);
+  const bool moves = drive_crab || k == Cmd::KIND_TURN || own;
   const bool fault = k == Cmd::KIND_INJECT_FAULT;
   const bool per_rover = k == Cmd::KIND_ARM || k == Cmd::KIND_GRIP || k == Cmd::KIND_RELEASE ||
                          k == Cmd::KIND_OBSERVE || fault;
@@ -54,8 +55,8 @@ std::string unused_field_set(const Cmd& c) {
       {drive_crab, c.distance_m != 0.0, "distance_m"},
       {k == Cmd::KIND_TURN, c.angle_rad != 0.0, "angle_rad"},
       {moves, c.speed_mps != 0.0, "speed_mps"},
-      {k == Cmd::KIND_INDEPENDENT_DRIVE, c.srr_distance_m != 0.0, "srr_distance_m"},
-      {k == Cmd::KIND_INDEPENDENT_DRIVE, c.srr2k_distance_m != 0.0, "srr2k_distance_m"},
+      {own, c.srr_distance_m != 0.0, "srr_distance_m"},
+      {own, c.srr2k_distance_m != 0.0, "srr2k_distance_m"},
       {k == Cmd::KIND_ARM, c.arm_reach_m != 0.0, "arm_reach_m"},
       {k == Cmd::KIND_ARM, c.arm_height_m != 0.0, "arm_height_m"},
       {k == Cmd::KIND_SET_ROLES, !c.leader.empty(), "leader"},
@@ -91,6 +92,7 @@ bool moves_hardware(int8_t kind) {
     case Cmd::KIND_CRAB:
     case Cmd::KIND_TURN:
     case Cmd::KIND_INDEPENDENT_DRIVE:
+    case Cmd::KIND_INDEPENDENT_CRAB:
     case Cmd::KIND_ARM:
     case Cmd::KIND_GRIP:
     case Cmd::KIND_RELEASE:
@@ -98,6 +100,10 @@ bool moves_hardware(int8_t kind) {
     default:
       return false;
   }
+}
+
+bool is_independent_kind(int8_t kind) {
+  return kind == Cmd::KIND_INDEPENDENT_DRIVE || kind == Cmd::KIND_INDEPENDENT_CRAB;
 }
 
 bool is_motion_kind(int8_t kind) {
@@ -111,6 +117,7 @@ std::string kind_name(int8_t kind) {
     case Cmd::KIND_CRAB: return "crab";
     case Cmd::KIND_TURN: return "turn";
     case Cmd::KIND_INDEPENDENT_DRIVE: return "independent_drive";
+    case Cmd::KIND_INDEPENDENT_CRAB: return "independent_crab";
     case Cmd::KIND_ARM: return "arm";
     case Cmd::KIND_GRIP: return "grip";
     case Cmd::KIND_RELEASE: return "release";
@@ -141,10 +148,10 @@ CommandVerdict check_fault_command(const Cmd& c, double world_now_s) {
 }
 
 CommandVerdict check_content(const Cmd& c) {
-  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_INJECT_FAULT) {
+  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_INDEPENDENT_CRAB) {
     return CommandVerdict::reject(Ack::REASON_UNKNOWN_KIND,
                                   "kind = " + std::to_string(static_cast<int>(c.kind)) +
-                                      " is not a known command kind; accepted: 0..14 "
+                                      " is not a known command kind; accepted: 0..15 "
                                       "(command_t.KIND_*)");
   }
   const std::pair<const char*, double> numeric[] = {
@@ -171,7 +178,7 @@ CommandVerdict check_content(const Cmd& c) {
   }
   using L = CommandLimits;
   const bool moves = c.kind == Cmd::KIND_DRIVE || c.kind == Cmd::KIND_CRAB ||
-                     c.kind == Cmd::KIND_TURN || c.kind == Cmd::KIND_INDEPENDENT_DRIVE;
+                     c.kind == Cmd::KIND_TURN || is_independent_kind(c.kind);
   if ((c.kind == Cmd::KIND_DRIVE || c.kind == Cmd::KIND_CRAB) &&
       std::abs(c.distance_m) > L::kMaxDistanceM) {
     return out_of_range("distance_m", c.distance_m, "[-20, 20] m");
@@ -187,12 +194,12 @@ CommandVerdict check_content(const Cmd& c) {
   if (c.kind == Cmd::KIND_TURN && std::abs(c.angle_rad) < L::kMinAngleRad) {
     return out_of_range("angle_rad", c.angle_rad, "|angle_rad| >= 0.001 rad (less is not worth turning)");
   }
-  if (c.kind == Cmd::KIND_INDEPENDENT_DRIVE &&
+  if (is_independent_kind(c.kind) &&
       std::max(std::abs(c.srr_distance_m), std::abs(c.srr2k_distance_m)) < L::kMinDistanceM) {
     return out_of_range("srr_distance_m", c.srr_distance_m,
                         "the larger of |srr_distance_m|, |srr2k_distance_m| >= 0.001 m");
   }
-  if (c.kind == Cmd::KIND_INDEPENDENT_DRIVE) {
+  if (is_independent_kind(c.kind)) {
     if (std::abs(c.srr_distance_m) > L::kMaxDistanceM) {
       return out_of_range("srr_distance_m", c.srr_distance_m, "[-20, 20] m");
     }

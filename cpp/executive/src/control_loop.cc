@@ -167,6 +167,7 @@ double ControlLoop::nominal_duration_s(const MotionRequest& r) const {
     case MotionKind::kCrab:
       return std::abs(r.distance_m) / v + v / a + r.leader_delay_s;
     case MotionKind::kIndependentDrive:
+    case MotionKind::kIndependentCrab:
       return std::max(std::abs(r.own_distance_m[0]), std::abs(r.own_distance_m[1])) / v + v / a;
     case MotionKind::kTurn:
       return std::abs(r.angle_rad) * team_turn_radius_m(config_) / v + v / a;

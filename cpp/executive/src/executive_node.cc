@@ -35,6 +35,18 @@ void set_reason(MotionOutcome& outcome, const std::string& text) {
   std::snprintf(outcome.reason, sizeof outcome.reason, "%s", text.c_str());
 }
 
+constexpr int kBothRovers = (1 << core::kRoverCount) - 1;  // holding_mask_ with both grippers closed
+
+/// "srr holds", "srr2k holds", "srr and srr2k hold" for a holding mask that is not 0.
+std::string holders(int mask) {
+  std::string names;
+  for (int r = 0; r < core::kRoverCount; ++r) {
+    if ((mask & (1 << r)) == 0) continue;
+    names += (names.empty() ? "" : " and ") + std::string(core::rover_name(static_cast<core::RoverId>(r)));
+  }
+  return names + (mask == kBothRovers ? " hold" : " holds");
+}
+
 }  // namespace
 
 double steady_now_s() {
@@ -65,6 +77,7 @@ ExecutiveNode::ExecutiveNode(const config::RccConfig& config, NodeOptions option
   plant_ = std::make_unique<sim::World>(config_.world, config_.timing.physics_dt_s);
   loop_ = std::make_unique<ControlLoop>(*plant_, config_, telemetry_);
   loop_->settle_and_capture(1.0 / config_.timing.action_rate_hz);
+  holding_mask_ = config_.world.start_grasped ? kBothRovers : 0;
   sim_utime_ = loop_->utime();
   lockstep_.restart(loop_->utime(), steady_now_ns());
   lockstep_.set_beacon_hook(&IoWakeup::notify_hook, &io_wakeup_);
@@ -250,12 +263,14 @@ MotionRequest ExecutiveNode::to_request(const rcc::command_t& c) const {
     case Cmd::KIND_CRAB: r.kind = MotionKind::kCrab; break;
     case Cmd::KIND_TURN: r.kind = MotionKind::kTurn; break;
     case Cmd::KIND_INDEPENDENT_DRIVE: r.kind = MotionKind::kIndependentDrive; break;
+    case Cmd::KIND_INDEPENDENT_CRAB: r.kind = MotionKind::kIndependentCrab; break;
     case Cmd::KIND_ARM: r.kind = MotionKind::kArm; break;
     default: r.kind = MotionKind::kNone; break;
   }
   r.distance_m = c.distance_m;
   r.angle_rad = c.angle_rad;
-  const double default_speed_cmps = r.kind == MotionKind::kCrab
+  const bool crab = r.kind == MotionKind::kCrab || r.kind == MotionKind::kIndependentCrab;
+  const double default_speed_cmps = crab
                                         ? config_.control.crab.base_speed_cmps
                                         : config_.control.drive.base_speed_cmps;
   r.base_speed_mps = c.speed_mps > 0.0 ? c.speed_mps : default_speed_cmps * 0.01;
@@ -305,6 +320,12 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
         rcc::command_ack_t::REASON_LATCHED,
         kind_name(command.kind) + " refused: a stop is latched (" + latch_reason_ +
             "); accepted now: reset_latch (then a new motion), stop, ping, observe, reset_world");
+  }
+  if (verdict.accepted && command.kind == Cmd::KIND_INDEPENDENT_CRAB && holding_mask_.load() != 0) {
+    verdict = CommandVerdict::reject(
+        rcc::command_ack_t::REASON_HOLDING_BEAM,
+        "independent_crab refused: " + holders(holding_mask_.load()) +
+            " a beam, and unequal crabs would shear it; release first, or crab the team (crab)");
   }
   // An unauthenticated (open) STOP is answered as session 0, seq 0: the executive signs its
   // acks, so echoing a keyless sender's session and seq would let it answer another session's
@@ -422,6 +443,7 @@ void ExecutiveNode::rebuild_world(const rcc::command_t& c) {
   const double error_x_m = c.formation_error_x_m;
   const double error_y_m = c.formation_error_y_m;
   auto rebuilt = std::make_unique<sim::World>(world, config_.timing.physics_dt_s);
+  holding_mask_ = world.start_grasped ? kBothRovers : 0;
   loop_->rebind_plant(*rebuilt, static_cast<uint64_t>(c.world_seed));
   observation_->reseed(static_cast<uint64_t>(c.world_seed));
   plant_ = std::move(rebuilt);
@@ -445,6 +467,7 @@ JobResult ExecutiveNode::execute(const Job& job) {
       case Cmd::KIND_CRAB:
       case Cmd::KIND_TURN:
       case Cmd::KIND_INDEPENDENT_DRIVE:
+      case Cmd::KIND_INDEPENDENT_CRAB:
       case Cmd::KIND_ARM:
         o = loop_->run(job.request, interrupts_, pacer_.get(), lockstep_);
         return result;
@@ -454,10 +477,14 @@ JobResult ExecutiveNode::execute(const Job& job) {
         for (int r = 0; r < core::kRoverCount; ++r) {
           const auto id = static_cast<core::RoverId>(r);
           if (!job.request.rovers.has(id)) continue;
+          const int bit = 1 << r;
           if (c.kind == Cmd::KIND_RELEASE) {
             plant_->release(id);
+            holding_mask_ &= ~bit;
           } else if (!plant_->grip(id)) {
             missed += (missed.empty() ? "" : ", ") + std::string(core::rover_name(id));
+          } else {
+            holding_mask_ |= bit;
           }
         }
         if (!missed.empty()) {

@@ -131,6 +131,8 @@ double RoverStack::progress_along(const TeamAction& action,
       return sign_of(r.own_distance_m[static_cast<int>(id_)]) * (dx * c + dy * s);
     case MotionKind::kCrab:
       return sign_of(r.distance_m) * (-dx * s + dy * c);
+    case MotionKind::kIndependentCrab:
+      return sign_of(r.own_distance_m[static_cast<int>(id_)]) * (-dx * s + dy * c);
     case MotionKind::kTurn: {
       const double dyaw = std::remainder(odometry.yaw_rad - start_odometry_.yaw_rad, 2.0 * M_PI);
       return sign_of(r.angle_rad) * dyaw;
@@ -146,7 +148,8 @@ double RoverStack::target_of(const TeamAction& action) const noexcept {
     case MotionKind::kDrive:
     case MotionKind::kCrab: return std::abs(r.distance_m);
     case MotionKind::kTurn: return std::abs(r.angle_rad);
-    case MotionKind::kIndependentDrive: return std::abs(r.own_distance_m[static_cast<int>(id_)]);
+    case MotionKind::kIndependentDrive:
+    case MotionKind::kIndependentCrab: return std::abs(r.own_distance_m[static_cast<int>(id_)]);
     default: return 0.0;
   }
 }
@@ -157,6 +160,7 @@ RoverMode RoverStack::mode_of(const TeamAction& action) const noexcept {
     case MotionKind::kCrab: return RoverMode::kCrab;
     case MotionKind::kTurn: return RoverMode::kTurn;
     case MotionKind::kIndependentDrive: return RoverMode::kIndependentDrive;
+    case MotionKind::kIndependentCrab: return RoverMode::kIndependentCrab;
     case MotionKind::kArm: return RoverMode::kArm;
     default: return RoverMode::kIdle;
   }
@@ -201,7 +205,7 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
       mode = RoverMode::kStopped;
     } else if (finished_) {
       mode = RoverMode::kStopped;
-    } else if (!leader && action->leader_done && r.kind != MotionKind::kIndependentDrive) {
+    } else if (!leader && action->leader_done && !is_independent(r.kind)) {
       finished_ = true;  // the leader reached its target: stop with it
       mode = RoverMode::kStopped;
     } else if (r.kind == MotionKind::kArm) {
@@ -258,14 +262,15 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
       commanded_speed_ = speed;
       const double direction =
           r.kind == MotionKind::kTurn ? sign_of(r.angle_rad)
-          : r.kind == MotionKind::kIndependentDrive ? sign_of(r.own_distance_m[static_cast<int>(id_)])
-                                                     : sign_of(r.distance_m);
+          : is_independent(r.kind) ? sign_of(r.own_distance_m[static_cast<int>(id_)])
+                                   : sign_of(r.distance_m);
       switch (r.kind) {
         case MotionKind::kDrive:
         case MotionKind::kIndependentDrive:
           command.vx_mps = direction * speed;
           break;
         case MotionKind::kCrab:
+        case MotionKind::kIndependentCrab:
           command.vy_mps = direction * speed;
           break;
         case MotionKind::kTurn: {

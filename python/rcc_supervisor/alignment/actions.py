@@ -1,6 +1,8 @@
 """The team motions the alignment selects (§3.2.1, Fig. 3), in the executive's units and signs:
 drive along the rover +x (forward), crab along +y (left), turn counter-clockwise positive about
-the beam's midpoint, independent drives each along its own +x. Metres and radians."""
+the beam's midpoint, independent drives each along its own +x, independent crabs each along its
+own +y (only with no beam between the grippers: the executive refuses them otherwise). Metres and
+radians."""
 
 from __future__ import annotations
 
@@ -41,7 +43,16 @@ class IndependentDrive:
         return f"independent drives srr {self.srr_distance_m:+.3f} m, srr2k {self.srr2k_distance_m:+.3f} m"
 
 
-Action = Drive | Crab | Turn | IndependentDrive
+@dataclass(frozen=True)
+class IndependentCrab:
+    srr_distance_m: float
+    srr2k_distance_m: float
+
+    def describe(self) -> str:
+        return f"independent crabs srr {self.srr_distance_m:+.3f} m, srr2k {self.srr2k_distance_m:+.3f} m"
+
+
+Action = Drive | Crab | Turn | IndependentDrive | IndependentCrab
 
 
 def describe_actions(actions: tuple[Action, ...] | list[Action]) -> str:

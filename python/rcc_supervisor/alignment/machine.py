@@ -7,7 +7,10 @@
                      ("previous": a fixed angle toward it)
     both see      -> FINE: if every correction is within tolerance_m (or the target's own
                      tolerance: phase 1's, seen from 1.4 m), ALIGNED (the phase ends).
-                     Else crab the average D_y; then, if the turn is under min_turn_rad, each
+                     Else crab the average D_y - or, with no beam between the grippers
+                     (AlignmentTarget.free_rovers: the storage) and the two D_y apart by
+                     min_motion_m or more, each rover crabs its own D_y (independent crabs,
+                     open loop: nothing ties them, and the average would leave the spacing); then, if the turn is under min_turn_rad, each
                      rover drives its own D_x (independent drives, open loop) - when the shared
                      part is longer than max_open_loop_drive_m the team drives it in formation
                      first (velocity control), then each rover the < 3 cm rest;
@@ -35,7 +38,7 @@ import enum
 import math
 from dataclasses import dataclass, field
 
-from .actions import Action, Crab, Drive, IndependentDrive, Turn, describe_actions
+from .actions import Action, Crab, Drive, IndependentCrab, IndependentDrive, Turn, describe_actions
 from .geometry import (ROVERS, AlignmentTarget, TeamGeometry, beam_lateral_error_m, correction, eq2_turn_rad,
                        eq3_turn_rad, shortest_drive_m, spacing_error_m)
 from .params import AlignmentParams
@@ -237,8 +240,13 @@ class AlignmentMachine:
             turn_rule = "Eq. 3 from the range difference"
         self._after_local_turn = False
         actions: list[Action] = []
-        if self._movement(crab):
+        own_crabs = self._own_crabs(corrections)
+        if own_crabs is not None:
+            actions.append(own_crabs)
+        elif self._movement(crab):
             actions.append(Crab(crab))
+        crab_rule = ("each rover crabs its own lateral offset (no beam between them)"
+                     if own_crabs is not None else "crab the average lateral offset")
         if abs(turn) < self.params.min_turn_rad:
             # A long shared range is a team drive under velocity control, then only the small
             # difference (under 1 deg of turn: < 3 cm) is driven open loop, independently.
@@ -252,7 +260,7 @@ class AlignmentMachine:
             if any(self._movement(d) for d in rest.values()):
                 actions.append(IndependentDrive(rest["srr"], rest["srr2k"]))
             first = "drive the shorter range in formation, then " if shared else ""
-            reason = (f"both see: crab the average lateral offset; turn by {turn_rule} is "
+            reason = (f"both see: {crab_rule}; turn by {turn_rule} is "
                       f"{math.degrees(turn):+.2f} deg, under {math.degrees(self.params.min_turn_rad):.0f} deg: "
                       f"{first}independent drives to each rover's Eq. 1 range; {leader} selects")
         else:
@@ -260,7 +268,7 @@ class AlignmentMachine:
             if self._movement(drive):
                 actions.append(Drive(drive))
             actions.append(Turn(turn))
-            reason = (f"both see: crab the average lateral offset, drive the shorter range (no "
+            reason = (f"both see: {crab_rule}, drive the shorter range (no "
                       f"overshoot), turn by {turn_rule}; {leader} selects")
         if not actions:
             # Observing again would see the same: fail now, and say why.
@@ -270,6 +278,18 @@ class AlignmentMachine:
                               "which no crab of the team removes",
                               views, corrections)
         return self._make(State.FINE, leader, actions, reason, views, corrections)
+
+    def _own_crabs(self, corrections) -> IndependentCrab | None:
+        """Each rover's own lateral correction, when no beam ties them (AlignmentTarget.free_rovers)
+        and the two differ by min_motion_m or more; None: the team crab (the paper's rule). Heading
+        wander on the drive to the storage turns into a spacing error (docs/alignment.md), which no
+        team crab removes."""
+        if not self.target.free_rovers:
+            return None
+        d_y = {r: corrections[r][1] for r in ROVERS}
+        if not self._movement(d_y["srr"] - d_y["srr2k"]):
+            return None
+        return IndependentCrab(d_y["srr"], d_y["srr2k"])
 
     def _fine_crab(self, goals, worst: float) -> float:
         """The team's crab: the average of both rovers' lateral corrections (Eq. 1). If that is under

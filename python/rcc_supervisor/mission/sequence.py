@@ -116,7 +116,8 @@ class Mission:
         self._begin("storage")
         spacing = self.cfg["world"]["storage"]["spacing_m"]
         views = self.align("storage", AlignmentTarget("storage", -self.beam["width_m"] / 2.0,
-                                                      held_above_target_m=0.0, same_beam_range_m=spacing / 2.0), 1)
+                                                      held_above_target_m=0.0, same_beam_range_m=spacing / 2.0,
+                                                      free_rovers=True), 1)
         self._end()
         return views
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import rcc
 
 from .. import _channels as channels
-from ..alignment import Action, Crab, Drive, IndependentDrive, RoverView, Turn
+from ..alignment import Action, Crab, Drive, IndependentCrab, IndependentDrive, RoverView, Turn
 from ..executive_link import ExecutiveLink, NoExecutive
 from .outcome import ERROR, FORMATION, MissionFailure
 
@@ -132,6 +132,9 @@ class TeamClient:
             return self.motion(Cmd.KIND_TURN, action.describe(), angle_rad=action.angle_rad)
         if isinstance(action, IndependentDrive):
             return self.motion(Cmd.KIND_INDEPENDENT_DRIVE, action.describe(),
+                               srr_distance_m=action.srr_distance_m, srr2k_distance_m=action.srr2k_distance_m)
+        if isinstance(action, IndependentCrab):
+            return self.motion(Cmd.KIND_INDEPENDENT_CRAB, action.describe(),
                                srr_distance_m=action.srr_distance_m, srr2k_distance_m=action.srr2k_distance_m)
         raise TypeError(f"not an alignment action: {action!r}")
 

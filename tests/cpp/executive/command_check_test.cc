@@ -58,7 +58,7 @@ TEST_F(CommandCheckTest, RangesNameTheFieldValueAndAcceptedRange) {
 }
 
 TEST_F(CommandCheckTest, UnknownKindsAndRoversAreRejected) {
-  EXPECT_EQ(check_content(make(Cmd::KIND_INJECT_FAULT + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
+  EXPECT_EQ(check_content(make(Cmd::KIND_INDEPENDENT_CRAB + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
   EXPECT_TRUE(check_content(make(Cmd::KIND_RESET_LATCH)).accepted);
   EXPECT_EQ(check_content(make(-1)).reason_code, Ack::REASON_UNKNOWN_KIND);
   Cmd grip = make(Cmd::KIND_GRIP);
@@ -165,6 +165,24 @@ TEST_F(CommandCheckTest, FieldsAKindDoesNotUseMustBeUnset) {
   EXPECT_TRUE(check_content(ping).accepted);
   ping.leader_delay_s = 2.0;
   EXPECT_FALSE(check_content(ping).accepted);
+}
+
+TEST_F(CommandCheckTest, AnIndependentCrabTakesEachRoversOwnDistanceAndNothingOfTheTeams) {
+  Cmd crab = make(Cmd::KIND_INDEPENDENT_CRAB);
+  EXPECT_THAT(check_content(crab).reason, ::testing::HasSubstr("the larger of |srr_distance_m|"));
+  crab.srr_distance_m = 0.03;
+  crab.srr2k_distance_m = -0.002;
+  EXPECT_TRUE(check_content(crab).accepted) << check_content(crab).reason;
+  EXPECT_EQ(kind_name(crab.kind), "independent_crab");
+  EXPECT_TRUE(moves_hardware(crab.kind)) << "a latched stop must refuse it";
+  crab.distance_m = 0.03;  // the team's distance: a team crab's field, not this one's
+  EXPECT_EQ(check_content(crab).reason,
+            "distance_m is set, but a independent_crab does not use it; accepted: 0, false or \"\" (unset)");
+  crab.distance_m = 0.0;
+  crab.srr2k_distance_m = 25.0;
+  EXPECT_THAT(check_content(crab).reason, ::testing::HasSubstr("srr2k_distance_m = 25 is out of range"));
+  EXPECT_THAT(check_content(make(Cmd::KIND_INDEPENDENT_CRAB + 1)).reason,
+              ::testing::HasSubstr("accepted: 0..15"));  // the last kind
 }
 
 TEST_F(CommandCheckTest, AnySessionMayStopTheRoversWithoutClaimingThem) {

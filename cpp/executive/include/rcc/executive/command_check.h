@@ -58,6 +58,10 @@ struct CommandVerdict {
 /// True for the kinds that move the rovers or their arms.
 bool is_motion_kind(int8_t kind);
 
+/// KIND_INDEPENDENT_DRIVE and KIND_INDEPENDENT_CRAB: each rover moves its own distance
+/// (srr_distance_m, srr2k_distance_m).
+bool is_independent_kind(int8_t kind);
+
 /// The kinds a latched safety stop refuses: wheels, arms, grippers (not observe).
 bool moves_hardware(int8_t kind);
 

@@ -185,6 +185,10 @@ class ExecutiveNode {
   std::atomic<double> last_real_time_factor_{0.0};
   std::atomic<int64_t> link_sent_{0};
   std::atomic<int64_t> link_lost_{0};
+  // Which grippers hold a beam (bit 1 << RoverId), as the executive commanded them: set by a
+  // grip that caught its beam end, cleared by a release, set from the start pose by a world
+  // reset. Written by the control thread between jobs; read by admission (independent crabs).
+  std::atomic<int> holding_mask_{0};
   std::mutex job_mutex_;
   std::condition_variable job_ready_;
   std::optional<Job> pending_job_;

@@ -18,7 +18,13 @@ enum class MotionKind : int8_t {
   kTurn,              // team Ackermann turn by angle_rad about the beam's midpoint
   kIndependentDrive,  // each rover drives its own distance (turns under 1 deg, Eq. 1)
   kArm,               // arm(s) to lift/extension targets
+  kIndependentCrab,   // each rover crabs its own distance (no beam held: nothing ties them)
 };
+
+/// Each rover moves its own distance (own_distance_m), not the team's.
+inline bool is_independent(MotionKind kind) {
+  return kind == MotionKind::kIndependentDrive || kind == MotionKind::kIndependentCrab;
+}
 
 /// Which rovers a per-rover command addresses.
 struct RoverMask {
@@ -35,7 +41,7 @@ struct MotionRequest {
   double base_speed_mps = 0.0;   // V_B; resolved from the config when the command says 0
   bool velocity_control = true;  // the follower runs the PI law (false: the paper's baselines)
   double leader_delay_s = 2.0;   // resolved from the config when the command says < 0
-  std::array<double, core::kRoverCount> own_distance_m{};  // independent drives
+  std::array<double, core::kRoverCount> own_distance_m{};  // independent drives and crabs
   core::ArmCommand arm;          // arm moves
   RoverMask rovers;              // arm moves
 };
