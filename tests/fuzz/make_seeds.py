@@ -43,6 +43,8 @@ def main() -> None:
                 c.angle_rad = 0.1
             if kind in (rcc.command_t.KIND_INDEPENDENT_DRIVE, rcc.command_t.KIND_INDEPENDENT_CRAB):
                 c.srr_distance_m, c.srr2k_distance_m = 0.01, -0.01
+            if kind == rcc.command_t.KIND_INDEPENDENT_TURN:
+                c.srr_angle_rad, c.srr2k_angle_rad = 0.01, -0.02
             if kind == rcc.command_t.KIND_ARM:
                 c.rover, c.arm_reach_m, c.arm_height_m = "srr", 0.5, 0.1
             if kind == rcc.command_t.KIND_OBSERVE:

@@ -11,7 +11,7 @@ import math
 import pytest
 
 from rcc_supervisor.alignment import (AlignmentMachine, AlignmentParams, AlignmentTarget, Crab, Drive,
-                                      IndependentCrab, IndependentDrive, Procedure, RoverGeometry, RoverView, State,
+                                      IndependentCrab, IndependentDrive, IndependentTurn, Procedure, RoverGeometry, RoverView, State,
                                       TeamGeometry, Turn, correction, eq2_turn_rad, eq3_turn_rad)
 from rcc_supervisor.alignment.geometry import beam_lateral_error_m, level_along_up_m, shortest_drive_m, spacing_error_m
 
@@ -270,31 +270,39 @@ def test_a_step_where_no_motion_lowers_the_largest_correction_fails_at_once_and_
     assert "differ by 20.4 mm" in d.reason
 
 
-# -- free rovers (no beam between the grippers): each crabs its own lateral correction ----------------
+# -- free rovers (no beam between the grippers): each aligns by itself ----------------------------------
 FREE = AlignmentTarget("storage", standoff_m=0.1, free_rovers=True)
 
 
-def test_free_rovers_whose_lateral_corrections_differ_each_crab_their_own():
-    # -10.4 and +10.0 mm: the case a tied team cannot mend (above); free, each rover takes its own
-    views = {"srr": seen("srr", 0.6005, -0.0104), "srr2k": seen("srr2k", 0.7, 0.15 + 0.010)}
+def test_free_rovers_first_square_up_each_by_its_own_eq2_angle():
+    # srr turned 1.0 deg (its gripper swings 0.5 m x 17 mrad = 8.7 mm), srr2k 0.15 deg (0.6 m x
+    # 2.6 mrad = 1.6 mm, under min_motion_m: left alone); corrections come after, observed again
+    views = {"srr": seen("srr", 0.6 + 0.2, 0.01, heading_deg=1.0), "srr2k": seen("srr2k", 0.7 + 0.2, 0.15, heading_deg=0.15)}
     d = machine(target=FREE).decide(views, "srr")
     assert d.state is State.FINE
-    assert d.actions == (IndependentCrab(pytest.approx(-0.0104), pytest.approx(0.010)),)
-    assert "each rover crabs its own lateral offset" in d.reason
+    assert d.actions == (IndependentTurn(pytest.approx(math.radians(-1.0)), 0.0),)  # Eq. 2 sign
+    assert "its own Eq. 2 angle" in d.reason
 
 
-def test_free_rovers_crab_as_a_team_when_their_lateral_corrections_agree_within_the_smallest_motion():
-    # +20.0 and +21.5 mm: 1.5 mm apart, under min_motion_m; the team crab by the average (Eq. 1)
-    views = {"srr": seen("srr", 0.6, 0.020), "srr2k": seen("srr2k", 0.7, 0.15 + 0.0215)}
+def test_free_rovers_within_tolerance_but_not_square_are_not_aligned():
+    views = {"srr": seen("srr", 0.6, 0.0, heading_deg=-0.5), "srr2k": seen("srr2k", 0.7, 0.15)}
+    d = machine(target=FREE).decide(views, "srr")   # 0.5 m x 8.7 mrad = 4.4 mm
+    assert d.actions == (IndependentTurn(pytest.approx(math.radians(0.5)), 0.0),)
+    assert machine(target=TARGET).decide(views, "srr").aligned  # a held beam: judged on range and offset alone
+
+
+def test_square_free_rovers_each_crab_their_own_offset_and_drive_their_own_range():
+    # -10.4 and +10.0 mm across (the case a tied team cannot mend, above), 0.97 and 0.95 m along
+    views = {"srr": seen("srr", 0.6 + 0.97, -0.0104), "srr2k": seen("srr2k", 0.7 + 0.95, 0.15 + 0.010)}
     d = machine(target=FREE).decide(views, "srr")
-    assert d.actions == (Crab(pytest.approx(0.02075)),)
+    assert d.actions == (IndependentCrab(pytest.approx(-0.0104), pytest.approx(0.010)),
+                         IndependentDrive(pytest.approx(0.97), pytest.approx(0.95)))
+    assert "each rover crabs its own lateral offset and drives its own range" in d.reason
 
 
-def test_free_rovers_crab_independently_then_drive_and_turn_as_before():
-    views = {"srr": seen("srr", 0.6 + 0.10, 0.02), "srr2k": seen("srr2k", 0.7 + 0.04, 0.15 + 0.04)}
-    crab, drive, turn = machine(target=FREE).decide(views, "srr").actions
-    assert crab == IndependentCrab(pytest.approx(0.02), pytest.approx(0.04))
-    assert drive == Drive(pytest.approx(0.04)) and turn == Turn(pytest.approx(math.atan2(0.04 - 0.10, 1.7)))
+def test_square_free_rovers_within_tolerance_are_aligned():
+    views = {"srr": seen("srr", 0.6 + 0.004, -0.003), "srr2k": seen("srr2k", 0.7 - 0.002, 0.15 + 0.006)}
+    assert machine(target=FREE).decide(views, "srr").aligned
 
 
 # -- a carried beam: its ends go where the grippers' midpoint goes -------------------------------------

@@ -81,6 +81,8 @@ def test_accepted_command_gets_exactly_one_result(link):
         # the executive starts with the beam in both grippers: unequal crabs would shear it
         (Cmd.KIND_INDEPENDENT_CRAB, {"srr_distance_m": 0.03}, Ack.REASON_HOLDING_BEAM,
          ["independent_crab refused", "srr and srr2k hold a beam", "release first"]),
+        (Cmd.KIND_INDEPENDENT_TURN, {"srr2k_angle_rad": 0.02}, Ack.REASON_HOLDING_BEAM,
+         ["independent_turn refused", "srr and srr2k hold a beam"]),
     ],
 )
 def test_bad_command_is_rejected_with_its_reason_and_changes_nothing(link, kind, fields, code, words):

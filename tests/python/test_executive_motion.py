@@ -319,3 +319,26 @@ def test_independent_crabs_move_each_free_rover_its_own_distance_sideways(team):
         along = dx * math.cos(yaw) + dy * math.sin(yaw)
         assert sideways == pytest.approx(distance, abs=0.01), rover  # the sand's slip: 1 cm
         assert abs(along) < 0.01, rover
+
+
+def test_independent_turns_yaw_each_free_rover_about_its_own_centre(team):
+    released = run_motion(team, Cmd.KIND_RELEASE)
+    assert released.status == Result.STATUS_DONE, released.reason
+    truths = []
+    subscription = team.lc.subscribe("SIM_TRUTH", lambda _c, d: truths.append(rcc.sim_truth_t.decode(d)))
+    subscription.set_queue_capacity(100000)
+    result = run_motion(team, Cmd.KIND_INDEPENDENT_TURN, srr_angle_rad=0.03, srr2k_angle_rad=-0.02)
+    team.spin(0.2)
+    team.lc.unsubscribe(subscription)
+    assert result.status == Result.STATUS_DONE, result.reason
+    first, last = truths[0], truths[-1]
+    index = {name: i for i, name in enumerate(first.body_names)}
+    for rover, angle in (("srr", 0.03), ("srr2k", -0.02)):
+        i = index[f"{rover}/chassis"]
+        turned = _yaw(last.quaternion_wxyz[i]) - _yaw(first.quaternion_wxyz[i])
+        # counter-clockwise positive; ended by wheel odometry, which a point turn's skid on the
+        # sand fools by a tenth (srr: 26.6 mrad of 30), as the team turn's 20 % above
+        assert turned == pytest.approx(angle, rel=0.2), rover
+        assert abs(turned) < abs(angle), rover  # the skid loses turn, it never adds it
+        moved = math.dist(first.position_m[i][:2], last.position_m[i][:2])
+        assert moved < 0.01, rover  # about its own centre, not the team's

@@ -10,7 +10,7 @@ from types import SimpleNamespace
 import pytest
 
 import rcc
-from rcc_supervisor.alignment import Crab, Drive, IndependentCrab, IndependentDrive
+from rcc_supervisor.alignment import Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn
 from rcc_supervisor.mission.team_client import HEAD_START_FRACTION, TeamClient
 
 Cmd = rcc.command_t
@@ -72,10 +72,15 @@ def test_without_a_beam_motions_start_together_open_loop_and_independent_drives_
     assert "leader_delay_s" not in link.sent[-1][1]
 
 
-def test_independent_crabs_go_out_as_one_command_with_each_rovers_own_distance_open_loop():
+def test_independent_crabs_and_turns_go_out_as_one_command_with_each_rovers_own_value_open_loop():
     c, link = client(carrying=False)
     c.act(IndependentCrab(0.012, -0.008))
     kind, fields = link.sent[-1]
     assert kind == Cmd.KIND_INDEPENDENT_CRAB
     assert (fields["srr_distance_m"], fields["srr2k_distance_m"]) == (0.012, -0.008)
+    assert fields["velocity_control"] is False and fields["leader_delay_s"] == 0.0
+    c.act(IndependentTurn(0.01, -0.02))
+    kind, fields = link.sent[-1]
+    assert kind == Cmd.KIND_INDEPENDENT_TURN
+    assert (fields["srr_angle_rad"], fields["srr2k_angle_rad"]) == (0.01, -0.02)
     assert fields["velocity_control"] is False and fields["leader_delay_s"] == 0.0

@@ -24,6 +24,11 @@ std::string number(double value) {
 
 bool known_rover(const std::string& name) { return name == "srr" || name == "srr2k"; }
 
+/// The independent kinds that take each rover's own distance (srr/srr2k_distance_m).
+bool takes_own_distances(int8_t kind) {
+  return kind == Cmd::KIND_INDEPENDENT_DRIVE || kind == Cmd::KIND_INDEPENDENT_CRAB;
+}
+
 CommandVerdict out_of_range(const char* field, double value, const std::string& accepted) {
   return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE, std::string(field) + " = " +
                                                               number(value) +
@@ -55,8 +60,10 @@ std::string unused_field_set(const Cmd& c) {
       {drive_crab, c.distance_m != 0.0, "distance_m"},
       {k == Cmd::KIND_TURN, c.angle_rad != 0.0, "angle_rad"},
       {moves, c.speed_mps != 0.0, "speed_mps"},
-      {own, c.srr_distance_m != 0.0, "srr_distance_m"},
-      {own, c.srr2k_distance_m != 0.0, "srr2k_distance_m"},
+      {takes_own_distances(k), c.srr_distance_m != 0.0, "srr_distance_m"},
+      {takes_own_distances(k), c.srr2k_distance_m != 0.0, "srr2k_distance_m"},
+      {k == Cmd::KIND_INDEPENDENT_TURN, c.srr_angle_rad != 0.0, "srr_angle_rad"},
+      {k == Cmd::KIND_INDEPENDENT_TURN, c.srr2k_angle_rad != 0.0, "srr2k_angle_rad"},
       {k == Cmd::KIND_ARM, c.arm_reach_m != 0.0, "arm_reach_m"},
       {k == Cmd::KIND_ARM, c.arm_height_m != 0.0, "arm_height_m"},
       {k == Cmd::KIND_SET_ROLES, !c.leader.empty(), "leader"},
@@ -93,6 +100,7 @@ bool moves_hardware(int8_t kind) {
     case Cmd::KIND_TURN:
     case Cmd::KIND_INDEPENDENT_DRIVE:
     case Cmd::KIND_INDEPENDENT_CRAB:
+    case Cmd::KIND_INDEPENDENT_TURN:
     case Cmd::KIND_ARM:
     case Cmd::KIND_GRIP:
     case Cmd::KIND_RELEASE:
@@ -103,7 +111,7 @@ bool moves_hardware(int8_t kind) {
 }
 
 bool is_independent_kind(int8_t kind) {
-  return kind == Cmd::KIND_INDEPENDENT_DRIVE || kind == Cmd::KIND_INDEPENDENT_CRAB;
+  return takes_own_distances(kind) || kind == Cmd::KIND_INDEPENDENT_TURN;
 }
 
 bool is_motion_kind(int8_t kind) {
@@ -118,6 +126,7 @@ std::string kind_name(int8_t kind) {
     case Cmd::KIND_TURN: return "turn";
     case Cmd::KIND_INDEPENDENT_DRIVE: return "independent_drive";
     case Cmd::KIND_INDEPENDENT_CRAB: return "independent_crab";
+    case Cmd::KIND_INDEPENDENT_TURN: return "independent_turn";
     case Cmd::KIND_ARM: return "arm";
     case Cmd::KIND_GRIP: return "grip";
     case Cmd::KIND_RELEASE: return "release";
@@ -148,16 +157,17 @@ CommandVerdict check_fault_command(const Cmd& c, double world_now_s) {
 }
 
 CommandVerdict check_content(const Cmd& c) {
-  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_INDEPENDENT_CRAB) {
+  if (c.kind < Cmd::KIND_PING || c.kind > Cmd::KIND_INDEPENDENT_TURN) {
     return CommandVerdict::reject(Ack::REASON_UNKNOWN_KIND,
                                   "kind = " + std::to_string(static_cast<int>(c.kind)) +
-                                      " is not a known command kind; accepted: 0..15 "
+                                      " is not a known command kind; accepted: 0..16 "
                                       "(command_t.KIND_*)");
   }
   const std::pair<const char*, double> numeric[] = {
       {"distance_m", c.distance_m},         {"angle_rad", c.angle_rad},
       {"speed_mps", c.speed_mps},           {"srr_distance_m", c.srr_distance_m},
-      {"srr2k_distance_m", c.srr2k_distance_m}, {"arm_reach_m", c.arm_reach_m},
+      {"srr2k_distance_m", c.srr2k_distance_m}, {"srr_angle_rad", c.srr_angle_rad},
+      {"srr2k_angle_rad", c.srr2k_angle_rad},   {"arm_reach_m", c.arm_reach_m},
       {"arm_height_m", c.arm_height_m},     {"leader_delay_s", c.leader_delay_s},
       {"formation_error_x_m", c.formation_error_x_m},
       {"formation_error_y_m", c.formation_error_y_m},
@@ -194,12 +204,24 @@ CommandVerdict check_content(const Cmd& c) {
   if (c.kind == Cmd::KIND_TURN && std::abs(c.angle_rad) < L::kMinAngleRad) {
     return out_of_range("angle_rad", c.angle_rad, "|angle_rad| >= 0.001 rad (less is not worth turning)");
   }
-  if (is_independent_kind(c.kind) &&
+  if (takes_own_distances(c.kind) &&
       std::max(std::abs(c.srr_distance_m), std::abs(c.srr2k_distance_m)) < L::kMinDistanceM) {
     return out_of_range("srr_distance_m", c.srr_distance_m,
                         "the larger of |srr_distance_m|, |srr2k_distance_m| >= 0.001 m");
   }
-  if (is_independent_kind(c.kind)) {
+  if (c.kind == Cmd::KIND_INDEPENDENT_TURN) {
+    if (std::max(std::abs(c.srr_angle_rad), std::abs(c.srr2k_angle_rad)) < L::kMinAngleRad) {
+      return out_of_range("srr_angle_rad", c.srr_angle_rad,
+                          "the larger of |srr_angle_rad|, |srr2k_angle_rad| >= 0.001 rad");
+    }
+    if (std::abs(c.srr_angle_rad) > L::kMaxAngleRad) {
+      return out_of_range("srr_angle_rad", c.srr_angle_rad, "[-pi, pi] rad");
+    }
+    if (std::abs(c.srr2k_angle_rad) > L::kMaxAngleRad) {
+      return out_of_range("srr2k_angle_rad", c.srr2k_angle_rad, "[-pi, pi] rad");
+    }
+  }
+  if (takes_own_distances(c.kind)) {
     if (std::abs(c.srr_distance_m) > L::kMaxDistanceM) {
       return out_of_range("srr_distance_m", c.srr_distance_m, "[-20, 20] m");
     }

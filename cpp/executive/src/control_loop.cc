@@ -171,6 +171,9 @@ double ControlLoop::nominal_duration_s(const MotionRequest& r) const {
       return std::max(std::abs(r.own_distance_m[0]), std::abs(r.own_distance_m[1])) / v + v / a;
     case MotionKind::kTurn:
       return std::abs(r.angle_rad) * team_turn_radius_m(config_) / v + v / a;
+    case MotionKind::kIndependentTurn:  // at the team turn's yaw rate (rover_stack.cc)
+      return std::max(std::abs(r.own_angle_rad[0]), std::abs(r.own_angle_rad[1])) *
+                 team_turn_radius_m(config_) / v + v / a;
     case MotionKind::kArm:
       return config_.motion.arm_timeout_s / config_.motion.motion_timeout_factor;
     default:

@@ -264,6 +264,7 @@ MotionRequest ExecutiveNode::to_request(const rcc::command_t& c) const {
     case Cmd::KIND_TURN: r.kind = MotionKind::kTurn; break;
     case Cmd::KIND_INDEPENDENT_DRIVE: r.kind = MotionKind::kIndependentDrive; break;
     case Cmd::KIND_INDEPENDENT_CRAB: r.kind = MotionKind::kIndependentCrab; break;
+    case Cmd::KIND_INDEPENDENT_TURN: r.kind = MotionKind::kIndependentTurn; break;
     case Cmd::KIND_ARM: r.kind = MotionKind::kArm; break;
     default: r.kind = MotionKind::kNone; break;
   }
@@ -277,6 +278,7 @@ MotionRequest ExecutiveNode::to_request(const rcc::command_t& c) const {
   r.velocity_control = c.velocity_control;
   r.leader_delay_s = c.leader_delay_s >= 0.0 ? c.leader_delay_s : config_.formation.leader_delay_s;
   r.own_distance_m = {c.srr_distance_m, c.srr2k_distance_m};
+  r.own_angle_rad = {c.srr_angle_rad, c.srr2k_angle_rad};
   r.arm.lift_m = c.arm_height_m;
   r.arm.extend_m = c.arm_reach_m;
   r.rovers.srr = c.rover.empty() || c.rover == "srr";
@@ -321,11 +323,14 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
         kind_name(command.kind) + " refused: a stop is latched (" + latch_reason_ +
             "); accepted now: reset_latch (then a new motion), stop, ping, observe, reset_world");
   }
-  if (verdict.accepted && command.kind == Cmd::KIND_INDEPENDENT_CRAB && holding_mask_.load() != 0) {
+  const bool loose_only = command.kind == Cmd::KIND_INDEPENDENT_CRAB ||
+                          command.kind == Cmd::KIND_INDEPENDENT_TURN;
+  if (verdict.accepted && loose_only && holding_mask_.load() != 0) {
     verdict = CommandVerdict::reject(
         rcc::command_ack_t::REASON_HOLDING_BEAM,
-        "independent_crab refused: " + holders(holding_mask_.load()) +
-            " a beam, and unequal crabs would shear it; release first, or crab the team (crab)");
+        kind_name(command.kind) + " refused: " + holders(holding_mask_.load()) +
+            " a beam, which unequal crabs or turns would shear; release first, or move the team "
+            "(crab, turn)");
   }
   // An unauthenticated (open) STOP is answered as session 0, seq 0: the executive signs its
   // acks, so echoing a keyless sender's session and seq would let it answer another session's
@@ -468,6 +473,7 @@ JobResult ExecutiveNode::execute(const Job& job) {
       case Cmd::KIND_TURN:
       case Cmd::KIND_INDEPENDENT_DRIVE:
       case Cmd::KIND_INDEPENDENT_CRAB:
+      case Cmd::KIND_INDEPENDENT_TURN:
       case Cmd::KIND_ARM:
         o = loop_->run(job.request, interrupts_, pacer_.get(), lockstep_);
         return result;

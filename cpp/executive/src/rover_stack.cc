@@ -16,6 +16,12 @@ constexpr double kCreepFraction = 0.05;          // the profile never slows belo
 
 double sign_of(double value) { return value < 0.0 ? -1.0 : 1.0; }
 
+/// The turn's direction for this rover: the team's angle, or the rover's own (independent turn).
+double turn_sign(const MotionRequest& r, core::RoverId id) {
+  return sign_of(r.kind == MotionKind::kIndependentTurn ? r.own_angle_rad[static_cast<int>(id)]
+                                                        : r.angle_rad);
+}
+
 }  // namespace
 
 FormationPlace formation_place(const config::RccConfig& config, core::RoverId rover) {
@@ -133,9 +139,10 @@ double RoverStack::progress_along(const TeamAction& action,
       return sign_of(r.distance_m) * (-dx * s + dy * c);
     case MotionKind::kIndependentCrab:
       return sign_of(r.own_distance_m[static_cast<int>(id_)]) * (-dx * s + dy * c);
-    case MotionKind::kTurn: {
+    case MotionKind::kTurn:
+    case MotionKind::kIndependentTurn: {
       const double dyaw = std::remainder(odometry.yaw_rad - start_odometry_.yaw_rad, 2.0 * M_PI);
-      return sign_of(r.angle_rad) * dyaw;
+      return turn_sign(r, id_) * dyaw;
     }
     default:
       return 0.0;
@@ -148,6 +155,7 @@ double RoverStack::target_of(const TeamAction& action) const noexcept {
     case MotionKind::kDrive:
     case MotionKind::kCrab: return std::abs(r.distance_m);
     case MotionKind::kTurn: return std::abs(r.angle_rad);
+    case MotionKind::kIndependentTurn: return std::abs(r.own_angle_rad[static_cast<int>(id_)]);
     case MotionKind::kIndependentDrive:
     case MotionKind::kIndependentCrab: return std::abs(r.own_distance_m[static_cast<int>(id_)]);
     default: return 0.0;
@@ -161,6 +169,7 @@ RoverMode RoverStack::mode_of(const TeamAction& action) const noexcept {
     case MotionKind::kTurn: return RoverMode::kTurn;
     case MotionKind::kIndependentDrive: return RoverMode::kIndependentDrive;
     case MotionKind::kIndependentCrab: return RoverMode::kIndependentCrab;
+    case MotionKind::kIndependentTurn: return RoverMode::kIndependentTurn;
     case MotionKind::kArm: return RoverMode::kArm;
     default: return RoverMode::kIdle;
   }
@@ -222,7 +231,7 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
         moving_ = true;
         started_at_s_ = now_s;
       }
-      const bool turn = r.kind == MotionKind::kTurn;
+      const bool turn = r.kind == MotionKind::kTurn || r.kind == MotionKind::kIndependentTurn;
       const double max_speed = turn ? r.base_speed_mps / turn_radius_max_m_ : r.base_speed_mps;
       const double accel = turn ? motion_config_.accel_mps2 / turn_radius_max_m_ : motion_config_.accel_mps2;
       const double tolerance = turn ? kTargetToleranceRad : kTargetToleranceM;
@@ -261,7 +270,7 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
       if (finished_) speed = 0.0;
       commanded_speed_ = speed;
       const double direction =
-          r.kind == MotionKind::kTurn ? sign_of(r.angle_rad)
+          turn ? turn_sign(r, id_)
           : is_independent(r.kind) ? sign_of(r.own_distance_m[static_cast<int>(id_)])
                                    : sign_of(r.distance_m);
       switch (r.kind) {
@@ -281,6 +290,9 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
           command.yaw_rate_radps = w;
           break;
         }
+        case MotionKind::kIndependentTurn:  // about the chassis' own centre: a point turn
+          command.yaw_rate_radps = direction * speed;
+          break;
         default:
           break;
       }

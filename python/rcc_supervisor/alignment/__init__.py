@@ -5,7 +5,7 @@ from hand-made observations (tests/python/test_alignment_rules.py). The mission
 (rcc_supervisor.mission) feeds it the executive's observations and executes what it decides.
 """
 
-from .actions import Action, Crab, Drive, IndependentCrab, IndependentDrive, Turn, describe_actions
+from .actions import Action, Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn, Turn, describe_actions
 from .geometry import ROVERS, AlignmentTarget, RoverGeometry, TeamGeometry, correction, eq2_turn_rad, eq3_turn_rad
 from .machine import AlignmentMachine, Decision, Procedure, State
 from .params import AlignmentParams
@@ -13,6 +13,6 @@ from .view import RoverView
 
 __all__ = [
     "Action", "AlignmentMachine", "AlignmentParams", "AlignmentTarget", "Crab", "Decision", "Drive",
-    "IndependentCrab", "IndependentDrive", "Procedure", "ROVERS", "RoverGeometry", "RoverView", "State", "TeamGeometry",
+    "IndependentCrab", "IndependentDrive", "IndependentTurn", "Procedure", "ROVERS", "RoverGeometry", "RoverView", "State", "TeamGeometry",
     "Turn", "correction", "describe_actions", "eq2_turn_rad", "eq3_turn_rad",
 ]

@@ -1,8 +1,8 @@
 """The team motions the alignment selects (§3.2.1, Fig. 3), in the executive's units and signs:
 drive along the rover +x (forward), crab along +y (left), turn counter-clockwise positive about
 the beam's midpoint, independent drives each along its own +x, independent crabs each along its
-own +y (only with no beam between the grippers: the executive refuses them otherwise). Metres and
-radians."""
+own +y and independent turns each about its own centre (these two only with no beam between the
+grippers: the executive refuses them otherwise). Metres and radians."""
 
 from __future__ import annotations
 
@@ -52,7 +52,17 @@ class IndependentCrab:
         return f"independent crabs srr {self.srr_distance_m:+.3f} m, srr2k {self.srr2k_distance_m:+.3f} m"
 
 
-Action = Drive | Crab | Turn | IndependentDrive | IndependentCrab
+@dataclass(frozen=True)
+class IndependentTurn:
+    srr_angle_rad: float
+    srr2k_angle_rad: float
+
+    def describe(self) -> str:
+        return (f"independent turns srr {math.degrees(self.srr_angle_rad):+.2f} deg, "
+                f"srr2k {math.degrees(self.srr2k_angle_rad):+.2f} deg")
+
+
+Action = Drive | Crab | Turn | IndependentDrive | IndependentCrab | IndependentTurn
 
 
 def describe_actions(actions: tuple[Action, ...] | list[Action]) -> str:

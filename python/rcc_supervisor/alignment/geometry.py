@@ -90,9 +90,10 @@ class AlignmentTarget:
     # the two rovers' D_y, and their difference is the formation's spacing error, which the slides
     # take up (half each) and no team crab changes.
     carries_beam: bool = False
-    # No beam ties the rovers (the storage, before the grip): each can crab its own D_y
-    # (IndependentCrab), so a spacing between the two lateral corrections is corrected, not
-    # averaged. With a beam held (both structure phases) only the team crab is allowed.
+    # No beam ties the rovers (the storage, before the grip): each aligns by itself (its own
+    # turn, crab and drive: AlignmentMachine), so neither the spacing between the two lateral
+    # corrections nor the two headings are left as the team found them. With a beam held (both
+    # structure phases) only team motions and independent drives are allowed.
     free_rovers: bool = False
 
     def desired_range_m(self, rover: RoverGeometry) -> float:

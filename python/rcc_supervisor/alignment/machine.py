@@ -7,10 +7,15 @@
                      ("previous": a fixed angle toward it)
     both see      -> FINE: if every correction is within tolerance_m (or the target's own
                      tolerance: phase 1's, seen from 1.4 m), ALIGNED (the phase ends).
-                     Else crab the average D_y - or, with no beam between the grippers
-                     (AlignmentTarget.free_rovers: the storage) and the two D_y apart by
-                     min_motion_m or more, each rover crabs its own D_y (independent crabs,
-                     open loop: nothing ties them, and the average would leave the spacing); then, if the turn is under min_turn_rad, each
+                     Free rovers (no beam between the grippers, AlignmentTarget.free_rovers:
+                     the storage) each align by themselves, open loop: first each turns about
+                     its own centre by its own Eq. 2 angle, where that swings its gripper by
+                     min_motion_m or more (independent turns); once both are square, each
+                     crabs its own D_y and drives its own D_x (independent crabs and drives).
+                     A team crab by the average would leave the spacing, and a team turn the
+                     two headings' difference, which the drive to the storage makes
+                     (docs/alignment.md) and which a carried drive turns into wrist torque.
+                     With a beam held, crab the average D_y; then, if the turn is under min_turn_rad, each
                      rover drives its own D_x (independent drives, open loop) - when the shared
                      part is longer than max_open_loop_drive_m the team drives it in formation
                      first (velocity control), then each rover the < 3 cm rest;
@@ -38,7 +43,7 @@ import enum
 import math
 from dataclasses import dataclass, field
 
-from .actions import Action, Crab, Drive, IndependentCrab, IndependentDrive, Turn, describe_actions
+from .actions import Action, Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn, Turn, describe_actions
 from .geometry import (ROVERS, AlignmentTarget, TeamGeometry, beam_lateral_error_m, correction, eq2_turn_rad,
                        eq3_turn_rad, shortest_drive_m, spacing_error_m)
 from .params import AlignmentParams
@@ -214,13 +219,14 @@ class AlignmentMachine:
         tolerance = self.params.tolerance_m if self.target.tolerance_m is None else self.target.tolerance_m
         spacing = abs(spacing_error_m(corrections, self.team.left_rover, self.team.right_rover))
         spacing_ok = not self.target.carries_beam or spacing <= self.params.max_spacing_error_m
-        if worst <= tolerance and spacing_ok:
+        square_ok = not self.target.free_rovers or all(self._square(views).values())
+        if worst <= tolerance and spacing_ok and square_ok:
             self._after_local_turn = False
             what = "the carried beam's ends" if self.target.carries_beam else "both rovers"
             return self._make(State.ALIGNED, leader, (), f"{what} within {tolerance * 100:.1f} cm "
                               f"(largest correction {worst * 1000:.1f} mm): phase {self.phase} done",
                               views, corrections)
-        if worst <= tolerance:
+        if worst <= tolerance and not spacing_ok:
             # The beam is in place; the spacing is the formation's, which no team motion changes.
             return self._fail(leader, f"formation spacing error: the beam is within {tolerance * 100:.1f} cm "
                               f"but the {self._spacing_report(corrections)}, more than the "
@@ -230,6 +236,9 @@ class AlignmentMachine:
             return self._fail(leader, f"no convergence in {self.iteration} iterations (largest "
                               f"correction {worst * 1000:.1f} mm)", views, corrections)
         self.iteration += 1
+        if self.target.free_rovers:
+            self._after_local_turn = False
+            return self._fine_free(views, leader, corrections, worst)
         left, right = self.team.left_rover, self.team.right_rover
         crab = self._fine_crab(goals, worst)
         if self._after_local_turn:
@@ -240,13 +249,8 @@ class AlignmentMachine:
             turn_rule = "Eq. 3 from the range difference"
         self._after_local_turn = False
         actions: list[Action] = []
-        own_crabs = self._own_crabs(corrections)
-        if own_crabs is not None:
-            actions.append(own_crabs)
-        elif self._movement(crab):
+        if self._movement(crab):
             actions.append(Crab(crab))
-        crab_rule = ("each rover crabs its own lateral offset (no beam between them)"
-                     if own_crabs is not None else "crab the average lateral offset")
         if abs(turn) < self.params.min_turn_rad:
             # A long shared range is a team drive under velocity control, then only the small
             # difference (under 1 deg of turn: < 3 cm) is driven open loop, independently.
@@ -260,7 +264,7 @@ class AlignmentMachine:
             if any(self._movement(d) for d in rest.values()):
                 actions.append(IndependentDrive(rest["srr"], rest["srr2k"]))
             first = "drive the shorter range in formation, then " if shared else ""
-            reason = (f"both see: {crab_rule}; turn by {turn_rule} is "
+            reason = (f"both see: crab the average lateral offset; turn by {turn_rule} is "
                       f"{math.degrees(turn):+.2f} deg, under {math.degrees(self.params.min_turn_rad):.0f} deg: "
                       f"{first}independent drives to each rover's Eq. 1 range; {leader} selects")
         else:
@@ -268,7 +272,7 @@ class AlignmentMachine:
             if self._movement(drive):
                 actions.append(Drive(drive))
             actions.append(Turn(turn))
-            reason = (f"both see: {crab_rule}, drive the shorter range (no "
+            reason = (f"both see: crab the average lateral offset, drive the shorter range (no "
                       f"overshoot), turn by {turn_rule}; {leader} selects")
         if not actions:
             # Observing again would see the same: fail now, and say why.
@@ -279,17 +283,39 @@ class AlignmentMachine:
                               views, corrections)
         return self._make(State.FINE, leader, actions, reason, views, corrections)
 
-    def _own_crabs(self, corrections) -> IndependentCrab | None:
-        """Each rover's own lateral correction, when no beam ties them (AlignmentTarget.free_rovers)
-        and the two differ by min_motion_m or more; None: the team crab (the paper's rule). Heading
-        wander on the drive to the storage turns into a spacing error (docs/alignment.md), which no
-        team crab removes."""
-        if not self.target.free_rovers:
-            return None
-        d_y = {r: corrections[r][1] for r in ROVERS}
-        if not self._movement(d_y["srr"] - d_y["srr2k"]):
-            return None
-        return IndependentCrab(d_y["srr"], d_y["srr2k"])
+    def _square(self, views) -> dict[str, bool]:
+        """Per rover: its Eq. 2 angle is not worth a turn of its own - a point turn by A swings
+        the gripper, arm reach ahead of the chassis centre, by reach·A, under min_motion_m."""
+        return {r: abs(eq2_turn_rad(views[r])) * self.team.rovers[r].arm_reach_m < self.params.min_motion_m
+                for r in ROVERS}
+
+    def _fine_free(self, views, leader, corrections, worst: float) -> Decision:
+        """A FINE step of free rovers (AlignmentTarget.free_rovers): each squares up by its own
+        Eq. 2 angle first (observed again after), then crabs its own D_y and drives its own D_x."""
+        turns = {r: eq2_turn_rad(views[r]) for r in ROVERS}
+        square = self._square(views)
+        if not all(square.values()):
+            own = {r: 0.0 if square[r] else turns[r] for r in ROVERS}
+            return self._make(State.FINE, leader, [IndependentTurn(own["srr"], own["srr2k"])],
+                              f"both see, no beam between them: each rover turns about its own centre "
+                              f"by its own Eq. 2 angle (where that swings its gripper by "
+                              f"{self.params.min_motion_m * 1000:.0f} mm or more); {leader} selects",
+                              views, corrections)
+        actions: list[Action] = []
+        crabs = {r: corrections[r][1] for r in ROVERS}
+        drives = {r: corrections[r][0] for r in ROVERS}
+        if any(self._movement(d) for d in crabs.values()):
+            actions.append(IndependentCrab(crabs["srr"], crabs["srr2k"]))
+        if any(self._movement(d) for d in drives.values()):
+            actions.append(IndependentDrive(drives["srr"], drives["srr2k"]))
+        if not actions:
+            return self._fail(leader, f"no convergence: no motion reduces the largest correction "
+                              f"({worst * 1000:.1f} mm; every motion it needs is under "
+                              f"{self.params.min_motion_m * 1000:.0f} mm)", views, corrections)
+        return self._make(State.FINE, leader, actions,
+                          f"both see, both square, no beam between them: each rover crabs its own "
+                          f"lateral offset and drives its own range (Eq. 1); {leader} selects",
+                          views, corrections)
 
     def _fine_crab(self, goals, worst: float) -> float:
         """The team's crab: the average of both rovers' lateral corrections (Eq. 1). If that is under

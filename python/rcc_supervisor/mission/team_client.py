@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import rcc
 
 from .. import _channels as channels
-from ..alignment import Action, Crab, Drive, IndependentCrab, IndependentDrive, RoverView, Turn
+from ..alignment import Action, Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn, RoverView, Turn
 from ..executive_link import ExecutiveLink, NoExecutive
 from .outcome import ERROR, FORMATION, MissionFailure
 
@@ -136,6 +136,9 @@ class TeamClient:
         if isinstance(action, IndependentCrab):
             return self.motion(Cmd.KIND_INDEPENDENT_CRAB, action.describe(),
                                srr_distance_m=action.srr_distance_m, srr2k_distance_m=action.srr2k_distance_m)
+        if isinstance(action, IndependentTurn):
+            return self.motion(Cmd.KIND_INDEPENDENT_TURN, action.describe(),
+                               srr_angle_rad=action.srr_angle_rad, srr2k_angle_rad=action.srr2k_angle_rad)
         raise TypeError(f"not an alignment action: {action!r}")
 
     def arm(self, what: str, reach_m: float, height_m: float, rover: str = "") -> rcc.motion_result_t:

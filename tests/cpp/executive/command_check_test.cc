@@ -35,7 +35,8 @@ TEST_F(CommandCheckTest, EveryNumericFieldMustBeFinite) {
                         -std::numeric_limits<double>::infinity()};
   double Cmd::*fields[] = {&Cmd::distance_m,       &Cmd::angle_rad,     &Cmd::speed_mps,
                            &Cmd::srr_distance_m,   &Cmd::srr2k_distance_m, &Cmd::arm_reach_m,
-                           &Cmd::arm_height_m,     &Cmd::leader_delay_s};
+                           &Cmd::arm_height_m,     &Cmd::leader_delay_s,   &Cmd::srr_angle_rad,
+                           &Cmd::srr2k_angle_rad};
   for (double Cmd::*field : fields) {
     for (double value : bad) {
       Cmd c = make(Cmd::KIND_STOP);  // even a kind that does not use the field
@@ -58,7 +59,7 @@ TEST_F(CommandCheckTest, RangesNameTheFieldValueAndAcceptedRange) {
 }
 
 TEST_F(CommandCheckTest, UnknownKindsAndRoversAreRejected) {
-  EXPECT_EQ(check_content(make(Cmd::KIND_INDEPENDENT_CRAB + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
+  EXPECT_EQ(check_content(make(Cmd::KIND_INDEPENDENT_TURN + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
   EXPECT_TRUE(check_content(make(Cmd::KIND_RESET_LATCH)).accepted);
   EXPECT_EQ(check_content(make(-1)).reason_code, Ack::REASON_UNKNOWN_KIND);
   Cmd grip = make(Cmd::KIND_GRIP);
@@ -181,8 +182,28 @@ TEST_F(CommandCheckTest, AnIndependentCrabTakesEachRoversOwnDistanceAndNothingOf
   crab.distance_m = 0.0;
   crab.srr2k_distance_m = 25.0;
   EXPECT_THAT(check_content(crab).reason, ::testing::HasSubstr("srr2k_distance_m = 25 is out of range"));
-  EXPECT_THAT(check_content(make(Cmd::KIND_INDEPENDENT_CRAB + 1)).reason,
-              ::testing::HasSubstr("accepted: 0..15"));  // the last kind
+}
+
+TEST_F(CommandCheckTest, AnIndependentTurnTakesEachRoversOwnAngleAndNoDistance) {
+  Cmd turn = make(Cmd::KIND_INDEPENDENT_TURN);
+  EXPECT_THAT(check_content(turn).reason, ::testing::HasSubstr("the larger of |srr_angle_rad|"));
+  turn.srr2k_angle_rad = -0.02;
+  EXPECT_TRUE(check_content(turn).accepted) << check_content(turn).reason;
+  EXPECT_EQ(kind_name(turn.kind), "independent_turn");
+  EXPECT_TRUE(moves_hardware(turn.kind));
+  turn.srr_distance_m = 0.01;  // a distance is an independent drive's or crab's field
+  EXPECT_THAT(check_content(turn).reason, ::testing::HasSubstr("srr_distance_m is set"));
+  turn.srr_distance_m = 0.0;
+  turn.srr_angle_rad = 4.0;
+  EXPECT_THAT(check_content(turn).reason, ::testing::HasSubstr("srr_angle_rad = 4 is out of range"));
+  turn.srr_angle_rad = std::nan("");
+  EXPECT_EQ(check_content(turn).reason_code, Ack::REASON_NON_FINITE);
+  Cmd crab = make(Cmd::KIND_INDEPENDENT_CRAB);
+  crab.srr_distance_m = 0.01;
+  crab.srr_angle_rad = 0.01;  // an angle is the independent turn's
+  EXPECT_THAT(check_content(crab).reason, ::testing::HasSubstr("srr_angle_rad is set"));
+  EXPECT_THAT(check_content(make(Cmd::KIND_INDEPENDENT_TURN + 1)).reason,
+              ::testing::HasSubstr("accepted: 0..16"));  // the last kind
 }
 
 TEST_F(CommandCheckTest, AnySessionMayStopTheRoversWithoutClaimingThem) {

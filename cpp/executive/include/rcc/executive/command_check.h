@@ -58,8 +58,8 @@ struct CommandVerdict {
 /// True for the kinds that move the rovers or their arms.
 bool is_motion_kind(int8_t kind);
 
-/// KIND_INDEPENDENT_DRIVE and KIND_INDEPENDENT_CRAB: each rover moves its own distance
-/// (srr_distance_m, srr2k_distance_m).
+/// KIND_INDEPENDENT_DRIVE, _CRAB and _TURN: each rover moves its own distance (srr_distance_m,
+/// srr2k_distance_m) or turns its own angle (srr_angle_rad, srr2k_angle_rad).
 bool is_independent_kind(int8_t kind);
 
 /// The kinds a latched safety stop refuses: wheels, arms, grippers (not observe).

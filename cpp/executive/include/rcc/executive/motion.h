@@ -19,11 +19,13 @@ enum class MotionKind : int8_t {
   kIndependentDrive,  // each rover drives its own distance (turns under 1 deg, Eq. 1)
   kArm,               // arm(s) to lift/extension targets
   kIndependentCrab,   // each rover crabs its own distance (no beam held: nothing ties them)
+  kIndependentTurn,   // each rover turns its own angle about its own centre (no beam held)
 };
 
 /// Each rover moves its own distance (own_distance_m), not the team's.
 inline bool is_independent(MotionKind kind) {
-  return kind == MotionKind::kIndependentDrive || kind == MotionKind::kIndependentCrab;
+  return kind == MotionKind::kIndependentDrive || kind == MotionKind::kIndependentCrab ||
+         kind == MotionKind::kIndependentTurn;
 }
 
 /// Which rovers a per-rover command addresses.
@@ -42,6 +44,7 @@ struct MotionRequest {
   bool velocity_control = true;  // the follower runs the PI law (false: the paper's baselines)
   double leader_delay_s = 2.0;   // resolved from the config when the command says < 0
   std::array<double, core::kRoverCount> own_distance_m{};  // independent drives and crabs
+  std::array<double, core::kRoverCount> own_angle_rad{};   // independent turns
   core::ArmCommand arm;          // arm moves
   RoverMask rovers;              // arm moves
 };

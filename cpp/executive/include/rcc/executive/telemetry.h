@@ -31,6 +31,7 @@ enum class Role : int8_t { kLeader = 0, kFollower = 1 };  // = rover_status_t::R
 enum class RoverMode : int8_t {
   kIdle = 0, kDrive = 1, kCrab = 2, kTurn = 3, kIndependentDrive = 4, kArm = 5,
   kWaitingStart = 6, kStopped = 7, kIndependentCrab = 8,
+  kIndependentTurn = 9,
 };
 
 /// The F/T samples of one rover during one action tick (or kMaxSamples of them).
