@@ -19,7 +19,7 @@ TEAM = TeamGeometry({"srr": RoverGeometry(0.5, 0.0, 0.275), "srr2k": RoverGeomet
 TARGET = AlignmentTarget("structure", standoff_m=0.1)
 PARAMS = AlignmentParams(tolerance_m=0.01, search_step_m=0.05, search_budget_steps=3, max_iterations=4,
                          min_turn_rad=math.radians(1.0), min_motion_m=0.002, max_open_loop_drive_m=0.3,
-                         max_spacing_error_m=0.03,
+                         max_spacing_error_m=0.03, max_heading_difference_rad=math.radians(2.0),
                          previous_fixed_turn_rad=math.radians(5.0))
 
 
@@ -282,6 +282,19 @@ def test_free_rovers_first_square_up_each_by_its_own_eq2_angle():
     assert d.state is State.FINE
     assert d.actions == (IndependentTurn(pytest.approx(math.radians(-1.0)), 0.0),)  # Eq. 2 sign
     assert "its own Eq. 2 angle" in d.reason
+
+
+def test_free_rovers_whose_eq2_angles_disagree_beyond_an_approach_in_formation_fail_and_say_so():
+    # 2.5 deg apart, more than max_heading_difference_rad (2 deg): a camera is off; squaring each
+    # up to its own view would grip the beam with the two chassis 2.5 deg apart
+    views = {"srr": seen("srr", 0.8, 0.0, heading_deg=1.5), "srr2k": seen("srr2k", 0.9, 0.15, heading_deg=-1.0)}
+    d = machine(target=FREE).decide(views, "srr")
+    assert d.failed and d.actions == ()
+    assert d.reason.startswith("heading disagreement") and "differ by 2.50 deg" in d.reason
+    # 1.9 deg apart: the approach's wander, squared up
+    views["srr2k"] = seen("srr2k", 0.9, 0.15, heading_deg=-0.4)
+    assert machine(target=FREE).decide(views, "srr").actions[0] == IndependentTurn(
+        pytest.approx(math.radians(-1.5)), pytest.approx(math.radians(0.4)))
 
 
 def test_free_rovers_within_tolerance_but_not_square_are_not_aligned():

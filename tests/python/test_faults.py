@@ -350,16 +350,17 @@ def test_a_mission_with_a_camera_yawed_by_0_01_rad_still_places_its_beam_within_
 
 def test_a_mission_with_a_camera_yawed_by_0_05_rad_degrades_to_an_alignment_failure_and_places_nothing(
         lcm_url, tmp_path):
-    # One observation cannot tell (above); the mission can: SRR's view of its target is off by
-    # range x error against SRR2K's, the two rovers' lateral corrections disagree by far more
-    # than any crab can split, and an alignment (the storage's or phase 1's) fails, naming the
-    # disagreement, before any beam is placed (the same mission without the fault places its
-    # beam: tests/python/test_mission.py).
+    # One observation cannot tell (above); the mission can: at the storage SRR's Eq. 2 angle to
+    # the beam reads 2.9 deg more than SRR2K's, more than an approach in formation leaves
+    # (alignment.max_heading_difference_rad), and the storage alignment fails, naming the
+    # disagreement, before any beam is gripped (squared up each to its own view, the rovers
+    # would grip it with their chassis 2.9 deg apart; the same mission without the fault places
+    # its beam: tests/python/test_mission.py).
     done, summary = _mission_with_a_yawed_camera(lcm_url, tmp_path, 0.05)
     assert done.returncode != 0, done.stdout[-2000:]
     assert summary["outcome"] == "alignment_failure", summary["reason"]
-    assert summary["reason"].startswith(("storage: no convergence", "phase1: no convergence")), summary["reason"]
-    assert "lateral corrections" in summary["reason"]
+    assert summary["reason"].startswith("storage: heading disagreement"), summary["reason"]
+    assert "srr" in summary["reason"] and "srr2k" in summary["reason"]
     assert not summary["seated_by_truth"]
 
 

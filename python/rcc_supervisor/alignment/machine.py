@@ -15,6 +15,8 @@
                      A team crab by the average would leave the spacing, and a team turn the
                      two headings' difference, which the drive to the storage makes
                      (docs/alignment.md) and which a carried drive turns into wrist torque.
+                     Eq. 2 angles more than max_heading_difference_rad apart fail the phase
+                     (a camera is off: an approach in formation leaves less).
                      With a beam held, crab the average D_y; then, if the turn is under min_turn_rad, each
                      rover drives its own D_x (independent drives, open loop) - when the shared
                      part is longer than max_open_loop_drive_m the team drives it in formation
@@ -293,6 +295,14 @@ class AlignmentMachine:
         """A FINE step of free rovers (AlignmentTarget.free_rovers): each squares up by its own
         Eq. 2 angle first (observed again after), then crabs its own D_y and drives its own D_x."""
         turns = {r: eq2_turn_rad(views[r]) for r in ROVERS}
+        apart = abs(turns["srr"] - turns["srr2k"])
+        if apart > self.params.max_heading_difference_rad:
+            # Each squaring up to its own view would grip the beam with the chassis this far apart.
+            return self._fail(leader, f"heading disagreement: the two rovers' Eq. 2 angles to the beam, srr "
+                              f"{math.degrees(turns['srr']):+.2f} deg and srr2k {math.degrees(turns['srr2k']):+.2f} deg, "
+                              f"differ by {math.degrees(apart):.2f} deg, more than the "
+                              f"{math.degrees(self.params.max_heading_difference_rad):.1f} deg an approach in "
+                              "formation leaves: a camera is off, or they see different beams", views, corrections)
         square = self._square(views)
         if not all(square.values()):
             own = {r: 0.0 if square[r] else turns[r] for r in ROVERS}

@@ -17,6 +17,7 @@ class AlignmentParams:
     min_motion_m: float = 0.002
     max_open_loop_drive_m: float = 0.3
     max_spacing_error_m: float = 0.03
+    max_heading_difference_rad: float = math.radians(2.5)
     previous_fixed_turn_rad: float = math.radians(5.0)
 
     @staticmethod
@@ -28,4 +29,5 @@ class AlignmentParams:
             search_budget_steps=a["search_budget_steps"], max_iterations=a["max_iterations"],
             min_turn_rad=a["min_turn_rad"], min_motion_m=a["min_motion_m"],
             max_open_loop_drive_m=a["max_open_loop_drive_m"], max_spacing_error_m=a["max_spacing_error_m"],
+            max_heading_difference_rad=a["max_heading_difference_rad"],
             previous_fixed_turn_rad=a["previous_fixed_turn_rad"])

@@ -46,6 +46,14 @@ struct AlignmentConfig {
   /// the beam's grasp points and the lift lowers them further inward along their chassis' z,
   /// 18.8-22.6 mm in all (the 11 of 1,000 Table III trials at seed 3 that failed so before).
   double max_spacing_error_m = 0.03;
+  /// With no beam between them (the storage), the largest difference between the two rovers'
+  /// Eq. 2 angles to the same beam before each squares up by its own. They approach it together
+  /// from one formation, so their headings differ only by the wander of that drive (up to 2.17°
+  /// in 30 missions on the side-slip scenario's sand, docs/alignment.md); more means a camera is
+  /// off (SRR's camera yawed by 0.05 rad read 3.1° apart at seed 7) and each squaring up to its
+  /// own view would grip the beam with the two chassis that far apart in heading (ours: 2.5°,
+  /// between the two; on the side-slip sand the margin is thin).
+  double max_heading_difference_rad = 0.04363323129985824;
   /// Attempts per rover per observation before "not visible" (§3.2.1: "repeating observations as
   /// necessary"; ours).
   int observe_repeats = 5;
@@ -80,6 +88,7 @@ struct AlignmentConfig {
     v.real("min_motion_m", min_motion_m, {0.0, 0.05}, "m");
     v.real("max_open_loop_drive_m", max_open_loop_drive_m, {0.0, 20.0}, "m");
     v.real("max_spacing_error_m", max_spacing_error_m, {0.0, 0.2}, "m");
+    v.real("max_heading_difference_rad", max_heading_difference_rad, {0.0, 0.5}, "rad");
     v.integer("observe_repeats", observe_repeats, {1, 100});
     v.real("phase1_standoff_m", phase1_standoff_m, {-0.2, 3.0}, "m");
     v.real("phase1_tolerance_m", phase1_tolerance_m, {1.0e-4, 0.2}, "m");
