@@ -295,21 +295,28 @@ def test_independent_drives_move_each_rover_its_own_distance(team):
     assert result.srr2k_achieved_m == pytest.approx(0.01, abs=0.003)  # progress along its own -x
 
 
-def test_independent_crabs_move_each_free_rover_its_own_distance_sideways(team):
-    # Held, the beam ties the rovers: unequal crabs would shear it, and the executive refuses them
-    # (test_executive_lcm.py). Released, each rover crabs its own distance along its own +y.
+def released_motion(team, kind, **fields):
+    """Both grippers released, then the motion: its result and the first and last SIM_TRUTH of
+    it (the world as it starts and as it ends)."""
     released = run_motion(team, Cmd.KIND_RELEASE)
     assert released.status == Result.STATUS_DONE, released.reason
     truths = []
     subscription = team.lc.subscribe("SIM_TRUTH", lambda _c, d: truths.append(rcc.sim_truth_t.decode(d)))
     subscription.set_queue_capacity(100000)
-    result = run_motion(team, Cmd.KIND_INDEPENDENT_CRAB, srr_distance_m=0.04, srr2k_distance_m=-0.03)
+    result = run_motion(team, kind, **fields)
     team.spin(0.2)
     team.lc.unsubscribe(subscription)
     assert result.status == Result.STATUS_DONE, result.reason
+    return result, truths[0], truths[-1]
+
+
+def test_independent_crabs_move_each_free_rover_its_own_distance_sideways(team):
+    # Held, the beam ties the rovers: unequal crabs would shear it, and the executive refuses them
+    # (test_executive_lcm.py). Released, each rover crabs its own distance along its own +y.
+    result, first, last = released_motion(team, Cmd.KIND_INDEPENDENT_CRAB, srr_distance_m=0.04,
+                                          srr2k_distance_m=-0.03)
     assert result.srr_achieved_m == pytest.approx(0.04, abs=0.003)    # progress along its own +y
     assert result.srr2k_achieved_m == pytest.approx(0.03, abs=0.003)  # ... and along its own -y
-    first, last = truths[0], truths[-1]
     index = {name: i for i, name in enumerate(first.body_names)}
     for rover, distance in (("srr", 0.04), ("srr2k", -0.03)):
         i = index[f"{rover}/chassis"]
@@ -322,16 +329,8 @@ def test_independent_crabs_move_each_free_rover_its_own_distance_sideways(team):
 
 
 def test_independent_turns_yaw_each_free_rover_about_its_own_centre(team):
-    released = run_motion(team, Cmd.KIND_RELEASE)
-    assert released.status == Result.STATUS_DONE, released.reason
-    truths = []
-    subscription = team.lc.subscribe("SIM_TRUTH", lambda _c, d: truths.append(rcc.sim_truth_t.decode(d)))
-    subscription.set_queue_capacity(100000)
-    result = run_motion(team, Cmd.KIND_INDEPENDENT_TURN, srr_angle_rad=0.03, srr2k_angle_rad=-0.02)
-    team.spin(0.2)
-    team.lc.unsubscribe(subscription)
-    assert result.status == Result.STATUS_DONE, result.reason
-    first, last = truths[0], truths[-1]
+    _result, first, last = released_motion(team, Cmd.KIND_INDEPENDENT_TURN, srr_angle_rad=0.03,
+                                           srr2k_angle_rad=-0.02)
     index = {name: i for i, name in enumerate(first.body_names)}
     for rover, angle in (("srr", 0.03), ("srr2k", -0.02)):
         i = index[f"{rover}/chassis"]

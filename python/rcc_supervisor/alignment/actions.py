@@ -35,21 +35,24 @@ class Turn:
 
 
 @dataclass(frozen=True)
-class IndependentDrive:
+class _OwnDistances:
+    """Each rover's own signed distance along its own axis (the subclass's `motion`)."""
+
     srr_distance_m: float
     srr2k_distance_m: float
+    motion = ""  # a class attribute, not a field
 
     def describe(self) -> str:
-        return f"independent drives srr {self.srr_distance_m:+.3f} m, srr2k {self.srr2k_distance_m:+.3f} m"
+        return (f"independent {self.motion}s srr {self.srr_distance_m:+.3f} m, "
+                f"srr2k {self.srr2k_distance_m:+.3f} m")
 
 
-@dataclass(frozen=True)
-class IndependentCrab:
-    srr_distance_m: float
-    srr2k_distance_m: float
+class IndependentDrive(_OwnDistances):
+    motion = "drive"  # along each rover's own +x
 
-    def describe(self) -> str:
-        return f"independent crabs srr {self.srr_distance_m:+.3f} m, srr2k {self.srr2k_distance_m:+.3f} m"
+
+class IndependentCrab(_OwnDistances):
+    motion = "crab"   # along each rover's own +y
 
 
 @dataclass(frozen=True)
