@@ -110,6 +110,53 @@ TEST_F(RoverStackTest, TurnMovesEachChassisOnACircleAboutTheBeamMidpoint) {
   EXPECT_LT(place.x_m, 0.0);
 }
 
+// Independent crabs and turns: each rover to its own signed target, whatever its role, and the
+// follower does not stop when the leader is done (nothing ties free rovers).
+class IndependentMotionTest : public RoverStackTest {
+ protected:
+  /// Runs `rover` in `role` from rest at the origin to the end of the motion (the leader reported
+  /// done from the start).
+  void run(core::RoverId rover, Role role) {
+    action.request.leader_delay_s = 0.0;
+    action.request.velocity_control = false;
+    action.leader_done = true;
+    odometry = {};
+    now = 0.0;
+    RoverStack dut(rover, config);
+    dut.set_role(role);
+    dut.begin(1, odometry);
+    for (int i = 0; i < 3000 && !dut.finished(); ++i) {
+      action.sent_s = now;  // the leader's copy arrives every tick (no link silence)
+      tick(dut, &action);
+    }
+    EXPECT_TRUE(dut.finished());
+  }
+};
+
+TEST_F(IndependentMotionTest, EachRoverCrabsItsOwnSignedDistanceAlongItsOwnY) {
+  action.request.kind = MotionKind::kIndependentCrab;
+  action.request.own_distance_m = {0.03, -0.02};  // srr left, srr2k right
+  run(core::RoverId::kSrr, Role::kLeader);
+  EXPECT_NEAR(odometry.y_m, 0.03, 1e-3);
+  EXPECT_EQ(odometry.x_m, 0.0);
+  EXPECT_EQ(odometry.yaw_rad, 0.0);
+  run(core::RoverId::kSrr2k, Role::kFollower);
+  EXPECT_NEAR(odometry.y_m, -0.02, 1e-3) << "the follower goes on after the leader is done";
+  EXPECT_EQ(status.mode, RoverMode::kIndependentCrab) << "rover_status_t.MODE_INDEPENDENT_CRAB";
+}
+
+TEST_F(IndependentMotionTest, EachRoverTurnsItsOwnSignedAngleAboutItsOwnCentre) {
+  action.request.kind = MotionKind::kIndependentTurn;
+  action.request.own_angle_rad = {-0.02, 0.03};  // srr clockwise, srr2k counter-clockwise
+  run(core::RoverId::kSrr, Role::kLeader);
+  EXPECT_NEAR(odometry.yaw_rad, -0.02, 1e-3);
+  EXPECT_EQ(odometry.x_m, 0.0) << "a point turn: the centre stays";
+  EXPECT_EQ(odometry.y_m, 0.0);
+  run(core::RoverId::kSrr2k, Role::kFollower);
+  EXPECT_NEAR(odometry.yaw_rad, 0.03, 1e-3);
+  EXPECT_EQ(status.mode, RoverMode::kIndependentTurn) << "rover_status_t.MODE_INDEPENDENT_TURN";
+}
+
 TEST_F(RoverStackTest, SustainedTorqueTripsTheRoverAndStopsIt) {
   RoverStack dut(core::RoverId::kSrr2k, config);
   dut.set_role(Role::kFollower);
