@@ -26,13 +26,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def yaw_deg(quaternion_wxyz) -> float:
-    w, x, y, z = quaternion_wxyz
-    return math.degrees(math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))
-
-
 def one_drive(link, rcc, seed: int, distance_m: float, leader_delay_s: float) -> dict:
     from rcc_supervisor.experiments.transport import execute  # noqa: PLC0415
+    from rcc_supervisor.viewers.scene import yaw_of  # noqa: PLC0415
 
     cmd, result_t = rcc.command_t, rcc.motion_result_t
     reset = execute(link, cmd.KIND_RESET_WORLD, 60.0, world_seed=seed)
@@ -50,7 +46,8 @@ def one_drive(link, rcc, seed: int, distance_m: float, leader_delay_s: float) ->
     link.lc.unsubscribe(subscription)
     first, last = truths[0], truths[-1]
     index = {name: i for i, name in enumerate(first.body_names)}
-    turned = {r: yaw_deg(last.quaternion_wxyz[index[f"{r}/chassis"]]) - yaw_deg(first.quaternion_wxyz[index[f"{r}/chassis"]])
+    turned = {r: math.degrees(yaw_of(last.quaternion_wxyz[index[f"{r}/chassis"]])
+                              - yaw_of(first.quaternion_wxyz[index[f"{r}/chassis"]]))
               for r in ("srr", "srr2k")}
     return {"seed": seed, "done": result.status == result_t.STATUS_DONE, "tripped": result.first_tripped_rover,
             "reason": result.reason, "achieved_m": result.srr_achieved_m,

@@ -36,6 +36,20 @@ CommandVerdict out_of_range(const char* field, double value, const std::string& 
                                                               accepted);
 }
 
+/// An independent kind's two per-rover values: each within ±max, the larger at least min.
+/// `unit` names them in the accepted ranges ("m", "rad"); `range` is the ±max range's text.
+CommandVerdict own_pair(const char* srr_field, double srr, const char* srr2k_field, double srr2k,
+                        double min, double max, const char* unit, const char* range) {
+  if (std::max(std::abs(srr), std::abs(srr2k)) < min) {
+    return out_of_range(srr_field, srr,
+                        std::string("the larger of |") + srr_field + "|, |" + srr2k_field +
+                            "| >= " + number(min) + " " + unit);
+  }
+  if (std::abs(srr) > max) return out_of_range(srr_field, srr, range);
+  if (std::abs(srr2k) > max) return out_of_range(srr2k_field, srr2k, range);
+  return CommandVerdict::accept();
+}
+
 CommandVerdict nonpositive_seq(const Cmd& c) {
   return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE,
                                 "seq = " + std::to_string(c.seq) + " is out of range; accepted: > 0");
@@ -108,6 +122,10 @@ bool moves_hardware(int8_t kind) {
     default:
       return false;
   }
+}
+
+bool needs_free_grippers(int8_t kind) {
+  return kind == Cmd::KIND_INDEPENDENT_CRAB || kind == Cmd::KIND_INDEPENDENT_TURN;
 }
 
 bool is_independent_kind(int8_t kind) {
@@ -204,30 +222,17 @@ CommandVerdict check_content(const Cmd& c) {
   if (c.kind == Cmd::KIND_TURN && std::abs(c.angle_rad) < L::kMinAngleRad) {
     return out_of_range("angle_rad", c.angle_rad, "|angle_rad| >= 0.001 rad (less is not worth turning)");
   }
-  if (takes_own_distances(c.kind) &&
-      std::max(std::abs(c.srr_distance_m), std::abs(c.srr2k_distance_m)) < L::kMinDistanceM) {
-    return out_of_range("srr_distance_m", c.srr_distance_m,
-                        "the larger of |srr_distance_m|, |srr2k_distance_m| >= 0.001 m");
+  if (takes_own_distances(c.kind)) {
+    const CommandVerdict own = own_pair("srr_distance_m", c.srr_distance_m, "srr2k_distance_m",
+                                        c.srr2k_distance_m, L::kMinDistanceM, L::kMaxDistanceM, "m",
+                                        "[-20, 20] m");
+    if (!own.accepted) return own;
   }
   if (c.kind == Cmd::KIND_INDEPENDENT_TURN) {
-    if (std::max(std::abs(c.srr_angle_rad), std::abs(c.srr2k_angle_rad)) < L::kMinAngleRad) {
-      return out_of_range("srr_angle_rad", c.srr_angle_rad,
-                          "the larger of |srr_angle_rad|, |srr2k_angle_rad| >= 0.001 rad");
-    }
-    if (std::abs(c.srr_angle_rad) > L::kMaxAngleRad) {
-      return out_of_range("srr_angle_rad", c.srr_angle_rad, "[-pi, pi] rad");
-    }
-    if (std::abs(c.srr2k_angle_rad) > L::kMaxAngleRad) {
-      return out_of_range("srr2k_angle_rad", c.srr2k_angle_rad, "[-pi, pi] rad");
-    }
-  }
-  if (takes_own_distances(c.kind)) {
-    if (std::abs(c.srr_distance_m) > L::kMaxDistanceM) {
-      return out_of_range("srr_distance_m", c.srr_distance_m, "[-20, 20] m");
-    }
-    if (std::abs(c.srr2k_distance_m) > L::kMaxDistanceM) {
-      return out_of_range("srr2k_distance_m", c.srr2k_distance_m, "[-20, 20] m");
-    }
+    const CommandVerdict own = own_pair("srr_angle_rad", c.srr_angle_rad, "srr2k_angle_rad",
+                                        c.srr2k_angle_rad, L::kMinAngleRad, L::kMaxAngleRad, "rad",
+                                        "[-pi, pi] rad");
+    if (!own.accepted) return own;
   }
   if (moves) {
     if (c.speed_mps < 0.0 || c.speed_mps > L::kMaxSpeedMps ||

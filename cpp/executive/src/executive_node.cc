@@ -323,9 +323,7 @@ void ExecutiveNode::handle_command(const rcc::command_t& command, const lcm::Rec
         kind_name(command.kind) + " refused: a stop is latched (" + latch_reason_ +
             "); accepted now: reset_latch (then a new motion), stop, ping, observe, reset_world");
   }
-  const bool loose_only = command.kind == Cmd::KIND_INDEPENDENT_CRAB ||
-                          command.kind == Cmd::KIND_INDEPENDENT_TURN;
-  if (verdict.accepted && loose_only && holding_mask_.load() != 0) {
+  if (verdict.accepted && needs_free_grippers(command.kind) && holding_mask_.load() != 0) {
     verdict = CommandVerdict::reject(
         rcc::command_ack_t::REASON_HOLDING_BEAM,
         kind_name(command.kind) + " refused: " + holders(holding_mask_.load()) +

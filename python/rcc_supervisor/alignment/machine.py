@@ -221,7 +221,8 @@ class AlignmentMachine:
         tolerance = self.params.tolerance_m if self.target.tolerance_m is None else self.target.tolerance_m
         spacing = abs(spacing_error_m(corrections, self.team.left_rover, self.team.right_rover))
         spacing_ok = not self.target.carries_beam or spacing <= self.params.max_spacing_error_m
-        square_ok = not self.target.free_rovers or all(self._square(views).values())
+        square = self._square(views) if self.target.free_rovers else None
+        square_ok = square is None or all(square.values())
         if worst <= tolerance and spacing_ok and square_ok:
             self._after_local_turn = False
             what = "the carried beam's ends" if self.target.carries_beam else "both rovers"
@@ -240,7 +241,7 @@ class AlignmentMachine:
         self.iteration += 1
         if self.target.free_rovers:
             self._after_local_turn = False
-            return self._fine_free(views, leader, corrections, worst)
+            return self._fine_free(views, leader, corrections, worst, square)
         left, right = self.team.left_rover, self.team.right_rover
         crab = self._fine_crab(goals, worst)
         if self._after_local_turn:
@@ -291,9 +292,10 @@ class AlignmentMachine:
         return {r: abs(eq2_turn_rad(views[r])) * self.team.rovers[r].arm_reach_m < self.params.min_motion_m
                 for r in ROVERS}
 
-    def _fine_free(self, views, leader, corrections, worst: float) -> Decision:
+    def _fine_free(self, views, leader, corrections, worst: float, square: dict[str, bool]) -> Decision:
         """A FINE step of free rovers (AlignmentTarget.free_rovers): each squares up by its own
-        Eq. 2 angle first (observed again after), then crabs its own D_y and drives its own D_x."""
+        Eq. 2 angle first (observed again after), then crabs its own D_y and drives its own D_x.
+        `square`: _square(views)."""
         turns = {r: eq2_turn_rad(views[r]) for r in ROVERS}
         apart = abs(turns["srr"] - turns["srr2k"])
         if apart > self.params.max_heading_difference_rad:
@@ -303,7 +305,6 @@ class AlignmentMachine:
                               f"differ by {math.degrees(apart):.2f} deg, more than the "
                               f"{math.degrees(self.params.max_heading_difference_rad):.1f} deg an approach in "
                               "formation leaves: a camera is off, or they see different beams", views, corrections)
-        square = self._square(views)
         if not all(square.values()):
             own = {r: 0.0 if square[r] else turns[r] for r in ROVERS}
             return self._make(State.FINE, leader, [IndependentTurn(own["srr"], own["srr2k"])],

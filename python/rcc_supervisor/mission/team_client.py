@@ -130,11 +130,9 @@ class TeamClient:
             return self.motion(Cmd.KIND_CRAB, action.describe(), distance_m=action.distance_m)
         if isinstance(action, Turn):
             return self.motion(Cmd.KIND_TURN, action.describe(), angle_rad=action.angle_rad)
-        if isinstance(action, IndependentDrive):
-            return self.motion(Cmd.KIND_INDEPENDENT_DRIVE, action.describe(),
-                               srr_distance_m=action.srr_distance_m, srr2k_distance_m=action.srr2k_distance_m)
-        if isinstance(action, IndependentCrab):
-            return self.motion(Cmd.KIND_INDEPENDENT_CRAB, action.describe(),
+        if isinstance(action, (IndependentDrive, IndependentCrab)):
+            kind = Cmd.KIND_INDEPENDENT_DRIVE if isinstance(action, IndependentDrive) else Cmd.KIND_INDEPENDENT_CRAB
+            return self.motion(kind, action.describe(),
                                srr_distance_m=action.srr_distance_m, srr2k_distance_m=action.srr2k_distance_m)
         if isinstance(action, IndependentTurn):
             return self.motion(Cmd.KIND_INDEPENDENT_TURN, action.describe(),

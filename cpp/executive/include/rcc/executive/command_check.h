@@ -62,6 +62,10 @@ bool is_motion_kind(int8_t kind);
 /// srr2k_distance_m) or turns its own angle (srr_angle_rad, srr2k_angle_rad).
 bool is_independent_kind(int8_t kind);
 
+/// KIND_INDEPENDENT_CRAB and _TURN: refused while a gripper holds a beam (unequal crabs or turns
+/// would shear it; REASON_HOLDING_BEAM, executive_node.cc).
+bool needs_free_grippers(int8_t kind);
+
 /// The kinds a latched safety stop refuses: wheels, arms, grippers (not observe).
 bool moves_hardware(int8_t kind);
 

@@ -22,7 +22,8 @@ enum class MotionKind : int8_t {
   kIndependentTurn,   // each rover turns its own angle about its own centre (no beam held)
 };
 
-/// Each rover moves its own distance (own_distance_m), not the team's.
+/// Each rover moves its own distance (own_distance_m) or turns its own angle (own_angle_rad),
+/// not the team's.
 inline bool is_independent(MotionKind kind) {
   return kind == MotionKind::kIndependentDrive || kind == MotionKind::kIndependentCrab ||
          kind == MotionKind::kIndependentTurn;
