@@ -44,7 +44,8 @@ FITTED = {
     "world.wrist.yaw_stiffness_nm_per_rad": "Table I delay |mean| (k ≈ 0.5 N·m/cm); bounded by the paper's tolerated 1° independent drives",
     "world.terrain.roughness_rms_m": "Table I no-delay σ",
     "world.soil.correlation_length_m": "Table I delay and no-delay σ (the lead's wander) against the delayed failures",
-    "world.soil.slip_log_sigma": "Table I delay and no-delay σ (the lead's wander) against the delayed failures",
+    "world.soil.slip_log_sigma": "Table I delay and no-delay σ (the lead's wander) against the delayed and no-delay failures",
+    "world.terrain.lateral_slip_per_traction": "Table I delay σ and mean (a held twist relaxes as each chassis yaws on its side slip), with V_B and slip_log_sigma; loose sand is soft sideways (Ishigami et al. 2007)",
     "world.kinematic_error.wheel_radius_sigma": "Table I no-delay means' spread (a steady drift; the soil gives the wander)",
     "world.srr.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
     "world.srr2k.wheel_radius_bias": "Table I no-delay means share the delayed runs' sign",
@@ -211,6 +212,15 @@ def main(args) -> int:
              ("Table I velocity control: max |mean| (≤ 0.1 N·m)", worst_mean, band(worst_mean, 0.0, 0.1)),
              ("Table I velocity control: max σ (≤ 0.22 N·m)", worst_std, band(worst_std, 0.0, 0.22)),
              ("Table I velocity control: median |mean|, median σ", m, f"σ {s:.3f}" if s is not None else "σ n/a")]
+    # Context, no band: the same ticks' E_D of Eq. 5 (T_Z - T_Z0 - T_FY), the error the drive law
+    # holds at zero; T_Z - T_Z0 above carries T_FY = l·F_Y besides it (the rovers' spacing).
+    law = [r for r in ok if r.get("law_error_mean") is not None]
+    if law:
+        rows += [("Table I velocity control, the law's own error E_D: max |mean|, max σ",
+                  max(abs(r["law_error_mean"]) for r in law),
+                  f"σ {max(r['law_error_std'] for r in law):.3f}; medians "
+                  f"{float(np.median([abs(r['law_error_mean']) for r in law])):.3f}, "
+                  f"{float(np.median([r['law_error_std'] for r in law])):.3f}")]
     lows = [r["min_speed_during_delay_of_vb"] for r in c["velocity_control"] if r.get("min_speed_during_delay_of_vb") is not None]
     recs = [r["recovery_s"] for r in c["velocity_control"] if r.get("recovery_s") is not None]
     low = max(lows) if lows else None

@@ -4,15 +4,15 @@
 Law: in a team drive the follower holds its own T_Z at its reference by its speed (Eq. 4); the
 leader's T_Z is the twist between its chassis and the beam. With the follower holding its own
 twist, the leader's follows the difference of the two chassis' headings (120 N·m/rad of wrist
-twist: 4 N·m, the stop, is 1.9°), and nothing in the drive law steers either rover. On a soft side
-slip (config/scenarios/side_slip.toml) the headings drift apart under the held beam; this
+twist: 4 N·m, the stop, is 1.9°), and nothing in the drive law steers either rover. On the
+default world's soft side slip the headings drift apart under the held beam; this
 measures how far, through the real executive (fast mode): per world seed, the world reset with
 the beam held, the formation references captured, one controlled drive of --distance-m (6.52 m:
 the mission's transport) with the mission's leader delay. It prints per seed the outcome, both
 wrists' T_Z mean and σ over the steady window, and each chassis' heading change (SIM_TRUTH).
 
     .venv/bin/python tools/carried_drive_drift.py --lcm-url 'udpm://239.255.76.67:7910?ttl=0'
-    .venv/bin/python tools/carried_drive_drift.py --config config/scenarios/side_slip.toml ...
+    .venv/bin/python tools/carried_drive_drift.py --config config/scenarios/quickstep_world.toml ...
 """
 
 from __future__ import annotations

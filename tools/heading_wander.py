@@ -10,7 +10,7 @@ This prints, per disturbance source alone (every other source off, tools/disturb
 and for all of them together, each rover's heading change over the 1 m at world seeds 1..N.
 
     .venv/bin/python tools/heading_wander.py                          # the default world
-    .venv/bin/python tools/heading_wander.py --config config/scenarios/side_slip.toml
+    .venv/bin/python tools/heading_wander.py --config config/scenarios/quickstep_world.toml
 """
 
 from __future__ import annotations

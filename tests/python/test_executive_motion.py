@@ -67,6 +67,33 @@ def test_controlled_drive_reaches_its_target_in_formation(team):
             assert within >= 0.8 * (19 / 20) * noise**2, (rover, raw, means)
 
 
+def test_the_drive_statistics_keep_the_laws_error_apart_from_the_lateral_force_torque(executives, lcm_url):
+    """Eq. 5: E_D = T_Z - T_Z0 - T_FY, T_FY = l·F_Y. The drive law regulates E_D, and the sensor's
+    T_Z - T_Z0 carries T_FY besides it. With each rover's steering ~1° off (seeded) the two
+    rovers drive on diverging lines and load the slides along the beam (F_Y of several N); the
+    result's two statistics then differ by l·F_Y over the same ticks, with l and its sign those
+    of control.lateral_force_lever_arm_m (+0.04 m, config/rcc.toml)."""
+    executives.start(lcm_url, ["world.kinematic_error.steering_offset_sigma_rad=0.02"])
+    with ExecutiveLink(lcm_url) as link:
+        link.start_heartbeat()
+        reset = run_motion(link, Cmd.KIND_RESET_WORLD, world_seed=5)
+        assert reset.status == Result.STATUS_DONE, reset.reason
+        references = []
+        subscription = link.lc.subscribe(
+            "RCC_ROVER_STATUS_SRR2K",
+            lambda _c, d: references.append(rcc.rover_status_t.decode(d).reference_force_y_n))
+        result = run_motion(link, Cmd.KIND_DRIVE, distance_m=1.0, velocity_control=True, leader_delay_s=2.0)
+        link.lc.unsubscribe(subscription)
+        link.stop_heartbeat()
+    assert result.status == Result.STATUS_DONE, result.reason
+    assert abs(result.force_y_mean_n[SRR2K]) > 5.0, "the diverging lines load the slides"
+    force_y_n = result.force_y_mean_n[SRR2K] + references[-1]  # the follower's F_Y itself, mean
+    lateral_torque_nm = result.torque_z_mean_nm[SRR2K] - result.drive_error_mean_nm[SRR2K]
+    assert lateral_torque_nm == pytest.approx(0.04 * force_y_n, abs=1e-9)
+    assert abs(lateral_torque_nm) > 0.2, "the lateral force shows in T_Z, not in the law's error"
+    assert result.drive_error_std_nm[SRR2K] > 0.0
+
+
 def test_controlled_crab_moves_the_team_sideways(team):
     result = run_motion(team, Cmd.KIND_CRAB, distance_m=-0.3, velocity_control=True)
     assert result.status == Result.STATUS_DONE, result.reason
@@ -108,13 +135,27 @@ def test_forced_speed_mismatch_trips_one_rover_and_the_other_stops_within_two_ti
     assert 0 <= result.trip_tick[1 - first] - result.trip_tick[first] <= 2, tuple(result.trip_tick)
 
 
-def test_with_the_radio_down_the_beam_stops_the_other_rover(executives, lcm_url):
-    # The link is out for the whole drive and the silence check waits 60 s (the mismatch trips a
-    # rover long before): the tripped rover cannot tell its partner, which must stop through the
-    # beam alone.
+def test_with_the_radio_down_from_the_start_the_follower_never_moves_and_the_leader_stops(executives, lcm_url):
+    # The link is out before the leader's first message: the follower never gets the motion's
+    # sync, so it never starts, and the leader drives alone into the held beam until its own wrist
+    # trips (6.4 cm, 2.9 s at seed 1). Nothing moves after the trip.
     result, events = mismatched_drive(executives, lcm_url, ["faults.link_outage.start_s=0.0",
                                                             "faults.link_outage.duration_s=600.0",
                                                             "link.silence_timeout_s=60.0"])
+    assert result.first_tripped_rover == "srr"
+    assert events["srr"].cause in (Event.CAUSE_TORQUE_Z, Event.CAUSE_FORCE_Y), events["srr"].description
+    assert abs(result.srr2k_achieved_m) < 0.001, "the follower never started"
+    assert 0.0 < result.srr_achieved_m < 0.2, "the leader stopped within centimetres of the held beam's pull"
+
+
+def test_with_the_radio_down_under_way_the_beam_stops_the_other_rover(executives, lcm_url):
+    # The link goes out 0.5 s into the drive, after the follower has the sync, and the silence
+    # check waits 60 s (the mismatch trips a rover long before): the tripped rover cannot tell its
+    # partner, which must stop through the beam alone.
+    result, events = mismatched_drive(executives, lcm_url, ["faults.link_outage.start_s=0.5",
+                                                            "faults.link_outage.duration_s=600.0",
+                                                            "link.silence_timeout_s=60.0"])
+    assert result.srr_achieved_m > 0.1 and result.srr2k_achieved_m > 0.1, "both were under way"
     first = SRR if result.first_tripped_rover == "srr" else SRR2K
     other_name = ("srr", "srr2k")[1 - first]
     assert events[other_name].cause in (Event.CAUSE_TORQUE_Z, Event.CAUSE_FORCE_Y), events[other_name].description

@@ -41,10 +41,10 @@ def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
         assert run["distance_cm"] == 300
         assert not run["failed"], run["reason"]
         # The worst of the calibration's 50 controlled runs (seed 90210, docs/world.md) are
-        # |mean| 0.54 N·m and σ 0.42 N·m, over the paper's 0.1 and 0.22: the xfail below.
+        # |mean| 0.33 N·m and σ 0.34 N·m, over the paper's 0.1 and 0.22: the xfail below.
         assert run["std"] <= 0.5, run
         assert abs(run["mean"]) <= 0.6, run
-    # The paper's worst controlled σ bounds the typical run (the calibration's median: 0.15).
+    # The paper's worst controlled σ bounds the typical run (the calibration's median: 0.19).
     assert np.median([run["std"] for run in conditions["velocity_control"]]) <= 0.22
     for run in conditions["no_control_delay"]:
         assert run["failed"] or abs(run["mean"]) >= 1.0, run
@@ -60,11 +60,11 @@ def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 11: the paper's P-only drive law (K_I = 0) holds E_D = Δv/K_P for a speed difference Δv "
-    "between the rovers, and its T_FY term turns the drive's lateral-force wander (±3-5 N) into "
-    "l·F_Y of T_Z, and the sand's patches make Δv ±1-2 %; over 50 runs at seed 90210 the "
-    "controlled |mean| has a median of 0.11 N·m, max 0.54, and σ a median of 0.15, max 0.42 "
-    "(docs/world.md, Calibration table)"))
+    "issue 11: the drive law regulates E_D = T_Z - T_Z0 - T_FY (Eq. 5), and T_Z - T_Z0 carries "
+    "T_FY = l·F_Y besides it: the rovers' headings drift apart on the soft side slip and load the "
+    "slides along the beam, which the paper's law (the follower's speed only) does not correct; "
+    "over 50 runs at seed 90210 the controlled |mean| has a median of 0.09 N·m, max 0.33, and σ "
+    "a median of 0.19, max 0.34 (docs/world.md, Calibration table)"))
 def test_table1_velocity_control_is_within_the_papers_bounds_in_every_run(lcm_url, tmp_path):
     document, _ = table1_document(lcm_url, tmp_path)
     runs = document["conditions"]["velocity_control"]

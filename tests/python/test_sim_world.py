@@ -124,7 +124,7 @@ def truth_hash_here() -> int:
 
 
 def test_same_seed_gives_bit_identical_truth_in_another_process() -> None:
-    """Determinism: QuickStep with fixed iterations, no threading, ODE's generator seeded per
+    """Determinism: the direct step (the default), no threading, ODE's generator seeded per
     world and saved/restored around every step; same seed and config give the same truth."""
     here = truth_hash_here()
     assert truth_hash_here() == here

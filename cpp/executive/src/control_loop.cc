@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "rcc/core/formation_error.h"
 #include "rcc/sim/world.h"
 
 namespace rcc::executive {
@@ -222,7 +223,7 @@ void ControlLoop::finish_stats(MotionOutcome& outcome, double window_start_s,
     WrenchStats stats;
     stats.window_start_s = window_start_s;
     stats.window_end_s = window_end_s;
-    double sum_t = 0, sum_tt = 0, sum_f = 0, sum_ff = 0;
+    double sum_t = 0, sum_tt = 0, sum_f = 0, sum_ff = 0, sum_e = 0, sum_ee = 0;
     RawSums raw;
     for (const TickSample& s : tick_samples_[static_cast<std::size_t>(r)]) {
       if (s.time_s < window_start_s || s.time_s > window_end_s) continue;
@@ -231,6 +232,8 @@ void ControlLoop::finish_stats(MotionOutcome& outcome, double window_start_s,
       sum_tt += s.torque_z_nm * s.torque_z_nm;
       sum_f += s.force_y_n;
       sum_ff += s.force_y_n * s.force_y_n;
+      sum_e += s.drive_error_nm;
+      sum_ee += s.drive_error_nm * s.drive_error_nm;
       raw += s.raw;
     }
     // Sample standard deviation (n - 1), as a table of mean ± σ reports.
@@ -249,6 +252,8 @@ void ControlLoop::finish_stats(MotionOutcome& outcome, double window_start_s,
       stats.force_y_mean_n = sum_f / n;
       stats.torque_z_std_nm = sample_std(n, sum_t, sum_tt);
       stats.force_y_std_n = sample_std(n, sum_f, sum_ff);
+      stats.drive_error_mean_nm = sum_e / n;
+      stats.drive_error_std_nm = sample_std(n, sum_e, sum_ee);
     }
     outcome.stats[static_cast<std::size_t>(r)] = stats;
   }
@@ -382,6 +387,8 @@ MotionOutcome ControlLoop::run(const MotionRequest& request, Interrupts& interru
         tick_samples_[static_cast<std::size_t>(r)].push_back(
             TickSample{now, stack.mean().torque_nm.z() - stack.reference().torque_z0_nm,
                        stack.mean().force_n.y() - stack.reference().force_y0_n,
+                       core::drive_error_nm(stack.mean(), stack.reference(),
+                                            config_.control.lateral_force_lever_arm_m),
                        raw_tick_[static_cast<std::size_t>(r)]});
         raw_tick_[static_cast<std::size_t>(r)] = RawSums{};
         rest_ticks[static_cast<std::size_t>(r)] =

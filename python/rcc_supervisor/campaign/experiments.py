@@ -48,7 +48,8 @@ class Experiment:
 
 def base_row(condition: str, repetition: int) -> dict:
     return {"condition": condition, "repetition": repetition, "outcome": "ok", "failure_kind": "",
-            "reason": "", "mean": NAN, "std": NAN, "std_raw": NAN, "stats_ticks": 0, "iterations": 0,
+            "reason": "", "mean": NAN, "std": NAN, "std_raw": NAN, "law_error_mean": NAN, "law_error_std": NAN,
+            "stats_ticks": 0, "iterations": 0,
             "alignment_error_srr_m": NAN, "alignment_error_srr2k_m": NAN, "formation_error_along_m": NAN,
             "formation_error_lateral_m": NAN, "initial_conditions": {},
             "statistics": {}, "simulated_s": NAN}
@@ -84,7 +85,10 @@ def _run_transport(spec: transport.TableSpec):
         row.update(formation_error_along_m=formation["along_track"], formation_error_lateral_m=formation["lateral"])
         row.update(seed=world.seed, mean=NAN if record["mean"] is None else record["mean"],
                    std=NAN if record["std"] is None else record["std"],
-                   std_raw=NAN if record["std_raw"] is None else record["std_raw"], stats_ticks=record["stats_ticks"],
+                   std_raw=NAN if record["std_raw"] is None else record["std_raw"],
+                   law_error_mean=NAN if record["law_error_mean"] is None else record["law_error_mean"],
+                   law_error_std=NAN if record["law_error_std"] is None else record["law_error_std"],
+                   stats_ticks=record["stats_ticks"],
                    simulated_s=record["duration_s"],
                    initial_conditions={"world_seed": world.seed, "distance_cm": distance_cm,
                                        "formation_error_m": [world.formation_error_x_m,

@@ -73,6 +73,13 @@ def summarize(rows: list[dict]) -> dict[str, dict]:
             raw = np.array([r.get("std_raw", math.nan) for r in ok], dtype=float)
             if np.isfinite(raw).any():
                 entry.update(std_raw_median=float(np.nanmedian(raw)), std_raw_median_ci=bootstrap(raw, np.median))
+            law_means = np.array([r.get("law_error_mean", math.nan) for r in ok], dtype=float)
+            law_stds = np.array([r.get("law_error_std", math.nan) for r in ok], dtype=float)
+            # A drive's law error (Eq. 5) is not its statistic T_Z - T_Z0; a crab's (Eq. 6) is.
+            if np.isfinite(law_means).any() and not np.allclose(law_means, means, equal_nan=True):
+                entry.update(law_mean_median_abs=float(np.nanmedian(np.abs(law_means))),
+                             law_mean_max_abs=float(np.nanmax(np.abs(law_means))),
+                             law_std_median=float(np.nanmedian(law_stds)), law_std_max=float(np.nanmax(law_stds)))
         for axis in ("along", "lateral"):
             drift = np.array([r.get(f"formation_error_{axis}_m", math.nan) for r in valid], dtype=float)
             if np.isfinite(drift).any():
@@ -119,6 +126,12 @@ def format_report(definition: dict, summary: dict[str, dict]) -> str:
         if "std_raw_median" in s:
             lines.append(f"{'':<30}σ above is over the 20-sample averages (one per tick); over the raw 200 Hz "
                          f"samples: median {s['std_raw_median']:.3f} {_interval(s['std_raw_median_ci'])}")
+        if "mean_max_abs" in s:
+            lines.append(f"{'':<30}worst runs: largest |mean| {s['mean_max_abs']:.3f}, largest σ {s['std_max']:.3f}")
+        if "law_mean_max_abs" in s:
+            lines.append(f"{'':<30}the law's own error (Eq. 5, E_D = T_Z - T_Z0 - T_FY): |mean| median "
+                         f"{s['law_mean_median_abs']:.3f}, largest {s['law_mean_max_abs']:.3f}; σ median "
+                         f"{s['law_std_median']:.3f}, largest {s['law_std_max']:.3f}")
         if "formation_along_median_m" in s:
             parts = []
             for axis in ("along", "lateral"):

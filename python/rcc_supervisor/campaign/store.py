@@ -14,7 +14,9 @@ later duplicate (a trial re-run after its worker died after finishing it) is dro
 Columns that tools read: trial (int), seed (int), condition (str), outcome ("ok" | "failure" |
 "error"), failure_kind (str, "" when ok), reason (str), mean, std (float, NaN where the trial has
 none; std over the run's 20-sample averages, one per action tick, as the paper's tables),
-std_raw (the same over the raw 200 Hz F/T samples), simulated_s, wall_s (float); also campaign,
+std_raw (the same over the raw 200 Hz F/T samples), law_error_mean and law_error_std (Tables I
+and II: the follower law's own error E over the same ticks, Eq. 5's T_Z - T_Z0 - T_FY for a drive,
+Eq. 6's F_Y - F_Y0 for a crab), simulated_s, wall_s (float); also campaign,
 experiment, repetition, attempts, worker, iterations, stats_ticks, alignment_error_srr_m,
 alignment_error_srr2k_m, formation_error_along_m and formation_error_lateral_m (Tables I and II:
 the follower's position relative to the leader at the end of the motion minus at its start, from
@@ -36,7 +38,7 @@ SCHEMA = pa.schema([
     ("campaign", pa.string()), ("experiment", pa.string()), ("trial", pa.int64()), ("seed", pa.int64()),
     ("condition", pa.string()), ("repetition", pa.int64()), ("outcome", pa.string()),
     ("failure_kind", pa.string()), ("reason", pa.string()), ("mean", pa.float64()), ("std", pa.float64()),
-    ("std_raw", pa.float64()),
+    ("std_raw", pa.float64()), ("law_error_mean", pa.float64()), ("law_error_std", pa.float64()),
     ("stats_ticks", pa.int64()), ("iterations", pa.int64()), ("alignment_error_srr_m", pa.float64()),
     ("alignment_error_srr2k_m", pa.float64()), ("formation_error_along_m", pa.float64()),
     ("formation_error_lateral_m", pa.float64()), ("initial_conditions", pa.string()),

@@ -141,16 +141,23 @@ def run_record(spec: TableSpec, distance_cm: int, result: rcc.motion_result_t, w
         mean = result.torque_z_mean_nm[FOLLOWER_INDEX]
         std = result.torque_z_std_nm[FOLLOWER_INDEX]
         std_raw = result.torque_z_raw_std_nm[FOLLOWER_INDEX]
+        # Eq. 5's E_D: T_Z - T_Z0 less T_FY = l·F_Y, the part a lateral force makes
+        law_mean = result.drive_error_mean_nm[FOLLOWER_INDEX]
+        law_std = result.drive_error_std_nm[FOLLOWER_INDEX]
     else:
         mean = result.force_y_mean_n[FOLLOWER_INDEX]
         std = result.force_y_std_n[FOLLOWER_INDEX]
         std_raw = result.force_y_raw_std_n[FOLLOWER_INDEX]
+        law_mean, law_std = mean, std  # Eq. 6's E_C is F_Y - F_Y0 itself
     ticks = int(result.stats_ticks[FOLLOWER_INDEX])
     return {
         "distance_cm": distance_cm,
         "mean": float(mean) if ticks > 0 else None,
         "std": float(std) if ticks > 0 else None,  # over the 20-sample averages (one per tick)
         "std_raw": float(std_raw) if ticks > 0 else None,  # over the raw 200 Hz samples
+        # the follower law's own error E over the same ticks (Eq. 5 for a drive, Eq. 6 for a crab)
+        "law_error_mean": float(law_mean) if ticks > 0 else None,
+        "law_error_std": float(law_std) if ticks > 0 else None,
         "failed": failed,
         "reason": result.reason if failed else None,
         "first_tripped_rover": result.first_tripped_rover or None,

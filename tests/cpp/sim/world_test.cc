@@ -78,7 +78,7 @@ double curvature_sigma(const std::vector<double>& v) {
   return white_sigma(slope) * std::sqrt(2.0 / 6.0);
 }
 
-/// Both wrists' T_Z while the team drives at V_B (2.3 cm/s) with the given stepper and the
+/// Both wrists' T_Z while the team drives at 2.3 cm/s (about V_B) with the given stepper and the
 /// sensor's noise off: 4 s to get under way, then 4 s at the F/T rate of the reading and of the
 /// twist spring's own torque (truth), per rover (0 SRR, 1 SRR2K).
 struct DrivingTwist {
@@ -436,8 +436,8 @@ TEST_F(WorldTest, PlacedBeamDoesNotSeatWhen3cmOff) {
               config.beam.cone_height_m, 0.006);
 }
 
-// Same seed and config: bit-identical truth over a 60 s drive (QuickStep with fixed iterations,
-// one thread, ODE's random generator seeded per world and saved/restored around each step), even
+// Same seed and config: bit-identical truth over a 60 s drive (the default direct step, one
+// thread, ODE's random generator seeded per world and saved/restored around each step), even
 // with another world stepping in between.
 TEST_F(WorldTest, SameSeedGivesBitIdenticalTruth) {
   auto run_hash = [](World& w, World* other) {
@@ -521,7 +521,7 @@ TEST(WristWrench, TheDirectStepperLeavesTheTwistSmoothWhileDriving) {
   }
 }
 
-// The stepper switch works both ways: QuickStep at its 40 sweeps (the default) leaves its residual
+// The stepper switch works both ways: QuickStep at its 40 sweeps (the former default) leaves its residual
 // in the same drive (second differences of T_Z 3-7e-4 N·m, seeds 1-12; docs/world.md), more than
 // the direct step leaves by over an order of magnitude.
 TEST(WristWrench, QuickStepLeavesItsResidualInTheTwistWhileDriving) {

@@ -50,7 +50,7 @@ inline PiGainsConfig paper_drive_gains() {
   gains.kp_cmps_per_unit = 0.4;
   gains.ki_cmps_per_unit = 0.0;
   gains.integral_max = 0.0;
-  gains.base_speed_cmps = 2.3;  // V_B of a drive, ours: fitted to Table I's delayed mean and failures (docs/world.md)
+  gains.base_speed_cmps = 2.4;  // V_B of a drive, ours: fitted to Table I's delayed mean and failures (docs/world.md)
   gains.error_unit = "nm";
   return gains;
 }
@@ -64,8 +64,9 @@ inline PiGainsConfig paper_crab_gains() {
   // wound up through the slew limit into a ±10-15 N cycle in 19 of 100 controlled crabs (σ up
   // to 8.6 N, table2 campaign seed 90210); 1.0 leaves none above 0.16 N (docs/world.md).
   gains.max_step_cmps = 1.0;
-  // V_B of a crab, ours: fitted to Table II's delayed failures in the furrowed pit (docs/world.md).
-  gains.base_speed_cmps = 1.8;
+  // V_B of a crab, ours: fitted to Table II's delayed failures in the furrowed pit on the soft
+  // side slip (docs/world.md, "Side slip").
+  gains.base_speed_cmps = 1.5;
   gains.error_unit = "n";
   return gains;
 }

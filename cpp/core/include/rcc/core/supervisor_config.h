@@ -49,10 +49,10 @@ struct AlignmentConfig {
   /// With no beam between them (the storage), the largest difference between the two rovers'
   /// Eq. 2 angles to the same beam before each squares up by its own. They approach it together
   /// from one formation, so their headings differ only by the wander of that drive (up to 2.17°
-  /// in 30 missions on the side-slip scenario's sand, docs/alignment.md); more means a camera is
+  /// in 30 missions on the default sand, docs/alignment.md); more means a camera is
   /// off (SRR's camera yawed by 0.05 rad read 3.1° apart at seed 7) and each squaring up to its
   /// own view would grip the beam with the two chassis that far apart in heading (ours: 2.5°,
-  /// between the two; on the side-slip sand the margin is thin).
+  /// between the two; on this sand the margin is thin).
   double max_heading_difference_rad = 0.04363323129985824;
   /// Attempts per rover per observation before "not visible" (§3.2.1: "repeating observations as
   /// necessary"; ours).

@@ -144,6 +144,7 @@ class ControlLoop {
     double time_s;
     double torque_z_nm;  // the tick's averaged wrench
     double force_y_n;
+    double drive_error_nm;  // Eq. 5's E_D of the tick's averaged wrench
     RawSums raw;         // the tick's raw samples
   };
   std::array<std::vector<TickSample>, core::kRoverCount> tick_samples_;

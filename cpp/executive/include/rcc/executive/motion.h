@@ -69,6 +69,10 @@ struct WrenchStats {
   double torque_z_std_nm = 0.0;
   double force_y_mean_n = 0.0;
   double force_y_std_n = 0.0;
+  /// Eq. 5's E_D = T_Z − T_Z0 − T_FY over the same ticks (N·m): what the drive law holds at zero;
+  /// T_Z − T_Z0 differs from it by T_FY = l·F_Y.
+  double drive_error_mean_nm = 0.0;
+  double drive_error_std_nm = 0.0;
   int64_t raw_samples = 0;  // raw F/T samples in the window
   double torque_z_raw_std_nm = 0.0;  // σ over the raw samples (before the 20-sample average)
   double force_y_raw_std_n = 0.0;

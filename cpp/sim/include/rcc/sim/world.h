@@ -18,8 +18,9 @@
 // Every random draw comes from config.seed (cpp/sim/src/random.h).
 //
 // Determinism: same WorldConfig and the same sequence of calls give bit-identical truth. The world
-// uses QuickStep with fixed iterations, no threading, and ODE's random generator seeded from
-// config.seed and saved/restored around every step (ODE's generator is process-global).
+// uses ODE's direct step (or QuickStep with fixed iterations), no threading, and ODE's random
+// generator seeded from config.seed and saved/restored around every step (ODE's generator is
+// process-global).
 // Not thread safe: use one World per thread at most, and never two threads stepping worlds.
 #pragma once
 

@@ -14,16 +14,17 @@
 
 namespace rcc::sim {
 
-/// ODE stepper settings. Determinism needs: fixed QuickStep iterations, one thread, and ODE's
-/// random generator (QuickStep reorders constraints with it) seeded from `WorldConfig::seed` and
-/// saved/restored around every step, so several worlds in one process do not disturb each other.
-/// stepper: "quickstep" (projected Gauss-Seidel, quickstep_iterations sweeps: an unconverged
-/// answer) or "direct" (dWorldStep: ODE's Dantzig LCP, converged when it succeeds; a step on
-/// which it fails is counted, World::solver_failed_steps, docs/world.md).
+/// ODE stepper settings. Determinism needs: one thread, a fixed step, and ODE's random generator
+/// (QuickStep reorders constraints with it) seeded from `WorldConfig::seed` and saved/restored
+/// around every step, so several worlds in one process do not disturb each other.
+/// stepper: "direct" (the default: dWorldStep, ODE's Dantzig LCP, converged when it succeeds; a
+/// step on which it fails is counted, World::solver_failed_steps) or "quickstep" (projected
+/// Gauss-Seidel, quickstep_iterations sweeps: an unconverged answer whose residual shows in the
+/// wrists; the former default, config/scenarios/quickstep_world.toml; docs/world.md).
 /// direct_rest_slip_speed_mps: with the direct stepper, the least speed a wheel's force-dependent
 /// slip is computed at (contact.cc), so that a wheel at rest keeps a regularised friction row.
 struct SolverConfig {
-  std::string stepper = "quickstep";
+  std::string stepper = "direct";
   double direct_rest_slip_speed_mps = 1.0e-5;
   int quickstep_iterations = 40;
   double sor_w = 1.3;
@@ -69,7 +70,9 @@ struct TerrainConfig {
   /// slip velocity is a speed-independent fraction of the rolling speed, as on sand. [world.soil]
   /// varies it along the path and per wheel.
   double slip_per_traction = 0.1;          // along the rolling direction (dContactSlip2)
-  double lateral_slip_per_traction = 0.01;  // along the axle (dContactSlip1)
+  // Along the axle (dContactSlip1): loose sand lets a wheel skid sideways (fitted with V_B and the
+  // soil to Table I's delayed drives, docs/world.md "Side slip").
+  double lateral_slip_per_traction = 0.08;
   /// Rolling resistance coefficient (sand): resisting force C_rr · N on every wheel.
   double rolling_resistance = 0.25;
 
@@ -119,7 +122,7 @@ struct FurrowConfig {
 /// sinkage vary along the path and from wheel to wheel.
 struct SoilConfig {
   double correlation_length_m = 1.5;
-  double slip_log_sigma = 0.25;               // σ of ln(slip factor)
+  double slip_log_sigma = 0.15;               // σ of ln(slip factor)
   double rolling_resistance_log_sigma = 0.2;  // σ of ln(rolling-resistance factor)
   double sinkage_log_sigma = 0.3;             // σ of ln(1 / contact-stiffness factor)
 
