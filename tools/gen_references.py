@@ -164,6 +164,7 @@ def parse_lcm(path: Path) -> dict:
     name = path.stem
     in_struct = False
     last = None
+    block: list[str] = []  # comment lines at the fields' indentation: they describe what follows
     for raw in text:
         line = raw.strip()
         if line.startswith("struct"):
@@ -175,21 +176,30 @@ def parse_lcm(path: Path) -> dict:
                 header.append(line[2:].strip())
             continue
         if line.startswith("//"):
-            if last is not None:   # a comment line continues the field or constant above
+            # Indented past the fields, a comment line continues the trailing comment of the field
+            # or constant above; at the fields' own indentation it opens a block comment for the
+            # field (or group of fields) below.
+            if last is not None and raw.index("//") > last["indent"] + 4:
                 last["comment"] = (last["comment"] + " " + line[2:].strip()).strip()
+            else:
+                block.append(line[2:].strip())
             continue
         code, _, comment = line.partition("//")
         code = code.strip().rstrip(";").strip()
+        indent = len(raw) - len(raw.lstrip())
+        if code:
+            comment = " ".join([*block, comment.strip()]).strip()
+            block = []
         constant = re.match(r"^const\s+(\S+)\s+(\w+)\s*=\s*(.+)$", code)
         if constant:
             last = {"type": constant.group(1), "name": constant.group(2), "value": constant.group(3),
-                    "comment": comment.strip()}
+                    "comment": comment.strip(), "indent": indent}
             consts.append(last)
             continue
         field = re.match(r"^(\S+)\s+(\w+)((\[[^\]]+\])*)$", code)
         if field:
             last = {"type": field.group(1), "name": field.group(2), "dims": field.group(3),
-                    "comment": comment.strip()}
+                    "comment": comment.strip(), "indent": indent}
             fields.append(last)
         elif not line:
             last = None

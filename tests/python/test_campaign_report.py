@@ -13,9 +13,10 @@ from rcc_supervisor.campaign.report import format_report, summarize
 NAN = math.nan
 
 
-def row(condition, outcome="ok", mean=NAN, std=NAN, along=NAN, lateral=NAN, kind="", std_raw=NAN):
+def row(condition, outcome="ok", mean=NAN, std=NAN, along=NAN, lateral=NAN, kind="", std_raw=NAN,
+        law_mean=NAN, law_std=NAN):
     return {"condition": condition, "outcome": outcome, "failure_kind": kind, "mean": mean, "std": std,
-            "std_raw": std_raw,
+            "std_raw": std_raw, "law_error_mean": law_mean, "law_error_std": law_std,
             "iterations": 0, "alignment_error_srr_m": NAN, "alignment_error_srr2k_m": NAN,
             "formation_error_along_m": along, "formation_error_lateral_m": lateral, "wall_s": 1.0}
 
@@ -58,3 +59,21 @@ def test_rows_without_a_formation_error_print_no_formation_line():
     assert "formation_along_median_m" not in s
     text = format_report({"name": "t", "experiment": "table1", "seed": 1, "trials": 2}, {"c": s})
     assert "formation error" not in text
+
+
+def test_a_drive_reports_eq5s_error_beside_its_torque_and_a_crab_does_not_repeat_its_force():
+    # A drive's T_Z - T_Z0 carries T_FY = l·F_Y besides the law's E_D (Eq. 5): both are reported,
+    # E_D's |mean| over the runs that ended. A crab's law error (Eq. 6) is its F_Y - F_Y0 itself.
+    drives = [row("d", mean=m, std=0.2, law_mean=e, law_std=0.1 + 0.01 * i)
+              for i, (m, e) in enumerate(((0.30, -0.05), (-0.10, 0.02), (0.05, 0.04)))]
+    drives.append(row("d", "failure", kind="formation", law_mean=9.0, law_std=9.0))
+    s = summarize(drives)["d"]
+    assert s["law_mean_median_abs"] == pytest.approx(0.04) and s["law_mean_max_abs"] == pytest.approx(0.05)
+    assert s["law_std_median"] == pytest.approx(0.11) and s["law_std_max"] == pytest.approx(0.12)
+    assert s["mean_max_abs"] == pytest.approx(0.30)
+    text = format_report({"name": "t", "experiment": "table1", "seed": 1, "trials": 4}, {"d": s})
+    assert "E_D = T_Z - T_Z0 - T_FY" in text and "largest 0.050" in text
+    crabs = [row("c", mean=m, std=0.3, law_mean=m, law_std=0.3) for m in (1.0, -2.0)]
+    s = summarize(crabs)["c"]
+    assert "law_mean_max_abs" not in s
+    assert "E_D" not in format_report({"name": "t", "experiment": "table2", "seed": 1, "trials": 2}, {"c": s})

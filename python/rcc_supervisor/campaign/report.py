@@ -129,7 +129,7 @@ def format_report(definition: dict, summary: dict[str, dict]) -> str:
         if "mean_max_abs" in s:
             lines.append(f"{'':<30}worst runs: largest |mean| {s['mean_max_abs']:.3f}, largest σ {s['std_max']:.3f}")
         if "law_mean_max_abs" in s:
-            lines.append(f"{'':<30}the law's own error (Eq. 5, E_D = T_Z - T_Z0 - T_FY): |mean| median "
+            lines.append(f"{'':<30}Eq. 5's E_D = T_Z - T_Z0 - T_FY (the drive law's error): |mean| median "
                          f"{s['law_mean_median_abs']:.3f}, largest {s['law_mean_max_abs']:.3f}; σ median "
                          f"{s['law_std_median']:.3f}, largest {s['law_std_max']:.3f}")
         if "formation_along_median_m" in s:
