@@ -17,13 +17,11 @@ wrists' T_Z mean and σ over the steady window, and each chassis' heading change
 
 from __future__ import annotations
 
-import argparse
 import math
 import statistics
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+import executive_tool
 
 
 def one_drive(link, rcc, seed: int, distance_m: float, leader_delay_s: float) -> dict:
@@ -55,19 +53,16 @@ def one_drive(link, rcc, seed: int, distance_m: float, leader_delay_s: float) ->
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--lcm-url", required=True, help="an LCM URL of this run's own (a free port)")
-    parser.add_argument("--config", action="append", default=[], help="a config file over the defaults")
+    parser = executive_tool.parser(__doc__)
     parser.add_argument("--seeds", type=int, default=20, help="world seeds 1..N (default 20)")
     parser.add_argument("--distance-m", type=float, default=6.52, help="the drive (default: the mission's transport)")
     parser.add_argument("--leader-delay-s", type=float, default=0.5, help="default: mission.leader_delay_s")
     args = parser.parse_args()
     import rcc  # noqa: PLC0415
-    from rcc_supervisor.executive_session import ExecutiveSession  # noqa: PLC0415
 
-    files = [str(Path(f).resolve()) for f in args.config]
+    files = executive_tool.config_files(args)
     rows = []
-    with ExecutiveSession(args.lcm_url, files, exit_with_parent=True) as session:
+    with executive_tool.session(args) as session:
         print(f"controlled drive {args.distance_m:.2f} m, leader delay {args.leader_delay_s:.1f} s, "
               f"config {files or 'default'}; T_Z mean ± σ (N·m) srr / srr2k, chassis heading change (deg)")
         for seed in range(1, args.seeds + 1):

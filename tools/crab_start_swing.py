@@ -17,9 +17,10 @@ the rest of the crab, both against the 44.6 N stop (safety.max_force_y_n).
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
+
+import executive_tool
 
 ROOT = Path(__file__).resolve().parents[1]
 ROVERS = ("srr", "srr2k")
@@ -71,22 +72,19 @@ def one_crab(link, rcc, transport, world, distance_cm: int, window_s: float) -> 
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--lcm-url", required=True, help="an LCM URL of this run's own (a free port)")
-    parser.add_argument("--config", action="append", default=[], help="a config file over the defaults")
+    parser = executive_tool.parser(__doc__)
     parser.add_argument("--seed", type=int, default=90210, help="the campaign seed whose Table II worlds are used")
     parser.add_argument("--runs", type=int, default=4, help="worlds per distance (default 4)")
     parser.add_argument("--window-s", type=float, default=6.0, help="the crab's start: seconds after the command")
     args = parser.parse_args()
     import rcc  # noqa: PLC0415
     from rcc_supervisor import _core  # noqa: PLC0415
-    from rcc_supervisor.executive_session import ExecutiveSession  # noqa: PLC0415
     from rcc_supervisor.experiments import transport  # noqa: PLC0415
 
-    files = [str(Path(f).resolve()) for f in args.config]
+    files = executive_tool.config_files(args)
     stop_n = _core.load_config([str(ROOT / "config" / "rcc.toml"), *files]).safety.max_force_y_n
     rows = []
-    with ExecutiveSession(args.lcm_url, files, exit_with_parent=True) as session:
+    with executive_tool.session(args) as session:
         print(f"controlled crabs, 2 s leader delay, config {files or 'default'}; largest |F_Y - F_Y0| (N) "
               f"in the first {args.window_s:.0f} s / after, srr and srr2k; the stop is {stop_n:.1f} N")
         for distance_cm in transport.TABLE_II.distances_cm:
