@@ -64,7 +64,7 @@ def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
     "T_FY = l·F_Y besides it: the rovers' headings drift apart on the soft side slip and load the "
     "slides along the beam, which the paper's law (the follower's speed only) does not correct; "
     "over 50 runs at seed 90210 the controlled |mean| has a median of 0.09 N·m, max 0.33, and σ "
-    "a median of 0.19, max 0.34 (docs/world.md, Calibration table)"))
+    "a median of 0.19, max 0.34 (docs/calibration.md, Calibration table)"))
 def test_table1_velocity_control_is_within_the_papers_bounds_in_every_run(lcm_url, tmp_path):
     document, _ = table1_document(lcm_url, tmp_path)
     runs = document["conditions"]["velocity_control"]
