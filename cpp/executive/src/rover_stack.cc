@@ -16,10 +16,19 @@ constexpr double kCreepFraction = 0.05;          // the profile never slows belo
 
 double sign_of(double value) { return value < 0.0 ? -1.0 : 1.0; }
 
-/// The turn's direction for this rover: the team's angle, or the rover's own (independent turn).
-double turn_sign(const MotionRequest& r, core::RoverId id) {
-  return sign_of(r.kind == MotionKind::kIndependentTurn ? r.own_angle_rad[static_cast<int>(id)]
-                                                        : r.angle_rad);
+/// What this rover moves, signed: the team's distance (m) or angle (rad), or its own for an
+/// independent kind; 0 for a kind that does not move the chassis.
+double signed_target(const MotionRequest& r, core::RoverId id) {
+  const auto i = static_cast<std::size_t>(id);
+  switch (r.kind) {
+    case MotionKind::kDrive:
+    case MotionKind::kCrab: return r.distance_m;
+    case MotionKind::kTurn: return r.angle_rad;
+    case MotionKind::kIndependentDrive:
+    case MotionKind::kIndependentCrab: return r.own_distance_m[i];
+    case MotionKind::kIndependentTurn: return r.own_angle_rad[i];
+    default: return 0.0;
+  }
 }
 
 }  // namespace
@@ -130,36 +139,24 @@ double RoverStack::progress_along(const TeamAction& action,
   const double c = std::cos(start_odometry_.yaw_rad);
   const double s = std::sin(start_odometry_.yaw_rad);
   const MotionRequest& r = action.request;
+  const double sign = sign_of(signed_target(r, id_));
   switch (r.kind) {
     case MotionKind::kDrive:
-      return sign_of(r.distance_m) * (dx * c + dy * s);
     case MotionKind::kIndependentDrive:
-      return sign_of(r.own_distance_m[static_cast<int>(id_)]) * (dx * c + dy * s);
+      return sign * (dx * c + dy * s);
     case MotionKind::kCrab:
-      return sign_of(r.distance_m) * (-dx * s + dy * c);
     case MotionKind::kIndependentCrab:
-      return sign_of(r.own_distance_m[static_cast<int>(id_)]) * (-dx * s + dy * c);
+      return sign * (-dx * s + dy * c);
     case MotionKind::kTurn:
-    case MotionKind::kIndependentTurn: {
-      const double dyaw = std::remainder(odometry.yaw_rad - start_odometry_.yaw_rad, 2.0 * M_PI);
-      return turn_sign(r, id_) * dyaw;
-    }
+    case MotionKind::kIndependentTurn:
+      return sign * std::remainder(odometry.yaw_rad - start_odometry_.yaw_rad, 2.0 * M_PI);
     default:
       return 0.0;
   }
 }
 
 double RoverStack::target_of(const TeamAction& action) const noexcept {
-  const MotionRequest& r = action.request;
-  switch (r.kind) {
-    case MotionKind::kDrive:
-    case MotionKind::kCrab: return std::abs(r.distance_m);
-    case MotionKind::kTurn: return std::abs(r.angle_rad);
-    case MotionKind::kIndependentTurn: return std::abs(r.own_angle_rad[static_cast<int>(id_)]);
-    case MotionKind::kIndependentDrive:
-    case MotionKind::kIndependentCrab: return std::abs(r.own_distance_m[static_cast<int>(id_)]);
-    default: return 0.0;
-  }
+  return std::abs(signed_target(action.request, id_));
 }
 
 RoverMode RoverStack::mode_of(const TeamAction& action) const noexcept {
@@ -269,10 +266,7 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
       }
       if (finished_) speed = 0.0;
       commanded_speed_ = speed;
-      const double direction =
-          turn ? turn_sign(r, id_)
-          : is_independent(r.kind) ? sign_of(r.own_distance_m[static_cast<int>(id_)])
-                                   : sign_of(r.distance_m);
+      const double direction = sign_of(signed_target(r, id_));
       switch (r.kind) {
         case MotionKind::kDrive:
         case MotionKind::kIndependentDrive:

@@ -221,7 +221,8 @@ class AlignmentMachine:
         tolerance = self.params.tolerance_m if self.target.tolerance_m is None else self.target.tolerance_m
         spacing = abs(spacing_error_m(corrections, self.team.left_rover, self.team.right_rover))
         spacing_ok = not self.target.carries_beam or spacing <= self.params.max_spacing_error_m
-        square = self._square(views) if self.target.free_rovers else None
+        turns = {r: eq2_turn_rad(views[r]) for r in ROVERS} if self.target.free_rovers else None
+        square = self._square(turns) if turns is not None else None
         square_ok = square is None or all(square.values())
         if worst <= tolerance and spacing_ok and square_ok:
             self._after_local_turn = False
@@ -241,7 +242,7 @@ class AlignmentMachine:
         self.iteration += 1
         if self.target.free_rovers:
             self._after_local_turn = False
-            return self._fine_free(views, leader, corrections, worst, square)
+            return self._fine_free(views, leader, corrections, worst, turns, square)
         left, right = self.team.left_rover, self.team.right_rover
         crab = self._fine_crab(goals, worst)
         if self._after_local_turn:
@@ -286,17 +287,16 @@ class AlignmentMachine:
                               views, corrections)
         return self._make(State.FINE, leader, actions, reason, views, corrections)
 
-    def _square(self, views) -> dict[str, bool]:
-        """Per rover: its Eq. 2 angle is not worth a turn of its own - a point turn by A swings
-        the gripper, arm reach ahead of the chassis centre, by reach·A, under min_motion_m."""
-        return {r: abs(eq2_turn_rad(views[r])) * self.team.rovers[r].arm_reach_m < self.params.min_motion_m
-                for r in ROVERS}
+    def _square(self, turns: dict[str, float]) -> dict[str, bool]:
+        """Per rover: its Eq. 2 angle A (`turns`) is not worth a turn of its own - a point turn by
+        A swings the gripper, arm reach ahead of the chassis centre, by reach·A, under min_motion_m."""
+        return {r: abs(turns[r]) * self.team.rovers[r].arm_reach_m < self.params.min_motion_m for r in ROVERS}
 
-    def _fine_free(self, views, leader, corrections, worst: float, square: dict[str, bool]) -> Decision:
+    def _fine_free(self, views, leader, corrections, worst: float, turns: dict[str, float],
+                   square: dict[str, bool]) -> Decision:
         """A FINE step of free rovers (AlignmentTarget.free_rovers): each squares up by its own
         Eq. 2 angle first (observed again after), then crabs its own D_y and drives its own D_x.
-        `square`: _square(views)."""
-        turns = {r: eq2_turn_rad(views[r]) for r in ROVERS}
+        `turns`: each rover's Eq. 2 angle; `square`: _square(turns)."""
         apart = abs(turns["srr"] - turns["srr2k"])
         if apart > self.params.max_heading_difference_rad:
             # Each squaring up to its own view would grip the beam with the chassis this far apart.
