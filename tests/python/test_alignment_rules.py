@@ -13,7 +13,8 @@ import pytest
 from rcc_supervisor.alignment import (AlignmentMachine, AlignmentParams, AlignmentTarget, Crab, Drive,
                                       IndependentCrab, IndependentDrive, IndependentTurn, Procedure, RoverGeometry, RoverView, State,
                                       TeamGeometry, Turn, correction, eq2_turn_rad, eq3_turn_rad)
-from rcc_supervisor.alignment.geometry import beam_lateral_error_m, level_along_up_m, shortest_drive_m, spacing_error_m
+from rcc_supervisor.alignment.geometry import (ROVERS, beam_lateral_error_m, in_team_heading, level_along_up_m,
+                                               shortest_drive_m, spacing_error_m)
 
 TEAM = TeamGeometry({"srr": RoverGeometry(0.5, 0.0, 0.275), "srr2k": RoverGeometry(0.6, 0.15, 0.24)}, 1.7)
 TARGET = AlignmentTarget("structure", standoff_m=0.1)
@@ -360,12 +361,62 @@ def test_a_carried_beam_beyond_the_slides_spacing_fails_at_once_and_names_it():
 
 
 def test_a_target_with_its_own_tolerance_ends_the_phase_by_it():
-    # Phase 1 from 1.4 m: a 0.5 deg twist of each chassis against the beam reads as -11.6 and
-    # +12.5 mm (a campaign's table3 trial 24); within phase 1's 2 cm, beyond the default 1 cm.
+    # Lateral corrections of -11.6 and +12.5 mm with both chassis square to the target: within a
+    # target's own 2 cm (phase 1's), beyond the default 1 cm.
     views = {"srr": seen("srr", 0.6, -0.0116), "srr2k": seen("srr2k", 0.7, 0.15 + 0.0125)}
     far = AlignmentTarget("structure", standoff_m=0.1, tolerance_m=0.02)
     assert AlignmentMachine(PARAMS, TEAM, far, phase=1).decide(views, "srr").aligned
     assert machine().decide(views, "srr").failed   # 1 cm: no crab brings both within it
+
+
+PHASE1 = AlignmentTarget("structure", standoff_m=1.4, tolerance_m=0.02)   # X_D = 1.9 / 2.0 m
+
+
+def trial_706(sign=+1):
+    """Table III trial 706's last phase-1 view (seed 3, replayed): lateral corrections -21.1 and
+    +20.2 mm 1.4 m from the target, the chassis at +0.43 and -0.58 deg (sign=-1: twisted the
+    other way) against it under the held beam."""
+    return {"srr": seen("srr", 1.901, -0.0211, heading_deg=sign * 0.43),
+            "srr2k": seen("srr2k", 2.000, 0.15 + 0.0202, heading_deg=sign * -0.58)}
+
+
+def test_with_a_beam_held_each_lateral_correction_is_read_along_the_teams_mean_heading():
+    # delta = +/-0.505 deg against the mean (-0.075 deg), 1.401 / 1.400 m ahead of each gripper:
+    # D_y' = D_y cos(delta) + ahead sin(delta)
+    views = trial_706()
+    raw = {r: correction(views[r], TEAM.rovers[r], PHASE1) for r in ROVERS}
+    read = in_team_heading(views, TEAM, raw)
+    delta = math.radians(0.505)
+    assert read["srr"] == pytest.approx((0.001, -0.0211 * math.cos(delta) + 1.401 * math.sin(delta)), abs=1e-9)
+    assert read["srr2k"] == pytest.approx((0.0, 0.0202 * math.cos(delta) - 1.400 * math.sin(delta)), abs=1e-9)
+    assert read["srr"][1] == pytest.approx(-0.0088, abs=1e-4) and read["srr2k"][1] == pytest.approx(0.0079, abs=1e-4)
+
+
+def test_a_twist_both_chassis_share_stays_in_the_lateral_corrections():
+    # the team drives along its mean heading: a yaw both share is the crab the next drive keeps
+    views = {"srr": seen("srr", 1.90, -0.004, heading_deg=0.8), "srr2k": seen("srr2k", 2.0, 0.15 - 0.004, heading_deg=0.8)}
+    raw = {r: correction(views[r], TEAM.rovers[r], PHASE1) for r in ROVERS}
+    read = in_team_heading(views, TEAM, raw)
+    for r in ROVERS:
+        assert read[r] == pytest.approx(raw[r], abs=1e-12)
+
+
+def test_phase_one_with_the_chassis_twisted_apart_under_the_beam_is_aligned():
+    # Judged in each chassis' own frame the two corrections were 41 mm apart and no team crab
+    # mends that (this trial failed "no team motion reduces the largest correction"); along the
+    # team's heading they are -8.8 and +7.9 mm, within phase 1's 2 cm.
+    d = AlignmentMachine(PARAMS, TEAM, PHASE1, phase=1).decide(trial_706(), "srr")
+    assert d.aligned and d.corrections["srr"][1] == pytest.approx(-0.0088, abs=1e-4)
+    # twisted the other way the same rover-frame readings mean grippers 65 mm apart: not aligned
+    other = AlignmentMachine(PARAMS, TEAM, PHASE1, phase=1).decide(trial_706(sign=-1), "srr")
+    assert not other.aligned and other.corrections["srr"][1] == pytest.approx(-0.0334, abs=1e-4)
+
+
+def test_free_rovers_keep_their_own_frames():
+    # at the storage each rover turns square by itself (no beam carries them along one line)
+    free = AlignmentTarget("storage", standoff_m=1.4, tolerance_m=0.02, free_rovers=True)
+    d = AlignmentMachine(PARAMS, TEAM, free, phase=1).decide(trial_706(), "srr")
+    assert d.corrections["srr"] == pytest.approx(correction(trial_706()["srr"], TEAM.rovers["srr"], free), abs=1e-12)
 
 
 def test_phase_two_aligns_to_the_lateral_offset():

@@ -14,7 +14,8 @@ Signs (every case is tested in tests/python/test_alignment_rules.py):
     v = (0, 1, 0) and D_y is the paper's Y - M_Y; rolled by φ, the paper's D_y misses by the
     height of G over P times sin φ (phase 1: 0.37 m; at 1.9°, 12 mm). Yaw is left to Eq. 2/3:
     the team drives along its own heading, so the rover-frame Y is the crab that the following
-    drive keeps.
+    drive keeps - with a beam held, along the team's heading, the mean of both chassis' yaws
+    (in_team_heading: a chassis yawed δ against that mean reads its D_y off by (X - reach)·sin δ).
     X_D(r) = arm reach of r + the target's standoff (the rovers' reaches differ, so one X_D for
     both would leave the beam askew). M_Y(r): r's gripper offset, + left of its centre line.
     offset: where the rover's gripper must end relative to the observed grasp point, along the
@@ -117,6 +118,33 @@ def correction(view: RoverView, rover: RoverGeometry, target: AlignmentTarget) -
     g_z = rover.grasp_height_m if target.held_above_target_m is None else view.height_z_m + target.held_above_target_m
     lateral, _up = levelled(view, view.lateral_y_m - rover.gripper_offset_y_m, view.height_z_m - g_z)
     return (view.range_x_m - target.desired_range_m(rover), lateral + target.lateral_offset_m)
+
+
+def chassis_yaw_rad(view: RoverView) -> float:
+    """The rover's yaw against the target beam (+: counter-clockwise), from its Eq. 2 heading:
+    atan2(ΔX_T, ΔY_T) = -A."""
+    return -eq2_turn_rad(view)
+
+
+def in_team_heading(views: dict[str, RoverView], team: TeamGeometry,
+                    corrections: dict[str, tuple[float, float]]) -> dict[str, tuple[float, float]]:
+    """With a beam held, each rover's lateral correction read along the team's heading, the mean
+    of the two chassis' yaws against the target (Eq. 2): the rigid beam carries both rovers
+    along one line, so a chassis twisted by δ against that mean under the held beam does not
+    drive along its own heading, and its rover-frame D_y misses where its gripper meets the
+    target's face by (X - reach)·sin δ. Rotated by δ: D_y' = D_y·cos δ + (X - reach)·sin δ.
+    The mean's own yaw stays in (the team drives along it: the shared part of the rover-frame Y
+    is the crab the next drive keeps), so the average is unchanged for equal reaches; D_x stays
+    the rover's own range (Eq. 3 turns on it). Both rovers must see the target."""
+    yaws = {r: chassis_yaw_rad(views[r]) for r in ROVERS}
+    mean = 0.5 * sum(yaws.values())
+    out = {}
+    for r in ROVERS:
+        d_x, d_y = corrections[r]
+        delta = yaws[r] - mean
+        ahead = views[r].range_x_m - team.rovers[r].arm_reach_m
+        out[r] = (d_x, d_y * math.cos(delta) + ahead * math.sin(delta))
+    return out
 
 
 def level_along_up_m(view: RoverView) -> tuple[float, float]:

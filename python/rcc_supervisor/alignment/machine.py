@@ -17,7 +17,10 @@
                      (docs/alignment.md) and which a carried drive turns into wrist torque.
                      Eq. 2 angles more than max_heading_difference_rad apart fail the phase
                      (a camera is off: an approach in formation leaves less).
-                     With a beam held, crab the average D_y; then, if the turn is under min_turn_rad, each
+                     With a beam held, each rover's D_y is read along the team's heading, the
+                     mean of both chassis' Eq. 2 yaws (geometry.in_team_heading: the beam carries
+                     both along one line, so a chassis twisted against the other under it is not
+                     a lateral miss); crab the average D_y; then, if the turn is under min_turn_rad, each
                      rover drives its own D_x (independent drives, open loop) - when the shared
                      part is longer than max_open_loop_drive_m the team drives it in formation
                      first (velocity control), then each rover the < 3 cm rest;
@@ -47,7 +50,7 @@ from dataclasses import dataclass, field
 
 from .actions import Action, Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn, Turn, describe_actions
 from .geometry import (ROVERS, AlignmentTarget, TeamGeometry, beam_lateral_error_m, correction, eq2_turn_rad,
-                       eq3_turn_rad, shortest_drive_m, spacing_error_m)
+                       eq3_turn_rad, in_team_heading, shortest_drive_m, spacing_error_m)
 from .params import AlignmentParams
 from .view import RoverView
 
@@ -216,6 +219,8 @@ class AlignmentMachine:
 
     def _fine(self, views, leader) -> Decision:
         corrections = {r: correction(views[r], self.team.rovers[r], self.target) for r in ROVERS}
+        if not self.target.free_rovers:
+            corrections = in_team_heading(views, self.team, corrections)
         goals = self._goals(corrections)
         worst = max(math.hypot(*goals[r]) for r in ROVERS)
         tolerance = self.params.tolerance_m if self.target.tolerance_m is None else self.target.tolerance_m
