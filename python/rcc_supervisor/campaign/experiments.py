@@ -156,6 +156,7 @@ def _run_mission(host, campaign, trial: int) -> dict:
         raise HarnessError(failure.reason) from failure
     finally:
         truth.close()
+        client.close()
     record = mission.record
     iterations = sum(record.iterations.values())
     return _mission_row(condition, repetition, {

@@ -175,6 +175,7 @@ def main(args) -> int:
                 summary["commands"] = vars(client.counts)
                 summary["seated_by_truth"] = truth.seated_placed_beams() > 0
                 truth.close()
+                client.close()
                 link.stop_heartbeat()
     except MissionFailure as failure:
         summary.update(outcome=failure.kind, reason=failure.reason)

@@ -111,6 +111,7 @@ def run_trial(link, settings: dict, procedure: Procedure, trial: int, seed: int,
         outcome, reason, iterations, errors, lost, ic = failure.kind, failure.reason, 0, {}, False, None
     finally:
         truth.close()
+        client.close()
     row = {"trial": trial, "seed": ic.world_seed if ic else None, "initial_condition": ic.as_dict() if ic else None,
            "redraws": redraws, "outcome": outcome, "reason": reason, "iterations": iterations,
            "alignment_error_m": errors, "lost_sight_of_both": lost, "simulated_s": client.counts.simulated_s,

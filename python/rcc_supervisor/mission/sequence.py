@@ -156,8 +156,8 @@ class Mission:
         # Phase 2 judges the carried beam's ends (AlignmentTarget.carries_beam): the lift lowers
         # each gripper along its own chassis' z, and two rovers rolled against each other end
         # with opposite lateral corrections that the slides take up. Phase 1 keeps each rover's
-        # own correction within its 2 cm: there a difference between the two is mostly each
-        # chassis' yaw × the 1.4 m range (docs/alignment.md), not the formation's spacing.
+        # own correction (read along the team's heading: the chassis' twist against each other
+        # × the 1.4 m range is taken out, docs/alignment.md) within its 2 cm.
         standoff = m["place_extension_m"] - self.beam["width_m"] / 2.0
         release_above_m = self.beam["height_m"] + m["place_clearance_m"]  # place() lowers the arms to it
         views = self.align("phase2", AlignmentTarget("structure", standoff, self.course_offset_m,

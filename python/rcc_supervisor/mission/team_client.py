@@ -64,6 +64,7 @@ class TeamClient:
     carrying: bool = True
     _observations: dict = field(default_factory=dict)
     _last_exchange: object = None
+    _subscriptions: list = field(default_factory=list)
 
     @classmethod
     def from_settings(cls, link: ExecutiveLink, values: dict, **kwargs) -> TeamClient:
@@ -75,8 +76,24 @@ class TeamClient:
                    crab_speed_mps=control["crab"]["base_speed_cmps"] / 100.0, **kwargs)
 
     def __post_init__(self) -> None:
-        for rover, channel in OBSERVATION_CHANNELS.items():
-            self.link.lc.subscribe(channel, self._on_observation)
+        self._subscriptions = [self.link.lc.subscribe(channel, self._on_observation)
+                               for channel in OBSERVATION_CHANNELS.values()]
+
+    def close(self) -> None:
+        """Unsubscribe from the observations. A link outlives its clients (a campaign worker runs
+        every trial on one link): a client left subscribed decodes and keeps every later
+        observation, so each trial would add two handlers and all they hold (the leak that grew a
+        campaign worker by ~11 MB per trial, to ~10 GB after 880 trials)."""
+        for subscription in self._subscriptions:
+            self.link.lc.unsubscribe(subscription)
+        self._subscriptions = []
+        self._observations.clear()
+
+    def __enter__(self) -> TeamClient:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     def _on_observation(self, _channel: str, data: bytes) -> None:
         try:

@@ -1,0 +1,50 @@
+"""A link outlives its team clients (a campaign worker runs every trial on one link): a closed
+TeamClient no longer receives observations, so trials do not pile up handlers and the
+observations they keep (mission/team_client.py, TeamClient.close). Real LCM, in-process
+(memq://), with the generated observation type."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import lcm
+
+import rcc
+from rcc_supervisor import _channels as channels
+from rcc_supervisor.mission.team_client import TeamClient
+
+VALUES = {"alignment": {"observe_repeats": 5}, "mission": {"leader_delay_s": 0.5},
+          "control": {"drive": {"base_speed_cmps": 2.4}, "crab": {"base_speed_cmps": 1.5}}}
+
+
+def link():
+    return SimpleNamespace(lc=lcm.LCM("memq://"), session_id=7, counters=SimpleNamespace(decode_errors=0))
+
+
+def publish_observation(shared, seq):
+    o = rcc.fiducial_observation_t()
+    o.session_id, o.seq, o.rover = shared.session_id, seq, "srr"
+    shared.lc.publish(channels.RCC_OBSERVATION_SRR, o.encode())
+    shared.lc.handle_timeout(100)
+
+
+def test_a_closed_client_keeps_no_later_observation_and_the_open_one_gets_it():
+    shared = link()
+    earlier = TeamClient.from_settings(shared, VALUES)
+    publish_observation(shared, 1)
+    assert list(earlier._observations) == [(1, "srr")]
+    earlier.close()
+    assert earlier._observations == {}
+    current = TeamClient.from_settings(shared, VALUES)
+    publish_observation(shared, 2)
+    assert earlier._observations == {}
+    assert list(current._observations) == [(2, "srr")]
+    current.close()
+
+
+def test_a_client_used_as_a_context_closes_on_leaving_it():
+    shared = link()
+    with TeamClient.from_settings(shared, VALUES) as client:
+        pass
+    publish_observation(shared, 3)
+    assert client._observations == {}
