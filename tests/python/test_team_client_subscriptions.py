@@ -41,10 +41,3 @@ def test_a_closed_client_keeps_no_later_observation_and_the_open_one_gets_it():
     assert list(current._observations) == [(2, "srr")]
     current.close()
 
-
-def test_a_client_used_as_a_context_closes_on_leaving_it():
-    shared = link()
-    with TeamClient.from_settings(shared, VALUES) as client:
-        pass
-    publish_observation(shared, 3)
-    assert client._observations == {}

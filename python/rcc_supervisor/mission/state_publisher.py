@@ -8,6 +8,7 @@ import rcc
 
 from .. import _channels as channels
 from ..alignment import Decision, describe_actions
+from ..alignment.geometry import chassis_yaw_rad
 
 ROVER_INDEX = {"srr": 0, "srr2k": 1}
 
@@ -42,7 +43,7 @@ class StatePublisher:
                 if view.sees:
                     s.range_x_m[i] = view.range_x_m
                     s.lateral_y_m[i] = view.lateral_y_m
-                    s.heading_rad[i] = math.atan2(view.delta_x_t_m, view.delta_y_t_m)
+                    s.heading_rad[i] = chassis_yaw_rad(view)
             for rover, (d_x, d_y) in decision.corrections.items():
                 s.correction_x_m[ROVER_INDEX[rover]] = d_x
                 s.correction_y_m[ROVER_INDEX[rover]] = d_y

@@ -81,19 +81,12 @@ class TeamClient:
 
     def close(self) -> None:
         """Unsubscribe from the observations. A link outlives its clients (a campaign worker runs
-        every trial on one link): a client left subscribed decodes and keeps every later
-        observation, so each trial would add two handlers and all they hold (the leak that grew a
-        campaign worker by ~11 MB per trial, to ~10 GB after 880 trials)."""
+        every trial on one link): a client left subscribed would go on decoding and keeping every
+        later observation, two more handlers and all they hold for each trial."""
         for subscription in self._subscriptions:
             self.link.lc.unsubscribe(subscription)
         self._subscriptions = []
         self._observations.clear()
-
-    def __enter__(self) -> TeamClient:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
     def _on_observation(self, _channel: str, data: bytes) -> None:
         try:
