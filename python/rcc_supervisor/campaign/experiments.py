@@ -46,6 +46,10 @@ class Experiment:
         return self.conditions[trial % len(self.conditions)], trial // len(self.conditions)
 
 
+# A transport record's statistics, stored under the same names (campaign/store.py).
+STATISTIC_COLUMNS = ("mean", "std", "std_raw", "law_error_mean", "law_error_std")
+
+
 def base_row(condition: str, repetition: int) -> dict:
     return {"condition": condition, "repetition": repetition, "outcome": "ok", "failure_kind": "",
             "reason": "", "mean": NAN, "std": NAN, "std_raw": NAN, "law_error_mean": NAN, "law_error_std": NAN,
@@ -83,12 +87,9 @@ def _run_transport(spec: transport.TableSpec):
         if formation is None:
             raise HarnessError("no SIM_TRUTH at the motion's start and end: the formation error is unknown")
         row.update(formation_error_along_m=formation["along_track"], formation_error_lateral_m=formation["lateral"])
-        row.update(seed=world.seed, mean=NAN if record["mean"] is None else record["mean"],
-                   std=NAN if record["std"] is None else record["std"],
-                   std_raw=NAN if record["std_raw"] is None else record["std_raw"],
-                   law_error_mean=NAN if record["law_error_mean"] is None else record["law_error_mean"],
-                   law_error_std=NAN if record["law_error_std"] is None else record["law_error_std"],
-                   stats_ticks=record["stats_ticks"],
+        # The wrench statistics: NaN where the run has none (the record's None).
+        row.update({k: NAN if record[k] is None else record[k] for k in STATISTIC_COLUMNS})
+        row.update(seed=world.seed, stats_ticks=record["stats_ticks"],
                    simulated_s=record["duration_s"],
                    initial_conditions={"world_seed": world.seed, "distance_cm": distance_cm,
                                        "formation_error_m": [world.formation_error_x_m,
