@@ -33,7 +33,7 @@ and to which paper target), then every paper target measured over seeded runs th
 executive (`rcc experiment`, fast mode) and in-process (the sensor-noise checks), each marked in or
 out of its band. docs/world.md explains the choices; this report reproduces its numbers:
   .venv/bin/python tools/calibrate_world.py report --runs 50 --seed 90210 --lcm-url URL \
-      [--scenario config/scenarios/stiff_wrist.toml]
+      [--scenario config/scenarios/si_gains.toml]
 """
 
 from __future__ import annotations
@@ -230,7 +230,7 @@ def main(argv: list[str] | None = None) -> int:
                              "report: the calibration report")
     parser.add_argument("--lcm-url", default="udpm://239.255.76.67:7667?ttl=0", help="report: LCM URL")
     parser.add_argument("--scenario", action="append", default=[],
-                        help="report: a config file over the defaults, e.g. config/scenarios/stiff_wrist.toml")
+                        help="report: a config file over the defaults, e.g. config/scenarios/si_gains.toml")
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--seed", type=int, default=1, help="first seed")
     parser.add_argument("--speed-cmps", default="config",

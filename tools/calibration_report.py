@@ -1,7 +1,8 @@
 """The world's calibration report (`tools/calibrate_world.py report`).
 
-Part 1: every [world] parameter (and V_B) with its value and its source: physical (with where it
-comes from) or fitted (to which paper target). Part 2: every paper target (Tables I and II,
+Part 1: every [world] parameter and the follower's laws (V_B, the gains in their unit, ΔV_MAX)
+with its value and its source: physical (with where it comes from), the paper's, or fitted (to
+which paper target). Part 2: every paper target (Tables I and II,
 Figs. 5-8, the sensor-noise checks), measured over `--runs` seeded runs per condition through
 the real executive (`rcc experiment`, fast mode) and in-process, each marked in or out of band.
 The numbers are whatever the runs give: nothing is cached, so a clean clone reproduces them.
@@ -37,6 +38,13 @@ SECTION_SOURCES = {
     "world.beam": ("physical", "the beam (ours; 2 m, 5 kg)"),
     "world": ("run", "start pose and the one seed"),
 }
+# The follower's laws: the paper's numbers, in the unit we read them in; ΔV_MAX is ours.
+CONTROL_SOURCES = {
+    "control.drive.max_step_cmps": ("ours", "ΔV_MAX: rest to V_B in 0.4 s (the paper gives none)"),
+    "control.crab.max_step_cmps": ("fitted", "ΔV_MAX: no slew-limited integrator cycle in the controlled crabs (gains per N)"),
+}
+GAIN_SOURCE = ("paper", "§3.2.2's number; the unit (cm/s per lbf·in, per lbf) is our reading: Fig. 7 with Table I, "
+                        "and a stable crab loop (docs/world.md, \"The gains' unit\")")
 FITTED = {
     "control.drive.base_speed_cmps": "Table I delay |mean| and failures (the 2 s lead k·V_B·2 s, k ≈ 0.5 N·m/cm with the twist)",
     "control.crab.base_speed_cmps": "Table II delayed failures (the 2 s crab lead against the slide's stiffness, with the furrows)",
@@ -59,10 +67,12 @@ def parameter_table() -> list[str]:
     lines = ["| parameter | value | kind | source or target |", "| --- | --- | --- | --- |"]
     text = _core.load_config([str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]).to_toml()
     keys = [ln.split(" = ") for ln in text.splitlines()
-            if ln.startswith(("world.", "control.drive.base_speed", "control.crab.base_speed"))]
+            if ln.startswith(("world.", "control.drive.", "control.crab."))]
     for key, value in keys:
         if key in FITTED:
             kind, note = "fitted", FITTED[key]
+        elif key.startswith("control."):
+            kind, note = CONTROL_SOURCES.get(key, GAIN_SOURCE)
         else:
             section = key.rsplit(".", 1)[0]
             kind, note = SECTION_SOURCES.get(section, SECTION_SOURCES["world"])

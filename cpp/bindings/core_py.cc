@@ -26,20 +26,23 @@ constexpr auto kCopy = py::return_value_policy::copy;
 
 void init_params(py::module_& m) {
   py::class_<core::PiGainsConfig>(m, "PiGainsConfig",
-                                  "Gains of one PI velocity law (Eq. 4, 7), in cm/s units")
+                                  "Gains of one PI velocity law (Eq. 4, 7), in (cm/s) per error_unit")
       .def(py::init<>(), "Zero gains, error unit N·m; see paper_drive_gains()/paper_crab_gains()")
       .def_readwrite("kp_cmps_per_unit", &core::PiGainsConfig::kp_cmps_per_unit,
-                     "K_P, (cm/s) per N·m (drive) or per N (crab)")
+                     "K_P, (cm/s) per error_unit (the paper's: lbf·in for drive, lbf for crab)")
       .def_readwrite("ki_cmps_per_unit", &core::PiGainsConfig::ki_cmps_per_unit,
                      "K_I, (cm/s) per unit of accumulated error")
       .def_readwrite("integral_max", &core::PiGainsConfig::integral_max,
-                     "ΣE_MAX, N·m or N (sum of per-tick errors)")
+                     "ΣE_MAX, in error_unit (sum of per-tick errors)")
       .def_readwrite("max_step_cmps", &core::PiGainsConfig::max_step_cmps,
                      "ΔV_MAX of Eq. 7, cm/s per action tick")
       .def_readwrite("base_speed_cmps", &core::PiGainsConfig::base_speed_cmps, "V_B, cm/s")
       .def_property_readonly(
-          "error_unit", [](const core::PiGainsConfig& g) { return std::string(g.error_unit); },
-          "\"nm\" (drive) or \"n\" (crab): names the TOML keys only");
+          "error_unit", [](const core::PiGainsConfig& g) { return std::string(g.error_unit.key); },
+          "the gains' error unit, as in the TOML keys: \"lbfin\" / \"lbf\" (the paper's), \"nm\" / \"n\"")
+      .def_property_readonly(
+          "error_unit_si", [](const core::PiGainsConfig& g) { return g.error_unit.si_per_unit; },
+          "one error_unit in N·m (drive) or N (crab)");
   m.def("paper_drive_gains", &core::paper_drive_gains,
         "Drive gains of §3.2.2: K_P 0.4, K_I 0, ΣE_MAX 0");
   m.def("paper_crab_gains", &core::paper_crab_gains,
@@ -134,10 +137,10 @@ void init_pi(py::module_& m) {
   py::class_<core::PiGainsSi>(m, "PiGainsSi", "PiGainsConfig in SI: m/s, N·m or N")
       .def_readonly("kp_mps_per_unit", &core::PiGainsSi::kp_mps_per_unit, "K_P")
       .def_readonly("ki_mps_per_unit", &core::PiGainsSi::ki_mps_per_unit, "K_I")
-      .def_readonly("integral_max", &core::PiGainsSi::integral_max, "ΣE_MAX")
+      .def_readonly("integral_max", &core::PiGainsSi::integral_max, "ΣE_MAX, N·m or N")
       .def_readonly("max_step_mps", &core::PiGainsSi::max_step_mps, "ΔV_MAX per tick, m/s")
       .def_readonly("base_speed_mps", &core::PiGainsSi::base_speed_mps, "default V_B, m/s");
-  m.def("to_si", &core::to_si, py::arg("gains"), "cm/s -> m/s (no validation)");
+  m.def("to_si", &core::to_si, py::arg("gains"), "cm/s -> m/s, error unit -> N·m or N (no validation)");
 
   py::enum_<core::PiStatus>(m, "PiStatus", "What one PI tick did")
       .value("UPDATED", core::PiStatus::kUpdated, "Eq. 4 and 7 evaluated")

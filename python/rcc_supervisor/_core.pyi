@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmCommand', 'BeamGeometry', 'BeamInstance', 'BeamState', 'BodyVelocityCommand', 'CamerasConfig', 'Candidate', 'ClutterSpot', 'ConfigError', 'ControlConfig', 'DetectConfig', 'Detection', 'Direction', 'EndSelection', 'ExecutiveConfig', 'FollowerSide', 'FollowerVelocityController', 'FormationConfig', 'FormationReference', 'FtAverager', 'ImageStats', 'ModelConfig', 'MotionAxis', 'Observation', 'PiGainsConfig', 'PiGainsSi', 'PiStatus', 'PiStep', 'PiVelocityLaw', 'PlantTruth', 'Pose3', 'RccConfig', 'ReasonCode', 'RenderConfig', 'RoverId', 'RoverTruth', 'SafetyAxis', 'SafetyConfig', 'SafetyMonitor', 'SafetyStop', 'StereoCameraConfig', 'StereoMatch', 'StereoObserver', 'StereoRenderer', 'StereoSide', 'TimingConfig', 'VisionConfig', 'VisionScene', 'WheelCommand', 'WheelOdometry', 'World', 'WorldConfig', 'Wrench', 'annotate_pair', 'apply_override', 'apply_toml', 'aruco_detect', 'correction_sign', 'crab_error_n', 'downscale_image', 'drive_error_nm', 'hash_truth', 'lateral_force_torque_nm', 'load_config', 'make_world', 'observe_repeated', 'paper_crab_gains', 'paper_drive_gains', 'pixel_to_normalised', 'project_point', 'reference_from', 'to_si', 'truth_observation', 'vision_set_num_threads', 'world_config_of']
+__all__: list[str] = ['ArmCommand', 'BeamGeometry', 'BeamInstance', 'BeamState', 'BodyVelocityCommand', 'CamerasConfig', 'Candidate', 'ClutterSpot', 'ConfigError', 'ControlConfig', 'DetectConfig', 'Detection', 'Direction', 'EndSelection', 'ExecutiveConfig', 'FollowerSide', 'FollowerVelocityController', 'FormationConfig', 'FormationReference', 'FtAverager', 'ImageStats', 'LinkConfig', 'ModelConfig', 'MotionAxis', 'Observation', 'ObserveTarget', 'PiGainsConfig', 'PiGainsSi', 'PiStatus', 'PiStep', 'PiVelocityLaw', 'PlantTruth', 'Pose3', 'RccConfig', 'ReasonCode', 'RenderConfig', 'RoverId', 'RoverTruth', 'SafetyAxis', 'SafetyConfig', 'SafetyMonitor', 'SafetyStop', 'StereoCameraConfig', 'StereoMatch', 'StereoObserver', 'StereoRenderer', 'StereoSide', 'TimingConfig', 'VisionConfig', 'VisionScene', 'WheelCommand', 'WheelOdometry', 'World', 'WorldConfig', 'Wrench', 'annotate_pair', 'apply_override', 'apply_toml', 'aruco_detect', 'correction_sign', 'crab_error_n', 'downscale_image', 'drive_error_nm', 'hash_truth', 'lateral_force_torque_nm', 'load_config', 'make_world', 'observe_repeated', 'paper_crab_gains', 'paper_drive_gains', 'pixel_to_normalised', 'project_point', 'reference_from', 'to_si', 'truth_observation', 'vision_set_num_threads', 'world_config_of']
 class ConfigError(ValueError):
     pass
 class Wrench:
@@ -44,7 +44,7 @@ class Wrench:
         ...
 class PiGainsConfig:
     """
-    Gains of one PI velocity law (Eq. 4, 7), in cm/s units
+    Gains of one PI velocity law (Eq. 4, 7), in (cm/s) per error_unit
     """
     def __init__(self) -> None:
         """
@@ -61,12 +61,17 @@ class PiGainsConfig:
     @property
     def error_unit(self) -> str:
         """
-        "nm" (drive) or "n" (crab): names the TOML keys only
+        the gains' error unit, as in the TOML keys: "lbfin" / "lbf" (the paper's), "nm" / "n"
+        """
+    @property
+    def error_unit_si(self) -> float:
+        """
+        one error_unit in N·m (drive) or N (crab)
         """
     @property
     def integral_max(self) -> float:
         """
-        ΣE_MAX, N·m or N (sum of per-tick errors)
+        ΣE_MAX, in error_unit (sum of per-tick errors)
         """
     @integral_max.setter
     def integral_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -82,7 +87,7 @@ class PiGainsConfig:
     @property
     def kp_cmps_per_unit(self) -> float:
         """
-        K_P, (cm/s) per N·m (drive) or per N (crab)
+        K_P, (cm/s) per error_unit (the paper's: lbf·in for drive, lbf for crab)
         """
     @kp_cmps_per_unit.setter
     def kp_cmps_per_unit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -152,6 +157,22 @@ class SafetyConfig:
     def max_torque_z_nm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def stale_samples(self) -> int:
+        """
+        F/T periods without a sample that latch a stop
+        """
+    @stale_samples.setter
+    def stale_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stuck_samples(self) -> int:
+        """
+        identical consecutive samples that latch a stop (0 = off)
+        """
+    @stuck_samples.setter
+    def stuck_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def sustain_samples(self) -> int:
         """
         consecutive over-limit samples that latch a stop
@@ -159,13 +180,51 @@ class SafetyConfig:
     @sustain_samples.setter
     def sustain_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+class LinkConfig:
+    """
+    [link]: the inter-rover radio and clocks
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def clock_drift_ppm(self) -> float:
+        """
+        follower clock rate error, ppm
+        """
+    @clock_drift_ppm.setter
+    def clock_drift_ppm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def clock_offset_s(self) -> float:
+        """
+        follower clock offset, s
+        """
+    @clock_offset_s.setter
+    def clock_offset_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def latency_s(self) -> float:
+        """
+        one-way delay, s
+        """
+    @latency_s.setter
+    def latency_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def loss_probability(self) -> float:
+        """
+        per message
+        """
+    @loss_probability.setter
+    def loss_probability(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class TimingConfig:
     """
     [timing]: the fixed rates
     """
     def __init__(self) -> None:
         """
-        400 Hz physics, 10 Hz actions, 20 F/T samples per action
+        200 Hz physics (5 ms), 10 Hz actions, 20 F/T samples per action
         """
     def ft_period_s(self) -> float:
         """
@@ -232,12 +291,36 @@ class ExecutiveConfig:
         The defaults
         """
     @property
+    def auth_window_s(self) -> float:
+        """
+        s: a command's or heartbeat's wall_utime must be this close to the executive's
+        """
+    @auth_window_s.setter
+    def auth_window_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def heartbeat_period_s(self) -> float:
         """
         s between heartbeats
         """
     @heartbeat_period_s.setter
     def heartbeat_period_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def key_file(self) -> str:
+        """
+        HMAC key file of commands and heartbeats ("": the default path)
+        """
+    @key_file.setter
+    def key_file(self, arg0: str) -> None:
+        ...
+    @property
+    def open_stop(self) -> bool:
+        """
+        a STOP without the key is accepted too
+        """
+    @open_stop.setter
+    def open_stop(self, arg0: bool) -> None:
         ...
     @property
     def session_timeout_s(self) -> float:
@@ -436,7 +519,7 @@ class PiGainsSi:
     @property
     def integral_max(self) -> float:
         """
-        ΣE_MAX
+        ΣE_MAX, N·m or N
         """
     @property
     def ki_mps_per_unit(self) -> float:
@@ -680,10 +763,22 @@ class SafetyAxis:
       FORCE_Y : |F_Y| sustained over the limit
     
       NON_FINITE : a NaN or Inf component
+    
+      STUCK : safety.stuck_samples identical samples
+    
+      STALE : safety.stale_samples periods without a sample
+    
+      LINK_SILENT : the link from the partner silent too long
+    
+      PARTNER_STOPPED : the partner stopped on a failure (told over the link)
     """
     FORCE_Y: typing.ClassVar[SafetyAxis]
+    LINK_SILENT: typing.ClassVar[SafetyAxis]
     NONE: typing.ClassVar[SafetyAxis]
     NON_FINITE: typing.ClassVar[SafetyAxis]
+    PARTNER_STOPPED: typing.ClassVar[SafetyAxis]
+    STALE: typing.ClassVar[SafetyAxis]
+    STUCK: typing.ClassVar[SafetyAxis]
     TORQUE_Z: typing.ClassVar[SafetyAxis]
     __members__: typing.ClassVar[dict[str, SafetyAxis]]
     @typing.overload
@@ -766,6 +861,10 @@ class SafetyMonitor:
         """
         Check one raw F/T sample; True if tripped (now or before)
         """
+    def missing(self) -> bool:
+        """
+        One F/T period without a sample; True if tripped (now or before)
+        """
     def reset(self) -> None:
         """
         Clear the latch and the counts
@@ -790,6 +889,7 @@ class RccConfig:
     control: ControlConfig
     executive: ExecutiveConfig
     formation: FormationConfig
+    link: LinkConfig
     safety: SafetyConfig
     timing: TimingConfig
     vision: VisionConfig
@@ -1079,6 +1179,8 @@ class World:
         ...
     def grip(self, rover: RoverId) -> bool:
         ...
+    def joint_wrench(self, rover: RoverId) -> Wrench:
+        ...
     def odometry(self, rover: RoverId) -> WheelOdometry:
         ...
     def physics_dt_s(self) -> float:
@@ -1088,6 +1190,8 @@ class World:
     def release(self, rover: RoverId) -> None:
         ...
     def reset_odometry(self, rover: RoverId) -> None:
+        ...
+    def solver_failed_steps(self) -> int:
         ...
     def step(self, dt_s: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
@@ -1716,6 +1820,7 @@ class VisionConfig:
     """
     detect: DetectConfig
     model: ModelConfig
+    occlusion: ...
     render: RenderConfig
     def __copy__(self) -> VisionConfig:
         ...
@@ -1825,6 +1930,53 @@ class EndSelection:
         ...
     @typing.overload
     def __ne__(self, other: EndSelection) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class ObserveTarget:
+    """
+    Which beam an observation is about
+    
+    Members:
+    
+      STRUCTURE
+    
+      STORAGE
+    """
+    STORAGE: typing.ClassVar[ObserveTarget]
+    STRUCTURE: typing.ClassVar[ObserveTarget]
+    __members__: typing.ClassVar[dict[str, ObserveTarget]]
+    @typing.overload
+    def __eq__(self, other: ObserveTarget) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: ObserveTarget) -> bool:
         ...
     @typing.overload
     def __ne__(self, other: typing.Any) -> bool:
@@ -2099,9 +2251,9 @@ class StereoObserver:
         ...
     def detect(self, left: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], right: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8]) -> Detection:
         ...
-    def estimate(self, detection: Detection, end: EndSelection = ...) -> Observation:
+    def estimate(self, detection: Detection, end: EndSelection = ..., target: ObserveTarget = ...) -> Observation:
         ...
-    def observe(self, left: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], right: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], end: EndSelection = ...) -> Observation:
+    def observe(self, left: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], right: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], end: EndSelection = ..., target: ObserveTarget = ...) -> Observation:
         ...
     @property
     def camera(self) -> StereoCameraConfig:
@@ -2179,7 +2331,7 @@ def reference_from(initial: Wrench, lever_arm_m: typing.SupportsFloat | typing.S
     """
 def to_si(gains: PiGainsConfig) -> PiGainsSi:
     """
-    cm/s -> m/s (no validation)
+    cm/s -> m/s, error unit -> N·m or N (no validation)
     """
 def truth_observation(world_from_chassis: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"], world_from_beam: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"], geometry: BeamGeometry, left_end: bool) -> Observation:
     """
@@ -2193,4 +2345,4 @@ def world_config_of(config: RccConfig) -> WorldConfig:
     """
     A copy of the [world] section of a loaded RccConfig
     """
-__version__: str = '0.0.0'
+__version__: str = '0.2.0'

@@ -36,7 +36,7 @@ def add_config_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", action="append", default=[], metavar="FILE",
                         help="TOML file applied over the defaults (repeatable, in order)")
     parser.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE",
-                        help="override one config value, e.g. --set control.drive.kp_cmps_per_nm=0.5")
+                        help="override one config value, e.g. --set control.drive.kp_cmps_per_lbfin=0.5")
 
 
 def build_parser() -> argparse.ArgumentParser:

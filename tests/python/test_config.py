@@ -36,7 +36,7 @@ def test_defaults_hold_the_papers_numbers() -> None:
 
 def test_overrides_apply_on_top_of_the_file() -> None:
     config = _core.load_config(
-        [str(RCC_TOML)], ["control.crab.kp_cmps_per_n=0.8", "formation.leader=srr2k", "safety.sustain_samples=4"]
+        [str(RCC_TOML)], ["control.crab.kp_cmps_per_lbf=0.8", "formation.leader=srr2k", "safety.sustain_samples=4"]
     )
     assert config.control.crab.kp_cmps_per_unit == 0.8
     assert config.formation.leader == "srr2k"
@@ -50,7 +50,7 @@ def test_overrides_apply_on_top_of_the_file() -> None:
         ("safety.sustain_samples=2.5", r"safety\.sustain_samples = 2\.5 has the wrong type"),
         ("safety.max_force_y_n=nan", r"safety\.max_force_y_n = nan is not a finite number"),
         ("safety.max_force_y_n=inf", r"safety\.max_force_y_n = inf is not a finite number"),
-        ("control.crab.ki_cmps_per_n=-0.05", r"control\.crab\.ki_cmps_per_n = -0\.05 is out of range; accepted: \[0, 100\]"),
+        ("control.crab.ki_cmps_per_lbf=-0.05", r"control\.crab\.ki_cmps_per_lbf = -0\.05 is out of range; accepted: \[0, 100\]"),
         ("formation.leader=nobody", r"formation\.leader = \"nobody\" is not accepted; accepted: srr, srr2k"),
         ("timing.physics_dt_s=0.003", r"timing\.physics_dt_s = 0\.003 does not divide the F/T period"),
     ],

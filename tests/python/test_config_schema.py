@@ -66,12 +66,12 @@ def test_the_schema_defaults_are_the_executives(validator):
 
 
 def _typo(text: str) -> str:
-    return text.replace("kp_cmps_per_nm", "kp_cmps_pr_nm", 1)
+    return text.replace("kp_cmps_per_lbfin", "kp_cmps_pr_lbfin", 1)
 
 
-@pytest.mark.parametrize("edit, word", [(_typo, "kp_cmps_pr_nm"),
+@pytest.mark.parametrize("edit, word", [(_typo, "kp_cmps_pr_lbfin"),
                                         (lambda t: t.replace("max_torque_z_nm = 4.0", 'max_torque_z_nm = "4"'), "4"),
-                                        (lambda t: t.replace("kp_cmps_per_nm = 0.4", "kp_cmps_per_nm = 400"), "400"),
+                                        (lambda t: t.replace("kp_cmps_per_lbfin = 0.4", "kp_cmps_per_lbfin = 400"), "400"),
                                         (lambda t: t.replace('leader = "srr"', 'leader = "srr3"'), "srr3")])
 def test_the_schema_and_the_executive_reject_a_broken_file_naming_the_file_and_line(validator, tmp_path, edit, word):
     text = (REPO / "config" / "rcc.toml").read_text()

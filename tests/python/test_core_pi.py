@@ -17,6 +17,8 @@ from rcc_supervisor import _core
 
 VB = 0.02  # V_B = 2 cm/s, in m/s
 TOL = 1e-12
+LBF = 4.4482216152605  # N in one lbf: the paper's gains are (cm/s) per lbf and per lbf·in
+LBF_IN = LBF * 0.0254  # N·m in one lbf·in
 # Reproducible examples, and no timing-based failures on a loaded machine.
 PROPERTY = settings(
     max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
@@ -37,7 +39,7 @@ def wrench(f_y: float = 0.0, t_z: float = 0.0) -> _core.Wrench:
 def test_drive_gains_slow_a_right_follower_for_positive_torque_error() -> None:
     law = _core.PiVelocityLaw(_core.paper_drive_gains(), "control.drive")
     assert law.begin(-1, VB, VB)
-    step = law.step(1.0)  # 0.02 − 0.004·1
+    step = law.step(1.0 * LBF_IN)  # 0.02 − 0.004 (m/s per lbf·in)·1
     assert step.status == _core.PiStatus.UPDATED
     assert step.velocity_mps == pytest.approx(0.016, abs=TOL)
     assert step.integral == 0.0  # ΣE_MAX = 0 for drive
@@ -48,13 +50,13 @@ def test_crab_gains_accumulate_and_clamp_the_integral() -> None:
     gains.max_step_cmps = 10.0  # let Eq. 4 show unlimited
     law = _core.PiVelocityLaw(gains)
     assert law.begin(+1, VB, VB)
-    # ΣE = 2, 4, 6, 6 (clamped): V = 0.02 + 0.006·2 + 0.0005·ΣE
+    # In lbf: ΣE = 2, 4, 6, 6 (clamped): V = 0.02 + 0.006·2 + 0.0005·ΣE; ΣE is kept in N
     expected = [(2.0, 0.033), (4.0, 0.034), (6.0, 0.035), (6.0, 0.035)]
-    for integral, velocity in expected:
-        step = law.step(2.0)
-        assert step.integral == pytest.approx(integral, abs=TOL)
+    for integral_lbf, velocity in expected:
+        step = law.step(2.0 * LBF)
+        assert step.integral == pytest.approx(integral_lbf * LBF, abs=TOL)
         assert step.velocity_mps == pytest.approx(velocity, abs=TOL)
-    assert law.step(-1.0).integral == pytest.approx(5.0, abs=TOL)  # no wind-up beyond 6
+    assert law.step(-1.0 * LBF).integral == pytest.approx(5.0 * LBF, abs=TOL)  # no wind-up beyond 6
 
 
 def test_step_limit_applies_in_both_directions() -> None:
@@ -62,30 +64,35 @@ def test_step_limit_applies_in_both_directions() -> None:
     gains.max_step_cmps = 0.5  # a 0.5 cm/s step (the crab's default is 1.0): round numbers below
     law = _core.PiVelocityLaw(gains)
     assert law.begin(+1, VB, VB)
-    up = law.step(2.0)  # wants 0.033
+    up = law.step(2.0 * LBF)  # wants 0.033
     assert (up.unlimited_mps, up.velocity_mps, up.rate_limited) == (
         pytest.approx(0.033, abs=TOL),
         pytest.approx(0.025, abs=TOL),
         True,
     )
     assert law.begin(+1, VB, VB)
-    down = law.step(-2.0)  # wants 0.007
+    down = law.step(-2.0 * LBF)  # wants 0.007
     assert down.velocity_mps == pytest.approx(0.015, abs=TOL)
     assert down.rate_limited
 
 
 def test_gains_are_converted_to_si_once() -> None:
-    si = _core.PiVelocityLaw(_core.paper_crab_gains()).gains
-    assert si.kp_mps_per_unit == pytest.approx(0.006)
-    assert si.ki_mps_per_unit == pytest.approx(0.0005)
-    assert si.integral_max == pytest.approx(6.0)
+    crab = _core.paper_crab_gains()
+    assert (crab.error_unit, crab.error_unit_si) == ("lbf", pytest.approx(LBF))
+    si = _core.PiVelocityLaw(crab).gains
+    assert si.kp_mps_per_unit == pytest.approx(0.006 / LBF)  # 0.135 (cm/s)/N
+    assert si.ki_mps_per_unit == pytest.approx(0.0005 / LBF)
+    assert si.integral_max == pytest.approx(6.0 * LBF)  # 26.7 N
     assert si.max_step_mps == pytest.approx(0.01)  # the crab's ΔV_MAX, 1.0 cm/s per tick
+    drive = _core.paper_drive_gains()
+    assert drive.error_unit == "lbfin"
+    assert _core.to_si(drive).kp_mps_per_unit == pytest.approx(0.035403, abs=1e-6)  # 3.54 (cm/s)/(N·m)
 
 
 def test_invalid_gain_raises_config_error_naming_the_key() -> None:
     gains = _core.paper_crab_gains()
     gains.ki_cmps_per_unit = -1.0
-    with pytest.raises(_core.ConfigError, match=r"control\.crab\.ki_cmps_per_n = -1 is out of range"):
+    with pytest.raises(_core.ConfigError, match=r"control\.crab\.ki_cmps_per_lbf = -1 is out of range"):
         _core.PiVelocityLaw(gains, "control.crab")
 
 
@@ -128,7 +135,8 @@ def follower() -> _core.FollowerVelocityController:
 def test_follower_ahead_slows_and_behind_speeds_up(follower, direction, side, torque_sign) -> None:
     for ahead in (+1.0, -1.0):
         assert follower.begin_motion(DRIVE, direction, side, VB, VB)
-        v = follower.step(wrench(f_y=-6.0, t_z=0.9 + ahead * torque_sign * 1.0)).velocity_mps
+        # E_D = ±1 lbf·in: Eq. 4 wants V_B ∓ 0.4 cm/s (inside ΔV_MAX, so also the command)
+        v = follower.step(wrench(f_y=-6.0, t_z=0.9 + ahead * torque_sign * LBF_IN)).velocity_mps
         assert v == pytest.approx(VB - ahead * 0.004, abs=TOL)
 
 

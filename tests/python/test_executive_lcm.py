@@ -177,7 +177,7 @@ def test_executive_exits_cleanly_on_signal(executive, sig):
 @pytest.mark.parametrize(
     "override, words",
     [
-        ("control.drive.kp_cmps_per_nm=-0.4", ["control.drive.kp_cmps_per_nm", "-0.4", "[0, 100]"]),
+        ("control.drive.kp_cmps_per_lbfin=-0.4", ["control.drive.kp_cmps_per_lbfin", "-0.4", "[0, 100]"]),
         ("safety.max_force_y_n=nan", ["safety.max_force_y_n", "nan"]),
         ("safety.sustain_samples=2.5", ["safety.sustain_samples", "integer"]),
         ("control.drive.gain=1", ["unknown key control.drive.gain"]),
@@ -193,7 +193,7 @@ def test_bad_config_stops_start_up_with_the_key_value_and_range(override, words)
 
 def test_broken_config_file_is_refused(tmp_path):
     broken = tmp_path / "broken.toml"
-    broken.write_text("[control.drive\nkp_cmps_per_nm = 0.4\n")
+    broken.write_text("[control.drive\nkp_cmps_per_lbfin = 0.4\n")
     done = subprocess.run([processes.find_executive(), "--config", str(broken)], capture_output=True,
                           text=True, timeout=10)
     assert done.returncode == 2

@@ -40,12 +40,14 @@ def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
     for run in conditions["velocity_control"]:
         assert run["distance_cm"] == 300
         assert not run["failed"], run["reason"]
-        # The worst of the calibration's 50 controlled runs (seed 90210, docs/world.md) are
-        # |mean| 0.33 N·m and σ 0.34 N·m, over the paper's 0.1 and 0.22: the xfail below.
-        assert run["std"] <= 0.5, run
-        assert abs(run["mean"]) <= 0.6, run
-    # The paper's worst controlled σ bounds the typical run (the calibration's median: 0.19).
-    assert np.median([run["std"] for run in conditions["velocity_control"]]) <= 0.22
+        # The paper's worst controlled σ, 0.22 N·m, bounds every run (the calibration's 50, seed
+        # 90210: at most 0.199). Its |mean| bound of 0.1 does not (at most 0.306 there, the lateral
+        # force's l·F_Y: the xfail below); 0.4 still catches a law that lets the lead build.
+        assert run["std"] <= 0.22, run
+        assert abs(run["mean"]) <= 0.4, run
+        # The law's own error (Eq. 5's E_D) is held near zero (the calibration's worst: 0.030 N·m).
+        assert abs(run["law_error_mean"]) <= 0.1, run
+    assert np.median([run["std"] for run in conditions["velocity_control"]]) <= 0.15  # calibration: 0.106
     for run in conditions["no_control_delay"]:
         assert run["failed"] or abs(run["mean"]) >= 1.0, run
     for controlled, run in zip(conditions["velocity_control"], conditions["no_control_no_delay"]):
@@ -59,12 +61,22 @@ def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
     assert (tmp_path / "plots" / "figure7_velocity_drive.png").stat().st_size > 10_000
 
 
+def test_figure7_the_follower_waits_for_the_leader_then_returns_to_its_base_speed(lcm_url, tmp_path):
+    # Fig. 7: "the velocity slows to zero while the follower waits for the leader to catch up, then
+    # increases to nominal". The issue's bounds: below 0.2·V_B in the delay, back within 10 % of V_B
+    # (for 5 s) within 30 s. With the gains read per N·m the lowest speed was 0.67·V_B.
+    document, _ = table1_document(lcm_url, tmp_path)
+    for run in document["conditions"]["velocity_control"]:
+        assert run["min_speed_during_delay_of_vb"] < 0.2, run
+        assert run["recovery_s"] is not None and run["recovery_s"] <= 30.0, run
+
+
 @pytest.mark.xfail(strict=True, reason=(
     "issue 11: the drive law regulates E_D = T_Z - T_Z0 - T_FY (Eq. 5), and T_Z - T_Z0 carries "
-    "T_FY = l·F_Y besides it: the rovers' headings drift apart on the soft side slip and load the "
-    "slides along the beam, which the paper's law (the follower's speed only) does not correct; "
-    "over 50 runs at seed 90210 the controlled |mean| has a median of 0.09 N·m, max 0.33, and σ "
-    "a median of 0.19, max 0.34 (docs/calibration.md, Calibration table)"))
+    "T_FY = l·F_Y besides it: the rovers' spacing along the beam drifts on the sand and loads the "
+    "slides, which the paper's law (the follower's speed only) does not correct; over 50 runs at "
+    "seed 90210 the controlled |mean| has a median of 0.078 N·m and a max of 0.306 (E_D's max: "
+    "0.030), σ a max of 0.199 (docs/calibration.md, Calibration table)"))
 def test_table1_velocity_control_is_within_the_papers_bounds_in_every_run(lcm_url, tmp_path):
     document, _ = table1_document(lcm_url, tmp_path)
     runs = document["conditions"]["velocity_control"]

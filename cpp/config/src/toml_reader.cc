@@ -27,7 +27,7 @@ std::string type_name(const toml::node& node) {
 }  // namespace
 
 [[noreturn]] void fail_at(const toml::node& node, const std::string& message) {
-  // "config/rcc.toml:12: control.drive.kp_cmps_per_nm = ..." — the file and line of the value;
+  // "config/rcc.toml:12: control.drive.kp_cmps_per_lbfin = ..." — the file and line of the value;
   // an override (--set) is its own source and needs no line.
   const toml::source_region& where = node.source();
   std::string prefix;

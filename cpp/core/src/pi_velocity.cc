@@ -8,9 +8,11 @@ namespace rcc::core {
 
 PiGainsSi to_si(const PiGainsConfig& gains) noexcept {
   PiGainsSi si;
-  si.kp_mps_per_unit = gains.kp_cmps_per_unit * kMetresPerCentimetre;
-  si.ki_mps_per_unit = gains.ki_cmps_per_unit * kMetresPerCentimetre;
-  si.integral_max = gains.integral_max;
+  // (cm/s) per unit -> (m/s) per SI unit of the error; ΣE_MAX unit -> SI.
+  const double per_si = 1.0 / gains.error_unit.si_per_unit;
+  si.kp_mps_per_unit = gains.kp_cmps_per_unit * kMetresPerCentimetre * per_si;
+  si.ki_mps_per_unit = gains.ki_cmps_per_unit * kMetresPerCentimetre * per_si;
+  si.integral_max = gains.integral_max * gains.error_unit.si_per_unit;
   si.max_step_mps = gains.max_step_cmps * kMetresPerCentimetre;
   si.base_speed_mps = gains.base_speed_cmps * kMetresPerCentimetre;
   return si;

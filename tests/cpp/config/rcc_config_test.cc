@@ -41,7 +41,11 @@ TEST_F(RccConfigTest, NoFilesNoOverridesGivesTheDefaults) {
 
 TEST_F(RccConfigTest, UnknownKeyIsRejectedWithItsDottedName) {
   RCC_EXPECT_THROW_MATCHING(apply_toml(dut, "[control.drive]\nkp = 0.4\n", "test.toml"), ConfigError,
-                            R"(unknown key control\.drive\.kp; known keys here: .*kp_cmps_per_nm)");
+                            R"(unknown key control\.drive\.kp; known keys here: .*kp_cmps_per_lbfin)");
+  // A gain in the N·m reading's key (before the gains were read in lbf·in) is not taken silently
+  // in the new unit: the key is unknown and the message lists the unit-named ones.
+  RCC_EXPECT_THROW_MATCHING(load_config({}, {"control.drive.kp_cmps_per_nm=0.4"}), ConfigError,
+                            R"(unknown key control\.drive\.kp_cmps_per_nm; known keys here: .*kp_cmps_per_lbfin)");
   RCC_EXPECT_THROW_MATCHING(apply_toml(dut, "[bogus]\nx = 1\n", "test.toml"), ConfigError,
                             R"(unknown key bogus)");
   RCC_EXPECT_THROW_MATCHING(load_config({}, {"safety.max_torque=5"}), ConfigError,
@@ -70,9 +74,9 @@ TEST_F(RccConfigTest, NonFiniteValuesAreRejected) {
         load_config({}, {"safety.max_torque_z_nm=" + value}), ConfigError,
         R"(safety\.max_torque_z_nm = )" + shown + R"( is not a finite number; accepted: \[0\.01, 100\] N·m)");
   }
-  const std::string path = write_file("nan.toml", "[control.crab]\nkp_cmps_per_n = nan\n");
+  const std::string path = write_file("nan.toml", "[control.crab]\nkp_cmps_per_lbf = nan\n");
   RCC_EXPECT_THROW_MATCHING(load_config({path}), ConfigError,
-                            R"(control\.crab\.kp_cmps_per_n = nan is not a finite number)");
+                            R"(control\.crab\.kp_cmps_per_lbf = nan is not a finite number)");
 }
 
 TEST_F(RccConfigTest, OutOfRangeNamesKeyValueAndRange) {
@@ -81,10 +85,10 @@ TEST_F(RccConfigTest, OutOfRangeNamesKeyValueAndRange) {
     std::string pattern;
   };
   const Case cases[] = {
-      {"control.drive.kp_cmps_per_nm=-0.4",
-       R"(control\.drive\.kp_cmps_per_nm = -0\.4 is out of range; accepted: \[0, 100\] \(cm/s\)/\(N·m\))"},
-      {"control.crab.integral_max_n=1e5",
-       R"(control\.crab\.integral_max_n = 100000 is out of range; accepted: \[0, 10000\] N)"},
+      {"control.drive.kp_cmps_per_lbfin=-0.4",
+       R"(control\.drive\.kp_cmps_per_lbfin = -0\.4 is out of range; accepted: \[0, 100\] \(cm/s\)/\(lbf·in\))"},
+      {"control.crab.integral_max_lbf=1e5",
+       R"(control\.crab\.integral_max_lbf = 100000 is out of range; accepted: \[0, 10000\] lbf)"},
       {"safety.max_force_y_n=0",
        R"(safety\.max_force_y_n = 0 is out of range; accepted: \[0\.01, 1000\] N)"},
       {"safety.sustain_samples=0",
@@ -102,9 +106,9 @@ TEST_F(RccConfigTest, OutOfRangeNamesKeyValueAndRange) {
 }
 
 TEST_F(RccConfigTest, OverridesApplyInOrderOnTopOfFiles) {
-  const std::string path = write_file("crab.toml", "[control.crab]\nkp_cmps_per_n = 0.7\n");
+  const std::string path = write_file("crab.toml", "[control.crab]\nkp_cmps_per_lbf = 0.7\n");
   const RccConfig config = load_config(
-      {path}, {"control.crab.kp_cmps_per_n=0.8", "formation.leader=srr2k",
+      {path}, {"control.crab.kp_cmps_per_lbf=0.8", "formation.leader=srr2k",
                "timing.ft_samples_per_action=10", "safety.sustain_samples=5",
                "safety.sustain_samples=6", "control.lateral_force_lever_arm_m=0.12",
                "world.wrist.sensor_to_grasp_m=0.12"});
@@ -145,12 +149,12 @@ TEST_F(RccConfigTest, LaterFilesOverrideEarlierOnes) {
 }
 
 TEST_F(RccConfigTest, FailedOverrideLeavesTheConfigUnchanged) {
-  apply_override(dut, "control.drive.kp_cmps_per_nm=0.5");
+  apply_override(dut, "control.drive.kp_cmps_per_lbfin=0.5");
   before = to_toml(dut);
-  EXPECT_THROW(apply_override(dut, "control.drive.kp_cmps_per_nm=\"fast\""), ConfigError);
-  EXPECT_THROW(apply_override(dut, "control.drive.kp_cmps_per_nm=[1, 2]"), ConfigError);
+  EXPECT_THROW(apply_override(dut, "control.drive.kp_cmps_per_lbfin=\"fast\""), ConfigError);
+  EXPECT_THROW(apply_override(dut, "control.drive.kp_cmps_per_lbfin=[1, 2]"), ConfigError);
   EXPECT_THROW(apply_override(dut, "control.drive.no_such_key=1"), ConfigError);
-  EXPECT_THROW(apply_override(dut, "control.drive.kp_cmps_per_nm"), ConfigError);
+  EXPECT_THROW(apply_override(dut, "control.drive.kp_cmps_per_lbfin"), ConfigError);
   EXPECT_THROW(apply_override(dut, "=1"), ConfigError);
   EXPECT_EQ(to_toml(dut), before);
   EXPECT_EQ(dut.control.drive.kp_cmps_per_unit, 0.5);
@@ -198,7 +202,7 @@ TEST_F(RccConfigTest, MissingFileIsNamed) {
 }
 
 TEST_F(RccConfigTest, PrintedConfigReadsBackToTheSameValues) {
-  apply_override(dut, "control.crab.ki_cmps_per_n=0.07");
+  apply_override(dut, "control.crab.ki_cmps_per_lbf=0.07");
   apply_override(dut, "formation.leader=srr2k");
   RccConfig copy;
   apply_toml(copy, to_toml(dut), "printed");

@@ -27,6 +27,10 @@ class FollowerVelocityTest : public ::testing::Test {
   void SetUp() override {
     config.lateral_force_lever_arm_m = 0.10;
     config.crab.max_step_cmps = 0.5;  // the crab cases below state a 0.5 cm/s step limit
+    // The paper's gain values per N·m and per N, so the hand-computed velocities below stay
+    // round; the lbf·in and lbf conversion of the defaults is pi_velocity_test's.
+    config.drive.error_unit = kGainPerNewtonMetre;
+    config.crab.error_unit = kGainPerNewton;
     dut.emplace(config);
     ASSERT_TRUE(dut->capture_reference(initial));
   }
@@ -150,7 +154,7 @@ TEST(FollowerVelocityConstructionTest, InvalidConfigThrowsNamingTheKey) {
   config = ControlConfig{};
   config.crab.ki_cmps_per_unit = -0.05;
   RCC_EXPECT_THROW_MATCHING(FollowerVelocityController c(config), ConfigError,
-                            R"(control\.crab\.ki_cmps_per_n = -0\.05)");
+                            R"(control\.crab\.ki_cmps_per_lbf = -0\.05)");
 }
 
 }  // namespace

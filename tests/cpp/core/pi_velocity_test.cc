@@ -1,6 +1,8 @@
 // Eq. 4 and Eq. 7 against hand-computed values, for both of the paper's gain sets: the
 // proportional and integral terms, the ΣE clamp, the step limit in both directions, the sign s
-// and the handling of non-finite errors. Velocities are in m/s (gains in cm/s converted once).
+// and the handling of non-finite errors. Velocities are in m/s and errors in N·m or N; the paper's
+// gains are in (cm/s) per lbf·in and per lbf (control_config.h), so the errors below are written
+// as multiples of those units and the hand-computed velocities stay round.
 #include "rcc/core/pi_velocity.h"
 
 #include <cmath>
@@ -18,15 +20,19 @@ constexpr double kTol = 1e-12;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kVb = 0.02;  // V_B = 2 cm/s
+constexpr double kLbf = 4.4482216152605;       // N in one lbf
+constexpr double kLbfIn = 4.4482216152605 * 0.0254;  // N·m in one lbf·in
 
-// Drive: K_P 0.4 (cm/s)/(N·m) = 0.004 (m/s)/(N·m), K_I 0, ΣE_MAX 0, ΔV_MAX 0.5 cm/s = 0.005 m/s.
+// Drive: K_P 0.4 (cm/s)/(lbf·in) = 0.004 (m/s) per lbf·in of E_D, K_I 0, ΣE_MAX 0, ΔV_MAX 0.5 cm/s
+// = 0.005 m/s.
 class DrivePiTest : public ::testing::Test {
  protected:
   void SetUp() override { dut.emplace(paper_drive_gains(), "control.drive"); }
   std::optional<PiVelocityLaw> dut;
 };
 
-// Crab: K_P 0.6 (cm/s)/N = 0.006 (m/s)/N, K_I 0.05 (cm/s)/N = 0.0005 (m/s)/N, ΣE_MAX 6 N. ΔV_MAX
+// Crab: K_P 0.6 (cm/s)/lbf = 0.006 (m/s) per lbf, K_I 0.05 (cm/s)/lbf = 0.0005 (m/s) per lbf, ΣE_MAX
+// 6 lbf (ΣE is kept in N: 6·kLbf). ΔV_MAX
 // is raised to 10 cm/s here so that Eq. 4 shows unlimited; CrabPiStepLimitTest sets 0.5 cm/s
 // (the limit's behaviour, with round numbers; the crab's default is 1.0).
 class CrabPiTest : public ::testing::Test {
@@ -50,20 +56,35 @@ class CrabPiStepLimitTest : public ::testing::Test {
   std::optional<PiVelocityLaw> dut;
 };
 
-TEST(PiGainsSiTest, ConvertsCentimetresPerSecondToMetresPerSecond) {
+TEST(PiGainsSiTest, ConvertsTheCrabGainsPerPoundForceToMetresPerSecondPerNewton) {
   PiGainsConfig gains = paper_crab_gains();
   gains.base_speed_cmps = 2.0;
   const PiGainsSi si = to_si(gains);
-  EXPECT_NEAR(si.kp_mps_per_unit, 0.006, kTol);
-  EXPECT_NEAR(si.ki_mps_per_unit, 0.0005, kTol);
-  EXPECT_NEAR(si.integral_max, 6.0, kTol);  // ΣE_MAX is in N, not converted
+  EXPECT_NEAR(si.kp_mps_per_unit, 0.006 / 4.4482216152605, kTol);  // 0.00135 (m/s)/N
+  EXPECT_NEAR(si.ki_mps_per_unit, 0.0005 / 4.4482216152605, kTol);
+  EXPECT_NEAR(si.integral_max, 6.0 * 4.4482216152605, kTol);  // 6 lbf = 26.69 N
   EXPECT_NEAR(si.max_step_mps, 0.01, kTol);  // the crab's ΔV_MAX, 1.0 cm/s per tick
   EXPECT_NEAR(si.base_speed_mps, 0.02, kTol);
 }
 
+TEST(PiGainsSiTest, ConvertsTheDriveGainPerPoundForceInchToMetresPerSecondPerNewtonMetre) {
+  const PiGainsSi si = to_si(paper_drive_gains());
+  EXPECT_NEAR(si.kp_mps_per_unit, 0.035403, 1e-6);  // 0.4 (cm/s)/(lbf·in) = 3.5403 (cm/s)/(N·m)
+  EXPECT_EQ(si.integral_max, 0.0);
+}
+
+TEST(PiGainsSiTest, GainsPerNewtonMetreAreOnlyScaledFromCentimetres) {
+  PiGainsConfig gains;  // error unit N·m
+  gains.kp_cmps_per_unit = 0.4;
+  gains.integral_max = 2.0;
+  const PiGainsSi si = to_si(gains);
+  EXPECT_NEAR(si.kp_mps_per_unit, 0.004, kTol);
+  EXPECT_NEAR(si.integral_max, 2.0, kTol);
+}
+
 TEST_F(DrivePiTest, ProportionalTermWithNegativeSignSlowsForPositiveError) {
   ASSERT_TRUE(dut->begin(-1, kVb, kVb));
-  const PiStep out = dut->step(1.0);  // 0.02 − 0.004·1
+  const PiStep out = dut->step(1.0 * kLbfIn);  // 0.02 − 0.004·1
   EXPECT_EQ(out.status, PiStatus::kUpdated);
   EXPECT_NEAR(out.unlimited_mps, 0.016, kTol);
   EXPECT_NEAR(out.velocity_mps, 0.016, kTol);
@@ -73,8 +94,8 @@ TEST_F(DrivePiTest, ProportionalTermWithNegativeSignSlowsForPositiveError) {
 
 TEST_F(DrivePiTest, ProportionalTermWithPositiveSign) {
   ASSERT_TRUE(dut->begin(+1, kVb, kVb));
-  EXPECT_NEAR(dut->step(-0.5).velocity_mps, 0.018, kTol);  // 0.02 + 0.004·(−0.5)
-  EXPECT_NEAR(dut->step(0.75).velocity_mps, 0.023, kTol);  // 0.02 + 0.004·0.75
+  EXPECT_NEAR(dut->step(-0.5 * kLbfIn).velocity_mps, 0.018, kTol);  // 0.02 + 0.004·(−0.5)
+  EXPECT_NEAR(dut->step(0.75 * kLbfIn).velocity_mps, 0.023, kTol);  // 0.02 + 0.004·0.75
 }
 
 TEST_F(DrivePiTest, ZeroErrorCommandsTheBaseSpeed) {
@@ -84,11 +105,11 @@ TEST_F(DrivePiTest, ZeroErrorCommandsTheBaseSpeed) {
 
 TEST_F(DrivePiTest, ZeroIntegralLimitKeepsTheIntegralAtZeroEvenWithIntegralGain) {
   PiGainsConfig gains = paper_drive_gains();
-  gains.ki_cmps_per_unit = 1.0;  // would add 0.01 m/s per N·m of ΣE, but ΣE_MAX = 0
+  gains.ki_cmps_per_unit = 1.0;  // would add 0.01 m/s per lbf·in of ΣE, but ΣE_MAX = 0
   dut.emplace(gains);
   ASSERT_TRUE(dut->begin(-1, kVb, kVb));
   for (int i = 0; i < 5; ++i) {
-    const PiStep out = dut->step(1.0);
+    const PiStep out = dut->step(1.0 * kLbfIn);
     EXPECT_EQ(out.integral, 0.0);
     EXPECT_NEAR(out.velocity_mps, 0.016, kTol);
   }
@@ -105,7 +126,7 @@ TEST_F(DrivePiTest, StepLimitRampsDownAndMayCrossZero) {
   // V_NEW = 0.02 − 0.004·10 = −0.02 every tick; V falls by ΔV_MAX = 0.005 per tick.
   const double expected[] = {0.015, 0.010, 0.005, 0.0, -0.005, -0.010, -0.015, -0.020, -0.020};
   for (double v : expected) {
-    const PiStep out = dut->step(10.0);
+    const PiStep out = dut->step(10.0 * kLbfIn);
     EXPECT_NEAR(out.unlimited_mps, -0.02, kTol);
     EXPECT_NEAR(out.velocity_mps, v, kTol);
   }
@@ -113,9 +134,9 @@ TEST_F(DrivePiTest, StepLimitRampsDownAndMayCrossZero) {
 
 TEST_F(DrivePiTest, StepLimitFlagsOnlyLimitedTicks) {
   ASSERT_TRUE(dut->begin(-1, kVb, kVb));
-  EXPECT_TRUE(dut->step(10.0).rate_limited);   // wants −0.04 m/s in one tick
+  EXPECT_TRUE(dut->step(10.0 * kLbfIn).rate_limited);   // wants −0.04 m/s in one tick
   ASSERT_TRUE(dut->begin(-1, kVb, kVb));
-  EXPECT_FALSE(dut->step(1.0).rate_limited);   // wants −0.004 m/s
+  EXPECT_FALSE(dut->step(1.0 * kLbfIn).rate_limited);   // wants −0.004 m/s
 }
 
 TEST_F(DrivePiTest, AChangeOfExactlyTheStepLimitIsNotLimited) {
@@ -128,24 +149,24 @@ TEST_F(DrivePiTest, AChangeOfExactlyTheStepLimitIsNotLimited) {
 
 TEST_F(DrivePiTest, NonFiniteErrorHoldsTheLastVelocity) {
   ASSERT_TRUE(dut->begin(-1, kVb, kVb));
-  ASSERT_NEAR(dut->step(1.0).velocity_mps, 0.016, kTol);
+  ASSERT_NEAR(dut->step(1.0 * kLbfIn).velocity_mps, 0.016, kTol);
   for (double bad : {kNaN, kInfinity, -kInfinity}) {
     const PiStep out = dut->step(bad);
     EXPECT_EQ(out.status, PiStatus::kHeldNonFinite);
     EXPECT_NEAR(out.velocity_mps, 0.016, kTol);
     EXPECT_TRUE(std::isfinite(out.unlimited_mps));
   }
-  EXPECT_NEAR(dut->step(2.0).velocity_mps, 0.012, kTol);  // resumes from V_LAST
+  EXPECT_NEAR(dut->step(2.0 * kLbfIn).velocity_mps, 0.012, kTol);  // resumes from V_LAST
 }
 
 TEST_F(DrivePiTest, CommandsZeroBeforeBeginAndAfterEnd) {
-  PiStep out = dut->step(1.0);
+  PiStep out = dut->step(1.0 * kLbfIn);
   EXPECT_EQ(out.status, PiStatus::kNotInMotion);
   EXPECT_EQ(out.velocity_mps, 0.0);
   ASSERT_TRUE(dut->begin(-1, kVb, kVb));
-  dut->step(1.0);
+  dut->step(1.0 * kLbfIn);
   dut->end();
-  out = dut->step(1.0);
+  out = dut->step(1.0 * kLbfIn);
   EXPECT_EQ(out.status, PiStatus::kNotInMotion);
   EXPECT_EQ(out.velocity_mps, 0.0);
   EXPECT_EQ(dut->last_velocity_mps(), 0.0);
@@ -166,7 +187,7 @@ TEST(PiVelocityLawConstructionTest, InvalidGainThrowsNamingTheKey) {
   PiGainsConfig gains = paper_crab_gains();
   gains.kp_cmps_per_unit = -0.6;
   RCC_EXPECT_THROW_MATCHING(PiVelocityLaw law(gains, "control.crab"), ConfigError,
-                            R"(control\.crab\.kp_cmps_per_n = -0\.6 is out of range; accepted: \[0, 100\])");
+                            R"(control\.crab\.kp_cmps_per_lbf = -0\.6 is out of range; accepted: \[0, 100\])");
   gains = paper_drive_gains();
   gains.max_step_cmps = kNaN;
   RCC_EXPECT_THROW_MATCHING(PiVelocityLaw law(gains, "control.drive"), ConfigError,
@@ -176,68 +197,68 @@ TEST(PiVelocityLawConstructionTest, InvalidGainThrowsNamingTheKey) {
 TEST_F(CrabPiTest, ProportionalAndIntegralTerms) {
   // ΣE = 2, 4, 6: V_NEW = 0.02 + 0.006·2 + 0.0005·ΣE
   const double expected[] = {0.033, 0.034, 0.035};
-  const double integral[] = {2.0, 4.0, 6.0};
+  const double integral[] = {2.0 * kLbf, 4.0 * kLbf, 6.0 * kLbf};  // ΣE in N
   for (int i = 0; i < 3; ++i) {
-    const PiStep out = dut->step(2.0);
+    const PiStep out = dut->step(2.0 * kLbf);
     EXPECT_NEAR(out.integral, integral[i], kTol);
     EXPECT_NEAR(out.velocity_mps, expected[i], kTol);
   }
 }
 
 TEST_F(CrabPiTest, IntegralClampsAtPlusSigmaEMax) {
-  for (int i = 0; i < 3; ++i) dut->step(2.0);  // ΣE = 6
-  const PiStep out = dut->step(2.0);           // ΣE would be 8
-  EXPECT_NEAR(out.integral, 6.0, kTol);
+  for (int i = 0; i < 3; ++i) dut->step(2.0 * kLbf);  // ΣE = 6
+  const PiStep out = dut->step(2.0 * kLbf);           // ΣE would be 8
+  EXPECT_NEAR(out.integral, 6.0 * kLbf, kTol);
   EXPECT_NEAR(out.velocity_mps, 0.035, kTol);  // 0.02 + 0.012 + 0.003
 }
 
 TEST_F(CrabPiTest, IntegralClampsAtMinusSigmaEMax) {
-  dut->step(-4.0);                    // ΣE = −4
-  PiStep out = dut->step(-4.0);       // ΣE = −8 -> −6
-  EXPECT_NEAR(out.integral, -6.0, kTol);
-  out = dut->step(-4.0);
-  EXPECT_NEAR(out.integral, -6.0, kTol);
+  dut->step(-4.0 * kLbf);                    // ΣE = −4
+  PiStep out = dut->step(-4.0 * kLbf);       // ΣE = −8 -> −6
+  EXPECT_NEAR(out.integral, -6.0 * kLbf, kTol);
+  out = dut->step(-4.0 * kLbf);
+  EXPECT_NEAR(out.integral, -6.0 * kLbf, kTol);
   EXPECT_NEAR(out.velocity_mps, -0.007, kTol);  // 0.02 − 0.024 − 0.003
 }
 
 TEST_F(CrabPiTest, ClampedIntegralDoesNotWindUp) {
-  for (int i = 0; i < 50; ++i) dut->step(10.0);  // saturated at +6
-  const PiStep out = dut->step(-1.0);            // ΣE = 5, not 499
-  EXPECT_NEAR(out.integral, 5.0, kTol);
+  for (int i = 0; i < 50; ++i) dut->step(10.0 * kLbf);  // saturated at +6
+  const PiStep out = dut->step(-1.0 * kLbf);            // ΣE = 5, not 499
+  EXPECT_NEAR(out.integral, 5.0 * kLbf, kTol);
   EXPECT_NEAR(out.velocity_mps, 0.0165, kTol);   // 0.02 − 0.006 + 0.0025
 }
 
 TEST_F(CrabPiTest, NegativeSignAppliesToBothTerms) {
   ASSERT_TRUE(dut->begin(-1, kVb, kVb));
-  EXPECT_NEAR(dut->step(2.0).velocity_mps, 0.007, kTol);  // 0.02 − (0.012 + 0.001)
+  EXPECT_NEAR(dut->step(2.0 * kLbf).velocity_mps, 0.007, kTol);  // 0.02 − (0.012 + 0.001)
 }
 
 TEST_F(CrabPiTest, BeginResetsTheIntegral) {
-  dut->step(5.0);
-  ASSERT_NEAR(dut->integral(), 5.0, kTol);
+  dut->step(5.0 * kLbf);
+  ASSERT_NEAR(dut->integral(), 5.0 * kLbf, kTol);
   ASSERT_TRUE(dut->begin(+1, kVb, kVb));
   EXPECT_EQ(dut->integral(), 0.0);
   EXPECT_NEAR(dut->step(0.0).velocity_mps, kVb, kTol);
 }
 
 TEST_F(CrabPiTest, NonFiniteErrorLeavesTheIntegralUnchanged) {
-  dut->step(3.0);
+  dut->step(3.0 * kLbf);
   EXPECT_EQ(dut->step(kNaN).status, PiStatus::kHeldNonFinite);
-  EXPECT_NEAR(dut->integral(), 3.0, kTol);
+  EXPECT_NEAR(dut->integral(), 3.0 * kLbf, kTol);
 }
 
 TEST_F(CrabPiStepLimitTest, LimitsAnIncreaseToTheStep) {
   ASSERT_TRUE(dut->begin(+1, kVb, kVb));
-  const PiStep out = dut->step(2.0);  // V_NEW 0.033, V_LAST 0.02
+  const PiStep out = dut->step(2.0 * kLbf);  // V_NEW 0.033, V_LAST 0.02
   EXPECT_NEAR(out.unlimited_mps, 0.033, kTol);
   EXPECT_NEAR(out.velocity_mps, 0.025, kTol);
   EXPECT_TRUE(out.rate_limited);
-  EXPECT_NEAR(out.integral, 2.0, kTol);  // the integral still accumulates
+  EXPECT_NEAR(out.integral, 2.0 * kLbf, kTol);  // the integral still accumulates
 }
 
 TEST_F(CrabPiStepLimitTest, LimitsADecreaseToTheStep) {
   ASSERT_TRUE(dut->begin(+1, kVb, kVb));
-  const PiStep out = dut->step(-2.0);  // V_NEW 0.02 − 0.012 − 0.001 = 0.007
+  const PiStep out = dut->step(-2.0 * kLbf);  // V_NEW 0.02 − 0.012 − 0.001 = 0.007
   EXPECT_NEAR(out.unlimited_mps, 0.007, kTol);
   EXPECT_NEAR(out.velocity_mps, 0.015, kTol);
   EXPECT_TRUE(out.rate_limited);

@@ -1,9 +1,12 @@
 // Parameters of the rovers' real-time stacks, with the paper's values as defaults.
 //
-// Units. The paper gives its gains without units; they are meaningful with velocity in cm/s,
-// torque in N·m and force in N, so the config states gains and speeds in those units (keys end
-// in _cmps, _cmps_per_nm, _cmps_per_n) and the controllers convert to SI (m/s) once, at
-// construction. The accumulated error ΣE is a plain sum of per-tick errors (N·m or N).
+// Units. The paper gives its gains without units. We read them as velocity in cm/s (the paper's
+// distances are in cm) per torque in lbf·in and per force in lbf, the US calibration of a wrist
+// F/T cell of the ATI class; the reasons and the measurements are in docs/world.md, "The gains'
+// unit". The config states each gain in its unit (keys end in _cmps_per_lbfin, _cmps_per_lbf;
+// ΣE_MAX in lbf·in or lbf) and the controllers convert to SI (m/s per N·m or per N) once, at
+// construction; everything at run time is SI. The accumulated error ΣE is a plain sum of
+// per-tick errors (kept in N·m or N).
 //
 //   drive PI on E_D = T_Z − T_Z0 − T_FY   K_P 0.4, K_I 0.0, ΣE_MAX 0.0   (Eq. 4, 5)
 //   crab  PI on E_C = F_Y − F_Y0          K_P 0.6, K_I 0.05, ΣE_MAX 6.0  (Eq. 4, 6)
@@ -23,20 +26,33 @@
 
 namespace rcc::core {
 
-/// Gains and limits of one PI velocity law (Eq. 4 and 7). `error_unit` is "nm" for the drive
-/// law (error in N·m) and "n" for the crab law (error in N); it only names the TOML keys.
+/// The unit of a law's error in which its gains are stated: the TOML keys' suffix, the name
+/// printed in messages, and its size in the error's SI unit (N·m for drive, N for crab).
+struct GainUnit {
+  std::string_view key;
+  std::string_view name;
+  double si_per_unit = 1.0;
+};
+inline constexpr GainUnit kGainPerNewtonMetre{"nm", "(N·m)", 1.0};
+inline constexpr GainUnit kGainPerNewton{"n", "N", 1.0};
+// 1 lbf = 4.4482216152605 N and 1 in = 0.0254 m, both exact by definition.
+inline constexpr GainUnit kGainPerPoundForceInch{"lbfin", "(lbf·in)", 4.4482216152605 * 0.0254};
+inline constexpr GainUnit kGainPerPoundForce{"lbf", "lbf", 4.4482216152605};
+
+/// Gains and limits of one PI velocity law (Eq. 4 and 7), K_P and K_I in (cm/s) per
+/// `error_unit`, ΣE_MAX in `error_unit`. The unit names the TOML keys and sets the conversion.
 struct PiGainsConfig {
   double kp_cmps_per_unit = 0.0;     // K_P, (cm/s) per unit of error
   double ki_cmps_per_unit = 0.0;     // K_I, (cm/s) per unit of accumulated error
   double integral_max = 0.0;         // ΣE_MAX, unit of error
   double max_step_cmps = 0.5;        // ΔV_MAX, cm/s per action tick
   double base_speed_cmps = 2.0;      // V_B, cm/s (the paper gives none; see config/world.toml)
-  std::string_view error_unit = "nm";
+  GainUnit error_unit = kGainPerNewtonMetre;
 
   template <class V>
   void visit(V& v) {
-    const std::string u(error_unit);
-    const std::string unit_name = u == "nm" ? "(N·m)" : "N";
+    const std::string u(error_unit.key);
+    const std::string unit_name(error_unit.name);
     v.real("kp_cmps_per_" + u, kp_cmps_per_unit, {0.0, 100.0}, "(cm/s)/" + unit_name);
     v.real("ki_cmps_per_" + u, ki_cmps_per_unit, {0.0, 100.0}, "(cm/s)/" + unit_name);
     v.real("integral_max_" + u, integral_max, {0.0, 1.0e4}, unit_name);
@@ -51,7 +67,7 @@ inline PiGainsConfig paper_drive_gains() {
   gains.ki_cmps_per_unit = 0.0;
   gains.integral_max = 0.0;
   gains.base_speed_cmps = 2.4;  // V_B of a drive, ours: fitted to Table I's delayed mean and failures (docs/world.md)
-  gains.error_unit = "nm";
+  gains.error_unit = kGainPerPoundForceInch;
   return gains;
 }
 
@@ -67,7 +83,7 @@ inline PiGainsConfig paper_crab_gains() {
   // V_B of a crab, ours: fitted to Table II's delayed failures in the furrowed pit on the soft
   // side slip (docs/world.md, "Side slip").
   gains.base_speed_cmps = 1.5;
-  gains.error_unit = "n";
+  gains.error_unit = kGainPerPoundForce;
   return gains;
 }
 

@@ -6,7 +6,7 @@
 //   V = V_NEW limited to V_LAST ± ΔV_MAX                 (Eq. 7)
 //
 // with the paper's gains (drive K_P 0.4, K_I 0, ΣE_MAX 0; crab K_P 0.6, K_I 0.05, ΣE_MAX 6, in
-// cm/s per N·m or N, converted to m/s at construction), s = correction_sign(axis, direction,
+// (cm/s) per lbf·in or lbf, converted to m/s per N·m or N at construction), s = correction_sign(axis, direction,
 // side) (the sign table is in correction_sign.h) and l = control.lateral_force_lever_arm_m (see
 // formation_error.h). Returned velocities are in m/s.
 //

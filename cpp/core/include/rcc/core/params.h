@@ -2,7 +2,7 @@
 //
 // Every config struct has a member template
 //     template <class V> void visit(V& v) {
-//       v.real("kp_cmps_per_nm", kp_cmps_per_nm, {0.0, 100.0}, "(cm/s)/(N·m)");
+//       v.real("kp_cmps_per_lbfin", kp_cmps_per_lbfin, {0.0, 100.0}, "(cm/s)/(lbf·in)");
 //       v.integer("sustain_samples", sustain_samples, {1, 1000});
 //       v.flag("enabled", enabled);
 //       v.text("leader", leader, {"srr", "srr2k"});   // one of the allowed words

@@ -12,10 +12,11 @@
 // because V and V_B are speeds along the direction of motion (V_B >= 0) while E is in the rover
 // frame. V itself is not clamped: Eq. 4–7 allow it to fall below zero (the follower backs up).
 //
-// Units. The gains come from PiGainsConfig in cm/s (the unit system in which the paper's numbers
-// mean something, see control_config.h) and are converted to SI once, at construction: every
-// velocity this class takes or returns is in m/s. E is in N·m (drive) or N (crab); ΣE is a plain
-// sum over ticks in the same unit (the paper's ΣE has no time factor).
+// Units. The gains come from PiGainsConfig in (cm/s) per their error unit (lbf·in and lbf for the
+// paper's numbers, see control_config.h) and are converted to SI once, at construction: every
+// velocity this class takes or returns is in m/s, and E is in N·m (drive) or N (crab). ΣE is a
+// plain sum over ticks in that SI unit (the paper's ΣE has no time factor), clamped to ΣE_MAX
+// converted to it.
 //
 // Non-finite input. A non-finite E (a NaN or Inf wrench) changes nothing: the law holds V_LAST,
 // leaves ΣE as it was and reports PiStatus::kHeldNonFinite. Stopping the rover is the safety
@@ -37,14 +38,14 @@ inline constexpr double kMetresPerCentimetre = 0.01;
 
 /// PiGainsConfig converted to SI: velocities in m/s, errors in N·m or N.
 struct PiGainsSi {
-  double kp_mps_per_unit = 0.0;   // K_P
-  double ki_mps_per_unit = 0.0;   // K_I
-  double integral_max = 0.0;      // ΣE_MAX (unit of the error)
+  double kp_mps_per_unit = 0.0;   // K_P, (m/s) per N·m or per N
+  double ki_mps_per_unit = 0.0;   // K_I, (m/s) per N·m or per N
+  double integral_max = 0.0;      // ΣE_MAX, N·m or N
   double max_step_mps = 0.0;      // ΔV_MAX per action tick
   double base_speed_mps = 0.0;    // default V_B
 };
 
-/// cm/s -> m/s for every velocity-bearing field. Does not validate.
+/// cm/s -> m/s for every velocity-bearing field, the error unit -> N·m or N. Does not validate.
 PiGainsSi to_si(const PiGainsConfig& gains) noexcept;
 
 enum class PiStatus {
