@@ -76,9 +76,10 @@ inline PiGainsConfig paper_crab_gains() {
   gains.kp_cmps_per_unit = 0.6;
   gains.ki_cmps_per_unit = 0.05;
   gains.integral_max = 6.0;
-  // ΔV_MAX is ours (the paper gives none). At 0.5 cm/s per tick, as for drive, the integrator
-  // wound up through the slew limit into a ±10-15 N cycle in 19 of 100 controlled crabs (σ up
-  // to 8.6 N, table2 campaign seed 90210); 1.0 leaves none above 0.16 N (docs/world.md).
+  // ΔV_MAX is ours (the paper gives none), fitted while the gains were read per N: at 0.5 cm/s
+  // per tick, as for drive, the integrator wound up through the slew limit into a ±10-15 N cycle
+  // in 19 of 100 controlled crabs (σ up to 8.6 N, table2 campaign seed 90210); 1.0 left none
+  // above 0.16 N. Per lbf the 100 controlled crabs have σ at most 1.56 N (docs/calibration.md).
   gains.max_step_cmps = 1.0;
   // V_B of a crab, ours: fitted to Table II's delayed failures in the furrowed pit on the soft
   // side slip (docs/world.md, "Side slip").
