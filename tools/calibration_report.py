@@ -43,8 +43,8 @@ CONTROL_SOURCES = {
     "control.drive.max_step_cmps": ("ours", "ΔV_MAX: rest to V_B in 0.4 s (the paper gives none)"),
     "control.crab.max_step_cmps": ("fitted", "ΔV_MAX: no slew-limited integrator cycle in the controlled crabs (gains per N)"),
 }
-GAIN_SOURCE = ("paper", "§3.2.2's number; the unit (cm/s per lbf·in, per lbf) is our reading: Fig. 7 with Table I, "
-                        "and a stable crab loop (docs/world.md, \"The gains' unit\")")
+GAIN_SOURCE = ("paper", "§3.2.2's number; the unit (cm/s per lbf·in, per lbf) is our reading: in it Fig. 7 and "
+                        "Table I hold in one world (docs/world.md, \"The gains' unit\")")
 FITTED = {
     "control.drive.base_speed_cmps": "Table I delay |mean| and failures (the 2 s lead k·V_B·2 s, k ≈ 0.5 N·m/cm with the twist)",
     "control.crab.base_speed_cmps": "Table II delayed failures (the 2 s crab lead against the slide's stiffness, with the furrows)",
