@@ -222,15 +222,21 @@ def main(args) -> int:
              ("Table I velocity control: max |mean| (≤ 0.1 N·m)", worst_mean, band(worst_mean, 0.0, 0.1)),
              ("Table I velocity control: max σ (≤ 0.22 N·m)", worst_std, band(worst_std, 0.0, 0.22)),
              ("Table I velocity control: median |mean|, median σ", m, f"σ {s:.3f}" if s is not None else "σ n/a")]
-    # Context, no band: the same ticks' E_D of Eq. 5 (T_Z - T_Z0 - T_FY), the error the drive law
-    # holds at zero; T_Z - T_Z0 above carries T_FY = l·F_Y besides it (the rovers' spacing).
+    # The same ticks split by Eq. 5: T_Z - T_Z0 = E_D + T_FY. E_D is the error the drive law holds
+    # at zero, measured against the same 0.1 N·m; T_FY = l·F_Y is the rovers' spacing along the
+    # beam, which the paper's law leaves alone (it does not steer, §3.2.2), so it has no band.
     law = [r for r in ok if r.get("law_error_mean") is not None]
     if law:
-        rows += [("Table I velocity control, the law's own error E_D: max |mean|, max σ",
-                  max(abs(r["law_error_mean"]) for r in law),
-                  f"σ {max(r['law_error_std'] for r in law):.3f}; medians "
+        worst_law = max(abs(r["law_error_mean"]) for r in law)
+        rows += [("Table I velocity control, the law's own error E_D: max |mean| (≤ 0.1 N·m), max σ",
+                  worst_law,
+                  f"{band(worst_law, 0.0, 0.1)}; σ {max(r['law_error_std'] for r in law):.3f}; medians "
                   f"{float(np.median([abs(r['law_error_mean']) for r in law])):.3f}, "
-                  f"{float(np.median([r['law_error_std'] for r in law])):.3f}")]
+                  f"{float(np.median([r['law_error_std'] for r in law])):.3f}"),
+                 ("Table I velocity control, the rest T_FY = l·F_Y: max |mean|, runs above 0.1 N·m",
+                  max(abs(r["mean"] - r["law_error_mean"]) for r in law),
+                  f"{sum(abs(r['mean'] - r['law_error_mean']) > 0.1 for r in law)}/{len(law)}; "
+                  "off-axis error, not acted on by the paper's law")]
     lows = [r["min_speed_during_delay_of_vb"] for r in c["velocity_control"] if r.get("min_speed_during_delay_of_vb") is not None]
     recs = [r["recovery_s"] for r in c["velocity_control"] if r.get("recovery_s") is not None]
     low = max(lows) if lows else None

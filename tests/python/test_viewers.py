@@ -130,17 +130,26 @@ def test_log_summary_reports_gaps_by_the_messages_counters(mission_run, tmp_path
     gappy = tmp_path / "gappy.lcmlog"
     # 50 wrench messages of SRR2K (1000 F/T samples) and 3 executive heartbeats lost: two in a row
     # and one alone, each where the logger kept the neighbours (on a loaded machine it misses some
-    # heartbeats itself, and a drop beside one of those would lengthen its gap, not add one).
+    # messages itself, and a drop beside one of those would lengthen its gap, not add one).
     counts = [decode(e.channel, e.data).count for e in lcm.EventLog(str(log), "r")
               if e.channel == "RCC_HEARTBEAT_EXECUTIVE"]
+    samples = [(m.first_sample_index, m.n_samples) for m in
+               (decode(e.channel, e.data) for e in lcm.EventLog(str(log), "r") if e.channel == "RCC_WRENCH_SRR2K")]
 
     def unbroken(first: int, last: int) -> bool:  # 1-based positions first-1 .. last+1 consecutive
         window = counts[first - 2:last + 1]
         return len(window) == last - first + 3 and all(b - a == 1 for a, b in zip(window, window[1:]))
 
+    def samples_unbroken(first: int, last: int) -> bool:  # the same, by F/T sample index
+        window = samples[first - 2:last + 1]
+        return (len(window) == last - first + 3
+                and all(a[0] + a[1] == b[0] for a, b in zip(window, window[1:])))
+
     pair = next(i for i in range(2, len(counts) - 2) if unbroken(i, i + 1))
     single = next(i for i in range(pair + 4, len(counts) - 1) if unbroken(i, i))
-    _copy_without(log, gappy, lambda c, i: (c == "RCC_WRENCH_SRR2K" and 2001 <= i <= 2050)
+    first_wrench = next(i for i in range(2001, len(samples) - 50) if samples_unbroken(i, i + 49))
+    assert sum(n for _first, n in samples[first_wrench - 1:first_wrench + 49]) == 1000
+    _copy_without(log, gappy, lambda c, i: (c == "RCC_WRENCH_SRR2K" and first_wrench <= i <= first_wrench + 49)
                   or (c == "RCC_HEARTBEAT_EXECUTIVE" and i in (pair, pair + 1, single)))
     done = rcc_cli("log", "summary", str(gappy))
     assert done.returncode == 0, done.stderr
