@@ -223,8 +223,9 @@ def main(args) -> int:
              ("Table I velocity control: max σ (≤ 0.22 N·m)", worst_std, band(worst_std, 0.0, 0.22)),
              ("Table I velocity control: median |mean|, median σ", m, f"σ {s:.3f}" if s is not None else "σ n/a")]
     # The same ticks split by Eq. 5: T_Z - T_Z0 = E_D + T_FY. E_D is the error the drive law holds
-    # at zero, measured against the same 0.1 N·m; T_FY = l·F_Y is the rovers' spacing along the
-    # beam, which the paper's law leaves alone (it does not steer, §3.2.2), so it has no band.
+    # at zero, measured against the same 0.1 N·m; T_FY = l·F_Y is the torque of the slides' load,
+    # which the rovers' spacing along the beam sets and the paper's law leaves alone (it does not
+    # steer, §3.2.2), so it has no band.
     law = [r for r in ok if r.get("law_error_mean") is not None]
     if law:
         worst_law = max(abs(r["law_error_mean"]) for r in law)

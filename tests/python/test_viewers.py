@@ -145,9 +145,10 @@ def test_log_summary_reports_gaps_by_the_messages_counters(mission_run, tmp_path
         return (len(window) == last - first + 3
                 and all(a[0] + a[1] == b[0] for a, b in zip(window, window[1:])))
 
-    pair = next(i for i in range(2, len(counts) - 2) if unbroken(i, i + 1))
-    single = next(i for i in range(pair + 4, len(counts) - 1) if unbroken(i, i))
-    first_wrench = next(i for i in range(2001, len(samples) - 50) if samples_unbroken(i, i + 49))
+    pair = next((i for i in range(2, len(counts) - 2) if unbroken(i, i + 1)), None)
+    single = next((i for i in range(pair + 4, len(counts) - 1) if unbroken(i, i)), None) if pair else None
+    first_wrench = next((i for i in range(2001, len(samples) - 50) if samples_unbroken(i, i + 49)), None)
+    assert pair and single and first_wrench, "the logged run has no unbroken stretch to drop messages from"
     assert sum(n for _first, n in samples[first_wrench - 1:first_wrench + 49]) == 1000
     _copy_without(log, gappy, lambda c, i: (c == "RCC_WRENCH_SRR2K" and first_wrench <= i <= first_wrench + 49)
                   or (c == "RCC_HEARTBEAT_EXECUTIVE" and i in (pair, pair + 1, single)))
