@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 import rcc
-from rcc_supervisor import auth
+from rcc_supervisor import _core, auth
 from rcc_supervisor.executive_link import ExecutiveLink
 from rcc_supervisor.faults import FaultSpecError, inject_fault, parse_fault_spec
 
@@ -251,8 +251,9 @@ def test_link_loss_draws_are_repeatable_after_a_reset(lcm_url, executives):
 
 
 def test_wheel_slip_burst_on_the_follower_is_held_by_formation_control_or_stopped(lcm_url, executives):
+    burst_s = 2.0
     executives.start(lcm_url, ["faults.wheel_slip.rover=\"srr2k\"", f"faults.wheel_slip.start_s={T0_S}",
-                               "faults.wheel_slip.duration_s=2.0", "faults.wheel_slip.traction_scale=0.1"])
+                               f"faults.wheel_slip.duration_s={burst_s}", "faults.wheel_slip.traction_scale=0.1"])
     out = drive(lcm_url, distance_m=0.3)
     report("wheel_slip srr2k x0.1 for 2 s", T0_S, out, out.events[0] if out.events else None)
     if out.result.reason_code == Result.REASON_SAFETY_STOP:
@@ -261,11 +262,15 @@ def test_wheel_slip_burst_on_the_follower_is_held_by_formation_control_or_stoppe
         assert out.result.reason_code == Result.REASON_NONE, out.result.reason
         # The leader (no slip) drove the distance; the slipping follower's odometry counts its
         # wheels' spin, which the slip makes longer than its ground travel, never shorter. Its
-        # law, seeing it fall behind, speeds it up by at most ΔV_MAX (0.5 cm/s) per 0.1 s tick
-        # from V_B (2.4 cm/s), so over the 2 s burst (20 ticks) the wheels roll at most
-        # Σ (2.4 + 0.5·k)·0.1 cm = 15.3 cm, spun or not (measured: 0.41 m in all).
+        # law, seeing it fall behind, speeds it up by at most ΔV_MAX per action tick from V_B
+        # (the executive's defaults: 0.5 cm/s per 0.1 s tick from 2.4 cm/s), so over the 2 s
+        # burst (20 ticks) the wheels roll at most Σ (V_B + ΔV_MAX·k)·tick = 15.3 cm, spun or not
+        # (measured: 0.41 m in all).
         assert out.result.srr_achieved_m == pytest.approx(0.3, abs=0.03)
-        most_spin_m = sum((0.024 + 0.005 * k) * 0.1 for k in range(1, 21))
+        defaults = _core.RccConfig()
+        tick_s = 1.0 / defaults.timing.action_rate_hz
+        v_b_mps, dv_max_mps = defaults.control.drive.base_speed_cmps / 100, defaults.control.drive.max_step_cmps / 100
+        most_spin_m = sum((v_b_mps + dv_max_mps * k) * tick_s for k in range(1, round(burst_s / tick_s) + 1))
         assert 0.27 <= out.result.srr2k_achieved_m <= 0.3 + 0.03 + most_spin_m
 
 
