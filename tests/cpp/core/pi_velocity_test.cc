@@ -21,7 +21,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kVb = 0.02;  // V_B = 2 cm/s
 constexpr double kLbf = 4.4482216152605;       // N in one lbf
-constexpr double kLbfIn = 4.4482216152605 * 0.0254;  // N·m in one lbf·in
+constexpr double kLbfIn = kLbf * 0.0254;        // N·m in one lbf·in
 
 // Drive: K_P 0.4 (cm/s)/(lbf·in) = 0.004 (m/s) per lbf·in of E_D, K_I 0, ΣE_MAX 0, ΔV_MAX 0.5 cm/s
 // = 0.005 m/s.
@@ -31,10 +31,10 @@ class DrivePiTest : public ::testing::Test {
   std::optional<PiVelocityLaw> dut;
 };
 
-// Crab: K_P 0.6 (cm/s)/lbf = 0.006 (m/s) per lbf, K_I 0.05 (cm/s)/lbf = 0.0005 (m/s) per lbf, ΣE_MAX
-// 6 lbf (ΣE is kept in N: 6·kLbf). ΔV_MAX
-// is raised to 10 cm/s here so that Eq. 4 shows unlimited; CrabPiStepLimitTest sets 0.5 cm/s
-// (the limit's behaviour, with round numbers; the crab's default is 1.0).
+// Crab: K_P 0.6 (cm/s)/lbf = 0.006 (m/s) per lbf, K_I 0.05 (cm/s)/lbf = 0.0005 (m/s) per lbf,
+// ΣE_MAX 6 lbf (ΣE is kept in N: 6·kLbf). ΔV_MAX is raised to 10 cm/s here so that Eq. 4 shows
+// unlimited; CrabPiStepLimitTest sets 0.5 cm/s (the limit's behaviour, with round numbers; the
+// crab's default is 1.0).
 class CrabPiTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -60,9 +60,9 @@ TEST(PiGainsSiTest, ConvertsTheCrabGainsPerPoundForceToMetresPerSecondPerNewton)
   PiGainsConfig gains = paper_crab_gains();
   gains.base_speed_cmps = 2.0;
   const PiGainsSi si = to_si(gains);
-  EXPECT_NEAR(si.kp_mps_per_unit, 0.006 / 4.4482216152605, kTol);  // 0.00135 (m/s)/N
-  EXPECT_NEAR(si.ki_mps_per_unit, 0.0005 / 4.4482216152605, kTol);
-  EXPECT_NEAR(si.integral_max, 6.0 * 4.4482216152605, kTol);  // 6 lbf = 26.69 N
+  EXPECT_NEAR(si.kp_mps_per_unit, 0.006 / kLbf, kTol);  // 0.00135 (m/s)/N
+  EXPECT_NEAR(si.ki_mps_per_unit, 0.0005 / kLbf, kTol);
+  EXPECT_NEAR(si.integral_max, 6.0 * kLbf, kTol);  // 6 lbf = 26.69 N
   EXPECT_NEAR(si.max_step_mps, 0.01, kTol);  // the crab's ΔV_MAX, 1.0 cm/s per tick
   EXPECT_NEAR(si.base_speed_mps, 0.02, kTol);
 }
