@@ -63,7 +63,7 @@ def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
 
 def test_figure7_the_follower_waits_for_the_leader_then_returns_to_its_base_speed(lcm_url, tmp_path):
     # Fig. 7: "the velocity slows to zero while the follower waits for the leader to catch up, then
-    # increases to nominal". The issue's bounds: below 0.2·V_B in the delay, back within 10 % of V_B
+    # increases to nominal". The bounds: below 0.2·V_B in the delay, back within 10 % of V_B
     # (for 5 s) within 30 s. With the gains read per N·m the lowest speed was 0.67·V_B.
     document, _ = table1_document(lcm_url, tmp_path)
     for run in document["conditions"]["velocity_control"]:
@@ -72,7 +72,7 @@ def test_figure7_the_follower_waits_for_the_leader_then_returns_to_its_base_spee
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 11: the drive law regulates E_D = T_Z - T_Z0 - T_FY (Eq. 5), and T_Z - T_Z0 carries "
+    "the paper's drive law regulates E_D = T_Z - T_Z0 - T_FY (Eq. 5), and T_Z - T_Z0 carries "
     "T_FY = l·F_Y besides it: the rovers' spacing along the beam drifts on the sand and loads the "
     "slides, which the paper's law (the follower's speed only) does not correct; over 50 runs at "
     "seed 90210 the controlled |mean| has a median of 0.078 N·m and a max of 0.306 (E_D's max: "

@@ -91,7 +91,7 @@ def test_roles_swapped_mid_mission_srr2k_leads_and_the_mission_succeeds(lcm_url,
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 11, session 15: with the gains per lbf·in the seed-7 path ends phase 1 with Eq. 2 "
+    "with the gains per lbf·in the seed-7 path ends phase 1 with Eq. 2 "
     "headings of +0.29 and -0.42 deg (truth -0.13 and -0.11); the team-heading rule turns that "
     "vision error into about ±8.7 mm at the 1.4 m standoff, and with the camera's 20 mm the two "
     "corrections (+20.7, -19.2 mm) differ by 39.9 mm: phase 1 fails. With the gains per N·m "

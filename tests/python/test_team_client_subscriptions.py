@@ -1,5 +1,5 @@
 """A link outlives its team clients (a campaign worker runs every trial on one link): a closed
-TeamClient no longer receives observations, so trials do not pile up handlers and the
+TeamClient receives no more observations, so trials do not pile up handlers and the
 observations they keep (mission/team_client.py, TeamClient.close). Real LCM, in-process
 (memq://), with the generated observation type."""
 

@@ -1,4 +1,4 @@
-"""The vision tools: `rcc bench vision` writes the issue's JSON shape, and the camera-to-arm
+"""The vision tools: `rcc bench vision` writes its JSON shape, and the camera-to-arm
 calibration recovers a simulated mount error."""
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def test_bench_writes_the_issue_json_shape(tmp_path):
         assert isinstance(cell[key], float)
     assert 0.0 <= cell["valid_fraction"] <= 1.0
     assert cell["valid_fraction"] > 0.0
-    # A clear view at 1.5 m is far inside the issue's targets even on four trials.
+    # A clear view at 1.5 m is far inside the vision targets even on four trials.
     assert cell["range_err_p95_m"] <= 0.005 and cell["lateral_err_p95_m"] <= 0.005
 
 

@@ -6,7 +6,7 @@ at the default physics step (timing.physics_dt_s). The F/T sensors are read at t
 the executive would (timing.physics_steps_per_ft_sample()), which is part of the plant's cost.
 Building the world (height map, settling) is not timed.
 
-JSON (the issue's shape, plus a `meta` block):
+JSON (these keys, plus a `meta` block):
     {"real_time_factor": simulated s per wall s, "physics_dt_s": ..., "us_per_physics_step": ...}
 """
 

@@ -12,7 +12,7 @@ stereo pair of render, of detect (the whole pipeline from pixels to the observat
 OpenCV's ArUco detector (cv::aruco::detectMarkers, DICT_4X4_50, default parameters) on pairs of
 the same size and scene with ArUco markers rendered in place of the discs.
 
-JSON (the issue's shape; extra keys: the means, max errors, counts and a `meta` block):
+JSON (these keys; extra keys: the means, max errors, counts and a `meta` block):
     {"accuracy": [{"range_m": 1.5, "heading_deg": 10, "range_err_p95_m": ...,
                    "lateral_err_p95_m": ..., "heading_err_p95_deg": ..., "valid_fraction": ...},
                   ...],

@@ -50,7 +50,7 @@ class InitialCondition:
 
 @dataclass(frozen=True)
 class Distribution:
-    max_yaw_rad: float = math.radians(15.0)   # the default ±15°
+    max_yaw_rad: float = math.radians(15.0)   # ±15° (rcc campaign --max-angle-deg)
     range_m: tuple[float, float] = (1.9, 2.6)
     max_lateral_m: float = 0.2
     formation_sigma_x_m: float = 0.003        # as Table I's repositioning (experiments/transport.py)

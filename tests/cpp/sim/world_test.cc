@@ -482,9 +482,9 @@ TEST(WristWrench, NoSolverNoiseAtRestWithTheSensorNoiseOff) {
   }
 }
 
-// While driving, neither wrist's T_Z carries white noise beyond 0.02 N·m (the solver used to add
+// While driving, neither wrist's T_Z carries white noise beyond 0.02 N·m (an unconverged solver adds
 // ~0.3 N·m to SRR2K's joint feedback). The two levels are compared in the calibration report
-// (issue 11 asks for a factor of 1.5; in the stiff-wrist scenario they differ by ~2).
+// (its solver-noise row: the driving white σ within 1.5 × the one at rest).
 TEST(WristWrench, NeitherWristCarriesSolverNoiseWhileDriving) {
   WorldConfig c = quiet_sensor_config();
   c.terrain.roughness_rms_m = 0.0;
@@ -521,7 +521,7 @@ TEST(WristWrench, TheDirectStepperLeavesTheTwistSmoothWhileDriving) {
   }
 }
 
-// The stepper switch works both ways: QuickStep at its 40 sweeps (the former default) leaves its residual
+// The stepper switch works both ways: QuickStep at its 40 sweeps leaves its residual
 // in the same drive (second differences of T_Z 3-7e-4 N·m, seeds 1-12; docs/world.md), more than
 // the direct step leaves by over an order of magnitude.
 TEST(WristWrench, QuickStepLeavesItsResidualInTheTwistWhileDriving) {

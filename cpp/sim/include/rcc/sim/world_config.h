@@ -20,7 +20,7 @@ namespace rcc::sim {
 /// stepper: "direct" (the default: dWorldStep, ODE's Dantzig LCP, converged when it succeeds; a
 /// step on which it fails is counted, World::solver_failed_steps) or "quickstep" (projected
 /// Gauss-Seidel, quickstep_iterations sweeps: an unconverged answer whose residual shows in the
-/// wrists; the former default, config/scenarios/quickstep_world.toml; docs/world.md).
+/// wrists; config/scenarios/quickstep_world.toml; docs/world.md).
 /// direct_rest_slip_speed_mps: with the direct stepper, the least speed a wheel's force-dependent
 /// slip is computed at (contact.cc), so that a wheel at rest keeps a regularised friction row.
 struct SolverConfig {

@@ -1,4 +1,4 @@
-// Fiducial candidates in each image and their left-right matches (issue 5, "Detection").
+// Fiducial candidates in each image and their left-right matches (the vision.detect keys: docs/config.md).
 //
 // Per image (measured against SimpleBlobDetector in SIM_NOTES: threshold + findContours +
 // moments is ~3x faster and as exact):

@@ -1,4 +1,4 @@
-// Synthetic stereo pair of the fiducials (issue 5, "Rendering").
+// Synthetic stereo pair of the fiducials (the vision.render keys: docs/config.md).
 //
 // For each camera of the rig at world_from_chassis · chassis_from_camera(side):
 //   - the front faces of the beams (diffuse, face_level above background), far to near;
