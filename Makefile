@@ -1,7 +1,10 @@
 # RCC — the two commands:
 #   make run    set up everything (Debian packages, .venv, build) and run the main job
-#   make test   set up everything and run ctest and pytest; non-zero exit on any failure
-# Both are idempotent; a second run on a built tree only rebuilds what changed.
+#   make test   set up everything and run the whole suite (ctest, pytest with the slow tier and the
+#               install check, the fuzz smoke); non-zero exit on any failure
+# and the inner loop:
+#   make check  the same build, then ctest and pytest without the slow tier (a few minutes)
+# All are idempotent; a second run on a built tree only rebuilds what changed.
 
 SHELL := /bin/bash
 .ONESHELL:
@@ -16,18 +19,23 @@ LCM_URL    ?= udpm://239.255.76.67:7667?ttl=0
 TEST_LCM_URL ?= udpm://239.255.76.67:7669?ttl=0
 CTEST_ARGS ?=
 PYTEST_ARGS ?=
-# The suite includes a pip install of a clean clone into a fresh venv (tests/python/test_install.py,
-# 2-4 min); `make test RCC_INSTALL_CHECK=0` skips it for a quicker local run.
+# pytest runs on every core (pytest-xdist; each worker on its own LCM ports), then the `serial`
+# tests, which compare wall-clock behaviour, alone.
+PYTEST_WORKERS ?= 2
+PYTEST := RCC_TEST_LCM_URL='$(TEST_LCM_URL)' RCC_INSTALL_CHECK='$(RCC_INSTALL_CHECK)' $(VENV)/bin/python -m pytest
+# The suite installs this build's wheel into a fresh venv (tests/python/test_install.py);
+# `make test RCC_INSTALL_CHECK=0` skips it.
 RCC_INSTALL_CHECK ?= 1
 
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
-.PHONY: run test setup build debian venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
+.PHONY: run test check setup build debian venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
 
 help:
 	@echo "make run   - set up, build and run the main job"
-	@echo "make test  - set up, build, run ctest and pytest"
+	@echo "make test  - set up, build, run the whole suite (ctest, pytest, install check, fuzz smoke)"
+	@echo "make check - set up, build, run ctest and pytest without the slow tier"
 	@echo "make install-check - pip install a clean clone into a fresh venv, check rcc and rcc-executive"
 	@echo "make fuzz FUZZ_TIME=S - run each libFuzzer target for S seconds (default 60)"
 	@echo "make test-sanitize - build the C++ tests with ASan+UBSan (build/sanitize) and run them"
@@ -39,11 +47,22 @@ test: build lcm-route
 	status=0
 	echo "=== ctest ==="
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
-	echo "=== pytest ==="
-	RCC_TEST_LCM_URL='$(TEST_LCM_URL)' RCC_INSTALL_CHECK='$(RCC_INSTALL_CHECK)' \
-	  $(VENV)/bin/python -m pytest $(PYTEST_ARGS) || status=1
+	echo "=== pytest (parallel) ==="
+	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal -m "not serial" $(PYTEST_ARGS) || status=1
+	echo "=== pytest (serial) ==="
+	$(PYTEST) -m "serial" $(PYTEST_ARGS) || status=1
 	echo "=== fuzz smoke ==="
 	$(MAKE) --no-print-directory fuzz-smoke || status=1
+	exit $$status
+
+check: build lcm-route
+	status=0
+	echo "=== ctest ==="
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
+	echo "=== pytest (parallel, no slow tier) ==="
+	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal -m "not slow and not install and not serial" $(PYTEST_ARGS) || status=1
+	echo "=== pytest (serial, no slow tier) ==="
+	$(PYTEST) -m "serial and not slow and not install" $(PYTEST_ARGS) || status=1
 	exit $$status
 
 # libFuzzer targets (tests/fuzz): their own clang build over the main build's generated headers.
@@ -112,15 +131,23 @@ $(STAMPS)/venv: pyproject.toml tools/requirements-build.txt $(STAMPS)/debian
 build: $(STAMPS)/build
 # No build isolation: the build tree in build/skbuild stays valid between runs (same compiler,
 # same pybind11 and lcm paths), so a rebuild is incremental. The dev build keeps its build dir
-# and builds the GoogleTest suites; a plain `pip install .` does neither (pyproject.toml).
+# and builds the GoogleTest suites (a plain `pip install .` does neither: pyproject.toml); the
+# wheel it makes (build/wheel) installs what a user's install does, no test in it, and the install
+# check installs that same wheel into a fresh venv instead of compiling everything again.
+WHEEL_DIR := build/wheel
 $(STAMPS)/build: $(STAMPS)/venv $(SOURCES)
-	$(PY) -m pip install --quiet --no-build-isolation -C build-dir=$(BUILD_DIR) \
-	    -C cmake.define.RCC_BUILD_TESTS=ON '.[test]'
+	rm -rf $(WHEEL_DIR)
+	$(PY) -m pip wheel --quiet --no-deps --no-build-isolation -C build-dir=$(BUILD_DIR) \
+	    -C cmake.define.RCC_BUILD_TESTS=ON -w $(WHEEL_DIR) .
+	wheel=$$(ls $(WHEEL_DIR)/rcc_supervisor-*.whl)
+	$(PY) -m pip install --quiet "$$wheel[test]"                   # its dependencies
+	$(PY) -m pip install --quiet --force-reinstall --no-deps "$$wheel"  # this build, same version or not
 	$(VENV)/bin/rcc keygen  # the shared HMAC key at the default path (kept if it exists)
 	mkdir -p $(STAMPS) && touch $@
 
-# What a user gets from `pip install <clone>` (rebuilds the C++ in a temporary dir, minutes).
-# pytest runs the same script when CI=true (tests/python/test_install.py); developers skip it.
+# What a user gets from `pip install <clone>`: a clean clone of HEAD built with build isolation in
+# a fresh venv (the C++ compiled again, minutes). The suite's install test (tests/python/
+# test_install.py) checks the same things on the wheel of this build (tools/check-install.sh --wheel).
 install-check: setup lcm-route
 	bash tools/check-install.sh 'udpm://239.255.76.67:8697?ttl=0'
 

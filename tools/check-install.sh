@@ -1,15 +1,25 @@
 #!/usr/bin/env bash
-# Installs a clean clone of this repository (its committed HEAD) into a fresh venv with a plain
-# `pip install <clone>`, as a new user would, then checks what the user gets:
-#   - the clone is left untouched (no build dir, nothing written into the source tree),
+# Installs RCC into a fresh venv as a new user would, then checks what the user gets:
 #   - rcc-executive's RUNPATH is relative ($ORIGIN) and `rcc-executive --help` runs,
+#   - no test binary is installed,
 #   - `rcc ping` finds a running rcc-executive of that venv over LCM.
+# Two ways in:
+#   tools/check-install.sh [LCM_URL]               a clean clone of HEAD, `pip install <clone>` with
+#                                                  build isolation (the C++ compiled again, minutes);
+#                                                  also checks that the clone is left untouched
+#   tools/check-install.sh --wheel FILE [LCM_URL]  `pip install FILE`: the wheel `make build` made
+#                                                  (build/wheel), so nothing is compiled twice
 # Prints the figures (install time, venv size) as one JSON line on stdout; exits non-zero on any
-# failure. Usage: tools/check-install.sh [LCM_URL]   (default: a port of its own, 8697)
-# Run by tests/python/test_install.py (marked `install`: CI runs it) and by `make install-check`.
+# failure. LCM_URL defaults to a port of its own, 8697. Run by tests/python/test_install.py (the
+# wheel; marked `install`) and by `make install-check` (the clean clone).
 set -euo pipefail
 
 repo="$(cd "$(dirname "$0")/.." && pwd)"
+wheel=""
+if [[ "${1:-}" == "--wheel" ]]; then
+  wheel="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"
+  shift 2
+fi
 lcm_url="${1:-udpm://239.255.76.67:8697?ttl=0}"
 work="$(mktemp -d "${TMPDIR:-/tmp}/rcc-install-check.XXXXXX")"
 executive_pid=""
@@ -21,19 +31,26 @@ trap cleanup EXIT
 
 log() { echo "check-install: $*" >&2; }
 
-git clone --quiet --no-local "$repo" "$work/src"
 python3 -m venv "$work/venv"
 venv="$work/venv"
+if [[ -n "$wheel" ]]; then
+  target="$wheel"
+else
+  git clone --quiet --no-local "$repo" "$work/src"
+  target="$work/src"
+fi
 
-log "pip install $work/src (build isolation, as a user would)"
+log "pip install $target (as a user would)"
 start=$(date +%s.%N)
-"$venv/bin/python" -m pip install --quiet "$work/src" >"$work/pip.log" 2>&1 || { cat "$work/pip.log" >&2; exit 1; }
+"$venv/bin/python" -m pip install --quiet "$target" >"$work/pip.log" 2>&1 || { cat "$work/pip.log" >&2; exit 1; }
 end=$(date +%s.%N)
 install_s=$(python3 -c "print(round($end - $start, 1))")
 
-dirty="$(git -C "$work/src" status --porcelain --ignored)"
-if [[ -n "$dirty" ]]; then
-  log "the install wrote into the source tree:"; echo "$dirty" >&2; exit 1
+if [[ -z "$wheel" ]]; then
+  dirty="$(git -C "$work/src" status --porcelain --ignored)"
+  if [[ -n "$dirty" ]]; then
+    log "the install wrote into the source tree:"; echo "$dirty" >&2; exit 1
+  fi
 fi
 
 runpath="$(readelf -d "$venv/bin/rcc-executive" | sed -n 's/.*(RUNPATH).*\[\(.*\)\]/\1/p')"

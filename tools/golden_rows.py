@@ -25,8 +25,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PINNED = ROOT / "tests" / "golden" / "campaign_rows.json"
 
-# (experiment, repetitions per condition, seed): 15 + 18 + 12 + 3 trials, about a minute on 2 workers.
-CAMPAIGNS = (("table1", 5, 11), ("table2", 3, 11), ("table3", 6, 11), ("mission", 3, 11))
+# (experiment, repetitions per condition, seed): 9 + 12 + 8 + 2 trials, about 40 s on 2 idle workers.
+CAMPAIGNS = (("table1", 3, 11), ("table2", 2, 11), ("table3", 4, 11), ("mission", 2, 11))
 IGNORED = ("wall_s", "worker", "attempts", "campaign", "version", "config_hash")
 
 

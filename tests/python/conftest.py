@@ -1,4 +1,10 @@
-"""Shared fixtures: LCM URLs of the tests' own, and a real rcc-executive process."""
+"""Shared fixtures: LCM URLs of the tests' own, and a real rcc-executive process.
+
+Tiers (pyproject.toml markers): `slow` tests are long physical runs (missions, campaigns, tables)
+that `make check` leaves out and `make test` runs; `serial` tests compare wall-clock behaviour
+and run alone after the parallel part (Makefile); `install` is the pip install of the package.
+Under pytest-xdist every worker takes its own block of LCM ports (RCC_TEST_LCM_URL's port plus
+PORTS_PER_WORKER times the worker's index), so no two tests ever share a port."""
 
 from __future__ import annotations
 
@@ -16,8 +22,9 @@ from rcc_supervisor import auth, processes
 from rcc_supervisor.executive_link import ExecutiveLink
 
 # `make test` passes RCC_TEST_LCM_URL (its own port, never the default 7667 of `make run`);
-# each test that needs isolation takes the next port above it.
-_BASE_URL = os.environ.get("RCC_TEST_LCM_URL", "udpm://239.255.76.67:7669?ttl=0")
+# each test that needs isolation takes the next port above its worker's block.
+PORTS_PER_WORKER = 2000
+_WORKER = int(os.environ.get("PYTEST_XDIST_WORKER", "gw0").removeprefix("gw") or 0)
 _PORTS = itertools.count(1)
 
 # The tests' own HMAC key (never the user's): every executive, supervisor and `rcc` process this
@@ -26,17 +33,37 @@ TEST_KEY_FILE, _ = auth.keygen(Path(tempfile.mkdtemp(prefix="rcc-test-key-")) / 
 os.environ["RCC_KEY_FILE"] = str(TEST_KEY_FILE)
 
 
-def _url_with_port_offset(url: str, offset: int) -> str:
+def _url_with_port(url: str, port: int) -> str:
     match = re.match(r"^(udpm://[^:]+):(\d+)(.*)$", url)
     if not match:
         return url
-    return f"{match.group(1)}:{int(match.group(2)) + offset * 2}{match.group(3)}"
+    return f"{match.group(1)}:{port}{match.group(3)}"
+
+
+_BASE_URL = os.environ.get("RCC_TEST_LCM_URL", "udpm://239.255.76.67:7669?ttl=0")
+_BASE_PORT = int(re.search(r":(\d+)", _BASE_URL.split("//", 1)[1]).group(1)) + PORTS_PER_WORKER * _WORKER
+
+
+def next_port(span: int = 2) -> int:
+    """The first of `span` LCM ports no other test in this run uses (this worker's block)."""
+    first = next(_PORTS)
+    for _ in range(max(1, span // 2) - 1):
+        next(_PORTS)
+    port = _BASE_PORT + first * 2
+    assert port + span < _BASE_PORT + PORTS_PER_WORKER, "this worker's block of LCM ports is used up"
+    return port
 
 
 @pytest.fixture
 def lcm_url() -> str:
     """An LCM URL no other test in this run uses."""
-    return _url_with_port_offset(_BASE_URL, next(_PORTS))
+    return _url_with_port(_BASE_URL, next_port())
+
+
+@pytest.fixture
+def port_base() -> int:
+    """A block of 20 LCM ports no other test uses, for a campaign (worker k takes base + 1 + k)."""
+    return next_port(20)
 
 
 @dataclass
@@ -103,16 +130,36 @@ def link(executive):
 
 @pytest.fixture(scope="session")
 def mission_run(tmp_path_factory):
-    """One `rcc run` (the `make run` mission, with its images) per test session, for the tests
-    that read a run folder (exports, Rerun, animation, gaps); the path of its run folder."""
+    """One `rcc run` (the `make run` mission, with its images) per test run, shared by every
+    xdist worker (the first one to ask runs it under a file lock), for the tests that read a run
+    folder (the mission's outcome, exports, Rerun, animation, gaps); the path of its run folder,
+    with the command's stdout, stderr and exit code beside the folder's own files."""
     import sys
-    from pathlib import Path
 
-    runs = tmp_path_factory.mktemp("mission-run")
-    url = _url_with_port_offset(_BASE_URL, next(_PORTS))
-    done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
-                           "--runs-dir", str(runs)], capture_output=True, text=True, timeout=600)
-    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
-    (run_dir,) = list(Path(runs).iterdir())
-    run_dir.joinpath("rcc-run.stderr").write_text(done.stderr)
+    from filelock import FileLock
+
+    shared = tmp_path_factory.getbasetemp()
+    if "PYTEST_XDIST_WORKER" in os.environ:
+        shared = shared.parent  # the same for every worker of this run
+    runs = shared / "mission-run"
+    with FileLock(str(shared / "mission-run.lock")):
+        if not (shared / "mission-run.done").exists():
+            runs.mkdir(exist_ok=True)
+            url = _url_with_port(_BASE_URL, next_port())
+            done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
+                                   "--runs-dir", str(runs)], capture_output=True, text=True, timeout=600)
+            (run_dir,) = list(runs.iterdir())
+            run_dir.joinpath("rcc-run.stdout").write_text(done.stdout)
+            run_dir.joinpath("rcc-run.stderr").write_text(done.stderr)
+            run_dir.joinpath("rcc-run.exit").write_text(str(done.returncode))
+            (shared / "mission-run.done").write_text(str(run_dir))
+    run_dir = Path((shared / "mission-run.done").read_text())
+    code = int(run_dir.joinpath("rcc-run.exit").read_text())
+    assert code == 0, run_dir.joinpath("rcc-run.stdout").read_text()[-3000:] + \
+        run_dir.joinpath("rcc-run.stderr").read_text()[-3000:]
     return run_dir
+
+
+def pytest_collection_modifyitems(items):
+    """The slow tests first (a stable sort), so that the parallel run does not end on one of them."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)

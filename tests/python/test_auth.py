@@ -186,6 +186,7 @@ while True:
 """
 
 
+@pytest.mark.serial
 @pytest.mark.parametrize("mode", ["realtime", "fast"])
 def test_killed_supervisor_stops_the_rovers_while_forged_heartbeats_keep_coming(
         executives, lcm_url, tmp_path, mode):

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import re
 import signal
 import subprocess
 import sys
@@ -24,14 +22,6 @@ from rcc_supervisor.campaign.store import ResultStore, read_table
 
 pytestmark = [pytest.mark.integration]
 VOLATILE = {"wall_s", "worker", "attempts", "campaign"}
-_BASES = iter(range(0, 400, 20))
-
-
-@pytest.fixture
-def port_base() -> int:
-    """A block of 20 LCM ports no other test uses (worker k takes base + 1 + k)."""
-    url = os.environ.get("RCC_TEST_LCM_URL", "udpm://239.255.76.67:7669?ttl=0")
-    return int(re.search(r":(\d+)", url[7:]).group(1)) + 500 + next(_BASES)
 
 
 def comparable(rows: list[dict]) -> list[dict]:
@@ -53,6 +43,7 @@ def busy_processes(count: int) -> list[subprocess.Popen]:
     return [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(count)]
 
 
+@pytest.mark.slow
 def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rerun_resumes(tmp_path, port_base):
     campaign = Campaign(experiment="table1", seed=90210, trials=1, lcm_port_base=port_base)
     alone = run_campaign(campaign, tmp_path / "one", workers=1, quiet=True)
@@ -94,6 +85,7 @@ def worker_processes() -> list[psutil.Process]:
             if p.name() == "rcc-executive" and p.parent() is not None and p.parent().pid != me.pid]
 
 
+@pytest.mark.slow
 def test_a_worker_killed_mid_campaign_costs_no_trial_and_leaves_no_executive(tmp_path, port_base):
     store = ResultStore(tmp_path / "killed")
     killed: list[int] = []
@@ -140,6 +132,7 @@ def test_bench_campaign_refuses_a_bad_override_before_it_starts_a_worker(tmp_pat
     assert "Traceback" not in done.stderr and "worker" not in done.stdout + done.stderr
 
 
+@pytest.mark.slow
 def test_bench_campaign_reports_trials_per_hour_and_identical_rows(tmp_path, port_base):
     out = tmp_path / "bench.json"
     done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "bench", "campaign", "table1", "--trials", "1",
@@ -155,6 +148,7 @@ def test_bench_campaign_reports_trials_per_hour_and_identical_rows(tmp_path, por
     assert first["trials_per_hour"] == pytest.approx(3 / first["wall_s"] * 3600)
 
 
+@pytest.mark.slow
 def test_an_experiment_and_a_campaign_of_one_seed_measure_the_same_worlds(tmp_path, port_base, lcm_url):
     # The calibration report runs `rcc experiment`; a campaign's trial i draws its world from
     # (seed, repetition, distance) alone. Both must measure the same worlds, run for run, or the

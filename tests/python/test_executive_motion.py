@@ -166,6 +166,7 @@ def test_with_the_radio_down_under_way_the_beam_stops_the_other_rover(executives
     assert 0 <= result.trip_tick[1 - first] - result.trip_tick[first] <= 100, tuple(result.trip_tick)
 
 
+@pytest.mark.serial
 def test_supervisor_that_dies_mid_motion_leaves_both_rovers_stopped(executive, tmp_path):
     script = tmp_path / "supervisor.py"
     script.write_text(textwrap.dedent(f"""

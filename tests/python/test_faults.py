@@ -344,6 +344,7 @@ def _mission_with_a_yawed_camera(lcm_url, tmp_path, yaw_error_rad):
     return done, summary
 
 
+@pytest.mark.slow
 def test_a_mission_with_a_camera_yawed_by_0_01_rad_still_places_its_beam_within_a_centimetre(lcm_url, tmp_path):
     # At phase 1's end the cameras see the structure ~1.9 m away: SRR's view is off by ~1.9 m x
     # 0.01 = 19 mm against SRR2K's, a crab of the average leaves each rover ~10 mm, phase 1's
@@ -357,6 +358,7 @@ def test_a_mission_with_a_camera_yawed_by_0_01_rad_still_places_its_beam_within_
     assert max(summary["alignment_error_m"].values()) < 0.01
 
 
+@pytest.mark.slow
 def test_a_mission_with_a_camera_yawed_by_0_05_rad_degrades_to_an_alignment_failure_and_places_nothing(
         lcm_url, tmp_path):
     # One observation cannot tell (above); the mission can: at the storage SRR's Eq. 2 angle to
@@ -427,6 +429,7 @@ def test_parse_fault_spec_names_what_is_wrong() -> None:
             parse_fault_spec(bad)
 
 
+@pytest.mark.serial
 @pytest.mark.parametrize("insecure", [False, True], ids=["signed", "insecure-no-auth"])
 def test_executive_abort_is_reported_as_executive_lost_within_1_s(lcm_url, tmp_path, insecure):
     # Also with `rcc run --insecure-no-auth`: passed to the executive, both warn, the (unsigned)

@@ -5,7 +5,6 @@ why in its commit."""
 
 from __future__ import annotations
 
-import re
 import sys
 from pathlib import Path
 
@@ -18,9 +17,8 @@ import golden_rows  # noqa: E402
 pytestmark = [pytest.mark.slow, pytest.mark.integration]
 
 
-def test_pinned_campaigns_give_the_pinned_rows(tmp_path, lcm_url):
-    port = int(re.search(r":(\d+)", lcm_url.split("//")[1]).group(1))
-    golden_rows.run(tmp_path, lcm_port_base=port)
+def test_pinned_campaigns_give_the_pinned_rows(tmp_path, port_base):
+    golden_rows.run(tmp_path, lcm_port_base=port_base)
     pinned = golden_rows.json.loads(golden_rows.PINNED.read_text())["rows"]
     found = golden_rows.differences(pinned, golden_rows.rows_of(tmp_path))
     assert not found, "\n".join(found[:40])

@@ -115,6 +115,7 @@ def test_a_killed_supervisor_stops_both_rovers_within_half_a_second_of_simulated
     assert 0.0 < ran_on_s <= 0.5, f"rovers moved {ran_on_s:.3f} s of simulated time after the last heartbeat"
 
 
+@pytest.mark.serial
 def test_a_killed_supervisor_stops_both_rovers_within_half_a_second_of_wall_time_in_realtime(lcm_url, tmp_path):
     log = open(tmp_path / "executive.log", "w")
     executive = processes.start_executive(lcm_url, extra=["--realtime", "1"], stdout=log, stderr=subprocess.STDOUT)

@@ -12,7 +12,7 @@ import pytest
 
 from rcc_supervisor import cli
 
-pytestmark = pytest.mark.integration
+pytestmark = [pytest.mark.integration, pytest.mark.slow]
 
 # The team holding a beam in front of the structure (grasp midpoint 0.70 m before the structure's
 # front face at x = 4.82 m; SRR sees it at 1.2 m, SRR2K at 1.3 m): inside the band where the carried beam hides the top course from both
@@ -39,9 +39,10 @@ def run_mission(lcm_url, tmp_path, overrides=(), procedure="described"):
     return code, json.loads((run_dir / "summary.json").read_text()), run_dir
 
 
-def test_the_mission_places_the_beam_seated_within_a_centimetre(lcm_url, tmp_path):
-    code, summary, run_dir = run_mission(lcm_url, tmp_path)
-    assert code == 0, summary["reason"]
+def test_the_mission_places_the_beam_seated_within_a_centimetre(mission_run):
+    # `rcc run` at its defaults (seed 7, the described procedure), shared with the run-folder tests.
+    run_dir = mission_run
+    summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["outcome"] == "success" and summary["seated"] is True
     assert summary["seated_by_truth"] is True
     assert set(summary["alignment_error_m"]) == {"srr", "srr2k"}

@@ -114,6 +114,7 @@ def test_killed_supervisor_leaves_no_executive_or_logger(lcm_url, tmp_path):
     assert left == {}, f"still running 3 s after the supervisor was killed: {left}"
 
 
+@pytest.mark.serial
 def test_killed_executive_is_reported_within_1_s_and_summary_written(lcm_url, tmp_path):
     run = Run(lcm_url, tmp_path)
     try:

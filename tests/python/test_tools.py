@@ -74,6 +74,7 @@ def test_bench_executive_writes_the_real_time_factor(lcm_url, tmp_path):
     assert figures["real_time_factor"] > 0 and figures["us_per_physics_step"] > 0
 
 
+@pytest.mark.serial
 def test_realtime_mode_paces_the_loop_and_reports_it(lcm_url, tmp_path):
     from rcc_supervisor import processes
 
@@ -104,11 +105,11 @@ def test_realtime_mode_paces_the_loop_and_reports_it(lcm_url, tmp_path):
     assert last.overruns >= 0
 
 
-def test_rcc_run_writes_a_run_folder_with_log_summary_and_plots(lcm_url, tmp_path):
-    done = rcc_cli("run", "--lcm-url", lcm_url, "--runs-dir", str(tmp_path), timeout=300)
-    assert done.returncode == 0, done.stdout + done.stderr
-    assert "outcome: success" in done.stdout and "[phase2]" in done.stdout
-    (run_dir,) = list(tmp_path.iterdir())
+@pytest.mark.slow
+def test_rcc_run_writes_a_run_folder_with_log_summary_and_plots(mission_run):
+    run_dir = mission_run
+    stdout, stderr = (run_dir / "rcc-run.stdout").read_text(), (run_dir / "rcc-run.stderr").read_text()
+    assert "outcome: success" in stdout and "[phase2]" in stdout
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["outcome"] == "success" and summary["executive_exit_code"] == 0
     for name in ("rcc.lcmlog", "map_topdown.png", "wrench_phases.png", "state_timeline.png"):
@@ -119,5 +120,5 @@ def test_rcc_run_writes_a_run_folder_with_log_summary_and_plots(lcm_url, tmp_pat
     # lcm-logger is a UDP receiver: on a loaded machine it can miss a message of a --fast burst.
     # rcc run then says so, and the summary (from the supervisor's own link) stays complete.
     if len(results) < summary["commands"]["answered"]:
-        assert "the LCM log lacks the results" in done.stderr
+        assert "the LCM log lacks the results" in stderr
     assert any(s.fsm_state == "ALIGNED" and s.mission_step == "phase2" for s in states)

@@ -29,6 +29,7 @@ def log_counts(path) -> collections.Counter:
     return collections.Counter(e.channel for e in lcm.EventLog(str(path), "r"))
 
 
+@pytest.mark.slow
 def test_mcap_export_holds_every_channel_with_the_logs_counts_and_foxglove_schemas(mission_run, tmp_path):
     log = mission_run / "rcc.lcmlog"
     out = tmp_path / "run.mcap"
@@ -65,6 +66,7 @@ def test_mcap_export_holds_every_channel_with_the_logs_counts_and_foxglove_schem
     json.loads(layout)
 
 
+@pytest.mark.slow
 def test_rerun_recording_has_the_scene_cameras_series_and_decisions_over_the_runs_time(mission_run):
     done = rcc_cli("view", str(mission_run), "--no-viewer")
     assert done.returncode == 0, done.stderr
@@ -119,6 +121,7 @@ def _copy_without(log, out, drop):
     return kept
 
 
+@pytest.mark.slow
 def test_log_summary_reports_gaps_by_the_messages_counters(mission_run, tmp_path):
     from rcc_supervisor.lcm_decode import decode
     from rcc_supervisor.log_gaps import find_gaps
@@ -163,6 +166,7 @@ def test_log_summary_reports_gaps_by_the_messages_counters(mission_run, tmp_path
     assert plot.returncode == 0, plot.stderr
 
 
+@pytest.mark.slow
 def test_rcc_run_warns_when_its_log_has_gaps(mission_run, tmp_path, capsys):
     from rcc_supervisor.viewers.run_folder import finish_run_folder
 
