@@ -25,7 +25,7 @@ import executive_tool
 
 
 def one_drive(link, rcc, seed: int, distance_m: float, leader_delay_s: float) -> dict:
-    from rcc_supervisor.experiments.transport import execute  # noqa: PLC0415
+    from rcc_supervisor.experiments.beam_carry import execute  # noqa: PLC0415
     from rcc_supervisor.viewers.scene import yaw_of  # noqa: PLC0415
 
     cmd, result_t = rcc.command_t, rcc.motion_result_t

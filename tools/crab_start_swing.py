@@ -5,7 +5,7 @@ Law: a crab steers every wheel to 90° before it rolls (cpp/executive/src/rover_
 wheels roll only once steered, and the follower's law waits for them). With the beam held, the
 steering turns each wheel about its contact patch, which pushes the chassis sideways against the
 wrist's slide, and the slide's F_Y carries it. This measures that through the real executive
-(fast mode), in Table II's worlds (`transport.world_of`: the campaign's draw for --seed, row by
+(fast mode), in Table II's worlds (`beam_carry.world_of`: the campaign's draw for --seed, row by
 row): the world reset with its formation error, one controlled crab of ±80 cm with the paper's
 2 s leader delay, and every raw 200 Hz F_Y of both wrists (RCC_WRENCH_*). Per crab it prints the
 largest |F_Y − F_Y0| in the first --window-s after the crab command (F_Y0: each rover's reference
@@ -26,11 +26,11 @@ ROOT = Path(__file__).resolve().parents[1]
 ROVERS = ("srr", "srr2k")
 
 
-def one_crab(link, rcc, transport, world, distance_cm: int, window_s: float) -> dict:
+def one_crab(link, rcc, beam_carry, world, distance_cm: int, window_s: float) -> dict:
     cmd, result_t = rcc.command_t, rcc.motion_result_t
-    reset = transport.execute(link, cmd.KIND_RESET_WORLD, 60.0, world_seed=world.seed,
-                              formation_error_x_m=world.formation_error_x_m,
-                              formation_error_y_m=world.formation_error_y_m)
+    reset = beam_carry.execute(link, cmd.KIND_RESET_WORLD, 60.0, world_seed=world.seed,
+                               formation_error_x_m=world.formation_error_x_m,
+                               formation_error_y_m=world.formation_error_y_m)
     if reset.status != result_t.STATUS_DONE:
         raise RuntimeError(f"world seed {world.seed}: reset failed: {reset.reason}")
     link.spin(0.2)
@@ -51,8 +51,8 @@ def one_crab(link, rcc, transport, world, distance_cm: int, window_s: float) -> 
     subscription = link.lc.subscribe("RCC_WRENCH_SRR.*", on_wrench)
     subscription.set_queue_capacity(100000)
     status_subscription = link.lc.subscribe("RCC_ROVER_STATUS_SRR.*", on_status)
-    result = transport.execute(link, cmd.KIND_CRAB, 1800.0, distance_m=distance_cm / 100.0,
-                               velocity_control=True, leader_delay_s=2.0)
+    result = beam_carry.execute(link, cmd.KIND_CRAB, 1800.0, distance_m=distance_cm / 100.0,
+                                velocity_control=True, leader_delay_s=2.0)
     link.spin(0.2)
     link.lc.unsubscribe(subscription)
     link.lc.unsubscribe(status_subscription)
@@ -79,7 +79,7 @@ def main() -> int:
     args = parser.parse_args()
     import rcc  # noqa: PLC0415
     from rcc_supervisor import _core  # noqa: PLC0415
-    from rcc_supervisor.experiments import transport  # noqa: PLC0415
+    from rcc_supervisor.experiments import beam_carry  # noqa: PLC0415
 
     files = executive_tool.config_files(args)
     stop_n = _core.load_config([str(ROOT / "config" / "rcc.toml"), *files]).safety.max_force_y_n
@@ -87,10 +87,10 @@ def main() -> int:
     with executive_tool.session(args) as session:
         print(f"controlled crabs, 2 s leader delay, config {files or 'default'}; largest |F_Y - F_Y0| (N) "
               f"in the first {args.window_s:.0f} s / after, srr and srr2k; the stop is {stop_n:.1f} N")
-        for distance_cm in transport.TABLE_II.distances_cm:
+        for distance_cm in beam_carry.TABLE_II.distances_cm:
             for repetition in range(args.runs):
-                world = transport.world_of(args.seed, transport.TABLE_II, distance_cm, repetition)
-                row = one_crab(session.link, rcc, transport, world, distance_cm, args.window_s)
+                world = beam_carry.world_of(args.seed, beam_carry.TABLE_II, distance_cm, repetition)
+                row = one_crab(session.link, rcc, beam_carry, world, distance_cm, args.window_s)
                 rows.append(row)
                 print(f"  {distance_cm:+4d} cm, world seed {row['seed']}: {'done' if row['done'] else 'stopped'}; "
                       + "; ".join(f"{r} {row[r][0]:.1f} / {row[r][1]:.1f}" for r in ROVERS), flush=True)

@@ -18,7 +18,7 @@ import tempfile
 from pathlib import Path
 
 from ..campaign.engine import Campaign, run_campaign
-from ..campaign.experiments import EXPERIMENTS
+from ..campaign.trials import EXPERIMENTS
 from ..campaign.replay import comparable
 from ..campaign.store import read_table
 

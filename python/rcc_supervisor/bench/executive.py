@@ -24,10 +24,10 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from ..config import load_config
+    from ..settings import load_settings
 
     overrides = [f"world.seed={args.seed}", *args.overrides]
-    config = load_config(args.config, overrides)
+    values = load_settings(args.config, overrides).values
     with ExecutiveSession(args.lcm_url, args.config, overrides) as session:
         link = session.link
         started = time.perf_counter()
@@ -40,7 +40,7 @@ def run(args) -> int:
         wall_s = time.perf_counter() - started
     # The motion's simulated span plus the half second the world settles after it.
     simulated_s = result.duration_s + 0.5
-    dt = config.timing.physics_dt_s
+    dt = float(values["timing"]["physics_dt_s"])
     figures = {
         "real_time_factor": simulated_s / wall_s,
         "physics_dt_s": dt,

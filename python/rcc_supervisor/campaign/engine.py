@@ -4,7 +4,7 @@ Contract:
   - Without a scheduler address a distributed.LocalCluster with K worker processes (one thread
     each) runs on this host; with `scheduler` the same tasks go to an existing Dask cluster.
   - One task per trial: run_trial_task(campaign, i) on any worker gives the same row (apart from
-    wall_s, worker and attempts) - trial i depends on (seed, i) alone (campaign/experiments.py) and
+    wall_s, worker and attempts) - trial i depends on (seed, i) alone (campaign/trials.py) and
     the executive runs in lockstep with its worker, so the machine's load changes nothing.
   - A harness problem (no executive, an answer lost for good, a crashed executive) is retried once
     on a fresh executive, then recorded as outcome "error" with its reason; never as a failure.
@@ -25,7 +25,7 @@ from collections import Counter
 from dataclasses import asdict, dataclass, field, replace
 
 from .. import __version__
-from .experiments import EXPERIMENTS, HarnessError, timed
+from .trials import EXPERIMENTS, HarnessError, timed
 from .store import ResultStore
 
 
@@ -67,7 +67,7 @@ class Campaign:
         experiment = EXPERIMENTS[self.experiment]
         files = list(self.config_files)
         if experiment.uses_scenario:
-            from ..commands.run import scenario_path
+            from ..mission.runner import scenario_path
 
             files = [str(scenario_path()), *files]
         published = RECORDING_OVERRIDES if self.recording else QUIET_OVERRIDES
@@ -106,7 +106,7 @@ def run_trial_task(campaign: Campaign, trial: int) -> dict:
             host.close()  # a fresh executive for the retry and the next trial
     else:
         condition, repetition = EXPERIMENTS[campaign.experiment].locate(trial)
-        from .experiments import base_row
+        from .trials import base_row
 
         row = base_row(condition, repetition)
         row.update(outcome="error", reason="; ".join(reasons), seed=-1, wall_s=float("nan"), attempts=2)

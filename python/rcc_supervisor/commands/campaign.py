@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from ..campaign.engine import Campaign, run_campaign
-from ..campaign.experiments import EXPERIMENTS
+from ..campaign.trials import EXPERIMENTS
 from ..campaign.store import CampaignMismatch
 from ..executive_link import ExecutiveLink, LcmUnavailable
 

@@ -1,58 +1,111 @@
-"""`rcc experiment table1|table2`: §4.1's protocol through a real rcc-executive over LCM."""
+"""`rcc experiment table1|table2|table3`: the paper's tables through a real rcc-executive over LCM.
+
+  table1, table2  §4.1: carrying the beam in rigid formation, 300 cm drives and ±80 cm crabs, three
+                  conditions (rcc_supervisor.experiments.beam_carry); --plot writes Figures 5-8
+  table3          §4.2: alignment and placement from random initial conditions, the described and
+                  the previous procedure (rcc_supervisor.experiments.alignment_trials)
+
+Each prints the table in the paper's layout; --json writes every run's numbers. Exit codes: 0 when
+the executive ended cleanly, 1 on a harness failure or an executive that did not end cleanly, 2
+on a bad option, 3 when LCM cannot loop multicast back.
+"""
 
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 
-from ..config import load_config
+from ..alignment import Procedure
 from ..executive_link import LcmUnavailable, NoExecutive
 from ..executive_session import ExecutiveSession
-from ..experiments import figures, transport
+from ..experiments import alignment_trials, beam_carry, figures
+from ..settings import load_settings
+
+TABLE3_TRIALS = 17   # the paper's alignments per procedure
 
 
 def main(args) -> int:
     if args.table == "table3":
-        from . import alignment_experiment
+        return table3(args)
+    return carry_table(args)
 
-        return alignment_experiment.main(args)
-    spec = transport.TABLES[args.table]
+
+# -- Tables I and II ---------------------------------------------------------------------------------
+def carry_table(args) -> int:
+    spec = beam_carry.TABLES[args.table]
     runs = args.runs if args.runs is not None else spec.default_runs
     overrides = [f"world.seed={args.seed}", *args.overrides]
-    config = load_config(args.config, overrides)
+    values = load_settings(args.config, overrides).values
     session = ExecutiveSession(args.lcm_url, args.config, overrides)
     try:
         with session:
             print(f"Table {spec.name}: {runs} run(s) per distance and condition, seed {args.seed}")
             wanted = tuple(args.conditions.split(",")) if getattr(args, "conditions", None) else None
-            motion = config.control.drive if spec.name == "I" else config.control.crab
-            document, series = transport.run_table(
+            motion = values["control"]["drive" if spec.name == "I" else "crab"]
+            document, series = beam_carry.run_table(
                 session.link, spec, args.seed, runs, conditions_wanted=wanted,
-                link_conditions=link_conditions(config), base_speed_mps=motion.base_speed_cmps / 100.0)
+                link_conditions=link_conditions(values), base_speed_mps=float(motion["base_speed_cmps"]) / 100.0)
     except LcmUnavailable as error:
         print(f"rcc experiment: {error}", file=sys.stderr)
         return 3
-    except (NoExecutive, transport.ExperimentError) as error:
+    except (NoExecutive, beam_carry.ExperimentError) as error:
         print(f"rcc experiment: {error}", file=sys.stderr)
         return 1
-    code = session.exit_code
     print()
-    print(transport.format_table(document, spec))
+    print(beam_carry.format_table(document, spec))
     print(f"\nwall time {document['wall_time_s']:.1f} s for {document['simulated_motion_s']:.0f} s "
           f"of simulated motion ({document['simulated_motion_s'] / document['wall_time_s']:.1f}x real time)")
-    if args.json:
-        Path(args.json).write_text(json.dumps(document, indent=2) + "\n")
-        print(f"wrote {args.json}")
+    write_json(args.json, document)
     if args.plot:
         make = figures.table1_figures if spec.name == "I" else figures.table2_figures
         for path in make(series, Path(args.plot)):
             print(f"wrote {path}")
-    return 0 if code == 0 else 1
+    return 0 if session.exit_code == 0 else 1
 
 
-def link_conditions(config) -> dict:
-    link = config.link
-    return {"latency_s": link.latency_s, "loss_probability": link.loss_probability,
-            "clock_offset_s": getattr(link, "clock_offset_s", 0.0),
-            "clock_drift_ppm": getattr(link, "clock_drift_ppm", 0.0)}
+def link_conditions(values: dict) -> dict:
+    """The link the table ran under (latency, loss, the follower's clock skew), as floats."""
+    link = values["link"]
+    return {key: float(link[key]) for key in ("latency_s", "loss_probability", "clock_offset_s", "clock_drift_ppm")}
+
+
+# -- Table III ----------------------------------------------------------------------------------------
+def table3(args) -> int:
+    overrides = [f"world.seed={args.seed}", "world.start_grasped=true", *args.overrides]
+    settings = load_settings(args.config, overrides)
+    procedures = [Procedure.DESCRIBED, Procedure.PREVIOUS] if args.procedure == "both" else [Procedure(args.procedure)]
+    low, high = args.range_m
+    if not 0.0 < low <= high <= 5.0:
+        print(f"rcc experiment: --range-m {low:g} {high:g}: need 0 < MIN <= MAX <= 5", file=sys.stderr)
+        return 2
+    distribution = alignment_trials.Distribution(max_yaw_rad=args.max_angle_deg * math.pi / 180.0,
+                                                 range_m=(low, high), max_lateral_m=args.max_lateral_m)
+    trials = args.trials if args.trials is not None else TABLE3_TRIALS
+    document = {"table": "III", "seed": args.seed, "procedures": {}}
+    session = ExecutiveSession(args.lcm_url, args.config, overrides)
+    try:
+        with session:
+            print(f"Table III: {trials} trial(s) per procedure, seed {args.seed}, relative angle "
+                  f"±{args.max_angle_deg:g}°, range {low:g}-{high:g} m")
+            for procedure in procedures:
+                rows = [alignment_trials.run_trial(session.link, settings.values, procedure, i, args.seed,
+                                                   distribution).as_row() for i in range(trials)]
+                document["procedures"][procedure.value] = alignment_trials.tabulate(rows)
+    except LcmUnavailable as error:
+        print(f"rcc experiment: {error}", file=sys.stderr)
+        return 3
+    except NoExecutive as error:
+        print(f"rcc experiment: {error}", file=sys.stderr)
+        return 1
+    print()
+    print(alignment_trials.format_table(document))
+    write_json(args.json, document)
+    return 0 if session.exit_code == 0 else 1
+
+
+def write_json(path: str | None, document: dict) -> None:
+    if path:
+        Path(path).write_text(json.dumps(document, indent=2) + "\n")
+        print(f"wrote {path}")

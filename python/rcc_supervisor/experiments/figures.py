@@ -9,7 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .transport import FOLLOWER, LEADER  # noqa: E402
+from .beam_carry import FOLLOWER, LEADER  # noqa: E402
 
 
 def _relative_time(series):

@@ -1,4 +1,4 @@
-"""§4.1: cooperative transport in rigid formation, Tables I and II.
+"""§4.1, Tables I and II: carrying a beam in rigid formation (the paper's cooperative transport).
 
 Protocol (the paper's, through the real executive over LCM): the follower (SRR2K) on the right;
 the formation references are captured once, when the executive starts, and never reset; every
@@ -92,7 +92,7 @@ def draw_world(rng: np.random.Generator) -> World:
 
 def world_of(seed: int, spec: TableSpec, distance_cm: int, repetition: int) -> World:
     """The world of one (distance, repetition), from the one seed and those two alone: the same
-    world in `rcc experiment` and in a campaign's trial (campaign/experiments.py), so the
+    world in `rcc experiment` and in a campaign's trial (campaign/trials.py), so the
     calibration report and `rcc campaign run` measure the same 50 worlds for a seed."""
     return draw_world(np.random.default_rng([seed, repetition, spec.distances_cm.index(distance_cm)]))
 

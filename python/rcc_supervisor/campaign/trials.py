@@ -1,4 +1,4 @@
-"""The experiments a campaign can run, as seeded trials: what trial i is, from (seed S, i) alone.
+"""A campaign's trials: what trial i of each experiment is, from (seed S, i) alone, and its row.
 
 Trial i of a campaign with conditions C_0..C_{n-1} is repetition r = i // n of condition
 C_{i mod n}. Every condition's repetition r shares its world (drawn from (S, r) and, for Tables I
@@ -6,9 +6,11 @@ and II, the distance), so conditions are compared pairwise, as in the paper. Not
 i depends on which trials ran before it, on which worker, or in which order: the executive's
 RESET_WORLD restarts every stream and phase from the world's seed.
 
-Each experiment turns one trial into one row of the results store (campaign/store.py), with the
-columns the store declares: outcome "ok", "failure" (formation, alignment or placement: the
-physics or the procedure) or "error" (the harness: raised as HarnessError, retried once).
+Each experiment (EXPERIMENTS: Tables I and II through experiments/beam_carry.py, Table III
+through experiments/alignment_trials.py, the mission through mission/runner.py) turns one trial
+into one row of the results store (campaign/store.py), with the columns the store declares:
+outcome "ok", "failure" (formation, alignment or placement: the physics or the procedure) or
+"error" (the harness: raised as HarnessError, retried once).
 """
 
 from __future__ import annotations
@@ -19,12 +21,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+import rcc
+
 from ..alignment import Procedure
 from ..executive_link import NoExecutive
-from ..experiments import alignment, transport
+from ..experiments import alignment_trials, beam_carry
 from ..mission.outcome import ERROR, SUCCESS
+from ..mission.runner import MissionResult, Steps, quiet, run_mission
 from ..mission.truth import TruthMonitor
 
+Cmd = rcc.command_t
 NAN = math.nan
 
 
@@ -46,7 +52,7 @@ class Experiment:
         return self.conditions[trial % len(self.conditions)], trial // len(self.conditions)
 
 
-# A transport record's statistics, stored under the same names (campaign/store.py).
+# A beam-carry record's statistics, stored under the same names (campaign/store.py).
 STATISTIC_COLUMNS = ("mean", "std", "std_raw", "law_error_mean", "law_error_std")
 
 
@@ -60,12 +66,12 @@ def base_row(condition: str, repetition: int) -> dict:
 
 
 # -- Tables I and II (§4.1) ------------------------------------------------------------------------
-def _transport_conditions(spec: transport.TableSpec) -> tuple[str, ...]:
-    return tuple(f"{c.key}@{d:+d}cm" for d in spec.distances_cm for c in transport.CONDITIONS)
+def _carry_conditions(spec: beam_carry.TableSpec) -> tuple[str, ...]:
+    return tuple(f"{c.key}@{d:+d}cm" for d in spec.distances_cm for c in beam_carry.CONDITIONS)
 
 
-def _run_transport(spec: transport.TableSpec):
-    by_key = {c.key: c for c in transport.CONDITIONS}
+def _run_carry(spec: beam_carry.TableSpec):
+    by_key = {c.key: c for c in beam_carry.CONDITIONS}
 
     def run(host, campaign, trial: int) -> dict:
         experiment = EXPERIMENTS[campaign.experiment]
@@ -73,12 +79,12 @@ def _run_transport(spec: transport.TableSpec):
         key, distance_text = condition_name.split("@")
         distance_cm = int(distance_text.removesuffix("cm"))
         # The world of repetition r at this distance: shared by the three conditions.
-        world = transport.world_of(campaign.seed, spec, distance_cm, repetition)
+        world = beam_carry.world_of(campaign.seed, spec, distance_cm, repetition)
         truth = TruthMonitor(host.link.lc)
         try:
-            transport.execute(host.link, transport.Cmd.KIND_SET_ROLES, 10.0, leader=transport.LEADER)
-            record = transport.run_once(host.link, spec, by_key[key], distance_cm, world, truth)
-        except (transport.ExperimentError, NoExecutive, TimeoutError) as error:
+            beam_carry.execute(host.link, beam_carry.Cmd.KIND_SET_ROLES, 10.0, leader=beam_carry.LEADER)
+            record = beam_carry.run_once(host.link, spec, by_key[key], distance_cm, world, truth)
+        except (beam_carry.ExperimentError, NoExecutive, TimeoutError) as error:
             raise HarnessError(str(error)) from error
         finally:
             truth.close()
@@ -107,70 +113,51 @@ def _run_transport(spec: transport.TableSpec):
 
 # -- Table III (§4.2) and the mission ---------------------------------------------------------------
 def _run_table3(host, campaign, trial: int) -> dict:
-    experiment = EXPERIMENTS[campaign.experiment]
-    condition, repetition = experiment.locate(trial)
-    distribution = alignment.Distribution(max_yaw_rad=math.radians(campaign.max_angle_deg))
-    result = alignment.run_trial(host.link, host.settings.values, Procedure(condition), repetition,
-                                 campaign.seed, distribution, progress=lambda _line: None)
-    return _mission_row(condition, repetition, result)
-
-
-def _mission_row(condition: str, repetition: int, result: dict) -> dict:
-    if result["outcome"] == ERROR:
-        raise HarnessError(result["reason"])
-    row = base_row(condition, repetition)
-    errors = result.get("alignment_error_m") or {}
-    row.update(seed=result.get("seed") if result.get("seed") is not None else -1,
-               iterations=int(result.get("iterations", 0)),
-               alignment_error_srr_m=float(errors.get("srr", NAN)),
-               alignment_error_srr2k_m=float(errors.get("srr2k", NAN)),
-               initial_conditions=result.get("initial_condition") or {},
-               statistics={"lost_sight_of_both": bool(result.get("lost_sight_of_both", False)),
-                           "redraws": int(result.get("redraws", 0))},
-               simulated_s=float(result.get("simulated_s", NAN)), reason=result.get("reason", ""))
-    if result["outcome"] != SUCCESS:
-        row.update(outcome="failure", failure_kind=result["outcome"].removesuffix("_failure"))
-    return row
+    condition, repetition = EXPERIMENTS[campaign.experiment].locate(trial)
+    distribution = alignment_trials.Distribution(max_yaw_rad=math.radians(campaign.max_angle_deg))
+    done = alignment_trials.run_trial(host.link, host.settings.values, Procedure(condition), repetition,
+                                      campaign.seed, distribution, progress=quiet)
+    ic = done.initial_condition
+    return _mission_row(condition, repetition, done.result, seed=ic.world_seed if ic else None,
+                        initial_conditions=ic.as_dict() if ic else {}, redraws=done.redraws)
 
 
 def _run_mission(host, campaign, trial: int) -> dict:
-    from ..mission.sequence import Mission
-    from ..mission.outcome import MissionFailure
-    from ..mission.state_publisher import StatePublisher
-    from ..mission.team_client import TeamClient
-    from ..mission.truth import TruthMonitor
-
     condition, repetition = EXPERIMENTS[campaign.experiment].locate(trial)
     world_seed = int(np.random.default_rng([campaign.seed, repetition]).integers(0, 2**31 - 1))
-    client = TeamClient.from_settings(host.link, host.settings.values)
-    truth = TruthMonitor(host.link.lc)
-    try:
-        client.execute(transport.Cmd.KIND_RESET_WORLD, "reset the world", world_seed=world_seed)
-        mission = Mission(client, host.settings.values, truth, StatePublisher(host.link), Procedure(condition),
-                          progress=lambda _line: None)
-        try:
-            mission.run_single_beam()
-            outcome, reason = SUCCESS, "beam placed, seated by the vision check"
-        except MissionFailure as failure:
-            outcome, reason = failure.kind, failure.reason
-    except MissionFailure as failure:
-        raise HarnessError(failure.reason) from failure
-    finally:
-        truth.close()
-        client.close()
-    record = mission.record
-    iterations = sum(record.iterations.values())
-    return _mission_row(condition, repetition, {
-        "outcome": outcome, "reason": reason, "seed": world_seed, "iterations": iterations,
-        "alignment_error_m": record.alignment_error_m, "lost_sight_of_both": record.lost_sight_of_both,
-        "simulated_s": client.counts.simulated_s})
+
+    def reset(client) -> None:
+        client.execute(Cmd.KIND_RESET_WORLD, "reset the world", world_seed=world_seed)
+
+    result = run_mission(host.link, host.settings.values, Procedure(condition), Steps.SINGLE_BEAM, prepare=reset)
+    if result.record is None:   # the reset failed: the harness's
+        raise HarnessError(result.reason)
+    return _mission_row(condition, repetition, result, seed=world_seed)
+
+
+def _mission_row(condition: str, repetition: int, result: MissionResult, *, seed: int | None,
+                 initial_conditions: dict | None = None, redraws: int = 0) -> dict:
+    """A mission's or a Table III trial's row; an "error" outcome is the harness's (HarnessError)."""
+    if result.outcome == ERROR:
+        raise HarnessError(result.reason)
+    row = base_row(condition, repetition)
+    errors = result.alignment_error_m
+    row.update(seed=seed if seed is not None else -1, iterations=int(result.total_iterations),
+               alignment_error_srr_m=float(errors.get("srr", NAN)),
+               alignment_error_srr2k_m=float(errors.get("srr2k", NAN)),
+               initial_conditions=initial_conditions or {},
+               statistics={"lost_sight_of_both": bool(result.lost_sight_of_both), "redraws": int(redraws)},
+               simulated_s=float(result.simulated_s), reason=result.reason)
+    if result.outcome != SUCCESS:
+        row.update(outcome="failure", failure_kind=result.outcome.removesuffix("_failure"))
+    return row
 
 
 EXPERIMENTS: dict[str, Experiment] = {
     "table1": Experiment("table1", "Table I: 300 cm drives, three conditions (§4.1)",
-                         _transport_conditions(transport.TABLE_I), run=_run_transport(transport.TABLE_I)),
+                         _carry_conditions(beam_carry.TABLE_I), run=_run_carry(beam_carry.TABLE_I)),
     "table2": Experiment("table2", "Table II: ±80 cm crabs, three conditions (§4.1)",
-                         _transport_conditions(transport.TABLE_II), run=_run_transport(transport.TABLE_II)),
+                         _carry_conditions(beam_carry.TABLE_II), run=_run_carry(beam_carry.TABLE_II)),
     "table3": Experiment("table3", "Table III: alignment and placement from random initial conditions (§4.2)",
                          (Procedure.DESCRIBED.value, Procedure.PREVIOUS.value),
                          executive_overrides=("world.start_grasped=true",), run=_run_table3),

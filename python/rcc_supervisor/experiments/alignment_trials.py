@@ -5,7 +5,7 @@ own seed) with the team holding a beam in front of the structure at a random ini
 relative angle, range and lateral offset drawn uniformly, a small formation error - then sets the
 formation references to that initial condition (§4.2: "the reference forces and torques are set to
 the initial condition"), and runs alignment phases 1 and 2, placement and the vision check (the
-mission's own steps, rcc_supervisor.mission.sequence). A draw from which neither rover sees the
+mission's own steps, run by rcc_supervisor.mission.runner). A draw from which neither rover sees the
 structure is redrawn (§4.2: "positioned such that at least one rover can see the structure").
 Both procedures run the same initial conditions, trial for trial.
 
@@ -25,10 +25,8 @@ import rcc
 
 from ..alignment import Procedure
 from ..mission.outcome import ALIGNMENT, ERROR, FORMATION, PLACEMENT, SUCCESS, MissionFailure
-from ..mission.sequence import Mission
-from ..mission.state_publisher import StatePublisher
+from ..mission.runner import MissionResult, Steps, run_mission
 from ..mission.team_client import TeamClient
-from ..mission.truth import TruthMonitor
 
 Cmd = rcc.command_t
 MAX_REDRAWS = 20
@@ -53,7 +51,7 @@ class Distribution:
     max_yaw_rad: float = math.radians(15.0)   # ±15° (rcc campaign --max-angle-deg)
     range_m: tuple[float, float] = (1.9, 2.6)
     max_lateral_m: float = 0.2
-    formation_sigma_x_m: float = 0.003        # as Table I's repositioning (experiments/transport.py)
+    formation_sigma_x_m: float = 0.003        # as Table I's repositioning (experiments/beam_carry.py)
     formation_sigma_y_m: float = 0.0002
 
     def draw(self, rng: np.random.Generator) -> InitialCondition:
@@ -79,47 +77,70 @@ def reset(client: TeamClient, settings: dict, ic: InitialCondition) -> None:
     client.capture_references()
 
 
-def run_trial(link, settings: dict, procedure: Procedure, trial: int, seed: int,
-              distribution: Distribution, progress=print) -> dict:
-    rng = np.random.default_rng([seed, trial])  # from (seed, trial) alone: independent of other trials
-    client = TeamClient.from_settings(link, settings)
-    truth = TruthMonitor(link.lc)
-    started = time.monotonic()
-    redraws = 0
-    try:
-        client.set_leader(settings["formation"]["leader"])
+class Placement:
+    """A trial's set-up (MissionRun.prepare): the configured leader, then initial conditions drawn
+    from `rng` and the world reset to each until a rover sees the structure. Keeps the count of
+    redraws and, once one is seen, the initial condition."""
+
+    def __init__(self, settings: dict, distribution: Distribution, rng: np.random.Generator):
+        self.settings = settings
+        self.distribution = distribution
+        self.rng = rng
+        self.redraws = 0
+        self.initial_condition: InitialCondition | None = None
+
+    def __call__(self, client: TeamClient) -> None:
+        client.set_leader(self.settings["formation"]["leader"])
         while True:
-            ic = distribution.draw(rng)
-            reset(client, settings, ic)
+            ic = self.distribution.draw(self.rng)
+            reset(client, self.settings, ic)
             views, _ = client.observe("structure")
             if any(v.sees for v in views.values()):
-                break
-            redraws += 1
-            if redraws > MAX_REDRAWS:
+                self.initial_condition = ic
+                return
+            self.redraws += 1
+            if self.redraws > MAX_REDRAWS:
                 raise MissionFailure(ERROR, f"no initial condition with the structure in view in {MAX_REDRAWS} draws")
-        mission = Mission(client, settings, truth, StatePublisher(link), procedure, progress=lambda _line: None)
-        try:
-            mission.place_and_verify()
-            outcome, reason = SUCCESS, "beam placed, seated by the vision check"
-        except MissionFailure as failure:
-            outcome, reason = failure.kind, failure.reason
-        record = mission.record
-        iterations = record.iterations.get("phase1", 0) + record.iterations.get("phase2", 0)
-        errors = record.alignment_error_m
-        lost = record.lost_sight_of_both
-    except MissionFailure as failure:
-        outcome, reason, iterations, errors, lost, ic = failure.kind, failure.reason, 0, {}, False, None
-    finally:
-        truth.close()
-        client.close()
-    row = {"trial": trial, "seed": ic.world_seed if ic else None, "initial_condition": ic.as_dict() if ic else None,
-           "redraws": redraws, "outcome": outcome, "reason": reason, "iterations": iterations,
-           "alignment_error_m": errors, "lost_sight_of_both": lost, "simulated_s": client.counts.simulated_s,
-           "wall_s": time.monotonic() - started}
-    progress(f"  {procedure.value:<9} trial {trial:3d}: {outcome:<18} {iterations:2d} iterations"
-             + (f", error srr {errors['srr'] * 1000:.1f} / srr2k {errors['srr2k'] * 1000:.1f} mm" if errors else "")
-             + (f"  ({reason})" if outcome != SUCCESS else ""))
-    return row
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial: its initial condition (None when the set-up failed), the redraws it took, the
+    mission's result from phase 1 to the vision check, and its wall time."""
+
+    number: int
+    initial_condition: InitialCondition | None
+    redraws: int
+    result: MissionResult
+    wall_s: float
+
+    def as_row(self) -> dict:
+        """The trial as a row of the Table III document (rcc experiment table3 --json)."""
+        ic, r = self.initial_condition, self.result
+        return {"trial": self.number, "seed": ic.world_seed if ic else None,
+                "initial_condition": ic.as_dict() if ic else None, "redraws": self.redraws,
+                "outcome": r.outcome, "reason": r.reason, "iterations": r.total_iterations,
+                "alignment_error_m": r.alignment_error_m, "lost_sight_of_both": r.lost_sight_of_both,
+                "simulated_s": r.simulated_s, "wall_s": self.wall_s}
+
+
+def run_trial(link, settings: dict, procedure: Procedure, trial: int, seed: int,
+              distribution: Distribution, progress=print) -> Trial:
+    """Trial `trial` of `procedure`, from (seed, trial) alone: independent of other trials."""
+    placement = Placement(settings, distribution, np.random.default_rng([seed, trial]))
+    started = time.monotonic()
+    result = run_mission(link, settings, procedure, Steps.PLACE_AND_VERIFY, prepare=placement)
+    ic = placement.initial_condition if result.record is not None else None
+    done = Trial(trial, ic, placement.redraws, result, time.monotonic() - started)
+    progress(progress_line(procedure, done))
+    return done
+
+
+def progress_line(procedure: Procedure, trial: Trial) -> str:
+    r, errors = trial.result, trial.result.alignment_error_m
+    return (f"  {procedure.value:<9} trial {trial.number:3d}: {r.outcome:<18} {r.total_iterations:2d} iterations"
+            + (f", error srr {errors['srr'] * 1000:.1f} / srr2k {errors['srr2k'] * 1000:.1f} mm" if errors else "")
+            + (f"  ({r.reason})" if r.outcome != SUCCESS else ""))
 
 
 def tabulate(rows: list[dict]) -> dict:
