@@ -44,19 +44,31 @@ def build_parser() -> argparse.ArgumentParser:
         prog="rcc", description="Robotic Construction Crew: supervisor, experiments and tools")
     parser.add_argument("--version", action="version", version=f"rcc {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="SUBCOMMAND")
+    for add in SUBCOMMANDS:
+        add(sub)
+    return parser
 
+
+def _add_ping(sub) -> None:
+    """rcc ping: find the executive, its version and round trip."""
     ping = sub.add_parser("ping", help="find the executive over LCM, print its version and round trip")
     add_lcm_url(ping)
     ping.add_argument("--timeout-s", type=float, default=2.0, help="how long to wait for an answer")
     ping.add_argument("--count", type=int, default=5, help="pings to send (median round trip)")
     ping.set_defaults(handler="rcc_supervisor.commands.ping:main")
 
+
+def _add_keygen(sub) -> None:
+    """rcc keygen: the key that authenticates commands and heartbeats."""
     keygen = sub.add_parser("keygen", help="create the key (mode 0600) that authenticates commands and heartbeats")
     keygen.add_argument("--key-file", default=None, metavar="FILE",
                         help="where (default: $RCC_KEY_FILE, else ~/.config/rcc/rcc.key)")
     keygen.add_argument("--force", action="store_true", help="replace an existing key")
     keygen.set_defaults(handler="rcc_supervisor.commands.keygen:main")
 
+
+def _add_run(sub) -> None:
+    """rcc run: the main job, the single-beam mission."""
     run = sub.add_parser("run", help="the main job: start the executive and run the single-beam mission")
     add_lcm_url(run)
     add_config_options(run)
@@ -79,6 +91,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="run executive and supervisor without a key (no mac; prints a warning)")
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
 
+
+def _add_experiment(sub) -> None:
+    """rcc experiment table1|table2|table3: the paper's tables."""
     experiment = sub.add_parser("experiment", help="reproduce the paper's Tables I, II (§4.1) and III (§4.2)")
     experiment.add_argument("table", choices=["table1", "table2", "table3"],
                             help="table1: 300 cm drives; table2: +-80 cm crabs; table3: alignment and placement")
@@ -105,8 +120,16 @@ def build_parser() -> argparse.ArgumentParser:
                             help="table3: initial lateral offset from the wall's centre drawn from ±this (metres)")
     experiment.set_defaults(handler="rcc_supervisor.commands.experiment:main")
 
+
+def _add_campaign(sub) -> None:
+    """rcc campaign run|report|replay: seeded trials on Dask."""
     campaign = sub.add_parser("campaign", help="seeded trials of an experiment on Dask: run, report, replay")
     campaign_sub = campaign.add_subparsers(dest="campaign_command", required=True, metavar="ACTION")
+    _add_campaign_run(campaign_sub)
+    _add_campaign_report_and_replay(campaign_sub)
+
+
+def _add_campaign_run(campaign_sub) -> None:
     campaign_run = campaign_sub.add_parser(
         "run", help="run (or resume) a campaign: N trials per condition into a results store")
     campaign_run.add_argument("experiment", choices=["table1", "table2", "table3", "mission"],
@@ -132,6 +155,9 @@ def build_parser() -> argparse.ArgumentParser:
     campaign_run.add_argument("--quiet", action="store_true", help="no progress bar")
     add_config_options(campaign_run)
     campaign_run.set_defaults(handler="rcc_supervisor.commands.campaign:run")
+
+
+def _add_campaign_report_and_replay(campaign_sub) -> None:
     campaign_report = campaign_sub.add_parser("report", help="the table with intervals, and distribution plots")
     campaign_report.add_argument("directory", metavar="DIR", help="the campaign directory (its --out)")
     campaign_report.add_argument("--plot", metavar="DIR", default=None,
@@ -146,6 +172,9 @@ def build_parser() -> argparse.ArgumentParser:
                                  help="port base for the replay's executive (default: the campaign's)")
     campaign_replay.set_defaults(handler="rcc_supervisor.commands.campaign:replay")
 
+
+def _add_observe(sub) -> None:
+    """rcc observe: one stereo observation by a running executive."""
     observe = sub.add_parser("observe", help="one stereo observation of the fiducials by a running executive")
     add_lcm_url(observe)
     observe.add_argument("--rover", choices=["srr", "srr2k", "both"], default="srr", help="whose cameras (default srr)")
@@ -155,12 +184,18 @@ def build_parser() -> argparse.ArgumentParser:
     observe.add_argument("--timeout-s", type=float, default=5.0, help="how long to look for the executive")
     observe.set_defaults(handler="rcc_supervisor.commands.observe:main")
 
+
+def _add_spy(sub) -> None:
+    """rcc spy: every LCM channel, live."""
     spy = sub.add_parser("spy", help="live terminal view of every LCM channel (rate, last message)")
     add_lcm_url(spy)
     spy.add_argument("--duration-s", type=float, default=None, help="stop after this long")
     spy.add_argument("--period-s", type=float, default=1.0, help="screen refresh period")
     spy.set_defaults(handler="rcc_supervisor.commands.spy:main")
 
+
+def _add_log(sub) -> None:
+    """rcc log summary|plot|export: read an lcm-logger log."""
     log = sub.add_parser("log", help="read an lcm-logger log: summary, plots or an MCAP export")
     log_sub = log.add_subparsers(dest="log_command", required=True, metavar="ACTION")
     log_summary = log_sub.add_parser("summary", help="per-channel counts, gaps and the motion results")
@@ -176,12 +211,18 @@ def build_parser() -> argparse.ArgumentParser:
     log_export.add_argument("--mcap", required=True, metavar="OUT", help="the MCAP file to write")
     log_export.set_defaults(handler="rcc_supervisor.commands.log:main")
 
+
+def _add_view(sub) -> None:
+    """rcc view: a run in Rerun."""
     view = sub.add_parser("view", help="a run in Rerun: writes RUN/rcc.rrd and opens the viewer when one can open")
     view.add_argument("run", help="a run folder (runs/<time>) or an lcm-logger log")
     view.add_argument("--out", metavar="FILE", help="where to write the recording (default: beside the log, .rrd)")
     view.add_argument("--no-viewer", action="store_true", help="only write the recording")
     view.set_defaults(handler="rcc_supervisor.commands.view:main")
 
+
+def _add_bench(sub) -> None:
+    """rcc bench BENCHMARK: the benchmarks of this build (BENCHMARKS)."""
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, never in tests)")
     bench_sub = bench.add_subparsers(dest="bench", required=True, metavar="BENCHMARK")
     for name, (module_name, help_text) in BENCHMARKS.items():
@@ -194,7 +235,11 @@ def build_parser() -> argparse.ArgumentParser:
         bench_parser = bench_sub.add_parser(name, help=help_text)
         module.add_arguments(bench_parser)
         bench_parser.set_defaults(handler=f"{module_name}:run")
-    return parser
+
+
+# The subcommands, in the order `rcc --help` lists them.
+SUBCOMMANDS = (_add_ping, _add_keygen, _add_run, _add_experiment, _add_campaign, _add_observe, _add_spy,
+               _add_log, _add_view, _add_bench)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -101,7 +101,7 @@ def main(args) -> int:
     logger, executive = start_processes(args, plan, folder)
     wall_start = time.monotonic()
     try:
-        ending = run_mission(args, plan, link, executive)
+        ending = run_to_end(args, plan, link, executive)
     finally:
         exit_code = stop_processes(link, executive, logger, folder)
     summary = summarize(args, plan, link, ending, exit_code, time.monotonic() - wall_start)
@@ -149,7 +149,7 @@ def start_processes(args, plan: Plan, folder: RunFolder):
 
 
 # -- the mission -------------------------------------------------------------------------------------
-def run_mission(args, plan: Plan, link: ExecutiveLink, executive) -> Ending:
+def run_to_end(args, plan: Plan, link: ExecutiveLink, executive) -> Ending:
     """The executive watched, awaited and given its faults, then the mission, to how it ended."""
     ending = Ending()
     link.watch_executive(executive, silence_s=args.executive_silence_s)

@@ -5,6 +5,7 @@ of both rovers with the mission's steps shaded; and the state machine's timeline
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import rcc
@@ -40,18 +41,28 @@ def _collect(log_path: str):
 
 
 def mission_figures(log_path: str, out_dir: Path, world: dict, steps: list[dict]) -> list[Path]:
-    import math
-
+    """The three pictures of a mission's log into out_dir: map_topdown.png, wrench_phases.png and
+    state_timeline.png."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     chassis, beams, wrench, states = _collect(log_path)
-    written = []
-    beam_length = world["beam"]["length_m"]
+    return [_map(plt, out_dir, world, chassis, beams), _wrench(plt, out_dir, wrench, steps),
+            _timeline(plt, out_dir, states, steps)]
 
-    # -- top-down map ------------------------------------------------------------------------------
+
+def _save(plt, fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _map(plt, out_dir: Path, world: dict, chassis: dict, beams: dict) -> Path:
+    """Top-down: both rovers' paths, the beams every 150th sample (the last in black), the structure."""
+    beam_length = world["beam"]["length_m"]
     fig, ax = plt.subplots(figsize=(11, 4.5))
     s = world["structure"]
     half = s["side_m"] / 2.0
@@ -81,13 +92,11 @@ def mission_figures(log_path: str, out_dir: Path, world: dict, steps: list[dict]
     ax.set_ylabel("world y (m)")
     ax.set_title("top-down: rover paths, beams (grey: every 15 s, black: last), structure (brown)")
     ax.legend(loc="upper left", fontsize=8)
-    path = out_dir / "map_topdown.png"
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    written.append(path)
+    return _save(plt, fig, out_dir / "map_topdown.png")
 
-    # -- wrench with the mission's steps shaded ------------------------------------------------------------
+
+def _wrench(plt, out_dir: Path, wrench: dict, steps: list[dict]) -> Path:
+    """Both rovers' T_Z and F_Y over the mission, its steps shaded."""
     fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
     for rover, colour in (("srr", "tab:blue"), ("srr2k", "tab:red")):
         t, tz, fy = wrench[rover]
@@ -104,13 +113,11 @@ def mission_figures(log_path: str, out_dir: Path, world: dict, steps: list[dict]
     axes[1].set_xlabel("simulated time (s)")
     axes[0].legend(fontsize=8)
     axes[0].set_title("wrist wrench with the mission's steps shaded")
-    path = out_dir / "wrench_phases.png"
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    written.append(path)
+    return _save(plt, fig, out_dir / "wrench_phases.png")
 
-    # -- state machine timeline ----------------------------------------------------------------------------
+
+def _timeline(plt, out_dir: Path, states: list, steps: list[dict]) -> Path:
+    """The state machine's states (RCC_SUPERVISOR_STATE) over simulated time, the steps marked."""
     fig, ax = plt.subplots(figsize=(11, 3.5))
     if states:
         t = [s_[0] for s_ in states]
@@ -123,9 +130,4 @@ def mission_figures(log_path: str, out_dir: Path, world: dict, steps: list[dict]
     ax.set_yticks(range(len(STATES)), STATES)
     ax.set_xlabel("simulated time (s)")
     ax.set_title("supervisor decisions (RCC_SUPERVISOR_STATE)")
-    path = out_dir / "state_timeline.png"
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    written.append(path)
-    return written
+    return _save(plt, fig, out_dir / "state_timeline.png")
