@@ -88,27 +88,33 @@ def _run_carry(spec: beam_carry.TableSpec):
             raise HarnessError(str(error)) from error
         finally:
             truth.close()
-        row = base_row(condition_name, repetition)
-        formation = record.get("formation_error_truth_m")
-        if formation is None:
-            raise HarnessError("no SIM_TRUTH at the motion's start and end: the formation error is unknown")
-        row.update(formation_error_along_m=formation["along_track"], formation_error_lateral_m=formation["lateral"])
-        # The wrench statistics: NaN where the run has none (the record's None).
-        row.update({k: NAN if record[k] is None else record[k] for k in STATISTIC_COLUMNS})
-        row.update(seed=world.seed, stats_ticks=record["stats_ticks"],
-                   simulated_s=record["duration_s"],
-                   initial_conditions={"world_seed": world.seed, "distance_cm": distance_cm,
-                                       "formation_error_m": [world.formation_error_x_m,
-                                                             world.formation_error_y_m]},
-                   statistics={k: record[k] for k in ("achieved_cm", "first_tripped_rover", "first_trip_s")})
-        if record["failed"]:
-            safety = "safety stop" in (record["reason"] or "")
-            if not safety:
-                raise HarnessError(f"motion failed without a safety stop: {record['reason']}")
-            row.update(outcome="failure", failure_kind="formation", reason=record["reason"])
-        return row
+        return _carry_row(condition_name, repetition, distance_cm, world, record)
 
     return run
+
+
+def _carry_row(condition_name: str, repetition: int, distance_cm: int, world: beam_carry.World,
+               record: dict) -> dict:
+    """A drive's or a crab's row; a motion that failed without a safety stop is the harness's."""
+    row = base_row(condition_name, repetition)
+    formation = record.get("formation_error_truth_m")
+    if formation is None:
+        raise HarnessError("no SIM_TRUTH at the motion's start and end: the formation error is unknown")
+    row.update(formation_error_along_m=formation["along_track"], formation_error_lateral_m=formation["lateral"])
+    # The wrench statistics: NaN where the run has none (the record's None).
+    row.update({k: NAN if record[k] is None else record[k] for k in STATISTIC_COLUMNS})
+    row.update(seed=world.seed, stats_ticks=record["stats_ticks"],
+               simulated_s=record["duration_s"],
+               initial_conditions={"world_seed": world.seed, "distance_cm": distance_cm,
+                                   "formation_error_m": [world.formation_error_x_m,
+                                                         world.formation_error_y_m]},
+               statistics={k: record[k] for k in ("achieved_cm", "first_tripped_rover", "first_trip_s")})
+    if record["failed"]:
+        safety = "safety stop" in (record["reason"] or "")
+        if not safety:
+            raise HarnessError(f"motion failed without a safety stop: {record['reason']}")
+        row.update(outcome="failure", failure_kind="formation", reason=record["reason"])
+    return row
 
 
 # -- Table III (§4.2) and the mission ---------------------------------------------------------------

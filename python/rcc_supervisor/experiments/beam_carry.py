@@ -93,7 +93,7 @@ def draw_world(rng: np.random.Generator) -> World:
 def world_of(seed: int, spec: TableSpec, distance_cm: int, repetition: int) -> World:
     """The world of one (distance, repetition), from the one seed and those two alone: the same
     world in `rcc experiment` and in a campaign's trial (campaign/trials.py), so the
-    calibration report and `rcc campaign run` measure the same 50 worlds for a seed."""
+    calibration report and `rcc campaign run` measure the same worlds for a seed."""
     return draw_world(np.random.default_rng([seed, repetition, spec.distances_cm.index(distance_cm)]))
 
 

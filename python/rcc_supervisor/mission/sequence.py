@@ -20,8 +20,6 @@ read for the report's final alignment errors, never for a decision.
 
 from __future__ import annotations
 
-import math
-import time
 from dataclasses import dataclass, field
 
 import rcc
