@@ -130,8 +130,7 @@ def run_trial(link, settings: dict, procedure: Procedure, trial: int, seed: int,
     placement = Placement(settings, distribution, np.random.default_rng([seed, trial]))
     started = time.monotonic()
     result = run_mission(link, settings, procedure, Steps.PLACE_AND_VERIFY, prepare=placement)
-    ic = placement.initial_condition if result.record is not None else None
-    done = Trial(trial, ic, placement.redraws, result, time.monotonic() - started)
+    done = Trial(trial, placement.initial_condition, placement.redraws, result, time.monotonic() - started)
     progress(progress_line(procedure, done))
     return done
 
