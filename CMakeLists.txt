@@ -36,12 +36,8 @@ include(RccLcm)         # LCM from the Python environment; rcc_lcmtypes_cpp, Pyt
 
 add_subdirectory(cpp/core)
 add_subdirectory(cpp/config)
-# TODO(foundation): sim and vision land with their issues; until then they are optional here.
-foreach(_optional sim vision)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/${_optional}/CMakeLists.txt)
-    add_subdirectory(cpp/${_optional})
-  endif()
-endforeach()
+add_subdirectory(cpp/sim)
+add_subdirectory(cpp/vision)
 add_subdirectory(cpp/executive)
 add_subdirectory(cpp/apps)
 add_subdirectory(cpp/bindings)

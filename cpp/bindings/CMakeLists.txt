@@ -1,20 +1,8 @@
 # rcc_supervisor._core: thin pybind11 bindings of core, config, sim and vision (declarations only).
 find_package(pybind11 CONFIG REQUIRED)
 
-set(_sources module.cc core_py.cc config_py.cc)
-set(_libs rcc_core rcc_config)
-set(_defs "")
-foreach(_lib sim vision)
-  if(TARGET rcc_${_lib})
-    list(APPEND _sources ${_lib}_py.cc)
-    list(APPEND _libs rcc_${_lib})
-    string(TOUPPER ${_lib} _upper)
-    list(APPEND _defs RCC_HAVE_${_upper}=1)
-  endif()
-endforeach()
-
-pybind11_add_module(_core MODULE ${_sources})
-target_link_libraries(_core PRIVATE ${_libs})
-target_compile_definitions(_core PRIVATE ${_defs} RCC_VERSION="${PROJECT_VERSION}")
+pybind11_add_module(_core MODULE module.cc core_py.cc config_py.cc sim_py.cc vision_py.cc)
+target_link_libraries(_core PRIVATE rcc_core rcc_config rcc_sim rcc_vision)
+target_compile_definitions(_core PRIVATE RCC_VERSION="${PROJECT_VERSION}")
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RCC_PYTHONPATH}/rcc_supervisor)
 install(TARGETS _core LIBRARY DESTINATION rcc_supervisor)

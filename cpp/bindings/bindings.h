@@ -7,7 +7,7 @@ namespace rcc::bindings {
 
 void init_core(pybind11::module_& m);     // core_py.cc: PI, averager, safety, params
 void init_config(pybind11::module_& m);   // config_py.cc: RccConfig loading and validation
-void init_sim(pybind11::module_& m);      // sim_py.cc: the ODE world (when built)
-void init_vision(pybind11::module_& m);   // vision_py.cc: rendering and fiducial detection (when built)
+void init_sim(pybind11::module_& m);      // sim_py.cc: the ODE world
+void init_vision(pybind11::module_& m);   // vision_py.cc: rendering and fiducial detection
 
 }  // namespace rcc::bindings

@@ -7,10 +7,6 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = RCC_VERSION;
   rcc::bindings::init_core(m);
   rcc::bindings::init_config(m);
-#ifdef RCC_HAVE_SIM
   rcc::bindings::init_sim(m);
-#endif
-#ifdef RCC_HAVE_VISION
   rcc::bindings::init_vision(m);
-#endif
 }

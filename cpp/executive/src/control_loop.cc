@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "rcc/core/fault_port.h"
 #include "rcc/core/formation_error.h"
-#include "rcc/sim/world.h"
 
 namespace rcc::executive {
 namespace {
@@ -68,13 +68,13 @@ void ControlLoop::physics_step() noexcept {
 }
 
 void ControlLoop::apply_wheel_slip() const {
-  auto* world = dynamic_cast<sim::World*>(plant_);
-  if (world == nullptr) return;
+  core::FaultPort* port = plant_->fault_port();
+  if (port == nullptr) return;
   for (int i = 0; i < faults_.size(); ++i) {
     const core::FaultSpec& f = faults_.at(i);
     if (f.kind != core::FaultKind::kWheelSlip) continue;
-    world->set_traction_scale(static_cast<core::RoverId>(f.rover), f.magnitude, f.start_s,
-                              f.start_s + f.duration_s);
+    port->set_traction_scale(static_cast<core::RoverId>(f.rover), f.magnitude, f.start_s,
+                             f.start_s + f.duration_s);
   }
 }
 

@@ -27,6 +27,7 @@
 //   - wheel odometry (pose integrated from the wheels' measured spin and steer angles with the
 //     nominal radius: what the rover believes, not the truth).
 //   - ground truth for rendering and for the SIM_TRUTH channel (never read by control code).
+// Fault injection (simulation only) reaches the physics through fault_port(), never a downcast.
 //
 // Wheel order everywhere: front-left, front-right, rear-left, rear-right.
 // Not RT safe: truth() and beams() allocate; commands, step() and read_wrench() do not.
@@ -125,6 +126,8 @@ struct PlantTruth {
   double max_joint_force_n = 0.0;    // largest wrist/grasp joint force this step
 };
 
+class FaultPort;  // rcc/core/fault_port.h
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -147,6 +150,9 @@ class Plant {
   virtual Pose3 chassis_pose(RoverId rover) const = 0;
   virtual std::vector<BeamState> beams() const = 0;
   virtual PlantTruth truth() const = 0;
+
+  /// Fault injection's way into this plant (fault_port.h); none (nullptr) unless it is simulated.
+  virtual FaultPort* fault_port() noexcept { return nullptr; }
 };
 
 }  // namespace rcc::core

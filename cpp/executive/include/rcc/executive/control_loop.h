@@ -84,7 +84,7 @@ class ControlLoop {
   const InterRoverLink& link() const noexcept { return link_; }
   /// Injected faults (fault_schedule.h): the config's, and those commanded (KIND_INJECT_FAULT,
   /// added on the control thread between motions). F/T and link faults act inside run(); the
-  /// wheel slip through the simulated world's traction hook; vision faults in observe.
+  /// wheel slip through the plant's fault port (core/fault_port.h); vision faults in observe.
   core::FaultSchedule& faults() noexcept { return faults_; }
   const core::FaultSchedule& faults() const noexcept { return faults_; }
 
@@ -96,7 +96,7 @@ class ControlLoop {
   /// Adds one F/T sample to the rover's batch; pushes the batch when full or when `flush`.
   void record_wrench(int rover, double now_s, const core::Wrench& sample, bool flush) noexcept;
   void publish_truth() noexcept;
-  /// Hands the wheel_slip faults to the simulated world (a real plant has no such hook).
+  /// Hands the wheel_slip faults to the plant's fault port (a real plant has none).
   void apply_wheel_slip() const;
   bool watchdog_expired(const Interrupts& interrupts) const noexcept;
   /// --fast: waits while the supervisor lags (lockstep.h). True if it was declared dead.

@@ -27,12 +27,13 @@
 #include <cstdint>
 #include <memory>
 
+#include "rcc/core/fault_port.h"
 #include "rcc/core/plant.h"
 #include "rcc/sim/world_config.h"
 
 namespace rcc::sim {
 
-class World final : public core::Plant {
+class World final : public core::Plant, public core::FaultPort {
  public:
   /// Builds the world for physics step physics_dt_s (the ERP/CFM of every spring depend on it)
   /// and lets it settle for config.solver.settle_time_s; time then restarts at 0.
@@ -59,6 +60,12 @@ class World final : public core::Plant {
   core::Pose3 chassis_pose(core::RoverId rover) const override;
   std::vector<core::BeamState> beams() const override;
   core::PlantTruth truth() const override;
+  core::FaultPort* fault_port() noexcept override { return this; }
+
+  /// Fault injection (core::FaultPort): the wheel-sand friction of `rover` (both directions) is
+  /// scaled by `scale` (clamped to [0, 1]) over [from_s, until_s) of simulated time: a slip
+  /// burst. One window per rover; a later call replaces it.
+  void set_traction_scale(core::RoverId rover, double scale, double from_s, double until_s) override;
 
   // Beyond the plant interface: for tests, tools and the renderer.
   const WorldConfig& config() const;
@@ -78,10 +85,6 @@ class World final : public core::Plant {
   /// Of those, the steps on which the direct stepper's LCP failed (ODE's "LCP internal error":
   /// it zeroes the rows it had not solved). Always 0 with QuickStep.
   std::int64_t solver_failed_steps() const;
-  /// Fault injection (simulation only): the wheel-sand friction of `rover` (both directions) is
-  /// scaled by `scale` (clamped to [0, 1]) over [from_s, until_s) of simulated time: a slip
-  /// burst. One window per rover; a later call replaces it.
-  void set_traction_scale(core::RoverId rover, double scale, double from_s, double until_s);
 
  private:
   struct Impl;
