@@ -136,11 +136,11 @@ void init_vision(py::module_& m) {
     bind_config<core::CamerasConfig>(m, "CamerasConfig", "[cameras.srr], [cameras.srr2k]")
         .def("of", &core::CamerasConfig::of, py::arg("rover"), py::return_value_policy::copy);
   }
-  bind_config<RenderConfig>(m, "RenderConfig", "[vision.render]");
-  bind_config<DetectConfig>(m, "DetectConfig", "[vision.detect]");
-  bind_config<ModelConfig>(m, "ModelConfig", "[vision.model]");
-  bind_config<VisionConfig>(m, "VisionConfig", "[vision]")
-      .def("validate", &VisionConfig::validate, py::arg("prefix") = "vision");
+  bind_config<core::RenderConfig>(m, "RenderConfig", "[vision.render]");
+  bind_config<core::DetectConfig>(m, "DetectConfig", "[vision.detect]");
+  bind_config<core::ModelConfig>(m, "ModelConfig", "[vision.model]");
+  bind_config<core::VisionConfig>(m, "VisionConfig", "[vision]")
+      .def("validate", &core::VisionConfig::validate, py::arg("prefix") = "vision");
 
   // RccConfig gains its [cameras] and [vision] sections here (config_py.cc binds the rest).
   {
@@ -195,7 +195,7 @@ void init_vision(py::module_& m) {
       .def_readwrite("clutter", &Scene::clutter);
 
   py::class_<StereoRenderer>(m, "StereoRenderer", "Synthetic stereo pairs of the fiducials (renderer.h)")
-      .def(py::init<core::StereoCameraConfig, RenderConfig, std::uint64_t>(), py::arg("camera"),
+      .def(py::init<core::StereoCameraConfig, core::RenderConfig, std::uint64_t>(), py::arg("camera"),
            py::arg("config"), py::arg("seed"))
       .def("render", [](StereoRenderer& r, const Eigen::Matrix4d& world_from_chassis, const Scene& scene) {
              const StereoImages p = r.render(as_isometry(world_from_chassis), scene);
@@ -270,7 +270,7 @@ void init_vision(py::module_& m) {
       .def_readonly("consistency", &Observation::consistency);
 
   py::class_<StereoObserver>(m, "StereoObserver", "Detect, match, triangulate and fit (observer.h)")
-      .def(py::init<core::StereoCameraConfig, VisionConfig, core::BeamGeometry>(), py::arg("camera"),
+      .def(py::init<core::StereoCameraConfig, core::VisionConfig, core::BeamGeometry>(), py::arg("camera"),
            py::arg("config"), py::arg("geometry") = core::BeamGeometry{})
       .def("detect", [](const StereoObserver& o, const GreyArray& left, const GreyArray& right) {
              return o.detect(as_mat(left), as_mat(right));

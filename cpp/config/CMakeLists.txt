@@ -4,5 +4,3 @@ target_include_directories(rcc_config PUBLIC include)
 target_link_libraries(rcc_config PUBLIC rcc_core tomlplusplus::tomlplusplus)
 # [world] is sim::WorldConfig (a plain struct, no ODE): only the header of rcc_sim is needed.
 target_include_directories(rcc_config PUBLIC ${PROJECT_SOURCE_DIR}/cpp/sim/include)
-# [vision] is vision::VisionConfig (a plain struct, no OpenCV): only the header of rcc_vision.
-target_include_directories(rcc_config PUBLIC ${PROJECT_SOURCE_DIR}/cpp/vision/include)

@@ -23,7 +23,7 @@ std::string fmt(double value) { return core::format_value(std::round(value * 100
 
 }  // namespace
 
-std::vector<Candidate> find_candidates(const cv::Mat& image, const DetectConfig& c,
+std::vector<Candidate> find_candidates(const cv::Mat& image, const core::DetectConfig& c,
                                        ImageStats* st, std::string* bad) {
   bad->clear();
   // 1. Robust statistics from a 1-in-16 sample.
@@ -181,7 +181,7 @@ std::vector<Candidate> find_candidates(const cv::Mat& image, const DetectConfig&
   return out;
 }
 
-StereoDetector::StereoDetector(core::StereoCameraConfig camera, DetectConfig config)
+StereoDetector::StereoDetector(core::StereoCameraConfig camera, core::DetectConfig config)
     : camera_(camera), config_(config) {
   camera_.validate("camera");
   core::validate_fields(config_, "vision.detect");

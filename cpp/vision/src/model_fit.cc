@@ -59,7 +59,7 @@ bool shares_candidate(const Detection& d, const GroupFit& a, const GroupFit& b) 
 
 }  // namespace
 
-ModelFitter::ModelFitter(core::BeamGeometry geometry, ModelConfig config,
+ModelFitter::ModelFitter(core::BeamGeometry geometry, core::ModelConfig config,
                          core::StereoCameraConfig camera)
     : geometry_(geometry), config_(config), camera_(camera) {
   core::validate_fields(geometry_, "beam");
@@ -475,7 +475,7 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end,
   return with_counts(o, static_cast<int>(groups.size()));
 }
 
-StereoObserver::StereoObserver(core::StereoCameraConfig camera, VisionConfig config,
+StereoObserver::StereoObserver(core::StereoCameraConfig camera, core::VisionConfig config,
                                core::BeamGeometry geometry)
     : config_((config.validate(), config)),
       detector_(camera, config.detect),

@@ -75,7 +75,7 @@ bool segment_hits_beam(const BeamInstance& beam, const Eigen::Vector3d& from,
 
 class ImageRenderer {
  public:
-  ImageRenderer(const core::StereoCameraConfig& camera, const RenderConfig& config,
+  ImageRenderer(const core::StereoCameraConfig& camera, const core::RenderConfig& config,
                 const cv::Mat& lut)
       : camera_(camera), config_(config), lut_(lut), r_valid_(valid_radius(camera)) {
     signal_.create(camera.height_px, camera.width_px, CV_32F);
@@ -237,7 +237,7 @@ class ImageRenderer {
 
  private:
   const core::StereoCameraConfig& camera_;
-  const RenderConfig& config_;
+  const core::RenderConfig& config_;
   const cv::Mat& lut_;  // pixel centre -> normalised ideal coordinates
   double r_valid_;
   cv::Mat signal_;
@@ -296,7 +296,7 @@ struct SpotCam {
 
 }  // namespace
 
-StereoRenderer::StereoRenderer(core::StereoCameraConfig camera, RenderConfig config,
+StereoRenderer::StereoRenderer(core::StereoCameraConfig camera, core::RenderConfig config,
                                std::uint64_t seed)
     : camera_(camera), config_(config), seed_(seed) {
   camera_.validate("camera");

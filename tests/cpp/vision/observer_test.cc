@@ -51,7 +51,7 @@ class ObserverTest : public ::testing::Test {
   }
 
   core::StereoCameraConfig camera;
-  VisionConfig config;
+  core::VisionConfig config;
   Scene scene;
   Eigen::Isometry3d chassis;
 };
@@ -222,7 +222,7 @@ TEST_F(ObserverTest, RepeatedObservationStopsAtTheFirstValidOrAfterMaxAttempts) 
 }
 
 TEST_F(ObserverTest, InvalidVisionConfigNamesTheKeys) {
-  VisionConfig bad = config;
+  core::VisionConfig bad = config;
   bad.detect.min_range_m = 6.0;
   try {
     StereoObserver dut(camera, bad);

@@ -32,13 +32,13 @@ class RendererTest : public ::testing::Test {
   }
 
   core::StereoCameraConfig camera;
-  RenderConfig quiet;
+  core::RenderConfig quiet;
   Scene scene;
   Eigen::Isometry3d chassis;
 };
 
 TEST_F(RendererTest, SameSeedGivesTheSameImagesAndFramesDiffer) {
-  RenderConfig noisy;  // defaults: noise and clutter on
+  core::RenderConfig noisy;  // defaults: noise and clutter on
   StereoRenderer a(camera, noisy, 42);
   StereoRenderer b(camera, noisy, 42);
   const StereoImages first_a = a.render(chassis, scene);
@@ -52,7 +52,7 @@ TEST_F(RendererTest, SameSeedGivesTheSameImagesAndFramesDiffer) {
 TEST_F(RendererTest, DiscCentroidsLieWhereTheCameraModelProjectsTheDiscCentres) {
   StereoRenderer dut(camera, quiet, 1);
   const StereoImages pair = dut.render(chassis, scene);
-  DetectConfig detect;
+  core::DetectConfig detect;
   ImageStats stats;
   std::string bad;
   const std::vector<Candidate> found = find_candidates(pair.left, detect, &stats, &bad);
@@ -96,7 +96,7 @@ TEST_F(RendererTest, SquarelyViewedDiscIsDrawnExactlyAtItsProjection) {
     const StereoImages pair = dut.render(chassis, square);
     ImageStats stats;
     std::string bad;
-    const std::vector<Candidate> found = find_candidates(pair.left, DetectConfig{}, &stats, &bad);
+    const std::vector<Candidate> found = find_candidates(pair.left, core::DetectConfig{}, &stats, &bad);
     Eigen::Vector2d uv;
     ASSERT_TRUE(project(camera, p_cam, &uv));
     const Candidate* nearest = nullptr;
@@ -119,7 +119,7 @@ TEST_F(RendererTest, FiducialsTheCameraCannotSeeAreNotDrawn) {
       chassis * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());  // structure behind the rover
   EXPECT_EQ(lit_pixels(dut.render(turned_away, scene).left), 0) << "behind the camera";
 
-  RenderConfig near_only = quiet;
+  core::RenderConfig near_only = quiet;
   near_only.max_range_m = 1.0;
   StereoRenderer short_sighted(camera, near_only, 1);
   EXPECT_EQ(lit_pixels(short_sighted.render(chassis, scene).left), 0) << "too far";
@@ -162,7 +162,7 @@ TEST_F(RendererTest, SceneFromThePlantsBeamsKeepsTheirPoses) {
 }
 
 TEST_F(RendererTest, InvalidConfigIsRefused) {
-  RenderConfig bad = quiet;
+  core::RenderConfig bad = quiet;
   bad.supersample = 0;
   EXPECT_THROW(StereoRenderer(camera, bad, 1), core::ConfigError);
 }

@@ -16,7 +16,7 @@
 #include "rcc/core/supervisor_config.h"
 #include "rcc/core/team_config.h"
 #include "rcc/sim/world_config.h"
-#include "rcc/vision/vision_config.h"
+#include "rcc/core/vision_config.h"
 
 namespace rcc::config {
 
@@ -30,7 +30,7 @@ struct RccConfig {
   core::MotionConfig motion;        // [motion]
   sim::WorldConfig world;           // [world]
   core::CamerasConfig cameras;      // [cameras.srr], [cameras.srr2k]
-  vision::VisionConfig vision;      // [vision]
+  core::VisionConfig vision;        // [vision]
   core::AlignmentConfig alignment;  // [alignment] (the supervisor's; the executive ignores it)
   core::MissionConfig mission;      // [mission] (the supervisor's)
   core::FaultsConfig faults;        // [faults.<name>] (simulation only; config/faults.toml)

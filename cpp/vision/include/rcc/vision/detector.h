@@ -35,7 +35,7 @@
 
 #include "rcc/core/stereo_camera.h"
 #include "rcc/vision/observation.h"
-#include "rcc/vision/vision_config.h"
+#include "rcc/core/vision_config.h"
 
 namespace rcc::vision {
 
@@ -82,13 +82,13 @@ struct Detection {
 
 /// Statistics and candidates of one image (CV_8UC1). Sets stats->... and returns the candidates;
 /// `bad` (if not empty on return) says why the image is unusable.
-std::vector<Candidate> find_candidates(const cv::Mat& image, const DetectConfig& config,
+std::vector<Candidate> find_candidates(const cv::Mat& image, const core::DetectConfig& config,
                                        ImageStats* stats, std::string* bad);
 
 class StereoDetector {
  public:
   /// Throws core::ConfigError for an invalid camera or detection config.
-  StereoDetector(core::StereoCameraConfig camera, DetectConfig config);
+  StereoDetector(core::StereoCameraConfig camera, core::DetectConfig config);
 
   /// Candidates in both images, undistorted, matched and triangulated. Throws
   /// std::invalid_argument if an image is not CV_8UC1 of the camera's size.
@@ -100,7 +100,7 @@ class StereoDetector {
   void undistort(std::vector<Candidate>* candidates) const;
 
   core::StereoCameraConfig camera_;
-  DetectConfig config_;
+  core::DetectConfig config_;
   cv::Mat camera_matrix_;
   cv::Mat distortion_;
   Eigen::Isometry3d rover_from_left_;  // calibration · chassis_from_camera(left)

@@ -41,7 +41,7 @@
 #include "rcc/core/stereo_camera.h"
 #include "rcc/vision/detector.h"
 #include "rcc/vision/observation.h"
-#include "rcc/vision/vision_config.h"
+#include "rcc/core/vision_config.h"
 
 namespace rcc::vision {
 
@@ -61,7 +61,7 @@ struct GroupFit {
 class ModelFitter {
  public:
   /// Throws core::ConfigError for an invalid model config or a symmetric fiducial layout.
-  ModelFitter(core::BeamGeometry geometry, ModelConfig config, core::StereoCameraConfig camera);
+  ModelFitter(core::BeamGeometry geometry, core::ModelConfig config, core::StereoCameraConfig camera);
 
   /// Every accepted group (after the ambiguity rule). On none, *why and *code say why.
   std::vector<GroupFit> fit_groups(const Detection& detection, std::string* why,
@@ -77,7 +77,7 @@ class ModelFitter {
   double tolerance_scale(double depth_m) const;
 
   core::BeamGeometry geometry_;
-  ModelConfig config_;
+  core::ModelConfig config_;
   core::StereoCameraConfig camera_;
   std::array<int, 3> order_{};  // fiducial indices sorted by inset
   std::array<double, 3> inset_{};  // sorted insets

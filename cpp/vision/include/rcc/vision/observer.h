@@ -26,14 +26,14 @@
 #include "rcc/vision/model_fit.h"
 #include "rcc/vision/observation.h"
 #include "rcc/vision/renderer.h"
-#include "rcc/vision/vision_config.h"
+#include "rcc/core/vision_config.h"
 
 namespace rcc::vision {
 
 class StereoObserver {
  public:
   /// Throws core::ConfigError for an invalid camera, vision config or beam model.
-  StereoObserver(core::StereoCameraConfig camera, VisionConfig config,
+  StereoObserver(core::StereoCameraConfig camera, core::VisionConfig config,
                  core::BeamGeometry geometry = {});
 
   Detection detect(const cv::Mat& left, const cv::Mat& right) const {
@@ -48,10 +48,10 @@ class StereoObserver {
   }
 
   const core::StereoCameraConfig& camera() const { return detector_.camera(); }
-  const VisionConfig& config() const { return config_; }
+  const core::VisionConfig& config() const { return config_; }
 
  private:
-  VisionConfig config_;
+  core::VisionConfig config_;
   StereoDetector detector_;
   ModelFitter fitter_;
 };

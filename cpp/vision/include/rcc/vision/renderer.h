@@ -28,7 +28,7 @@
 
 #include "rcc/core/stereo_camera.h"
 #include "rcc/vision/scene.h"
-#include "rcc/vision/vision_config.h"
+#include "rcc/core/vision_config.h"
 
 namespace rcc::vision {
 
@@ -44,7 +44,7 @@ enum class FiducialStyle { kDiscs, kAruco };
 class StereoRenderer {
  public:
   /// Throws core::ConfigError for an invalid camera or render config.
-  StereoRenderer(core::StereoCameraConfig camera, RenderConfig config, std::uint64_t seed);
+  StereoRenderer(core::StereoCameraConfig camera, core::RenderConfig config, std::uint64_t seed);
 
   StereoImages render(const Eigen::Isometry3d& world_from_chassis, const Scene& scene);
 
@@ -54,7 +54,7 @@ class StereoRenderer {
                             double aruco_side_m = 0.03);
 
   const core::StereoCameraConfig& camera() const { return camera_; }
-  const RenderConfig& config() const { return config_; }
+  const core::RenderConfig& config() const { return config_; }
   std::uint64_t frames_rendered() const { return frame_; }
 
  private:
@@ -62,7 +62,7 @@ class StereoRenderer {
                            FiducialStyle style, double aruco_side_m);
 
   core::StereoCameraConfig camera_;
-  RenderConfig config_;
+  core::RenderConfig config_;
   std::uint64_t seed_;
   std::uint64_t frame_ = 0;
   std::vector<cv::Mat> noise_;  // CV_32F, (height + 2 pad) x (width + 2 pad), shared, read-only

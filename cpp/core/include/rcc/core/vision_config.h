@@ -1,6 +1,7 @@
 // [vision]: parameters of the synthetic stereo camera (render), of fiducial detection (detect)
-// and of the model fit that validates an observation (model). No OpenCV here, so that rcc_config
-// can read it without linking OpenCV. config/vision.toml restates every default with its reason.
+// and of the model fit that validates an observation (model): plain structs (rcc/core/params.h),
+// read by rcc_config and used by rcc_vision. config/vision.toml restates every default with its
+// reason.
 //
 // Grey levels are 8-bit levels (0..255). Tolerances that grow with range are given at 1 m and
 // scaled by (Z / 1 m)^2, Z the depth of the fiducial group, never below their 1 m value: stereo
@@ -11,7 +12,7 @@
 
 #include "rcc/core/params.h"
 
-namespace rcc::vision {
+namespace rcc::core {
 
 /// [vision.render]: the simulated sensor and scene lighting.
 struct RenderConfig {
@@ -171,22 +172,18 @@ struct VisionConfig {
     v.section("occlusion", occlusion);
   }
 
-  /// Field ranges, then the cross-field rules. Throws core::ConfigError naming the keys.
+  /// Field ranges, then the cross-field rules. Throws ConfigError naming the keys.
   void validate(const std::string& prefix = "vision") const {
-    core::validate_fields(*this, prefix);
+    validate_fields(*this, prefix);
     if (detect.min_range_m >= detect.max_range_m) {
-      throw core::ConfigError(prefix + ".detect.min_range_m = " +
-                              core::format_value(detect.min_range_m) +
-                              " must be below detect.max_range_m = " +
-                              core::format_value(detect.max_range_m));
+      throw ConfigError(prefix + ".detect.min_range_m = " + format_value(detect.min_range_m) +
+                        " must be below detect.max_range_m = " + format_value(detect.max_range_m));
     }
     if (detect.min_area_px >= detect.max_area_px) {
-      throw core::ConfigError(prefix + ".detect.min_area_px = " +
-                              std::to_string(detect.min_area_px) +
-                              " must be below detect.max_area_px = " +
-                              std::to_string(detect.max_area_px));
+      throw ConfigError(prefix + ".detect.min_area_px = " + std::to_string(detect.min_area_px) +
+                        " must be below detect.max_area_px = " + std::to_string(detect.max_area_px));
     }
   }
 };
 
-}  // namespace rcc::vision
+}  // namespace rcc::core
