@@ -1,3 +1,11 @@
+# The top layer: where the simulated world meets the executive, and rcc-executive itself.
+
+# rcc_simulated_plant: the ODE world as the executive's plant factory, and the executive's view
+# of it (rcc/apps/simulated_plant.h). rcc_executive itself links no rcc_sim.
+add_library(rcc_simulated_plant STATIC src/simulated_plant.cc)
+target_include_directories(rcc_simulated_plant PUBLIC include)
+target_link_libraries(rcc_simulated_plant PUBLIC rcc_executive rcc_sim)
+
 # rcc-executive, installed onto the environment's PATH (the venv's bin/).
 #
 # RUNPATH: relative to the installed binary ($ORIGIN), never to the build environment (pip's
@@ -5,8 +13,8 @@
 # in <site-packages>/lib; scripts land in <prefix>/bin and site-packages in
 # <prefix>/lib/pythonX.Y/site-packages (a venv, --user or --prefix install), or
 # <prefix>/lib/python3/dist-packages (Debian's system Python).
-add_executable(rcc-executive rcc_executive_main.cc)
-target_link_libraries(rcc-executive PRIVATE rcc_executive CLI11::CLI11)
+add_executable(rcc-executive src/rcc_executive_main.cc)
+target_link_libraries(rcc-executive PRIVATE rcc_simulated_plant rcc_executive CLI11::CLI11)
 set(_pyver python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR})
 set_target_properties(rcc-executive PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin

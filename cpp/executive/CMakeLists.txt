@@ -1,5 +1,6 @@
 # rcc_executive: command admission, the rovers' stacks, the fixed-rate loop, LCM I/O.
-# The only library that links LCM; it drives the plant (rcc_sim) through core::Plant.
+# The only library that links LCM; it drives the plant through core::Plant, built by the plant
+# factory it is handed (cpp/apps: the simulated world). It links no rcc_sim.
 add_library(rcc_executive STATIC
   src/command_check.cc
   src/message_auth.cc
@@ -19,7 +20,7 @@ add_library(rcc_executive STATIC
   src/config_publisher.cc
 )
 target_include_directories(rcc_executive PUBLIC include)
-target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_sim rcc_vision rcc_lcmtypes_cpp lcm
+target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_vision rcc_lcmtypes_cpp lcm
   Threads::Threads PRIVATE RccOpenCV::imgcodecs OpenSSL::Crypto)
 target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}")
 # lcm-gen's C++ decoders compute `length - 1` on a string length read from the message: with

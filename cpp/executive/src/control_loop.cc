@@ -28,16 +28,19 @@ int64_t to_utime(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e
 
 }  // namespace
 
-ControlLoop::ControlLoop(core::Plant& plant, const config::RccConfig& config, Telemetry& telemetry)
+ControlLoop::ControlLoop(core::Plant& plant, const config::RccConfig& config,
+                         const BelievedGeometry& geometry, uint64_t world_seed, Telemetry& telemetry)
     : plant_(&plant),
       config_(config),
+      geometry_(geometry),
       telemetry_(telemetry),
       dt_s_(config.timing.physics_dt_s),
       steps_per_sample_(config.timing.physics_steps_per_ft_sample()),
-      stacks_{RoverStack(core::RoverId::kSrr, config), RoverStack(core::RoverId::kSrr2k, config)},
-      link_(config.link, static_cast<uint64_t>(config.world.seed)),
-      notices_(config.link, static_cast<uint64_t>(config.world.seed)),
-      faults_(config.faults, static_cast<uint64_t>(config.world.seed)) {
+      stacks_{RoverStack(core::RoverId::kSrr, config, geometry),
+              RoverStack(core::RoverId::kSrr2k, config, geometry)},
+      link_(config.link, world_seed),
+      notices_(config.link, world_seed),
+      faults_(config.faults, world_seed) {
   set_leader(config.formation.leader == "srr2k" ? core::RoverId::kSrr2k : core::RoverId::kSrr);
   for (auto& samples : tick_samples_) samples.reserve(kMaxStatTicks);
 }
@@ -171,10 +174,10 @@ double ControlLoop::nominal_duration_s(const MotionRequest& r) const {
     case MotionKind::kIndependentCrab:
       return std::max(std::abs(r.own_distance_m[0]), std::abs(r.own_distance_m[1])) / v + v / a;
     case MotionKind::kTurn:
-      return std::abs(r.angle_rad) * team_turn_radius_m(config_) / v + v / a;
+      return std::abs(r.angle_rad) * team_turn_radius_m(geometry_) / v + v / a;
     case MotionKind::kIndependentTurn:  // at the team turn's yaw rate (rover_stack.cc)
       return std::max(std::abs(r.own_angle_rad[0]), std::abs(r.own_angle_rad[1])) *
-                 team_turn_radius_m(config_) / v + v / a;
+                 team_turn_radius_m(geometry_) / v + v / a;
     case MotionKind::kArm:
       return config_.motion.arm_timeout_s / config_.motion.motion_timeout_factor;
     default:

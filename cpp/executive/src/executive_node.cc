@@ -12,7 +12,6 @@
 #include "rcc/command_ack_t.hpp"
 #include "rcc/fiducial_observation_t.hpp"
 #include "rcc/heartbeat_t.hpp"
-#include "rcc/sim/world.h"
 #include "rcc/executive/lcm_messages.h"
 #include "rcc/executive/lcm_self_test.h"
 #include "rcc/executive/safe_decode.h"
@@ -65,19 +64,21 @@ int64_t wall_utime_now() {
       .count();
 }
 
-ExecutiveNode::ExecutiveNode(const config::RccConfig& config, NodeOptions options)
+ExecutiveNode::ExecutiveNode(const config::RccConfig& config, PlantSetup plant, NodeOptions options)
     : config_(config),
+      plant_setup_(std::move(plant)),
       options_(std::move(options)),
       lcm_(with_receive_buffer(options_.lcm_url)),
       sessions_(config_.executive.session_timeout_s),
       lockstep_(config_.executive.lockstep_lead_s, config_.executive.liveness_timeout_s,
                 config_.executive.watchdog_timeout_s, config_.executive.lockstep_beacon_margin_s) {
   interrupts_.watchdog_timeout_s = config_.executive.watchdog_timeout_s;
-  observation_ = std::make_unique<ObservationService>(config_);
-  plant_ = std::make_unique<sim::World>(config_.world, config_.timing.physics_dt_s);
-  loop_ = std::make_unique<ControlLoop>(*plant_, config_, telemetry_);
+  const PlantSetup& setup = plant_setup_;
+  observation_ = std::make_unique<ObservationService>(config_, setup.geometry.beam, setup.world_seed);
+  plant_ = setup.make_plant(PlantRequest{static_cast<int64_t>(setup.world_seed), std::nullopt});
+  loop_ = std::make_unique<ControlLoop>(*plant_, config_, setup.geometry, setup.world_seed, telemetry_);
   loop_->settle_and_capture(1.0 / config_.timing.action_rate_hz);
-  holding_mask_ = config_.world.start_grasped ? kBothRovers : 0;
+  holding_mask_ = setup.start_grasped ? kBothRovers : 0;
   sim_utime_ = loop_->utime();
   lockstep_.restart(loop_->utime(), steady_now_ns());
   lockstep_.set_beacon_hook(&IoWakeup::notify_hook, &io_wakeup_);
@@ -435,18 +436,14 @@ void ExecutiveNode::control_main() {
 }
 
 void ExecutiveNode::rebuild_world(const rcc::command_t& c) {
-  sim::WorldConfig world = config_.world;
-  world.seed = c.world_seed;
-  if (c.set_start) {
-    world.start_x_m = c.start_x_m;
-    world.start_y_m = c.start_y_m;
-    world.start_yaw_rad = c.start_yaw_rad;
-    world.start_grasped = c.start_grasped;
-  }
+  PlantRequest request;
+  request.seed = c.world_seed;
+  if (c.set_start) request.start = TeamStart{c.start_x_m, c.start_y_m, c.start_yaw_rad, c.start_grasped};
   const double error_x_m = c.formation_error_x_m;
   const double error_y_m = c.formation_error_y_m;
-  auto rebuilt = std::make_unique<sim::World>(world, config_.timing.physics_dt_s);
-  holding_mask_ = world.start_grasped ? kBothRovers : 0;
+  std::unique_ptr<core::Plant> rebuilt = plant_setup_.make_plant(request);
+  const bool grasped = request.start ? request.start->grasped : plant_setup_.start_grasped;
+  holding_mask_ = grasped ? kBothRovers : 0;
   loop_->rebind_plant(*rebuilt, static_cast<uint64_t>(c.world_seed));
   observation_->reseed(static_cast<uint64_t>(c.world_seed));
   plant_ = std::move(rebuilt);

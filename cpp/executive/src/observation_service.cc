@@ -26,14 +26,16 @@ EncodedImage encode(const cv::Mat& image, int downscale) {
 
 }  // namespace
 
-ObservationService::ObservationService(const config::RccConfig& config) : config_(config) {
+ObservationService::ObservationService(const config::RccConfig& config,
+                                       const core::BeamGeometry& beam, std::uint64_t world_seed)
+    : config_(config), beam_(beam) {
   for (int r = 0; r < core::kRoverCount; ++r) {
     const auto id = static_cast<core::RoverId>(r);
     const core::StereoCameraConfig& camera = config_.cameras.of(core::rover_name(id));
     observers_[static_cast<std::size_t>(r)] =
-        std::make_unique<vision::StereoObserver>(camera, config_.vision, config_.world.beam);
+        std::make_unique<vision::StereoObserver>(camera, config_.vision, beam_);
   }
-  reseed(static_cast<std::uint64_t>(config_.world.seed));
+  reseed(world_seed);
 }
 
 void ObservationService::reseed(std::uint64_t world_seed) {
@@ -53,7 +55,7 @@ ObservationService::~ObservationService() = default;
 RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId rover, int attempts,
                                              int image_downscale, vision::ObserveTarget target,
                                              const core::FaultSchedule* faults) {
-  const vision::Scene scene = vision::scene_from_beams(plant.beams(), config_.world.beam);
+  const vision::Scene scene = vision::scene_from_beams(plant.beams(), beam_);
   const Eigen::Isometry3d chassis = vision::to_isometry(plant.chassis_pose(rover));
   const int r = static_cast<int>(rover);
   const double now_s = plant.time_s();
@@ -99,7 +101,7 @@ RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId r
     const vision::Detection detection = observer.detect(last.left, last.right);
     const vision::AnnotatedPair annotated =
         vision::annotate(last.left, last.right, detection, out.observation, observer.camera(),
-                         config_.world.beam);
+                         beam_);
     out.left = encode(annotated.left, image_downscale);
     out.right = encode(annotated.right, image_downscale);
     out.has_images = true;

@@ -10,7 +10,7 @@ namespace {
 constexpr double kTargetToleranceM = 1.0e-3;     // a drive/crab ends within 1 mm of its target
 constexpr double kTargetToleranceRad = 1.0e-3;   // a turn within 0.06 deg
 // A rover whose progress grew by more than this in one action tick is rolling (its wheels have
-// reached the motion's steering angles: they roll only once steered, sim/world.h).
+// reached the motion's steering angles: they roll only once steered, core/plant.h).
 constexpr double kRollingStepM = 1.0e-5;
 constexpr double kCreepFraction = 0.05;          // the profile never slows below 5 % of V_B short of the target
 
@@ -33,32 +33,32 @@ double signed_target(const MotionRequest& r, core::RoverId id) {
 
 }  // namespace
 
-FormationPlace formation_place(const config::RccConfig& config, core::RoverId rover) {
-  const sim::RoverConfig& geometry =
-      rover == core::RoverId::kSrr ? config.world.srr : config.world.srr2k;
+FormationPlace formation_place(const BelievedGeometry& geometry, core::RoverId rover) {
+  const BelievedRover& built = geometry.of(rover);
   // SRR carries the beam's left end (+y), SRR2K its right end (Fig. 1).
-  const double half_spacing = config.world.beam.grasp_spacing_m() / 2.0;
+  const double half_spacing = geometry.beam.grasp_spacing_m() / 2.0;
   const double grasp_y = rover == core::RoverId::kSrr ? half_spacing : -half_spacing;
   FormationPlace place;
-  place.x_m = -geometry.arm_reach_m;
-  place.y_m = grasp_y - geometry.gripper_offset_y_m;
+  place.x_m = -built.arm_reach_m;
+  place.y_m = grasp_y - built.gripper_offset_y_m;
   place.side = rover == core::RoverId::kSrr ? core::FollowerSide::kLeft : core::FollowerSide::kRight;
   return place;
 }
 
-double team_turn_radius_m(const config::RccConfig& config) {
-  const FormationPlace a = formation_place(config, core::RoverId::kSrr);
-  const FormationPlace b = formation_place(config, core::RoverId::kSrr2k);
+double team_turn_radius_m(const BelievedGeometry& geometry) {
+  const FormationPlace a = formation_place(geometry, core::RoverId::kSrr);
+  const FormationPlace b = formation_place(geometry, core::RoverId::kSrr2k);
   return std::max(std::hypot(a.x_m, a.y_m), std::hypot(b.x_m, b.y_m));
 }
 
-RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config)
+RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config,
+                       const BelievedGeometry& geometry)
     : id_(id),
       motion_config_(config.motion),
       action_period_s_(1.0 / config.timing.action_rate_hz),
       silence_timeout_s_(config.link.silence_timeout_s),
-      place_(formation_place(config, id)),
-      turn_radius_max_m_(team_turn_radius_m(config)),
+      place_(formation_place(geometry, id)),
+      turn_radius_max_m_(team_turn_radius_m(geometry)),
       averager_(config.timing.ft_samples_per_action),
       safety_(config.safety),
       follower_(config.control),

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rcc/apps/simulated_plant.h"
+
 namespace rcc::executive {
 namespace {
 
@@ -35,6 +37,7 @@ class RoverStackTest : public ::testing::Test {
   }
 
   config::RccConfig config;
+  BelievedGeometry geometry = apps::believed_geometry(sim::WorldConfig{});  // the world's nominal
   TeamAction action;
   core::WheelOdometry odometry;
   RoverStatusRecord status{};
@@ -42,7 +45,7 @@ class RoverStackTest : public ::testing::Test {
 };
 
 TEST_F(RoverStackTest, LeaderWaitsItsDelayThenRampsCruisesAndStopsAtTheTarget) {
-  RoverStack dut(core::RoverId::kSrr, config);
+  RoverStack dut(core::RoverId::kSrr, config, geometry);
   dut.set_role(Role::kLeader);
   dut.begin(1, odometry);
   double last_speed = 0.0;
@@ -65,7 +68,7 @@ TEST_F(RoverStackTest, LeaderWaitsItsDelayThenRampsCruisesAndStopsAtTheTarget) {
 TEST_F(RoverStackTest, NegativeDistanceDrivesBackward) {
   action.request.distance_m = -0.05;
   action.request.leader_delay_s = 0.0;
-  RoverStack dut(core::RoverId::kSrr, config);
+  RoverStack dut(core::RoverId::kSrr, config, geometry);
   dut.set_role(Role::kLeader);
   dut.begin(1, odometry);
   for (int i = 0; i < 200 && !dut.finished(); ++i) tick(dut, &action);
@@ -74,7 +77,7 @@ TEST_F(RoverStackTest, NegativeDistanceDrivesBackward) {
 
 TEST_F(RoverStackTest, FollowerStartsOnItsActionAndStopsWhenTheLeaderIsDone) {
   action.request.velocity_control = false;
-  RoverStack dut(core::RoverId::kSrr2k, config);
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
   dut.set_role(Role::kFollower);
   dut.begin(1, odometry);
   EXPECT_EQ(tick(dut, nullptr).vx_mps, 0.0) << "nothing arrived over the link yet";
@@ -87,7 +90,7 @@ TEST_F(RoverStackTest, FollowerStartsOnItsActionAndStopsWhenTheLeaderIsDone) {
 }
 
 TEST_F(RoverStackTest, FollowerIgnoresTheActionOfAnotherMotion) {
-  RoverStack dut(core::RoverId::kSrr2k, config);
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
   dut.set_role(Role::kFollower);
   dut.begin(2, odometry);
   EXPECT_EQ(tick(dut, &action).vx_mps, 0.0) << "motion 1's action must not move motion 2";
@@ -96,11 +99,11 @@ TEST_F(RoverStackTest, FollowerIgnoresTheActionOfAnotherMotion) {
 TEST_F(RoverStackTest, TurnMovesEachChassisOnACircleAboutTheBeamMidpoint) {
   action.request.kind = MotionKind::kTurn;
   action.request.angle_rad = 0.1;
-  RoverStack left(core::RoverId::kSrr, config);
+  RoverStack left(core::RoverId::kSrr, config, geometry);
   left.set_role(Role::kLeader);
   left.begin(1, odometry);
   const core::BodyVelocityCommand command = tick(left, &action);
-  const FormationPlace place = formation_place(config, core::RoverId::kSrr);
+  const FormationPlace place = formation_place(geometry, core::RoverId::kSrr);
   ASSERT_GT(command.yaw_rate_radps, 0.0);
   // v = w z x (p - c): SRR sits on the left (+y) and behind the beam (-x) of the centre.
   EXPECT_NEAR(command.vx_mps, -command.yaw_rate_radps * place.y_m, 1e-12);
@@ -122,7 +125,7 @@ class IndependentMotionTest : public RoverStackTest {
     action.leader_done = true;
     odometry = {};
     now = 0.0;
-    RoverStack dut(rover, config);
+    RoverStack dut(rover, config, geometry);
     dut.set_role(role);
     dut.begin(1, odometry);
     for (int i = 0; i < 3000 && !dut.finished(); ++i) {
@@ -158,7 +161,7 @@ TEST_F(IndependentMotionTest, EachRoverTurnsItsOwnSignedAngleAboutItsOwnCentre) 
 }
 
 TEST_F(RoverStackTest, SustainedTorqueTripsTheRoverAndStopsIt) {
-  RoverStack dut(core::RoverId::kSrr2k, config);
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
   dut.set_role(Role::kFollower);
   dut.begin(1, odometry);
   core::Wrench over;
@@ -182,7 +185,7 @@ namespace {
 TEST_F(RoverStackTest, APartnersStopToldOverTheLinkStopsThisRoverAndLatches) {
   action.request.velocity_control = false;
   action.request.leader_delay_s = 0.0;
-  RoverStack dut(core::RoverId::kSrr2k, config);
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
   dut.set_role(Role::kFollower);
   dut.begin(1, odometry);
   for (int i = 0; i < 10; ++i) tick(dut, &action);
@@ -198,7 +201,7 @@ TEST_F(RoverStackTest, APartnersStopToldOverTheLinkStopsThisRoverAndLatches) {
 
 TEST_F(RoverStackTest, TheLeaderStopsWhenTheFollowerFallsSilentAndOnlyTheLeaderChecks) {
   const double timeout = config.link.silence_timeout_s;
-  RoverStack leader(core::RoverId::kSrr, config);
+  RoverStack leader(core::RoverId::kSrr, config, geometry);
   leader.set_role(Role::kLeader);
   leader.begin(1, odometry);
   EXPECT_FALSE(leader.on_partner(false, "srr2k", 0.0, timeout)) << "exactly the timeout: not yet";
@@ -207,7 +210,7 @@ TEST_F(RoverStackTest, TheLeaderStopsWhenTheFollowerFallsSilentAndOnlyTheLeaderC
   EXPECT_NE(core::describe(leader.trip()).find("link to the follower silent"), std::string::npos)
       << core::describe(leader.trip());
 
-  RoverStack follower(core::RoverId::kSrr2k, config);
+  RoverStack follower(core::RoverId::kSrr2k, config, geometry);
   follower.set_role(Role::kFollower);
   follower.begin(1, odometry);
   EXPECT_FALSE(follower.on_partner(false, "srr", 0.0, 10.0 * timeout))

@@ -30,6 +30,7 @@
 #include "rcc/config/rcc_config.h"
 #include "rcc/core/fault_schedule.h"
 #include "rcc/core/plant.h"
+#include "rcc/executive/believed_geometry.h"
 #include "rcc/executive/inter_rover_link.h"
 #include "rcc/executive/lockstep.h"
 #include "rcc/executive/motion.h"
@@ -50,8 +51,10 @@ struct Interrupts {
 
 class ControlLoop {
  public:
-  /// Not RT safe. `plant` must outlive the loop.
-  ControlLoop(core::Plant& plant, const config::RccConfig& config, Telemetry& telemetry);
+  /// Not RT safe. `plant` must outlive the loop. The inter-rover link's loss streams and the
+  /// fault schedule's draws are seeded from `world_seed` (the seed of the world `plant` is).
+  ControlLoop(core::Plant& plant, const config::RccConfig& config,
+              const BelievedGeometry& geometry, uint64_t world_seed, Telemetry& telemetry);
 
   /// Steps the idle world for `duration_s` (rovers still) and captures both rovers' formation
   /// references from the last averaged wrench (§4.1: references set to the initial values).
@@ -105,6 +108,7 @@ class ControlLoop {
 
   core::Plant* plant_;
   config::RccConfig config_;
+  BelievedGeometry geometry_;
   Telemetry& telemetry_;
   double dt_s_;
   int steps_per_sample_;

@@ -4,7 +4,8 @@
 //                        heartbeats (the watchdog), executive heartbeats and loop status, and the
 //                        publishing of everything the control thread hands over (wrench samples,
 //                        rover status per tick, safety events, truth, results).
-//   control thread:      owns the plant (the ODE world), the ControlLoop and the stereo
+//   control thread:      owns the plant (built by the PlantSetup's factory: the simulated world
+//                        in rcc-executive), the ControlLoop and the stereo
 //                        observation; executes one job at a time (a motion, an observation,
 //                        grip/release, set roles, reset world) and hands back its outcome.
 //                        Between jobs it waits and the world is frozen.
@@ -65,6 +66,7 @@
 #include "rcc/executive/message_auth.h"
 #include "rcc/executive/seq_gaps.h"
 #include "rcc/executive/observation_service.h"
+#include "rcc/executive/plant_factory.h"
 #include "rcc/executive/telemetry.h"
 
 namespace rcc::executive {
@@ -97,8 +99,9 @@ struct Job {
 
 class ExecutiveNode {
  public:
-  /// Builds the world (not RT: takes a moment). Throws on an invalid configuration.
-  ExecutiveNode(const config::RccConfig& config, NodeOptions options);
+  /// Builds the plant through `plant.make_plant` (not RT: takes a moment). Throws on an invalid
+  /// configuration or a plant that cannot be built.
+  ExecutiveNode(const config::RccConfig& config, PlantSetup plant, NodeOptions options);
   ~ExecutiveNode();
 
   /// The LCM self-test; "" on success, else the failure with the fix to print.
@@ -147,6 +150,7 @@ class ExecutiveNode {
   void rebuild_world(const rcc::command_t& command);
 
   config::RccConfig config_;
+  PlantSetup plant_setup_;
   NodeOptions options_;
   lcm::LCM lcm_;
   SessionTracker sessions_;

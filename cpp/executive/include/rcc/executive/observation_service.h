@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "rcc/config/rcc_config.h"
+#include "rcc/core/beam_geometry.h"
 #include "rcc/core/fault_schedule.h"
 #include "rcc/core/plant.h"
 #include "rcc/vision/observation.h"
@@ -48,8 +49,11 @@ struct RoverObservation {
 
 class ObservationService {
  public:
-  /// Throws core::ConfigError for an invalid camera or vision configuration.
-  explicit ObservationService(const config::RccConfig& config);
+  /// `beam`: the beam model the scene is built from and the fit looks for (the believed
+  /// geometry's); the renderers' noise starts from `world_seed` (reseed). Throws
+  /// core::ConfigError for an invalid camera or vision configuration.
+  ObservationService(const config::RccConfig& config, const core::BeamGeometry& beam,
+                     std::uint64_t world_seed);
   ~ObservationService();
 
   /// Restarts both renderers' noise streams from `world_seed` (a rebuilt world): the images after
@@ -68,6 +72,7 @@ class ObservationService {
 
  private:
   config::RccConfig config_;
+  core::BeamGeometry beam_;
   std::uint64_t world_seed_ = 0;
   std::array<std::unique_ptr<vision::StereoRenderer>, core::kRoverCount> renderers_;
   std::array<std::unique_ptr<vision::StereoObserver>, core::kRoverCount> observers_;

@@ -15,8 +15,9 @@
 // instant; the follower starts as soon as the action arrives (follower first). The leader's
 // motion ends when it reaches its target; the follower stops when the leader says so (over the
 // link) — or when its own monitor trips. A rover whose monitor trips tells its partner over the
-// link, and the partner stops too (on_partner; the beam stops it when the radio is down). Turns use the formation's nominal geometry: both rovers
-// yaw at the same rate about the beam's midpoint.
+// link, and the partner stops too (on_partner; the beam stops it when the radio is down). Turns
+// use the formation's believed geometry: both rovers yaw at the same rate about the beam's
+// midpoint.
 //
 // RT safe after construction: no allocation, no exceptions, no I/O.
 #pragma once
@@ -30,30 +31,31 @@
 #include "rcc/core/ft_averager.h"
 #include "rcc/core/plant.h"
 #include "rcc/core/safety_monitor.h"
+#include "rcc/executive/believed_geometry.h"
 #include "rcc/executive/motion.h"
 #include "rcc/executive/telemetry.h"
 
 namespace rcc::executive {
 
 /// Where a rover's chassis centre sits relative to the team centre (the beam's midpoint), in
-/// the rover frame, from the nominal geometry (config [world]): x = -arm reach, y = the grasp
-/// point's lateral position minus the gripper's lateral offset.
+/// the rover frame, from the believed geometry (believed_geometry.h): x = -arm reach, y = the
+/// grasp point's lateral position minus the gripper's lateral offset.
 struct FormationPlace {
   double x_m = 0.0;
   double y_m = 0.0;
   core::FollowerSide side = core::FollowerSide::kRight;  // which side of the team this rover is on
 };
 
-FormationPlace formation_place(const config::RccConfig& config, core::RoverId rover);
+FormationPlace formation_place(const BelievedGeometry& geometry, core::RoverId rover);
 
 /// The larger of the two rovers' distances to the team centre: a team turn at yaw rate w moves
 /// the outer rover at w times this.
-double team_turn_radius_m(const config::RccConfig& config);
+double team_turn_radius_m(const BelievedGeometry& geometry);
 
 class RoverStack {
  public:
   /// Not RT safe (validates, allocates).
-  RoverStack(core::RoverId id, const config::RccConfig& config);
+  RoverStack(core::RoverId id, const config::RccConfig& config, const BelievedGeometry& geometry);
 
   core::RoverId id() const noexcept { return id_; }
   Role role() const noexcept { return role_; }

@@ -5,7 +5,8 @@
 //                 [--exit-with-stdin] [--print-config] [--print-schema] [--version]
 //
 // Loads and validates the configuration (the defaults are the paper's values, restated in
-// config/*.toml), builds the simulated world, runs the LCM self-test, then serves commands until
+// config/*.toml), builds the simulated world (handed to the executive as its plant factory,
+// rcc/apps/simulated_plant.h), runs the LCM self-test, then serves commands until
 // SIGINT or SIGTERM. The effective configuration is published once on RCC_CONFIG after the
 // self-test. --print-schema prints the configuration's JSON Schema (rcc/config/schema.h). --fast (default) steps as fast as possible while a motion runs and freezes
 // the world between commands; --realtime FACTOR paces the loop at FACTOR × real time.
@@ -26,6 +27,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rcc/apps/simulated_plant.h"
 #include "rcc/config/rcc_config.h"
 #include "rcc/config/schema.h"
 #include "rcc/executive/executive_node.h"
@@ -144,7 +146,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<rcc::executive::ExecutiveNode> node;
   try {
     node = std::make_unique<rcc::executive::ExecutiveNode>(
-        config, rcc::executive::NodeOptions{lcm_url, realtime_factor, key});
+        config, rcc::apps::simulated_plant(config.world, config.timing.physics_dt_s),
+        rcc::executive::NodeOptions{lcm_url, realtime_factor, key});
   } catch (const std::exception& error) {
     std::fprintf(stderr, "rcc-executive: could not build the world: %s\n", error.what());
     return 4;
