@@ -1,5 +1,11 @@
 # The top layer: where the simulated world meets the executive, and rcc-executive itself.
 
+# rcc_sim_run_config: the whole TOML document of a simulated run (RccConfig and [world];
+# rcc/apps/sim_run_config.h). Needs only rcc_sim's headers (WorldConfig is a plain struct).
+add_library(rcc_sim_run_config STATIC src/sim_run_config.cc)
+target_include_directories(rcc_sim_run_config PUBLIC include ${PROJECT_SOURCE_DIR}/cpp/sim/include)
+target_link_libraries(rcc_sim_run_config PUBLIC rcc_config)
+
 # rcc_simulated_plant: the ODE world as the executive's plant factory, and the executive's view
 # of it (rcc/apps/simulated_plant.h). rcc_executive itself links no rcc_sim.
 add_library(rcc_simulated_plant STATIC src/simulated_plant.cc)
@@ -14,7 +20,8 @@ target_link_libraries(rcc_simulated_plant PUBLIC rcc_executive rcc_sim)
 # <prefix>/lib/pythonX.Y/site-packages (a venv, --user or --prefix install), or
 # <prefix>/lib/python3/dist-packages (Debian's system Python).
 add_executable(rcc-executive src/rcc_executive_main.cc)
-target_link_libraries(rcc-executive PRIVATE rcc_simulated_plant rcc_executive CLI11::CLI11)
+target_link_libraries(rcc-executive PRIVATE rcc_sim_run_config rcc_simulated_plant rcc_executive
+  CLI11::CLI11)
 set(_pyver python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR})
 set_target_properties(rcc-executive PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin

@@ -4,7 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.h"
-#include "rcc/config/rcc_config.h"
+#include "rcc/apps/sim_run_config.h"
 #include "rcc/core/plant.h"
 #include "rcc/sim/world.h"
 #include "rcc/sim/world_config.h"
@@ -123,10 +123,10 @@ void init_sim(py::module_& m) {
       .def("step_count", &sim::World::step_count)
       .def("solver_failed_steps", &sim::World::solver_failed_steps);
 
-  m.def("make_world", [](const config::RccConfig& config) {
+  m.def("make_world", [](const apps::SimRunConfig& config) {
         return std::make_unique<sim::World>(config.world, config.timing.physics_dt_s);
       }, py::arg("config"), "The world from a loaded RccConfig ([world], timing.physics_dt_s)");
-  m.def("world_config_of", [](const config::RccConfig& config) { return config.world; },
+  m.def("world_config_of", [](const apps::SimRunConfig& config) { return config.world; },
         py::arg("config"), "A copy of the [world] section of a loaded RccConfig");
   m.def("hash_truth", &sim::hash_truth, py::arg("truth"), py::arg("h") = 14695981039346656037ull,
         "FNV-1a of a truth sample chained through h (determinism fingerprint)");

@@ -15,7 +15,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.h"
-#include "rcc/config/rcc_config.h"
+#include "rcc/apps/sim_run_config.h"
 #include "rcc/core/beam_geometry.h"
 #include "rcc/core/stereo_camera.h"
 #include "rcc/vision/annotate.h"
@@ -145,7 +145,7 @@ void init_vision(py::module_& m) {
   // RccConfig gains its [cameras] and [vision] sections here (config_py.cc binds the rest).
   {
     py::object cls = m.attr("RccConfig");
-    auto rcc = py::reinterpret_borrow<py::class_<config::RccConfig>>(cls);
+    auto rcc = py::reinterpret_borrow<py::class_<apps::SimRunConfig>>(cls);
     if (!py::hasattr(cls, "cameras")) rcc.def_readwrite("cameras", &config::RccConfig::cameras);
     if (!py::hasattr(cls, "vision")) rcc.def_readwrite("vision", &config::RccConfig::vision);
   }

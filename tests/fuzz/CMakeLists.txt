@@ -33,14 +33,17 @@ file(GLOB CORE_SOURCES ${ROOT}/cpp/core/src/*.cc)
 add_library(rcc_fuzz_lib STATIC
   ${CORE_SOURCES}
   ${ROOT}/cpp/config/src/toml_reader.cc
+  ${ROOT}/cpp/config/src/toml_writer.cc
+  ${ROOT}/cpp/config/src/toml_document.cc
   ${ROOT}/cpp/config/src/rcc_config.cc
   ${ROOT}/cpp/config/src/schema.cc
+  ${ROOT}/cpp/apps/src/sim_run_config.cc
   ${ROOT}/cpp/executive/src/command_check.cc
   ${ROOT}/cpp/executive/src/message_auth.cc
   ${ROOT}/cpp/executive/src/seq_gaps.cc)
 target_include_directories(rcc_fuzz_lib PUBLIC
   ${ROOT}/cpp/core/include ${ROOT}/cpp/config/include ${ROOT}/cpp/sim/include
-  ${ROOT}/cpp/vision/include ${ROOT}/cpp/executive/include ${RCC_LCMGEN_DIR}/cpp ${RCC_LCM_INCLUDE})
+  ${ROOT}/cpp/apps/include ${ROOT}/cpp/executive/include ${RCC_LCMGEN_DIR}/cpp ${RCC_LCM_INCLUDE})
 target_link_libraries(rcc_fuzz_lib PUBLIC OpenSSL::Crypto Eigen3::Eigen)
 
 foreach(target fuzz_command_admission fuzz_toml_config fuzz_fault_command)

@@ -8,7 +8,9 @@
 // config/*.toml), builds the simulated world (handed to the executive as its plant factory,
 // rcc/apps/simulated_plant.h), runs the LCM self-test, then serves commands until
 // SIGINT or SIGTERM. The effective configuration is published once on RCC_CONFIG after the
-// self-test. --print-schema prints the configuration's JSON Schema (rcc/config/schema.h). --fast (default) steps as fast as possible while a motion runs and freezes
+// self-test. The configuration is a simulated run's whole document (rcc/apps/sim_run_config.h:
+// RCC's configuration and [world]); the executive gets its software part. --print-schema prints
+// the document's JSON Schema (rcc/config/schema.h). --fast (default) steps as fast as possible while a motion runs and freezes
 // the world between commands; --realtime FACTOR paces the loop at FACTOR × real time.
 // Commands and supervisor heartbeats are authenticated (HMAC-SHA256, executive/message_auth.h)
 // with the key of --key-file, else executive.key_file, else the default path; running without a
@@ -27,9 +29,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rcc/apps/sim_run_config.h"
 #include "rcc/apps/simulated_plant.h"
-#include "rcc/config/rcc_config.h"
-#include "rcc/config/schema.h"
 #include "rcc/executive/executive_node.h"
 #include "rcc/executive/safety_limits.h"
 
@@ -97,18 +98,18 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (print_schema) {
-    std::fputs(rcc::config::json_schema().c_str(), stdout);
+    std::fputs(rcc::apps::json_schema().c_str(), stdout);
     return 0;
   }
-  rcc::config::RccConfig config;
+  rcc::apps::SimRunConfig config;
   try {
-    config = rcc::config::load_config(config_files, overrides);
+    config = rcc::apps::load_config(config_files, overrides);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "rcc-executive: invalid configuration: %s\n", error.what());
     return 2;
   }
   if (print_config) {
-    std::fputs(rcc::config::to_toml(config).c_str(), stdout);
+    std::fputs(rcc::apps::to_toml(config).c_str(), stdout);
     return 0;
   }
 
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rcc-executive: %s\n", lcm_problem.c_str());
     return 3;
   }
-  node->publish_config(config_files, overrides);
+  node->publish_config(config_files, overrides, rcc::apps::to_toml(config));
   std::printf("rcc-executive %s: serving on %s (%s, leader %s, seed %d)\n",
               rcc::executive::kExecutiveVersion, lcm_url.c_str(),
               realtime_factor > 0.0 ? ("realtime x" + std::to_string(realtime_factor)).c_str() : "fast",

@@ -9,7 +9,8 @@
 namespace rcc::executive {
 
 void ExecutiveNode::publish_config(const std::vector<std::string>& files,
-                                   const std::vector<std::string>& overrides) {
+                                   const std::vector<std::string>& overrides,
+                                   const std::string& listing) {
   rcc::config_t message{};
   message.utime = 0;
   message.wall_utime = std::chrono::duration_cast<std::chrono::microseconds>(
@@ -20,7 +21,7 @@ void ExecutiveNode::publish_config(const std::vector<std::string>& files,
   message.n_files = static_cast<int32_t>(files.size());
   message.overrides = overrides;
   message.n_overrides = static_cast<int32_t>(overrides.size());
-  message.toml = config::to_toml(config_);
+  message.toml = listing;
   lcm_.publish(channels::kRCC_CONFIG, &message);
 }
 

@@ -13,7 +13,17 @@
 #include <toml++/toml.h>
 
 #include "field_collector.h"
-#include "rcc/config/rcc_config.h"
+#include "rcc/apps/sim_run_config.h"
+
+// The loader is tested on the document rcc-executive reads: a simulated run's, RccConfig and
+// [world] (whose wrist takes part in a cross-field rule).
+namespace rcc::config {
+using apps::SimRunConfig;
+using apps::apply_override;
+using apps::apply_toml;
+using apps::load_config;
+using apps::to_toml;
+}  // namespace rcc::config
 
 namespace rcc::config {
 namespace {
@@ -21,9 +31,9 @@ namespace {
 using rcc::testing::FieldMap;
 
 /// The sections rcc.toml restates, with their defaults.
-FieldMap rcc_toml_fields(const RccConfig& config) {
+FieldMap rcc_toml_fields(const SimRunConfig& config) {
   FieldMap out;
-  RccConfig copy = config;
+  SimRunConfig copy = config;
   rcc::testing::FieldCollector control(out, "control");
   copy.control.visit(control);
   rcc::testing::FieldCollector safety(out, "safety");
@@ -56,18 +66,18 @@ class DefaultConfigFileTest : public ::testing::Test {
   }
   std::string dir;
   std::string path;
-  RccConfig dut;
+  SimRunConfig dut;
 };
 
 TEST_F(DefaultConfigFileTest, LoadsToExactlyTheStructDefaults) {
-  expect_same_fields(rcc_toml_fields(dut), rcc_toml_fields(RccConfig{}), path);
+  expect_same_fields(rcc_toml_fields(dut), rcc_toml_fields(SimRunConfig{}), path);
   // And it leaves every other section at its defaults too.
-  expect_same_fields(rcc::testing::collect_fields(dut), rcc::testing::collect_fields(RccConfig{}), path);
+  expect_same_fields(rcc::testing::collect_fields(dut), rcc::testing::collect_fields(SimRunConfig{}), path);
 }
 
 TEST_F(DefaultConfigFileTest, NamesEveryKeyOfItsSectionsAndNoOtherSection) {
   const toml::table table = toml::parse_file(path);
-  for (const auto& [key, value] : rcc_toml_fields(RccConfig{})) {
+  for (const auto& [key, value] : rcc_toml_fields(SimRunConfig{})) {
     EXPECT_TRUE(static_cast<bool>(table.at_path(key))) << path << " does not restate " << key;
   }
   const std::vector<std::string> sections = {"control", "safety", "timing", "formation", "executive"};
@@ -85,15 +95,15 @@ TEST_F(DefaultConfigFileTest, AllConfigFilesTogetherChangeNoDefault) {
   std::sort(files.begin(), files.end());
   ASSERT_FALSE(files.empty());
   expect_same_fields(rcc::testing::collect_fields(load_config(files)),
-                     rcc::testing::collect_fields(RccConfig{}), "config/*.toml");
+                     rcc::testing::collect_fields(SimRunConfig{}), "config/*.toml");
 }
 
 TEST_F(DefaultConfigFileTest, SupervisorFileRestatesAlignmentAndMissionAndNothingElse) {
   const std::string supervisor = dir + "/supervisor.toml";
-  const RccConfig loaded = load_config({supervisor});
+  const SimRunConfig loaded = load_config({supervisor});
   FieldMap expected, got;
-  RccConfig defaults;
-  RccConfig copy = loaded;
+  SimRunConfig defaults;
+  SimRunConfig copy = loaded;
   rcc::testing::FieldCollector alignment(expected, "alignment");
   defaults.alignment.visit(alignment);
   rcc::testing::FieldCollector mission(expected, "mission");
@@ -114,7 +124,7 @@ TEST_F(DefaultConfigFileTest, SupervisorFileRestatesAlignmentAndMissionAndNothin
 }
 
 TEST_F(DefaultConfigFileTest, SupervisorFileHoldsThePapersAlignmentNumbers) {
-  const RccConfig loaded = load_config({dir + "/supervisor.toml"});
+  const SimRunConfig loaded = load_config({dir + "/supervisor.toml"});
   EXPECT_EQ(loaded.alignment.tolerance_m, 0.01);             // §3.2.1: within 1 cm
   EXPECT_EQ(loaded.alignment.search_step_m, 0.05);           // §3.2.1: 5 cm increments
   EXPECT_NEAR(loaded.alignment.min_turn_rad, M_PI / 180.0, 1e-15);  // §3.2.1: one degree

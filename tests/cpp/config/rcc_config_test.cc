@@ -2,7 +2,7 @@
 // (unknown key, wrong type, NaN/inf, out of range, physics step not dividing the F/T period)
 // stops loading with a message naming the key, the value and the accepted range, and a failed
 // update leaves the configuration as it was.
-#include "rcc/config/rcc_config.h"
+#include "rcc/apps/sim_run_config.h"
 
 #include <fstream>
 #include <string>
@@ -12,6 +12,16 @@
 
 #include "field_collector.h"
 #include "regex_expect.h"
+
+// The loader is tested on the document rcc-executive reads: a simulated run's, RccConfig and
+// [world] (whose wrist takes part in a cross-field rule).
+namespace rcc::config {
+using apps::SimRunConfig;
+using apps::apply_override;
+using apps::apply_toml;
+using apps::load_config;
+using apps::to_toml;
+}  // namespace rcc::config
 
 namespace rcc::config {
 namespace {
@@ -26,7 +36,7 @@ class RccConfigTest : public ::testing::Test {
     std::ofstream(path) << text;
     return path;
   }
-  RccConfig dut;
+  SimRunConfig dut;
   std::string before;
 };
 
@@ -107,7 +117,7 @@ TEST_F(RccConfigTest, OutOfRangeNamesKeyValueAndRange) {
 
 TEST_F(RccConfigTest, OverridesApplyInOrderOnTopOfFiles) {
   const std::string path = write_file("crab.toml", "[control.crab]\nkp_cmps_per_lbf = 0.7\n");
-  const RccConfig config = load_config(
+  const SimRunConfig config = load_config(
       {path}, {"control.crab.kp_cmps_per_lbf=0.8", "formation.leader=srr2k",
                "timing.ft_samples_per_action=10", "safety.sustain_samples=5",
                "safety.sustain_samples=6", "control.lateral_force_lever_arm_m=0.12",
@@ -143,7 +153,7 @@ TEST_F(RccConfigTest, AClockOffsetMustLeaveTheSilenceTimeoutRoomEitherWay) {
 TEST_F(RccConfigTest, LaterFilesOverrideEarlierOnes) {
   const std::string first = write_file("a.toml", "[safety]\nmax_torque_z_nm = 3.0\nmax_force_y_n = 40.0\n");
   const std::string second = write_file("b.toml", "[safety]\nmax_torque_z_nm = 5.0\n");
-  const RccConfig config = load_config({first, second});
+  const SimRunConfig config = load_config({first, second});
   EXPECT_EQ(config.safety.max_torque_z_nm, 5.0);
   EXPECT_EQ(config.safety.max_force_y_n, 40.0);
 }
@@ -204,7 +214,7 @@ TEST_F(RccConfigTest, MissingFileIsNamed) {
 TEST_F(RccConfigTest, PrintedConfigReadsBackToTheSameValues) {
   apply_override(dut, "control.crab.ki_cmps_per_lbf=0.07");
   apply_override(dut, "formation.leader=srr2k");
-  RccConfig copy;
+  SimRunConfig copy;
   apply_toml(copy, to_toml(dut), "printed");
   EXPECT_EQ(rcc::testing::collect_fields(copy), rcc::testing::collect_fields(dut));
 }
@@ -216,11 +226,11 @@ namespace rcc::config {
 namespace {
 
 TEST(RccConfigToTomlTest, StringsWithQuotesAndBackslashesReadBackAsThemselves) {
-  RccConfig config;
+  SimRunConfig config;
   config.executive.key_file = "/tmp/a \"quoted\" dir\\rcc.key\t";
   const std::string text = to_toml(config);
   EXPECT_NE(text.find(R"(executive.key_file = "/tmp/a \"quoted\" dir\\rcc.key\u0009")"), std::string::npos);
-  RccConfig back;
+  SimRunConfig back;
   apply_toml(back, text, "to_toml");
   EXPECT_EQ(back.executive.key_file, config.executive.key_file);
 }

@@ -1,21 +1,24 @@
-// The one configuration object of RCC, built from TOML and validated once at start-up.
+// RCC's configuration: what the software reads (the executive, the supervisor), built from TOML
+// and validated once at start-up. A simulated run adds the world it runs in ([world]) in a layer
+// above (rcc/apps/sim_run_config.h); this struct knows nothing of it.
 //
 // Layering: defaults are the member defaults of the plain structs (the paper's values; the files
 // in config/ restate them, with units and reasons, and a test keeps the two equal); each
-// --config FILE overrides the keys it names; each --set key=value overrides one key. Unknown keys, wrong types and out-of-range or
-// non-finite values throw core::ConfigError naming the key, the value and the accepted range,
-// and nothing is applied.
+// --config FILE overrides the keys it names; each --set key=value overrides one key
+// (rcc/config/toml_document.h). Unknown keys, wrong types and out-of-range or non-finite values
+// throw core::ConfigError naming the key, the value and the accepted range, and nothing is
+// applied.
+//
+// Listing order (to_toml, --print-config, --print-schema; the supervisor hashes the listing):
+// control, safety, timing, formation, executive, link, motion, [a document's sections after
+// motion: a simulated run's world], cameras, vision, alignment, mission, faults.
 #pragma once
-
-#include <string>
-#include <vector>
 
 #include "rcc/core/control_config.h"
 #include "rcc/core/fault_schedule.h"
 #include "rcc/core/stereo_camera.h"
 #include "rcc/core/supervisor_config.h"
 #include "rcc/core/team_config.h"
-#include "rcc/sim/world_config.h"
 #include "rcc/core/vision_config.h"
 
 namespace rcc::config {
@@ -28,7 +31,6 @@ struct RccConfig {
   core::ExecutiveConfig executive;  // [executive]
   core::LinkConfig link;            // [link]
   core::MotionConfig motion;        // [motion]
-  sim::WorldConfig world;           // [world]
   core::CamerasConfig cameras;      // [cameras.srr], [cameras.srr2k]
   core::VisionConfig vision;        // [vision]
   core::AlignmentConfig alignment;  // [alignment] (the supervisor's; the executive ignores it)
@@ -37,6 +39,13 @@ struct RccConfig {
 
   template <class V>
   void visit(V& v) {
+    visit(v, [](V&) {});
+  }
+
+  /// Every section in the listing's order; `after_motion(v)` visits the sections a document
+  /// built on this one adds after [motion] (a simulated run's [world]).
+  template <class V, class AfterMotion>
+  void visit(V& v, AfterMotion&& after_motion) {
     v.section("control", control);
     v.section("safety", safety);
     v.section("timing", timing);
@@ -44,7 +53,7 @@ struct RccConfig {
     v.section("executive", executive);
     v.section("link", link);
     v.section("motion", motion);
-    v.section("world", world);
+    after_motion(v);
     v.section("cameras", cameras);
     v.section("vision", vision);
     v.section("alignment", alignment);
@@ -52,23 +61,13 @@ struct RccConfig {
     v.section("faults", faults);
   }
 
-  /// Ranges of every field, then the cross-field rules (physics step divides the F/T period).
+  /// Ranges of every field, then validate_rules().
   void validate() const;
+
+  /// The cross-field rules: the physics step divides the F/T period, the lockstep lead stays
+  /// within the watchdog, the link's silence timeout leaves room for a tick, its latency and the
+  /// rovers' clock offset.
+  void validate_rules() const;
 };
-
-/// Applies the TOML document `toml_text` (from `source`, used in messages) on top of `config`.
-/// Throws core::ConfigError; `config` is unchanged on error.
-void apply_toml(RccConfig& config, const std::string& toml_text, const std::string& source);
-
-/// Applies one "dotted.key=value" override (value in TOML syntax: 0.5, true, "srr").
-void apply_override(RccConfig& config, const std::string& assignment);
-
-/// Defaults, then each TOML file in `paths` in order (config/ holds one file per concern:
-/// rcc.toml, team.toml, world.toml, vision.toml, supervisor.toml), then the overrides; validated once at the end.
-RccConfig load_config(const std::vector<std::string>& paths,
-                      const std::vector<std::string>& overrides = {});
-
-/// Every field as "dotted.key = value" lines, in declaration order (for --print-config and tests).
-std::string to_toml(const RccConfig& config);
 
 }  // namespace rcc::config

@@ -113,8 +113,11 @@ class ExecutiveNode {
 
   const NodeCounters& counters() const { return counters_; }
 
-  /// Publishes the effective configuration once on RCC_CONFIG (config_t); call before run().
-  void publish_config(const std::vector<std::string>& files, const std::vector<std::string>& overrides);
+  /// Publishes the effective configuration once on RCC_CONFIG (config_t): the files and
+  /// overrides it was loaded from and `listing`, its to_toml (the whole document of the run,
+  /// which the supervisor hashes); call before run().
+  void publish_config(const std::vector<std::string>& files, const std::vector<std::string>& overrides,
+                      const std::string& listing);
 
  private:
   // I/O thread.
