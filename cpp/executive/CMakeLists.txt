@@ -12,6 +12,11 @@ add_library(rcc_executive STATIC
   src/lockstep.cc
   src/io_wakeup.cc
   src/rover_stack.cc
+  src/team.cc
+  src/wrench_statistics.cc
+  src/ft_sampling.cc
+  src/action_tick.cc
+  src/motion_end.cc
   src/control_loop.cc
   src/observation_service.cc
   src/lcm_messages.cc

@@ -45,8 +45,6 @@ std::vector<double> vec(const std::array<double, N>& values) {
 
 const char* rover_label(int rover) { return rover == 0 ? "srr" : "srr2k"; }
 
-int64_t to_utime(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
-
 rcc::wrench_t to_message(const WrenchBatchRecord& batch) {
   rcc::wrench_t message{};
   const auto n = static_cast<std::size_t>(batch.n);

@@ -1,12 +1,16 @@
 // The fixed-rate loop of the executive (docs/design.md §3): both rovers' stacks against the plant.
 //
 //   every physics step (timing.physics_dt_s):       plant.step
-//   every physics_steps_per_ft_sample() steps:      each rover: read its F/T sample, safety check
-//                                                   (a trip stops that rover's wheels at once),
-//                                                   average
-//   every ft_samples_per_action samples:            action tick: the leader's action goes over the
-//                                                   inter-rover link, each stack's motion executor
-//                                                   runs and commands its wheels, telemetry
+//   every physics_steps_per_ft_sample() steps:      the F/T sampling step (ft_sampling.h): each
+//                                                   rover's sample, its faults, telemetry and
+//                                                   statistics, the safety check (a trip stops
+//                                                   that rover's wheels at once); then the world
+//                                                   keeps pace (a Pacer, or the lockstep)
+//   every ft_samples_per_action samples:            the action tick (action_tick.h): the leader's
+//                                                   action goes over the inter-rover link, each
+//                                                   stack's motion executor runs and commands its
+//                                                   wheels, telemetry; then the end-of-motion
+//                                                   judgement (motion_end.h)
 //
 // Simulated time is the only clock the control code reads. run() executes one motion to its end
 // and returns its outcome; between motions nothing steps (the world is frozen), so a seeded run
@@ -17,7 +21,10 @@
 // finished when it tripped too or has come to rest through the beam (its measured speed below
 // 2 mm/s for 10 consecutive ticks) — the other rover is never told. It fails on a safety trip,
 // the supervisor watchdog, a stop command, shutdown, or when it runs longer than
-// motion.motion_timeout_factor × its nominal duration + motion.motion_timeout_margin_s.
+// motion.motion_timeout_factor × its nominal duration + motion.motion_timeout_margin_s. The
+// world then settles 0.5 s with the wheels at zero before it freezes. The outcome's statistics
+// (wrench_statistics.h) cover the ticks from the leader's start + motion.stats_settle_time_s to
+// the leader's deceleration (or the end, or the first trip, whichever is first).
 //
 // RT safe inside run() except where noted (truth snapshots allocate inside the plant).
 #pragma once
@@ -30,13 +37,18 @@
 #include "rcc/config/rcc_config.h"
 #include "rcc/core/fault_schedule.h"
 #include "rcc/core/plant.h"
+#include "rcc/executive/action_tick.h"
 #include "rcc/executive/believed_geometry.h"
+#include "rcc/executive/ft_sampling.h"
 #include "rcc/executive/inter_rover_link.h"
 #include "rcc/executive/lockstep.h"
 #include "rcc/executive/motion.h"
+#include "rcc/executive/motion_state.h"
 #include "rcc/executive/pacer.h"
 #include "rcc/executive/rover_stack.h"
+#include "rcc/executive/team.h"
 #include "rcc/executive/telemetry.h"
+#include "rcc/executive/wrench_statistics.h"
 
 namespace rcc::executive {
 
@@ -96,15 +108,29 @@ class ControlLoop {
 
  private:
   void physics_step() noexcept;
-  /// Adds one F/T sample to the rover's batch; pushes the batch when full or when `flush`.
-  void record_wrench(int rover, double now_s, const core::Wrench& sample, bool flush) noexcept;
   void publish_truth() noexcept;
   /// Hands the wheel_slip faults to the plant's fault port (a real plant has none).
   void apply_wheel_slip() const;
   bool watchdog_expired(const Interrupts& interrupts) const noexcept;
   /// --fast: waits while the supervisor lags (lockstep.h). True if it was declared dead.
   bool wait_for_supervisor(Lockstep& lockstep, const Interrupts& interrupts) const noexcept;
-  void finish_stats(MotionOutcome& outcome, double leader_start_s, double window_end_s) const;
+  Team team() noexcept { return Team{*plant_, stacks_, telemetry_}; }
+
+  // The steps of run(), in order.
+  MotionState begin_motion(const MotionRequest& request, Pacer* pacer, Lockstep& lockstep);
+  /// fault injection: the executive dies as on a crash when an executive_abort is due.
+  void abort_if_due(double now_s) const noexcept;
+  /// After the F/T step: the Pacer's deadline, or (--fast) the wait for the supervisor; a
+  /// supervisor declared dead stops both rovers at once (the next tick records the failure).
+  void keep_pace(MotionState& motion, const Interrupts& interrupts, Pacer* pacer, Lockstep& lockstep,
+                 double now_s) noexcept;
+  /// The end-of-motion judgement of this tick (motion_end.h); an ending motion stops both rovers.
+  void judge_end(MotionState& motion, const Interrupts& interrupts, const Lockstep& lockstep,
+                 double now_s) noexcept;
+  /// Truth at its rate and on the last tick, the I/O thread woken when records were left. True
+  /// on the last tick (the world has settled after the end).
+  bool publish_tick(const MotionState& motion, double now_s) noexcept;
+  MotionOutcome finish_motion(const MotionRequest& request, MotionState& motion);
 
   core::Plant* plant_;
   config::RccConfig config_;
@@ -116,44 +142,14 @@ class ControlLoop {
   InterRoverLink link_;          // leader to follower
   FollowerNoticeLink notices_;   // follower to leader
   core::FaultSchedule faults_;
+  ActionTick action_tick_;
+  WrenchBatcher wrench_batches_;
+  WrenchStatistics statistics_;  // of the running motion
   core::RoverId leader_ = core::RoverId::kSrr;
   int64_t steps_ = 0;
   int64_t samples_ = 0;
   int64_t ticks_ = 0;
   int64_t motion_id_ = 0;
-
-  // Per-tick averaged wrench of each rover during a motion, relative to its formation reference,
-  // for the statistics (preallocated).
-  /// Sums of one tick's raw F/T samples relative to the formation reference.
-  struct RawSums {
-    int64_t n = 0;
-    double torque_z = 0.0, torque_z_sq = 0.0, force_y = 0.0, force_y_sq = 0.0;
-    void add(double torque_z_nm, double force_y_n) noexcept {
-      ++n;
-      torque_z += torque_z_nm;
-      torque_z_sq += torque_z_nm * torque_z_nm;
-      force_y += force_y_n;
-      force_y_sq += force_y_n * force_y_n;
-    }
-    RawSums& operator+=(const RawSums& other) noexcept {
-      n += other.n;
-      torque_z += other.torque_z;
-      torque_z_sq += other.torque_z_sq;
-      force_y += other.force_y;
-      force_y_sq += other.force_y_sq;
-      return *this;
-    }
-  };
-  struct TickSample {
-    double time_s;
-    double torque_z_nm;  // the tick's averaged wrench
-    double force_y_n;
-    double drive_error_nm;  // Eq. 5's E_D of the tick's averaged wrench
-    RawSums raw;         // the tick's raw samples
-  };
-  std::array<std::vector<TickSample>, core::kRoverCount> tick_samples_;
-  std::array<RawSums, core::kRoverCount> raw_tick_{};  // raw samples since the last action tick
-  std::array<WrenchBatchRecord, core::kRoverCount> wrench_batches_{};
 };
 
 }  // namespace rcc::executive

@@ -19,7 +19,6 @@
 namespace rcc::executive {
 
 const char* rover_label(int rover);  // "srr", "srr2k"
-int64_t to_utime(double t_s);        // simulated seconds to µs
 
 rcc::wrench_t to_message(const WrenchBatchRecord& batch);
 rcc::rover_status_t to_message(const RoverStatusRecord& status);

@@ -29,6 +29,11 @@ inline bool is_independent(MotionKind kind) {
          kind == MotionKind::kIndependentTurn;
 }
 
+/// The other rover of the team.
+inline core::RoverId partner_of(core::RoverId id) {
+  return id == core::RoverId::kSrr ? core::RoverId::kSrr2k : core::RoverId::kSrr;
+}
+
 /// Which rovers a per-rover command addresses.
 struct RoverMask {
   bool srr = true;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "rcc/core/plant.h"
@@ -17,6 +18,9 @@ using Vec3 = std::array<double, 3>;
 using Quat = std::array<double, 4>;  // w, x, y, z
 
 inline Vec3 to_vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+/// Simulated seconds to the messages' utime (µs, rounded to the nearest).
+inline int64_t to_utime(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
 
 /// A wrench as plain numbers (Eigen types are not trivially copyable).
 struct WrenchValues {
