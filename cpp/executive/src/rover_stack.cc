@@ -186,139 +186,161 @@ core::BodyVelocityCommand RoverStack::on_action_tick(double now_s, const core::W
                                                      RoverStatusRecord* status) noexcept {
   ++tick_;
   tick_ready_ = false;
-  core::BodyVelocityCommand command;
-  RoverMode mode = RoverMode::kIdle;
-  double base_speed = 0.0;
-  core::PiStep pi;
-
+  TickPlan plan;
   const bool usable = active_ && action != nullptr && action->motion_id == motion_id_;
   if (usable) {
-    const MotionRequest& r = action->request;
-    mode = mode_of(*action);
-    progress_ = progress_along(*action, odometry);
-    if (std::abs(progress_ - last_progress_) > kRollingStepM) rolling_ = true;
-    const double remaining = target_of(*action) - progress_;
-    const bool formation_move = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab;
-    const bool leader = role_ == Role::kLeader;
-    const double start_at =
-        action->sync_time_s + (leader && formation_move ? r.leader_delay_s : 0.0);
-
-    if (!leader && !safety_.tripped() && !finished_ && now_s - action->sent_s > silence_timeout_s_) {
-      safety_.trip_link_silent(now_s - action->sent_s, silence_timeout_s_);  // stale action: stop
-    }
-    if (safety_.tripped()) {
-      finished_ = true;
-      mode = RoverMode::kStopped;
-    } else if (finished_) {
-      mode = RoverMode::kStopped;
-    } else if (!leader && action->leader_done && !is_independent(r.kind)) {
-      finished_ = true;  // the leader reached its target: stop with it
-      mode = RoverMode::kStopped;
-    } else if (r.kind == MotionKind::kArm) {
-      const double lift_error = std::abs(odometry.arm_position_m[0] - r.arm.lift_m);
-      const double extend_error = std::abs(odometry.arm_position_m[1] - r.arm.extend_m);
-      if (!r.rovers.has(id_) ||
-          (lift_error < motion_config_.arm_tolerance_m && extend_error < motion_config_.arm_tolerance_m)) {
-        finished_ = true;
-      }
-    } else if (now_s + 1e-9 < start_at) {
-      mode = RoverMode::kWaitingStart;
-    } else {
-      if (!moving_) {
-        moving_ = true;
-        started_at_s_ = now_s;
-      }
-      const bool turn = r.kind == MotionKind::kTurn || r.kind == MotionKind::kIndependentTurn;
-      const double max_speed = turn ? r.base_speed_mps / turn_radius_max_m_ : r.base_speed_mps;
-      const double accel = turn ? motion_config_.accel_mps2 / turn_radius_max_m_ : motion_config_.accel_mps2;
-      const double tolerance = turn ? kTargetToleranceRad : kTargetToleranceM;
-      base_speed = max_speed;
-      double speed = 0.0;
-      const bool closed_loop = !leader && formation_move && r.velocity_control;
-      if (closed_loop && !rolling_) {
-        // The wheels are still steering to this motion's direction. Eq. 4 and 7 wait for them:
-        // run now, the rate limit would ramp V against wheels that cannot roll yet and release
-        // that speed at once when they do (wind-up: a follower that starts at 3.5·V_B into a
-        // residual strain and trips the F_Y limit before the leader moves). The first step from
-        // rest, ΔV_MAX, is commanded so that the wheels steer; the law starts when they roll.
-        speed = std::min(r.base_speed_mps, first_step_mps_[r.kind == MotionKind::kDrive ? 0 : 1]);
-      } else if (closed_loop) {
-        if (!follower_.in_motion()) {
-          const core::MotionAxis axis =
-              r.kind == MotionKind::kDrive ? core::MotionAxis::kDrive : core::MotionAxis::kCrab;
-          const core::Direction direction =
-              r.distance_m >= 0.0 ? core::Direction::kPositive : core::Direction::kNegative;
-          follower_.begin_motion(axis, direction, place_.side, r.base_speed_mps, commanded_speed_);
-        }
-        pi = follower_.step(averager_.mean());
-        speed = pi.velocity_mps;
-      } else if (remaining <= tolerance) {
-        finished_ = true;
-        speed = 0.0;
-      } else {
-        const bool was_decelerating = decel_started_;
-        speed = profile_speed(remaining, max_speed, accel);
-        if (!was_decelerating && leader && speed < max_speed - 1e-12 &&
-            std::sqrt(2.0 * accel * remaining) < max_speed) {
-          decel_started_ = true;
-          decel_start_s_ = now_s;
-        }
-      }
-      if (finished_) speed = 0.0;
-      commanded_speed_ = speed;
-      const double direction = sign_of(signed_target(r, id_));
-      switch (r.kind) {
-        case MotionKind::kDrive:
-        case MotionKind::kIndependentDrive:
-          command.vx_mps = direction * speed;
-          break;
-        case MotionKind::kCrab:
-        case MotionKind::kIndependentCrab:
-          command.vy_mps = direction * speed;
-          break;
-        case MotionKind::kTurn: {
-          // v = w z x (p - c): the chassis moves on a circle about the team centre.
-          const double w = direction * speed;
-          command.vx_mps = -w * place_.y_m;
-          command.vy_mps = w * place_.x_m;
-          command.yaw_rate_radps = w;
-          break;
-        }
-        case MotionKind::kIndependentTurn:  // about the chassis' own centre: a point turn
-          command.yaw_rate_radps = direction * speed;
-          break;
-        default:
-          break;
-      }
-    }
-    if (finished_ || safety_.tripped()) {
-      command = core::BodyVelocityCommand{};
-      commanded_speed_ = 0.0;
-    }
+    plan = follow(now_s, odometry, *action);
   } else if (active_) {
-    mode = RoverMode::kWaitingStart;
+    plan.mode = RoverMode::kWaitingStart;
   }
-
-  if (status != nullptr) {
-    status->rover = static_cast<int8_t>(id_);
-    status->role = role_;
-    status->mode = safety_.tripped() ? RoverMode::kStopped : mode;
-    status->tick = tick_;
-    status->base_velocity_mps = base_speed;
-    status->commanded_velocity_mps = commanded_speed_;
-    status->actual_velocity_mps = (progress_ - last_progress_) / action_period_s_;
-    status->pi_error = pi.status == core::PiStatus::kNotInMotion ? 0.0 : pi.error;
-    status->pi_integral = pi.integral;
-    status->pi_output_mps = pi.status == core::PiStatus::kUpdated ? pi.unlimited_mps - base_speed : 0.0;
-    status->mean = WrenchValues::of(averager_.mean());
-    status->reference_force_y_n = follower_.reference().force_y0_n;
-    status->reference_torque_z_nm = follower_.reference().torque_z0_nm;
-    status->odometry_m = progress_;
-    status->tripped = safety_.tripped();
-    status->stop = safety_.reason();
-  }
+  if (status != nullptr) fill_status(plan, *status);
   last_progress_ = progress_;
+  return plan.command;
+}
+
+RoverStack::TickPlan RoverStack::follow(double now_s, const core::WheelOdometry& odometry,
+                                        const TeamAction& action) noexcept {
+  TickPlan plan;
+  const MotionRequest& r = action.request;
+  plan.mode = mode_of(action);
+  progress_ = progress_along(action, odometry);
+  if (std::abs(progress_ - last_progress_) > kRollingStepM) rolling_ = true;
+  const double remaining = target_of(action) - progress_;
+  const bool formation_move = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab;
+  const bool leader = role_ == Role::kLeader;
+  const double start_at = action.sync_time_s + (leader && formation_move ? r.leader_delay_s : 0.0);
+
+  if (!leader && !safety_.tripped() && !finished_ && now_s - action.sent_s > silence_timeout_s_) {
+    safety_.trip_link_silent(now_s - action.sent_s, silence_timeout_s_);  // stale action: stop
+  }
+  if (safety_.tripped()) {
+    finished_ = true;
+    plan.mode = RoverMode::kStopped;
+  } else if (finished_) {
+    plan.mode = RoverMode::kStopped;
+  } else if (!leader && action.leader_done && !is_independent(r.kind)) {
+    finished_ = true;  // the leader reached its target: stop with it
+    plan.mode = RoverMode::kStopped;
+  } else if (r.kind == MotionKind::kArm) {
+    const double lift_error = std::abs(odometry.arm_position_m[0] - r.arm.lift_m);
+    const double extend_error = std::abs(odometry.arm_position_m[1] - r.arm.extend_m);
+    if (!r.rovers.has(id_) ||
+        (lift_error < motion_config_.arm_tolerance_m && extend_error < motion_config_.arm_tolerance_m)) {
+      finished_ = true;
+    }
+  } else if (now_s + 1e-9 < start_at) {
+    plan.mode = RoverMode::kWaitingStart;
+  } else {
+    plan.command = move(now_s, r, remaining, plan);
+  }
+  if (finished_ || safety_.tripped()) {
+    plan.command = core::BodyVelocityCommand{};
+    commanded_speed_ = 0.0;
+  }
+  return plan;
+}
+
+core::BodyVelocityCommand RoverStack::move(double now_s, const MotionRequest& r, double remaining,
+                                           TickPlan& plan) noexcept {
+  if (!moving_) {
+    moving_ = true;
+    started_at_s_ = now_s;
+  }
+  const bool turn = r.kind == MotionKind::kTurn || r.kind == MotionKind::kIndependentTurn;
+  const double max_speed = turn ? r.base_speed_mps / turn_radius_max_m_ : r.base_speed_mps;
+  const double accel = turn ? motion_config_.accel_mps2 / turn_radius_max_m_ : motion_config_.accel_mps2;
+  const double tolerance = turn ? kTargetToleranceRad : kTargetToleranceM;
+  plan.base_speed = max_speed;
+  const bool leader = role_ == Role::kLeader;
+  const bool formation_move = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab;
+  const bool closed_loop = !leader && formation_move && r.velocity_control;
+  double speed = 0.0;
+  if (closed_loop) {
+    speed = follower_speed(r, plan.pi);
+  } else if (remaining <= tolerance) {
+    finished_ = true;
+    speed = 0.0;
+  } else {
+    const bool was_decelerating = decel_started_;
+    speed = profile_speed(remaining, max_speed, accel);
+    if (!was_decelerating && leader && speed < max_speed - 1e-12 &&
+        std::sqrt(2.0 * accel * remaining) < max_speed) {
+      decel_started_ = true;
+      decel_start_s_ = now_s;
+    }
+  }
+  if (finished_) speed = 0.0;
+  commanded_speed_ = speed;
+  return body_command(r, sign_of(signed_target(r, id_)), speed);
+}
+
+double RoverStack::follower_speed(const MotionRequest& r, core::PiStep& pi) noexcept {
+  if (!rolling_) {
+    // The wheels are still steering to this motion's direction. Eq. 4 and 7 wait for them:
+    // run now, the rate limit would ramp V against wheels that cannot roll yet and release
+    // that speed at once when they do (wind-up: a follower that starts at 3.5·V_B into a
+    // residual strain and trips the F_Y limit before the leader moves). The first step from
+    // rest, ΔV_MAX, is commanded so that the wheels steer; the law starts when they roll.
+    return std::min(r.base_speed_mps, first_step_mps_[r.kind == MotionKind::kDrive ? 0 : 1]);
+  }
+  if (!follower_.in_motion()) {
+    const core::MotionAxis axis =
+        r.kind == MotionKind::kDrive ? core::MotionAxis::kDrive : core::MotionAxis::kCrab;
+    const core::Direction direction =
+        r.distance_m >= 0.0 ? core::Direction::kPositive : core::Direction::kNegative;
+    follower_.begin_motion(axis, direction, place_.side, r.base_speed_mps, commanded_speed_);
+  }
+  pi = follower_.step(averager_.mean());
+  return pi.velocity_mps;
+}
+
+core::BodyVelocityCommand RoverStack::body_command(const MotionRequest& r, double direction,
+                                                   double speed) const noexcept {
+  core::BodyVelocityCommand command;
+  switch (r.kind) {
+    case MotionKind::kDrive:
+    case MotionKind::kIndependentDrive:
+      command.vx_mps = direction * speed;
+      break;
+    case MotionKind::kCrab:
+    case MotionKind::kIndependentCrab:
+      command.vy_mps = direction * speed;
+      break;
+    case MotionKind::kTurn: {
+      // v = w z x (p - c): the chassis moves on a circle about the team centre.
+      const double w = direction * speed;
+      command.vx_mps = -w * place_.y_m;
+      command.vy_mps = w * place_.x_m;
+      command.yaw_rate_radps = w;
+      break;
+    }
+    case MotionKind::kIndependentTurn:  // about the chassis' own centre: a point turn
+      command.yaw_rate_radps = direction * speed;
+      break;
+    default:
+      break;
+  }
   return command;
+}
+
+void RoverStack::fill_status(const TickPlan& plan, RoverStatusRecord& status) const noexcept {
+  const core::PiStep& pi = plan.pi;
+  status.rover = static_cast<int8_t>(id_);
+  status.role = role_;
+  status.mode = safety_.tripped() ? RoverMode::kStopped : plan.mode;
+  status.tick = tick_;
+  status.base_velocity_mps = plan.base_speed;
+  status.commanded_velocity_mps = commanded_speed_;
+  status.actual_velocity_mps = (progress_ - last_progress_) / action_period_s_;
+  status.pi_error = pi.status == core::PiStatus::kNotInMotion ? 0.0 : pi.error;
+  status.pi_integral = pi.integral;
+  status.pi_output_mps = pi.status == core::PiStatus::kUpdated ? pi.unlimited_mps - plan.base_speed : 0.0;
+  status.mean = WrenchValues::of(averager_.mean());
+  status.reference_force_y_n = follower_.reference().force_y0_n;
+  status.reference_torque_z_nm = follower_.reference().torque_z0_nm;
+  status.odometry_m = progress_;
+  status.tripped = safety_.tripped();
+  status.stop = safety_.reason();
 }
 
 }  // namespace rcc::executive

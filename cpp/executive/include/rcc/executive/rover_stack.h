@@ -112,6 +112,26 @@ class RoverStack {
   int64_t ticks() const noexcept { return tick_; }
 
  private:
+  /// What one tick decided: the command, and what the rover status reports of it.
+  struct TickPlan {
+    core::BodyVelocityCommand command;
+    RoverMode mode = RoverMode::kIdle;
+    double base_speed = 0.0;  // V_B of the motion (rad/s for turns)
+    core::PiStep pi;          // the follower's PI step, when it ran
+  };
+  /// A tick of the motion `action` describes: progress, the stops (tripped, finished, the
+  /// leader done, an arm at its targets), the wait for the start, or move().
+  TickPlan follow(double now_s, const core::WheelOdometry& odometry, const TeamAction& action) noexcept;
+  /// Moving: the speed from the PI law (a closed-loop follower) or the profile, and its command.
+  core::BodyVelocityCommand move(double now_s, const MotionRequest& r, double remaining,
+                                 TickPlan& plan) noexcept;
+  /// The closed-loop follower's speed: the first step from rest while the wheels steer, then
+  /// Eq. 4-7 on the tick's averaged wrench.
+  double follower_speed(const MotionRequest& r, core::PiStep& pi) noexcept;
+  /// `speed` along the motion's axis, signed by `direction`; a team turn about the team centre.
+  core::BodyVelocityCommand body_command(const MotionRequest& r, double direction,
+                                         double speed) const noexcept;
+  void fill_status(const TickPlan& plan, RoverStatusRecord& status) const noexcept;
   double progress_along(const TeamAction& action, const core::WheelOdometry& odometry) const noexcept;
   double target_of(const TeamAction& action) const noexcept;
   double profile_speed(double remaining, double max_speed, double accel) noexcept;
