@@ -2,6 +2,9 @@
 # The only library that links LCM; it drives the plant through core::Plant, built by the plant
 # factory it is handed (cpp/apps: the simulated world). It links no rcc_sim.
 add_library(rcc_executive STATIC
+  src/command_verdict.cc
+  src/command_rules.cc
+  src/command_kinds.cc
   src/command_check.cc
   src/message_auth.cc
   src/seq_gaps.cc
@@ -21,6 +24,8 @@ add_library(rcc_executive STATIC
   src/observation_service.cc
   src/lcm_messages.cc
   src/executive_node.cc
+  src/executive_admission.cc
+  src/control_jobs.cc
   src/executive_publish.cc
   src/config_publisher.cc
 )

@@ -38,6 +38,9 @@ add_library(rcc_fuzz_lib STATIC
   ${ROOT}/cpp/config/src/rcc_config.cc
   ${ROOT}/cpp/config/src/schema.cc
   ${ROOT}/cpp/apps/src/sim_run_config.cc
+  ${ROOT}/cpp/executive/src/command_verdict.cc
+  ${ROOT}/cpp/executive/src/command_rules.cc
+  ${ROOT}/cpp/executive/src/command_kinds.cc
   ${ROOT}/cpp/executive/src/command_check.cc
   ${ROOT}/cpp/executive/src/message_auth.cc
   ${ROOT}/cpp/executive/src/seq_gaps.cc)

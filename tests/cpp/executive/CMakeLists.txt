@@ -1,4 +1,4 @@
-rcc_add_gtest(command_check_test SOURCES command_check_test.cc LIBS rcc_executive)
+rcc_add_gtest(command_check_test SOURCES command_check_test.cc command_kinds_test.cc LIBS rcc_executive)
 rcc_add_gtest(inter_rover_link_test SOURCES inter_rover_link_test.cc LIBS rcc_executive)
 rcc_add_gtest(rover_stack_test SOURCES rover_stack_test.cc LIBS rcc_executive rcc_simulated_plant)
 rcc_add_gtest(lockstep_test SOURCES lockstep_test.cc LIBS rcc_executive)

@@ -120,18 +120,31 @@ class ExecutiveNode {
                       const std::string& listing);
 
  private:
-  // I/O thread.
+  // I/O thread: decoding, authentication and admission of commands and heartbeats, and the
+  // answers given at once (executive_admission.cc).
   void on_command(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   /// `authenticated` false only for an open STOP (executive.open_stop) without a valid mac.
   void handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer,
                       bool authenticated = true);
+  AdmissionState admission_state(double wall_now_s, bool authenticated) const;
   /// True when the buffer's mac is right (always, without a key).
   bool authentic(const lcm::ReceiveBuffer& buffer) const;
   /// "" when `wall_utime` is inside the replay window, else why not.
   std::string outside_window(int64_t wall_utime) const;
   /// True (and answered) when `command` re-sends the owner's last accepted command.
   bool answer_resend(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
+  /// An accepted command of the owner: its session and seq, the exchange a re-send is answered
+  /// from, and a sign of life (watchdog, lockstep acknowledgement).
+  void record_exchange(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer,
+                       const CommandVerdict& verdict, double wall_now_s);
+  void answer_reset_latch(const rcc::command_t& command);
+  void answer_stop(const rcc::command_t& command, bool authenticated);
+  void clear_latch();
+  void queue_job(const rcc::command_t& command);
+  MotionRequest to_request(const rcc::command_t& command) const;
+
+  // I/O thread: publishing (executive_publish.cc, config_publisher.cc).
   void publish_ack(const rcc::command_t& command, const CommandVerdict& verdict);
   void publish_result(const JobResult& result);
   /// Publishes an ack or a result signed with the key (its trailing mac, as command_t's), so that
@@ -143,14 +156,25 @@ class ExecutiveNode {
   void drain_telemetry();  // records, then results (each result after the records before it)
   void drain_records();
   void publish_observations();
-  MotionRequest to_request(const rcc::command_t& command) const;
 
-  // Control thread.
+  // Control thread: one job at a time, each by its kind's handler (command_kinds.h;
+  // control_jobs.cc).
   void control_main();
   JobResult execute(const Job& job);
+  /// The handler of a job kind: fills the job's outcome (its reason, a failure).
+  using JobHandler = void (ExecutiveNode::*)(const Job& job, MotionOutcome& outcome);
+  static JobHandler job_handler(Handler handler);
+  void grip_or_release(const Job& job, MotionOutcome& outcome);
+  void observe(const Job& job, MotionOutcome& outcome);
+  void inject_fault(const Job& job, MotionOutcome& outcome);
+  void set_roles(const Job& job, MotionOutcome& outcome);
+  void reset_world(const Job& job, MotionOutcome& outcome);
+  void capture_references(const Job& job, MotionOutcome& outcome);
   /// KIND_RESET_WORLD: a new world from the command's seed (and start pose, when set_start), then
   /// the follower moved by the formation error; the stacks and their references are kept.
   void rebuild_world(const rcc::command_t& command);
+  /// After a job: the counters and clocks the I/O thread reports.
+  void publish_job_counters();
 
   config::RccConfig config_;
   PlantSetup plant_setup_;
