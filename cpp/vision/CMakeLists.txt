@@ -6,6 +6,7 @@ add_library(rcc_vision STATIC
   src/detector.cc
   src/observation.cc
   src/model_fit.cc
+  src/observer.cc
   src/annotate.cc
 )
 target_include_directories(rcc_vision PUBLIC include)

@@ -1,4 +1,12 @@
-rcc_add_gtest(rcc_sim_test SOURCES world_test.cc LIBS rcc_sim)
+# The ODE world, one file per concept (world_test_support.h: what they share).
+rcc_add_gtest(rcc_sim_test
+  SOURCES
+    world_config_test.cc
+    world_motion_test.cc
+    world_grasp_test.cc
+    world_determinism_test.cc
+    world_solver_test.cc
+  LIBS rcc_sim)
 # The sensor model is internal to rcc_sim: its test reads the private header.
 rcc_add_gtest(rcc_ft_sensor_test SOURCES ft_sensor_test.cc LIBS rcc_sim)
 target_include_directories(rcc_ft_sensor_test PRIVATE ${PROJECT_SOURCE_DIR}/cpp/sim/src)
