@@ -13,7 +13,15 @@ function(rcc_add_gtest name)
 endfunction()
 
 foreach(_suite core config sim vision executive)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_suite}/CMakeLists.txt)
-    add_subdirectory(${_suite})
-  endif()
+  add_subdirectory(${_suite})
 endforeach()
+
+# The dependency rule on the include lines (include_rules.cmake), and a tree that breaks it on
+# purpose, so that the check is known to bite.
+add_test(NAME include_rules
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.cmake)
+add_test(NAME include_rules_catch_a_leak
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/include_rules_fixture
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.cmake)
+set_tests_properties(include_rules_catch_a_leak PROPERTIES PASS_REGULAR_EXPRESSION
+  "core/leaky.h: #include \"rcc/sim/world.h\".*executive/src/leaky.cc: #include \"rcc/sim/world_config.h\".*core/leaky.h: #include <opencv2/core.hpp>")
