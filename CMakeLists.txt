@@ -1,8 +1,10 @@
 # RCC: the C++ real-time executive, its libraries, the pybind11 module and the LCM types.
 # Built by scikit-build-core (pyproject.toml); `make test` runs ctest in the same build tree.
 #
-# Dependency rule (docs/design.md §2): core <- sim, vision <- executive <- apps; config reads TOML into
-# core's plain structs; bindings wrap core, config, sim and vision. Only executive links LCM.
+# Dependency rule (docs/design.md §2): core <- sim, vision, config <- executive <- apps; config reads
+# TOML into core's plain structs; the executive never sees sim (apps hands it the world as a plant
+# factory); bindings wrap core, config (apps' document of a simulated run), sim and vision. Only
+# executive links LCM. ctest's include_rules checks the include lines.
 cmake_minimum_required(VERSION 3.25)
 # The version is pyproject.toml's (scikit-build-core passes it); a plain CMake build says 0.0.0.
 if(NOT DEFINED SKBUILD_PROJECT_VERSION)

@@ -4,14 +4,15 @@
 //                 [--fast | --realtime [FACTOR]] [--key-file FILE | --insecure-no-auth]
 //                 [--exit-with-stdin] [--print-config] [--print-schema] [--version]
 //
-// Loads and validates the configuration (the defaults are the paper's values, restated in
-// config/*.toml), builds the simulated world (handed to the executive as its plant factory,
-// rcc/apps/simulated_plant.h), runs the LCM self-test, then serves commands until
-// SIGINT or SIGTERM. The effective configuration is published once on RCC_CONFIG after the
-// self-test. The configuration is a simulated run's whole document (rcc/apps/sim_run_config.h:
-// RCC's configuration and [world]); the executive gets its software part. --print-schema prints
-// the document's JSON Schema (rcc/config/schema.h). --fast (default) steps as fast as possible while a motion runs and freezes
-// the world between commands; --realtime FACTOR paces the loop at FACTOR × real time.
+// Loads and validates the configuration: a simulated run's whole document
+// (rcc/apps/sim_run_config.h: RCC's configuration and [world]; the defaults are the paper's
+// values, restated in config/*.toml). Builds the simulated world and hands it to the executive as
+// its plant factory (rcc/apps/simulated_plant.h) with the software's part of the configuration,
+// runs the LCM self-test, then serves commands until SIGINT or SIGTERM. The effective
+// configuration (the document's listing) is published once on RCC_CONFIG after the self-test.
+// --print-schema prints the document's JSON Schema (rcc/config/schema.h). --fast (default)
+// steps as fast as possible while a motion runs and freezes the world between commands;
+// --realtime FACTOR paces the loop at FACTOR × real time.
 // Commands and supervisor heartbeats are authenticated (HMAC-SHA256, executive/message_auth.h)
 // with the key of --key-file, else executive.key_file, else the default path; running without a
 // key needs --insecure-no-auth and prints a warning.

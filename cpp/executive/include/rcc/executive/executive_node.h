@@ -4,11 +4,12 @@
 //                        heartbeats (the watchdog), executive heartbeats and loop status, and the
 //                        publishing of everything the control thread hands over (wrench samples,
 //                        rover status per tick, safety events, truth, results).
-//   control thread:      owns the plant (built by the PlantSetup's factory: the simulated world
-//                        in rcc-executive), the ControlLoop and the stereo
+//   control thread:      owns the plant (built by the PlantSetup's factory, plant_factory.h:
+//                        the simulated world in rcc-executive), the ControlLoop and the stereo
 //                        observation; executes one job at a time (a motion, an observation,
-//                        grip/release, set roles, reset world) and hands back its outcome.
-//                        Between jobs it waits and the world is frozen.
+//                        grip/release, set roles, reset world: each kind's handler,
+//                        command_kinds.h) and hands back its outcome. Between jobs it waits and
+//                        the world is frozen.
 //
 // Contract (lcm_types/command_t.lcm, command_ack_t.lcm, motion_result_t.lcm):
 //   - every command_t received gets exactly one command_ack_t, accepted or rejected with a
@@ -16,8 +17,11 @@
 //     RCC_COMMAND that does not decode gets a REASON_MALFORMED ack (session 0, seq 0);
 //   - every accepted command other than PING gets exactly one motion_result_t (one execution);
 //   - a re-sent command (the owner's last accepted seq again, byte for byte the same message but
-//     for wall_utime and mac, so that it may be signed afresh) is not executed again: it gets its original ack again, and its observations and result
-//     again once there are (the supervisor's remedy for a lost ack or result; counted as `resent`);
+//     for wall_utime and mac, so that it may be signed afresh) is not executed again: it gets its
+//     original ack again, and its observations and result again once there are (the
+//     supervisor's remedy for a lost ack or result; counted as `resent`);
+//   - admission (command_check.h) decides every ack; ping, stop and reset_latch are answered on
+//     the I/O thread at once, every other accepted kind becomes one job of the control thread;
 //   - while a job runs only STOP and PING are accepted (REASON_BUSY);
 //   - a motion stops, and its result says why, when the supervisor's heartbeats stop for
 //     executive.watchdog_timeout_s (wall clock, --realtime); in --fast the world runs in lockstep

@@ -1,12 +1,13 @@
 // Stereo observation on request (§3.1, §3.2.1): the executive's side of the vision.
 //
 // For one rover: build the scene from the plant's beams (structure, storage and the carried one,
-// which the model fit tells apart by height), render the rover's stereo pair from its true
-// chassis pose through its camera mount (or, on a real rover, grab it), detect and fit the
+// which the model fit tells apart by height) with the believed beam model (believed_geometry.h:
+// the plant reports the beams' poses, not their shape), render the rover's stereo pair from its
+// true chassis pose through its camera mount (or, on a real rover, grab it), detect and fit the
 // three-fiducial model of the rover's own end of the structure beam (SRR the left, SRR2K the
 // right), and repeat up to `attempts` times until an observation is valid (vision.max_attempts
-// when the command says 0). Invalid means "not visible", with its reason —
-// never a wrong pose. Optionally the annotated images of the last attempt, PNG-encoded.
+// when the command says 0). Invalid means "not visible", with its reason — never a wrong pose.
+// Optionally the annotated images of the last attempt, PNG-encoded.
 //
 // Not RT safe (renders, allocates): runs on the control thread between motions, with the world
 // frozen. Deterministic: the renderers' noise comes from the world's seed.
