@@ -1,6 +1,10 @@
 # rcc_executive: command admission, the rovers' stacks, the fixed-rate loop, LCM I/O.
-# The only library that links LCM; it drives the plant (rcc_sim) through core::Plant.
+# The only library that links LCM; it drives the plant through core::Plant, built by the plant
+# factory it is handed (cpp/apps: the simulated world). It links no rcc_sim.
 add_library(rcc_executive STATIC
+  src/command_verdict.cc
+  src/command_rules.cc
+  src/command_kinds.cc
   src/command_check.cc
   src/message_auth.cc
   src/seq_gaps.cc
@@ -11,15 +15,22 @@ add_library(rcc_executive STATIC
   src/lockstep.cc
   src/io_wakeup.cc
   src/rover_stack.cc
+  src/team.cc
+  src/wrench_statistics.cc
+  src/ft_sampling.cc
+  src/action_tick.cc
+  src/motion_end.cc
   src/control_loop.cc
   src/observation_service.cc
   src/lcm_messages.cc
   src/executive_node.cc
+  src/executive_admission.cc
+  src/control_jobs.cc
   src/executive_publish.cc
   src/config_publisher.cc
 )
 target_include_directories(rcc_executive PUBLIC include)
-target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_sim rcc_vision rcc_lcmtypes_cpp lcm
+target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_vision rcc_lcmtypes_cpp lcm
   Threads::Threads PRIVATE RccOpenCV::imgcodecs OpenSSL::Crypto)
 target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}")
 # lcm-gen's C++ decoders compute `length - 1` on a string length read from the message: with

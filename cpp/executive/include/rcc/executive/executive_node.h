@@ -4,10 +4,12 @@
 //                        heartbeats (the watchdog), executive heartbeats and loop status, and the
 //                        publishing of everything the control thread hands over (wrench samples,
 //                        rover status per tick, safety events, truth, results).
-//   control thread:      owns the plant (the ODE world), the ControlLoop and the stereo
+//   control thread:      owns the plant (built by the PlantSetup's factory, plant_factory.h:
+//                        the simulated world in rcc-executive), the ControlLoop and the stereo
 //                        observation; executes one job at a time (a motion, an observation,
-//                        grip/release, set roles, reset world) and hands back its outcome.
-//                        Between jobs it waits and the world is frozen.
+//                        grip/release, set roles, reset world: each kind's handler,
+//                        command_kinds.h) and hands back its outcome. Between jobs it waits and
+//                        the world is frozen.
 //
 // Contract (lcm_types/command_t.lcm, command_ack_t.lcm, motion_result_t.lcm):
 //   - every command_t received gets exactly one command_ack_t, accepted or rejected with a
@@ -15,8 +17,11 @@
 //     RCC_COMMAND that does not decode gets a REASON_MALFORMED ack (session 0, seq 0);
 //   - every accepted command other than PING gets exactly one motion_result_t (one execution);
 //   - a re-sent command (the owner's last accepted seq again, byte for byte the same message but
-//     for wall_utime and mac, so that it may be signed afresh) is not executed again: it gets its original ack again, and its observations and result
-//     again once there are (the supervisor's remedy for a lost ack or result; counted as `resent`);
+//     for wall_utime and mac, so that it may be signed afresh) is not executed again: it gets its
+//     original ack again, and its observations and result again once there are (the
+//     supervisor's remedy for a lost ack or result; counted as `resent`);
+//   - admission (command_check.h) decides every ack; ping, stop and reset_latch are answered on
+//     the I/O thread at once, every other accepted kind becomes one job of the control thread;
 //   - while a job runs only STOP and PING are accepted (REASON_BUSY);
 //   - a motion stops, and its result says why, when the supervisor's heartbeats stop for
 //     executive.watchdog_timeout_s (wall clock, --realtime); in --fast the world runs in lockstep
@@ -65,6 +70,7 @@
 #include "rcc/executive/message_auth.h"
 #include "rcc/executive/seq_gaps.h"
 #include "rcc/executive/observation_service.h"
+#include "rcc/executive/plant_factory.h"
 #include "rcc/executive/telemetry.h"
 
 namespace rcc::executive {
@@ -97,8 +103,9 @@ struct Job {
 
 class ExecutiveNode {
  public:
-  /// Builds the world (not RT: takes a moment). Throws on an invalid configuration.
-  ExecutiveNode(const config::RccConfig& config, NodeOptions options);
+  /// Builds the plant through `plant.make_plant` (not RT: takes a moment). Throws on an invalid
+  /// configuration or a plant that cannot be built.
+  ExecutiveNode(const config::RccConfig& config, PlantSetup plant, NodeOptions options);
   ~ExecutiveNode();
 
   /// The LCM self-test; "" on success, else the failure with the fix to print.
@@ -110,22 +117,38 @@ class ExecutiveNode {
 
   const NodeCounters& counters() const { return counters_; }
 
-  /// Publishes the effective configuration once on RCC_CONFIG (config_t); call before run().
-  void publish_config(const std::vector<std::string>& files, const std::vector<std::string>& overrides);
+  /// Publishes the effective configuration once on RCC_CONFIG (config_t): the files and
+  /// overrides it was loaded from and `listing`, its to_toml (the whole document of the run,
+  /// which the supervisor hashes); call before run().
+  void publish_config(const std::vector<std::string>& files, const std::vector<std::string>& overrides,
+                      const std::string& listing);
 
  private:
-  // I/O thread.
+  // I/O thread: decoding, authentication and admission of commands and heartbeats, and the
+  // answers given at once (executive_admission.cc).
   void on_command(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   /// `authenticated` false only for an open STOP (executive.open_stop) without a valid mac.
   void handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer,
                       bool authenticated = true);
+  AdmissionState admission_state(double wall_now_s, bool authenticated) const;
   /// True when the buffer's mac is right (always, without a key).
   bool authentic(const lcm::ReceiveBuffer& buffer) const;
   /// "" when `wall_utime` is inside the replay window, else why not.
   std::string outside_window(int64_t wall_utime) const;
   /// True (and answered) when `command` re-sends the owner's last accepted command.
   bool answer_resend(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
+  /// An accepted command of the owner: its session and seq, the exchange a re-send is answered
+  /// from, and a sign of life (watchdog, lockstep acknowledgement).
+  void record_exchange(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer,
+                       const CommandVerdict& verdict, double wall_now_s);
+  void answer_reset_latch(const rcc::command_t& command);
+  void answer_stop(const rcc::command_t& command, bool authenticated);
+  void clear_latch();
+  void queue_job(const rcc::command_t& command);
+  MotionRequest to_request(const rcc::command_t& command) const;
+
+  // I/O thread: publishing (executive_publish.cc, config_publisher.cc).
   void publish_ack(const rcc::command_t& command, const CommandVerdict& verdict);
   void publish_result(const JobResult& result);
   /// Publishes an ack or a result signed with the key (its trailing mac, as command_t's), so that
@@ -137,16 +160,28 @@ class ExecutiveNode {
   void drain_telemetry();  // records, then results (each result after the records before it)
   void drain_records();
   void publish_observations();
-  MotionRequest to_request(const rcc::command_t& command) const;
 
-  // Control thread.
+  // Control thread: one job at a time, each by its kind's handler (command_kinds.h;
+  // control_jobs.cc).
   void control_main();
   JobResult execute(const Job& job);
+  /// The handler of a job kind: fills the job's outcome (its reason, a failure).
+  using JobHandler = void (ExecutiveNode::*)(const Job& job, MotionOutcome& outcome);
+  static JobHandler job_handler(Handler handler);
+  void grip_or_release(const Job& job, MotionOutcome& outcome);
+  void observe(const Job& job, MotionOutcome& outcome);
+  void inject_fault(const Job& job, MotionOutcome& outcome);
+  void set_roles(const Job& job, MotionOutcome& outcome);
+  void reset_world(const Job& job, MotionOutcome& outcome);
+  void capture_references(const Job& job, MotionOutcome& outcome);
   /// KIND_RESET_WORLD: a new world from the command's seed (and start pose, when set_start), then
   /// the follower moved by the formation error; the stacks and their references are kept.
   void rebuild_world(const rcc::command_t& command);
+  /// After a job: the counters and clocks the I/O thread reports.
+  void publish_job_counters();
 
   config::RccConfig config_;
+  PlantSetup plant_setup_;
   NodeOptions options_;
   lcm::LCM lcm_;
   SessionTracker sessions_;

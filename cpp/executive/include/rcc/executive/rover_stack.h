@@ -15,8 +15,9 @@
 // instant; the follower starts as soon as the action arrives (follower first). The leader's
 // motion ends when it reaches its target; the follower stops when the leader says so (over the
 // link) — or when its own monitor trips. A rover whose monitor trips tells its partner over the
-// link, and the partner stops too (on_partner; the beam stops it when the radio is down). Turns use the formation's nominal geometry: both rovers
-// yaw at the same rate about the beam's midpoint.
+// link, and the partner stops too (on_partner; the beam stops it when the radio is down). Turns
+// use the formation's believed geometry: both rovers yaw at the same rate about the beam's
+// midpoint.
 //
 // RT safe after construction: no allocation, no exceptions, no I/O.
 #pragma once
@@ -30,30 +31,31 @@
 #include "rcc/core/ft_averager.h"
 #include "rcc/core/plant.h"
 #include "rcc/core/safety_monitor.h"
+#include "rcc/executive/believed_geometry.h"
 #include "rcc/executive/motion.h"
 #include "rcc/executive/telemetry.h"
 
 namespace rcc::executive {
 
 /// Where a rover's chassis centre sits relative to the team centre (the beam's midpoint), in
-/// the rover frame, from the nominal geometry (config [world]): x = -arm reach, y = the grasp
-/// point's lateral position minus the gripper's lateral offset.
+/// the rover frame, from the believed geometry (believed_geometry.h): x = -arm reach, y = the
+/// grasp point's lateral position minus the gripper's lateral offset.
 struct FormationPlace {
   double x_m = 0.0;
   double y_m = 0.0;
   core::FollowerSide side = core::FollowerSide::kRight;  // which side of the team this rover is on
 };
 
-FormationPlace formation_place(const config::RccConfig& config, core::RoverId rover);
+FormationPlace formation_place(const BelievedGeometry& geometry, core::RoverId rover);
 
 /// The larger of the two rovers' distances to the team centre: a team turn at yaw rate w moves
 /// the outer rover at w times this.
-double team_turn_radius_m(const config::RccConfig& config);
+double team_turn_radius_m(const BelievedGeometry& geometry);
 
 class RoverStack {
  public:
   /// Not RT safe (validates, allocates).
-  RoverStack(core::RoverId id, const config::RccConfig& config);
+  RoverStack(core::RoverId id, const config::RccConfig& config, const BelievedGeometry& geometry);
 
   core::RoverId id() const noexcept { return id_; }
   Role role() const noexcept { return role_; }
@@ -110,6 +112,26 @@ class RoverStack {
   int64_t ticks() const noexcept { return tick_; }
 
  private:
+  /// What one tick decided: the command, and what the rover status reports of it.
+  struct TickPlan {
+    core::BodyVelocityCommand command;
+    RoverMode mode = RoverMode::kIdle;
+    double base_speed = 0.0;  // V_B of the motion (rad/s for turns)
+    core::PiStep pi;          // the follower's PI step, when it ran
+  };
+  /// A tick of the motion `action` describes: progress, the stops (tripped, finished, the
+  /// leader done, an arm at its targets), the wait for the start, or move().
+  TickPlan follow(double now_s, const core::WheelOdometry& odometry, const TeamAction& action) noexcept;
+  /// Moving: the speed from the PI law (a closed-loop follower) or the profile, and its command.
+  core::BodyVelocityCommand move(double now_s, const MotionRequest& r, double remaining,
+                                 TickPlan& plan) noexcept;
+  /// The closed-loop follower's speed: the first step from rest while the wheels steer, then
+  /// Eq. 4-7 on the tick's averaged wrench.
+  double follower_speed(const MotionRequest& r, core::PiStep& pi) noexcept;
+  /// `speed` along the motion's axis, signed by `direction`; a team turn about the team centre.
+  core::BodyVelocityCommand body_command(const MotionRequest& r, double direction,
+                                         double speed) const noexcept;
+  void fill_status(const TickPlan& plan, RoverStatusRecord& status) const noexcept;
   double progress_along(const TeamAction& action, const core::WheelOdometry& odometry) const noexcept;
   double target_of(const TeamAction& action) const noexcept;
   double profile_speed(double remaining, double max_speed, double accel) noexcept;

@@ -4,11 +4,15 @@
 //                 [--fast | --realtime [FACTOR]] [--key-file FILE | --insecure-no-auth]
 //                 [--exit-with-stdin] [--print-config] [--print-schema] [--version]
 //
-// Loads and validates the configuration (the defaults are the paper's values, restated in
-// config/*.toml), builds the simulated world, runs the LCM self-test, then serves commands until
-// SIGINT or SIGTERM. The effective configuration is published once on RCC_CONFIG after the
-// self-test. --print-schema prints the configuration's JSON Schema (rcc/config/schema.h). --fast (default) steps as fast as possible while a motion runs and freezes
-// the world between commands; --realtime FACTOR paces the loop at FACTOR × real time.
+// Loads and validates the configuration: a simulated run's whole document
+// (rcc/apps/sim_run_config.h: RCC's configuration and [world]; the defaults are the paper's
+// values, restated in config/*.toml). Builds the simulated world and hands it to the executive as
+// its plant factory (rcc/apps/simulated_plant.h) with the software's part of the configuration,
+// runs the LCM self-test, then serves commands until SIGINT or SIGTERM. The effective
+// configuration (the document's listing) is published once on RCC_CONFIG after the self-test.
+// --print-schema prints the document's JSON Schema (rcc/config/schema.h). --fast (default)
+// steps as fast as possible while a motion runs and freezes the world between commands;
+// --realtime FACTOR paces the loop at FACTOR × real time.
 // Commands and supervisor heartbeats are authenticated (HMAC-SHA256, executive/message_auth.h)
 // with the key of --key-file, else executive.key_file, else the default path; running without a
 // key needs --insecure-no-auth and prints a warning.
@@ -26,8 +30,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "rcc/config/rcc_config.h"
-#include "rcc/config/schema.h"
+#include "rcc/apps/sim_run_config.h"
+#include "rcc/apps/simulated_plant.h"
 #include "rcc/executive/executive_node.h"
 #include "rcc/executive/safety_limits.h"
 
@@ -95,18 +99,18 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (print_schema) {
-    std::fputs(rcc::config::json_schema().c_str(), stdout);
+    std::fputs(rcc::apps::json_schema().c_str(), stdout);
     return 0;
   }
-  rcc::config::RccConfig config;
+  rcc::apps::SimRunConfig config;
   try {
-    config = rcc::config::load_config(config_files, overrides);
+    config = rcc::apps::load_config(config_files, overrides);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "rcc-executive: invalid configuration: %s\n", error.what());
     return 2;
   }
   if (print_config) {
-    std::fputs(rcc::config::to_toml(config).c_str(), stdout);
+    std::fputs(rcc::apps::to_toml(config).c_str(), stdout);
     return 0;
   }
 
@@ -144,7 +148,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<rcc::executive::ExecutiveNode> node;
   try {
     node = std::make_unique<rcc::executive::ExecutiveNode>(
-        config, rcc::executive::NodeOptions{lcm_url, realtime_factor, key});
+        config, rcc::apps::simulated_plant(config.world, config.timing.physics_dt_s),
+        rcc::executive::NodeOptions{lcm_url, realtime_factor, key});
   } catch (const std::exception& error) {
     std::fprintf(stderr, "rcc-executive: could not build the world: %s\n", error.what());
     return 4;
@@ -154,7 +159,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rcc-executive: %s\n", lcm_problem.c_str());
     return 3;
   }
-  node->publish_config(config_files, overrides);
+  node->publish_config(config_files, overrides, rcc::apps::to_toml(config));
   std::printf("rcc-executive %s: serving on %s (%s, leader %s, seed %d)\n",
               rcc::executive::kExecutiveVersion, lcm_url.c_str(),
               realtime_factor > 0.0 ? ("realtime x" + std::to_string(realtime_factor)).c_str() : "fast",
