@@ -22,7 +22,7 @@ PYTEST_ARGS ?=
 # pytest runs on every core (pytest-xdist; each worker on its own LCM ports), then the `serial`
 # tests, which compare wall-clock behaviour, alone.
 PYTEST_WORKERS ?= 2
-PYTEST := RCC_TEST_LCM_URL='$(TEST_LCM_URL)' RCC_INSTALL_CHECK='$(RCC_INSTALL_CHECK)' $(VENV)/bin/python -m pytest
+PYTEST = RCC_TEST_LCM_URL='$(TEST_LCM_URL)' RCC_INSTALL_CHECK='$(RCC_INSTALL_CHECK)' $(VENV)/bin/python -m pytest
 # The suite installs this build's wheel into a fresh venv (tests/python/test_install.py);
 # `make test RCC_INSTALL_CHECK=0` skips it.
 RCC_INSTALL_CHECK ?= 1
