@@ -37,3 +37,5 @@ target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}"
 # INT32_MIN that is signed overflow (undefined; found by tests/fuzz). -fwrapv defines it (it wraps,
 # the decoder then throws std::length_error, which safe_decode.h turns into "does not decode").
 target_compile_options(rcc_executive PRIVATE -fwrapv)
+# The headers every file here parses, precompiled once for the library (compile time).
+target_precompile_headers(rcc_executive PRIVATE <Eigen/Core> <Eigen/Geometry> <string> <vector> <array> <atomic> <lcm/lcm-cpp.hpp>)

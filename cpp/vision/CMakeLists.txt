@@ -17,3 +17,5 @@ if(TARGET RccOpenCV::aruco)
 else()
   message(FATAL_ERROR "rcc_vision needs OpenCV's aruco module: apt-get install libopencv-contrib-dev")
 endif()
+# The headers every file here parses, precompiled once for the library (compile time).
+target_precompile_headers(rcc_vision PRIVATE <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp> <opencv2/imgproc.hpp> <vector> <string>)

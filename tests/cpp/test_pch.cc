@@ -1,0 +1,1 @@
+// The translation unit that builds the tests' shared precompiled header (tests/cpp/CMakeLists.txt).
