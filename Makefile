@@ -140,7 +140,7 @@ $(STAMPS)/build: $(STAMPS)/venv $(SOURCES)
 	$(PY) -m pip wheel --quiet --no-deps --no-build-isolation -C build-dir=$(BUILD_DIR) \
 	    -C cmake.define.RCC_BUILD_TESTS=ON -w $(WHEEL_DIR) .
 	wheel=$$(ls $(WHEEL_DIR)/rcc_supervisor-*.whl)
-	$(PY) -m pip install --quiet "$$wheel[test]"                   # its dependencies
+	$(PY) -m pip install --quiet "$$wheel[all,test]"               # its dependencies, every extra
 	$(PY) -m pip install --quiet --force-reinstall --no-deps "$$wheel"  # this build, same version or not
 	$(VENV)/bin/rcc keygen  # the shared HMAC key at the default path (kept if it exists)
 	mkdir -p $(STAMPS) && touch $@

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs RCC into a fresh venv as a new user would, then checks what the user gets:
 #   - rcc-executive's RUNPATH is relative ($ORIGIN) and `rcc-executive --help` runs,
-#   - no test binary is installed,
+#   - no test binary is installed, and the base install (no extras) stays small: a command that
+#     needs an extra names it,
 #   - `rcc ping` finds a running rcc-executive of that venv over LCM.
 # Two ways in:
 #   tools/check-install.sh [LCM_URL]               a clean clone of HEAD, `pip install <clone>` with
@@ -68,6 +69,15 @@ grep -q -- "--lcm-url" "$work/help.txt" || { log "rcc-executive --help lacks --l
 # The tests must not be in the wheel's install: no GoogleTest binaries anywhere in the venv.
 if find "$venv" -name "*_test" -type f -perm -u+x | grep -q .; then
   log "test binaries were installed"; exit 1
+fi
+
+# The base install has no extras: a command that needs one says which, in one line, exit 2.
+set +e
+"$venv/bin/rcc" view "$work" --no-viewer >"$work/view.txt" 2>&1
+view_code=$?
+set -e
+if [[ $view_code -ne 2 ]] || ! grep -q "needs the \[viewers\] extra" "$work/view.txt"; then
+  log "rcc view without the viewers extra did not name it (exit $view_code):"; cat "$work/view.txt" >&2; exit 1
 fi
 
 "$venv/bin/rcc-executive" --lcm-url "$lcm_url" >"$work/executive.log" 2>&1 &

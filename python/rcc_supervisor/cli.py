@@ -13,7 +13,7 @@ import argparse
 import importlib
 import sys
 
-from . import __version__
+from . import __version__, extras
 from .executive_link import DEFAULT_LCM_URL
 
 # Benchmarks: name -> module with add_arguments(parser) and run(args) -> int.
@@ -242,15 +242,27 @@ SUBCOMMANDS = (_add_ping, _add_keygen, _add_run, _add_experiment, _add_campaign,
                _add_log, _add_view, _add_bench)
 
 
+def _command_of(args: argparse.Namespace) -> str:
+    """The subcommand's words ("campaign run", "view"), for messages."""
+    words = [args.command] + [getattr(args, d) for d in ("campaign_command", "log_command", "bench")
+                              if isinstance(getattr(args, d, None), str)]
+    return " ".join(words)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     module_name, function_name = args.handler.split(":")
-    handler = getattr(importlib.import_module(module_name), function_name)
     from .auth import KeyFileError
 
     try:
+        handler = getattr(importlib.import_module(module_name), function_name)
         return int(handler(args) or 0)
+    except ModuleNotFoundError as error:
+        if extras.missing_extra(error) is None:
+            raise
+        print(extras.advice(_command_of(args), error), file=sys.stderr)
+        return 2
     except KeyFileError as error:
         print(f"rcc: {error}", file=sys.stderr)
         return 2

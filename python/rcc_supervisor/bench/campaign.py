@@ -17,10 +17,7 @@ import json
 import tempfile
 from pathlib import Path
 
-from ..campaign.engine import Campaign, run_campaign
 from ..campaign.trials import EXPERIMENTS
-from ..campaign.replay import comparable
-from ..campaign.store import read_table
 
 
 def add_arguments(parser) -> None:
@@ -38,6 +35,10 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    from ..campaign.engine import Campaign, run_campaign  # the [campaign] extra
+    from ..campaign.replay import comparable
+    from ..campaign.store import read_table
+
     if args.trials < 1 or any(k < 1 for k in args.workers):
         print("rcc bench campaign: --trials and every --workers count must be >= 1")
         return 2
