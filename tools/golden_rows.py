@@ -25,16 +25,17 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PINNED = ROOT / "tests" / "golden" / "campaign_rows.json"
 
-# (experiment, repetitions per condition, seed): 9 + 12 + 8 + 2 trials, about 40 s on 2 idle workers.
+# (experiment, repetitions per condition, seed): 9 + 12 + 8 + 2 trials, about a minute on one
+# worker (a row does not depend on the worker or their number: tests/python/test_campaign.py).
 CAMPAIGNS = (("table1", 3, 11), ("table2", 2, 11), ("table3", 4, 11), ("mission", 2, 11))
 IGNORED = ("wall_s", "worker", "attempts", "campaign", "version", "config_hash")
 
 
 def run(directory: Path, lcm_port_base: int, extra: list[str] | None = None) -> None:
-    """Runs each pinned campaign into directory/<experiment> with two workers."""
+    """Runs each pinned campaign into directory/<experiment> on one worker."""
     for experiment, trials, seed in CAMPAIGNS:
         command = [sys.executable, "-m", "rcc_supervisor.cli", "campaign", "run", experiment,
-                   "--trials", str(trials), "--seed", str(seed), "--workers", "2", "--quiet",
+                   "--trials", str(trials), "--seed", str(seed), "--workers", "1", "--quiet",
                    "--lcm-port-base", str(lcm_port_base), "--out", str(directory / experiment), *(extra or [])]
         done = subprocess.run(command, capture_output=True, text=True, timeout=1800)
         if done.returncode != 0:

@@ -47,7 +47,7 @@ def busy_processes(count: int) -> list[subprocess.Popen]:
 def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rerun_resumes(tmp_path, port_base):
     campaign = Campaign(experiment="table1", seed=90210, trials=1, lcm_port_base=port_base)
     alone = run_campaign(campaign, tmp_path / "one", workers=1, quiet=True)
-    load = busy_processes(2)
+    load = busy_processes(1)  # with the other pytest worker beside it: both cores busy
     try:
         shared = run_campaign(Campaign(experiment="table1", seed=90210, trials=1, lcm_port_base=port_base + 10),
                               tmp_path / "two", workers=2, quiet=True)

@@ -36,7 +36,8 @@ def test_table3_json_has_the_shape_and_repeats_under_load(lcm_url, tmp_path):
         assert {"trial", "seed", "outcome", "reason", "iterations", "alignment_error_m", "wall_s"} <= set(trial)
         assert trial["outcome"] == "success", trial["reason"]
         assert max(trial["alignment_error_m"].values()) <= 0.01  # the paper's 1 cm, from truth
-    load = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    # One busy process: with the other pytest worker beside it, both cores are busy.
+    load = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(1)]
     try:
         second = table3(lcm_url, tmp_path / "second.json")
     finally:
