@@ -5,7 +5,9 @@ find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_core MODULE module.cc core_py.cc config_py.cc sim_py.cc vision_py.cc)
 target_link_libraries(_core PRIVATE rcc_core rcc_config rcc_sim_run_config rcc_sim rcc_vision)
 target_compile_definitions(_core PRIVATE RCC_VERSION="${PROJECT_VERSION}")
-# pybind11's headers parsed once for the five files.
+# Declarations only: the glue needs no -O3 (the libraries it binds keep the build's flags), and
+# pybind11's headers are parsed once for the five files. Both halve the module's compile time.
+target_compile_options(_core PRIVATE -O1)
 target_precompile_headers(_core PRIVATE <pybind11/pybind11.h> <pybind11/stl.h> <pybind11/eigen.h>)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RCC_PYTHONPATH}/rcc_supervisor)
 install(TARGETS _core LIBRARY DESTINATION rcc_supervisor)
