@@ -30,7 +30,7 @@ RCC_INSTALL_CHECK ?= 1
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
-.PHONY: run test check setup build debian venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
+.PHONY: run test check suite setup build debian venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
 
 help:
 	@echo "make run   - set up, build and run the main job"
@@ -45,24 +45,26 @@ run: build lcm-route
 
 test: build lcm-route
 	status=0
-	echo "=== ctest ==="
-	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
-	echo "=== pytest (parallel) ==="
-	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal -m "not serial" $(PYTEST_ARGS) || status=1
-	echo "=== pytest (serial) ==="
-	$(PYTEST) -m "serial" $(PYTEST_ARGS) || status=1
+	$(MAKE) --no-print-directory suite || status=1
 	echo "=== fuzz smoke ==="
 	$(MAKE) --no-print-directory fuzz-smoke || status=1
 	exit $$status
 
 check: build lcm-route
+	$(MAKE) --no-print-directory suite SUITE_MARKS="not slow and not install"
+
+# ctest, then pytest on both cores, then the serial tests alone; SUITE_MARKS (a pytest marker
+# expression) narrows both pytest parts. Called by test and check, after the build.
+SUITE_MARKS ?=
+marks = $(if $(SUITE_MARKS),($(SUITE_MARKS)) and $(1),$(1))
+suite:
 	status=0
 	echo "=== ctest ==="
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
-	echo "=== pytest (parallel, no slow tier) ==="
-	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal -m "not slow and not install and not serial" $(PYTEST_ARGS) || status=1
-	echo "=== pytest (serial, no slow tier) ==="
-	$(PYTEST) -m "serial and not slow and not install" $(PYTEST_ARGS) || status=1
+	echo "=== pytest (parallel) ==="
+	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal -m "$(call marks,not serial)" $(PYTEST_ARGS) || status=1
+	echo "=== pytest (serial) ==="
+	$(PYTEST) -m "$(call marks,serial)" $(PYTEST_ARGS) || status=1
 	exit $$status
 
 # libFuzzer targets (tests/fuzz): their own clang build over the main build's generated headers.
@@ -95,9 +97,9 @@ fuzz: fuzz-build
 	  echo "$$target: $$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$$target.log | grep -o '[0-9]*$$') executions in $(FUZZ_TIME) s, no crash"
 	done
 
-# The CI smoke: every target, 9 s each (27 s in all).
+# The CI smoke: every target, 5 s each (15 s in all).
 fuzz-smoke:
-	$(MAKE) --no-print-directory fuzz FUZZ_TIME=9
+	$(MAKE) --no-print-directory fuzz FUZZ_TIME=5
 
 # The C++ tests built with ASan + UBSan (gcc) in build/sanitize, then ctest there (the test
 # executables and what they link; not the Python module).

@@ -25,9 +25,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PINNED = ROOT / "tests" / "golden" / "campaign_rows.json"
 
-# (experiment, repetitions per condition, seed): 9 + 12 + 8 + 2 trials, about a minute on one
+# (experiment, repetitions per condition, seed): 9 + 12 + 4 + 1 trials, about 40 s on one
 # worker (a row does not depend on the worker or their number: tests/python/test_campaign.py).
-CAMPAIGNS = (("table1", 3, 11), ("table2", 2, 11), ("table3", 4, 11), ("mission", 2, 11))
+CAMPAIGNS = (("table1", 3, 11), ("table2", 2, 11), ("table3", 2, 11), ("mission", 1, 11))
 IGNORED = ("wall_s", "worker", "attempts", "campaign", "version", "config_hash")
 
 

@@ -13,17 +13,8 @@
 #include <toml++/toml.h>
 
 #include "field_collector.h"
-#include "rcc/apps/sim_run_config.h"
+#include "document_under_test.h"
 
-// The loader is tested on the document rcc-executive reads: a simulated run's, RccConfig and
-// [world] (whose wrist takes part in a cross-field rule).
-namespace rcc::config {
-using apps::SimRunConfig;
-using apps::apply_override;
-using apps::apply_toml;
-using apps::load_config;
-using apps::to_toml;
-}  // namespace rcc::config
 
 namespace rcc::config {
 namespace {

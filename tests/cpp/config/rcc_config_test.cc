@@ -2,7 +2,7 @@
 // (unknown key, wrong type, NaN/inf, out of range, physics step not dividing the F/T period)
 // stops loading with a message naming the key, the value and the accepted range, and a failed
 // update leaves the configuration as it was.
-#include "rcc/apps/sim_run_config.h"
+#include "document_under_test.h"
 
 #include <fstream>
 #include <string>
@@ -13,15 +13,6 @@
 #include "field_collector.h"
 #include "regex_expect.h"
 
-// The loader is tested on the document rcc-executive reads: a simulated run's, RccConfig and
-// [world] (whose wrist takes part in a cross-field rule).
-namespace rcc::config {
-using apps::SimRunConfig;
-using apps::apply_override;
-using apps::apply_toml;
-using apps::load_config;
-using apps::to_toml;
-}  // namespace rcc::config
 
 namespace rcc::config {
 namespace {
