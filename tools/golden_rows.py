@@ -7,10 +7,12 @@ row for row, digit for digit.
   python tools/golden_rows.py write DIR                    pin DIR's rows (after a change that is
                                                            meant to move them; say why in the commit)
 
-Every column is compared but the ones that describe the run rather than the trial: wall_s,
-worker, attempts and campaign (the store's own bookkeeping), and version and config_hash (they
-change with any new key or release, not with behaviour). Floats must be equal to the last bit;
-NaN equals NaN.
+Rows are matched by (condition, repetition), what defines a trial's world and procedure, so a
+new condition beside the pinned ones moves no pinned row. Every column is compared but the ones
+that describe the run rather than the trial: trial (the index, which a new condition renumbers),
+wall_s, worker, attempts and campaign (the store's own bookkeeping), and version and config_hash
+(they change with any new key or release, not with behaviour). Floats must be equal to the last
+bit; NaN equals NaN. A measured row no pinned row matches is a difference too.
 """
 
 from __future__ import annotations
@@ -25,10 +27,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PINNED = ROOT / "tests" / "golden" / "campaign_rows.json"
 
-# (experiment, repetitions per condition, seed): 9 + 12 + 4 + 1 trials, about 40 s on one
+# (experiment, repetitions per condition, seed): 12 + 16 + 4 + 1 trials, about 50 s on one
 # worker (a row does not depend on the worker or their number: tests/python/test_campaign.py).
 CAMPAIGNS = (("table1", 3, 11), ("table2", 2, 11), ("table3", 2, 11), ("mission", 1, 11))
-IGNORED = ("wall_s", "worker", "attempts", "campaign", "version", "config_hash")
+IGNORED = ("trial", "wall_s", "worker", "attempts", "campaign", "version", "config_hash")
 
 
 def run(directory: Path, lcm_port_base: int, extra: list[str] | None = None) -> None:
@@ -63,16 +65,23 @@ def differences(pinned: dict, measured: dict) -> list[str]:
     """Every cell where measured differs from pinned, as 'experiment trial N column: pinned -> measured'."""
     found = []
     for experiment, rows in pinned.items():
-        got = measured.get(experiment, [])
-        if len(got) != len(rows):
-            found.append(f"{experiment}: {len(rows)} pinned rows, {len(got)} measured")
-            continue
-        for want, have in zip(rows, got):
-            for column in sorted(set(want) | set(have)):
+        got = {_key(row): row for row in measured.get(experiment, [])}
+        want_keys = {_key(row) for row in rows}
+        found += [f"{experiment} {key}: measured, not pinned" for key in sorted(set(got) - want_keys)]
+        for want in rows:
+            key = _key(want)
+            have = got.get(key)
+            if have is None:
+                found.append(f"{experiment} {key}: pinned, not measured")
+                continue
+            for column in sorted((set(want) | set(have)) - set(IGNORED)):
                 if not _same(want.get(column), have.get(column)):
-                    found.append(f"{experiment} trial {want.get('trial')} {column}: "
-                                 f"{want.get(column)!r} -> {have.get(column)!r}")
+                    found.append(f"{experiment} {key} {column}: {want.get(column)!r} -> {have.get(column)!r}")
     return found
+
+
+def _key(row: dict) -> tuple[str, int]:
+    return (row["condition"], row["repetition"])
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -50,6 +50,8 @@ void init_params(py::module_& m) {
 
   py::class_<core::ControlConfig>(m, "ControlConfig", "[control]: the follower's velocity laws")
       .def(py::init<>(), "The paper's gains")
+      .def_readwrite("formation", &core::ControlConfig::formation,
+                     "the formation law a command leaves to the config: \"paper\" or \"steering\"")
       .def_readwrite("drive", &core::ControlConfig::drive, "[control.drive], error E_D in N·m")
       .def_readwrite("crab", &core::ControlConfig::crab, "[control.crab], error E_C in N")
       .def_readwrite("lateral_force_lever_arm_m", &core::ControlConfig::lateral_force_lever_arm_m,

@@ -5,6 +5,7 @@ add_library(rcc_core STATIC
   src/control_config.cc
   src/pi_velocity.cc
   src/follower_velocity.cc
+  src/formation_steering.cc
   src/ft_averager.cc
   src/safety_monitor.cc
   src/fault_schedule.cc

@@ -70,7 +70,8 @@ def test_controlled_drive_reaches_its_target_in_formation(team):
 def test_the_drive_statistics_keep_the_laws_error_apart_from_the_lateral_force_torque(executives, lcm_url):
     """Eq. 5: E_D = T_Z - T_Z0 - T_FY, T_FY = l·F_Y. The drive law regulates E_D, and the sensor's
     T_Z - T_Z0 carries T_FY besides it. With each rover's steering ~1° off (seeded) the two
-    rovers drive on diverging lines and load the slides along the beam (F_Y of several N); the
+    rovers drive on diverging lines and, under the paper's law (speed only), load the slides along
+    the beam (F_Y of several N); the
     result's two statistics then differ by l·F_Y over the same ticks, with l and its sign those
     of control.lateral_force_lever_arm_m (+0.04 m, config/rcc.toml)."""
     executives.start(lcm_url, ["world.kinematic_error.steering_offset_sigma_rad=0.02"])
@@ -82,7 +83,8 @@ def test_the_drive_statistics_keep_the_laws_error_apart_from_the_lateral_force_t
         subscription = link.lc.subscribe(
             "RCC_ROVER_STATUS_SRR2K",
             lambda _c, d: references.append(rcc.rover_status_t.decode(d).reference_force_y_n))
-        result = run_motion(link, Cmd.KIND_DRIVE, distance_m=1.0, velocity_control=True, leader_delay_s=2.0)
+        result = run_motion(link, Cmd.KIND_DRIVE, distance_m=1.0, velocity_control=True, leader_delay_s=2.0,
+                            formation_law=Cmd.FORMATION_PAPER)
         link.lc.unsubscribe(subscription)
         link.stop_heartbeat()
     assert result.status == Result.STATUS_DONE, result.reason

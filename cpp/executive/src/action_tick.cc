@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "rcc/core/formation_error.h"
+
 namespace rcc::executive {
 
 ActionTick::ActionTick(const config::RccConfig& config)
@@ -34,6 +36,7 @@ void ActionTick::exchange(Team& team, TeamRadio& radio, core::FaultSchedule& fau
   const RoverStack& follow = team.stack(partner_of(leader));
   action.sent_s = now_s;
   action.leader_stopped = lead.tripped();
+  action.leader_drive_error_nm = core::drive_error_nm(lead.mean(), lead.reference(), lever_arm_m_);
   const FollowerNotice notice{action.motion_id, follow.tripped(), heard.follower_clock_s};
   if (faults.link_drops(now_s)) {  // injected link fault: the radio is down both ways
     radio.to_follower.lose();

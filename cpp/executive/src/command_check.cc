@@ -73,6 +73,12 @@ CommandVerdict check_content(const Cmd& c) {
   const KindSpec* spec = find_kind(c.kind);
   if (spec == nullptr) return unknown_kind(c);
   if (CommandVerdict finite = check_finite(c); !finite.accepted) return finite;
+  if (c.formation_law < Cmd::FORMATION_DEFAULT || c.formation_law > Cmd::FORMATION_STEERING) {
+    return CommandVerdict::reject(
+        Ack::REASON_OUT_OF_RANGE,
+        "formation_law = " + std::to_string(static_cast<int>(c.formation_law)) +
+            " is out of range; accepted: 0 (control.formation), 1 (paper), 2 (steering)");
+  }
   if (const std::string field = unused_field_set(c); !field.empty()) {
     return CommandVerdict::reject(Ack::REASON_OUT_OF_RANGE,
                                   field + " is set, but a " + kind_name(c.kind) +

@@ -119,6 +119,7 @@ std::string unused_field_set(const Cmd& c) {
       {kLeaderField, !c.leader.empty(), "leader"},
       {kMotionOptions, c.velocity_control != 0, "velocity_control"},
       {kMotionOptions, c.leader_delay_s > 0.0, "leader_delay_s"},
+      {kMotionOptions, c.formation_law != 0, "formation_law"},
       {kObserveOptions, c.observe_repeats != 0, "observe_repeats"},
       {kObserveOptions, c.observe_images != 0, "observe_images"},
       {kObserveOptions, c.observe_target != 0, "observe_target"},

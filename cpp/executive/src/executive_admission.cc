@@ -255,6 +255,9 @@ MotionRequest ExecutiveNode::to_request(const rcc::command_t& c) const {
                                         : config_.control.drive.base_speed_cmps;
   r.base_speed_mps = c.speed_mps > 0.0 ? c.speed_mps : default_speed_cmps * 0.01;
   r.velocity_control = c.velocity_control;
+  r.formation_law = c.formation_law == rcc::command_t::FORMATION_DEFAULT
+                        ? core::formation_law_named(config_.control.formation)
+                        : static_cast<core::FormationLaw>(c.formation_law);
   r.leader_delay_s = c.leader_delay_s >= 0.0 ? c.leader_delay_s : config_.formation.leader_delay_s;
   r.own_distance_m = {c.srr_distance_m, c.srr2k_distance_m};
   r.own_angle_rad = {c.srr_angle_rad, c.srr2k_angle_rad};

@@ -62,6 +62,7 @@ RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config,
       averager_(config.timing.ft_samples_per_action),
       safety_(config.safety),
       follower_(config.control),
+      steering_(config.control.steering),
       first_step_mps_{config.control.drive.max_step_cmps * 0.01, config.control.crab.max_step_cmps * 0.01} {}
 
 bool RoverStack::on_ft_sample(const core::Wrench& sample) noexcept {
@@ -122,6 +123,7 @@ void RoverStack::begin(int64_t motion_id, const core::WheelOdometry& odometry) n
   profile_speed_ = 0.0;
   commanded_speed_ = 0.0;
   follower_.end_motion();
+  steering_.begin();
 }
 
 void RoverStack::end_motion() noexcept {
@@ -232,6 +234,7 @@ RoverStack::TickPlan RoverStack::follow(double now_s, const core::WheelOdometry&
     plan.mode = RoverMode::kWaitingStart;
   } else {
     plan.command = move(now_s, r, remaining, plan);
+    steer(action, plan.command);
   }
   if (finished_ || safety_.tripped()) {
     plan.command = core::BodyVelocityCommand{};
@@ -292,6 +295,28 @@ double RoverStack::follower_speed(const MotionRequest& r, core::PiStep& pi) noex
   }
   pi = follower_.step(averager_.mean());
   return pi.velocity_mps;
+}
+
+void RoverStack::steer(const TeamAction& action, core::BodyVelocityCommand& command) noexcept {
+  const MotionRequest& r = action.request;
+  if (role_ == Role::kLeader || !r.velocity_control || r.formation_law != core::FormationLaw::kSteering) return;
+  core::SteeringInput in;
+  switch (r.kind) {
+    case MotionKind::kDrive: in.motion = core::SteeredMotion::kDrive; break;
+    case MotionKind::kCrab: in.motion = core::SteeredMotion::kCrab; break;
+    case MotionKind::kTurn: in.motion = core::SteeredMotion::kTurn; break;
+    default: return;
+  }
+  const core::Wrench& mean = averager_.mean();
+  in.side = place_.side;
+  in.speed_mps = std::hypot(command.vx_mps, command.vy_mps);
+  in.spacing_error_n = core::crab_error_n(mean, follower_.reference());
+  in.drive_error_nm = core::drive_error_nm(mean, follower_.reference(), follower_.lever_arm_m());
+  in.leader_drive_error_nm = action.leader_drive_error_nm;
+  const core::SteeringStep step = steering_.step(in);
+  command.vx_mps += step.dvx_mps;
+  command.vy_mps += step.dvy_mps;
+  command.yaw_rate_radps += step.dyaw_radps;
 }
 
 core::BodyVelocityCommand RoverStack::body_command(const MotionRequest& r, double direction,

@@ -25,7 +25,7 @@ import rcc
 
 from ..alignment import Procedure
 from ..executive_link import NoExecutive
-from ..experiments import alignment_trials, beam_carry
+from ..experiments import alignment_trials, beam_carry, formation_trials
 from ..mission.outcome import ERROR, SUCCESS
 from ..mission.runner import MissionResult, Steps, quiet, run_mission
 from ..mission.truth import TruthMonitor
@@ -78,7 +78,7 @@ def _run_carry(spec: beam_carry.TableSpec):
         condition_name, repetition = experiment.locate(trial)
         key, distance_text = condition_name.split("@")
         distance_cm = int(distance_text.removesuffix("cm"))
-        # The world of repetition r at this distance: shared by the three conditions.
+        # The world of repetition r at this distance: shared by every condition.
         world = beam_carry.world_of(campaign.seed, spec, distance_cm, repetition)
         truth = TruthMonitor(host.link.lc)
         try:
@@ -112,6 +112,27 @@ def _carry_row(condition_name: str, repetition: int, distance_cm: int, world: be
     if record["failed"]:
         safety = "safety stop" in (record["reason"] or "")
         if not safety:
+            raise HarnessError(f"motion failed without a safety stop: {record['reason']}")
+        row.update(outcome="failure", failure_kind="formation", reason=record["reason"])
+    return row
+
+
+# -- Formation trials: carried drives and team turns under each law (docs/steering.md) ------------
+def _run_formation(host, campaign, trial: int) -> dict:
+    condition_name, repetition = EXPERIMENTS[campaign.experiment].locate(trial)
+    condition = formation_trials.FormationCondition.parse(condition_name)
+    world_seed = formation_trials.world_seed_of(campaign.seed, repetition)
+    try:
+        record = formation_trials.run_trial(host.link, condition, world_seed)
+    except (beam_carry.ExperimentError, NoExecutive, TimeoutError) as error:
+        raise HarnessError(str(error)) from error
+    row = base_row(condition_name, repetition)
+    along, lateral = record["gripper_error_m"]
+    row.update(seed=world_seed, simulated_s=record["duration_s"], initial_conditions={"world_seed": world_seed},
+               formation_error_along_m=along, formation_error_lateral_m=lateral,
+               statistics={k: record[k] for k in ("peak_torque_z_nm", "peak_force_y_n", "chassis_error_m")})
+    if not record["done"]:
+        if not record["safety_stop"]:
             raise HarnessError(f"motion failed without a safety stop: {record['reason']}")
         row.update(outcome="failure", failure_kind="formation", reason=record["reason"])
     return row
@@ -167,6 +188,8 @@ EXPERIMENTS: dict[str, Experiment] = {
     "table3": Experiment("table3", "Table III: alignment and placement from random initial conditions (§4.2)",
                          (Procedure.DESCRIBED.value, Procedure.PREVIOUS.value),
                          executive_overrides=("world.start_grasped=true",), run=_run_table3),
+    "formation": Experiment("formation", "10 m carried drives and ±90°, ±180° team turns under each formation law",
+                            formation_trials.CONDITION_NAMES, run=_run_formation),
     "mission": Experiment("mission", "the single-beam mission end to end (rcc run)", (Procedure.DESCRIBED.value,),
                           uses_scenario=True, run=_run_mission),
 }

@@ -51,12 +51,16 @@ class Condition:
     title: str
     velocity_control: bool
     leader_delay_s: float
+    formation_law: int = Cmd.FORMATION_PAPER
 
 
+# The paper's three conditions run its law by name (whatever control.formation says), and the
+# formation steering (docs/steering.md) runs beside them on the same worlds.
 CONDITIONS = (
     Condition("velocity_control", "Velocity Control", True, 2.0),
     Condition("no_control_no_delay", "No Control, No Delay", False, 0.0),
     Condition("no_control_delay", "No Control, Delay", False, 2.0),
+    Condition("steering", "Velocity Control + Steering", True, 2.0, Cmd.FORMATION_STEERING),
 )
 
 
@@ -198,7 +202,7 @@ def run_once(link: ExecutiveLink, spec: TableSpec, condition: Condition, distanc
         truth.mark()  # the executive publishes SIM_TRUTH as the motion starts and as it ends
     result = execute(link, spec.kind, 1800.0, distance_m=distance_cm / 100.0,
                      velocity_control=condition.velocity_control,
-                     leader_delay_s=condition.leader_delay_s)
+                     leader_delay_s=condition.leader_delay_s, formation_law=condition.formation_law)
     # Everything the motion published reached this LCM instance before its result (the executive
     # drains its records first), so the last status tick and truth are in.
     start = follower_relative_xy(truth, truth.first_since_mark) if truth and truth.first_since_mark else None

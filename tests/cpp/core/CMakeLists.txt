@@ -5,6 +5,8 @@ rcc_add_gtest(rcc_core_test
     formation_error_test.cc
     pi_velocity_test.cc
     follower_velocity_test.cc
+    formation_steering_test.cc
+    formation_steering_loop_test.cc
     ft_averager_test.cc
     safety_monitor_test.cc
     fault_schedule_test.cc

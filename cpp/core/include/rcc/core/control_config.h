@@ -23,6 +23,7 @@
 #include <string_view>
 
 #include "rcc/core/params.h"
+#include "rcc/core/steering_config.h"
 
 namespace rcc::core {
 
@@ -88,10 +89,15 @@ inline PiGainsConfig paper_crab_gains() {
   return gains;
 }
 
-/// [control]: the follower's velocity laws.
+/// [control]: the follower's velocity laws and the formation steering.
 struct ControlConfig {
+  /// The law that keeps the formation when a command does not choose: "paper" (Eq. 4-7 alone:
+  /// the follower corrects its speed on drives and crabs, turns run open loop) or "steering"
+  /// (Eq. 4-7 and the steering of formation_steering.h, turns included).
+  std::string formation = "steering";
   PiGainsConfig drive = paper_drive_gains();
   PiGainsConfig crab = paper_crab_gains();
+  SteeringConfig steering;
   /// Lever arm l of Eq. 5's T_FY = l · F_Y: the x distance (sensor frame) from the F/T sensor
   /// origin to the grasp point where the beam's lateral force acts. A lateral force F_Y at the
   /// grasp point makes a torque l · F_Y about the sensor's z axis that is not beam misalignment.
@@ -99,8 +105,10 @@ struct ControlConfig {
 
   template <class V>
   void visit(V& v) {
+    v.text("formation", formation, {"paper", "steering"});
     v.section("drive", drive);
     v.section("crab", crab);
+    v.section("steering", steering);
     v.real("lateral_force_lever_arm_m", lateral_force_lever_arm_m, {-1.0, 1.0}, "m");
   }
 };

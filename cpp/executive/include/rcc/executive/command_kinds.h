@@ -34,7 +34,7 @@ enum CommandFields : uint32_t {
   kOwnAngles = 1u << 5,       // srr_angle_rad, srr2k_angle_rad
   kArmTarget = 1u << 6,       // arm_reach_m, arm_height_m
   kLeaderField = 1u << 7,     // leader
-  kMotionOptions = 1u << 8,   // velocity_control, leader_delay_s (> 0; <= 0 means the default)
+  kMotionOptions = 1u << 8,   // velocity_control, leader_delay_s (> 0; <= 0 means the default), formation_law
   kObserveOptions = 1u << 9,  // observe_repeats, observe_images, observe_target
   kWorldReset = 1u << 10,     // world_seed, formation_error_x_m, formation_error_y_m, set_start
   kStartPose = 1u << 11,      // start_x_m, start_y_m, start_yaw_rad, start_grasped (with set_start)

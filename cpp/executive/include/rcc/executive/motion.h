@@ -7,6 +7,9 @@
 #include <array>
 #include <cstdint>
 
+#include <limits>
+
+#include "rcc/core/formation_steering.h"
 #include "rcc/core/plant.h"
 
 namespace rcc::executive {
@@ -48,6 +51,9 @@ struct MotionRequest {
   double angle_rad = 0.0;
   double base_speed_mps = 0.0;   // V_B; resolved from the config when the command says 0
   bool velocity_control = true;  // the follower runs the PI law (false: the paper's baselines)
+  /// With velocity_control: the paper's speed law alone, or with the formation steering
+  /// (resolved from control.formation when the command leaves it to the config).
+  core::FormationLaw formation_law = core::FormationLaw::kPaper;
   double leader_delay_s = 2.0;   // resolved from the config when the command says < 0
   std::array<double, core::kRoverCount> own_distance_m{};  // independent drives and crabs
   std::array<double, core::kRoverCount> own_angle_rad{};   // independent turns
@@ -65,6 +71,9 @@ struct TeamAction {
   bool leader_done = false;  // the leader reached its target: the follower stops
   bool leader_stopped = false;  // the leader stopped on a failure: the follower stops too
   double sent_s = 0.0;       // simulated time the leader sent this copy (link silence check)
+  /// The leader's E_D (Eq. 5, N·m) of its last averaged wrench, for the follower's heading
+  /// steering (formation_steering.h); NaN when it has none.
+  double leader_drive_error_nm = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Wrench statistics of one rover over the motion's steady window (Tables I and II).

@@ -5,7 +5,10 @@
 //   every action tick: the motion executor. The leader executes its action's speed profile; the
 //                      follower executes the same action and, on drives and crabs with velocity
 //                      control, sets its speed by the PI law (Eq. 4-7) from its own averaged
-//                      wrench; without velocity control it runs the profile open loop.
+//                      wrench; without velocity control it runs the profile open loop. Under
+//                      the steering law (core/formation_steering.h) the follower also steers
+//                      against the off-axis errors of drives, crabs and team turns, from its
+//                      own wrench and the leader's E_D that the link brings with the action.
 //
 // A stack reads only its own wrench and odometry and what the inter-rover link delivered (the
 // leader's action and the sync instant); it never sees the other rover's sensors.
@@ -28,6 +31,7 @@
 
 #include "rcc/config/rcc_config.h"
 #include "rcc/core/follower_velocity.h"
+#include "rcc/core/formation_steering.h"
 #include "rcc/core/ft_averager.h"
 #include "rcc/core/plant.h"
 #include "rcc/core/safety_monitor.h"
@@ -131,6 +135,9 @@ class RoverStack {
   /// `speed` along the motion's axis, signed by `direction`; a team turn about the team centre.
   core::BodyVelocityCommand body_command(const MotionRequest& r, double direction,
                                          double speed) const noexcept;
+  /// The follower's steering corrections added to `command` (formation_steering.h), when the
+  /// motion asks for the steering law.
+  void steer(const TeamAction& action, core::BodyVelocityCommand& command) noexcept;
   void fill_status(const TickPlan& plan, RoverStatusRecord& status) const noexcept;
   double progress_along(const TeamAction& action, const core::WheelOdometry& odometry) const noexcept;
   double target_of(const TeamAction& action) const noexcept;
@@ -148,6 +155,7 @@ class RoverStack {
   core::FtAverager averager_;
   core::SafetyMonitor safety_;
   core::FollowerVelocityController follower_;
+  core::FormationSteering steering_;
   std::array<double, 2> first_step_mps_;  // ΔV_MAX of the drive and crab laws, m/s
   bool tick_ready_ = false;
 

@@ -1,0 +1,56 @@
+// Gains and limits of the formation steering law (formation_steering.h), [control.steering].
+//
+// The paper gives none: its steering against off-axis formation error is future work (§3.2.2,
+// §5). Every value here is ours, tuned on world seeds 1-6 (10 m carried drives and ±90° team
+// turns, tools/formation_trials.py) and judged on other seeds (docs/steering.md). Angles in rad,
+// curvatures in 1/m, forces in N, torques in N·m; "per tick" is per action tick (10 Hz).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace rcc::core {
+
+/// One steering channel: a PI on a formation error whose output (an angle in rad or a curvature
+/// in 1/m) is clamped to ±max and slewed by at most max_step per action tick.
+struct SteeringChannelConfig {
+  double kp = 0.0;           // output per unit of error
+  double ki = 0.0;           // output per unit of accumulated error (a plain sum over ticks)
+  double integral_max = 0.0; // |ΣE| limit, unit of error × ticks
+  double max = 0.0;          // |output| limit
+  double max_step = 0.0;     // output change per action tick
+  std::string_view error_unit = "N";     // names the units in the schema and in messages
+  std::string_view output_unit = "rad";
+
+  template <class V>
+  void visit(V& v) {
+    const std::string error(error_unit), output(output_unit);
+    v.real("kp", kp, {0.0, 10.0}, output + "/" + error);
+    v.real("ki", ki, {0.0, 10.0}, output + "/" + error + " per tick");
+    v.real("integral_max", integral_max, {0.0, 1.0e4}, error + "·tick");
+    v.real("max", max, {0.0, 1.0}, output);
+    v.real("max_step", max_step, {1.0e-6, 1.0}, output + " per tick");
+  }
+};
+
+/// [control.steering]: the follower's corrections across the motion.
+struct SteeringConfig {
+  /// Spacing, drives and turns: a crab angle (rad) against E_S = F_Y − F_Y0 (N).
+  SteeringChannelConfig spacing{0.02, 0.002, 25.0, 0.3, 0.01, "N", "rad"};
+  /// Along track, crabs: a drive angle (rad) against E_A = (E_D,F + E_D,L)/2 (N·m, Eq. 5).
+  SteeringChannelConfig along_crab{0.15, 0.015, 3.0, 0.05, 0.01, "N·m", "rad"};
+  /// Along the arc, turns: a drive angle (rad) against E_A (N·m).
+  SteeringChannelConfig along_turn{0.3, 0.03, 3.0, 0.15, 0.01, "N·m", "rad"};
+  /// Heading, every formation motion: a curvature (1/m) against E_H = E_D,L − E_D,F (N·m).
+  SteeringChannelConfig heading{0.15, 0.0, 0.0, 0.3, 0.05, "N·m", "1/m"};
+
+  template <class V>
+  void visit(V& v) {
+    v.section("spacing", spacing);
+    v.section("along_crab", along_crab);
+    v.section("along_turn", along_turn);
+    v.section("heading", heading);
+  }
+};
+
+}  // namespace rcc::core

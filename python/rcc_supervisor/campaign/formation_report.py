@@ -1,0 +1,38 @@
+"""The formation campaign's figures per condition (experiments/formation_trials.py): the peaks of
+the 20-sample averages on each wrist and the formation error at the end (SIM_TRUTH, the change
+since the references' capture; grippers, and chassis beside them), over the trials that ran."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def formation_summary(valid: list[dict]) -> dict:
+    """Per-condition entries for the rows of one condition (outcome ok or failure); {} when the
+    rows carry no peaks (another experiment)."""
+    peaks = [r["statistics"].get("peak_torque_z_nm") for r in valid if r.get("statistics")]
+    if not peaks or any(p is None for p in peaks):
+        return {}
+    tz = np.array(peaks, dtype=float)
+    fy = np.array([r["statistics"]["peak_force_y_n"] for r in valid], dtype=float)
+    along = np.array([r["formation_error_along_m"] for r in valid], dtype=float)
+    lateral = np.array([r["formation_error_lateral_m"] for r in valid], dtype=float)
+    magnitude = np.hypot(along, lateral)
+    chassis = np.array([r["statistics"].get("chassis_error_m", [math.nan, math.nan]) for r in valid], dtype=float)
+    return {"peak_torque_z_max_nm": float(np.nanmax(tz)), "peak_torque_z_leader_median_nm": float(np.nanmedian(tz[:, 0])),
+            "peak_force_y_max_n": float(np.nanmax(fy)),
+            "formation_error_median_m": float(np.nanmedian(magnitude)), "formation_error_max_m": float(np.nanmax(magnitude)),
+            "spacing_error_median_abs_m": float(np.nanmedian(np.abs(lateral))),
+            "chassis_lateral_median_abs_m": float(np.nanmedian(np.abs(chassis[:, 1])))}
+
+
+def format_formation(s: dict, indent: str) -> list[str]:
+    if "peak_torque_z_max_nm" not in s:
+        return []
+    return [f"{indent}peaks (20-sample averages): |T_Z| largest {s['peak_torque_z_max_nm']:.2f} N·m "
+            f"(leader's median {s['peak_torque_z_leader_median_nm']:.2f}), |F_Y| largest {s['peak_force_y_max_n']:.1f} N",
+            f"{indent}formation error since capture (grippers): |error| median {s['formation_error_median_m'] * 1000:.2f}, "
+            f"largest {s['formation_error_max_m'] * 1000:.2f} mm; |spacing| median {s['spacing_error_median_abs_m'] * 1000:.2f} mm; "
+            f"chassis |lateral| median {s['chassis_lateral_median_abs_m'] * 1000:.2f} mm"]

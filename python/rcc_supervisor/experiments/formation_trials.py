@@ -1,0 +1,135 @@
+"""Formation trials: carried drives and team turns under each formation law (docs/steering.md).
+
+One trial: the world rebuilt from its seed with the beam held (world.start_grasped), both
+rovers' references captured in it (KIND_CAPTURE_REFERENCES), then one motion under the law the
+condition names, through the real executive over LCM:
+
+  drive       a 10 m carried drive, the mission's leader delay (supervisor.leader_delay_s, 0.5 s)
+  turn+90 ... a team turn about the beam's midpoint by ±90° or ±180°
+
+What a trial measures (docs/steering.md):
+  - peaks of |T_Z| and |F_Y| on each wrist over the 20-sample averages the law reads
+    (RCC_ROVER_STATUS_*), and whether a safety monitor stopped the motion;
+  - the formation error from SIM_TRUTH: the change, from the references' capture to the motion's
+    end, of the follower's gripper relative to the leader's, in the team frame (along track and
+    lateral, the lateral being the spacing along the beam), and the same for the chassis.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+import rcc
+
+from ..executive_link import ExecutiveLink
+from ..mission.truth import TruthMonitor
+from ..status_recorder import StatusRecorder
+from .beam_carry import ExperimentError, execute
+
+Cmd = rcc.command_t
+Result = rcc.motion_result_t
+
+LEADER, FOLLOWER = "srr", "srr2k"
+DRIVE_DISTANCE_M = 10.0
+MISSION_LEADER_DELAY_S = 0.5   # supervisor.leader_delay_s
+LAWS = {"paper": Cmd.FORMATION_PAPER, "steering": Cmd.FORMATION_STEERING}
+MOTIONS = ("drive", "turn+90", "turn-90", "turn+180", "turn-180")
+
+
+@dataclass(frozen=True)
+class FormationCondition:
+    law: str      # "paper" or "steering"
+    motion: str   # one of MOTIONS
+
+    @property
+    def name(self) -> str:
+        return f"{self.law}:{self.motion}"
+
+    @staticmethod
+    def parse(name: str) -> FormationCondition:
+        law, _, motion = name.partition(":")
+        if law not in LAWS or motion not in MOTIONS:
+            raise ValueError(f"formation condition {name!r}: accepted LAW:MOTION with LAW in {sorted(LAWS)} "
+                             f"and MOTION in {list(MOTIONS)}")
+        return FormationCondition(law, motion)
+
+
+CONDITION_NAMES = tuple(FormationCondition(law, m).name for m in MOTIONS for law in ("steering", "paper"))
+
+
+def world_seed_of(seed: int, repetition: int) -> int:
+    """The world of repetition r: shared by every condition (conditions compare pairwise)."""
+    return int(np.random.default_rng([seed, repetition, 30]).integers(0, 2**31 - 1))
+
+
+def _yaw(q) -> float:
+    w, x, y, z = q
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def relative_formation(truth: rcc.sim_truth_t, part: str) -> np.ndarray:
+    """The follower's `part` ("gripper" or "chassis") relative to the leader's, in the team frame
+    (x along the mean chassis heading, y left), m."""
+    idx = {n: i for i, n in enumerate(truth.body_names)}
+    lead, follow = truth.position_m[idx[f"{LEADER}/{part}"]], truth.position_m[idx[f"{FOLLOWER}/{part}"]]
+    yl = _yaw(truth.quaternion_wxyz[idx[f"{LEADER}/chassis"]])
+    yf = _yaw(truth.quaternion_wxyz[idx[f"{FOLLOWER}/chassis"]])
+    heading = math.atan2(math.sin(yl) + math.sin(yf), math.cos(yl) + math.cos(yf))
+    c, s = math.cos(heading), math.sin(heading)
+    dx, dy = follow[0] - lead[0], follow[1] - lead[1]
+    return np.array([c * dx + s * dy, -s * dx + c * dy])
+
+
+def motion_fields(condition: FormationCondition) -> tuple[int, dict]:
+    fields = {"velocity_control": True, "formation_law": LAWS[condition.law]}
+    if condition.motion == "drive":
+        return Cmd.KIND_DRIVE, {**fields, "distance_m": DRIVE_DISTANCE_M, "leader_delay_s": MISSION_LEADER_DELAY_S}
+    return Cmd.KIND_TURN, {**fields, "angle_rad": math.radians(float(condition.motion.removeprefix("turn")))}
+
+
+def _peaks(series) -> dict:
+    out = {}
+    for rover in (LEADER, FOLLOWER):
+        a = series[rover].arrays()
+        tz, fy = np.abs(a["torque_z_nm"]), np.abs(a["force_y_n"])
+        out[rover] = (float(tz.max()) if len(tz) else math.nan, float(fy.max()) if len(fy) else math.nan)
+    return out
+
+
+def run_trial(link: ExecutiveLink, condition: FormationCondition, world_seed: int) -> dict:
+    """One trial's record (see the module's docstring)."""
+    recorder, truth = StatusRecorder(link.lc), TruthMonitor(link.lc)
+    try:
+        execute(link, Cmd.KIND_SET_ROLES, 10.0, leader=LEADER)
+        reset = execute(link, Cmd.KIND_RESET_WORLD, 60.0, world_seed=world_seed)
+        if reset.status != Result.STATUS_DONE:
+            raise ExperimentError(f"world reset failed: {reset.reason}")
+        captured = execute(link, Cmd.KIND_CAPTURE_REFERENCES, 60.0)
+        if captured.status != Result.STATUS_DONE:
+            raise ExperimentError(f"capture failed: {captured.reason}")
+        link.spin(0.05)
+        at_capture = truth.latest
+        truth.mark()
+        recorder.take()
+        kind, fields = motion_fields(condition)
+        result = execute(link, kind, 3600.0, **fields)
+        link.spin(0.05)
+        series, at_end = recorder.take(), truth.latest
+        at_capture = at_capture or truth.first_since_mark  # the motion's first: the world is at rest
+    finally:
+        recorder.close()
+        truth.close()
+    if at_capture is None or at_end is None:
+        raise ExperimentError("no SIM_TRUTH at the capture and the motion's end: the formation error is unknown")
+    gripper = relative_formation(at_end, "gripper") - relative_formation(at_capture, "gripper")
+    chassis = relative_formation(at_end, "chassis") - relative_formation(at_capture, "chassis")
+    peaks = _peaks(series)
+    return {"done": result.status == Result.STATUS_DONE,
+            "safety_stop": result.reason_code == Result.REASON_SAFETY_STOP, "reason": result.reason,
+            "gripper_error_m": gripper.tolist(), "chassis_error_m": chassis.tolist(),
+            "peak_torque_z_nm": [peaks[LEADER][0], peaks[FOLLOWER][0]],
+            "peak_force_y_n": [peaks[LEADER][1], peaks[FOLLOWER][1]],
+            "duration_s": float(result.duration_s)}
