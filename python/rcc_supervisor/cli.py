@@ -132,12 +132,13 @@ def _add_campaign(sub) -> None:
 def _add_campaign_run(campaign_sub) -> None:
     campaign_run = campaign_sub.add_parser(
         "run", help="run (or resume) a campaign: N trials per condition into a results store")
-    campaign_run.add_argument("experiment", choices=["table1", "table2", "table3", "mission"],
+    campaign_run.add_argument("experiment", choices=["table1", "table2", "table3", "mission", "formation"],
                               help="table1: 300 cm drives; table2: +-80 cm crabs; table3: alignment and "
-                                   "placement; mission: the whole single-beam mission")
+                                   "placement; mission: the whole single-beam mission; formation: 10 m "
+                                   "carried drives and team turns under each formation law")
     campaign_run.add_argument("--trials", type=int, required=True,
-                              help="trials per condition (table1: 3 conditions, table2: 6, table3: 2 "
-                                   "procedures, mission: 1)")
+                              help="trials per condition (table1: 4 conditions, table2: 8, table3: 2 "
+                                   "procedures, mission: 1, formation: 10)")
     campaign_run.add_argument("--seed", type=int, default=7, help="the campaign's seed; trial i derives from (seed, i)")
     campaign_run.add_argument("--workers", type=int, default=None,
                               help="worker processes of the local Dask cluster (default: the number of cores)")

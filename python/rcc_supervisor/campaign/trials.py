@@ -29,6 +29,8 @@ from ..experiments import alignment_trials, beam_carry, formation_trials
 from ..mission.outcome import ERROR, SUCCESS
 from ..mission.runner import MissionResult, Steps, quiet, run_mission
 from ..mission.truth import TruthMonitor
+from ..mission.wrench_peaks import step_peaks
+from ..status_recorder import StatusRecorder
 
 Cmd = rcc.command_t
 NAN = math.nan
@@ -156,10 +158,17 @@ def _run_mission(host, campaign, trial: int) -> dict:
     def reset(client) -> None:
         client.execute(Cmd.KIND_RESET_WORLD, "reset the world", world_seed=world_seed)
 
-    result = run_mission(host.link, host.settings.values, Procedure(condition), Steps.SINGLE_BEAM, prepare=reset)
+    recorder = StatusRecorder(host.link.lc)
+    try:
+        result = run_mission(host.link, host.settings.values, Procedure(condition), Steps.SINGLE_BEAM, prepare=reset)
+        series = recorder.take()
+    finally:
+        recorder.close()
     if result.record is None:   # the reset failed: the harness's
         raise HarnessError(result.reason)
-    return _mission_row(condition, repetition, result, seed=world_seed)
+    row = _mission_row(condition, repetition, result, seed=world_seed)
+    row["statistics"]["transport"] = step_peaks(series, result.record.steps, "transport")
+    return row
 
 
 def _mission_row(condition: str, repetition: int, result: MissionResult, *, seed: int | None,
@@ -181,17 +190,18 @@ def _mission_row(condition: str, repetition: int, result: MissionResult, *, seed
 
 
 EXPERIMENTS: dict[str, Experiment] = {
-    "table1": Experiment("table1", "Table I: 300 cm drives, three conditions (§4.1)",
+    "table1": Experiment("table1", "Table I: 300 cm drives, the paper's three conditions and the steering (§4.1)",
                          _carry_conditions(beam_carry.TABLE_I), run=_run_carry(beam_carry.TABLE_I)),
-    "table2": Experiment("table2", "Table II: ±80 cm crabs, three conditions (§4.1)",
+    "table2": Experiment("table2", "Table II: ±80 cm crabs, the paper's three conditions and the steering (§4.1)",
                          _carry_conditions(beam_carry.TABLE_II), run=_run_carry(beam_carry.TABLE_II)),
     "table3": Experiment("table3", "Table III: alignment and placement from random initial conditions (§4.2)",
                          (Procedure.DESCRIBED.value, Procedure.PREVIOUS.value),
                          executive_overrides=("world.start_grasped=true",), run=_run_table3),
     "formation": Experiment("formation", "10 m carried drives and ±90°, ±180° team turns under each formation law",
-                            formation_trials.CONDITION_NAMES, run=_run_formation),
+                            formation_trials.CONDITION_NAMES, executive_overrides=("motion.telemetry=true",),
+                            run=_run_formation),
     "mission": Experiment("mission", "the single-beam mission end to end (rcc run)", (Procedure.DESCRIBED.value,),
-                          uses_scenario=True, run=_run_mission),
+                          uses_scenario=True, executive_overrides=("motion.telemetry=true",), run=_run_mission),
 }
 
 

@@ -126,6 +126,8 @@ def run_trial(link: ExecutiveLink, condition: FormationCondition, world_seed: in
         raise ExperimentError("no SIM_TRUTH at the capture and the motion's end: the formation error is unknown")
     gripper = relative_formation(at_end, "gripper") - relative_formation(at_capture, "gripper")
     chassis = relative_formation(at_end, "chassis") - relative_formation(at_capture, "chassis")
+    if not len(series[LEADER].time_s) or not len(series[FOLLOWER].time_s):
+        raise ExperimentError("no rover status during the motion: the peaks need motion.telemetry=true")
     peaks = _peaks(series)
     return {"done": result.status == Result.STATUS_DONE,
             "safety_stop": result.reason_code == Result.REASON_SAFETY_STOP, "reason": result.reason,
