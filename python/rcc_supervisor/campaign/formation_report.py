@@ -28,23 +28,7 @@ def formation_summary(valid: list[dict]) -> dict:
             "chassis_lateral_median_abs_m": float(np.nanmedian(np.abs(chassis[:, 1])))}
 
 
-def transport_summary(valid: list[dict]) -> dict:
-    """The mission's transport step: the leader's peak |T_Z| over the trials that reached it."""
-    peaks = [r["statistics"].get("transport") for r in valid if r.get("statistics")]
-    leader = np.array([p["leader_peak_torque_z_nm"] for p in peaks if p], dtype=float)
-    if not len(leader):
-        return {}
-    force = np.array([max(p["peak_force_y_n"].values()) for p in peaks if p], dtype=float)
-    return {"transport_trials": int(len(leader)), "transport_leader_peak_torque_z_max_nm": float(leader.max()),
-            "transport_leader_peak_torque_z_median_nm": float(np.median(leader)),
-            "transport_peak_force_y_max_n": float(force.max())}
-
-
 def format_formation(s: dict, indent: str) -> list[str]:
-    if "transport_trials" in s:
-        return [f"{indent}transport ({s['transport_trials']} trials): the leader's peak |T_Z| largest "
-                f"{s['transport_leader_peak_torque_z_max_nm']:.2f} N·m, median "
-                f"{s['transport_leader_peak_torque_z_median_nm']:.2f}; peak |F_Y| largest {s['transport_peak_force_y_max_n']:.1f} N"]
     if "peak_torque_z_max_nm" not in s:
         return []
     return [f"{indent}peaks (20-sample averages): |T_Z| largest {s['peak_torque_z_max_nm']:.2f} N·m "

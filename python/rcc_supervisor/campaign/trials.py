@@ -29,8 +29,6 @@ from ..experiments import alignment_trials, beam_carry, formation_trials
 from ..mission.outcome import ERROR, SUCCESS
 from ..mission.runner import MissionResult, Steps, quiet, run_mission
 from ..mission.truth import TruthMonitor
-from ..mission.wrench_peaks import step_peaks
-from ..status_recorder import StatusRecorder
 
 Cmd = rcc.command_t
 NAN = math.nan
@@ -158,17 +156,10 @@ def _run_mission(host, campaign, trial: int) -> dict:
     def reset(client) -> None:
         client.execute(Cmd.KIND_RESET_WORLD, "reset the world", world_seed=world_seed)
 
-    recorder = StatusRecorder(host.link.lc)
-    try:
-        result = run_mission(host.link, host.settings.values, Procedure(condition), Steps.SINGLE_BEAM, prepare=reset)
-        series = recorder.take()
-    finally:
-        recorder.close()
+    result = run_mission(host.link, host.settings.values, Procedure(condition), Steps.SINGLE_BEAM, prepare=reset)
     if result.record is None:   # the reset failed: the harness's
         raise HarnessError(result.reason)
-    row = _mission_row(condition, repetition, result, seed=world_seed)
-    row["statistics"]["transport"] = step_peaks(series, result.record.steps, "transport")
-    return row
+    return _mission_row(condition, repetition, result, seed=world_seed)
 
 
 def _mission_row(condition: str, repetition: int, result: MissionResult, *, seed: int | None,
@@ -201,7 +192,7 @@ EXPERIMENTS: dict[str, Experiment] = {
                             formation_trials.CONDITION_NAMES, executive_overrides=("motion.telemetry=true",),
                             run=_run_formation),
     "mission": Experiment("mission", "the single-beam mission end to end (rcc run)", (Procedure.DESCRIBED.value,),
-                          uses_scenario=True, executive_overrides=("motion.telemetry=true",), run=_run_mission),
+                          uses_scenario=True, run=_run_mission),
 }
 
 
