@@ -88,6 +88,19 @@ void init_sim(py::module_& m) {
       .def_readonly("kinetic_energy_j", &core::PlantTruth::kinetic_energy_j)
       .def_readonly("max_joint_force_n", &core::PlantTruth::max_joint_force_n);
 
+  py::class_<sim::ContactEpisode>(m, "ContactEpisode",
+                                  "A robot part or carried beam touching a wall or the rack, step after step")
+      .def_readonly("body", &sim::ContactEpisode::body)
+      .def_readonly("other", &sim::ContactEpisode::other)
+      .def_readonly("start_s", &sim::ContactEpisode::start_s)
+      .def_readonly("end_s", &sim::ContactEpisode::end_s)
+      .def_readonly("steps", &sim::ContactEpisode::steps)
+      .def_readonly("peak_force_n", &sim::ContactEpisode::peak_force_n)
+      .def("__repr__", [](const sim::ContactEpisode& e) {
+        return e.body + " on " + e.other + " " + core::format_value(e.start_s) + "-" +
+               core::format_value(e.end_s) + " s, peak " + core::format_value(e.peak_force_n) + " N";
+      });
+
   py::class_<sim::WorldConfig>(m, "WorldConfig", "[world]: the simulated world's parameters")
       .def(py::init<>())
       .def_readwrite("seed", &sim::WorldConfig::seed)
@@ -121,7 +134,10 @@ void init_sim(py::module_& m) {
       .def("terrain_height", &sim::World::terrain_height, py::arg("x_m"), py::arg("y_m"))
       .def("structure_slot_pose", &sim::World::structure_slot_pose, py::arg("course"))
       .def("step_count", &sim::World::step_count)
-      .def("solver_failed_steps", &sim::World::solver_failed_steps);
+      .def("solver_failed_steps", &sim::World::solver_failed_steps)
+      .def("drop_beam", &sim::World::drop_beam, py::arg("x_m"), py::arg("y_m"), py::arg("z_m"),
+           py::arg("yaw_rad"), "A free beam at a pose (tests of seating and interlock); its id")
+      .def("contacts", &sim::World::contacts, "Every contact episode of a robot or carried beam with a wall or the rack");
 
   m.def("make_world", [](const apps::SimRunConfig& config) {
         return std::make_unique<sim::World>(config.world, config.timing.physics_dt_s);

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmCommand', 'BeamGeometry', 'BeamInstance', 'BeamState', 'BodyVelocityCommand', 'CamerasConfig', 'Candidate', 'ClutterSpot', 'ConfigError', 'ControlConfig', 'DetectConfig', 'Detection', 'Direction', 'EndSelection', 'ExecutiveConfig', 'FollowerSide', 'FollowerVelocityController', 'FormationConfig', 'FormationReference', 'FtAverager', 'ImageStats', 'LinkConfig', 'ModelConfig', 'MotionAxis', 'Observation', 'ObserveTarget', 'PiGainsConfig', 'PiGainsSi', 'PiStatus', 'PiStep', 'PiVelocityLaw', 'PlantTruth', 'Pose3', 'RccConfig', 'ReasonCode', 'RenderConfig', 'RoverId', 'RoverTruth', 'SafetyAxis', 'SafetyConfig', 'SafetyMonitor', 'SafetyStop', 'StereoCameraConfig', 'StereoMatch', 'StereoObserver', 'StereoRenderer', 'StereoSide', 'TimingConfig', 'VisionConfig', 'VisionScene', 'WheelCommand', 'WheelOdometry', 'World', 'WorldConfig', 'Wrench', 'annotate_pair', 'apply_override', 'apply_toml', 'aruco_detect', 'correction_sign', 'crab_error_n', 'downscale_image', 'drive_error_nm', 'hash_truth', 'lateral_force_torque_nm', 'load_config', 'make_world', 'observe_repeated', 'paper_crab_gains', 'paper_drive_gains', 'pixel_to_normalised', 'project_point', 'reference_from', 'to_si', 'truth_observation', 'vision_set_num_threads', 'world_config_of']
+__all__: list[str] = ['ArmCommand', 'BeamGeometry', 'BeamInstance', 'BeamState', 'BodyVelocityCommand', 'CamerasConfig', 'Candidate', 'ClutterSpot', 'ConfigError', 'ContactEpisode', 'ControlConfig', 'DetectConfig', 'Detection', 'Direction', 'EndSelection', 'ExecutiveConfig', 'FollowerSide', 'FollowerVelocityController', 'FormationConfig', 'FormationReference', 'FtAverager', 'ImageStats', 'LinkConfig', 'ModelConfig', 'MotionAxis', 'Observation', 'ObserveTarget', 'PiGainsConfig', 'PiGainsSi', 'PiStatus', 'PiStep', 'PiVelocityLaw', 'PlantTruth', 'Pose3', 'RccConfig', 'ReasonCode', 'RenderConfig', 'RoverId', 'RoverTruth', 'SafetyAxis', 'SafetyConfig', 'SafetyMonitor', 'SafetyStop', 'StereoCameraConfig', 'StereoMatch', 'StereoObserver', 'StereoRenderer', 'StereoSide', 'TimingConfig', 'VisionConfig', 'VisionScene', 'WheelCommand', 'WheelOdometry', 'World', 'WorldConfig', 'Wrench', 'annotate_pair', 'apply_override', 'apply_toml', 'aruco_detect', 'correction_sign', 'crab_error_n', 'downscale_image', 'drive_error_nm', 'hash_truth', 'lateral_force_torque_nm', 'load_config', 'make_world', 'observe_repeated', 'paper_crab_gains', 'paper_drive_gains', 'pixel_to_normalised', 'project_point', 'reference_from', 'to_si', 'truth_observation', 'vision_set_num_threads', 'world_config_of']
 class ConfigError(ValueError):
     pass
 class Wrench:
@@ -1130,6 +1130,30 @@ class PlantTruth:
     @property
     def time_s(self) -> float:
         ...
+class ContactEpisode:
+    """
+    A robot part or carried beam touching a wall or the rack, step after step
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def body(self) -> str:
+        ...
+    @property
+    def end_s(self) -> float:
+        ...
+    @property
+    def other(self) -> str:
+        ...
+    @property
+    def peak_force_n(self) -> float:
+        ...
+    @property
+    def start_s(self) -> float:
+        ...
+    @property
+    def steps(self) -> int:
+        ...
 class WorldConfig:
     """
     [world]: the simulated world's parameters
@@ -1177,6 +1201,14 @@ class World:
         ...
     def command_wheels(self, rover: RoverId, command: WheelCommand) -> None:
         ...
+    def contacts(self) -> list[ContactEpisode]:
+        """
+        Every contact episode of a robot or carried beam with a wall or the rack
+        """
+    def drop_beam(self, x_m: typing.SupportsFloat | typing.SupportsIndex, y_m: typing.SupportsFloat | typing.SupportsIndex, z_m: typing.SupportsFloat | typing.SupportsIndex, yaw_rad: typing.SupportsFloat | typing.SupportsIndex) -> int:
+        """
+        A free beam at a pose (tests of seating and interlock); its id
+        """
     def grip(self, rover: RoverId) -> bool:
         ...
     def joint_wrench(self, rover: RoverId) -> Wrench:

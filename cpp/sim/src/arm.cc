@@ -80,6 +80,7 @@ void World::Impl::build_arm(int r, const Vector3d& grasp_p) {
   dJointSetFeedback(rv.lift_joint, &rv.lift_feedback);
   rv.lift_sign = detail::probe_sign(rv.wrist, az, [&] { return dJointGetSliderPosition(rv.lift_joint); });
   rv.arm_target = {};
+  build_robot_geoms(r);
 }
 
 void World::Impl::apply_arm_servos(Rover& rv) {

@@ -6,7 +6,8 @@
 // centre, course k offset along its wall by lateral_offset_m on odd courses; each has two holes
 // on top for the next course's cones. Storage: beams lying across two supports, disabled (at
 // rest) until a gripper or a contact wakes them. Seating: a free beam is seated when it rests on
-// a structure beam (gap under 4 mm) with both cones within the capture tolerance of the holes.
+// a structure beam or on a seated free beam (gap under 4 mm) with both cones within the capture
+// tolerance of its holes; a seated free beam has the next course's holes (the interlock).
 #include <algorithm>
 #include <cmath>
 
@@ -75,6 +76,7 @@ void World::Impl::build_structure() {
       // All walls share course heights; the corners stay open (side_m > beam length).
       Beam& b = add_beam(wall_pose(wall, course), false, "structure");
       b.course = course;
+      b.wall = wall;
       b.has_holes = true;
       const double shift = course_offset(course + 1) - course_offset(course);
       b.hole_y = {yc + shift, -yc + shift};
@@ -88,10 +90,10 @@ void World::Impl::build_storage() {
   const double base = ground(s.x_m, s.y_m);
   const double span = static_cast<double>(std::max(s.count, 1)) * s.spacing_m;
   for (int k = 0; k < 2; ++k) {
-    const double y = s.y_m + (k == 0 ? 1.0 : -1.0) * (g.length_m / 2.0 - g.cone_inset_m - 0.12);
+    const double y = s.y_m + (k == 0 ? 1.0 : -1.0) * (g.length_m / 2.0 - g.cone_inset_m - s.support_gap_m);
     dGeomID box = dCreateBox(static_space, span + 0.1, 0.1, s.support_height_m);
     dGeomSetPosition(box, s.x_m, y, base + s.support_height_m / 2.0);
-    dGeomSetData(box, &support_info);
+    dGeomSetData(box, &support_infos[static_cast<std::size_t>(k)]);
     supports.push_back(box);
   }
   for (int i = 0; i < s.count; ++i) {
@@ -120,6 +122,25 @@ void World::Impl::build_carried_beam() {
   for (int r = 0; r < core::kRoverCount; ++r) attach(r, b.id);
 }
 
+bool World::Impl::holes_of(const Beam& lower, core::Pose3& pose, std::array<double, 2>& hole_y, int& course) const {
+  if (lower.has_holes) {
+    pose = lower.static_pose;
+    hole_y = lower.hole_y;
+    course = lower.course;
+    return true;
+  }
+  if (lower.where != "free") return false;
+  // A free beam seated on the structure carries the next course's holes (the interlock).
+  const core::BeamState s = beam_state(lower);
+  if (!s.seated) return false;
+  const double yc = cfg.beam.length_m / 2.0 - cfg.beam.cone_inset_m;
+  const double shift = course_offset(s.course + 1) - course_offset(s.course);
+  pose = s.pose;
+  hole_y = {yc + shift, -yc + shift};
+  course = s.course;
+  return true;
+}
+
 core::BeamState World::Impl::beam_state(const Beam& b) const {
   core::BeamState s;
   s.id = b.id;
@@ -132,15 +153,19 @@ core::BeamState World::Impl::beam_state(const Beam& b) const {
     const core::BeamGeometry& g = cfg.beam;
     const double yc = g.length_m / 2.0 - g.cone_inset_m;
     for (const auto& lower : beams) {
-      if (!lower->has_holes) continue;
-      const core::Pose3& lp = lower->static_pose;
-      const double gap = (s.pose.position_m.z() - g.height_m / 2.0) - (lp.position_m.z() + g.height_m / 2.0);
+      if (lower.get() == &b || (!lower->has_holes && lower->where != "free")) continue;
+      const core::Pose3 lower_now = lower->body ? detail::pose_of(lower->body) : lower->static_pose;
+      const double gap = (s.pose.position_m.z() - g.height_m / 2.0) - (lower_now.position_m.z() + g.height_m / 2.0);
       if (std::abs(gap) > 0.004) continue;
+      core::Pose3 lp;
+      std::array<double, 2> holes{};
+      int lower_course = -1;
+      if (!holes_of(*lower, lp, holes, lower_course)) continue;
       bool all = true;
       for (double cy : {yc, -yc}) {
         const Vector3d cone = s.pose.position_m + s.pose.orientation * Vector3d(0, cy, 0);
         bool found = false;
-        for (double hy : lower->hole_y) {
+        for (double hy : holes) {
           const Vector3d hole = lp.position_m + lp.orientation * Vector3d(0, hy, 0);
           found = found || std::hypot(cone.x() - hole.x(), cone.y() - hole.y()) < g.capture_tolerance_m;
         }
@@ -148,7 +173,7 @@ core::BeamState World::Impl::beam_state(const Beam& b) const {
       }
       if (all) {
         s.seated = true;
-        s.course = lower->course + 1;
+        s.course = lower_course + 1;
       }
     }
   }

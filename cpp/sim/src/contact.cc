@@ -17,7 +17,7 @@
 // Beam–anything (boxes and cones against terrain, supports, other beams): ODE's colliders, soft
 // contact k = 2e5 N/m, c = 2e3 N·s/m, mu = 0.6. A cone's contact with a structure beam is dropped
 // when the cone is within the capture tolerance of a hole (it drops in); else it rests on top.
-// Wheels collide with nothing but the sand.
+// Wheels and chassis meet the walls and the rack in collision.cc.
 #include <algorithm>
 #include <cmath>
 
@@ -35,10 +35,12 @@ void World::Impl::near_callback(void* data, dGeomID a, dGeomID b) {
 }
 
 bool World::Impl::cone_in_hole(dGeomID cone, const Beam& lower) const {
-  if (!lower.has_holes) return false;
+  core::Pose3 p;
+  std::array<double, 2> holes{};
+  int course = -1;
+  if (!holes_of(lower, p, holes, course)) return false;
   const Vector3d c = to_eigen(dGeomGetPosition(cone));
-  const core::Pose3& p = lower.static_pose;
-  for (double hy : lower.hole_y) {
+  for (double hy : holes) {
     const Vector3d hole = p.position_m + p.orientation * Vector3d(0.0, hy, 0.0);
     if (std::hypot(c.x() - hole.x(), c.y() - hole.y()) < cfg.beam.capture_tolerance_m) return true;
   }
@@ -71,6 +73,9 @@ void World::Impl::collide(dGeomID a, dGeomID b) {
     c.surface.soft_cfm = beam_contact.cfm;
     dJointID j = dJointCreateContact(world, contacts, &c);
     dJointAttach(j, ba, bb);
+    // The log (collision.cc): a carried beam against a wall or the rack.
+    if (is_carried(*ia) && is_wall_or_rack(*ib)) log_contact(j, *ia, *ib, geoms[i]);
+    if (is_carried(*ib) && is_wall_or_rack(*ia)) log_contact(j, *ib, *ia, geoms[i]);
   }
 }
 

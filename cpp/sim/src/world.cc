@@ -74,6 +74,7 @@ World::Impl::Impl(const WorldConfig& config, double physics_dt) : cfg(config), d
   dWorldSetContactMaxCorrectingVel(world, 0.5);
   dynamic_space = dSimpleSpaceCreate(nullptr);
   static_space = dSimpleSpaceCreate(nullptr);
+  robot_space = dSimpleSpaceCreate(nullptr);
   contacts = dJointGroupCreate(0);
 
   const TerrainConfig& t = cfg.terrain;
@@ -118,6 +119,7 @@ World::Impl::~Impl() {
       if (wh.geom) dGeomDestroy(wh.geom);
     }
   }
+  if (robot_space) dSpaceDestroy(robot_space);
   if (static_space) dSpaceDestroy(static_space);  // destroys its geoms
   if (dynamic_space) dSpaceDestroy(dynamic_space);
   if (hf_data) dGeomHeightfieldDataDestroy(hf_data);
@@ -175,6 +177,7 @@ void World::Impl::step_once() {
   dSpaceCollide(dynamic_space, this, &near_callback);
   dSpaceCollide2(reinterpret_cast<dGeomID>(dynamic_space), reinterpret_cast<dGeomID>(static_space),
                  this, &near_callback);
+  collide_robots();  // last: a step without robot contacts is the step it was without them
   dRandSetSeed(ode_seed);
   if (direct_stepper) {
     const std::int64_t before = detail::lcp_failure_counter();
@@ -192,6 +195,7 @@ void World::Impl::step_once() {
     dWorldQuickStep(world, dt);
   }
   ode_seed = dRandGetSeed();
+  close_contact_step();
   dJointGroupEmpty(contacts);
   time += dt;
   ++steps;
@@ -306,6 +310,13 @@ core::Wrench World::true_wrench(RoverId rover) const { return impl_->wrist_wrenc
 core::Wrench World::joint_wrench(RoverId rover) const { return impl_->joint_wrench(index_of(rover)); }
 std::int64_t World::step_count() const { return impl_->steps; }
 std::int64_t World::solver_failed_steps() const { return impl_->solver_failed_steps; }
+const std::vector<ContactEpisode>& World::contacts() const { return impl_->contact_log; }
+int World::drop_beam(double x_m, double y_m, double z_m, double yaw_rad) {
+  core::Pose3 pose;
+  pose.position_m = Vector3d(x_m, y_m, z_m);
+  pose.orientation = Eigen::Quaterniond(detail::yaw_matrix(yaw_rad));
+  return impl_->add_beam(pose, true, "free").id;
+}
 
 namespace {
 void mix(std::uint64_t& h, double value) {

@@ -7,9 +7,11 @@
 //   ft_sensor.cc the F/T sensor model                      (ft_sensor.h)
 //   beams.cc     beams, the structure, the storage, seating
 //   contact.cc   the contact rules: wheel–sand, beam–anything
+//   collision.cc the robots' bodies against the walls and the rack, and the contact log
 #pragma once
 
 #include <array>
+#include <deque>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -39,7 +41,10 @@ constexpr double kArmLinkLengthM = 0.4;
 constexpr double kWristSizeM = 0.15;
 constexpr double kSteerSettleRad = 3.0 * M_PI / 180.0;  // wheels wait for steering within this
 
-enum class GeomKind { kTerrain, kWheel, kBeamBox, kBeamCone, kSupport };
+enum class GeomKind { kTerrain, kWheel, kBeamBox, kBeamCone, kSupport, kRobotPart };
+
+/// The robot parts that collide with the walls and the rack (GeomInfo::wheel holds the part).
+enum class RobotPart { kChassis = 0, kArm = 1, kWrist = 2 };
 
 struct GeomInfo {
   GeomKind kind = GeomKind::kSupport;
@@ -65,6 +70,8 @@ struct Wheel {
   // transmission error): spin·r·(1 + a1·sin(θ + φ1) + a2·sin(n·θ + φ2)), θ the spin angle
   double ripple_a1 = 0.0, ripple_phi1 = 0.0, ripple_a2 = 0.0, ripple_phi2 = 0.0;
   GeomInfo info;
+  dGeomID solid = nullptr;  // a cylinder of the wheel's width about its axle: walls and rack only
+  GeomInfo solid_info;
 };
 
 struct Rover {
@@ -88,6 +95,7 @@ struct Rover {
   double yaw_rest_rad = 0.0;  // the T_Z spring's rest angle (ODE's raw PR angle)
   std::unique_ptr<detail::FtSensor> sensor;
   core::WheelOdometry odom;
+  std::array<GeomInfo, 3> part_infos;  // chassis, arm link, wrist (collision.cc)
   double traction_scale = 1.0, traction_from_s = 0.0, traction_until_s = 0.0;  // slip fault
 };
 
@@ -102,6 +110,7 @@ struct Beam {
   /// Hole centres on top, beam frame y (the next course's cones); only structure beams have holes.
   std::array<double, 2> hole_y{0.0, 0.0};
   bool has_holes = false;
+  int wall = -1;            // structure beams: the wall (0 front, counter-clockwise)
   core::Pose3 static_pose;  // for static beams
 };
 
@@ -131,7 +140,20 @@ struct World::Impl {
   std::unique_ptr<detail::SoilMap> soil;
   std::vector<dReal> hf_samples;
   GeomInfo terrain_info{detail::GeomKind::kTerrain};
-  GeomInfo support_info{detail::GeomKind::kSupport};
+  std::array<GeomInfo, 2> support_infos{GeomInfo{detail::GeomKind::kSupport, -1, 0, -1},
+                                        GeomInfo{detail::GeomKind::kSupport, -1, 1, -1}};
+  // The robots' collision geoms (wheels, chassis, arm links, wrists): their own space, collided
+  // with the walls and the rack only (collision.cc), after every other contact of the step.
+  dSpaceID robot_space = nullptr;
+  std::vector<ContactEpisode> contact_log;           // every robot/carried-beam contact episode
+  struct OpenEpisode {
+    std::string key;            // "body|other"
+    std::size_t index = 0;      // into contact_log
+    std::int64_t last_step = -1;
+  };
+  std::vector<OpenEpisode> open_episodes;
+  std::deque<dJointFeedback> step_feedback;           // this step's logged contact joints ...
+  std::vector<std::size_t> step_feedback_episode;     // ... and the episode each belongs to
   std::vector<dGeomID> supports;
 
   std::array<Rover, core::kRoverCount> rovers;
@@ -191,6 +213,19 @@ struct World::Impl {
   void build_storage();
   void build_carried_beam();
   core::BeamState beam_state(const Beam& b) const;
+  bool holes_of(const Beam& lower, core::Pose3& pose, std::array<double, 2>& hole_y, int& course) const;
+
+  // collision.cc
+  void build_robot_geoms(int r);
+  void steer_wheel_geoms();
+  void collide_robots();
+  static void robot_near_callback(void* data, dGeomID a, dGeomID b);
+  void robot_collide(dGeomID a, dGeomID b);
+  std::string geom_name(const GeomInfo& info) const;
+  bool is_wall_or_rack(const GeomInfo& info) const;
+  bool is_carried(const GeomInfo& info) const;
+  void log_contact(dJointID j, const GeomInfo& a, const GeomInfo& b, const dContactGeom& where);
+  void close_contact_step();
 
   // contact.cc
   static void near_callback(void* data, dGeomID a, dGeomID b);

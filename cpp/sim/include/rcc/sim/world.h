@@ -26,12 +26,28 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "rcc/core/fault_port.h"
 #include "rcc/core/plant.h"
 #include "rcc/sim/world_config.h"
 
 namespace rcc::sim {
+
+/// One contact episode between a robot part or a carried beam and a wall or the rack: the same
+/// pair of geoms touching on consecutive physics steps. Names: "srr/chassis", "srr2k/wheel2",
+/// "srr/arm", "srr/wrist", "beam3/box", "beam3/cone1" (a beam gripped by a rover when the contact
+/// began); "wall1/course0" (a structure beam), "wall0/placed" (a free beam seated on a wall),
+/// "rack/support0" (a storage support).
+struct ContactEpisode {
+  std::string body;          // the robot part or the carried beam's part
+  std::string other;         // the wall or rack part
+  double start_s = 0.0;      // simulated time of the first step in contact
+  double end_s = 0.0;        // of the last
+  std::int64_t steps = 0;    // physics steps in contact
+  double peak_force_n = 0.0; // largest contact force on one step (sum over the pair's points)
+};
 
 class World final : public core::Plant, public core::FaultPort {
  public:
@@ -85,6 +101,13 @@ class World final : public core::Plant, public core::FaultPort {
   /// Of those, the steps on which the direct stepper's LCP failed (ODE's "LCP internal error":
   /// it zeroes the rows it had not solved). Always 0 with QuickStep.
   std::int64_t solver_failed_steps() const;
+  /// A free beam (as one placed or dropped) at (x, y, z) turned yaw_rad about z, its long axis
+  /// along the turned y: for tests of seating and interlock. Returns its id.
+  int drop_beam(double x_m, double y_m, double z_m, double yaw_rad);
+  /// Every contact episode so far between a robot (wheels, chassis, arm links, wrists) or a
+  /// carried beam and a wall (the structure's beams) or the rack (the storage's supports), in the
+  /// order they began (contacts during the settling run included).
+  const std::vector<ContactEpisode>& contacts() const;
 
  private:
   struct Impl;

@@ -350,6 +350,7 @@ struct StorageConfig {
   int count = 2;
   double spacing_m = 0.4;
   double support_height_m = 0.30;
+  double support_gap_m = 0.12;  // each support this far inboard of the cone above it
 
   template <class V>
   void visit(V& v) {
@@ -358,6 +359,7 @@ struct StorageConfig {
     v.integer("count", count, {0, 10});
     v.real("spacing_m", spacing_m, {0.1, 5.0}, "m");
     v.real("support_height_m", support_height_m, {0.05, 2.0}, "m");
+    v.real("support_gap_m", support_gap_m, {0.0, 0.6}, "m");
   }
 };
 
@@ -368,6 +370,11 @@ struct WorldConfig {
   double start_x_m = 0.0;
   double start_y_m = 0.0;
   double start_yaw_rad = 0.0;
+  /// The rovers' wheels, chassis, arm links and wrists collide with the walls and the rack (a
+  /// contact force stops them); false: their contacts are logged (World::contacts) but pass
+  /// through. false keeps the worlds of Tables I-III and the single-beam mission, whose storage
+  /// supports stand 1 cm inside the SRR's inner wheels (docs/world.md, "Robot collisions").
+  bool robots_collide = false;
   SolverConfig solver;
   TerrainConfig terrain;
   FurrowConfig furrows;
@@ -389,6 +396,7 @@ struct WorldConfig {
     v.real("start_x_m", start_x_m, {-50.0, 50.0}, "m");
     v.real("start_y_m", start_y_m, {-50.0, 50.0}, "m");
     v.real("start_yaw_rad", start_yaw_rad, {-3.2, 3.2}, "rad");
+    v.flag("robots_collide", robots_collide);
     v.section("solver", solver);
     v.section("terrain", terrain);
     v.section("furrows", furrows);
