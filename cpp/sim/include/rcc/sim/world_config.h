@@ -373,7 +373,7 @@ struct WorldConfig {
   /// The rovers' wheels, chassis, arm links and wrists collide with the walls and the rack (a
   /// contact force stops them); false: their contacts are logged (World::contacts) but pass
   /// through. false keeps the worlds of Tables I-III and the single-beam mission, whose storage
-  /// supports stand 1 cm inside the SRR's inner wheels (docs/world.md, "Robot collisions").
+  /// supports stand 1 cm inside the SRR's inner wheels (docs/build.md, "Robot collisions").
   bool robots_collide = false;
   SolverConfig solver;
   TerrainConfig terrain;
