@@ -120,3 +120,18 @@ def test_survey_error_is_bounded_and_seeded(site) -> None:
     assert site.surveyed(5) == site.surveyed(5) and site.surveyed(5) != site.surveyed(6)
     with pytest.raises(ValueError, match=">= 0"):
         site.surveyed(1, position_error_m=-0.1)
+
+
+def test_over_the_rack_the_arms_need_the_lift(site, settings) -> None:
+    """In the carry pose the arm links ride 5 mm above the stored beams, inside the 2 cm vertical
+    margin: a carry over the rack without the mission's lift touches the next stored beam."""
+    from dataclasses import replace
+
+    from rcc_supervisor.build.route import RouteParams
+    task = build_order(site)[0]
+    lifted = Router(site, settings)
+    flat = Router(site, settings, replace(RouteParams.from_settings(settings), lift_m=0.0))
+    left = obstacles(site, range(1, site.stored_count))
+    assert route_clearance(lifted.carry(task), settings, left).clearance_m >= MARGIN_M
+    closest = route_clearance(flat.carry(task), settings, left)
+    assert closest.clearance_m == 0.0 and closest.obstacle.startswith("stored")
