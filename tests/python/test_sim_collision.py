@@ -85,3 +85,26 @@ def test_a_team_at_rest_on_the_build_site_touches_nothing() -> None:
     world = _core.make_world(_core.load_config([str(BUILD)], []))
     world.step_n(400)
     assert list(world.contacts()) == []
+
+
+def test_a_placement_touches_nothing_but_through_its_cones() -> None:
+    """The team holding a beam over the front wall's course-1 slot lowers it, releases, lifts:
+    the beam seats, and no robot part or the carried beam touched the wall (the cones drop into
+    the holes; the released beam is not touched by the wrists)."""
+    config = _core.load_config([str(BUILD)], ["world.start_grasped=true", "world.start_x_m=4.85", "world.start_y_m=0.1"])
+    world = _core.make_world(config)
+    slot_z = world.structure_slot_pose(1).position_m[2]
+    beam = next(b for b in world.beams() if b.where == "carried")
+    down = slot_z - beam.pose.position_m[2] + 0.003
+    for r in (SRR, SRR2K):
+        world.command_arm(r, _core.ArmCommand(down, 0.0))
+    world.step_n(4000)
+    for r in (SRR, SRR2K):
+        world.release(r)
+    world.step_n(400)
+    for r in (SRR, SRR2K):
+        world.command_arm(r, _core.ArmCommand(down + 0.05, 0.0))
+    world.step_n(1000)
+    placed = next(b for b in world.beams() if b.id == beam.id)
+    assert placed.seated and placed.course == 1
+    assert list(world.contacts()) == []

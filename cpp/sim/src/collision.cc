@@ -3,7 +3,7 @@
 // Each rover has collision geoms in their own space (robot_space): per wheel a cylinder of the
 // wheel's radius and kWheelWidthM about its axle (turned with the steering), the chassis box, the
 // arm link (the bar behind the wrist, ending at the wrist's back face) and the wrist's F/T cell
-// above the gripped beam (the jaws that straddle the beam are not modelled). They are collided
+// 1 cm above the gripped beam (the jaws that straddle the beam are not modelled). They are collided
 // with the walls (structure beams, and free beams, placed or dropped) and the rack (the storage
 // supports) only: never with the sand (contact.cc's wheel contacts), the stored beams (a grip
 // takes them) or the carried beam. The pass runs after every other contact of the step, so a
@@ -28,6 +28,7 @@ using Eigen::Vector3d;
 
 namespace {
 constexpr double kWheelWidthM = 0.06;  // ours: the rovers' tyres (not in the paper)
+constexpr double kCellGapM = 0.01;     // ours: the F/T cell's clearance above the gripped beam
 constexpr const char* kPartNames[] = {"chassis", "arm", "wrist"};
 }  // namespace
 
@@ -57,10 +58,12 @@ void World::Impl::build_robot_geoms(int r) {
   const double link_len = detail::kArmLinkLengthM - half_wrist;
   part(RobotPart::kArm, rv.extension, {link_len, 0.08, 0.08},
        {0.5 * detail::kArmLinkLengthM - half_wrist - 0.5 * link_len, 0.0, 0.0});
-  // The F/T cell: the wrist cube's part above the gripped beam's top face.
-  const double cell_h = half_wrist - cfg.beam.height_m / 2.0;
+  // The F/T cell: the wrist cube's part from kCellGapM above the gripped beam's top face (a
+  // gripper opening releases the beam without touching it).
+  const double cell_bottom = cfg.beam.height_m / 2.0 + kCellGapM;
+  const double cell_h = half_wrist - cell_bottom;
   part(RobotPart::kWrist, rv.wrist, {detail::kWristSizeM, detail::kWristSizeM, cell_h},
-       {0.0, 0.0, cfg.beam.height_m / 2.0 + cell_h / 2.0});
+       {0.0, 0.0, cell_bottom + cell_h / 2.0});
 }
 
 void World::Impl::steer_wheel_geoms() {
