@@ -125,6 +125,14 @@ class ControlConfig:
     def drive(self, arg0: PiGainsConfig) -> None:
         ...
     @property
+    def formation(self) -> str:
+        """
+        the formation law a command leaves to the config: "paper" or "steering"
+        """
+    @formation.setter
+    def formation(self, arg0: str) -> None:
+        ...
+    @property
     def lateral_force_lever_arm_m(self) -> float:
         """
         l of T_FY = l·F_Y (m): x from the F/T sensor origin to the grasp point
