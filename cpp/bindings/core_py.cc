@@ -99,7 +99,9 @@ void init_params(py::module_& m) {
       .def_readwrite("auth_window_s", &core::ExecutiveConfig::auth_window_s,
                      "s: a command's or heartbeat's wall_utime must be this close to the executive's")
       .def_readwrite("open_stop", &core::ExecutiveConfig::open_stop,
-                     "a STOP without the key is accepted too");
+                     "a STOP without the key is accepted too")
+      .def_readwrite("unauthenticated_ack_rate_hz", &core::ExecutiveConfig::unauthenticated_ack_rate_hz,
+                     "REASON_UNAUTHENTICATED acks per second at most; the rest are counted only");
 }
 
 void init_formation(py::module_& m) {

@@ -3,8 +3,9 @@
 Contract (the executive's side: cpp/executive/include/rcc/executive/message_auth.h):
   - A key is 32 random bytes stored as 64 hex digits and a newline in a file of mode 0600;
     `rcc keygen` creates it (never overwrites one without --force). `load_key` refuses a missing
-    file, one readable or writable by group or others, and content other than 64 hex digits, with
-    a `KeyError_` naming the file and the fix.
+    file, one readable or writable by group or others, one owned by another user (root's
+    excepted), one in a directory group or others can write (as ssh does: they could replace
+    it), and content other than 64 hex digits, with a `KeyFileError` naming the file and the fix.
   - Path rule, the same as the executive's: an explicit path, else $RCC_KEY_FILE, else
     $XDG_CONFIG_HOME/rcc/rcc.key, else ~/.config/rcc/rcc.key.
   - `sign(message, key)` sets the message's wall_utime (commands and heartbeats both have one)
@@ -72,6 +73,15 @@ def load_key(path: str | os.PathLike | None = None) -> bytes:
     if info.st_mode & 0o077:
         raise KeyFileError(f"key file {target} has mode {stat.S_IMODE(info.st_mode):03o}: group and "
                            f"others must have no access; fix: chmod 600 {target}")
+    if info.st_uid not in (os.geteuid(), 0):
+        raise KeyFileError(f"key file {target} belongs to uid {info.st_uid}, not to this user nor root; "
+                           f"fix: chown {os.geteuid()} {target}")
+    directory = target.parent
+    directory_mode = directory.stat().st_mode
+    if directory_mode & 0o022:
+        raise KeyFileError(f"key file {target} is in directory {directory} of mode "
+                           f"{stat.S_IMODE(directory_mode):03o}: others could replace the key; "
+                           f"fix: chmod go-w {directory}")
     text = target.read_text().strip()
     if len(text) != 64 or any(c not in "0123456789abcdefABCDEF" for c in text):
         raise KeyFileError(f"key file {target} is not 64 hex digits (`rcc keygen --force` writes a new one)")

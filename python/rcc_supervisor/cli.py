@@ -153,6 +153,9 @@ def _add_campaign_run(campaign_sub) -> None:
                               help="table3: initial relative angle drawn from ±this (degrees)")
     campaign_run.add_argument("--lcm-port-base", type=int, default=7700,
                               help="worker k's executive listens on port base+1+k (udpm on loopback)")
+    campaign_run.add_argument("--lcm-ttl", type=int, default=0, choices=(0, 1),
+                              help="udpm ttl: 0 keeps LCM on this host, 1 crosses a switch (executives on "
+                                   "other hosts: docs/tutorial.md, 'Two machines')")
     campaign_run.add_argument("--quiet", action="store_true", help="no progress bar")
     add_config_options(campaign_run)
     campaign_run.set_defaults(handler="rcc_supervisor.commands.campaign:run")

@@ -6,7 +6,12 @@ command gets, publishes the supervisor heartbeat that feeds the executive's watc
 lets a message that fails to decode take the process down (it is counted in `decode_errors`).
 Every command and heartbeat it publishes is signed with the session's key (auth.py): by default
 the key file at the configured default path; `insecure_no_auth=True` sends zero macs (only an
-executive run with --insecure-no-auth takes them) and warns.
+executive run with --insecure-no-auth takes them) and warns. Everything it receives passes its
+`inbox` (inbox.py) first: an ack, result or executive heartbeat without the executive's mac is
+dropped and counted per channel, never queued for a decision; acks and results count only for a
+command this session sent, heartbeats only when newer than the last. Every subscription holds
+QUEUE_CAPACITY messages, so that junk on a channel cannot push a real message out of its queue
+before the handler's cheap checks drop the junk.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ import rcc
 
 from . import _channels as channels
 from . import auth
+from .inbox import Inbox
 
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 
@@ -33,7 +39,13 @@ LCM_ROUTE_FIX = (
 )
 
 RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024
-ACK_QUEUE_CAPACITY = 100_000
+# Messages LCM holds per subscription before it drops (its default is 30). The real rates are a
+# few per command (acks, results, observations), 4-40 heartbeats/s and, in --fast, ~600 truth or
+# status messages/s: 100,000 is 2 s of a 50,000 packets/s flood on top of them, and the handlers
+# drop junk at its first byte comparison.
+QUEUE_CAPACITY = 100_000
+ACK_QUEUE_CAPACITY = QUEUE_CAPACITY
+MAX_ERRORS_KEPT = 100  # decode error texts kept in LinkCounters.errors (the count goes on)
 SILENCE_GRACE_S = 0.2  # s of listening before a silent executive is declared lost (check_executive)
 CHECK_PERIOD_S = 0.02  # s between looks at the executive process and its heartbeat age (check_executive)
 
@@ -93,6 +105,7 @@ class LinkCounters:
     duplicate_results: int = 0
     forged_acks: int = 0      # acks whose mac is not the executive's key's (dropped)
     forged_results: int = 0   # results likewise
+    forged_heartbeats: int = 0  # executive heartbeats likewise, or replayed (not newer than the last)
     resends: int = 0
     executive_heartbeats: int = 0
     errors: list[str] = field(default_factory=list)
@@ -126,6 +139,7 @@ class ExecutiveLink:
         self.session_id = session_id if session_id is not None else new_session_id()
         self.heartbeat_period_s = heartbeat_period_s
         self.counters = LinkCounters()
+        self.inbox = Inbox(self.key)
         self.last_executive_heartbeat: rcc.heartbeat_t | None = None
         self._executive_process = None     # watch_executive: a child process to poll
         self._executive_silence_s: float | None = None
@@ -134,7 +148,6 @@ class ExecutiveLink:
         self.last_executive_utime = 0
         self._seq = 0
         self._exchanges: dict[int, Exchange] = {}
-        self._malformed_acks: list[rcc.command_ack_t] = []
         self._heartbeat_thread: threading.Thread | None = None
         self._heartbeat_stop = threading.Event()
         self._heartbeat_count = 0
@@ -144,9 +157,16 @@ class ExecutiveLink:
             self.lc.subscribe(channels.RCC_MOTION_RESULT, self._on_result),
             self.lc.subscribe(channels.RCC_HEARTBEAT_EXECUTIVE, self._on_heartbeat),
         ]
-        for subscription in self._subscriptions[:2]:
-            # LCM's default queue is 30 messages: a burst of acks beyond it would vanish unseen.
-            subscription.set_queue_capacity(ACK_QUEUE_CAPACITY)
+        for subscription in self._subscriptions:
+            # LCM's default queue is 30 messages: a burst (or junk) beyond it would push real
+            # answers out unseen.
+            subscription.set_queue_capacity(QUEUE_CAPACITY)
+
+    def subscribe(self, channel: str, handler):
+        """A subscription on this link's LCM with the link's queue capacity (QUEUE_CAPACITY)."""
+        subscription = self.lc.subscribe(channel, handler)
+        subscription.set_queue_capacity(QUEUE_CAPACITY)
+        return subscription
 
     # -- lifecycle ---------------------------------------------------------------------------
     def close(self) -> None:
@@ -219,33 +239,29 @@ class ExecutiveLink:
             self._heartbeat_stop.wait(max(0.0, next_beat - time.monotonic()))
 
     # -- receiving ---------------------------------------------------------------------------
-    def _decode(self, message_type, data):
-        try:
-            return message_type.decode(data)
-        except Exception as error:  # a failed decode must never take the process down
+    def _open(self, channel: str, message_type, data: bytes, fresh: bool = False):
+        """The authentic message (inbox.py), or None: a malformed one is counted in
+        `decode_errors` (a failed decode never takes the process down), a forged one by the
+        caller."""
+        message = self.inbox.open(channel, message_type, data, fresh)
+        if message is None and self.inbox.last_reason == "malformed":
             self.counters.decode_errors += 1
-            self.counters.errors.append(f"{message_type.__name__}: {error}")
-            return None
+            if len(self.counters.errors) < MAX_ERRORS_KEPT:
+                self.counters.errors.append(f"{message_type.__name__} on {channel}: does not decode")
+        return message
 
-    def _authentic(self, data: bytes) -> bool:
-        """The executive signs its acks and results with the shared key (executive_node.h);
-        without a key (insecure) nothing is checked."""
-        return self.key is None or auth.verify(data, self.key)
-
-    def _on_ack(self, _channel: str, data: bytes) -> None:
-        ack = self._decode(rcc.command_ack_t, data)
+    def _on_ack(self, channel: str, data: bytes) -> None:
+        ack = self._open(channel, rcc.command_ack_t, data)
         if ack is None:
-            return
-        if not self._authentic(data):
-            self.counters.forged_acks += 1
+            if self.inbox.last_reason == "forged":
+                self.counters.forged_acks += 1
             return
         if ack.session_id != self.session_id:
-            if ack.reason_code == rcc.command_ack_t.REASON_MALFORMED:
-                self._malformed_acks.append(ack)
-            return  # another session's business
+            return  # another session's business, or an anonymous rejection (session 0)
         exchange = self._exchanges.get(ack.seq)
         if exchange is None:
             self.counters.unmatched_acks += 1
+            self.inbox.count(channel, "unbound")
         elif exchange.ack is not None:
             self.counters.duplicate_acks += 1
         else:
@@ -253,17 +269,17 @@ class ExecutiveLink:
             exchange.ack_monotonic_s = time.monotonic()
         self.last_executive_utime = max(self.last_executive_utime, ack.utime)
 
-    def _on_result(self, _channel: str, data: bytes) -> None:
-        result = self._decode(rcc.motion_result_t, data)
+    def _on_result(self, channel: str, data: bytes) -> None:
+        result = self._open(channel, rcc.motion_result_t, data)
         if result is None:
-            return
-        if not self._authentic(data):
-            self.counters.forged_results += 1
+            if self.inbox.last_reason == "forged":
+                self.counters.forged_results += 1
             return
         if result.session_id != self.session_id:
             return
         exchange = self._exchanges.get(result.seq)
         if exchange is None:
+            self.inbox.count(channel, "unbound")
             return
         if exchange.result is not None:
             self.counters.duplicate_results += 1
@@ -271,9 +287,11 @@ class ExecutiveLink:
             exchange.result = result
         self.last_executive_utime = max(self.last_executive_utime, result.utime)
 
-    def _on_heartbeat(self, _channel: str, data: bytes) -> None:
-        beat = self._decode(rcc.heartbeat_t, data)
+    def _on_heartbeat(self, channel: str, data: bytes) -> None:
+        beat = self._open(channel, rcc.heartbeat_t, data, fresh=True)
         if beat is None:
+            if self.inbox.last_reason in ("forged", "replayed"):
+                self.counters.forged_heartbeats += 1
             return
         self.counters.executive_heartbeats += 1
         self.last_executive_heartbeat = beat
@@ -435,9 +453,9 @@ class ExecutiveLink:
         self.wait_ack(exchange, timeout_s, resend_after_s)
         return exchange
 
-    def take_malformed_acks(self) -> list[rcc.command_ack_t]:
-        acks, self._malformed_acks = self._malformed_acks, []
-        return acks
+    def exchange(self, seq: int) -> Exchange | None:
+        """The exchange of this session's command `seq`, if it sent one."""
+        return self._exchanges.get(seq)
 
     def exchanges(self) -> list[Exchange]:
         return list(self._exchanges.values())

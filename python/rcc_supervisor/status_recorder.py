@@ -48,8 +48,12 @@ class RoverSeries:
 
 
 class StatusRecorder:
-    def __init__(self, lc, queue_capacity: int = 100_000):
+    """Keeps only authentic status messages newer than the last on their channel (`inbox`,
+    inbox.py: the executive's mac and wall_utime); anything else is dropped and counted there."""
+
+    def __init__(self, lc, inbox, queue_capacity: int = 100_000):
         self.lc = lc
+        self.inbox = inbox
         self.series = {rover: RoverSeries() for rover in ROVERS}
         self.decode_errors = 0
         self._raw: dict[str, list[bytes]] = {rover: [] for rover in ROVERS}
@@ -62,8 +66,9 @@ class StatusRecorder:
     def _handler(self, rover):
         # Only the bytes are kept on arrival (thousands of ticks per wall second in --fast, while
         # this process also echoes the lockstep's heartbeats); take() decodes them.
-        def handle(_channel, data):
-            self._raw[rover].append(data)
+        def handle(channel, data):
+            if self.inbox.check(channel, rcc.rover_status_t, data, fresh=True):
+                self._raw[rover].append(data)
         return handle
 
     def _decode_pending(self) -> None:

@@ -92,7 +92,8 @@ class ExecutiveFactory:
                                             stderr=subprocess.STDOUT)
         running = RunningExecutive(process, lcm_url)
         self.started.append((running, log, log_path))
-        with ExecutiveLink(lcm_url) as probe:
+        # An executive without a key signs nothing: only a keyless link takes its heartbeats.
+        with ExecutiveLink(lcm_url, insecure_no_auth="--insecure-no-auth" in (extra or [])) as probe:
             probe.wait_for_executive(30.0)
         return running
 

@@ -331,7 +331,8 @@ def test_string_length_fields_below_one_are_malformed_not_a_crash(link):
         bad = good[:offset] + length + good[offset + 4:]
         link.publish_raw("RCC_COMMAND", bad)
     listener.spin(0.3)
-    assert [a.reason_code for a in listener.acks] == [Ack.REASON_MALFORMED] * 3
+    assert listener.acks == []  # undecodable: counted, never answered
+    assert listener.fresh_status().malformed_dropped == 3
     assert link.request(Cmd.KIND_PING).ack.accepted  # still serving
 
 

@@ -150,23 +150,55 @@ def test_silent_owner_can_be_taken_over_after_the_session_timeout(executive, lin
         assert taken.ack.accepted, taken.ack.reason
 
 
+def loop_status_after(lc) -> rcc.loop_status_t:
+    """The first RCC_LOOP_STATUS (4 Hz) published after this call, on raw LCM `lc`."""
+    seen = []
+    subscription = lc.subscribe("RCC_LOOP_STATUS", lambda _c, d: seen.append(rcc.loop_status_t.decode(d)))
+    try:
+        for _ in range(100):
+            if seen:
+                break
+            lc.handle_timeout(50)
+    finally:
+        lc.unsubscribe(subscription)
+    assert seen, "no RCC_LOOP_STATUS"
+    return seen[0]
+
+
+def send_junk_and_count_acks(link, payloads, channel="RCC_COMMAND"):
+    """Publishes `payloads` on `channel`; (acks the executive sent in the next 0.5 s, the loop
+    status's malformed_dropped before and after)."""
+    import lcm
+
+    listener = lcm.LCM(link.lcm_url)
+    acks = []
+    listener.subscribe("RCC_COMMAND_ACK", lambda _c, d: acks.append(Ack.decode(d)))
+    before = loop_status_after(listener).malformed_dropped
+    acks.clear()
+    for payload in payloads:
+        link.publish_raw(channel, payload)
+    for _ in range(10):
+        listener.handle_timeout(50)
+    after = loop_status_after(listener).malformed_dropped
+    return acks, before, after
+
+
 @pytest.mark.parametrize("payload", [b"", b"\x00" * 3, b"garbage that is not a command_t" * 4])
-def test_malformed_message_gets_a_malformed_ack_and_the_executive_keeps_serving(link, payload):
-    link.publish_raw("RCC_COMMAND", payload)
-    link.spin(0.5)
-    malformed = link.take_malformed_acks()
-    assert len(malformed) == 1
-    assert not malformed[0].accepted
-    assert "does not decode as rcc.command_t" in malformed[0].reason
+def test_malformed_message_is_counted_not_answered_and_the_executive_keeps_serving(link, payload):
+    acks, before, after = send_junk_and_count_acks(link, [payload] * 3)
+    assert acks == [], "the executive answered junk"
+    assert after - before == 3
     assert link.request(Cmd.KIND_PING).ack.accepted
 
 
-def test_message_of_another_type_on_the_command_channel_is_malformed(link):
+def test_message_of_another_type_on_the_command_or_heartbeat_channel_is_malformed(link):
     beat = rcc.heartbeat_t()
     beat.sender = "not a command"
-    link.publish_raw("RCC_COMMAND", beat.encode())
-    link.spin(0.5)
-    assert [a.reason_code for a in link.take_malformed_acks()] == [Ack.REASON_MALFORMED]
+    acks, before, after = send_junk_and_count_acks(link, [beat.encode()])
+    assert acks == [] and after - before == 1
+    command = rcc.command_t()
+    acks, before, after = send_junk_and_count_acks(link, [command.encode()], "RCC_HEARTBEAT_SUPERVISOR")
+    assert acks == [] and after - before == 1
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])

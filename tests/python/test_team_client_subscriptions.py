@@ -11,20 +11,28 @@ import lcm
 
 import rcc
 from rcc_supervisor import _channels as channels
+from rcc_supervisor import auth
+from rcc_supervisor.inbox import Inbox
 from rcc_supervisor.mission.team_client import TeamClient
+
+KEY = bytes(range(1, 33))
 
 VALUES = {"alignment": {"observe_repeats": 5}, "mission": {"leader_delay_s": 0.5},
           "control": {"drive": {"base_speed_cmps": 2.4}, "crab": {"base_speed_cmps": 1.5}}}
 
 
 def link():
-    return SimpleNamespace(lc=lcm.LCM("memq://"), session_id=7, counters=SimpleNamespace(decode_errors=0))
+    """The parts of an ExecutiveLink a TeamClient's observations use; every seq is an observe."""
+    lc = lcm.LCM("memq://")
+    observe = SimpleNamespace(command=SimpleNamespace(kind=rcc.command_t.KIND_OBSERVE))
+    return SimpleNamespace(lc=lc, session_id=7, inbox=Inbox(KEY), subscribe=lc.subscribe,
+                           exchange=lambda seq: observe)
 
 
 def publish_observation(shared, seq):
     o = rcc.fiducial_observation_t()
     o.session_id, o.seq, o.rover = shared.session_id, seq, "srr"
-    shared.lc.publish(channels.RCC_OBSERVATION_SRR, o.encode())
+    shared.lc.publish(channels.RCC_OBSERVATION_SRR, auth.sign(o, KEY, wall_utime=1))
     shared.lc.handle_timeout(100)
 
 

@@ -1,5 +1,7 @@
 // The executive's I/O thread: decoding and authenticating what arrives on RCC_COMMAND and
-// RCC_HEARTBEAT_SUPERVISOR, admission (command_check.h), re-sends, and the answers given at once:
+// RCC_HEARTBEAT_SUPERVISOR (undecodable input is counted, never answered; a command with a wrong
+// mac is answered at a bounded rate), admission (command_check.h), re-sends inside the replay
+// window, and the answers given at once:
 // ping, stop, reset_latch; every other accepted command is queued as the control thread's job
 // (see executive_node.h for the contract).
 #include <algorithm>
@@ -15,6 +17,7 @@
 #include "rcc/executive/safe_decode.h"
 #include "rcc_channels.h"
 #include "node_common.h"
+#include "signed_publish.h"
 
 namespace rcc::executive {
 namespace {
@@ -28,15 +31,7 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
     ++counters_.commands;
     rcc::command_t command;
     if (!decode_whole(command, buffer->data, buffer->data_size)) {
-      ++counters_.malformed;
-      ++counters_.rejected;
-      rcc::command_t unknown{};
-      unknown.kind = -1;
-      publish_ack(unknown, CommandVerdict::reject(
-                               rcc::command_ack_t::REASON_MALFORMED,
-                               "message of " + std::to_string(buffer->data_size) +
-                                   " bytes on RCC_COMMAND does not decode as rcc.command_t "
-                                   "(wrong type, fingerprint, truncated or trailing bytes)"));
+      ++counters_.malformed;  // counted (loop_status_t.malformed_dropped), never answered
       return;
     }
     if (!authentic(*buffer)) {
@@ -44,35 +39,20 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
         handle_command(command, *buffer, /*authenticated=*/false);
         return;
       }
-      ++counters_.auth_rejected;
-      ++counters_.rejected;
-      const bool missing =
-          trailing_mac_is_zero(static_cast<const uint8_t*>(buffer->data), buffer->data_size);
-      rcc::command_t anonymous{};
-      anonymous.kind = command.kind;
-      publish_ack(anonymous,
-                  CommandVerdict::reject(
-                      rcc::command_ack_t::REASON_UNAUTHENTICATED,
-                      std::string(missing ? "mac is missing (all zero)" : "mac is wrong") +
-                          " on a " + kind_name(command.kind) + " claiming session " +
-                          std::to_string(command.session_id) + " seq " +
-                          std::to_string(command.seq) +
-                          "; accepted: HMAC-SHA256 with this executive's key (rcc keygen)"));
+      reject_unauthenticated(command, *buffer);
+      return;
+    }
+    // The replay window first: a re-send is answered only while it is fresh, so that a captured
+    // command cannot make the executive publish its answers again at any age.
+    if (const std::string why = outside_window(command.wall_utime); !why.empty()) {
+      ++counters_.replay_rejected;
+      reject_anonymously(command, rcc::command_ack_t::REASON_EXPIRED,
+                         kind_name(command.kind) + " of session " +
+                             std::to_string(command.session_id) + " seq " +
+                             std::to_string(command.seq) + ": " + why);
       return;
     }
     if (answer_resend(command, *buffer)) return;  // the same authentic bytes: changes nothing
-    if (const std::string why = outside_window(command.wall_utime); !why.empty()) {
-      ++counters_.replay_rejected;
-      ++counters_.rejected;
-      rcc::command_t anonymous{};
-      anonymous.kind = command.kind;
-      publish_ack(anonymous, CommandVerdict::reject(
-                                 rcc::command_ack_t::REASON_EXPIRED,
-                                 kind_name(command.kind) + " of session " +
-                                     std::to_string(command.session_id) + " seq " +
-                                     std::to_string(command.seq) + ": " + why));
-      return;
-    }
     seq_gaps_.observe(command.session_id, command.seq);
     handle_command(command, *buffer);
   } catch (const std::exception& error) {
@@ -82,6 +62,31 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
     ++counters_.handler_errors;
     std::fprintf(stderr, "rcc-executive: unknown error handling a command\n");
   }
+}
+
+void ExecutiveNode::reject_unauthenticated(const rcc::command_t& command,
+                                           const lcm::ReceiveBuffer& buffer) {
+  ++counters_.auth_rejected;
+  const bool missing =
+      trailing_mac_is_zero(static_cast<const uint8_t*>(buffer.data), buffer.data_size);
+  reject_anonymously(command, rcc::command_ack_t::REASON_UNAUTHENTICATED,
+                     std::string(missing ? "mac is missing (all zero)" : "mac is wrong") + " on a " +
+                         kind_name(command.kind) + " claiming session " +
+                         std::to_string(command.session_id) + " seq " +
+                         std::to_string(command.seq) +
+                         "; accepted: HMAC-SHA256 with this executive's key (rcc keygen)");
+}
+
+void ExecutiveNode::reject_anonymously(const rcc::command_t& command, int16_t reason_code,
+                                       const std::string& reason) {
+  ++counters_.rejected;
+  if (!anonymous_acks_.take(steady_now_s())) {
+    ++counters_.unauthenticated_unanswered;  // over the rate limit: counted, not answered
+    return;
+  }
+  rcc::command_t anonymous{};  // session 0, seq 0: no session takes it for its own answer
+  anonymous.kind = command.kind;
+  publish_ack(anonymous, CommandVerdict::reject(reason_code, reason));
 }
 
 bool ExecutiveNode::authentic(const lcm::ReceiveBuffer& buffer) const {
@@ -105,7 +110,10 @@ std::string ExecutiveNode::outside_window(int64_t wall_utime) const {
 void ExecutiveNode::on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string&) {
   try {
     rcc::heartbeat_t heartbeat;
-    if (!decode_whole(heartbeat, buffer->data, buffer->data_size)) return;
+    if (!decode_whole(heartbeat, buffer->data, buffer->data_size)) {
+      ++counters_.malformed;
+      return;
+    }
     if (!authentic(*buffer)) {
       ++counters_.auth_rejected;
       return;
@@ -146,7 +154,7 @@ bool ExecutiveNode::answer_resend(const rcc::command_t& command, const lcm::Rece
   ++counters_.resent;
   publish_ack(command, last.verdict);
   for (const rcc::fiducial_observation_t& o : last.observations) {
-    lcm_.publish(o.rover == "srr" ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &o);
+    publish_signed(o.rover == "srr" ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, o);
   }
   if (last.result) publish_signed(channels::kRCC_MOTION_RESULT, *last.result);
   return true;

@@ -1,5 +1,6 @@
-// The executive's publishing (see executive_node.h): signed acks and results, heartbeats, the
-// loop status, observations and the telemetry the control thread hands over through its rings.
+// The executive's publishing (see executive_node.h): acks and results, heartbeats, the loop
+// status, observations and the telemetry the control thread hands over through its rings, every
+// message signed with the key (signed_publish.h).
 // All of it runs on the I/O thread; the control thread never touches LCM.
 #include <algorithm>
 #include <iterator>
@@ -18,6 +19,7 @@
 #include "rcc/executive/executive_node.h"
 #include "rcc/executive/lcm_messages.h"
 #include "rcc_channels.h"
+#include "signed_publish.h"
 
 namespace rcc::executive {
 namespace {
@@ -30,20 +32,6 @@ const char* status_channel(int rover) {
 }
 
 }  // namespace
-
-template <class Message>
-void ExecutiveNode::publish_signed(const char* channel, Message message) {
-  message.wall_utime = wall_utime_now();
-  std::fill(std::begin(message.mac), std::end(message.mac), static_cast<uint8_t>(0));
-  const int size = message.getEncodedSize();
-  std::vector<uint8_t> bytes(static_cast<std::size_t>(size));
-  if (message.encode(bytes.data(), 0, size) != size) return;
-  if (options_.key) {
-    const Mac mac = hmac_sha256(*options_.key, bytes.data(), bytes.size() - kMacBytes);
-    std::copy(mac.begin(), mac.end(), bytes.end() - static_cast<std::ptrdiff_t>(kMacBytes));
-  }
-  lcm_.publish(channel, bytes.data(), static_cast<unsigned int>(size));
-}
 
 void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerdict& verdict) {
   rcc::command_ack_t ack{};
@@ -83,7 +71,7 @@ void ExecutiveNode::publish_heartbeat() {
   heartbeat.state = busy_.load() ? rcc::heartbeat_t::STATE_MOVING
                     : latched_    ? rcc::heartbeat_t::STATE_STOPPED
                                   : rcc::heartbeat_t::STATE_IDLE;
-  lcm_.publish(channels::kRCC_HEARTBEAT_EXECUTIVE, &heartbeat);
+  publish_signed(channels::kRCC_HEARTBEAT_EXECUTIVE, heartbeat);
 }
 
 void ExecutiveNode::publish_loop_status() {
@@ -113,8 +101,10 @@ void ExecutiveNode::publish_loop_status() {
   status.seq_gaps_recovered = seq_gaps_.recovered();
   status.seq_gaps_open = seq_gaps_.open();
   status.receive_overruns = udp_receive_drops();
+  status.malformed_dropped = counters_.malformed.load();
+  status.unauthenticated_unanswered = counters_.unauthenticated_unanswered.load();
   status.lockstep_waits = lockstep_.waits();
-  lcm_.publish(channels::kRCC_LOOP_STATUS, &status);
+  publish_signed(channels::kRCC_LOOP_STATUS, status);
 }
 
 void ExecutiveNode::drain_telemetry() {
@@ -137,14 +127,14 @@ void ExecutiveNode::publish_observations() {
   for (const PendingObservation& item : pending) {
     const bool srr = item.observation.rover == core::RoverId::kSrr;
     const rcc::fiducial_observation_t message = to_message(item.observation, item.session_id, item.seq);
-    lcm_.publish(srr ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, &message);
+    publish_signed(srr ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, message);
     if (item.session_id == last_exchange_.session_id && item.seq == last_exchange_.seq) {
       last_exchange_.observations.push_back(message);
     }
     if (!item.observation.has_images) continue;
     for (const bool left : {true, false}) {
       const rcc::image_t image = to_image(item.observation, left, item.session_id, item.seq);
-      lcm_.publish(srr ? channels::kRCC_IMAGE_SRR : channels::kRCC_IMAGE_SRR2K, &image);
+      publish_signed(srr ? channels::kRCC_IMAGE_SRR : channels::kRCC_IMAGE_SRR2K, image);
     }
   }
 }
@@ -153,22 +143,22 @@ void ExecutiveNode::drain_records() {
   WrenchBatchRecord batch;
   while (telemetry_.wrenches.try_pop(batch)) {
     const rcc::wrench_t message = to_message(batch);
-    lcm_.publish(wrench_channel(batch.rover), &message);
+    publish_signed(wrench_channel(batch.rover), message);
   }
   RoverStatusRecord status;
   while (telemetry_.statuses.try_pop(status)) {
     const rcc::rover_status_t message = to_message(status);
-    lcm_.publish(status_channel(status.rover), &message);
+    publish_signed(status_channel(status.rover), message);
   }
   SafetyRecord safety;
   while (telemetry_.safety.try_pop(safety)) {
     const rcc::safety_event_t message = to_message(safety, sessions_.owner(), sessions_.last_seq());
-    lcm_.publish(channels::kRCC_SAFETY_EVENT, &message);
+    publish_signed(channels::kRCC_SAFETY_EVENT, message);
   }
   TruthRecord truth;
   while (telemetry_.truth.try_pop(truth)) {
     const rcc::sim_truth_t message = to_message(truth);
-    lcm_.publish(channels::kSIM_TRUTH, &message);
+    publish_signed(channels::kSIM_TRUTH, message);
   }
 }
 

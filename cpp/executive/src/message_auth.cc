@@ -12,8 +12,18 @@
 #include <openssl/evp.h>
 #include <openssl/hmac.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace rcc::executive {
+namespace {
+
+std::string parent_directory(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+}  // namespace
 
 std::string default_key_path() {
   if (const char* explicit_path = std::getenv("RCC_KEY_FILE"); explicit_path && *explicit_path) {
@@ -37,6 +47,18 @@ MacKey load_key(const std::string& path) {
     std::snprintf(mode, sizeof mode, "%03o", static_cast<unsigned>(info.st_mode & 0777));
     throw std::runtime_error("key file " + path + " has mode " + mode +
                              ": group and others must have no access; fix: chmod 600 " + path);
+  }
+  if (info.st_uid != ::geteuid() && info.st_uid != 0) {
+    throw std::runtime_error("key file " + path + " belongs to uid " + std::to_string(info.st_uid) +
+                             ", not to this user nor root; fix: chown $(id -u) " + path);
+  }
+  const std::string directory = parent_directory(path);
+  struct stat parent {};
+  if (::stat(directory.c_str(), &parent) == 0 && (parent.st_mode & 022) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%03o", static_cast<unsigned>(parent.st_mode & 0777));
+    throw std::runtime_error("key file " + path + " is in directory " + directory + " of mode " +
+                             mode + ": others could replace the key; fix: chmod go-w " + directory);
   }
   std::ifstream file(path);
   if (!file) throw std::runtime_error("key file " + path + " cannot be read");

@@ -46,6 +46,7 @@ class Campaign:
     overrides: tuple[str, ...] = ()
     conditions: tuple[str, ...] = ()  # empty: all the experiment's conditions
     lcm_port_base: int = 7700
+    lcm_ttl: int = 0                  # udpm ttl of the workers' URLs: 0 stays on this host, 1 crosses a switch
     max_angle_deg: float = 15.0
     name: str = ""
     config_hash: str = field(default="", compare=False)

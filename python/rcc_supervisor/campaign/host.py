@@ -37,8 +37,8 @@ def worker_index() -> int:
         return os.getpid() % 500
 
 
-def url_for(port_base: int, index: int) -> str:
-    return f"udpm://239.255.76.67:{port_base + 1 + index}?ttl=0"
+def url_for(port_base: int, index: int, ttl: int = 0) -> str:
+    return f"udpm://239.255.76.67:{port_base + 1 + index}?ttl={ttl}"
 
 
 class TrialHost:
@@ -82,5 +82,5 @@ def host_for(campaign) -> TrialHost:
         if _HOST is None or _HOST.campaign.identity() != campaign.identity():
             if _HOST is not None:
                 _HOST.close()
-            _HOST = TrialHost(campaign, url_for(campaign.lcm_port_base, worker_index()))
+            _HOST = TrialHost(campaign, url_for(campaign.lcm_port_base, worker_index(), campaign.lcm_ttl))
         return _HOST

@@ -80,7 +80,7 @@ def _run_carry(spec: beam_carry.TableSpec):
         distance_cm = int(distance_text.removesuffix("cm"))
         # The world of repetition r at this distance: shared by every condition.
         world = beam_carry.world_of(campaign.seed, spec, distance_cm, repetition)
-        truth = TruthMonitor(host.link.lc)
+        truth = TruthMonitor(host.link.lc, host.link.inbox)
         try:
             beam_carry.execute(host.link, beam_carry.Cmd.KIND_SET_ROLES, 10.0, leader=beam_carry.LEADER)
             record = beam_carry.run_once(host.link, spec, by_key[key], distance_cm, world, truth)

@@ -26,10 +26,10 @@ def run(args) -> int:
     campaign = Campaign(experiment=args.experiment, seed=args.seed, trials=args.trials,
                         config_files=tuple(args.config), overrides=tuple(args.overrides),
                         conditions=tuple(args.condition), lcm_port_base=args.lcm_port_base,
-                        max_angle_deg=args.max_angle_deg, name=Path(out).name)
+                        lcm_ttl=args.lcm_ttl, max_angle_deg=args.max_angle_deg, name=Path(out).name)
     campaign = campaign.validated()  # a bad config stops here, with its message
     try:
-        ExecutiveLink(f"udpm://239.255.76.67:{args.lcm_port_base}?ttl=0").self_test()
+        ExecutiveLink(f"udpm://239.255.76.67:{args.lcm_port_base}?ttl={args.lcm_ttl}").self_test()
     except LcmUnavailable as error:
         print(f"rcc campaign: {error}", file=sys.stderr)
         return 3

@@ -38,13 +38,19 @@ def main(args) -> int:
         return 3
     observations, images = {}, []
     with link:
-        def on_observation(_channel, data):
-            observation = rcc.fiducial_observation_t.decode(data)
-            observations.setdefault((observation.rover, observation.seq), observation)
+        def on_observation(channel, data):  # the executive's only (its mac), this session's only
+            observation = link.inbox.open(channel, rcc.fiducial_observation_t, data)
+            if observation is not None and observation.session_id == link.session_id:
+                observations.setdefault((observation.rover, observation.seq), observation)
+
+        def on_image(channel, data):
+            image = link.inbox.open(channel, rcc.image_t, data)
+            if image is not None and image.session_id == link.session_id:
+                images.append(image)
 
         for rover in rovers:
-            link.lc.subscribe(OBSERVATION_CHANNELS[rover], on_observation)
-            link.lc.subscribe(IMAGE_CHANNELS[rover], lambda _c, d: images.append(rcc.image_t.decode(d)))
+            link.subscribe(OBSERVATION_CHANNELS[rover], on_observation)
+            link.subscribe(IMAGE_CHANNELS[rover], on_image)
         try:
             link.wait_for_executive(args.timeout_s)
         except NoExecutive as error:

@@ -244,8 +244,8 @@ def run_table(link: ExecutiveLink, spec: TableSpec, seed: int, runs: int, progre
               conditions_wanted: tuple[str, ...] | None = None, link_conditions: dict | None = None,
               base_speed_mps: float = 0.0) -> tuple[dict, dict]:
     """The whole table on one executive. Returns (the JSON document, the status series)."""
-    recorder = StatusRecorder(link.lc)
-    truth = TruthMonitor(link.lc)
+    recorder = StatusRecorder(link.lc, link.inbox)
+    truth = TruthMonitor(link.lc, link.inbox)
     try:
         roles = execute(link, Cmd.KIND_SET_ROLES, 10.0, leader=LEADER)
         if roles.status != Result.STATUS_DONE:

@@ -85,7 +85,7 @@ class MissionRun:
     def __init__(self, link: ExecutiveLink, settings: dict, procedure: Procedure, *,
                  observe_images: int = 0, progress: Callable[[str], None] = print):
         self.link = link
-        self.truth = TruthMonitor(link.lc)
+        self.truth = TruthMonitor(link.lc, link.inbox)
         self.publisher = StatePublisher(link)
         self.client = TeamClient.from_settings(link, settings, observe_images=observe_images)
         self.mission = Mission(self.client, settings, self.truth, self.publisher, Procedure(procedure),

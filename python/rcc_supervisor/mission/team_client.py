@@ -4,6 +4,12 @@ as team motions, arm moves and observations, each waited for to its one result.
 A refused command or a missing answer is a harness error; a safety stop is a formation failure;
 an observation returns each rover's RoverView (valid, model-checked, or not visible). Counts of
 commands sent, acknowledged and answered are kept for the summary.
+
+An observation is taken only when it is the executive's (its mac, the link's inbox) and answers
+an observe command this session sent (session, seq); anything else on the observation channels is
+dropped and counted per channel (`link.inbox`), so that a forged observation, however early,
+decides nothing. A lost one is asked for again (the observe command re-sent: the executive
+publishes the same observations again, never observes twice).
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ TARGETS = {"structure": Cmd.TARGET_STRUCTURE, "storage": Cmd.TARGET_STORAGE}
 # from its last exchange and never executes it twice).
 ACK_RESEND_S = 0.5
 RESULT_RESEND_S = 2.0
+OBSERVATION_WAIT_S = 10.0   # s after the observe's result for both observations (re-asked every ACK_RESEND_S)
 HEAD_START_FRACTION = 0.5   # of a short move, the most the follower covers before the leader starts (ours)
 OBSERVATION_CHANNELS = {"srr": channels.RCC_OBSERVATION_SRR, "srr2k": channels.RCC_OBSERVATION_SRR2K}
 
@@ -76,7 +83,7 @@ class TeamClient:
                    crab_speed_mps=control["crab"]["base_speed_cmps"] / 100.0, **kwargs)
 
     def __post_init__(self) -> None:
-        self._subscriptions = [self.link.lc.subscribe(channel, self._on_observation)
+        self._subscriptions = [self.link.subscribe(channel, self._on_observation)
                                for channel in OBSERVATION_CHANNELS.values()]
 
     def close(self) -> None:
@@ -88,14 +95,17 @@ class TeamClient:
         self._subscriptions = []
         self._observations.clear()
 
-    def _on_observation(self, _channel: str, data: bytes) -> None:
-        try:
-            o = rcc.fiducial_observation_t.decode(data)
-        except Exception:  # a malformed message never takes the supervisor down
-            self.link.counters.decode_errors += 1
+    def _on_observation(self, channel: str, data: bytes) -> None:
+        o = self.link.inbox.open(channel, rcc.fiducial_observation_t, data)
+        if o is None:  # malformed or forged: counted by the inbox, never taken
             return
-        if o.session_id == self.link.session_id:
-            self._observations[(o.seq, o.rover)] = o
+        if o.session_id != self.link.session_id:
+            return  # another session's
+        asked = self.link.exchange(o.seq)
+        if asked is None or asked.command.kind != Cmd.KIND_OBSERVE or o.rover not in OBSERVATION_CHANNELS:
+            self.link.inbox.count(channel, "unbound")
+            return
+        self._observations.setdefault((o.seq, o.rover), o)
 
     # -- one command, to its one result ----------------------------------------------------------
     def execute(self, kind: int, what: str, **fields) -> rcc.motion_result_t:
@@ -169,7 +179,7 @@ class TeamClient:
                               observe_repeats=self.observe_repeats, observe_images=self.observe_images)
         seq = result.seq
         arrived = lambda: all((seq, r) in self._observations for r in OBSERVATION_CHANNELS)  # noqa: E731
-        deadline = time.monotonic() + 2.0
+        deadline = time.monotonic() + OBSERVATION_WAIT_S
         next_resend = time.monotonic() + ACK_RESEND_S
         while time.monotonic() < deadline and not arrived():
             self.link.spin(0.01)

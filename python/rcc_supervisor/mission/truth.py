@@ -14,6 +14,7 @@ import numpy as np
 import rcc
 
 from .. import _channels as channels
+from ..executive_link import QUEUE_CAPACITY
 
 
 def _yaw_of(q_wxyz) -> float:
@@ -43,23 +44,29 @@ class Slot:
 
 
 class TruthMonitor:
-    """The newest SIM_TRUTH sample. The handler only keeps the message's bytes; they are decoded
-    when `latest` is read (the executive publishes truth every action tick, thousands per wall
-    second in --fast, and the mission reads it a few times per trial)."""
+    """The newest SIM_TRUTH sample. The handler keeps only the bytes of an authentic one newer
+    than the last (`inbox`: the executive's mac, wall_utime above the last taken; anything else
+    is dropped and counted there, so that junk or a replay never stands in for the truth); they
+    are decoded when `latest` is read (the executive publishes truth every action tick,
+    thousands per wall second in --fast, and the mission reads it a few times per trial)."""
 
-    def __init__(self, lc):
+    def __init__(self, lc, inbox):
         self.samples = 0
         self.decode_errors = 0
+        self._inbox = inbox
         self._raw: bytes | None = None
         self._decoded: rcc.sim_truth_t | None = None
         self._first_raw: bytes | None = None  # the first sample since mark()
         self._subscription = lc.subscribe(channels.SIM_TRUTH, self._on_truth)
+        self._subscription.set_queue_capacity(QUEUE_CAPACITY)
         self._lc = lc
 
     def close(self) -> None:
         self._lc.unsubscribe(self._subscription)
 
-    def _on_truth(self, _channel: str, data: bytes) -> None:
+    def _on_truth(self, channel: str, data: bytes) -> None:
+        if not self._inbox.check(channel, rcc.sim_truth_t, data, fresh=True):
+            return
         self._raw = data
         if self._first_raw is None:
             self._first_raw = data

@@ -196,6 +196,9 @@ struct ExecutiveConfig {
   double auth_window_s = 5.0;
   /// true: a STOP without a valid mac is accepted too (an operator's console without the key).
   bool open_stop = false;
+  /// A decoded command with a missing or wrong mac gets a REASON_UNAUTHENTICATED ack, at most
+  /// this many per second (a token bucket holding one second's worth); beyond it, counted only.
+  double unauthenticated_ack_rate_hz = 20.0;
 
   template <class V>
   void visit(V& v) {
@@ -208,6 +211,7 @@ struct ExecutiveConfig {
     v.text("key_file", key_file, {});  // any path
     v.real("auth_window_s", auth_window_s, {0.1, 600.0}, "s");
     v.flag("open_stop", open_stop);
+    v.real("unauthenticated_ack_rate_hz", unauthenticated_ack_rate_hz, {0.1, 10000.0}, "Hz");
   }
 };
 

@@ -13,11 +13,19 @@
 //
 // Contract (lcm_types/command_t.lcm, command_ack_t.lcm, motion_result_t.lcm):
 //   - every command_t received gets exactly one command_ack_t, accepted or rejected with a
-//     reason code and a text naming the field, the value and what is accepted; a message on
-//     RCC_COMMAND that does not decode gets a REASON_MALFORMED ack (session 0, seq 0);
+//     reason code and a text naming the field, the value and what is accepted, except the
+//     anonymous rejections (REASON_UNAUTHENTICATED, REASON_EXPIRED: session 0, seq 0), which are
+//     answered at most executive.unauthenticated_ack_rate_hz per second and otherwise counted
+//     (loop_status_t.unauthenticated_unanswered); a message on RCC_COMMAND or
+//     RCC_HEARTBEAT_SUPERVISOR that does not decode is counted (malformed_dropped), never
+//     answered: junk is not amplified;
+//   - every message the executive publishes is signed with its key (signed_publish.h): acks,
+//     results, observations, images, heartbeats, loop status, config, rover status, wrench,
+//     safety events and truth; answers carry the (session, seq) of the command they answer;
 //   - every accepted command other than PING gets exactly one motion_result_t (one execution);
 //   - a re-sent command (the owner's last accepted seq again, byte for byte the same message but
-//     for wall_utime and mac, so that it may be signed afresh) is not executed again: it gets its
+//     for wall_utime and mac, so that it may be signed afresh, and inside the replay window like
+//     every command) is not executed again: it gets its
 //     original ack again, and its observations and result again once there are (the
 //     supervisor's remedy for a lost ack or result; counted as `resent`);
 //   - admission (command_check.h) decides every ack; ping, stop and reset_latch are answered on
@@ -72,6 +80,7 @@
 #include "rcc/executive/observation_service.h"
 #include "rcc/executive/plant_factory.h"
 #include "rcc/executive/telemetry.h"
+#include "rcc/executive/token_bucket.h"
 
 namespace rcc::executive {
 
@@ -92,6 +101,7 @@ struct NodeCounters {
   std::atomic<int64_t> resent{0};    // re-sent commands answered from the last exchange
   std::atomic<int64_t> auth_rejected{0};    // commands and heartbeats with a missing or wrong mac
   std::atomic<int64_t> replay_rejected{0};  // authentic but outside the window / count not above
+  std::atomic<int64_t> unauthenticated_unanswered{0};  // anonymous rejections over the rate limit
 };
 
 /// A job for the control thread.
@@ -132,6 +142,10 @@ class ExecutiveNode {
   void handle_command(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer,
                       bool authenticated = true);
   AdmissionState admission_state(double wall_now_s, bool authenticated) const;
+  /// A decoded command whose mac is missing or wrong: counted, answered within the rate limit.
+  void reject_unauthenticated(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
+  /// A REASON_UNAUTHENTICATED or REASON_EXPIRED ack (session 0, seq 0), rate limited.
+  void reject_anonymously(const rcc::command_t& command, int16_t reason_code, const std::string& reason);
   /// True when the buffer's mac is right (always, without a key).
   bool authentic(const lcm::ReceiveBuffer& buffer) const;
   /// "" when `wall_utime` is inside the replay window, else why not.
@@ -192,6 +206,8 @@ class ExecutiveNode {
   static constexpr std::size_t kMaxBeatSessions = 64;
   std::unordered_map<int64_t, int64_t> beat_counts_;
   SeqGaps seq_gaps_;  // authentic commands' seqs per session (I/O thread)
+  // The anonymous rejections' rate limit (I/O thread; executive.unauthenticated_ack_rate_hz).
+  TokenBucket anonymous_acks_{config_.executive.unauthenticated_ack_rate_hz};
   // The safety latch (I/O thread): set by a safety or watchdog stop's result.
   bool latched_ = false;
   std::string latch_reason_;

@@ -4,8 +4,11 @@
 //   - A key is 32 random bytes, stored as 64 hex digits (and an optional newline) in a file that
 //     only its owner may read or write (mode 0600 or stricter; `rcc keygen` creates it). load_key
 //     refuses, with a message naming the file and the fix, a missing file, a file readable or
-//     writable by group or others, and content that is not exactly 64 hex digits.
-//   - Carriage: the authenticated LCM types (command_t, heartbeat_t) end with `byte mac[32]`, so
+//     writable by group or others, one owned by another user (root's excepted), one in a
+//     directory group or others can write (as ssh does: they could replace it), and content that
+//     is not exactly 64 hex digits.
+//   - Carriage: the authenticated LCM types (every RCC type but supervisor_state_t) end with
+//     `byte mac[32]`, so
 //     the mac is the last 32 bytes of the encoding and covers every byte before it (the type
 //     fingerprint included, so a heartbeat's mac never authenticates a command). The messages stay
 //     decodable by anyone; only the key holder can make a mac the executive accepts.

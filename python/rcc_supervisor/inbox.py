@@ -1,0 +1,85 @@
+"""What the executive sends, checked before the supervisor acts on it or reports from it.
+
+Contract (lcm_types/*.lcm: every message the executive publishes ends with `byte mac[32]`, the
+HMAC-SHA256 of the encoding before it with the shared key, cpp/executive/src/signed_publish.h):
+  - `Inbox.check(channel, type, data)` is True for an authentic message of the type;
+    `Inbox.open(channel, type, data)` returns the decoded message, or None after counting why on
+    that channel: "malformed" (not the type's fingerprint, too short, or it does not decode),
+    "forged" (the mac is not the key's). The checks run cheapest first - length and the 8-byte
+    fingerprint, then the mac, then the decode - so that junk costs a comparison, not a decode.
+    Without a key (insecure) the mac is not checked.
+  - `Inbox.fresh(channel, wall_utime)`: for messages that answer no command (heartbeats, truth,
+    rover status, wrench, loop status), a message is taken only when its wall_utime is above the
+    newest one taken on that channel; an older or repeated one is a replay ("replayed").
+    Answers (acks, results, observations, images) are bound instead to the (session, seq) of a
+    command this session sent (the caller's check, counted as "unbound" when it fails).
+  - `dropped` maps channel -> reason -> count; `total()` sums them. Nothing here raises.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+from . import auth
+
+SIGNED_TAIL_BYTES = 8 + auth.MAC_BYTES  # wall_utime and mac: the last two fields
+
+
+def wall_utime_of(data: bytes) -> int:
+    """A signed message's wall_utime (big-endian int64 just before the mac)."""
+    return int.from_bytes(data[-SIGNED_TAIL_BYTES:-auth.MAC_BYTES], "big", signed=True)
+
+
+class Inbox:
+    def __init__(self, key: bytes | None):
+        self.key = key
+        self.dropped: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
+        self._newest_wall_utime: dict[str, int] = {}
+        self.last_reason = ""  # why the last message was dropped
+
+    def count(self, channel: str, reason: str) -> None:
+        self.dropped[channel][reason] += 1
+        self.last_reason = reason
+
+    def check(self, channel: str, message_type, data: bytes, fresh: bool = False) -> bool:
+        """True when the bytes are an authentic message of the type (and, with `fresh`, newer than
+        the newest taken on the channel); else counted. Decodes nothing: with `fresh` wall_utime
+        is read from its place, the 8 bytes before the mac (the types whose last fields are
+        wall_utime and mac: observations, images, rover status, wrench, safety events, truth)."""
+        if len(data) <= SIGNED_TAIL_BYTES or data[:8] != message_type._get_packed_fingerprint():
+            self.count(channel, "malformed")
+            return False
+        if self.key is not None and not auth.verify(data, self.key):
+            self.count(channel, "forged")
+            return False
+        return not fresh or self.fresh(channel, wall_utime_of(data))
+
+    def open(self, channel: str, message_type, data: bytes, fresh: bool = False):
+        """The authentic message (with `fresh`, newer than the newest taken), or None (counted)."""
+        if not self.check(channel, message_type, data):
+            return None
+        try:
+            message = message_type.decode(data)
+        except Exception:  # authentic but undecodable: never from a correct executive
+            self.count(channel, "malformed")
+            return None
+        if fresh and not self.fresh(channel, message.wall_utime):
+            return None
+        return message
+
+    def fresh(self, channel: str, wall_utime: int) -> bool:
+        """True (and remembered) when wall_utime is above the newest taken on the channel."""
+        newest = self._newest_wall_utime.get(channel)
+        if newest is not None and wall_utime <= newest:
+            self.count(channel, "replayed")
+            return False
+        self._newest_wall_utime[channel] = wall_utime
+        return True
+
+    def total(self, reason: str | None = None) -> int:
+        return sum(n for reasons in self.dropped.values() for r, n in reasons.items()
+                   if reason is None or r == reason)
+
+    def summary(self) -> dict[str, dict[str, int]]:
+        """Channel -> reason -> count, for a run's summary.json."""
+        return {channel: dict(reasons) for channel, reasons in sorted(self.dropped.items())}

@@ -1,0 +1,100 @@
+"""The supervisor and the executive on two "hosts": network namespaces the test makes itself, one
+veth port each on a Linux bridge (tools/netns_team.py), LCM udpm multicast with ttl=1 across it,
+an attacker on a third port. The executive answers the supervisor across the bridge; the
+attacker's forged commands and answers change nothing; `rcc run` flies the mission across it
+with the same decisions as on loopback. Needs root (network namespaces): skipped otherwise."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import next_port
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "tools"))  # noqa: E402
+import netns_team  # noqa: E402
+
+pytestmark = [pytest.mark.integration,
+              pytest.mark.skipif(os.geteuid() != 0, reason="network namespaces need root (ip netns add)")]
+
+TOOLS = REPO / "tools"
+SUPERVISOR = Path(__file__).with_name("netns_supervisor.py")
+
+
+@pytest.fixture
+def team(tmp_path):
+    """Three namespaces on a bridge, names and subnet of this test's own (its LCM port)."""
+    port = next_port()
+    made = netns_team.up(netns_team.Team(f"rt{port}", 100 + port % 150))
+    try:
+        yield made, f"udpm://239.255.76.67:{port}?ttl=1"
+    finally:
+        netns_team.down(made)
+
+
+def in_ns(team, host, *command, timeout=120, **kwargs):
+    return subprocess.run(team.exec(host, *command), capture_output=True, text=True, timeout=timeout,
+                          env=os.environ, **kwargs)
+
+
+def rcc_executive() -> str:
+    from rcc_supervisor import processes
+
+    return processes.find_executive()
+
+
+def test_the_executive_answers_across_the_bridge_and_the_attacker_changes_nothing(team, tmp_path):
+    made, url = team
+    log = open(tmp_path / "executive.log", "w")
+    executive = subprocess.Popen(made.exec("exe", rcc_executive(), "--lcm-url", url, "--set", "world.start_x_m=3.0"),
+                                 stdout=log, stderr=subprocess.STDOUT, env=os.environ)
+    stop_file = tmp_path / "stop"
+    attacker = subprocess.Popen(made.exec("atk", sys.executable, str(TOOLS / "lcm_attack.py"), url, str(stop_file)),
+                                stdout=subprocess.PIPE, text=True, env=os.environ)
+    try:
+        done = in_ns(made, "sup", sys.executable, str(SUPERVISOR), url)
+    finally:
+        stop_file.touch()
+        attack = json.loads(attacker.communicate(timeout=60)[0] or "{}")
+        executive.terminate()
+        executive.wait(timeout=10)
+        log.close()
+    assert done.returncode == 0, done.stdout + done.stderr + (tmp_path / "executive.log").read_text()
+    seen = json.loads(done.stdout)
+    assert all(2.0 < r < 2.7 for r in seen["observed_range_m"].values()), seen  # the real structure
+    assert seen["forged_taken"] == 0 and seen["unmatched_acks"] == 0
+    # Every forged answer that crossed the bridge is counted on its channel as forged.
+    assert attack["commands_seen"] >= 3, attack
+    for channel, sent in attack["forged_answers"].items():
+        if channel.startswith("replayed "):
+            assert seen["dropped"][channel.split()[1]]["replayed"] >= sent, (channel, seen, attack)
+        else:
+            assert seen["dropped"][channel]["forged"] == sent, (channel, seen, attack)
+    assert seen["executive_auth_rejected"] == attack["forged_commands"] > 0
+
+
+@pytest.mark.slow
+def test_rcc_run_flies_the_mission_across_the_bridge_as_on_loopback(team, tmp_path):
+    made, url = team
+    wrapper = netns_team.executive_wrapper(made, rcc_executive(), tmp_path)
+    env = {**os.environ, "RCC_EXECUTIVE": str(wrapper)}
+    runs = {}
+    for where, run_url, command in (("loopback", url.replace("ttl=1", "ttl=0"), []),
+                                    ("bridge", url, ["ip", "netns", "exec", made.ns("sup")])):
+        folder = tmp_path / where
+        done = subprocess.run([*command, sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", run_url,
+                               "--runs-dir", str(folder)], capture_output=True, text=True, timeout=600,
+                              env=env if where == "bridge" else os.environ)
+        assert done.returncode == 0, done.stdout + done.stderr
+        (summary_path,) = folder.glob("*/summary.json")
+        runs[where] = json.loads(summary_path.read_text())
+    for where, summary in runs.items():
+        assert summary["outcome"] == "success" and summary["seated"] and summary["seated_by_truth"], where
+    assert runs["bridge"]["decisions"] == runs["loopback"]["decisions"]
+    assert runs["bridge"]["alignment_error_m"] == runs["loopback"]["alignment_error_m"]

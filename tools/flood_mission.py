@@ -1,0 +1,116 @@
+#!/usr/bin/env python3
+"""The mission (`rcc run`) clean, then under a junk flood (tools/lcm_flood.py pinned to one CPU),
+on the same seed and port; prints one JSON document: each run's outcome, decisions, wall time and
+CPU seconds (the mission's process tree: supervisor, executive, logger), the flooder's packets,
+rate and CPU seconds, the supervisor's drops per channel (summary.json `dropped`), the
+executive's counts (malformed_dropped, auth_rejected, receive_overruns of its last loop status
+in the run's log) and how many REASON_MALFORMED acks it sent (none: junk is not answered).
+
+    .venv/bin/python tools/flood_mission.py --lcm-port 36000 --rate 50000 --payload garbage --cpu 1
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import lcm
+
+import rcc
+
+FLOOD = Path(__file__).with_name("lcm_flood.py")
+
+
+def _wait(process: subprocess.Popen) -> tuple[int, float]:
+    """Exit code and CPU seconds (user + system, its waited-for children included)."""
+    _pid, status, usage = os.wait4(process.pid, 0)
+    process.returncode = os.waitstatus_to_exitcode(status)
+    return process.returncode, usage.ru_utime + usage.ru_stime
+
+
+def executive_counts(log_path: Path) -> dict:
+    """The last RCC_LOOP_STATUS in the log and the acks that answered junk (REASON_MALFORMED)."""
+    last, malformed_acks = None, 0
+    for event in lcm.EventLog(str(log_path), "r"):
+        if event.channel == "RCC_LOOP_STATUS":
+            try:
+                last = rcc.loop_status_t.decode(event.data)
+            except Exception:
+                continue  # junk logged on the channel
+        elif event.channel == "RCC_COMMAND_ACK":
+            try:
+                ack = rcc.command_ack_t.decode(event.data)
+            except Exception:
+                continue
+            malformed_acks += ack.reason_code == rcc.command_ack_t.REASON_MALFORMED
+    counts = {"malformed_acks_sent": malformed_acks}
+    if last is not None:
+        counts.update(malformed_dropped=last.malformed_dropped, auth_rejected=last.auth_rejected,
+                      unauthenticated_unanswered=last.unauthenticated_unanswered,
+                      receive_overruns=last.receive_overruns)
+    return counts
+
+
+def mission(url: str, folder: Path, flood: list[str] | None) -> dict:
+    flooder = subprocess.Popen([sys.executable, str(FLOOD), "--lcm-url", url, *flood],
+                               stdout=subprocess.PIPE, text=True) if flood else None
+    start = time.monotonic()
+    run = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
+                            "--runs-dir", str(folder)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    output = run.stdout.read()
+    code, cpu_s = _wait(run)
+    wall_s = time.monotonic() - start
+    figures = {"exit_code": code, "wall_s": round(wall_s, 2), "mission_cpu_s": round(cpu_s, 2)}
+    if flooder is not None:
+        flooder.terminate()
+        flooder_out = flooder.stdout.read()
+        _code, flooder_cpu = _wait(flooder)
+        figures["flooder_cpu_s"] = round(flooder_cpu, 2)
+        figures["flooder"] = json.loads(flooder_out) if flooder_out.strip() else None
+    summaries = sorted(folder.glob("*/summary.json"))
+    if not summaries:
+        figures["output"] = output[-2000:]
+        return figures
+    summary = json.loads(summaries[-1].read_text())
+    figures.update(outcome=summary["outcome"], reason=summary["reason"], seated=summary["seated"],
+                   seated_by_truth=summary.get("seated_by_truth"), mission_wall_s=summary["wall_s"],
+                   decisions=summary.get("decisions"), dropped=summary.get("dropped"),
+                   resends=summary.get("resends"))
+    logs = sorted(summaries[-1].parent.glob("*.lcmlog"))
+    if logs:
+        figures["executive"] = executive_counts(logs[0])
+    return figures
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--lcm-port", type=int, required=True)
+    parser.add_argument("--rate", type=float, default=50000.0)
+    parser.add_argument("--payload", default="garbage")
+    parser.add_argument("--channels", default="subscribed")
+    parser.add_argument("--cpu", type=int, default=1)
+    parser.add_argument("--out", default=None, help="folder for both runs (default: a temporary one)")
+    args = parser.parse_args(argv)
+    url = f"udpm://239.255.76.67:{args.lcm_port}?ttl=0"
+    out = Path(args.out or tempfile.mkdtemp(prefix="rcc-flood-"))
+    clean = mission(url, out / "clean", None)
+    flooded = mission(url, out / "flooded", ["--rate", str(args.rate), "--payload", args.payload,
+                                             "--channels", args.channels, "--seconds", "3600",
+                                             "--cpu", str(args.cpu)])
+    report = {"clean": clean, "flooded": flooded, "cpus": os.cpu_count(),
+              "same_decisions": clean.get("decisions") == flooded.get("decisions"),
+              "wall_ratio": round(flooded["wall_s"] / clean["wall_s"], 2)}
+    for run in (clean, flooded):
+        run.pop("decisions", None)
+    print(json.dumps(report, indent=1))
+    return 0 if report["same_decisions"] and flooded.get("outcome") == "success" else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
