@@ -67,7 +67,8 @@ class Attacker:
         self.captured_beats: list[bytes] = []
         self._stop = threading.Event()
         self.lc.subscribe(channels.RCC_COMMAND, self._on_command)
-        self.lc.subscribe(channels.RCC_HEARTBEAT_EXECUTIVE, lambda _c, d: self.captured_beats.append(d))
+        self._own: set[bytes] = set()  # what it sent itself (multicast loops it back)
+        self.lc.subscribe(channels.RCC_HEARTBEAT_EXECUTIVE, self._capture)
         self._thread = threading.Thread(target=self._run, daemon=True)
         self._thread.start()
 
@@ -75,9 +76,16 @@ class Attacker:
         while not self._stop.is_set():
             self.lc.handle_timeout(20)
 
+    def _capture(self, _channel: str, data: bytes) -> None:
+        if data not in self._own:
+            self.captured_beats.append(data)
+
     def _answer(self, channel: str, message) -> None:
         for key in (None, WRONG_KEY):
-            self.lc.publish(channel, auth.sign(message, key, wall_utime=now_utime()))
+            data = auth.sign(message, key, wall_utime=now_utime())
+            if channel == channels.RCC_HEARTBEAT_EXECUTIVE:
+                self._own.add(data)
+            self.lc.publish(channel, data)
             self.answers[channel] += 1
 
     def _on_command(self, _channel: str, data: bytes) -> None:

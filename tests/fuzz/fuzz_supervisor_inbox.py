@@ -69,6 +69,7 @@ class Harness:
 def main() -> None:
     import atheris
 
+    atheris.instrument_all()  # coverage of every Python function loaded (the supervisor, rcc types)
     harness = Harness()
     atheris.Setup(sys.argv, harness.one_input)
     atheris.Fuzz()
