@@ -17,6 +17,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -32,6 +33,50 @@ def _wait(process: subprocess.Popen) -> tuple[int, float]:
     _pid, status, usage = os.wait4(process.pid, 0)
     process.returncode = os.waitstatus_to_exitcode(status)
     return process.returncode, usage.ru_utime + usage.ru_stime
+
+
+class CpuSplit:
+    """CPU seconds per process name of a process tree (/proc/PID/stat, sampled every 0.2 s until
+    stop(): a process's last sample before it exits)."""
+
+    def __init__(self, root_pid: int):
+        self.root = root_pid
+        self.seen: dict[int, tuple[str, float]] = {}
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    @staticmethod
+    def _stat(pid: int) -> tuple[str, int, float] | None:
+        try:
+            text = Path(f"/proc/{pid}/stat").read_text()
+        except OSError:
+            return None
+        name = text[text.index("(") + 1:text.rindex(")")]
+        fields = text[text.rindex(")") + 2:].split()
+        ticks = os.sysconf("SC_CLK_TCK")
+        return name, int(fields[1]), (int(fields[11]) + int(fields[12])) / ticks
+
+    def _run(self) -> None:
+        while not self._stop.wait(0.2):
+            parents = {}
+            for entry in os.listdir("/proc"):
+                if entry.isdigit() and (stat := self._stat(int(entry))) is not None:
+                    parents[int(entry)] = stat
+            for pid, (name, _ppid, cpu) in parents.items():
+                up = pid
+                while up in parents and up != self.root:
+                    up = parents[up][1]
+                if up == self.root:
+                    self.seen[pid] = (name, cpu)
+
+    def stop(self) -> dict[str, float]:
+        self._stop.set()
+        self._thread.join()
+        split: dict[str, float] = {}
+        for name, cpu in self.seen.values():
+            split[name] = round(split.get(name, 0.0) + cpu, 2)
+        return split
 
 
 def executive_counts(log_path: Path) -> dict:
@@ -63,10 +108,12 @@ def mission(url: str, folder: Path, flood: list[str] | None) -> dict:
     start = time.monotonic()
     run = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
                             "--runs-dir", str(folder)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    split = CpuSplit(run.pid)
     output = run.stdout.read()
     code, cpu_s = _wait(run)
     wall_s = time.monotonic() - start
-    figures = {"exit_code": code, "wall_s": round(wall_s, 2), "mission_cpu_s": round(cpu_s, 2)}
+    figures = {"exit_code": code, "wall_s": round(wall_s, 2), "mission_cpu_s": round(cpu_s, 2),
+               "cpu_s_by_process": split.stop()}
     if flooder is not None:
         flooder.terminate()
         flooder_out = flooder.stdout.read()
@@ -96,18 +143,22 @@ def main(argv=None) -> int:
     parser.add_argument("--channels", default="subscribed")
     parser.add_argument("--cpu", type=int, default=1)
     parser.add_argument("--out", default=None, help="folder for both runs (default: a temporary one)")
+    parser.add_argument("--no-clean", action="store_true", help="the flooded run only")
     args = parser.parse_args(argv)
     url = f"udpm://239.255.76.67:{args.lcm_port}?ttl=0"
     out = Path(args.out or tempfile.mkdtemp(prefix="rcc-flood-"))
-    clean = mission(url, out / "clean", None)
+    clean = {} if args.no_clean else mission(url, out / "clean", None)
     flooded = mission(url, out / "flooded", ["--rate", str(args.rate), "--payload", args.payload,
                                              "--channels", args.channels, "--seconds", "3600",
                                              "--cpu", str(args.cpu)])
     report = {"clean": clean, "flooded": flooded, "cpus": os.cpu_count(),
-              "same_decisions": clean.get("decisions") == flooded.get("decisions"),
-              "wall_ratio": round(flooded["wall_s"] / clean["wall_s"], 2)}
+              "same_decisions": clean.get("decisions") == flooded.get("decisions")}
+    if clean:
+        report.update(wall_ratio=round(flooded["wall_s"] / clean["wall_s"], 2),
+                      mission_wall_ratio=round(flooded["mission_wall_s"] / clean["mission_wall_s"], 2))
     for run in (clean, flooded):
         run.pop("decisions", None)
+    (out / "report.json").write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0 if report["same_decisions"] and flooded.get("outcome") == "success" else 1
 

@@ -300,6 +300,22 @@ def test_the_executive_refuses_to_start_without_a_usable_key(tmp_path):
         auth.load_key(open_key)
 
 
+def test_a_key_in_a_directory_others_can_write_is_refused_by_both_sides(tmp_path):
+    # As ssh: a 0600 key in a 0777 directory can be replaced by anyone; say which path and the fix.
+    folder = tmp_path / "shared"
+    folder.mkdir()
+    key, _ = auth.keygen(folder / "rcc.key")
+    os.chmod(folder, 0o777)
+    done = subprocess.run([processes.find_executive(), "--key-file", str(key)],
+                          capture_output=True, text=True, timeout=30)
+    assert done.returncode == 2, done.stderr
+    assert f"directory {folder} of mode 777" in done.stderr and f"chmod go-w {folder}" in done.stderr
+    with pytest.raises(auth.KeyFileError, match=f"chmod go-w {folder}"):
+        auth.load_key(key)
+    os.chmod(folder, 0o755)  # writable by its owner alone: taken
+    assert auth.load_key(key) == bytes.fromhex(key.read_text().strip())
+
+
 def test_keygen_writes_a_private_key_and_keeps_an_existing_one(tmp_path):
     path, created = auth.keygen(tmp_path / "sub" / "rcc.key")
     assert created and (path.stat().st_mode & 0o777) == 0o600

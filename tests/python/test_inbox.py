@@ -72,7 +72,7 @@ def test_an_authentic_observation_for_no_command_of_this_session_is_dropped_as_u
     deliver(link, channel, auth.sign(observation(1.0, seq=OBSERVE_SEQ + 1), KEY, wall_utime=10))
     deliver(link, channel, auth.sign(observation(1.0, session_id=8), KEY, wall_utime=11))
     assert client._observations == {}
-    assert link.inbox.dropped[channel] == {"unbound": 1}  # session 8's is another session's business
+    assert link.inbox.dropped[channel] == {"unbound": 1}  # the other session's is its own business
     client.close()
 
 
