@@ -339,6 +339,14 @@ class ExecutiveConfig:
     def session_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def unauthenticated_ack_rate_hz(self) -> float:
+        """
+        REASON_UNAUTHENTICATED acks per second at most; the rest are counted only
+        """
+    @unauthenticated_ack_rate_hz.setter
+    def unauthenticated_ack_rate_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def watchdog_timeout_s(self) -> float:
         """
         s without supervisor heartbeat before a motion stops

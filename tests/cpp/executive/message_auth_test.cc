@@ -3,6 +3,7 @@
 #include "rcc/executive/seq_gaps.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -32,8 +33,16 @@ std::string hex(const Mac& mac) {
   return out;
 }
 
+// A directory only its owner can write (the key file rules refuse one others can: /tmp is).
+std::string private_dir(mode_t mode = 0700) {
+  const std::string dir = ::testing::TempDir() + "rcc-key-test-" + std::to_string(::getpid());
+  ::mkdir(dir.c_str(), 0700);
+  ::chmod(dir.c_str(), mode);
+  return dir + "/";
+}
+
 std::string write_file(const std::string& name, const std::string& content, mode_t mode) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = private_dir() + name;
   std::remove(path.c_str());
   std::ofstream(path) << content;
   ::chmod(path.c_str(), mode);
@@ -78,8 +87,15 @@ TEST(MessageAuthTest, KeyFileRules) {
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("exactly 64 hex digits")));
   EXPECT_THAT([&] { load_key(write_file("nothex.key", std::string(64, 'g'), 0600)); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("not 64 hex digits")));
-  EXPECT_THAT([&] { load_key(::testing::TempDir() + "missing.key"); },
+  EXPECT_THAT([&] { load_key(private_dir() + "missing.key"); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("rcc keygen")));
+  // A 0600 key in a directory others can write: anyone could replace it (as ssh refuses).
+  const std::string key_path = write_file("in-open-dir.key", good, 0600);
+  private_dir(0777);
+  EXPECT_THAT([&] { load_key(key_path); },
+              ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("chmod go-w")));
+  private_dir(0700);
+  EXPECT_EQ(load_key(key_path)[0], 0xaa);
 }
 
 TEST(SeqGapsTest, SkippedSeqsOpenGapsAndAReSendClosesThem) {
