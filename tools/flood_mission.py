@@ -82,7 +82,8 @@ class CpuSplit:
 def executive_counts(log_path: Path) -> dict:
     """The last RCC_LOOP_STATUS in the log and the acks that answered junk (REASON_MALFORMED)."""
     last, malformed_acks = None, 0
-    for event in lcm.EventLog(str(log_path), "r"):
+    log = lcm.EventLog(str(log_path), "r")
+    for event in log:
         if event.channel == "RCC_LOOP_STATUS":
             try:
                 last = rcc.loop_status_t.decode(event.data)
@@ -94,6 +95,7 @@ def executive_counts(log_path: Path) -> dict:
             except Exception:
                 continue
             malformed_acks += ack.reason_code == rcc.command_ack_t.REASON_MALFORMED
+    log.close()
     counts = {"malformed_acks_sent": malformed_acks}
     if last is not None:
         counts.update(malformed_dropped=last.malformed_dropped, auth_rejected=last.auth_rejected,
@@ -110,6 +112,7 @@ def mission(url: str, folder: Path, flood: list[str] | None) -> dict:
                             "--runs-dir", str(folder)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     split = CpuSplit(run.pid)
     output = run.stdout.read()
+    run.stdout.close()
     code, cpu_s = _wait(run)
     wall_s = time.monotonic() - start
     figures = {"exit_code": code, "wall_s": round(wall_s, 2), "mission_cpu_s": round(cpu_s, 2),
@@ -117,6 +120,7 @@ def mission(url: str, folder: Path, flood: list[str] | None) -> dict:
     if flooder is not None:
         flooder.terminate()
         flooder_out = flooder.stdout.read()
+        flooder.stdout.close()
         _code, flooder_cpu = _wait(flooder)
         figures["flooder_cpu_s"] = round(flooder_cpu, 2)
         figures["flooder"] = json.loads(flooder_out) if flooder_out.strip() else None
