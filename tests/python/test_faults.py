@@ -22,6 +22,7 @@ import pytest
 import rcc
 from rcc_supervisor import _core, auth
 from rcc_supervisor.executive_link import ExecutiveLink
+from rcc_supervisor.inbox import SIGNED_TAIL_BYTES
 from rcc_supervisor.faults import FaultSpecError, inject_fault, parse_fault_spec
 
 Ack = rcc.command_ack_t
@@ -234,7 +235,8 @@ def test_link_loss_draws_are_repeatable_after_a_reset(lcm_url, executives):
     runs = []
     with ExecutiveLink(lcm_url, heartbeat_period_s=0.1) as link:
         truths = []
-        link.lc.subscribe("SIM_TRUTH", lambda _c, d: truths.append(d)).set_queue_capacity(100000)
+        # The world's content: the signed tail (wall_utime, mac) differs with the time it was sent.
+        link.lc.subscribe("SIM_TRUTH", lambda _c, d: truths.append(d[:-SIGNED_TAIL_BYTES])).set_queue_capacity(100000)
         link.start_heartbeat()
         for _ in range(2):
             link.wait_result(link.request(Cmd.KIND_RESET_WORLD, world_seed=11), 60.0)

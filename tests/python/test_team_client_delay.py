@@ -22,6 +22,7 @@ class RecordingLink:
     def __init__(self):
         self.sent = []
         self.lc = SimpleNamespace(subscribe=lambda *_: None)
+        self.subscribe = lambda *_: None
         self.counters = SimpleNamespace(decode_errors=0)
 
     def request(self, kind, timeout_s, resend_after_s, **fields):

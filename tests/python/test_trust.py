@@ -112,6 +112,8 @@ def test_forged_commands_beyond_the_rate_limit_are_counted_not_answered(executiv
     acks, statuses = [], []
     listener.subscribe(channels.RCC_COMMAND_ACK, lambda _c, d: acks.append(rcc.command_ack_t.decode(d)))
     listener.subscribe(channels.RCC_LOOP_STATUS, lambda _c, d: statuses.append(rcc.loop_status_t.decode(d)))
+    while not statuses:  # the listener receives (a loop status every 0.25 s)
+        listener.handle_timeout(50)
     command = Cmd()
     command.session_id, command.seq, command.kind = 99, 1, Cmd.KIND_PING
     for _ in range(200):  # within ~10 ms: the bucket (5 acks, one second's worth) empties at once
