@@ -11,16 +11,14 @@ from pathlib import Path
 
 import pytest
 
-from conftest import next_port
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
 import flood_mission  # noqa: E402
 
 pytestmark = [pytest.mark.integration, pytest.mark.slow, pytest.mark.serial]
 
 
-def test_the_mission_under_a_garbage_flood_decides_as_the_clean_run(tmp_path):
-    url = f"udpm://239.255.76.67:{next_port()}?ttl=0"
+def test_the_mission_under_a_garbage_flood_decides_as_the_clean_run(lcm_url, tmp_path):
+    url = lcm_url
     clean = flood_mission.mission(url, tmp_path / "clean", None)
     flooded = flood_mission.mission(url, tmp_path / "flooded", ["--rate", "20000", "--seconds", "3600",
                                                                 "--cpu", "0"])

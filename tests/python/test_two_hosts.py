@@ -8,19 +8,18 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
-from conftest import next_port
-
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "tools"))  # noqa: E402
 import netns_team  # noqa: E402
 
-pytestmark = [pytest.mark.integration,
+pytestmark = [pytest.mark.integration, pytest.mark.serial,  # namespaces and a bridge: alone, after the rest
               pytest.mark.skipif(os.geteuid() != 0, reason="network namespaces need root (ip netns add)")]
 
 TOOLS = REPO / "tools"
@@ -28,9 +27,9 @@ SUPERVISOR = Path(__file__).with_name("netns_supervisor.py")
 
 
 @pytest.fixture
-def team(tmp_path):
+def team(lcm_url):
     """Three namespaces on a bridge, names and subnet of this test's own (its LCM port)."""
-    port = next_port()
+    port = int(re.search(r":(\d+)\?", lcm_url).group(1))
     made = netns_team.up(netns_team.Team(f"rt{port}", 100 + port % 150))
     try:
         yield made, f"udpm://239.255.76.67:{port}?ttl=1"
