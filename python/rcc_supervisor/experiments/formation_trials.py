@@ -101,7 +101,7 @@ def _peaks(series) -> dict:
 
 def run_trial(link: ExecutiveLink, condition: FormationCondition, world_seed: int) -> dict:
     """One trial's record (see the module's docstring)."""
-    recorder, truth = StatusRecorder(link.lc), TruthMonitor(link.lc)
+    recorder, truth = StatusRecorder(link.lc, link.inbox), TruthMonitor(link.lc, link.inbox)
     try:
         execute(link, Cmd.KIND_SET_ROLES, 10.0, leader=LEADER)
         reset = execute(link, Cmd.KIND_RESET_WORLD, 60.0, world_seed=world_seed)
