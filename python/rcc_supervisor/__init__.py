@@ -17,3 +17,16 @@ try:
     __version__ = version("rcc-supervisor")
 except PackageNotFoundError:  # running from a source tree without installing
     __version__ = "0.0.0"
+
+_API = ("Team", "STEPS", "Observation", "Wrench", "MissionResult", "MissionFailure", "quiet_lcm_url",
+        "scenario_file")
+
+
+def __getattr__(name: str):
+    """`from rcc_supervisor import Team` (and the rest of rcc_supervisor.api), imported on first
+    use so that `rcc --help` does not load the executive's bindings."""
+    if name in _API:
+        from . import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -11,7 +11,8 @@ Contract:
     vision check); a MissionFailure becomes the outcome, by kind, with its reason. Anything else
     (an interrupt, a bug) propagates: the caller decides, and end() records its outcome.
   - close() reads the result (the commands' counts, the seated beams by truth, the record) and
-    unsubscribes the truth monitor and the client: the link outlives the run.
+    unsubscribes the truth monitor and the client (one it made; a client passed in is the
+    caller's): the link outlives the run.
   - run_mission does all of it for a caller with nothing between the steps (the campaigns, Table III).
 Nothing here stops the rovers, writes files or prints: the callers do what they need of that.
 """
@@ -83,11 +84,13 @@ class MissionRun:
     end sets it) and, at close, its result."""
 
     def __init__(self, link: ExecutiveLink, settings: dict, procedure: Procedure, *,
-                 observe_images: int = 0, progress: Callable[[str], None] = print):
+                 observe_images: int = 0, progress: Callable[[str], None] = print,
+                 client: TeamClient | None = None):
         self.link = link
         self.truth = TruthMonitor(link.lc)
         self.publisher = StatePublisher(link)
-        self.client = TeamClient.from_settings(link, settings, observe_images=observe_images)
+        self._own_client = client is None   # a client passed in belongs to the caller (close keeps it)
+        self.client = client or TeamClient.from_settings(link, settings, observe_images=observe_images)
         self.mission = Mission(self.client, settings, self.truth, self.publisher, Procedure(procedure),
                                progress=progress)
         self.started = False
@@ -137,7 +140,8 @@ class MissionRun:
         """The result as the run stands; then the truth monitor and the client unsubscribe."""
         result = self._result()
         self.truth.close()
-        self.client.close()
+        if self._own_client:
+            self.client.close()
         return result
 
     def _result(self) -> MissionResult:
