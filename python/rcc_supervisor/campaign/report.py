@@ -7,7 +7,7 @@ samples) with percentile-bootstrap intervals (95 %, 2,000 resamples, seeded: the
 repeatable) and, from SIM_TRUTH, the median follower formation error at the end of the run
 (along track and lateral, every trial that ran to its end); for Table III and the mission, the
 mean iterations and the largest grasp-point error. Errors (harness problems) are listed apart and never counted as failures.
-Plots: per condition, the distribution of per-trial means and σ, with the paper's values marked.
+Plots: campaign/report_plots.py.
 """
 
 from __future__ import annotations
@@ -24,16 +24,6 @@ from .store import read_table
 
 CONFIDENCE = 0.95
 RESAMPLES = 2000
-# The paper's values (§4.1, Tables I and II): range of its per-run means and σ per condition key.
-PAPER = {
-    "table1": {"velocity_control": {"mean": (-0.05, 0.02), "std": (0.16, 0.22)},
-               "no_control_no_delay": {"mean": (-1.76, -0.06), "std": (0.25, 0.79)},
-               "no_control_delay": {"mean": (-2.30, -2.03), "std": (0.79, 1.02)}},
-    "table2": {"velocity_control": {"std": (3.93, 7.16)},
-               "no_control_no_delay": {"std": (6.66, 12.38)}},
-}
-
-
 def wilson(failures: int, trials: int) -> tuple[float, float]:
     if trials == 0:
         return (math.nan, math.nan)
@@ -146,37 +136,6 @@ def format_report(definition: dict, summary: dict[str, dict]) -> str:
         if s["failures_by_kind"]:
             lines.append(f"{'':<30}failures by kind: " + ", ".join(f"{k} {v}" for k, v in s["failures_by_kind"].items()))
     return "\n".join(lines)
-
-
-def plot(definition: dict, rows: list[dict], out_dir: Path) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    conditions = sorted({r["condition"] for r in rows})
-    ok = [r for r in rows if r["outcome"] == "ok" and math.isfinite(r["mean"])]
-    if not ok:
-        return []
-    paper = PAPER.get(definition["experiment"], {})
-    figure, axes = plt.subplots(1, 2, figsize=(12, 4.5))
-    for axis, quantity in zip(axes, ("mean", "std")):
-        data = [[r[quantity] for r in ok if r["condition"] == c] for c in conditions]
-        axis.boxplot(data, showfliers=True)
-        axis.set_xticks(range(1, len(conditions) + 1), conditions, rotation=20, ha="right", fontsize=8)
-        for i, condition in enumerate(conditions, start=1):
-            band = paper.get(condition.split("@")[0], {}).get(quantity)
-            if band:
-                axis.plot([i - 0.4, i + 0.4], [band[0]] * 2, "r--", linewidth=1)
-                axis.plot([i - 0.4, i + 0.4], [band[1]] * 2, "r--", linewidth=1)
-        axis.set_title(f"per-trial {quantity} (red: the paper's range)")
-        axis.grid(True, alpha=0.3)
-    figure.tight_layout()
-    out_dir.mkdir(parents=True, exist_ok=True)
-    path = out_dir / "distributions.png"
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return [path]
 
 
 def report(directory: str) -> tuple[str, dict]:

@@ -53,8 +53,8 @@ def run(args) -> int:
 
 
 def report(args) -> int:
-    from ..campaign.report import plot
     from ..campaign.report import report as make_report
+    from ..campaign.report_plots import plot
 
     try:
         text, document = make_report(args.directory)

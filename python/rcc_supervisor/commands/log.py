@@ -36,12 +36,17 @@ def summary(path: str) -> str:
     samples = collections.Counter()
     undecoded = collections.Counter()
     first, last = {}, {}
+    sim_first, sim_last = {}, {}
     results = []
     for channel, message, stamp in read_log(path):
         events.append((channel, message))
         counts[channel] += 1
         first.setdefault(channel, stamp)
         last[channel] = stamp
+        utime = getattr(message, "utime", None)
+        if isinstance(utime, int) and utime > 0:
+            sim_first.setdefault(channel, utime)
+            sim_last[channel] = utime
         if message is None:
             undecoded[channel] += 1
         elif isinstance(message, rcc.wrench_t):
@@ -54,12 +59,16 @@ def summary(path: str) -> str:
         raise LogError(f"{path}: the log holds no events (not an lcm-logger log?)")
     gaps = find_gaps(events)
     lines = [f"{path}: {sum(counts.values())} events on {len(counts)} channels", "",
-             f"{'channel':<26} {'count':>8} {'wall Hz':>8} {'undecoded':>9} {'missing':>8}"]
+             "rates per second of simulated time (the messages' utime; '-': no simulated time) and of "
+             "the logger's wall clock", "",
+             f"{'channel':<26} {'count':>8} {'sim Hz':>8} {'wall Hz':>8} {'undecoded':>9} {'missing':>8}"]
     for channel in sorted(counts):
         span = (last[channel] - first[channel]) * 1e-6
         rate = (counts[channel] - 1) / span if span > 0 else 0.0
+        sim_span = (sim_last.get(channel, 0) - sim_first.get(channel, 0)) * 1e-6
+        sim_rate = f"{(counts[channel] - 1) / sim_span:8.1f}" if sim_span > 0 else f"{'-':>8}"
         missing = f"{gaps[channel].missing:8d}" if channel in gaps else f"{'-':>8}"
-        line = f"{channel:<26} {counts[channel]:8d} {rate:8.1f} {undecoded[channel]:9d} {missing}"
+        line = f"{channel:<26} {counts[channel]:8d} {sim_rate} {rate:8.1f} {undecoded[channel]:9d} {missing}"
         if samples[channel]:
             line += f"  ({samples[channel]} F/T samples)"
         lines.append(line)
@@ -82,11 +91,9 @@ def summary(path: str) -> str:
 
 
 def plot(path: str, out_dir: str) -> list[Path]:
-    import matplotlib
+    from .. import figure_style as style
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = style.pyplot()
     series = RoverSeries()
     events = []
     for channel, message, _stamp in read_log(path):
@@ -97,10 +104,10 @@ def plot(path: str, out_dir: str) -> list[Path]:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    figure, (top, bottom) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    figure, (top, bottom) = plt.subplots(2, 1, figsize=(10, 6), sharex=True, layout="constrained")
     for rover, (t, tz, fy) in wrench.items():
-        top.plot(t, tz, linewidth=0.6, label=rover)
-        bottom.plot(t, fy, linewidth=0.6, label=rover)
+        top.plot(t, tz, linewidth=0.6, color=style.rover_colour(rover), label=style.ROVER_LABELS[rover])
+        bottom.plot(t, fy, linewidth=0.6, color=style.rover_colour(rover), label=style.ROVER_LABELS[rover])
     top.set_ylabel("T_Z (N·m)")
     bottom.set_ylabel("F_Y (N)")
     bottom.set_xlabel("simulated time (s)")
@@ -108,22 +115,17 @@ def plot(path: str, out_dir: str) -> list[Path]:
         axes.grid(True, alpha=0.3)
         axes.legend()
     figure.suptitle(f"wrist wrench, {Path(path).name}")
-    figure.tight_layout()
-    paths.append(out / "wrench.png")
-    figure.savefig(paths[-1], dpi=110)
-    plt.close(figure)
-    figure, axes = plt.subplots(figsize=(10, 4))
+    paths.append(style.save(plt, figure, out / "wrench.png"))
+    figure, axes = plt.subplots(figsize=(10, 4), layout="constrained")
     for rover, (t, vc, va) in velocity.items():
-        axes.plot(t, vc, linewidth=0.9, label=f"{rover} commanded")
-        axes.plot(t, va, ":", linewidth=0.9, label=f"{rover} odometry")
+        colour, label = style.rover_colour(rover), style.ROVER_LABELS[rover]
+        axes.plot(t, vc, linewidth=0.9, color=colour, label=f"{label} commanded")
+        axes.plot(t, va, ":", linewidth=0.9, color=colour, label=f"{label} odometry")
     axes.set_ylabel("velocity along the motion (cm/s)")
     axes.set_xlabel("simulated time (s)")
     axes.grid(True, alpha=0.3)
     axes.legend()
-    figure.tight_layout()
-    paths.append(out / "velocity.png")
-    figure.savefig(paths[-1], dpi=110)
-    plt.close(figure)
+    paths.append(style.save(plt, figure, out / "velocity.png"))
     return paths
 
 

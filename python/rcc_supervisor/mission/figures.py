@@ -1,7 +1,8 @@
 """The mission's pictures, drawn from its LCM log (lcm-logger): a top-down map of both rovers, the
-beams, the structure and the storage over the whole mission (SIM_TRUTH); the follower-side wrench
-of both rovers with the mission's steps shaded; and the state machine's timeline
-(RCC_SUPERVISOR_STATE)."""
+beams, the structure and the storage over the whole mission (SIM_TRUTH), framed on what the run
+covered; both rovers' wrist wrench, T_Z and F_Y on axes of their own, with the mission's steps
+shaded and named in a legend; and the state machine's timeline (RCC_SUPERVISOR_STATE), the steps
+shaded the same way. Colours and layout: figure_style.py."""
 
 from __future__ import annotations
 
@@ -10,10 +11,12 @@ from pathlib import Path
 
 import rcc
 
+from .. import figure_style as style
 from ..commands.log import read_log
 from ..log_gaps import find_gaps
 from ..log_series import RoverSeries
 
+MAP_WIDTH_IN = 8.0   # the map's axes, inches
 STATES = ["BEGIN", "SEARCH", "COARSE", "FINE", "ALIGNED", "FAILED", "SEATED", "NOT_SEATED"]
 
 
@@ -43,91 +46,109 @@ def _collect(log_path: str):
 def mission_figures(log_path: str, out_dir: Path, world: dict, steps: list[dict]) -> list[Path]:
     """The three pictures of a mission's log into out_dir: map_topdown.png, wrench_phases.png and
     state_timeline.png."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = style.pyplot()
     chassis, beams, wrench, states = _collect(log_path)
     return [_map(plt, out_dir, world, chassis, beams), _wrench(plt, out_dir, wrench, steps),
             _timeline(plt, out_dir, states, steps)]
 
 
-def _save(plt, fig, path: Path) -> Path:
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+def _structure_walls(world: dict) -> list[tuple[float, float, float, float]]:
+    s, length = world["structure"], world["beam"]["length_m"]
+    half, cx, cy = s["side_m"] / 2.0, s["x_m"], s["y_m"]
+    return [(cx - half, cy - length / 2, cx - half, cy + length / 2), (cx + half, cy - length / 2, cx + half, cy + length / 2),
+            (cx - length / 2, cy - half, cx + length / 2, cy - half), (cx - length / 2, cy + half, cx + length / 2, cy + half)]
+
+
+def _beam_segment(x: float, y: float, q, length_m: float) -> tuple[list[float], list[float]]:
+    w, qx, qy, qz = q
+    yaw = math.atan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+    dx, dy = -math.sin(yaw) * length_m / 2, math.cos(yaw) * length_m / 2
+    return [x - dx, x + dx], [y - dy, y + dy]
+
+
+def _map_lines(world: dict, chassis: dict, beams: dict) -> list[tuple[list, list, dict]]:
+    """(xs, ys, plot options) of every line of the map: the structure's walls, the beams every
+    150th truth sample and at the end, each rover's path and where it ended."""
+    lines = [([x0, x1], [y0, y1], {"color": "saddlebrown", "lw": 4, "label": "structure" if k == 0 else None})
+             for k, (x0, y0, x1, y1) in enumerate(_structure_walls(world))]
+    for samples in beams.values():
+        for k, (_t, _name, x, y, q) in enumerate(samples):
+            last = k == len(samples) - 1
+            if k == 0 or last or k % 150 == 0:
+                bx, by = _beam_segment(x, y, q, world["beam"]["length_m"])
+                lines.append((bx, by, {"color": "0.15" if last else "0.75", "lw": 1.5, "zorder": 2 if last else 1}))
+    lines += [([], [], {"color": "0.75", "lw": 1.5, "label": "beams, every 150th truth sample"}),
+              ([], [], {"color": "0.15", "lw": 1.5, "label": "beams at the end"})]
+    for name, points in chassis.items():
+        rover = name.split("/")[0]
+        if points:
+            px, py = (list(v) for v in zip(*points))
+            colour, label = style.rover_colour(rover), style.ROVER_LABELS[rover]
+            lines.append((px, py, {"color": colour, "lw": 1.2, "label": f"{label} chassis path"}))
+            lines.append((px[-1:], py[-1:], {"color": colour, "marker": "o", "ls": "", "label": f"{label} at the end"}))
+    return lines
 
 
 def _map(plt, out_dir: Path, world: dict, chassis: dict, beams: dict) -> Path:
-    """Top-down: both rovers' paths, the beams every 150th sample (the last in black), the structure."""
-    beam_length = world["beam"]["length_m"]
-    fig, ax = plt.subplots(figsize=(11, 4.5))
-    s = world["structure"]
-    half = s["side_m"] / 2.0
-    cx, cy = s["x_m"], s["y_m"]
-    for (x0, y0, x1, y1) in ((cx - half, cy - beam_length / 2, cx - half, cy + beam_length / 2),
-                             (cx + half, cy - beam_length / 2, cx + half, cy + beam_length / 2),
-                             (cx - beam_length / 2, cy - half, cx + beam_length / 2, cy - half),
-                             (cx - beam_length / 2, cy + half, cx + beam_length / 2, cy + half)):
-        ax.plot([x0, x1], [y0, y1], color="saddlebrown", lw=4, label="structure" if x0 == cx - half and y0 < cy else None)
-    colours = {"srr/chassis": "tab:blue", "srr2k/chassis": "tab:red"}
-    for name, points in chassis.items():
-        if points:
-            xs, ys = zip(*points)
-            ax.plot(xs, ys, color=colours[name], lw=1.2, label=f"{name.split('/')[0].upper()} chassis")
-            ax.plot(xs[-1], ys[-1], "o", color=colours[name])
-    for beam, samples in beams.items():
-        for k, (t, name, x, y, q) in enumerate(samples):
-            if k not in (0, len(samples) - 1) and k % 150:
-                continue
-            w, qx, qy, qz = q
-            yaw = math.atan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
-            dx, dy = -math.sin(yaw) * beam_length / 2, math.cos(yaw) * beam_length / 2
-            style = "-"
-            ax.plot([x - dx, x + dx], [y - dy, y + dy], style, color="0.2" if k == len(samples) - 1 else "0.75", lw=1.5)
+    """Top-down: the lines of _map_lines, framed on all of them with a 0.4 m margin, on axes of
+    MAP_WIDTH_IN whose height follows the framed area (equal scales), in a figure sized around
+    them: room for the labels on the left and below, the title above, the legend on the right."""
+    lines = _map_lines(world, chassis, beams)
+    xs = [x for line in lines for x in line[0]]
+    ys = [y for line in lines for y in line[1]]
+    margin = 0.4
+    (x0, x1), (y0, y1) = (min(xs) - margin, max(xs) + margin), (min(ys) - margin, max(ys) + margin)
+    width_in = MAP_WIDTH_IN
+    height_in = width_in * (y1 - y0) / (x1 - x0)
+    left_in, right_in, bottom_in, top_in = 0.9, 2.7, 0.6, 0.45
+    figure_w, figure_h = left_in + width_in + right_in, bottom_in + max(height_in, 1.9) + top_in
+    fig = plt.figure(figsize=(figure_w, figure_h))
+    ax = fig.add_axes((left_in / figure_w, bottom_in / figure_h, width_in / figure_w, height_in / figure_h))
+    for lx, ly, options in lines:
+        ax.plot(lx, ly, **options)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
     ax.set_xlabel("world x (m)")
     ax.set_ylabel("world y (m)")
-    ax.set_title("top-down: rover paths, beams (grey: every 15 s, black: last), structure (brown)")
-    ax.legend(loc="upper left", fontsize=8)
-    return _save(plt, fig, out_dir / "map_topdown.png")
+    ax.set_title("top-down view of the mission (SIM_TRUTH)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False, borderaxespad=0.0)
+    return style.save(plt, fig, out_dir / "map_topdown.png")
 
 
 def _wrench(plt, out_dir: Path, wrench: dict, steps: list[dict]) -> Path:
-    """Both rovers' T_Z and F_Y over the mission, its steps shaded."""
-    fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
-    for rover, colour in (("srr", "tab:blue"), ("srr2k", "tab:red")):
+    """Both rovers' T_Z (N·m) and F_Y (N) over the mission on axes of their own, the steps shaded."""
+    fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True, layout="constrained")
+    for rover in style.ROVERS:
         t, tz, fy = wrench[rover]
-        axes[0].plot(t, tz, lw=0.5, color=colour, label=rover.upper())
-        axes[1].plot(t, fy, lw=0.5, color=colour, label=rover.upper())
-    palette = ["#f0f0ff", "#fff0f0", "#f0fff0", "#fffff0", "#f0ffff", "#fff0ff"]
-    for k, step in enumerate(steps):
-        start, end = step.get("start_utime", 0) * 1e-6, step.get("end_utime", step.get("start_utime", 0)) * 1e-6
-        for axis in axes:
-            axis.axvspan(start, end, color=palette[k % len(palette)], zorder=0)
-        axes[0].text(start, axes[0].get_ylim()[1] if axes[0].lines else 0, step["step"], fontsize=7, va="top")
-    axes[0].set_ylabel("T_Z (N·m)")
-    axes[1].set_ylabel("F_Y (N)")
+        colour = style.rover_colour(rover)
+        axes[0].plot(t, tz, lw=0.5, color=colour, label=style.ROVER_LABELS[rover])
+        axes[1].plot(t, fy, lw=0.5, color=colour, label=style.ROVER_LABELS[rover])
+    step_handles = style.shade_steps(axes, steps)
+    axes[0].set_ylabel("wrist T_Z (N·m)")
+    axes[1].set_ylabel("wrist F_Y (N)")
     axes[1].set_xlabel("simulated time (s)")
-    axes[0].legend(fontsize=8)
-    axes[0].set_title("wrist wrench with the mission's steps shaded")
-    return _save(plt, fig, out_dir / "wrench_phases.png")
+    rover_handles, _labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles=rover_handles + step_handles, loc="outside right upper", fontsize=8, frameon=False,
+               title="rover, mission step")
+    axes[0].set_title("wrist wrench over the mission, its steps shaded")
+    return style.save(plt, fig, out_dir / "wrench_phases.png")
 
 
 def _timeline(plt, out_dir: Path, states: list, steps: list[dict]) -> Path:
-    """The state machine's states (RCC_SUPERVISOR_STATE) over simulated time, the steps marked."""
-    fig, ax = plt.subplots(figsize=(11, 3.5))
+    """The state machine's states (RCC_SUPERVISOR_STATE) over simulated time, the steps shaded."""
+    fig, ax = plt.subplots(figsize=(11, 3.5), layout="constrained")
     if states:
         t = [s_[0] for s_ in states]
         level = [STATES.index(s_[2]) if s_[2] in STATES else -1 for s_ in states]
         ax.step(t, level, where="post", color="tab:purple")
         ax.plot(t, level, "o", ms=3, color="tab:purple")
-        for step in steps:
-            ax.axvline(step.get("start_utime", 0) * 1e-6, color="0.8", lw=0.8)
-            ax.text(step.get("start_utime", 0) * 1e-6, len(STATES) - 0.5, step["step"], fontsize=7, rotation=90, va="top")
+    step_handles = style.shade_steps([ax], steps)
+    if step_handles:
+        fig.legend(handles=step_handles, loc="outside right upper", fontsize=8, frameon=False, title="mission step")
     ax.set_yticks(range(len(STATES)), STATES)
+    ax.set_ylim(-0.5, len(STATES) - 0.5)
     ax.set_xlabel("simulated time (s)")
+    ax.set_ylabel("alignment state")
     ax.set_title("supervisor decisions (RCC_SUPERVISOR_STATE)")
-    return _save(plt, fig, out_dir / "state_timeline.png")
+    return style.save(plt, fig, out_dir / "state_timeline.png")

@@ -4,7 +4,9 @@ mission step, the alignment state and the last action of the supervisor written 
 
 One frame per `frame_period_s` of simulated time (SIM_TRUTH sample at or before it); the
 supervisor's text is that of the last RCC_SUPERVISOR_STATE at or before the frame. The view
-fits every body the run ever had, with a margin. `write_animation(log, out)` returns the path.
+fits every body the run ever had, with a margin. Every frame has a scale bar (a round length near a
+sixth of the width, in metres) and a key to the colours: the rovers, and the beams carried, stored,
+in the structure and loose. `write_animation(log, out)` returns the path.
 """
 
 from __future__ import annotations
@@ -43,6 +45,40 @@ class _View:
         u = WIDTH / 2.0 + (p[:, 0] - self.cx) * self.scale
         v = BANNER + (HEIGHT - BANNER) / 2.0 - (p[:, 1] - self.cy) * self.scale
         return list(zip(u.tolist(), v.tolist()))
+
+
+KEY = (("SRR", "srr"), ("SRR2K", "srr2k"), ("beam carried", "beam/carried"), ("beam stored", "beam/storage"),
+       ("beam in the structure", "beam/structure"), ("beam loose", "beam/free"))
+
+
+def scale_bar_m(metres_per_pixel: float, width_px: int = WIDTH) -> float:
+    """The round length (1, 2 or 5 x 10^k m) nearest below a sixth of the frame's width."""
+    target = width_px / 6.0 * metres_per_pixel
+    exponent = np.floor(np.log10(target))
+    for mantissa in (5.0, 2.0, 1.0):
+        if mantissa * 10 ** exponent <= target:
+            return float(mantissa * 10 ** exponent)
+    return float(10 ** exponent)
+
+
+def _draw_key(draw, view: "_View", font) -> None:
+    """The scale bar at the bottom left and the colour key at the bottom right."""
+    length_m = scale_bar_m(1.0 / view.scale)
+    x0, y = 16, HEIGHT - 20
+    x1 = x0 + length_m * view.scale
+    draw.rectangle([x0 - 6, y - 22, x1 + 6, y + 10], fill=(255, 255, 255))
+    draw.line([(x0, y), (x1, y)], fill=(0, 0, 0), width=3)
+    for x in (x0, x1):
+        draw.line([(x, y - 5), (x, y + 5)], fill=(0, 0, 0), width=2)
+    draw.text((x0, y - 20), f"{length_m:g} m", fill=(0, 0, 0), font=font)
+    row_px = 17
+    left = WIDTH - 190
+    top = HEIGHT - 8 - row_px * len(KEY)
+    draw.rectangle([left - 8, top - 6, WIDTH - 6, HEIGHT - 4], fill=(255, 255, 255))
+    for k, (label, colour) in enumerate(KEY):
+        v = top + k * row_px
+        draw.rectangle([left, v + 2, left + 18, v + 12], fill=_rgb(scene.COLOURS[colour]), outline=(20, 20, 20))
+        draw.text((left + 26, v), label, fill=(0, 0, 0), font=font)
 
 
 def _font(size: int):
@@ -101,6 +137,7 @@ def write_animation(log: RunLog, out: Path, frame_period_s: float = 2.0, frame_m
                 (u, v), = view([bodies[f"{rover}/chassis"][0][:2]])
                 draw.text((u + 12, v + 12), rover.upper(), fill=(0, 0, 0), font=small)
         k = bisect.bisect_right(state_times, frame_time) - 1
+        _draw_key(draw, view, small)
         draw.rectangle([0, 0, WIDTH, BANNER], fill=(255, 255, 255))
         draw.text((10, 6), f"t = {frame_time * 1e-6:6.1f} s (simulated)", fill=(0, 0, 0), font=big)
         if k >= 0:

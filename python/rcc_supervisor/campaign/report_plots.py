@@ -1,0 +1,110 @@
+"""The campaign report's pictures (`rcc campaign report`), one per experiment, every one with
+labelled axes and units:
+
+  table1, table2  distributions.png: per condition, the per-trial means and σ of the follower's
+                  T_Z - T_Z0 (N·m) or F_Y - F_Y0 (N), with the paper's ranges drawn in this
+                  software's sign convention (below)
+  table3, mission outcomes.png: per condition, the trials by outcome, the alignment iterations
+                  per trial, and the larger of the two grasp-point errors (mm, SIM_TRUTH)
+
+Sign: the executive's wrist torque is about the sensor's z (up), counter-clockwise positive
+(lcm_types/wrench_t.lcm). In it, the follower's T_Z in the delayed, uncontrolled drive of Table I
+is positive (docs/results.md: median of the run means +2.04 N·m), where the paper prints it
+negative (-2.03 to -2.30): the paper's Table I means are drawn negated. Its σ ranges have no sign.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from .. import figure_style as style
+
+# The paper's values (§4.1, Tables I and II), in the paper's sign: its per-run means and σ per condition.
+PAPER = {
+    "table1": {"velocity_control": {"mean": (-0.05, 0.02), "std": (0.16, 0.22)},
+               "no_control_no_delay": {"mean": (-1.76, -0.06), "std": (0.25, 0.79)},
+               "no_control_delay": {"mean": (-2.30, -2.03), "std": (0.79, 1.02)}},
+    "table2": {"velocity_control": {"std": (3.93, 7.16)},
+               "no_control_no_delay": {"std": (6.66, 12.38)}},
+}
+SIGN_TO_OURS = {"table1": {"mean": -1.0, "std": 1.0}, "table2": {"mean": 1.0, "std": 1.0}}
+QUANTITY = {"table1": ("follower T_Z - T_Z0", "N·m"), "table2": ("follower F_Y - F_Y0", "N")}
+OUTCOMES = ("ok", "failure", "error")
+OUTCOME_COLOURS = {"ok": "#4daf4a", "failure": "#e41a1c", "error": "0.5"}
+
+
+def paper_band(experiment: str, condition: str, quantity: str) -> tuple[float, float] | None:
+    """The paper's range for a condition's per-trial `quantity` ("mean" or "std") in our sign."""
+    band = PAPER.get(experiment, {}).get(condition.split("@")[0], {}).get(quantity)
+    if band is None:
+        return None
+    sign = SIGN_TO_OURS[experiment][quantity]
+    return tuple(sorted((sign * band[0], sign * band[1])))
+
+
+def plot(definition: dict, rows: list[dict], out_dir: Path) -> list[Path]:
+    """The experiment's picture into out_dir; [] when no trial has anything to draw."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if definition["experiment"] in QUANTITY:
+        return _distributions(definition["experiment"], rows, out_dir)
+    return _outcomes(rows, out_dir)
+
+
+def _distributions(experiment: str, rows: list[dict], out_dir: Path) -> list[Path]:
+    ok = [r for r in rows if r["outcome"] == "ok" and math.isfinite(r["mean"])]
+    if not ok:
+        return []
+    plt = style.pyplot()
+    conditions = sorted({r["condition"] for r in ok})
+    name, unit = QUANTITY[experiment]
+    figure, axes = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
+    for axis, quantity, label in zip(axes, ("mean", "std"), ("per-trial mean", "per-trial σ")):
+        axis.boxplot([[r[quantity] for r in ok if r["condition"] == c] for c in conditions], showfliers=True)
+        axis.set_xticks(range(1, len(conditions) + 1), conditions, rotation=20, ha="right", fontsize=8)
+        drawn = False
+        for i, condition in enumerate(conditions, start=1):
+            band = paper_band(experiment, condition, quantity)
+            if band:
+                axis.fill_between([i - 0.4, i + 0.4], band[0], band[1], color="tab:red", alpha=0.15, lw=0,
+                                  label=None if drawn else "the paper's range (our sign)")
+                drawn = True
+        axis.set_ylabel(f"{label} of {name} ({unit})")
+        axis.set_xlabel("condition")
+        axis.set_title(f"{label}, {len(ok)} trials that ran to their end")
+        axis.grid(True, alpha=0.3)
+        if drawn:
+            axis.legend(loc="best", fontsize=8)
+    return [style.save(plt, figure, out_dir / "distributions.png")]
+
+
+def _outcomes(rows: list[dict], out_dir: Path) -> list[Path]:
+    if not rows:
+        return []
+    plt = style.pyplot()
+    conditions = sorted({r["condition"] for r in rows})
+    figure, axes = plt.subplots(1, 3, figsize=(13, 4.5), layout="constrained")
+    bottom = [0] * len(conditions)
+    for outcome in OUTCOMES:
+        counts = [sum(1 for r in rows if r["condition"] == c and r["outcome"] == outcome) for c in conditions]
+        axes[0].bar(range(len(conditions)), counts, bottom=bottom, color=OUTCOME_COLOURS[outcome], label=outcome)
+        bottom = [b + n for b, n in zip(bottom, counts)]
+    axes[0].set_ylabel("trials")
+    axes[0].set_title("outcomes")
+    axes[0].legend(fontsize=8)
+    ran = [r for r in rows if r["outcome"] != "error"]
+    axes[1].boxplot([[r["iterations"] for r in ran if r["condition"] == c] for c in conditions])
+    axes[1].set_ylabel("alignment iterations per trial")
+    axes[1].set_title("iterations (every trial that ran)")
+    errors = [[1000 * max(r["alignment_error_srr_m"], r["alignment_error_srr2k_m"]) for r in ran
+               if r["condition"] == c and math.isfinite(max(r["alignment_error_srr_m"], r["alignment_error_srr2k_m"]))]
+              for c in conditions]
+    axes[2].boxplot(errors)
+    axes[2].set_ylabel("larger grasp-point error (mm)")
+    axes[2].set_title("grasp-point error before lowering (truth)")
+    for k, axis in enumerate(axes):
+        positions = range(len(conditions)) if k == 0 else range(1, len(conditions) + 1)
+        axis.set_xticks(list(positions), conditions, rotation=20, ha="right", fontsize=8)
+        axis.set_xlabel("condition")
+        axis.grid(True, axis="y", alpha=0.3)
+    return [style.save(plt, figure, out_dir / "outcomes.png")]

@@ -1,0 +1,244 @@
+"""Every picture the package draws, rendered from a small log (or rows) and checked for what a
+reader needs, through matplotlib's own renderer extents rather than pixels: no two pieces of text
+overlap, all text lies inside the figure, each axis is labelled with its unit, series have a
+legend, each rover has the one colour of figure_style in every figure, and the map is framed on
+what it shows. The log is written here with the real message types: two rovers driving along x
+past short mission steps (a 3 s grasp between a long storage and a long transport: names written
+at each step's start would collide there), wrench samples and the supervisor's states."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+
+import lcm
+import matplotlib.text
+import numpy as np
+import pytest
+
+import rcc
+from rcc_supervisor import figure_style as style
+from rcc_supervisor.campaign.report_plots import paper_band
+from rcc_supervisor.campaign.report_plots import plot as campaign_plot
+from rcc_supervisor.mission.figures import mission_figures
+from rcc_supervisor.settings import load_settings
+from rcc_supervisor.status_recorder import RoverSeries
+
+STEPS = [("storage", 0.0, 40.0), ("grasp", 40.0, 43.0), ("transport", 43.0, 120.0), ("phase1", 120.0, 150.0),
+         ("phase2", 150.0, 170.0), ("place", 170.0, 176.0), ("verify", 176.0, 178.0), ("depart", 178.0, 190.0)]
+UNITLESS_LABELS = {"alignment state", "condition", "trials", "alignment iterations per trial"}  # names and counts
+
+
+def _truth(t_s: float) -> rcc.sim_truth_t:
+    m = rcc.sim_truth_t()
+    m.utime, m.step = int(t_s * 1e6), int(t_s * 200)
+    x = -4.0 + 0.045 * t_s
+    bodies = [("srr/chassis", (x, 0.65, 0.2)), ("srr/gripper", (x + 0.5, 0.6, 0.4)),
+              ("srr2k/chassis", (x, -0.8, 0.2)), ("srr2k/gripper", (x + 0.5, -0.6, 0.4)),
+              ("beam1/carried" if t_s > 43 else "beam1/storage", (x + 0.5, 0.0, 0.4)),
+              ("beam2/storage", (-2.6, 0.0, 0.3))]
+    m.n_bodies = len(bodies)
+    m.body_names = [name for name, _ in bodies]
+    m.position_m = [list(p) for _, p in bodies]
+    m.quaternion_wxyz = [[1.0, 0.0, 0.0, 0.0] for _ in bodies]
+    m.linear_velocity_mps = [[0.0, 0.0, 0.0] for _ in bodies]
+    m.angular_velocity_radps = [[0.0, 0.0, 0.0] for _ in bodies]
+    m.seated = [False for _ in bodies]
+    return m
+
+
+def _wrench(rover: str, tick: int) -> rcc.wrench_t:
+    m = rcc.wrench_t()
+    m.rover, m.frame, m.n_samples, m.first_sample_index = rover, f"{rover}/wrist_ft", 20, tick * 20
+    m.sample_utime = [int((tick * 20 + i) * 5000) for i in range(20)]
+    m.utime = m.sample_utime[-1]
+    m.force_n = [[0.0, 3.0 * math.sin(t * 1e-6 / 7.0), -20.0] for t in m.sample_utime]
+    m.torque_nm = [[0.0, 0.0, 0.8 * math.sin(t * 1e-6 / 5.0)] for t in m.sample_utime]
+    m.saturated = [False] * 20
+    return m
+
+
+def _state(t_s: float, step: str, state: str) -> rcc.supervisor_state_t:
+    m = rcc.supervisor_state_t()
+    m.utime, m.mission_step, m.fsm_state, m.leader, m.target = int(t_s * 1e6), step, state, "srr", "structure"
+    m.range_x_m = m.lateral_y_m = m.heading_rad = m.correction_x_m = m.correction_y_m = [math.nan, math.nan]
+    return m
+
+
+@pytest.fixture(scope="module")
+def small_log(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("figures") / "small.lcmlog"
+    log = lcm.EventLog(str(path), "w", overwrite=True)
+    wall = itertools.count(1_000_000, 1000)
+    for tick in range(0, 1900):
+        t_s = tick * 0.1
+        if tick % 5 == 0:
+            log.write_event(next(wall), "SIM_TRUTH", _truth(t_s).encode())
+        for rover in ("srr", "srr2k"):
+            log.write_event(next(wall), f"RCC_WRENCH_{rover.upper()}", _wrench(rover, tick).encode())
+        if tick % 20 == 0:
+            step = next(name for name, start, end in STEPS if start <= t_s < end or name == "depart")
+            state = "ALIGNED" if step in ("storage", "phase1", "phase2") and tick % 40 == 0 else "FINE"
+            log.write_event(next(wall), "RCC_SUPERVISOR_STATE", _state(t_s, step, state).encode())
+    log.close()
+    return path
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """Every figure handed to figure_style.save, drawn (the renderer has its extents) before it closes."""
+    figures = {}
+    real_save = style.save
+
+    def keep(plt, fig, path):
+        fig.savefig(path, dpi=style.DPI)
+        fig.canvas.draw()   # again at the figure's own dpi: the extents below are of this drawing
+        figures[Path(path).name] = (fig, fig.canvas.get_renderer())
+        return path
+    monkeypatch.setattr(style, "save", keep)
+    yield figures
+    monkeypatch.setattr(style, "save", real_save)
+
+
+def texts(fig) -> list[matplotlib.text.Text]:
+    """The text a reader sees: every visible, non-empty Text, tick labels only of the ticks drawn
+    (matplotlib keeps labels of ticks outside the view, undrawn)."""
+    ticks = {id(t) for axis in fig.axes for a in (axis.xaxis, axis.yaxis)
+             for tick in a.get_major_ticks() + a.get_minor_ticks() for t in (tick.label1, tick.label2)}
+    drawn = {id(t) for axis in fig.axes for a in (axis.xaxis, axis.yaxis)
+             for tick in a._update_ticks() for t in (tick.label1, tick.label2)}
+    return [t for t in fig.findobj(matplotlib.text.Text)
+            if t.get_visible() and t.get_text().strip() and (id(t) not in ticks or id(t) in drawn)]
+
+
+def check_readable(name: str, fig, renderer) -> None:
+    boxes = [(t.get_text(), t.get_window_extent(renderer)) for t in texts(fig)]
+    figure_box = fig.bbox
+    for text, box in boxes:
+        assert box.x0 >= figure_box.x0 - 1 and box.x1 <= figure_box.x1 + 1 and \
+            box.y0 >= figure_box.y0 - 1 and box.y1 <= figure_box.y1 + 1, f"{name}: {text!r} is cut off"
+    for (a, box_a), (b, box_b) in itertools.combinations(boxes, 2):
+        overlap = min(box_a.x1, box_b.x1) - max(box_a.x0, box_b.x0), min(box_a.y1, box_b.y1) - max(box_a.y0, box_b.y0)
+        assert min(overlap) <= 0.5, f"{name}: {a!r} and {b!r} overlap"
+    for axis in fig.axes:
+        xlabel = axis.get_xlabel() or next((other.get_xlabel() for other in fig.axes if other is not axis
+                                            and axis.get_shared_x_axes().joined(axis, other)), "")
+        for label in (xlabel, axis.get_ylabel()):
+            assert label, f"{name}: an axis without a label"
+            assert "(" in label or label in UNITLESS_LABELS, f"{name}: {label!r} names no unit"
+
+
+def line_colours(fig, label: str) -> set[str]:
+    import matplotlib.colors
+
+    return {matplotlib.colors.to_hex(line.get_color()) for axis in fig.axes for line in axis.get_lines()
+            if line.get_label() == label}
+
+
+def test_mission_figures_are_readable_framed_and_in_the_rovers_colours(small_log, tmp_path, drawn):
+    world = load_settings([], []).values["world"]
+    steps = [{"step": name, "start_utime": int(start * 1e6), "end_utime": int(end * 1e6)} for name, start, end in STEPS]
+    written = mission_figures(str(small_log), tmp_path, world, steps)
+    assert sorted(p.name for p in written) == ["map_topdown.png", "state_timeline.png", "wrench_phases.png"]
+    for name, (fig, renderer) in drawn.items():
+        check_readable(name, fig, renderer)
+    wrench, _ = drawn["wrench_phases.png"]
+    step_legend = [t.get_text() for legend in wrench.legends + [a.get_legend() for a in wrench.axes if a.get_legend()]
+                   for t in legend.get_texts()]
+    assert [s for s, _, _ in STEPS] == [s for s in step_legend if s in dict((n, 0) for n, _, _ in STEPS)]
+    for rover in style.ROVERS:
+        assert line_colours(wrench, style.ROVER_LABELS[rover]) == {style.rover_colour(rover)}
+    topdown, _ = drawn["map_topdown.png"]
+    (ax,) = topdown.axes
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"SRR at the end", "SRR2K at the end", "beams at the end", "structure"} <= set(labels)
+    # framed on the data: the rovers' paths, the beams and the structure fill the axes to a 0.4 m margin
+    xs = np.concatenate([line.get_xdata() for line in ax.get_lines() if len(line.get_xdata())])
+    ys = np.concatenate([line.get_ydata() for line in ax.get_lines() if len(line.get_ydata())])
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    assert x0 == pytest.approx(xs.min() - 0.4) and x1 == pytest.approx(xs.max() + 0.4)
+    assert y0 == pytest.approx(ys.min() - 0.4) and y1 == pytest.approx(ys.max() + 0.4)
+
+
+def test_the_top_down_animation_has_a_scale_bar_and_a_key(small_log, tmp_path):
+    from PIL import Image
+
+    from rcc_supervisor.viewers import animation, scene
+    from rcc_supervisor.viewers.run_log import RunLog
+
+    assert [animation.scale_bar_m(m) for m in (0.001, 0.0125, 0.02)] == [0.1, 2.0, 2.0]
+    gif = animation.write_animation(RunLog.load(small_log), tmp_path / "topdown.gif", frame_period_s=60.0)
+    with Image.open(gif) as image:
+        frame = image.convert("RGB")
+    assert {label for label, _ in animation.KEY} >= {"beam carried", "beam stored"}
+    # the key's swatch of every colour is in the frame, at the bottom right
+    corner = np.asarray(frame)[-120:, -200:].reshape(-1, 3)
+    for _label, colour in animation.KEY:
+        rgb = np.array([round(255 * c) for c in scene.COLOURS[colour][:3]])
+        assert (np.abs(corner.astype(int) - rgb).sum(axis=1) <= 24).any(), f"no {colour} swatch"
+    assert scene.COLOURS["beam/carried"] != scene.COLOURS["beam/free"]
+
+
+def _row(condition, mean, std, outcome="ok", iterations=0, error_m=math.nan):
+    return {"condition": condition, "outcome": outcome, "failure_kind": "", "mean": mean, "std": std,
+            "iterations": iterations, "alignment_error_srr_m": error_m, "alignment_error_srr2k_m": error_m}
+
+
+def test_campaign_distributions_have_units_and_the_papers_bands_in_our_sign(tmp_path, drawn):
+    rng = np.random.default_rng(1)
+    rows = [_row(c, m + 0.1 * rng.normal(), s) for c, m, s in
+            [("velocity_control@+300cm", 0.0, 0.1), ("no_control_delay@+300cm", 2.0, 0.64),
+             ("no_control_no_delay@+300cm", 0.1, 0.55)] for _ in range(8)]
+    assert paper_band("table1", "no_control_delay@+300cm", "mean") == (2.03, 2.30)   # the paper prints -2.30..-2.03
+    assert paper_band("table1", "no_control_delay@+300cm", "std") == (0.79, 1.02)
+    (path,) = campaign_plot({"experiment": "table1"}, rows, tmp_path)
+    fig, renderer = drawn[path.name]
+    check_readable(path.name, fig, renderer)
+    assert [a.get_ylabel() for a in fig.axes] == ["per-trial mean of follower T_Z - T_Z0 (N·m)",
+                                                  "per-trial σ of follower T_Z - T_Z0 (N·m)"]
+    mean_axis = fig.axes[0]
+    band = [p for p in mean_axis.collections if p.get_label() == "the paper's range (our sign)"]
+    assert band and band[0].get_paths()[0].vertices[:, 1].min() == pytest.approx(2.03)
+
+
+def test_a_mission_or_table3_campaign_report_draws_outcomes_iterations_and_errors(tmp_path, drawn):
+    rows = [_row("mission", math.nan, math.nan, iterations=8 + k % 3, error_m=0.004 + 0.001 * k) for k in range(9)]
+    rows.append(_row("mission", math.nan, math.nan, outcome="failure", iterations=12))
+    (path,) = campaign_plot({"experiment": "mission"}, rows, tmp_path)
+    fig, renderer = drawn[path.name]
+    check_readable(path.name, fig, renderer)
+    assert [a.get_ylabel() for a in fig.axes] == ["trials", "alignment iterations per trial",
+                                                  "larger grasp-point error (mm)"]
+
+
+def test_experiment_figures_draw_each_rover_in_its_colour(tmp_path, drawn):
+    from rcc_supervisor.experiments.figures import table1_figures
+
+    def series(offset):
+        s = RoverSeries()
+        for k in range(300):
+            s.time_s.append(k * 0.1)
+            s.commanded_velocity_mps.append(0.024 * min(1.0, k / 20))
+            s.torque_z_nm.append(offset + 0.1 * math.sin(k / 9))
+        return s
+    runs = {c: {(300, 0): {"srr": series(0.0), "srr2k": series(1.0)}} for c in ("velocity_control", "no_control_no_delay")}
+    table1_figures(runs, tmp_path)
+    for name, (fig, renderer) in drawn.items():
+        check_readable(name, fig, renderer)
+    velocity, _ = drawn["figure7_velocity_drive.png"]
+    assert line_colours(velocity, "leader (SRR)") == {style.rover_colour("srr")}
+    assert line_colours(velocity, "follower (SRR2K)") == {style.rover_colour("srr2k")}
+
+
+@pytest.mark.slow
+def test_the_figures_of_a_real_missions_log_are_readable(mission_run, tmp_path, drawn):
+    import json
+    import tomllib
+
+    summary = json.loads((mission_run / "summary.json").read_text())
+    world = tomllib.loads((mission_run / "config.toml").read_text())["world"]
+    mission_figures(str(mission_run / "rcc.lcmlog"), tmp_path, world, summary["steps"])
+    assert len(drawn) == 3
+    for name, (fig, renderer) in drawn.items():
+        check_readable(name, fig, renderer)
