@@ -25,6 +25,37 @@ def rcc_cli(*args, timeout=300):
                           text=True, timeout=timeout)
 
 
+def check_images_are_placed(mcap_path) -> None:
+    """Every image's frame is reachable from "world" through /tf (a chain of parents), and each
+    camera has a CameraCalibration in that frame at the image's size, with the configured focal
+    length scaled by the image's downscaling."""
+    from mcap_protobuf.decoder import DecoderFactory  # noqa: F401  (foxglove's schemas are protobuf)
+
+    parents, frames, calibrations = {}, {}, {}
+    with open(mcap_path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        topics = ["/tf", *(f"/camera/{r}/{c}{tail}" for r in ("srr", "srr2k") for c in ("left", "right")
+                           for tail in ("", "/calibration"))]
+        for _schema, channel, _message, decoded in reader.iter_decoded_messages(topics=topics):
+            if channel.topic == "/tf":
+                parents.update({t.child_frame_id: t.parent_frame_id for t in decoded.transforms})
+            elif channel.topic.startswith("/camera/") and channel.topic.endswith("/calibration"):
+                calibrations[channel.topic.removesuffix("/calibration")] = decoded
+            elif channel.topic.startswith("/camera/"):
+                frames[channel.topic] = decoded.frame_id
+    assert len(frames) == 4
+    for topic, frame in frames.items():
+        chain = [frame]
+        while chain[-1] in parents and len(chain) < 10:
+            chain.append(parents[chain[-1]])
+        assert chain[-1] == "world", f"{topic}: frame {frame} reaches {chain}, not the world"
+        calibration = calibrations[topic]
+        assert calibration.frame_id == frame
+        assert calibration.width * 4 == 1024 and calibration.K[0] * 4 == pytest.approx(760.0)  # --images downscaled (4x)
+    for rover in ("srr", "srr2k"):
+        assert parents[f"{rover}/wrist_ft"] == f"{rover}/gripper" and parents[f"{rover}/gripper"] == "world"
+
+
 def log_counts(path) -> collections.Counter:
     return collections.Counter(e.channel for e in lcm.EventLog(str(path), "r"))
 
@@ -40,8 +71,13 @@ def test_mcap_export_holds_every_channel_with_the_logs_counts_and_foxglove_schem
     topics = {c.topic: c for c in summary.channels.values()}
     counts = {summary.channels[i].topic: n for i, n in summary.statistics.channel_message_counts.items()}
     schema_of = {t: summary.schemas[c.schema_id].name for t, c in topics.items()}
-    expected = log_counts(log)
+    everything = log_counts(log)
+    self_tests = ("RCC_SELFTEST_", "LCM_SELF_TEST")   # the processes' loop-back probes, liblcm's own
+    assert any(c.startswith(self_tests) for c in everything)
+    expected = {c: n for c, n in everything.items() if not c.startswith(self_tests)}
     assert "RCC_IMAGE_SRR" in expected and "SIM_TRUTH" in expected
+    assert not [t for t in topics if t.startswith(self_tests)]
+    assert all(name and not name.startswith("schema-") for name in schema_of.values()), schema_of
     for channel, n in expected.items():
         assert counts.get(channel) == n, channel
     assert schema_of["/scene"] == "foxglove.SceneUpdate"
@@ -54,6 +90,10 @@ def test_mcap_export_holds_every_channel_with_the_logs_counts_and_foxglove_schem
     samples = sum(rcc.wrench_t.decode(e.data).n_samples for e in lcm.EventLog(str(log), "r")
                   if e.channel == "RCC_WRENCH_SRR2K")
     assert counts["/srr2k/wrench"] == samples
+    for derived, name in (("/srr/wrench", "rcc.derived.wrench_sample"), ("/srr2k/velocity", "rcc.derived.velocity"),
+                          ("/supervisor/state", "rcc.derived.supervisor_state")):
+        assert schema_of[derived] == name
+    check_images_are_placed(out)
     # The raw channels decode back to the LCM fields (JSON).
     with open(out, "rb") as f:
         results = [json.loads(m.data) for _s, _c, m in make_reader(f).iter_messages(topics=["RCC_MOTION_RESULT"])]

@@ -1,7 +1,7 @@
 """The Foxglove layout that opens an exported run ready to look at (foxglove-sdk's layouts API).
 
 Left: the 3D scene (/scene, /tf) over the camera images. Right, stacked: both rovers' wrist
-wrench (T_Z, F_Y per F/T sample), the velocities along the motion (commanded and odometry), the
+torque T_Z (N·m) and lateral force F_Y (N) per F/T sample, one plot per unit, the velocities along the motion (commanded and odometry), the
 supervisor's states (mission step, alignment state) and its decision log. Import it in Foxglove
 with Layouts -> Import from file, then open the .mcap.
 """
@@ -10,8 +10,9 @@ from __future__ import annotations
 
 from foxglove import layouts as L
 
-ROVERS = ("srr", "srr2k")
-COLOURS = {"srr": "#1f77b4", "srr2k": "#d62728"}
+from ..figure_style import ROVERS, rover_colour
+
+COLOURS = {rover: rover_colour(rover) for rover in ROVERS}
 
 
 def _plot(title: str, series: list[tuple[str, str, str]], y_label: str) -> L.PlotPanel:
@@ -32,9 +33,9 @@ def build_layout(image_topics: list[str]) -> L.Layout:
     left_items = [L.SplitItem(proportion=2, content=three_d)]
     if images:
         left_items.append(L.SplitItem(proportion=1, content=L.SplitContainer(direction="row", items=images)))
-    wrench = _plot("wrist T_Z (N·m) and F_Y (N)",
-                   [(f"/{r}/wrench.torque_nm.z", f"{r.upper()} T_Z", COLOURS[r]) for r in ROVERS]
-                   + [(f"/{r}/wrench.force_n.y", f"{r.upper()} F_Y", COLOURS[r]) for r in ROVERS], "wrench")
+    torque = _plot("wrist T_Z (N·m)", [(f"/{r}/wrench.torque_nm.z", f"{r.upper()} T_Z", COLOURS[r]) for r in ROVERS],
+                   "N·m")
+    force = _plot("wrist F_Y (N)", [(f"/{r}/wrench.force_n.y", f"{r.upper()} F_Y", COLOURS[r]) for r in ROVERS], "N")
     velocity = _plot("velocity along the motion (m/s)",
                      [(f"/{r}/velocity.commanded_mps", f"{r.upper()} commanded", COLOURS[r]) for r in ROVERS]
                      + [(f"/{r}/velocity.actual_mps", f"{r.upper()} odometry", COLOURS[r]) for r in ROVERS], "m/s")
@@ -45,7 +46,7 @@ def build_layout(image_topics: list[str]) -> L.Layout:
                                  timestamp_method="receiveTime")], is_synced=True))
     decisions = L.LogPanel(title="decisions", config=L.LogConfig(topic_to_render="/supervisor/log", show_name=False))
     right = L.SplitContainer(direction="column", items=[
-        L.SplitItem(content=wrench), L.SplitItem(content=velocity), L.SplitItem(content=states),
+        L.SplitItem(content=torque), L.SplitItem(content=force), L.SplitItem(content=velocity), L.SplitItem(content=states),
         L.SplitItem(content=decisions)])
     return L.Layout(content=L.SplitContainer(direction="row", items=[
         L.SplitItem(proportion=3, content=L.SplitContainer(direction="column", items=left_items)),

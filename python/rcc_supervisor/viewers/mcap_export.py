@@ -6,11 +6,18 @@ infinities as null; foreign channels as their raw bytes in base64). Derived topi
 well-known schemas (foxglove-sdk):
   /scene                 foxglove.SceneUpdate     terrain, pads, rovers (chassis, wheels, arm,
                                                   gripper), every beam; one per SIM_TRUTH sample
-  /tf                    foxglove.FrameTransforms world -> every SIM_TRUTH body
-  /camera/<rover>/<cam>  foxglove.CompressedImage the annotated observation images (PNG)
+  /tf                    foxglove.FrameTransforms world -> every SIM_TRUTH body, and the frames
+                                                  of frames.py (cameras on the chassis, wrist
+                                                  sensors on the grippers)
+  /camera/<rover>/<cam>  foxglove.CompressedImage the annotated observation images (PNG), in
+                                                  frame <rover>/camera_<cam>
+  /camera/<rover>/<cam>/calibration  foxglove.CameraCalibration  that camera's intrinsics at the
+                                                  image's size, one per image
   /supervisor/log        foxglove.Log             every decision of the supervisor, as text
-and plottable JSON: /<rover>/wrench (one message per F/T sample: force, torque),
-/<rover>/velocity (per action tick: base, commanded, actual, PI terms), /supervisor/state.
+and plottable JSON with named schemas (DERIVED_SCHEMAS): /<rover>/wrench (one message per F/T
+sample: force, torque), /<rover>/velocity (per action tick: base, commanded, actual, PI terms),
+/supervisor/state. Self-test channels (RCC_SELFTEST_*: one process's loop-back probe, named by
+its PID; LCM_SELF_TEST, liblcm's own) are not exported.
 Log time is simulated time (ns since the world started), so playback runs at simulated speed.
 A Foxglove layout (OUT.layout.json) opens the run with the 3D scene, the cameras, the wrench and
 velocity plots, the state transitions and the decision log.
@@ -23,15 +30,17 @@ import math
 from pathlib import Path
 
 import foxglove
-from foxglove.channels import CompressedImageChannel, FrameTransformsChannel, LogChannel, SceneUpdateChannel
+from foxglove.channels import (
+    CameraCalibrationChannel, CompressedImageChannel, FrameTransformsChannel, LogChannel, SceneUpdateChannel,
+)
 from foxglove.messages import (
-    Color, CompressedImage, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, LinePrimitive,
+    CameraCalibration, Color, CompressedImage, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, LinePrimitive,
     LinePrimitiveLineType, Log, LogLevel, Point3, Pose, Quaternion, SceneEntity, SceneUpdate, Timestamp, Vector3,
 )
 
 import rcc
 
-from . import scene
+from . import frames, scene
 from .foxglove_layout import layout_json
 from .run_log import RunLog
 
@@ -41,6 +50,25 @@ LCM_JSON_TYPES = {"boolean": "boolean", "string": "string", "double": "number", 
 
 FOREIGN_SCHEMA = {"title": "lcm.raw", "type": "object",
                   "properties": {"lcm_base64": {"type": "string", "contentEncoding": "base64"}}}
+SELF_TEST_PREFIXES = ("RCC_SELFTEST_", "LCM_SELF_TEST")   # our processes' loop-back probes; liblcm's own
+_NUMBER = {"type": ["number", "null"]}
+_XYZ = {"type": "object", "properties": {axis: _NUMBER for axis in "xyz"}}
+DERIVED_SCHEMAS = {
+    "wrench": {"title": "rcc.derived.wrench_sample", "type": "object", "properties": {
+        "force_n": _XYZ, "torque_nm": _XYZ, "saturated": {"type": "boolean"}, "sample_index": {"type": "integer"}}},
+    "velocity": {"title": "rcc.derived.velocity", "type": "object", "properties": {
+        **{k: _NUMBER for k in ("base_mps", "commanded_mps", "actual_mps", "pi_error", "pi_integral",
+                                 "pi_output_mps", "odometry_m")},
+        "role": {"type": "integer"}, "mode": {"type": "integer"}, "tick": {"type": "integer"}}},
+    "state": {"title": "rcc.derived.supervisor_state", "type": "object", "properties": {
+        "mission_step": {"type": "string"}, "fsm_state": {"type": "string"}, "leader": {"type": "string"},
+        "iteration": {"type": "integer"}, "alignment_phase": {"type": "integer"}, "outcome": {"type": "string"}}},
+}
+
+
+def derived_schema(topic: str) -> dict:
+    """The named JSON Schema of a derived topic (/srr/wrench -> rcc.derived.wrench_sample)."""
+    return DERIVED_SCHEMAS[topic.rsplit("/", 1)[1]]
 
 
 def _field_schema(typename: str, dims: list | None) -> dict:
@@ -132,14 +160,23 @@ def scene_update(world: dict, truth, static: list[scene.Shape], rovers: dict) ->
     return SceneUpdate(entities=entities)
 
 
-def frame_transforms(truth) -> FrameTransforms:
+def frame_transforms(truth, fixed: list[tuple] = ()) -> FrameTransforms:
+    """world -> every SIM_TRUTH body, then the `fixed` (parent, child, translation, wxyz) ones."""
     stamp = _ts(truth.utime)
-    transforms = []
-    for name, (position, q) in scene.truth_bodies(truth).items():
-        transforms.append(FrameTransform(timestamp=stamp, parent_frame_id="world", child_frame_id=name,
-                                         translation=Vector3(x=position[0], y=position[1], z=position[2]),
-                                         rotation=Quaternion(x=q[1], y=q[2], z=q[3], w=q[0])))
+    placed = [("world", name, position, q) for name, (position, q) in scene.truth_bodies(truth).items()]
+    transforms = [FrameTransform(timestamp=stamp, parent_frame_id=parent, child_frame_id=child,
+                                 translation=Vector3(x=float(t[0]), y=float(t[1]), z=float(t[2])),
+                                 rotation=Quaternion(x=float(q[1]), y=float(q[2]), z=float(q[3]), w=float(q[0])))
+                  for parent, child, t, q in [*placed, *fixed]]
     return FrameTransforms(transforms=transforms)
+
+
+def camera_calibration(config: dict, image) -> CameraCalibration:
+    """The intrinsics of the camera that took `image` (an rcc.image_t), at its size (frames.py)."""
+    model = frames.intrinsics(config, image.rover, image.width)
+    return CameraCalibration(timestamp=_ts(image.utime), frame_id=f"{image.rover}/camera_{image.camera}",
+                             width=model["width"], height=model["height"], distortion_model=model["distortion_model"],
+                             D=model["D"], K=model["K"], R=model["R"], P=model["P"])
 
 
 def _supervisor_text(s) -> str:
@@ -166,6 +203,8 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
     tf_channel = FrameTransformsChannel("/tf", context=context)
     log_channel = LogChannel("/supervisor/log", context=context)
     image_channels: dict[str, CompressedImageChannel] = {}
+    calibration_channels: dict[str, CameraCalibrationChannel] = {}
+    fixed = frames.fixed_transforms(log.config)
     world = log.world
     static = scene.static_shapes(world)
     rovers = {rover: scene.rover_shapes(world, rover) for rover in scene.ROVERS}
@@ -175,11 +214,13 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
 
     def json_log(topic: str, payload: dict, log_time: int) -> None:
         if topic not in json_channels:
-            json_channels[topic] = foxglove.Channel(topic, message_encoding="json", context=context)
+            json_channels[topic] = foxglove.Channel(topic, schema=derived_schema(topic), context=context)
         json_channels[topic].log(payload, log_time=log_time)
         count(topic)
 
     for event in log.events:
+        if event.channel.startswith(SELF_TEST_PREFIXES):
+            continue
         log_time = event.sim_utime * 1000
         message = event.message
         channel = raw_channels.get(event.channel)
@@ -195,7 +236,7 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
         count(event.channel)
         if isinstance(message, rcc.sim_truth_t):
             scene_channel.log(scene_update(world, message, static, rovers), log_time=log_time)
-            tf_channel.log(frame_transforms(message), log_time=log_time)
+            tf_channel.log(frame_transforms(message, fixed), log_time=log_time)
             count("/scene")
             count("/tf")
         elif isinstance(message, rcc.image_t):
@@ -205,6 +246,10 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
             image_channels[topic].log(CompressedImage(timestamp=_ts(message.utime), frame_id=f"{message.rover}/camera_{message.camera}",
                                                       data=bytes(message.data), format="png"), log_time=log_time)
             count(topic)
+            if topic not in calibration_channels:
+                calibration_channels[topic] = CameraCalibrationChannel(f"{topic}/calibration", context=context)
+            calibration_channels[topic].log(camera_calibration(log.config, message), log_time=log_time)
+            count(f"{topic}/calibration")
         elif isinstance(message, rcc.wrench_t):
             for i in range(message.n_samples):
                 f, t = message.force_n[i], message.torque_nm[i]
