@@ -89,6 +89,9 @@ def _add_run(sub) -> None:
                           "names and keys in docs/faults.md")
     run.add_argument("--insecure-no-auth", action="store_true",
                      help="run executive and supervisor without a key (no mac; prints a warning)")
+    run.add_argument("--foxglove", type=int, nargs="?", const=8765, default=None, metavar="PORT",
+                     help="serve the running mission live to Foxglove over WebSocket on 127.0.0.1:PORT "
+                          "(default 8765; needs the [viewers] extra)")
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
 
 

@@ -17,7 +17,7 @@ DIMENSIONLESS = {"seed", "runs", "trials", "count", "repeats", "timing_pairs", "
                  "runs_dir", "no_viewer", "carried_beam", "table", "file", "run",
                  "experiment", "workers", "scheduler", "condition", "lcm_port_base", "quiet", "directory",
                  "trial", "key_file", "force", "conditions",
-                 "fault", "insecure_no_auth"}  # fault: a spec whose keys carry their units
+                 "fault", "insecure_no_auth", "foxglove", "web"}  # fault: a spec whose keys carry their units; ports
 UNITS = {"m", "s", "deg"}
 LOADS_CONFIG = {"run", "experiment", "campaign run", "bench sim", "bench vision", "bench executive",
                 "bench campaign"}

@@ -136,7 +136,10 @@ def export(path: str, out: str) -> int:
     log = RunLog.load(path)
     counts = export_mcap(log, Path(out))
     raw = sum(n for topic, n in counts.items() if not topic.startswith("/"))
-    print(f"wrote {out}: {len(counts)} topics, {raw} LCM messages on {len(log.channels)} channels "
+    channels = sum(1 for topic in counts if not topic.startswith("/"))
+    left_out = len(log.channels) - channels
+    print(f"wrote {out}: {len(counts)} topics, {raw} LCM messages on {channels} channels "
+          + (f"({left_out} self-test channel(s) left out) " if left_out else "") +
           f"(+ {sum(counts.values()) - raw} derived: scene, transforms, images, plots, decisions); "
           f"configuration from {log.config_source}")
     print(f"wrote {Path(out).with_suffix('.layout.json')} (Foxglove: Layouts -> Import from file)")

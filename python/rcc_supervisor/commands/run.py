@@ -96,6 +96,7 @@ def main(args) -> int:
     except Refused as refused:
         print(f"rcc run: {refused}", file=sys.stderr)
         return refused.code
+    live = start_live_view(args, plan)
     folder = RunFolder.create(args.runs_dir)
     previous_term = signal.signal(signal.SIGTERM, _raise_terminated)
     logger, executive = start_processes(args, plan, folder)
@@ -104,6 +105,8 @@ def main(args) -> int:
         ending = run_to_end(args, plan, link, executive)
     finally:
         exit_code = stop_processes(link, executive, logger, folder)
+        if live is not None:
+            live.stop()
     summary = summarize(args, plan, link, ending, exit_code, time.monotonic() - wall_start)
     written = folder.write(summary, plan.settings)
     print_outcome(summary, folder.line(written))
@@ -135,6 +138,18 @@ def open_link(args, plan: Plan) -> ExecutiveLink:
     except LcmUnavailable as error:
         raise Refused(3, error) from error
     return link
+
+
+def start_live_view(args, plan: Plan):
+    """--foxglove [PORT]: the Foxglove live view (viewers/foxglove_live.py), serving before the
+    executive starts so that a client sees the mission from its first message; None without it."""
+    if getattr(args, "foxglove", None) is None:
+        return None
+    from ..viewers.foxglove_live import LiveView
+
+    live = LiveView(args.lcm_url, plan.settings.values, port=args.foxglove).start()
+    print(f"rcc run: Foxglove live view on {live.url} (Foxglove: Open connection, Foxglove WebSocket)", flush=True)
+    return live
 
 
 def start_processes(args, plan: Plan, folder: RunFolder):

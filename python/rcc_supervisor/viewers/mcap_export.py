@@ -190,6 +190,35 @@ def _supervisor_text(s) -> str:
     return text
 
 
+def wrench_sample(message: rcc.wrench_t, i: int) -> dict:
+    """Sample i of a wrench_t as /<rover>/wrench's JSON (rcc.derived.wrench_sample)."""
+    f, t = message.force_n[i], message.torque_nm[i]
+    return {"force_n": {"x": f[0], "y": f[1], "z": f[2]}, "torque_nm": {"x": t[0], "y": t[1], "z": t[2]},
+            "saturated": bool(message.saturated[i]), "sample_index": message.first_sample_index + i}
+
+
+def velocity_payload(m: rcc.rover_status_t) -> dict:
+    return {"base_mps": m.base_velocity_mps, "commanded_mps": m.commanded_velocity_mps,
+            "actual_mps": m.actual_velocity_mps, "pi_error": m.pi_error, "pi_integral": m.pi_integral,
+            "pi_output_mps": m.pi_output_mps, "odometry_m": m.odometry_m, "role": m.role, "mode": m.mode,
+            "tick": m.tick}
+
+
+def state_payload(m: rcc.supervisor_state_t) -> dict:
+    return {"mission_step": m.mission_step, "fsm_state": m.fsm_state, "leader": m.leader, "iteration": m.iteration,
+            "alignment_phase": m.alignment_phase, "outcome": m.outcome}
+
+
+def decision_log(m: rcc.supervisor_state_t) -> Log:
+    level = LogLevel.Warning if m.outcome not in ("", "success") else LogLevel.Info
+    return Log(timestamp=_ts(m.utime), level=level, message=_supervisor_text(m), name="rcc-supervisor", file="", line=0)
+
+
+def compressed_image(m: rcc.image_t) -> CompressedImage:
+    return CompressedImage(timestamp=_ts(m.utime), frame_id=f"{m.rover}/camera_{m.camera}", data=bytes(m.data),
+                           format="png")
+
+
 def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
     """Writes `out` (and its layout beside it); returns topic -> message count."""
     out = Path(out)
@@ -243,8 +272,7 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
             topic = f"/camera/{message.rover}/{message.camera}"
             if topic not in image_channels:
                 image_channels[topic] = CompressedImageChannel(topic, context=context)
-            image_channels[topic].log(CompressedImage(timestamp=_ts(message.utime), frame_id=f"{message.rover}/camera_{message.camera}",
-                                                      data=bytes(message.data), format="png"), log_time=log_time)
+            image_channels[topic].log(compressed_image(message), log_time=log_time)
             count(topic)
             if topic not in calibration_channels:
                 calibration_channels[topic] = CameraCalibrationChannel(f"{topic}/calibration", context=context)
@@ -252,26 +280,12 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
             count(f"{topic}/calibration")
         elif isinstance(message, rcc.wrench_t):
             for i in range(message.n_samples):
-                f, t = message.force_n[i], message.torque_nm[i]
-                json_log(f"/{message.rover}/wrench",
-                         {"force_n": {"x": f[0], "y": f[1], "z": f[2]}, "torque_nm": {"x": t[0], "y": t[1], "z": t[2]},
-                          "saturated": bool(message.saturated[i]), "sample_index": message.first_sample_index + i},
-                         message.sample_utime[i] * 1000)
+                json_log(f"/{message.rover}/wrench", wrench_sample(message, i), message.sample_utime[i] * 1000)
         elif isinstance(message, rcc.rover_status_t):
-            json_log(f"/{message.rover}/velocity",
-                     {"base_mps": message.base_velocity_mps, "commanded_mps": message.commanded_velocity_mps,
-                      "actual_mps": message.actual_velocity_mps, "pi_error": message.pi_error,
-                      "pi_integral": message.pi_integral, "pi_output_mps": message.pi_output_mps,
-                      "odometry_m": message.odometry_m, "role": message.role, "mode": message.mode,
-                      "tick": message.tick}, log_time)
+            json_log(f"/{message.rover}/velocity", velocity_payload(message), log_time)
         elif isinstance(message, rcc.supervisor_state_t):
-            json_log("/supervisor/state", {"mission_step": message.mission_step, "fsm_state": message.fsm_state,
-                                           "leader": message.leader, "iteration": message.iteration,
-                                           "alignment_phase": message.alignment_phase, "outcome": message.outcome},
-                     log_time)
-            level = LogLevel.Warning if message.outcome not in ("", "success") else LogLevel.Info
-            log_channel.log(Log(timestamp=_ts(message.utime), level=level, message=_supervisor_text(message),
-                                name="rcc-supervisor", file="", line=0), log_time=log_time)
+            json_log("/supervisor/state", state_payload(message), log_time)
+            log_channel.log(decision_log(message), log_time=log_time)
             count("/supervisor/log")
     writer.write_metadata("rcc", {"source_log": str(log.path), "configuration": log.config_source,
                                   "time": "log time is simulated time, ns since the world started"})
