@@ -38,7 +38,7 @@ def run(directory: Path, lcm_port_base: int, extra: list[str] | None = None) -> 
     for experiment, trials, seed in CAMPAIGNS:
         command = [sys.executable, "-m", "rcc_supervisor.cli", "campaign", "run", experiment,
                    "--trials", str(trials), "--seed", str(seed), "--workers", "1", "--quiet",
-                   "--lcm-port-base", str(lcm_port_base), "--out", str(directory / experiment), *(extra or [])]
+                   "--lcm-port-base", str(lcm_port_base), "--out-dir", str(directory / experiment), *(extra or [])]
         done = subprocess.run(command, capture_output=True, text=True, timeout=1800)
         if done.returncode != 0:
             raise RuntimeError(f"{' '.join(command)} failed:\n{done.stdout[-2000:]}\n{done.stderr[-4000:]}")

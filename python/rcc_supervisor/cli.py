@@ -4,7 +4,10 @@ Every subcommand that talks to the executive takes --lcm-url; every one that loa
 takes --config FILE (repeatable) and --set key=value (repeatable), validated exactly as the
 executive validates them, and --seed where randomness is involved. One style for every option:
 help text on each; a quantity's unit ends its name, in SI (-m, -s; angles in -deg), as the
-config keys do (tests/python/test_cli_style.py checks both).
+config keys do. One vocabulary: --out-dir DIR is the folder a command writes its files into,
+--out FILE the one file it writes, --runs-dir the folder new run folders go in, and --timeout-s how
+long a command waits for the executive's first heartbeat (tests/python/test_cli_style.py checks
+all of it). An option's old name (--png, --plot, --mcap) still works and says its new one.
 """
 
 from __future__ import annotations
@@ -25,6 +28,30 @@ BENCHMARKS = {
     "campaign": ("rcc_supervisor.bench.campaign",
                  "trials per hour of a campaign on 1, 2, ... local Dask workers"),
 }
+
+
+TIMEOUT_HELP = "how long to wait for the executive's first heartbeat"
+
+
+class _Renamed(argparse.Action):
+    """An option's old name: sets the new one's value and says, on stderr, to use the new name."""
+
+    def __init__(self, option_strings, dest, new_name: str = "", **kwargs):
+        super().__init__(option_strings, dest, **kwargs)
+        self.new_name = new_name
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"rcc: {option_string} is deprecated: use {self.new_name}", file=sys.stderr)
+        setattr(namespace, self.dest, values)
+
+
+def add_renamed(parser, old: str, new: str, dest: str) -> None:
+    """`old` keeps working as `new` (hidden from --help)."""
+    parser.add_argument(old, action=_Renamed, dest=dest, new_name=new, help=argparse.SUPPRESS)
+
+
+def add_timeout(parser: argparse.ArgumentParser, default_s: float) -> None:
+    parser.add_argument("--timeout-s", type=float, default=default_s, help=f"{TIMEOUT_HELP} (default {default_s:g})")
 
 
 def add_lcm_url(parser: argparse.ArgumentParser) -> None:
@@ -53,7 +80,7 @@ def _add_ping(sub) -> None:
     """rcc ping: find the executive, its version and round trip."""
     ping = sub.add_parser("ping", help="find the executive over LCM, print its version and round trip")
     add_lcm_url(ping)
-    ping.add_argument("--timeout-s", type=float, default=2.0, help="how long to wait for an answer")
+    add_timeout(ping, 2.0)
     ping.add_argument("--count", type=int, default=5, help="pings to send (median round trip)")
     ping.set_defaults(handler="rcc_supervisor.commands.ping:main")
 
@@ -73,7 +100,7 @@ def _add_run(sub) -> None:
     add_lcm_url(run)
     add_config_options(run)
     run.add_argument("--seed", type=int, default=7, help="the one seed of the run")
-    run.add_argument("--timeout-s", type=float, default=30.0, help="executive start-up timeout")
+    add_timeout(run, 30.0)
     run.add_argument("--executive-silence-s", type=float, default=1.0,
                      help="report 'executive lost' after this long without an executive heartbeat")
     run.add_argument("--runs-dir", default="runs", help="where the run folder is written")
@@ -106,7 +133,8 @@ def _add_experiment(sub) -> None:
     experiment.add_argument("--runs", type=int, default=None,
                             help="repetitions per distance and condition (paper: 5 drives, 3 crabs)")
     experiment.add_argument("--json", metavar="FILE", help="write every run's numbers as JSON")
-    experiment.add_argument("--plot", metavar="DIR", help="write the analogues of Figures 5-8 as PNG")
+    experiment.add_argument("--out-dir", metavar="DIR", help="write the analogues of Figures 5-8 here (PNG)")
+    add_renamed(experiment, "--plot", "--out-dir", "out_dir")
     experiment.add_argument("--conditions", default=None,
                             help="table1/2: comma-separated subset of velocity_control, "
                                  "no_control_no_delay, no_control_delay (default: all three)")
@@ -146,9 +174,10 @@ def _add_campaign_run(campaign_sub) -> None:
                               help="worker processes of the local Dask cluster (default: the number of cores)")
     campaign_run.add_argument("--scheduler", metavar="ADDRESS", default=None,
                               help="run on an existing Dask cluster, e.g. tcp://host:8786")
-    campaign_run.add_argument("--out", metavar="DIR", default=None,
+    campaign_run.add_argument("--out-dir", metavar="DIR", default=None,
                               help="results directory (default campaigns/<experiment>-seed<seed>); the same "
                                    "DIR again resumes")
+    add_renamed(campaign_run, "--out", "--out-dir", "out_dir")
     campaign_run.add_argument("--condition", action="append", default=[], metavar="NAME",
                               help="run only this condition (repeatable; default: all)")
     campaign_run.add_argument("--max-angle-deg", type=float, default=15.0,
@@ -162,13 +191,14 @@ def _add_campaign_run(campaign_sub) -> None:
 
 def _add_campaign_report_and_replay(campaign_sub) -> None:
     campaign_report = campaign_sub.add_parser("report", help="the table with intervals, and distribution plots")
-    campaign_report.add_argument("directory", metavar="DIR", help="the campaign directory (its --out)")
-    campaign_report.add_argument("--plot", metavar="DIR", default=None,
-                                 help="where the plots go (default: DIR)")
+    campaign_report.add_argument("directory", metavar="DIR", help="the campaign directory (its --out-dir)")
+    campaign_report.add_argument("--out-dir", metavar="DIR", default=None,
+                                 help="where the plots go (default: the campaign directory)")
+    add_renamed(campaign_report, "--plot", "--out-dir", "out_dir")
     campaign_report.add_argument("--json", metavar="FILE", help="write the summary as JSON")
     campaign_report.set_defaults(handler="rcc_supervisor.commands.campaign:report")
     campaign_replay = campaign_sub.add_parser("replay", help="rerun one stored trial here, as a run folder")
-    campaign_replay.add_argument("directory", metavar="DIR", help="the campaign directory (its --out)")
+    campaign_replay.add_argument("directory", metavar="DIR", help="the campaign directory (its --out-dir)")
     campaign_replay.add_argument("--trial", type=int, required=True, help="the trial number")
     campaign_replay.add_argument("--runs-dir", default="runs", help="where the run folder is written")
     campaign_replay.add_argument("--lcm-port-base", type=int, default=None,
@@ -181,10 +211,11 @@ def _add_observe(sub) -> None:
     observe = sub.add_parser("observe", help="one stereo observation of the fiducials by a running executive")
     add_lcm_url(observe)
     observe.add_argument("--rover", choices=["srr", "srr2k", "both"], default="srr", help="whose cameras (default srr)")
-    observe.add_argument("--png", metavar="DIR", help="save the annotated left and right images here")
+    observe.add_argument("--out-dir", metavar="DIR", help="save the annotated left and right images here (PNG)")
+    add_renamed(observe, "--png", "--out-dir", "out_dir")
     observe.add_argument("--repeats", type=int, default=0,
                          help="attempts before 'not visible' (0: the config's vision.max_attempts)")
-    observe.add_argument("--timeout-s", type=float, default=5.0, help="how long to look for the executive")
+    add_timeout(observe, 5.0)
     observe.set_defaults(handler="rcc_supervisor.commands.observe:main")
 
 
@@ -206,12 +237,15 @@ def _add_log(sub) -> None:
     log_summary.set_defaults(handler="rcc_supervisor.commands.log:main")
     log_plot = log_sub.add_parser("plot", help="wrench and velocity against time (PNG)")
     log_plot.add_argument("file", help="an lcm-logger log")
-    log_plot.add_argument("--out", default=".", help="directory for the PNG files")
+    log_plot.add_argument("--out-dir", metavar="DIR", default=".", help="where the PNG files go")
+    add_renamed(log_plot, "--out", "--out-dir", "out_dir")
     log_plot.set_defaults(handler="rcc_supervisor.commands.log:main")
     log_export = log_sub.add_parser("export", help="every channel to MCAP for Foxglove, with the 3D scene "
-                                                   "and a layout (OUT.layout.json)")
+                                                   "and a layout (FILE.layout.json)")
     log_export.add_argument("file", help="an lcm-logger log")
-    log_export.add_argument("--mcap", required=True, metavar="OUT", help="the MCAP file to write")
+    out = log_export.add_mutually_exclusive_group(required=True)
+    out.add_argument("--out", metavar="FILE", help="the MCAP file to write")
+    add_renamed(out, "--mcap", "--out", "out")
     log_export.set_defaults(handler="rcc_supervisor.commands.log:main")
 
 
@@ -221,6 +255,9 @@ def _add_view(sub) -> None:
     view.add_argument("run", help="a run folder (runs/<time>) or an lcm-logger log")
     view.add_argument("--out", metavar="FILE", help="where to write the recording (default: beside the log, .rrd)")
     view.add_argument("--no-viewer", action="store_true", help="only write the recording")
+    view.add_argument("--web", type=int, nargs="?", const=9090, default=None, metavar="PORT",
+                      help="serve the recording to a browser: Rerun's web viewer on 127.0.0.1:PORT (default "
+                           "9090), the recording on PORT+1, until Ctrl-C")
     view.set_defaults(handler="rcc_supervisor.commands.view:main")
 
 

@@ -23,7 +23,7 @@ def observe(lcm_url, *extra):
 def test_structure_in_view_gives_valid_fits_and_annotated_images(executives, lcm_url, tmp_path):
     # The team 3 m from the beam's start, facing the structure: its near wall about 2.3 m ahead.
     executives.start(lcm_url, ["world.start_x_m=3.0"])
-    done = observe(lcm_url, "--rover", "both", "--png", str(tmp_path))
+    done = observe(lcm_url, "--rover", "both", "--out-dir", str(tmp_path))
     assert done.returncode == 0, done.stdout + done.stderr
     lines = {line.split(":")[0]: line for line in done.stdout.splitlines() if line.startswith("srr")}
     for rover in ("srr", "srr2k"):

@@ -28,7 +28,7 @@ _TABLE1: dict = {}
 def table1_document(lcm_url, tmp_path) -> tuple[dict, str]:
     """Table I at seed 7, 5 runs per condition: run once, shared by the tests below."""
     if not _TABLE1:
-        _TABLE1["result"] = experiment("table1", lcm_url, tmp_path, "--plot", str(tmp_path / "plots"))
+        _TABLE1["result"] = experiment("table1", lcm_url, tmp_path, "--out-dir", str(tmp_path / "plots"))
     return _TABLE1["result"]
 
 
@@ -91,7 +91,7 @@ _TABLE2: dict = {}
 def table2_document(lcm_url, tmp_path) -> dict:
     """Table II at seed 7, 3 runs per distance and condition: run once, shared below."""
     if not _TABLE2:
-        _TABLE2["document"] = experiment("table2", lcm_url, tmp_path, "--plot", str(tmp_path / "plots"))[0]
+        _TABLE2["document"] = experiment("table2", lcm_url, tmp_path, "--out-dir", str(tmp_path / "plots"))[0]
         _TABLE2["plots"] = tmp_path / "plots"
     return _TABLE2["document"]
 

@@ -4,6 +4,7 @@ executive's --realtime pacing."""
 from __future__ import annotations
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -34,6 +35,26 @@ def test_spy_shows_every_channel_decoded(executive):
     assert any(line.startswith("RCC_LOOP_STATUS") and "mode=" in line for line in lines)
 
 
+def test_spy_sees_an_observations_images_and_the_messages_around_them_with_enums_by_name(executive, tmp_path):
+    """The full-size images of an observation arrive as one burst of fragments; the spy keeps them
+    and the observation and result right after them, and names each enumeration's value."""
+    spy = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "spy", "--lcm-url", executive.lcm_url,
+                            "--duration-s", "30"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)
+    observed = rcc_cli("observe", "--lcm-url", executive.lcm_url, "--rover", "both", "--out-dir", str(tmp_path))
+    assert observed.returncode in (0, 1), observed.stderr   # 1: a rover does not see the structure
+    out, err = spy.communicate(timeout=60)
+    assert spy.returncode == 0, err
+    lines = {line.split()[0]: line for line in out.splitlines() if line.startswith("RCC_")}
+    for channel in ("RCC_IMAGE_SRR", "RCC_IMAGE_SRR2K", "RCC_OBSERVATION_SRR", "RCC_OBSERVATION_SRR2K",
+                    "RCC_MOTION_RESULT"):
+        assert channel in lines, f"{channel} not seen by rcc spy:\n{out}"
+    for channel in ("RCC_IMAGE_SRR", "RCC_IMAGE_SRR2K"):
+        assert int(lines[channel].split()[2]) == 2, lines[channel]   # left and right, count column
+    assert "kind=OBSERVE" in lines["RCC_MOTION_RESULT"]                       # command_t.KIND_OBSERVE, by name
+    assert re.search(r"status=(DONE|FAILED) reason_code=[A-Z_]+", lines["RCC_MOTION_RESULT"])
+
+
 def test_log_summary_and_plot_read_a_logged_drive(executive, link, tmp_path):
     log_file = tmp_path / "drive.lcmlog"
     logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"),
@@ -54,11 +75,14 @@ def test_log_summary_and_plot_read_a_logged_drive(executive, link, tmp_path):
     assert summary.returncode == 0, summary.stderr
     assert "RCC_WRENCH_SRR2K" in summary.stdout and "F/T samples" in summary.stdout
     assert f"seq {exchange.command.seq:>4} drive" in summary.stdout
+    # Rates in simulated time: the action rate of the status (10 Hz), whatever the wall clock did.
+    status = next(line.split() for line in summary.stdout.splitlines() if line.startswith("RCC_ROVER_STATUS_SRR2K"))
+    assert "sim Hz" in summary.stdout and float(status[2]) == pytest.approx(10.0, rel=0.03)
     # Every F/T sample of the motion is in the log: 200 Hz for the motion plus its settle.
     samples = sum(rcc.wrench_t.decode(e.data).n_samples for e in lcm.EventLog(str(log_file), "r")
                   if e.channel == "RCC_WRENCH_SRR2K")
     assert samples == pytest.approx((result.duration_s + 0.5) * 200, abs=25)
-    plot = rcc_cli("log", "plot", str(log_file), "--out", str(tmp_path / "plots"))
+    plot = rcc_cli("log", "plot", str(log_file), "--out-dir", str(tmp_path / "plots"))
     assert plot.returncode == 0, plot.stderr
     assert (tmp_path / "plots" / "wrench.png").stat().st_size > 10_000
     assert (tmp_path / "plots" / "velocity.png").stat().st_size > 10_000

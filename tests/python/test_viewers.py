@@ -64,7 +64,7 @@ def log_counts(path) -> collections.Counter:
 def test_mcap_export_holds_every_channel_with_the_logs_counts_and_foxglove_schemas(mission_run, tmp_path):
     log = mission_run / "rcc.lcmlog"
     out = tmp_path / "run.mcap"
-    done = rcc_cli("log", "export", str(log), "--mcap", str(out))
+    done = rcc_cli("log", "export", str(log), "--out", str(out))
     assert done.returncode == 0, done.stderr
     with open(out, "rb") as f:
         summary = make_reader(f).get_summary()
@@ -202,7 +202,7 @@ def test_log_summary_reports_gaps_by_the_messages_counters(mission_run, tmp_path
     assert f"RCC_HEARTBEAT_EXECUTIVE: {beats.missing + 3} missing in {len(beats.gaps) + 2} gap(s) by count" in done.stdout
     if not own["RCC_WRENCH_SRR"].gaps:
         assert "RCC_WRENCH_SRR:" not in done.stdout.split("gaps (")[1]
-    plot = rcc_cli("log", "plot", str(gappy), "--out", str(tmp_path / "plots"))
+    plot = rcc_cli("log", "plot", str(gappy), "--out-dir", str(tmp_path / "plots"))
     assert plot.returncode == 0, plot.stderr
 
 
@@ -237,8 +237,8 @@ def test_plot_lines_break_at_a_gap():
     assert v[3] != v[3]
 
 
-@pytest.mark.parametrize("args", [["log", "export", "{missing}", "--mcap", "{out}"],
-                                  ["log", "export", "{garbage}", "--mcap", "{out}"],
+@pytest.mark.parametrize("args", [["log", "export", "{missing}", "--out", "{out}"],
+                                  ["log", "export", "{garbage}", "--out", "{out}"],
                                   ["log", "summary", "{garbage}"],
                                   ["view", "{empty_dir}"],
                                   ["view", "{missing}"]])

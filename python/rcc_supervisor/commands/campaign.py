@@ -22,7 +22,7 @@ def run(args) -> int:
     if args.trials <= 0:
         print(f"rcc campaign: --trials {args.trials} must be positive", file=sys.stderr)
         return 2
-    out = args.out or f"campaigns/{args.experiment}-seed{args.seed}"
+    out = args.out_dir or f"campaigns/{args.experiment}-seed{args.seed}"
     campaign = Campaign(experiment=args.experiment, seed=args.seed, trials=args.trials,
                         config_files=tuple(args.config), overrides=tuple(args.overrides),
                         conditions=tuple(args.condition), lcm_port_base=args.lcm_port_base,
@@ -62,7 +62,7 @@ def report(args) -> int:
         print(f"rcc campaign report: {error}", file=sys.stderr)
         return 2
     print(text)
-    for path in plot(document["definition"], document["rows"], Path(args.plot or args.directory)):
+    for path in plot(document["definition"], document["rows"], Path(args.out_dir or args.directory)):
         print(f"wrote {path}")
     if args.json:
         Path(args.json).write_text(json.dumps({"definition": document["definition"],

@@ -1,7 +1,7 @@
 """`rcc experiment table1|table2|table3`: the paper's tables through a real rcc-executive over LCM.
 
   table1, table2  §4.1: carrying the beam in rigid formation, 300 cm drives and ±80 cm crabs, three
-                  conditions (rcc_supervisor.experiments.beam_carry); --plot writes Figures 5-8
+                  conditions (rcc_supervisor.experiments.beam_carry); --out-dir writes Figures 5-8
   table3          §4.2: alignment and placement from random initial conditions, the described and
                   the previous procedure (rcc_supervisor.experiments.alignment_trials)
 
@@ -58,9 +58,9 @@ def carry_table(args) -> int:
     print(f"\nwall time {document['wall_time_s']:.1f} s for {document['simulated_motion_s']:.0f} s "
           f"of simulated motion ({document['simulated_motion_s'] / document['wall_time_s']:.1f}x real time)")
     write_json(args.json, document)
-    if args.plot:
+    if args.out_dir:
         make = figures.table1_figures if spec.name == "I" else figures.table2_figures
-        for path in make(series, Path(args.plot)):
+        for path in make(series, Path(args.out_dir)):
             print(f"wrote {path}")
     return 0 if session.exit_code == 0 else 1
 

@@ -1,4 +1,4 @@
-"""`rcc log summary FILE`, `rcc log plot FILE` and `rcc log export FILE --mcap OUT`: read an
+"""`rcc log summary FILE`, `rcc log plot FILE` and `rcc log export FILE --out OUT.mcap`: read an
 lcm-logger log with the generated types; print per-channel counts, the gaps (messages the log
 lacks, by the messages' own counters: rcc_supervisor.log_gaps) and the motion results; plot
 wrench and velocity against simulated time, with a break in each line where the log has a gap;
@@ -156,9 +156,9 @@ def main(args) -> int:
         if args.log_command == "summary":
             print(summary(args.file))
         elif args.log_command == "export":
-            return export(args.file, args.mcap)
+            return export(args.file, args.out)
         else:
-            for path in plot(args.file, args.out):
+            for path in plot(args.file, args.out_dir):
                 print(f"wrote {path}")
     except LogError as error:
         print(f"rcc log: {error}", file=sys.stderr)

@@ -1,4 +1,4 @@
-"""`rcc observe --rover srr --png DIR`: ask a running executive for one stereo observation of the
+"""`rcc observe --rover srr --out-dir DIR`: ask a running executive for one stereo observation of the
 structure's fiducials, print it, and save both cameras' images with the detections, matches and
 fitted model drawn on them."""
 
@@ -31,7 +31,7 @@ def format_observation(o: rcc.fiducial_observation_t) -> str:
 def main(args) -> int:
     rovers = ["srr", "srr2k"] if args.rover == "both" else [args.rover]
     try:
-        link = ExecutiveLink(with_receive_buffer(args.lcm_url) if args.png else args.lcm_url)
+        link = ExecutiveLink(with_receive_buffer(args.lcm_url) if args.out_dir else args.lcm_url)
         link.self_test()
     except LcmUnavailable as error:
         print(f"rcc observe: {error}", file=sys.stderr)
@@ -53,7 +53,7 @@ def main(args) -> int:
         link.start_heartbeat()
         exchange = link.request(Cmd.KIND_OBSERVE, rover="" if args.rover == "both" else args.rover,
                                 observe_repeats=args.repeats,
-                                observe_images=Cmd.IMAGES_FULL if args.png else Cmd.IMAGES_NONE)
+                                observe_images=Cmd.IMAGES_FULL if args.out_dir else Cmd.IMAGES_NONE)
         if not exchange.ack.accepted:
             print(f"rcc observe: refused: {exchange.ack.reason}", file=sys.stderr)
             return 1
@@ -69,8 +69,8 @@ def main(args) -> int:
             return 1
         print(format_observation(o))
         valid = valid and o.valid
-    if args.png:
-        out = Path(args.png)
+    if args.out_dir:
+        out = Path(args.out_dir)
         out.mkdir(parents=True, exist_ok=True)
         for image in images:
             if image.seq != seq or image.session_id != link.session_id:

@@ -9,6 +9,8 @@ import rcc
 
 from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive
 
+ANSWER_TIMEOUT_S = 2.0   # s for one ping's acknowledgement, re-sent every 0.5 s (--timeout-s: finding the executive)
+
 
 def main(args) -> int:
     try:
@@ -25,12 +27,12 @@ def main(args) -> int:
             # and re-send a ping whose answer UDP lost.
             link.wait_for_executive(args.timeout_s)
             for _ in range(max(1, args.count)):
-                exchange = link.request(rcc.command_t.KIND_PING, timeout_s=args.timeout_s, resend_after_s=0.5)
+                exchange = link.request(rcc.command_t.KIND_PING, timeout_s=ANSWER_TIMEOUT_S, resend_after_s=0.5)
                 version = exchange.ack.executive_version
                 round_trips.append(exchange.round_trip_s)
-        except NoExecutive:
-            print(f"rcc ping: no rcc-executive answered on {args.lcm_url} within "
-                  f"{args.timeout_s} s (is it running, on this --lcm-url?)", file=sys.stderr)
+        except NoExecutive as error:
+            print(f"rcc ping: no rcc-executive answered ({error}); is it running, on this --lcm-url?",
+                  file=sys.stderr)
             return 1
         median_ms = statistics.median(round_trips) * 1e3
         print(f"rcc-executive {version} on {args.lcm_url}: command round trip "

@@ -1,5 +1,8 @@
-"""`rcc spy`: a live terminal view of every LCM channel (rate, count, last message decoded),
-for machines without a display. `--duration-s` stops after that long (for scripts)."""
+"""`rcc spy`: a live terminal view of every LCM channel (rate, count, last message decoded,
+enumerations by name), for machines without a display. `--duration-s` stops after that long (for
+scripts). It listens with a large kernel receive buffer (executive_link.with_receive_buffer): the
+camera images of an observation arrive as one burst of fragments, which the default buffer drops,
+and with them the observation and the result that come right after."""
 
 from __future__ import annotations
 
@@ -9,6 +12,7 @@ import time
 
 import lcm
 
+from ..executive_link import with_receive_buffer
 from ..lcm_decode import decode, describe
 
 
@@ -37,7 +41,7 @@ def render(stats: dict[str, ChannelStats], width: int = 150) -> str:
 
 
 def main(args) -> int:
-    lc = lcm.LCM(args.lcm_url)
+    lc = lcm.LCM(with_receive_buffer(args.lcm_url))
     stats: dict[str, ChannelStats] = collections.defaultdict(ChannelStats)
 
     def handle(channel, data):
