@@ -12,77 +12,24 @@ import itertools
 import math
 from pathlib import Path
 
-import lcm
 import matplotlib.text
 import numpy as np
 import pytest
 
-import rcc
 from rcc_supervisor import figure_style as style
 from rcc_supervisor.campaign.report_plots import paper_band
 from rcc_supervisor.campaign.report_plots import plot as campaign_plot
 from rcc_supervisor.mission.figures import mission_figures
 from rcc_supervisor.settings import load_settings
 from rcc_supervisor.status_recorder import RoverSeries
+from small_log import STEPS, write_small_log
 
-STEPS = [("storage", 0.0, 40.0), ("grasp", 40.0, 43.0), ("transport", 43.0, 120.0), ("phase1", 120.0, 150.0),
-         ("phase2", 150.0, 170.0), ("place", 170.0, 176.0), ("verify", 176.0, 178.0), ("depart", 178.0, 190.0)]
 UNITLESS_LABELS = {"alignment state", "condition", "trials", "alignment iterations per trial"}  # names and counts
-
-
-def _truth(t_s: float) -> rcc.sim_truth_t:
-    m = rcc.sim_truth_t()
-    m.utime, m.step = int(t_s * 1e6), int(t_s * 200)
-    x = -4.0 + 0.045 * t_s
-    bodies = [("srr/chassis", (x, 0.65, 0.2)), ("srr/gripper", (x + 0.5, 0.6, 0.4)),
-              ("srr2k/chassis", (x, -0.8, 0.2)), ("srr2k/gripper", (x + 0.5, -0.6, 0.4)),
-              ("beam1/carried" if t_s > 43 else "beam1/storage", (x + 0.5, 0.0, 0.4)),
-              ("beam2/storage", (-2.6, 0.0, 0.3))]
-    m.n_bodies = len(bodies)
-    m.body_names = [name for name, _ in bodies]
-    m.position_m = [list(p) for _, p in bodies]
-    m.quaternion_wxyz = [[1.0, 0.0, 0.0, 0.0] for _ in bodies]
-    m.linear_velocity_mps = [[0.0, 0.0, 0.0] for _ in bodies]
-    m.angular_velocity_radps = [[0.0, 0.0, 0.0] for _ in bodies]
-    m.seated = [False for _ in bodies]
-    return m
-
-
-def _wrench(rover: str, tick: int) -> rcc.wrench_t:
-    m = rcc.wrench_t()
-    m.rover, m.frame, m.n_samples, m.first_sample_index = rover, f"{rover}/wrist_ft", 20, tick * 20
-    m.sample_utime = [int((tick * 20 + i) * 5000) for i in range(20)]
-    m.utime = m.sample_utime[-1]
-    m.force_n = [[0.0, 3.0 * math.sin(t * 1e-6 / 7.0), -20.0] for t in m.sample_utime]
-    m.torque_nm = [[0.0, 0.0, 0.8 * math.sin(t * 1e-6 / 5.0)] for t in m.sample_utime]
-    m.saturated = [False] * 20
-    return m
-
-
-def _state(t_s: float, step: str, state: str) -> rcc.supervisor_state_t:
-    m = rcc.supervisor_state_t()
-    m.utime, m.mission_step, m.fsm_state, m.leader, m.target = int(t_s * 1e6), step, state, "srr", "structure"
-    m.range_x_m = m.lateral_y_m = m.heading_rad = m.correction_x_m = m.correction_y_m = [math.nan, math.nan]
-    return m
 
 
 @pytest.fixture(scope="module")
 def small_log(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("figures") / "small.lcmlog"
-    log = lcm.EventLog(str(path), "w", overwrite=True)
-    wall = itertools.count(1_000_000, 1000)
-    for tick in range(0, 1900):
-        t_s = tick * 0.1
-        if tick % 5 == 0:
-            log.write_event(next(wall), "SIM_TRUTH", _truth(t_s).encode())
-        for rover in ("srr", "srr2k"):
-            log.write_event(next(wall), f"RCC_WRENCH_{rover.upper()}", _wrench(rover, tick).encode())
-        if tick % 20 == 0:
-            step = next(name for name, start, end in STEPS if start <= t_s < end or name == "depart")
-            state = "ALIGNED" if step in ("storage", "phase1", "phase2") and tick % 40 == 0 else "FINE"
-            log.write_event(next(wall), "RCC_SUPERVISOR_STATE", _state(t_s, step, state).encode())
-    log.close()
-    return path
+    return write_small_log(tmp_path_factory.mktemp("figures") / "small.lcmlog")
 
 
 @pytest.fixture

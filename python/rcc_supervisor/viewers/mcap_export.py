@@ -1,4 +1,4 @@
-"""`rcc log export RUN.lcmlog --mcap OUT.mcap`: a run for Foxglove.
+"""`rcc log export RUN.lcmlog --out OUT.mcap`: a run for Foxglove.
 
 Every LCM channel of the log becomes an MCAP topic of the same name with one message per LCM
 event (JSON, with a JSON Schema generated from the LCM type; byte arrays as base64; NaN and
