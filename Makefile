@@ -30,7 +30,7 @@ RCC_INSTALL_CHECK ?= 1
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
-.PHONY: run test check suite setup build debian venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
+.PHONY: run test check suite setup build debian debian-test venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
 
 help:
 	@echo "make run   - set up, build and run the main job"
@@ -43,7 +43,7 @@ help:
 run: build lcm-route
 	$(VENV)/bin/rcc run --lcm-url '$(LCM_URL)'
 
-test: build lcm-route
+test: build lcm-route debian-test
 	status=0
 	$(MAKE) --no-print-directory suite || status=1
 	echo "=== fuzz smoke ==="
@@ -119,6 +119,11 @@ test-sanitize: $(STAMPS)/build
 setup: debian venv
 
 debian: $(STAMPS)/debian
+# The suite's own packages (a headless browser), for `make test` only.
+debian-test: $(STAMPS)/debian-test
+$(STAMPS)/debian-test: tools/debian-packages-test.txt tools/install-debian-packages.sh
+	bash tools/install-debian-packages.sh tools/debian-packages-test.txt
+	mkdir -p $(STAMPS) && touch $@
 $(STAMPS)/debian: tools/debian-packages.txt tools/install-debian-packages.sh
 	bash tools/install-debian-packages.sh tools/debian-packages.txt
 	mkdir -p $(STAMPS) && touch $@

@@ -12,7 +12,8 @@ Timeline `sim_time` (simulated seconds). Entities:
   plots/<rover>/commanded_mps, actual_mps                  per action tick
   supervisor/log                                           every decision, as a text log
 Large series go through send_columns (one call per series), so a 10-minute mission writes in
-seconds. The viewer is spawned only on request and only where one can open (a display).
+seconds. The viewer is spawned only on request and only where one can open (a display);
+serve_web serves the recording to a browser instead (`rcc view RUN --web`).
 """
 
 from __future__ import annotations
@@ -143,13 +144,25 @@ def write_recording(log: RunLog, out: Path, application_id: str = "rcc") -> Path
     return out
 
 
+def rerun_binary() -> str:
+    """The real `rerun` binary of the rerun-sdk wheel (rerun_cli/rerun), not the venv's Python shim
+    in front of it: a signal to the shim would not reach the viewer it starts (an orphan)."""
+    import rerun_cli
+
+    binary = Path(rerun_cli.__file__).resolve().parent / "rerun"
+    if binary.exists():
+        return str(binary)
+    found = shutil.which("rerun")
+    if found is None:
+        raise FileNotFoundError(f"no rerun binary beside {rerun_cli.__file__} nor on PATH")
+    return found
+
+
 def viewer_command() -> str | None:
-    """The `rerun` viewer of this environment (rerun-sdk ships it beside the Python), or None
-    where no viewer can open (no display)."""
+    """The `rerun` viewer of this environment, or None where no viewer can open (no display)."""
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         return None
-    beside = Path(sys.executable).parent / "rerun"
-    return str(beside) if beside.exists() else shutil.which("rerun")
+    return rerun_binary()
 
 
 def open_viewer(rrd: Path) -> bool:
@@ -162,3 +175,25 @@ def open_viewer(rrd: Path) -> bool:
     subprocess.Popen([command, str(rrd)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                      start_new_session=True)
     return True
+
+
+def web_url(web_port: int, grpc_port: int, host: str = "127.0.0.1") -> str:
+    """The page that opens the served recording in a browser (Rerun's web viewer, its ?url= the
+    gRPC proxy that holds the recording)."""
+    return f"http://{host}:{web_port}/?url=rerun%2Bhttp%3A%2F%2F{host}%3A{grpc_port}%2Fproxy"
+
+
+def serve_web(rrd: Path, web_port: int, grpc_port: int, log_path: Path, host: str = "127.0.0.1"):
+    """`rerun --web-viewer` on `rrd`: the web viewer over HTTP on web_port and the recording over
+    gRPC on grpc_port, bound to `host`; a child that gets SIGTERM when this process dies
+    (processes.py) and runs in its own process group. Its output goes to log_path."""
+    import signal
+    import subprocess
+
+    from ..processes import _death_signal
+
+    with open(log_path, "w") as log:
+        return subprocess.Popen([rerun_binary(), "--web-viewer", "--web-viewer-port", str(web_port), "--port",
+                                 str(grpc_port), "--bind", host, str(rrd)],
+                                stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
+                                preexec_fn=_death_signal(signal.SIGTERM), process_group=0)
