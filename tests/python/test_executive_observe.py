@@ -35,6 +35,19 @@ def test_structure_in_view_gives_valid_fits_and_annotated_images(executives, lcm
             assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
 
 
+def test_a_fresh_executive_without_a_beam_does_not_blame_a_carried_one(executives, lcm_url):
+    # The mission's start (config/scenarios/single_beam.toml): no beam held, the stored beams on
+    # their supports in view, the structure 8 m ahead and out of view.
+    executives.start(lcm_url, ["world.start_grasped=false", "world.start_x_m=-4.2", "world.start_y_m=0.06",
+                               "world.start_yaw_rad=0.03"])
+    done = observe(lcm_url, "--rover", "both")
+    assert done.returncode == 1, done.stdout + done.stderr      # not visible: the structure is far
+    for rover in ("srr", "srr2k"):
+        line = next(line for line in done.stdout.splitlines() if line.startswith(f"{rover}:"))
+        assert "not visible" in line and "(the carried beam)" not in line, line
+        assert "stored" in line, line   # the fiducials in view can be the stored beams'
+
+
 def test_structure_out_of_view_is_not_visible_with_a_reason(executive, link):
     link.start_heartbeat()
     observations = []

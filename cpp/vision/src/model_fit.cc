@@ -329,7 +329,8 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end,
   if (eligible.empty()) {
     return with_counts(Observation::invalid(ReasonCode::kOutOfView,
                                             "only fiducials above vision.model.ignore_above_z_m "
-                                            "(the carried beam) are in view"),
+                                            "are in view (a carried beam or a stored one), none "
+                                            "of the structure's"),
                        static_cast<int>(groups.size()));
   }
   int best = -1;
@@ -372,7 +373,8 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end,
     const double s_hi = std::max(s_outer, s_inner) + 0.2;
     const double r_px = camera_.fx_px * geometry_.fiducial_radius_m / g.depth_m;
     std::vector<Eigen::Vector2d> band;
-    bool band_in_view = true;
+    bool band_cut = false;     // the image border cuts the band
+    bool band_hidden = false;  // a beam seen above ignore_above_z_m covers it
     for (int k = 0; k <= 40; ++k) {
       const double s = s_lo + (s_hi - s_lo) * k / 40.0;
       const Eigen::Vector3d p = g.origin + s * g.direction + Eigen::Vector3d(0, 0, geometry_.height_m);
@@ -384,7 +386,7 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end,
       const bool core = s >= std::min(s_outer, s_inner) - 0.1 && s <= std::max(s_outer, s_inner) + 0.1;
       if (core && (!projected || uv.x() < r_px || uv.y() < r_px || uv.x() > camera_.width_px - 1 - r_px ||
                    uv.y() > camera_.height_px - 1 - r_px)) {
-        band_in_view = false;
+        band_cut = true;
       }
     }
     // A beam whose fiducials we see above ignore_above_z_m (the carried beam) may hide the band
@@ -403,17 +405,19 @@ Observation ModelFitter::estimate(const Detection& d, EndSelection end,
       if (face.size() < 4) continue;
       for (const Eigen::Vector2d& q : band) {
         if (cv::pointPolygonTest(face, cv::Point2f(q.x(), q.y()), true) > -r_px) {
-          band_in_view = false;
+          band_hidden = true;
           break;
         }
       }
     }
-    if (!band_in_view) {
-      return with_counts(
-          Observation::invalid(ReasonCode::kOutOfView,
-                               "the view above the best fit is cut by the image border or hidden "
-                               "by the carried beam: cannot confirm it is the top of the structure"),
-          static_cast<int>(groups.size()));
+    if (band_cut || band_hidden) {
+      const char* reason =
+          band_cut ? "the view above the best fit is cut by the image border: cannot confirm it is "
+                     "the top of the structure"
+                   : "the view above the best fit is hidden by a nearer beam seen above "
+                     "vision.model.ignore_above_z_m: cannot confirm it is the top of the structure";
+      return with_counts(Observation::invalid(ReasonCode::kOutOfView, reason),
+                         static_cast<int>(groups.size()));
     }
     // Too small to hide a disc, or triangulated behind the band: explained.
     const Eigen::Vector3d band_a = g.origin + s_lo * g.direction + Eigen::Vector3d(0, 0, geometry_.height_m);
