@@ -6,7 +6,7 @@ One frame per `frame_period_s` of simulated time (SIM_TRUTH sample at or before 
 supervisor's text is that of the last RCC_SUPERVISOR_STATE at or before the frame. The view
 fits every body the run ever had, with a margin. Every frame has a scale bar (a round length near a
 sixth of the width, in metres) and a key to the colours: the rovers, and the beams carried, stored,
-in the structure and loose. `write_animation(log, out)` returns the path.
+in the structure (a placed beam once SIM_TRUTH has it seated) and loose. `write_animation(log, out)` returns the path.
 """
 
 from __future__ import annotations
@@ -121,10 +121,12 @@ def write_animation(log: RunLog, out: Path, frame_period_s: float = 2.0, frame_m
                 trail[rover].append(bodies[f"{rover}/chassis"][0][:2])
                 if len(trail[rover]) > 1:
                     draw.line(view(trail[rover]), fill=_rgb(scene.COLOURS[rover]), width=1)
+        seated = {n for n, on_seat in zip(truth.body_names, truth.seated) if on_seat}
         for name in bodies:
             if name.startswith("beam"):
-                outline = scene.footprint(scene.beam_shape(world, name), bodies)
-                draw.polygon(view(outline), fill=_rgb(scene.beam_shape(world, name).colour), outline=(40, 30, 20))
+                shape = scene.beam_shape(world, name)
+                colour = scene.COLOURS["beam/structure"] if name in seated else shape.colour
+                draw.polygon(view(scene.footprint(shape, bodies)), fill=_rgb(colour), outline=(40, 30, 20))
         for rover in scene.ROVERS:
             for shape in rovers[rover]:
                 outline = scene.footprint(shape, bodies)
