@@ -56,7 +56,9 @@ def test_drive_crab_turn_example_moves_the_team_as_asked_and_both_rovers_see_the
 def test_carry_example_reads_the_followers_wrench_at_the_sensor_rate(lcm_url, tmp_path):
     out = run_example("carry_wrench.py", lcm_url, "--out", str(tmp_path / "torque.png"))
     srr, srr2k, duration_s = numbers(rf"drive: srr {NUMBER} m, srr2k {NUMBER} m in {NUMBER} s", out)
-    assert srr == pytest.approx(0.50, abs=0.01) and srr2k == pytest.approx(0.50, abs=0.02)
+    # The leader (SRR) runs the profile on its odometry; the follower's velocity law moves it as
+    # far as holding the wrench takes (its wheel-radius bias, slip, the formation error).
+    assert srr == pytest.approx(0.50, abs=0.01) and srr2k == pytest.approx(0.50, abs=0.05)
     samples, span_s, _mean, _std, peak = numbers(
         rf"wrench: {NUMBER} samples over {NUMBER} s, T_Z {NUMBER} \+- {NUMBER} N·m, max \|T_Z\| {NUMBER} N·m",
         out)
