@@ -1,4 +1,4 @@
-"""`rcc log export RUN.lcmlog --mcap OUT.mcap`: a run for Foxglove.
+"""`rcc log export RUN.lcmlog --out OUT.mcap`: a run for Foxglove.
 
 Every LCM channel of the log becomes an MCAP topic of the same name with one message per LCM
 event (JSON, with a JSON Schema generated from the LCM type; byte arrays as base64; NaN and
@@ -6,11 +6,18 @@ infinities as null; foreign channels as their raw bytes in base64). Derived topi
 well-known schemas (foxglove-sdk):
   /scene                 foxglove.SceneUpdate     terrain, pads, rovers (chassis, wheels, arm,
                                                   gripper), every beam; one per SIM_TRUTH sample
-  /tf                    foxglove.FrameTransforms world -> every SIM_TRUTH body
-  /camera/<rover>/<cam>  foxglove.CompressedImage the annotated observation images (PNG)
+  /tf                    foxglove.FrameTransforms world -> every SIM_TRUTH body, and the frames
+                                                  of frames.py (cameras on the chassis, wrist
+                                                  sensors on the grippers)
+  /camera/<rover>/<cam>  foxglove.CompressedImage the annotated observation images (PNG), in
+                                                  frame <rover>/camera_<cam>
+  /camera/<rover>/<cam>/calibration  foxglove.CameraCalibration  that camera's intrinsics at the
+                                                  image's size, one per image
   /supervisor/log        foxglove.Log             every decision of the supervisor, as text
-and plottable JSON: /<rover>/wrench (one message per F/T sample: force, torque),
-/<rover>/velocity (per action tick: base, commanded, actual, PI terms), /supervisor/state.
+and plottable JSON with named schemas (DERIVED_SCHEMAS): /<rover>/wrench (one message per F/T
+sample: force, torque), /<rover>/velocity (per action tick: base, commanded, actual, PI terms),
+/supervisor/state. Self-test channels (RCC_SELFTEST_*: one process's loop-back probe, named by
+its PID; LCM_SELF_TEST, liblcm's own) are not exported.
 Log time is simulated time (ns since the world started), so playback runs at simulated speed.
 A Foxglove layout (OUT.layout.json) opens the run with the 3D scene, the cameras, the wrench and
 velocity plots, the state transitions and the decision log.
@@ -23,15 +30,17 @@ import math
 from pathlib import Path
 
 import foxglove
-from foxglove.channels import CompressedImageChannel, FrameTransformsChannel, LogChannel, SceneUpdateChannel
+from foxglove.channels import (
+    CameraCalibrationChannel, CompressedImageChannel, FrameTransformsChannel, LogChannel, SceneUpdateChannel,
+)
 from foxglove.messages import (
-    Color, CompressedImage, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, LinePrimitive,
+    CameraCalibration, Color, CompressedImage, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, LinePrimitive,
     LinePrimitiveLineType, Log, LogLevel, Point3, Pose, Quaternion, SceneEntity, SceneUpdate, Timestamp, Vector3,
 )
 
 import rcc
 
-from . import scene
+from . import frames, scene
 from .foxglove_layout import layout_json
 from .run_log import RunLog
 
@@ -41,6 +50,25 @@ LCM_JSON_TYPES = {"boolean": "boolean", "string": "string", "double": "number", 
 
 FOREIGN_SCHEMA = {"title": "lcm.raw", "type": "object",
                   "properties": {"lcm_base64": {"type": "string", "contentEncoding": "base64"}}}
+SELF_TEST_PREFIXES = ("RCC_SELFTEST_", "LCM_SELF_TEST")   # our processes' loop-back probes; liblcm's own
+_NUMBER = {"type": ["number", "null"]}
+_XYZ = {"type": "object", "properties": {axis: _NUMBER for axis in "xyz"}}
+DERIVED_SCHEMAS = {
+    "wrench": {"title": "rcc.derived.wrench_sample", "type": "object", "properties": {
+        "force_n": _XYZ, "torque_nm": _XYZ, "saturated": {"type": "boolean"}, "sample_index": {"type": "integer"}}},
+    "velocity": {"title": "rcc.derived.velocity", "type": "object", "properties": {
+        **{k: _NUMBER for k in ("base_mps", "commanded_mps", "actual_mps", "pi_error", "pi_integral",
+                                 "pi_output_mps", "odometry_m")},
+        "role": {"type": "integer"}, "mode": {"type": "integer"}, "tick": {"type": "integer"}}},
+    "state": {"title": "rcc.derived.supervisor_state", "type": "object", "properties": {
+        "mission_step": {"type": "string"}, "fsm_state": {"type": "string"}, "leader": {"type": "string"},
+        "iteration": {"type": "integer"}, "alignment_phase": {"type": "integer"}, "outcome": {"type": "string"}}},
+}
+
+
+def derived_schema(topic: str) -> dict:
+    """The named JSON Schema of a derived topic (/srr/wrench -> rcc.derived.wrench_sample)."""
+    return DERIVED_SCHEMAS[topic.rsplit("/", 1)[1]]
 
 
 def _field_schema(typename: str, dims: list | None) -> dict:
@@ -132,14 +160,23 @@ def scene_update(world: dict, truth, static: list[scene.Shape], rovers: dict) ->
     return SceneUpdate(entities=entities)
 
 
-def frame_transforms(truth) -> FrameTransforms:
+def frame_transforms(truth, fixed: list[tuple] = ()) -> FrameTransforms:
+    """world -> every SIM_TRUTH body, then the `fixed` (parent, child, translation, wxyz) ones."""
     stamp = _ts(truth.utime)
-    transforms = []
-    for name, (position, q) in scene.truth_bodies(truth).items():
-        transforms.append(FrameTransform(timestamp=stamp, parent_frame_id="world", child_frame_id=name,
-                                         translation=Vector3(x=position[0], y=position[1], z=position[2]),
-                                         rotation=Quaternion(x=q[1], y=q[2], z=q[3], w=q[0])))
+    placed = [("world", name, position, q) for name, (position, q) in scene.truth_bodies(truth).items()]
+    transforms = [FrameTransform(timestamp=stamp, parent_frame_id=parent, child_frame_id=child,
+                                 translation=Vector3(x=float(t[0]), y=float(t[1]), z=float(t[2])),
+                                 rotation=Quaternion(x=float(q[1]), y=float(q[2]), z=float(q[3]), w=float(q[0])))
+                  for parent, child, t, q in [*placed, *fixed]]
     return FrameTransforms(transforms=transforms)
+
+
+def camera_calibration(config: dict, image) -> CameraCalibration:
+    """The intrinsics of the camera that took `image` (an rcc.image_t), at its size (frames.py)."""
+    model = frames.intrinsics(config, image.rover, image.width)
+    return CameraCalibration(timestamp=_ts(image.utime), frame_id=f"{image.rover}/camera_{image.camera}",
+                             width=model["width"], height=model["height"], distortion_model=model["distortion_model"],
+                             D=model["D"], K=model["K"], R=model["R"], P=model["P"])
 
 
 def _supervisor_text(s) -> str:
@@ -151,6 +188,35 @@ def _supervisor_text(s) -> str:
     if s.outcome:
         text += f" -> {s.outcome}"
     return text
+
+
+def wrench_sample(message: rcc.wrench_t, i: int) -> dict:
+    """Sample i of a wrench_t as /<rover>/wrench's JSON (rcc.derived.wrench_sample)."""
+    f, t = message.force_n[i], message.torque_nm[i]
+    return {"force_n": {"x": f[0], "y": f[1], "z": f[2]}, "torque_nm": {"x": t[0], "y": t[1], "z": t[2]},
+            "saturated": bool(message.saturated[i]), "sample_index": message.first_sample_index + i}
+
+
+def velocity_payload(m: rcc.rover_status_t) -> dict:
+    return {"base_mps": m.base_velocity_mps, "commanded_mps": m.commanded_velocity_mps,
+            "actual_mps": m.actual_velocity_mps, "pi_error": m.pi_error, "pi_integral": m.pi_integral,
+            "pi_output_mps": m.pi_output_mps, "odometry_m": m.odometry_m, "role": m.role, "mode": m.mode,
+            "tick": m.tick}
+
+
+def state_payload(m: rcc.supervisor_state_t) -> dict:
+    return {"mission_step": m.mission_step, "fsm_state": m.fsm_state, "leader": m.leader, "iteration": m.iteration,
+            "alignment_phase": m.alignment_phase, "outcome": m.outcome}
+
+
+def decision_log(m: rcc.supervisor_state_t) -> Log:
+    level = LogLevel.Warning if m.outcome not in ("", "success") else LogLevel.Info
+    return Log(timestamp=_ts(m.utime), level=level, message=_supervisor_text(m), name="rcc-supervisor", file="", line=0)
+
+
+def compressed_image(m: rcc.image_t) -> CompressedImage:
+    return CompressedImage(timestamp=_ts(m.utime), frame_id=f"{m.rover}/camera_{m.camera}", data=bytes(m.data),
+                           format="png")
 
 
 def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
@@ -166,6 +232,8 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
     tf_channel = FrameTransformsChannel("/tf", context=context)
     log_channel = LogChannel("/supervisor/log", context=context)
     image_channels: dict[str, CompressedImageChannel] = {}
+    calibration_channels: dict[str, CameraCalibrationChannel] = {}
+    fixed = frames.fixed_transforms(log.config)
     world = log.world
     static = scene.static_shapes(world)
     rovers = {rover: scene.rover_shapes(world, rover) for rover in scene.ROVERS}
@@ -175,11 +243,13 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
 
     def json_log(topic: str, payload: dict, log_time: int) -> None:
         if topic not in json_channels:
-            json_channels[topic] = foxglove.Channel(topic, message_encoding="json", context=context)
+            json_channels[topic] = foxglove.Channel(topic, schema=derived_schema(topic), context=context)
         json_channels[topic].log(payload, log_time=log_time)
         count(topic)
 
     for event in log.events:
+        if event.channel.startswith(SELF_TEST_PREFIXES):
+            continue
         log_time = event.sim_utime * 1000
         message = event.message
         channel = raw_channels.get(event.channel)
@@ -195,38 +265,27 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
         count(event.channel)
         if isinstance(message, rcc.sim_truth_t):
             scene_channel.log(scene_update(world, message, static, rovers), log_time=log_time)
-            tf_channel.log(frame_transforms(message), log_time=log_time)
+            tf_channel.log(frame_transforms(message, fixed), log_time=log_time)
             count("/scene")
             count("/tf")
         elif isinstance(message, rcc.image_t):
             topic = f"/camera/{message.rover}/{message.camera}"
             if topic not in image_channels:
                 image_channels[topic] = CompressedImageChannel(topic, context=context)
-            image_channels[topic].log(CompressedImage(timestamp=_ts(message.utime), frame_id=f"{message.rover}/camera_{message.camera}",
-                                                      data=bytes(message.data), format="png"), log_time=log_time)
+            image_channels[topic].log(compressed_image(message), log_time=log_time)
             count(topic)
+            if topic not in calibration_channels:
+                calibration_channels[topic] = CameraCalibrationChannel(f"{topic}/calibration", context=context)
+            calibration_channels[topic].log(camera_calibration(log.config, message), log_time=log_time)
+            count(f"{topic}/calibration")
         elif isinstance(message, rcc.wrench_t):
             for i in range(message.n_samples):
-                f, t = message.force_n[i], message.torque_nm[i]
-                json_log(f"/{message.rover}/wrench",
-                         {"force_n": {"x": f[0], "y": f[1], "z": f[2]}, "torque_nm": {"x": t[0], "y": t[1], "z": t[2]},
-                          "saturated": bool(message.saturated[i]), "sample_index": message.first_sample_index + i},
-                         message.sample_utime[i] * 1000)
+                json_log(f"/{message.rover}/wrench", wrench_sample(message, i), message.sample_utime[i] * 1000)
         elif isinstance(message, rcc.rover_status_t):
-            json_log(f"/{message.rover}/velocity",
-                     {"base_mps": message.base_velocity_mps, "commanded_mps": message.commanded_velocity_mps,
-                      "actual_mps": message.actual_velocity_mps, "pi_error": message.pi_error,
-                      "pi_integral": message.pi_integral, "pi_output_mps": message.pi_output_mps,
-                      "odometry_m": message.odometry_m, "role": message.role, "mode": message.mode,
-                      "tick": message.tick}, log_time)
+            json_log(f"/{message.rover}/velocity", velocity_payload(message), log_time)
         elif isinstance(message, rcc.supervisor_state_t):
-            json_log("/supervisor/state", {"mission_step": message.mission_step, "fsm_state": message.fsm_state,
-                                           "leader": message.leader, "iteration": message.iteration,
-                                           "alignment_phase": message.alignment_phase, "outcome": message.outcome},
-                     log_time)
-            level = LogLevel.Warning if message.outcome not in ("", "success") else LogLevel.Info
-            log_channel.log(Log(timestamp=_ts(message.utime), level=level, message=_supervisor_text(message),
-                                name="rcc-supervisor", file="", line=0), log_time=log_time)
+            json_log("/supervisor/state", state_payload(message), log_time)
+            log_channel.log(decision_log(message), log_time=log_time)
             count("/supervisor/log")
     writer.write_metadata("rcc", {"source_log": str(log.path), "configuration": log.config_source,
                                   "time": "log time is simulated time, ns since the world started"})
