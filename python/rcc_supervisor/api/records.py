@@ -74,11 +74,14 @@ def _keep_bytes(store: list[bytes]):
 
 class Recorder:
     """Every status tick and wrench sample of both rovers since the Team opened: the bytes are kept
-    on arrival (thousands a wall second in --fast) and decoded when asked for; a message that fails
-    to decode is counted in decode_errors, never raised."""
+    on arrival (thousands a wall second in --fast) and, when asked for, checked by the link's inbox
+    (the executive's mac: inbox.py) and decoded; a message that fails is counted there (and in
+    decode_errors), never raised. Freshness is not checked here: the link's other readers take the
+    same channels live, and a batch read later would find their newest wall clock ahead of it."""
 
-    def __init__(self, lc, queue_capacity: int = 100_000):
+    def __init__(self, lc, inbox, queue_capacity: int = 100_000):
         self.lc = lc
+        self.inbox = inbox
         self.decode_errors = 0
         self._pending = {(kind, r): [] for kind in ("status", "wrench") for r in ROVERS}
         self._status = {r: [] for r in ROVERS}
@@ -94,11 +97,13 @@ class Recorder:
         for (kind, rover), pending in self._pending.items():
             message_type, into = ((rcc.rover_status_t, self._status) if kind == "status"
                                   else (rcc.wrench_t, self._wrench))
+            channel = (STATUS_CHANNELS if kind == "status" else WRENCH_CHANNELS)[rover]
             for data in pending:
-                try:
-                    into[rover].append(message_type.decode(data))
-                except Exception:  # a malformed message never takes the script down
+                message = self.inbox.open(channel, message_type, data)
+                if message is None:  # malformed or forged: counted by the inbox
                     self.decode_errors += 1
+                else:
+                    into[rover].append(message)
             pending.clear()
 
     def clear(self) -> None:

@@ -85,7 +85,7 @@ class Team:
         self.progress = progress
         self.client = TeamClient.from_settings(link, settings.values)
         self.client.carrying = bool(settings.values["world"]["start_grasped"])
-        self.records = Recorder(link.lc)
+        self.records = Recorder(link.lc, link.inbox)
         self._run: MissionRun | None = None
         self._views: dict[str, dict] = {}
 
