@@ -30,7 +30,7 @@ RCC_INSTALL_CHECK ?= 1
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
-.PHONY: run test check suite setup build debian debian-test venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
+.PHONY: run test check browser-check suite setup build debian debian-test venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
 
 help:
 	@echo "make run   - set up, build and run the main job"
@@ -38,20 +38,26 @@ help:
 	@echo "make check - set up, build, run ctest and pytest without the slow tier"
 	@echo "make install-check - pip install a clean clone into a fresh venv, check rcc and rcc-executive"
 	@echo "make fuzz FUZZ_TIME=S - run each libFuzzer target for S seconds (default 60)"
+	@echo "make browser-check - the headless-chromium checks of the viewers (not in make test)"
 	@echo "make test-sanitize - build the C++ tests with ASan+UBSan (build/sanitize) and run them"
 
 run: build lcm-route
 	$(VENV)/bin/rcc run --lcm-url '$(LCM_URL)'
 
-test: build lcm-route debian-test
+test: build lcm-route
 	status=0
-	$(MAKE) --no-print-directory suite || status=1
+	$(MAKE) --no-print-directory suite SUITE_MARKS="not browser" || status=1
 	echo "=== fuzz smoke ==="
 	$(MAKE) --no-print-directory fuzz-smoke || status=1
 	exit $$status
 
 check: build lcm-route
-	$(MAKE) --no-print-directory suite SUITE_MARKS="not slow and not install"
+	$(MAKE) --no-print-directory suite SUITE_MARKS="not slow and not install and not browser"
+
+# The browser checks (pytest marker `browser`): Debian's chromium, headless, against the viewers.
+# Not part of test: software WebGL on 2 cores takes over 10 min per page.
+browser-check: build lcm-route debian-test
+	$(PYTEST) -m browser $(PYTEST_ARGS)
 
 # ctest, then pytest on both cores, then the serial tests alone; SUITE_MARKS (a pytest marker
 # expression) narrows both pytest parts. Called by test and check, after the build.
@@ -119,7 +125,7 @@ test-sanitize: $(STAMPS)/build
 setup: debian venv
 
 debian: $(STAMPS)/debian
-# The suite's own packages (a headless browser), for `make test` only.
+# The browser checks' own packages (a headless browser), for `make browser-check` only.
 debian-test: $(STAMPS)/debian-test
 $(STAMPS)/debian-test: tools/debian-packages-test.txt tools/install-debian-packages.sh
 	bash tools/install-debian-packages.sh tools/debian-packages-test.txt

@@ -19,6 +19,7 @@ import pytest
 from rcc_supervisor.campaign.engine import Campaign, run_campaign
 from rcc_supervisor.campaign.replay import replay
 from rcc_supervisor.campaign.store import ResultStore, read_table
+from rcc_supervisor.campaign.trials import EXPERIMENTS
 
 pytestmark = [pytest.mark.integration]
 VOLATILE = {"wall_s", "worker", "attempts", "campaign"}
@@ -27,6 +28,10 @@ VOLATILE = {"wall_s", "worker", "attempts", "campaign"}
 def comparable(rows: list[dict]) -> list[dict]:
     return [{k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in r.items() if k not in VOLATILE}
             for r in rows]
+
+
+# Table I: the paper's three conditions and the steering.
+TABLE1_CONDITIONS = len(EXPERIMENTS["table1"].conditions)
 
 
 def assert_no_harness_errors(rows: list[dict]) -> None:
@@ -56,7 +61,7 @@ def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rer
             process.kill()
             process.wait()
     one, two = read_table(tmp_path / "one").to_pylist(), read_table(tmp_path / "two").to_pylist()
-    assert alone["rows"] == shared["rows"] == 3
+    assert alone["rows"] == shared["rows"] == TABLE1_CONDITIONS
     assert_no_harness_errors(one + two)
     assert not any("heartbeat" in r["reason"] for r in one + two)
     assert comparable(one) == comparable(two)
@@ -67,8 +72,9 @@ def test_rows_are_the_same_on_two_loaded_workers_as_on_one_idle_worker_and_a_rer
 
     resumed = run_campaign(Campaign(experiment="table1", seed=90210, trials=2, lcm_port_base=port_base),
                            tmp_path / "one", workers=1, quiet=True)
-    assert (resumed["skipped"], resumed["ran"], resumed["rows"]) == (3, 3, 6)
-    assert sorted(r["trial"] for r in read_table(tmp_path / "one").to_pylist()) == list(range(6))
+    n = TABLE1_CONDITIONS
+    assert (resumed["skipped"], resumed["ran"], resumed["rows"]) == (n, n, 2 * n)
+    assert sorted(r["trial"] for r in read_table(tmp_path / "one").to_pylist()) == list(range(2 * n))
 
     again = replay(str(tmp_path / "one"), 4, str(tmp_path / "runs"), lcm_port_base=port_base + 15)
     assert again["identical"], again["differences"]
@@ -118,8 +124,8 @@ def test_a_worker_killed_mid_campaign_costs_no_trial_and_leaves_no_executive(tmp
     assert killed, "no worker was killed (the test did not exercise anything)"
     assert not orphans, f"executives outlived their killed worker: {orphans}"
     rows = read_table(tmp_path / "killed").to_pylist()
-    assert summary["rows"] == 6
-    assert sorted(r["trial"] for r in rows) == list(range(6)), "each trial exactly once"
+    assert summary["rows"] == 2 * TABLE1_CONDITIONS
+    assert sorted(r["trial"] for r in rows) == list(range(2 * TABLE1_CONDITIONS)), "each trial exactly once"
     assert_no_harness_errors(rows)
 
 
@@ -142,10 +148,10 @@ def test_bench_campaign_reports_trials_per_hour_and_identical_rows(tmp_path, por
     figures = json.loads(out.read_text())
     assert figures["rows_identical"] is True
     assert [r["workers"] for r in figures["runs"]] == [1, 2]
-    assert [r["trials"] for r in figures["runs"]] == [3, 3]  # table1: three conditions
+    assert [r["trials"] for r in figures["runs"]] == [TABLE1_CONDITIONS] * 2  # one repetition of each
     first, second = figures["runs"]
     assert second["speedup"] == pytest.approx(second["trials_per_hour"] / first["trials_per_hour"])
-    assert first["trials_per_hour"] == pytest.approx(3 / first["wall_s"] * 3600)
+    assert first["trials_per_hour"] == pytest.approx(TABLE1_CONDITIONS / first["wall_s"] * 3600)
 
 
 @pytest.mark.slow

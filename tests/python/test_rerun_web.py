@@ -21,7 +21,7 @@ import headless_chromium
 from conftest import next_port
 from rcc_supervisor.viewers import scene
 
-pytestmark = [pytest.mark.integration, pytest.mark.slow]
+pytestmark = [pytest.mark.integration, pytest.mark.slow, pytest.mark.browser]
 SAND = np.array([round(255 * c) for c in scene.COLOURS["terrain"][:3]])
 
 
@@ -49,7 +49,7 @@ def drawn(image, console) -> bool:
     return streamed and pixels_near(image, SAND) > 2000 and pixels_near(image, (0, 0, 0), 8) > 20_000
 
 
-@pytest.mark.skipif(headless_chromium.chromium() is None, reason="needs Debian's chromium (make test installs it)")
+@pytest.mark.skipif(headless_chromium.chromium() is None, reason="needs Debian's chromium (make browser-check installs it)")
 def test_rcc_view_web_serves_the_recording_to_a_headless_browser(mission_run, tmp_path):
     web_port = next_port(4)
     view = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "view", str(mission_run), "--out",
