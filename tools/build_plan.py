@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The build's plan from the site map (python/rcc_supervisor/build): per beam its stored beam,
+"""The build's plan from the site map (python/rcc_supervisor/construction): per beam its stored beam,
 wall, course and offset, each route's drives, crabs and team turns and its least clearance to the
 walls, the supports and the stored beams, and a top-down map of every route.
 
@@ -17,9 +17,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from rcc_supervisor.build.figure import draw_plan
-from rcc_supervisor.build.plan import describe, plan_build
-from rcc_supervisor.build.site_map import SiteMap
+from rcc_supervisor.construction.figure import draw_plan
+from rcc_supervisor.construction.plan import describe, plan_build
+from rcc_supervisor.construction.site_map import SiteMap
 from rcc_supervisor.settings import load_settings
 
 ROOT = Path(__file__).resolve().parents[1]

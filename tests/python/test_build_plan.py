@@ -1,4 +1,4 @@
-"""The build planner's geometric promises (python/rcc_supervisor/build/), on the build site
+"""The build planner's geometric promises (python/rcc_supervisor/construction/), on the build site
 (config/scenarios/build.toml): every wall and course exactly once, courses in order, offsets
 alternating, and every route's clearance to the walls, the rack's supports and the stored beams
 never below its stated margin, from the exact map and from maps surveyed 10 cm / 2° off.
@@ -12,11 +12,11 @@ from pathlib import Path
 import pytest
 
 from rcc_supervisor.alignment.actions import Crab, Drive, Turn
-from rcc_supervisor.build.clearance import obstacles, route_clearance
-from rcc_supervisor.build.order import build_order
-from rcc_supervisor.build.plan import plan_build
-from rcc_supervisor.build.route import ArmsTo, Router, wrap
-from rcc_supervisor.build.site_map import SiteMap
+from rcc_supervisor.construction.clearance import obstacles, route_clearance
+from rcc_supervisor.construction.order import build_order
+from rcc_supervisor.construction.plan import plan_build
+from rcc_supervisor.construction.route import ArmsTo, Router, wrap
+from rcc_supervisor.construction.site_map import SiteMap
 from rcc_supervisor.settings import load_settings
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -127,7 +127,7 @@ def test_over_the_rack_the_arms_need_the_lift(site, settings) -> None:
     margin: a carry over the rack without the mission's lift touches the next stored beam."""
     from dataclasses import replace
 
-    from rcc_supervisor.build.route import RouteParams
+    from rcc_supervisor.construction.route import RouteParams
     task = build_order(site)[0]
     lifted = Router(site, settings)
     flat = Router(site, settings, replace(RouteParams.from_settings(settings), lift_m=0.0))
