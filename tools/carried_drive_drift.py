@@ -26,15 +26,11 @@ import executive_tool
 
 def one_drive(link, rcc, seed: int, distance_m: float, leader_delay_s: float) -> dict:
     from rcc_supervisor.experiments.beam_carry import execute  # noqa: PLC0415
+    from rcc_supervisor.experiments.formation_trials import reset_and_capture  # noqa: PLC0415
     from rcc_supervisor.viewers.scene import yaw_of  # noqa: PLC0415
 
     cmd, result_t = rcc.command_t, rcc.motion_result_t
-    reset = execute(link, cmd.KIND_RESET_WORLD, 60.0, world_seed=seed)
-    if reset.status != result_t.STATUS_DONE:
-        raise RuntimeError(f"seed {seed}: world reset failed: {reset.reason}")
-    captured = execute(link, cmd.KIND_CAPTURE_REFERENCES, 60.0)
-    if captured.status != result_t.STATUS_DONE:
-        raise RuntimeError(f"seed {seed}: capture failed: {captured.reason}")
+    reset_and_capture(link, seed)
     truths = []
     subscription = link.lc.subscribe("SIM_TRUTH", lambda _c, d: truths.append(rcc.sim_truth_t.decode(d)))
     subscription.set_queue_capacity(100000)

@@ -27,6 +27,7 @@ import rcc
 from ..executive_link import ExecutiveLink
 from ..mission.truth import TruthMonitor
 from ..status_recorder import StatusRecorder
+from ..viewers.scene import yaw_of
 from .beam_carry import ExperimentError, execute
 
 Cmd = rcc.command_t
@@ -65,18 +66,13 @@ def world_seed_of(seed: int, repetition: int) -> int:
     return int(np.random.default_rng([seed, repetition, 30]).integers(0, 2**31 - 1))
 
 
-def _yaw(q) -> float:
-    w, x, y, z = q
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-
-
 def relative_formation(truth: rcc.sim_truth_t, part: str) -> np.ndarray:
     """The follower's `part` ("gripper" or "chassis") relative to the leader's, in the team frame
     (x along the mean chassis heading, y left), m."""
     idx = {n: i for i, n in enumerate(truth.body_names)}
     lead, follow = truth.position_m[idx[f"{LEADER}/{part}"]], truth.position_m[idx[f"{FOLLOWER}/{part}"]]
-    yl = _yaw(truth.quaternion_wxyz[idx[f"{LEADER}/chassis"]])
-    yf = _yaw(truth.quaternion_wxyz[idx[f"{FOLLOWER}/chassis"]])
+    yl = yaw_of(truth.quaternion_wxyz[idx[f"{LEADER}/chassis"]])
+    yf = yaw_of(truth.quaternion_wxyz[idx[f"{FOLLOWER}/chassis"]])
     heading = math.atan2(math.sin(yl) + math.sin(yf), math.cos(yl) + math.cos(yf))
     c, s = math.cos(heading), math.sin(heading)
     dx, dy = follow[0] - lead[0], follow[1] - lead[1]
@@ -99,17 +95,23 @@ def _peaks(series) -> dict:
     return out
 
 
+def reset_and_capture(link: ExecutiveLink, world_seed: int) -> None:
+    """The world rebuilt from `world_seed` with the beam held, then both rovers' references
+    captured in it; ExperimentError if either fails."""
+    reset = execute(link, Cmd.KIND_RESET_WORLD, 60.0, world_seed=world_seed)
+    if reset.status != Result.STATUS_DONE:
+        raise ExperimentError(f"world seed {world_seed}: world reset failed: {reset.reason}")
+    captured = execute(link, Cmd.KIND_CAPTURE_REFERENCES, 60.0)
+    if captured.status != Result.STATUS_DONE:
+        raise ExperimentError(f"world seed {world_seed}: capture failed: {captured.reason}")
+
+
 def run_trial(link: ExecutiveLink, condition: FormationCondition, world_seed: int) -> dict:
     """One trial's record (see the module's docstring)."""
     recorder, truth = StatusRecorder(link.lc, link.inbox), TruthMonitor(link.lc, link.inbox)
     try:
         execute(link, Cmd.KIND_SET_ROLES, 10.0, leader=LEADER)
-        reset = execute(link, Cmd.KIND_RESET_WORLD, 60.0, world_seed=world_seed)
-        if reset.status != Result.STATUS_DONE:
-            raise ExperimentError(f"world reset failed: {reset.reason}")
-        captured = execute(link, Cmd.KIND_CAPTURE_REFERENCES, 60.0)
-        if captured.status != Result.STATUS_DONE:
-            raise ExperimentError(f"capture failed: {captured.reason}")
+        reset_and_capture(link, world_seed)
         link.spin(0.05)
         at_capture = truth.latest
         truth.mark()
