@@ -122,6 +122,34 @@ def _add_run(sub) -> None:
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
 
 
+def _add_build(sub) -> None:
+    """rcc build: the four-sided structure, beam after beam."""
+    build = sub.add_parser("build", help="start the executive on the build site and build the structure, beam after beam")
+    add_lcm_url(build)
+    add_config_options(build)
+    build.add_argument("--seed", type=int, default=7, help="the world's seed")
+    build.add_argument("--beams", type=int, default=None, help="place the first N beams of the plan (default: all 8)")
+    build.add_argument("--survey-seed", type=int, default=None,
+                       help="draw the supervisor's site map with a survey error from this seed (default: the exact layout)")
+    build.add_argument("--survey-error-m", type=float, default=0.10,
+                       help="the survey error's bound per axis, m (heading ±2 deg), with --survey-seed")
+    add_timeout(build, 30.0)
+    build.add_argument("--executive-silence-s", type=float, default=1.0,
+                       help="report 'executive lost' after this long without an executive heartbeat")
+    build.add_argument("--runs-dir", default="runs", help="where the run folder is written")
+    build.add_argument("--realtime", type=float, nargs="?", const=1.0, default=None, metavar="FACTOR",
+                       help="pace the executive to the wall clock (FACTOR x real time; default 1)")
+    build.add_argument("--procedure", choices=["described", "previous"], default="described",
+                       help="the alignment procedure of §4.2 (default: the described one)")
+    build.add_argument("--images", choices=["none", "downscaled", "full"], default="none",
+                       help="camera images of every observation into the log (default: none)")
+    build.add_argument("--fault", action="append", default=[], metavar="NAME:key=value,...",
+                       help="inject a fault (as rcc run; docs/faults.md)")
+    build.add_argument("--insecure-no-auth", action="store_true",
+                       help="run executive and supervisor without a key (no mac; prints a warning)")
+    build.set_defaults(handler="rcc_supervisor.commands.build:main")
+
+
 def _add_experiment(sub) -> None:
     """rcc experiment table1|table2|table3: the paper's tables."""
     experiment = sub.add_parser("experiment", help="reproduce the paper's Tables I, II (§4.1) and III (§4.2)")
@@ -282,7 +310,7 @@ def _add_bench(sub) -> None:
 
 
 # The subcommands, in the order `rcc --help` lists them.
-SUBCOMMANDS = (_add_ping, _add_keygen, _add_run, _add_experiment, _add_campaign, _add_observe, _add_spy,
+SUBCOMMANDS = (_add_ping, _add_keygen, _add_run, _add_build, _add_experiment, _add_campaign, _add_observe, _add_spy,
                _add_log, _add_view, _add_bench)
 
 

@@ -170,6 +170,21 @@ class Router:
         self._turn_to(steps, pose, target.heading_rad, carrying=False, lift=0.0)
         return steps
 
+    def to_front(self, wall: int) -> list[Step]:
+        """From wall `wall`'s approach, without a beam, round the ring to the front wall's
+        approach A_0, facing it (nothing for the front wall itself): where the team sees the front
+        wall's fiducials again before it reverses into the rack."""
+        if wall == 0:
+            return []
+        R, ra = self.lane_m, self.site.side_m / 2 + self.p.approach_m
+        ring = {1: [(-ra, -R)], 3: [(-ra, R)], 2: [(R, -R), (-ra, -R)]}[wall]
+        a0 = self.approach(0)
+        steps: list[Step] = []
+        pose = self._legs(steps, self.approach(wall), [self.s(x, y) for x, y in ring] + [(a0.x_m, a0.y_m)],
+                          carrying=False, lift=0.0)
+        self._turn_to(steps, pose, a0.heading_rad, carrying=False, lift=0.0)
+        return steps
+
     # -- legs to motions ----------------------------------------------------------------------------
     def _turn_to(self, steps: list[Step], pose: Pose2, heading: float, carrying: bool, lift: float) -> Pose2:
         d = wrap(heading - pose.heading_rad)

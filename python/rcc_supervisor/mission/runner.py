@@ -36,11 +36,12 @@ SEATED = "beam placed, seated by the vision check"   # the reason of a success
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "single_beam.toml"
 
 
-def scenario_path() -> Path:
-    """The mission's scenario file (the team in front of the storage without a beam): in the
-    source tree's config/scenarios, or installed beside the package (rcc_supervisor/scenarios)."""
-    source = Path(__file__).resolve().parents[3] / "config" / "scenarios" / "single_beam.toml"
-    return source if source.exists() else SCENARIO
+def scenario_path(name: str = "single_beam") -> Path:
+    """A scenario file (default the mission's: the team in front of the storage without a beam;
+    "build": the build site): in the source tree's config/scenarios, or installed beside the
+    package (rcc_supervisor/scenarios)."""
+    source = Path(__file__).resolve().parents[3] / "config" / "scenarios" / f"{name}.toml"
+    return source if source.exists() else SCENARIO.with_name(f"{name}.toml")
 
 
 def quiet(_line: str) -> None:

@@ -50,7 +50,9 @@ class MissionRecord:
 
 class Mission:
     def __init__(self, client: TeamClient, settings: dict, truth: TruthMonitor, publisher: StatePublisher,
-                 procedure: Procedure = Procedure.DESCRIBED, progress=print):
+                 procedure: Procedure = Procedure.DESCRIBED, progress=print, wall: int = 0, course: int | None = None):
+        """wall, course: where the beam goes (default: the front wall's first unbuilt course,
+        world.structure.courses_built)."""
         self.client = client
         self.cfg = settings
         self.truth = truth
@@ -64,9 +66,14 @@ class Mission:
         self.step = "start"
         world = settings["world"]
         self.beam = world["beam"]
-        self.course = world["structure"]["courses_built"]  # the course this beam becomes
+        self.wall = wall
+        self.course = world["structure"]["courses_built"] if course is None else course  # the course this beam becomes
         offsets = [world["structure"]["lateral_offset_m"] if k % 2 == 1 else 0.0 for k in (self.course - 1, self.course)]
         self.course_offset_m = offsets[1] - offsets[0]       # relative to the course below (± alternately)
+        # Phase 2's goal moved by what the vision check measured of a previous placement of this
+        # beam (a placement again after one not seated): range (+: farther from the structure)
+        # and along the wall (+: the beam's +y), m.
+        self.place_correction_m = (0.0, 0.0)
 
     # -- bookkeeping ------------------------------------------------------------------------------
     def _begin(self, step: str) -> None:
@@ -156,9 +163,9 @@ class Mission:
         # with opposite lateral corrections that the slides take up. Phase 1 keeps each rover's
         # own correction (read along the team's heading: the chassis' twist against each other
         # × the 1.4 m range is taken out, docs/alignment.md) within its 2 cm.
-        standoff = m["place_extension_m"] - self.beam["width_m"] / 2.0
+        standoff = m["place_extension_m"] - self.beam["width_m"] / 2.0 + self.place_correction_m[0]
         release_above_m = self.beam["height_m"] + m["place_clearance_m"]  # place() lowers the arms to it
-        views = self.align("phase2", AlignmentTarget("structure", standoff, self.course_offset_m,
+        views = self.align("phase2", AlignmentTarget("structure", standoff, self.course_offset_m + self.place_correction_m[1],
                                                      held_above_target_m=release_above_m, carries_beam=True), 2)
         self._end()
         return views
@@ -167,7 +174,7 @@ class Mission:
         self._begin("place")
         m = self.cfg["mission"]
         self.client.arm("extend the arms", m["place_extension_m"], 0.0)
-        errors = self.truth.grasp_point_errors(Slot.front_wall(self.cfg["world"], self.course), self.team.grasp_spacing_m)
+        errors = self.truth.grasp_point_errors(Slot.of_wall(self.cfg["world"], self.wall, self.course), self.team.grasp_spacing_m)
         if errors is not None:
             self.record.alignment_error_detail = errors
             self.record.alignment_error_m = {r: e["distance_m"] for r, e in errors.items()}

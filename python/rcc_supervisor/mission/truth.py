@@ -29,18 +29,25 @@ def _rot(yaw: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Slot:
-    """The seated pose of a course of the structure's front wall (world.structure)."""
+    """The seated pose of a course of one of the structure's walls (world.structure): wall k is
+    turned k·90° counter-clockwise from the front wall (0, its outside face toward -x); yaw_rad is
+    the heading of a team facing the wall from outside."""
 
     centre_xy: np.ndarray
     yaw_rad: float
     z_m: float | None = None
 
     @staticmethod
-    def front_wall(world: dict, course: int) -> Slot:
+    def of_wall(world: dict, wall: int, course: int) -> Slot:
         s = world["structure"]
         offset = s["lateral_offset_m"] if course % 2 == 1 else 0.0
-        centre = np.array([s["x_m"], s["y_m"]]) + _rot(s["yaw_rad"]) @ np.array([-s["side_m"] / 2.0, offset])
-        return Slot(centre, s["yaw_rad"])
+        yaw = s["yaw_rad"] + wall * math.pi / 2.0
+        centre = np.array([s["x_m"], s["y_m"]]) + _rot(yaw) @ np.array([-s["side_m"] / 2.0, offset])
+        return Slot(centre, yaw)
+
+    @staticmethod
+    def front_wall(world: dict, course: int) -> Slot:
+        return Slot.of_wall(world, 0, course)
 
 
 class TruthMonitor:

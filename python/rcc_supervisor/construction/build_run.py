@@ -1,0 +1,342 @@
+"""The build, beam after beam, with no operator (§3.1: "Robots return to storage and repeat the
+process to build the structure").
+
+For each beam of the plan (plan.py: order, carry and return routes from the site map):
+  storage   align with the next stored beam from its fiducials (mission/sequence.py), grasp
+  carry     the carry route: lifted over the rack to its exit, arms to the carry pose, round the
+            structure's ring to the wall's approach, facing it (team drives, crabs and turns
+            with the beam held, the formation controller on)
+  phase1/2  align against that wall's fiducials, at the course's alternate offset
+  place     extend, lower, release; verify by vision that the beam sits one beam height above the
+            course below at the planned offset (its cones in the holes of the beam below)
+  return    back off to the wall's approach, then round the ring and the rack to the next stored
+            beam's storage start
+Positions come from the site map only to get the fiducials into view; everything a beam is placed
+by is seen. SIM_TRUTH (TruthMonitor) is read for the report only.
+
+When something goes wrong, within what the procedure allows: a beam the vision check does not
+find seated is lifted, aligned again and placed again (up to `build.place_attempts` placements);
+anything else ends the build (the caller stops the rovers) and the record says which beam, which
+step and why.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import rcc
+
+from ..alignment import Procedure
+from ..alignment.actions import Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn, Turn
+from ..alignment.geometry import AlignmentTarget, correction, eq2_turn_rad
+from ..mission.outcome import ALIGNMENT, PLACEMENT, SUCCESS, MissionFailure
+from ..mission.sequence import Mission
+from ..mission.state_publisher import StatePublisher
+from ..mission.team_client import TeamClient
+from ..mission.truth import TruthMonitor
+from .plan import BeamPlan, plan_build
+from .route import ArmsTo, Pose2, Router, Step
+from .site_map import SiteMap
+
+Cmd = rcc.command_t
+PLACE_ATTEMPTS = 3   # placements of one beam before the build gives up on it
+RELOCALIZE_TRIES = 6             # observations at the front wall to square up and stand in place
+RELOCALIZE_LATERAL_M = 0.015     # each gripper this near its place along the wall (a vision fit's noise at 2 m: ~5 mm)
+RELOCALIZE_RANGE_M = 0.03        # and in range
+SQUARE_TRIES = 3                 # independent turns to square up before an alignment with free rovers
+SQUARE_RAD = math.radians(1.0)   # each rover's Eq. 2 angle this small is square
+
+
+@dataclass
+class BeamRecord:
+    """One beam's row of the run's summary ("beams")."""
+
+    beam: int
+    wall: int
+    course: int
+    stored_index: int
+    outcome: str = "not started"
+    reason: str = ""
+    step: str = ""
+    alignment_error_m: dict[str, float] = field(default_factory=dict)
+    iterations: dict[str, int] = field(default_factory=dict)
+    attempts: int = 0
+    simulated_s: float = 0.0
+    seated_by_vision: bool = False
+    seat_check: dict = field(default_factory=dict)
+
+    def row(self) -> dict:
+        return {"beam": self.beam, "wall": self.wall, "course": self.course, "stored_index": self.stored_index,
+                "outcome": self.outcome, "reason": self.reason, "step": self.step,
+                "alignment_error_m": dict(self.alignment_error_m), "iterations": dict(self.iterations),
+                "attempts": self.attempts, "simulated_s": self.simulated_s,
+                "seated_by_vision": self.seated_by_vision, "seat_check": self.seat_check}
+
+
+@dataclass
+class BuildRecord:
+    beams: list[BeamRecord] = field(default_factory=list)
+    planned: int = 0
+    paths: list[dict] = field(default_factory=list)   # per beam: the planned carry and return, world (x, y)
+
+    @property
+    def placed(self) -> int:
+        return sum(1 for b in self.beams if b.outcome == SUCCESS)
+
+    def structure(self) -> dict:
+        return {"placed": self.placed, "planned": self.planned, "complete": self.placed == self.planned}
+
+
+class Build:
+    """The build's sequence on a team client (one Mission per beam for its steps)."""
+
+    def __init__(self, client: TeamClient, settings: dict, truth: TruthMonitor, publisher: StatePublisher,
+                 site: SiteMap, procedure: Procedure = Procedure.DESCRIBED, progress=print,
+                 place_attempts: int = PLACE_ATTEMPTS):
+        self.client = client
+        self.cfg = settings
+        self.truth = truth
+        self.publisher = publisher
+        self.site = site
+        self.procedure = procedure
+        self.progress = progress
+        self.place_attempts = place_attempts
+        self.router = Router(site, settings)
+        self.record = BuildRecord()
+        self.current: BeamRecord | None = None
+        self.mission: Mission | None = None
+
+    @property
+    def leader(self) -> str:
+        return self.mission.leader if self.mission is not None else self.cfg["formation"]["leader"]
+
+    @property
+    def step(self) -> str:
+        return self.mission.step if self.mission is not None else "start"
+
+    def run(self, beams: int | None = None) -> BuildRecord:
+        """Every beam of the plan in order; a MissionFailure ends the build (the beam's row says why)."""
+        plans = plan_build(self.site, self.cfg, beams, self.router, check=False)
+        self.record.planned = len(plans)
+        self.record.beams = [BeamRecord(p.task.beam, p.task.wall, p.task.course, p.task.stored_index) for p in plans]
+        self.record.paths = [{"beam": p.task.beam, "carry": _path(p.carry), "back": _path(p.back)} for p in plans]
+        self.client.set_leader(self.cfg["formation"]["leader"])
+        self.client.carrying = False
+        for k, (plan, row) in enumerate(zip(plans, self.record.beams)):
+            self.current = row
+            self.progress(f"[build] beam {row.beam}/{len(plans)}: stored beam {row.stored_index} -> "
+                          f"wall {row.wall} course {row.course}")
+            start_s = self.client.counts.simulated_s
+            try:
+                self._one_beam(plan, row, plans[k + 1].task.stored_index if k + 1 < len(plans) else None)
+            except MissionFailure as failure:
+                row.outcome, row.reason, row.step = failure.kind, failure.reason, self.step
+                row.simulated_s = self.client.counts.simulated_s - start_s
+                raise
+            row.simulated_s = self.client.counts.simulated_s - start_s
+            self.progress(f"[build] beam {row.beam} placed on wall {row.wall} course {row.course}: "
+                          + ", ".join(f"{r} {e * 1000:.1f} mm" for r, e in row.alignment_error_m.items())
+                          + f" at the grasp points (truth), {row.simulated_s:.0f} s simulated")
+        return self.record
+
+    # -- one beam -------------------------------------------------------------------------------
+    def _one_beam(self, plan: BeamPlan, row: BeamRecord, next_index: int | None) -> None:
+        task = plan.task
+        self.mission = Mission(self.client, self.cfg, self.truth, self.publisher, self.procedure,
+                               progress=self.progress, wall=task.wall, course=task.course)
+        m = self.mission
+        m.grasp(m.storage())
+        self._follow("carry", plan.carry)
+        self._place_until_seated(row)
+        row.outcome, row.reason, row.step = SUCCESS, "placed, seated by the vision check", "return"
+        if next_index is not None:
+            self._return(task, next_index)
+        else:
+            self._back_off(task.wall)
+
+    def _return(self, task, next_index: int) -> None:
+        """From the placed beam back to the next stored beam's storage start: back off to the
+        wall's approach, round the ring to the front wall's approach (team turns with no beam: each
+        rover's heading drifts on its own), see the front wall again and align with it (each
+        rover squared up by its own Eq. 2 angle, then phase 1 with free rovers), raise the arms
+        over the stored beams, crab onto the rack's axis and reverse along it to the storage
+        start, arms back to the carry pose. Only the last leg is dead reckoning, straight, from
+        a pose seen."""
+        self._back_off(task.wall)
+        self._follow("return", self.router.to_front(task.wall))
+        self._relocalize()
+        m, lift = self.mission, self.router.p.lift_m
+        m._begin("rack")
+        top = max(b.course for b in self.record.beams if b.wall == 0 and b.outcome == SUCCESS)
+        x, y, _z = self.site.slot(0, top)
+        h = self.site.wall_heading_rad(0)
+        back_m = self.site.beam_width_m / 2 + self.cfg["alignment"]["phase1_standoff_m"]
+        here = Pose2(x - back_m * math.cos(h), y - back_m * math.sin(h), h)
+        goal = self.router.storage_start(next_index)
+        c, s = math.cos(h), math.sin(h)
+        dx, dy = goal.x_m - here.x_m, goal.y_m - here.y_m
+        along, lateral = c * dx + s * dy, -s * dx + c * dy
+        self.client.arm(f"arms up {lift * 100:.0f} cm over the stored beams", 0.0, lift)
+        if abs(lateral) > 0.005:
+            self.client.act(Crab(lateral))
+        self.client.act(Drive(along))
+        self.client.arm("arms to the carry pose", 0.0, 0.0)
+        m._end()
+
+    def _relocalize(self) -> None:
+        """Against the front wall's top course: the team crabs and drives by both rovers' mean
+        Eq. 1 correction to phase 1's standoff (from the approach's 2.4 m a single rover's
+        heading is seen to about a degree only, and with no beam between them the two rovers'
+        spacing is their own), then each rover squares up by its own Eq. 2 angle, then phase 1
+        with free rovers (each its own crab and drive)."""
+        a = self.cfg["alignment"]
+        free = AlignmentTarget("structure", a["phase1_standoff_m"], tolerance_m=a["phase1_tolerance_m"], free_rovers=True)
+        self.mission._begin("relocalize")
+        for _ in range(2):
+            views = self._see("structure")
+            corr = {r: correction(v, self.mission.team.rovers[r], free) for r, v in views.items()}
+            drive = sum(c[0] for c in corr.values()) / 2.0
+            crab = sum(c[1] for c in corr.values()) / 2.0
+            self.progress(f"[relocalize] team correction to the front wall: drive {drive:+.3f} m, crab {crab:+.3f} m")
+            if abs(drive) < 0.05 and abs(crab) < 0.05:
+                break
+            if abs(crab) >= 0.005:
+                self.client.act(Crab(crab))
+            if abs(drive) >= 0.005:
+                self.client.act(Drive(drive))
+        for _ in range(RELOCALIZE_TRIES):
+            views = self._see("structure")
+            turns = {r: eq2_turn_rad(v) for r, v in views.items()}
+            corr = {r: correction(v, self.mission.team.rovers[r], free) for r, v in views.items()}
+            self.progress("[relocalize] " + ", ".join(
+                f"{r}: Eq. 2 {math.degrees(turns[r]):+.2f} deg, drive {corr[r][0]:+.3f} m, crab {corr[r][1]:+.3f} m"
+                for r in corr))
+            if any(abs(t) > SQUARE_RAD for t in turns.values()):
+                self.client.act(IndependentTurn(turns["srr"], turns["srr2k"]))
+                continue
+            if all(abs(c[1]) <= RELOCALIZE_LATERAL_M and abs(c[0]) <= RELOCALIZE_RANGE_M for c in corr.values()):
+                break
+            self.client.act(IndependentCrab(corr["srr"][1], corr["srr2k"][1]))
+            self.client.act(IndependentDrive(corr["srr"][0], corr["srr2k"][0]))
+        else:
+            raise MissionFailure(ALIGNMENT, f"relocalize: not square and in place at the front wall after "
+                                 f"{RELOCALIZE_TRIES} observations")
+        self.mission._end()
+
+    def _see(self, name: str) -> dict:
+        views, _raw = self.client.observe(name)
+        blind = [r for r, v in views.items() if not v.sees]
+        if blind:
+            raise MissionFailure(ALIGNMENT, f"{self.step}: {', '.join(blind)} does not see the {name} "
+                                 f"({'; '.join(views[r].reason for r in blind)})")
+        return views
+
+    def _square_up(self, name: str) -> None:
+        """Each rover turns about its own centre by its own Eq. 2 angle to `name`'s beam until both
+        are within SQUARE_RAD (no beam between them)."""
+        self.mission._begin("square")
+        for _ in range(SQUARE_TRIES):
+            views = self._see(name)
+            turns = {r: eq2_turn_rad(v) for r, v in views.items()}
+            self.progress(f"[square] Eq. 2 angles to the {name}: "
+                          + ", ".join(f"{r} {math.degrees(a):+.2f} deg" for r, a in turns.items()))
+            if all(abs(a) <= SQUARE_RAD for a in turns.values()):
+                break
+            self.client.act(IndependentTurn(turns["srr"], turns["srr2k"]))
+        self.mission._end()
+
+    def _place_until_seated(self, row: BeamRecord) -> None:
+        m = self.mission
+        for attempt in range(1, self.place_attempts + 1):
+            row.attempts = attempt
+            aligned = m.align_structure()
+            m.place(aligned)
+            try:
+                m.verify(aligned)
+            except MissionFailure as failure:
+                self._copy(row)
+                if failure.kind != PLACEMENT or attempt == self.place_attempts:
+                    raise
+                self._correct_placement(m.record.seat_check)
+                self.progress(f"[build] beam {row.beam} not seated ({failure.reason}); lift it and place again "
+                              f"(attempt {attempt + 1} of {self.place_attempts}), phase 2's goal moved "
+                              f"{m.place_correction_m[0] * 100:+.1f} cm in range, {m.place_correction_m[1] * 100:+.1f} cm along")
+                self._regrasp()
+                continue
+            self._copy(row)
+            return
+
+    def _correct_placement(self, checks: dict) -> None:
+        """Phase 2's goal for the next placement moved by the placement error the vision check saw
+        (both rovers' mean): the range shift (the new course's face this much nearer than the
+        course below's: place it that much farther, a smaller standoff) and the along-wall error
+        against the planned offset."""
+        m = self.mission
+        seen = [c for c in checks.values()]
+        if not seen:
+            return
+        dx = sum(c["range_shift_m"] for c in seen) / len(seen)
+        dy = sum(c["lateral_shift_m"] for c in seen) / len(seen) - m.course_offset_m
+        r, a = m.place_correction_m
+        m.place_correction_m = (r + dx, a - dy)
+
+    def _copy(self, row: BeamRecord) -> None:
+        r = self.mission.record
+        row.alignment_error_m = dict(r.alignment_error_m)
+        row.iterations = {k: r.iterations.get(k, 0) for k in ("storage", "phase1", "phase2")}
+        row.seated_by_vision, row.seat_check = r.seated_by_vision, dict(r.seat_check)
+
+    def _regrasp(self) -> None:
+        """The released beam lifted again: arms out over it, down to its observed height, grip,
+        lift clear of the cones, back off to phase 1's start."""
+        m, cfg = self.mission, self.cfg["mission"]
+        m._begin("regrasp")
+        views, _raw = self.client.observe("structure")
+        seen = [r for r, v in views.items() if v.sees]
+        height = sum(views[r].height_z_m - m.team.rovers[r].grasp_height_m for r in seen) / len(seen) if seen else 0.0
+        self.client.arm("extend the arms over the released beam", cfg["place_extension_m"], height)
+        result = self.client.execute(Cmd.KIND_GRIP, "grip the released beam")
+        if result.status != 0:
+            raise MissionFailure(PLACEMENT, f"regrasp of the released beam: {result.reason}")
+        self.client.carrying = True
+        self.client.arm("lift it clear of the cones", cfg["place_extension_m"], height + cfg["lift_clear_m"])
+        self.client.arm("arms back to the carry pose", 0.0, cfg["lift_clear_m"])
+        self.progress(f"[regrasp] {self.client.capture_references()}")
+        back = self.cfg["alignment"]["phase1_standoff_m"] - cfg["place_extension_m"]
+        self.client.motion(Cmd.KIND_DRIVE, f"back off {back:.2f} m to phase 1", distance_m=-back)
+        self.client.arm("arms to the carry pose", 0.0, 0.0)
+        m._end()
+
+    def _back_off(self, wall: int) -> None:
+        """From the placing range back to the wall's approach (the return route's start)."""
+        distance = self.router.p.approach_m - self.cfg["mission"]["place_extension_m"]
+        self.mission._begin("depart")
+        self.client.motion(Cmd.KIND_DRIVE, f"back off {distance:.2f} m to the approach", distance_m=-distance)
+        self.mission._end()
+
+    def _follow(self, name: str, steps: list[Step]) -> None:
+        """A route's motions in order (the map's legs: drives, crabs, team turns, arm moves)."""
+        self.mission._begin(name)
+        for st in steps:
+            a = st.action
+            if isinstance(a, ArmsTo):
+                self.client.arm(a.describe(), 0.0, a.lift_m)
+            elif isinstance(a, (Drive, Crab, Turn)):
+                self.client.act(a)
+            else:
+                raise TypeError(f"not a route step: {a!r}")
+        self.mission._end()
+
+
+def _path(steps: list[Step]) -> list[tuple[float, float]]:
+    out: list[tuple[float, float]] = []
+    for st in steps:
+        for p in (st.start, st.end):
+            xy = (round(p.x_m, 4), round(p.y_m, 4))
+            if not out or out[-1] != xy:
+                out.append(xy)
+    return out
+
+
+__all__ = ["Build", "BuildRecord", "BeamRecord", "PLACE_ATTEMPTS", "Pose2"]
