@@ -13,6 +13,7 @@ all of it). An option's old name (--png, --plot, --mcap) still works and says it
 from __future__ import annotations
 
 import argparse
+import math
 import importlib
 import sys
 
@@ -122,6 +123,18 @@ def _add_run(sub) -> None:
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
 
 
+def parse_place_bias(text: str) -> tuple[int, float]:
+    """--place-bias BEAM:METRES -> (beam, metres); a clear error otherwise."""
+    beam, sep, metres = text.partition(":")
+    try:
+        k, m = int(beam), float(metres)
+    except ValueError:
+        k, m = 0, math.nan
+    if not sep or k < 1 or not math.isfinite(m) or abs(m) > 0.1:
+        raise argparse.ArgumentTypeError(f"--place-bias {text!r}: accepted BEAM:METRES, BEAM >= 1, |METRES| <= 0.1")
+    return k, m
+
+
 def _add_build(sub) -> None:
     """rcc build: the four-sided structure, beam after beam."""
     build = sub.add_parser("build", help="start the executive on the build site and build the structure, beam after beam")
@@ -145,6 +158,10 @@ def _add_build(sub) -> None:
                        help="camera images of every observation into the log (default: none)")
     build.add_argument("--fault", action="append", default=[], metavar="NAME:key=value,...",
                        help="inject a fault (as rcc run; docs/faults.md)")
+    build.add_argument("--place-bias", action="append", default=[], metavar="BEAM:METRES",
+                       type=parse_place_bias,
+                       help="fault injection: phase 2's goal of beam BEAM off by METRES in range on every "
+                            "placement (a camera-to-arm calibration error; docs/build.md)")
     build.add_argument("--insecure-no-auth", action="store_true",
                        help="run executive and supervisor without a key (no mac; prints a warning)")
     build.set_defaults(handler="rcc_supervisor.commands.build:main")
@@ -191,10 +208,10 @@ def _add_campaign(sub) -> None:
 def _add_campaign_run(campaign_sub) -> None:
     campaign_run = campaign_sub.add_parser(
         "run", help="run (or resume) a campaign: N trials per condition into a results store")
-    campaign_run.add_argument("experiment", choices=["table1", "table2", "table3", "mission", "formation"],
+    campaign_run.add_argument("experiment", choices=["table1", "table2", "table3", "mission", "formation", "build"],
                               help="table1: 300 cm drives; table2: +-80 cm crabs; table3: alignment and "
                                    "placement; mission: the whole single-beam mission; formation: 10 m "
-                                   "carried drives and team turns under each formation law")
+                                   "carried drives and team turns under each formation law; build: the whole structure")
     campaign_run.add_argument("--trials", type=int, required=True,
                               help="trials per condition (table1: 4 conditions, table2: 8, table3: 2 "
                                    "procedures, mission: 1, formation: 10)")

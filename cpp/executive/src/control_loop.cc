@@ -334,6 +334,16 @@ void ControlLoop::publish_truth() noexcept {
     add(name, beam.pose, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), beam.seated);
   }
   record.n_bodies = n;
+  record.contact_episodes = static_cast<int>(truth.contacts.size());
+  const int first = std::max(0, record.contact_episodes - TruthRecord::kMaxContacts);
+  record.n_contacts = record.contact_episodes - first;
+  for (int i = 0; i < record.n_contacts; ++i) {
+    const core::ContactEpisodeTruth& e = truth.contacts[static_cast<std::size_t>(first + i)];
+    const auto k = static_cast<std::size_t>(i);
+    std::snprintf(record.contact_pairs[k].data(), 48, "%s|%s", e.body.c_str(), e.other.c_str());
+    record.contact_start_s[k] = e.start_s;
+    record.contact_peak_force_n[k] = e.peak_force_n;
+  }
   telemetry_.truth.try_push(record);
 }
 

@@ -125,6 +125,17 @@ rcc::sim_truth_t to_message(const TruthRecord& truth) {
     message.angular_velocity_radps[i] = vec(truth.angular_velocity_radps[i]);
     message.seated[i] = truth.seated[i];
   }
+  message.contact_episodes = truth.contact_episodes;
+  message.n_contacts = truth.n_contacts;
+  const auto m = static_cast<std::size_t>(truth.n_contacts);
+  message.contact_pairs.resize(m);
+  message.contact_start_s.resize(m);
+  message.contact_peak_force_n.resize(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    message.contact_pairs[i] = truth.contact_pairs[i].data();
+    message.contact_start_s[i] = truth.contact_start_s[i];
+    message.contact_peak_force_n[i] = truth.contact_peak_force_n[i];
+  }
   return message;
 }
 

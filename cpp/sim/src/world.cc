@@ -231,6 +231,8 @@ core::PlantTruth World::Impl::truth() const {
   }
   t.kinetic_energy_j = energy;
   t.max_joint_force_n = max_joint_force;
+  t.contacts.reserve(contact_log.size());
+  for (const ContactEpisode& e : contact_log) t.contacts.push_back({e.body, e.other, e.start_s, e.peak_force_n});
   return t;
 }
 

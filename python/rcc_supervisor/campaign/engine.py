@@ -67,10 +67,10 @@ class Campaign:
     def executive_arguments(self) -> tuple[list[str], list[str]]:
         experiment = EXPERIMENTS[self.experiment]
         files = list(self.config_files)
-        if experiment.uses_scenario:
+        if experiment.scenario:
             from ..mission.runner import scenario_path
 
-            files = [str(scenario_path()), *files]
+            files = [str(scenario_path(experiment.scenario)), *files]
         published = RECORDING_OVERRIDES if self.recording else QUIET_OVERRIDES
         return files, [f"world.seed={self.seed}", *published, *experiment.executive_overrides, *self.overrides]
 

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
+from .build_report import build_summary, format_build
 from .formation_report import format_formation, formation_summary
 from .store import read_table
 
@@ -83,6 +84,7 @@ def summarize(rows: list[dict]) -> dict[str, dict]:
             entry.update(iterations_mean=float(iterations.mean()), iterations_mean_ci=bootstrap(iterations, np.mean),
                          largest_error_m=float(np.nanmax(errors)) if np.isfinite(errors).any() else math.nan)
         entry.update(formation_summary(valid))
+        entry.update(build_summary(valid, wilson))
         walls = np.array([r["wall_s"] for r in valid], dtype=float)
         entry["wall_s_per_trial"] = float(np.nanmean(walls)) if len(walls) else math.nan
         out[condition] = entry
@@ -133,6 +135,7 @@ def format_report(definition: dict, summary: dict[str, dict]) -> str:
                              f"(largest |{s[f'formation_{axis}_max_abs_m'] * 1000:.1f}|)")
             lines.append(f"{'':<30}formation error at the end (truth, median): " + ", ".join(parts))
         lines.extend(format_formation(s, " " * 30))
+        lines.extend(format_build(s, " " * 30))
         if s["failures_by_kind"]:
             lines.append(f"{'':<30}failures by kind: " + ", ".join(f"{k} {v}" for k, v in s["failures_by_kind"].items()))
     return "\n".join(lines)

@@ -44,7 +44,7 @@ class Experiment:
     description: str
     conditions: tuple[str, ...]
     executive_overrides: tuple[str, ...] = ()
-    uses_scenario: bool = False
+    scenario: str = ""            # config/scenarios/<scenario>.toml under the configuration; "": none
     run: object = field(default=None, repr=False, compare=False)  # (host, spec, trial) -> row
 
     def locate(self, trial: int) -> tuple[str, int]:
@@ -162,6 +162,30 @@ def _run_mission(host, campaign, trial: int) -> dict:
     return _mission_row(condition, repetition, result, seed=world_seed)
 
 
+def _run_build(host, campaign, trial: int) -> dict:
+    """One whole build in a world reset to the trial's seed, from a site map surveyed with the
+    default error from the same seed; the per-beam rows go into the row's statistics."""
+    from ..construction.build_run import run_build
+    from ..construction.site_map import SiteMap
+
+    condition, repetition = EXPERIMENTS[campaign.experiment].locate(trial)
+    world_seed = int(np.random.default_rng([campaign.seed, repetition]).integers(0, 2**31 - 1))
+    settings = host.settings.values
+    site = SiteMap.from_settings(settings).surveyed(world_seed)
+    done = run_build(host.link, settings, site, Procedure(condition), world_seed=world_seed)
+    if done.outcome == ERROR:
+        raise HarnessError(done.reason)
+    row = base_row(condition, repetition)
+    rec = done.record
+    row.update(seed=world_seed, iterations=sum(sum(b.iterations.values()) for b in rec.beams),
+               simulated_s=float(done.simulated_s), reason=done.reason,
+               statistics={**rec.structure(), "beams": [b.row() for b in rec.beams],
+                           "robot_contacts": len(rec.robot_contacts()), "contact_episodes": rec.contact_episodes})
+    if done.outcome != SUCCESS:
+        row.update(outcome="failure", failure_kind=done.outcome.removesuffix("_failure"))
+    return row
+
+
 def _mission_row(condition: str, repetition: int, result: MissionResult, *, seed: int | None,
                  initial_conditions: dict | None = None, redraws: int = 0) -> dict:
     """A mission's or a Table III trial's row; an "error" outcome is the harness's (HarnessError)."""
@@ -192,7 +216,9 @@ EXPERIMENTS: dict[str, Experiment] = {
                             formation_trials.CONDITION_NAMES, executive_overrides=("motion.telemetry=true",),
                             run=_run_formation),
     "mission": Experiment("mission", "the single-beam mission end to end (rcc run)", (Procedure.DESCRIBED.value,),
-                          uses_scenario=True, run=_run_mission),
+                          scenario="single_beam", run=_run_mission),
+    "build": Experiment("build", "the four-sided structure, 8 beams, from a site map surveyed 10 cm off (rcc build)",
+                        (Procedure.DESCRIBED.value,), scenario="build", run=_run_build),
 }
 
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 from ..alignment import Procedure
 from ..construction.build_run import Build, BuildRecord
+from ..construction.order import build_order
 from ..construction.site_map import SiteMap
 from ..mission.outcome import ERROR, SUCCESS, MissionFailure
 from ..mission.runner import scenario_path
@@ -48,6 +49,7 @@ def main(args) -> int:
     try:
         plan = run_command.make_plan(args, scenario_path("build"))
         site = site_map(plan.settings.values, args.survey_seed, args.survey_error_m)
+        build_order(site, args.beams)    # refuses a bad --beams before anything starts
         link = run_command.open_link(args, plan)
     except (Refused, ValueError) as refused:
         print(f"rcc build: {refused}", file=sys.stderr)
@@ -98,18 +100,19 @@ def fly(args, plan, link, ending: BuildEnding, site: SiteMap) -> None:
     truth = TruthMonitor(link.lc, link.inbox)
     publisher = StatePublisher(link)
     client = TeamClient.from_settings(link, settings, observe_images=IMAGES[args.images])
-    build = Build(client, settings, truth, publisher, site, Procedure(args.procedure), progress=print)
+    build = Build(client, settings, truth, publisher, site, Procedure(args.procedure), progress=print,
+                  place_bias_m=dict(args.place_bias))
     ending.record = build.record
     try:
         build.run(args.beams)
         ending.outcome, ending.reason = SUCCESS, f"{build.record.placed} of {build.record.planned} beams placed"
     except MissionFailure as failure:
-        ending.outcome, ending.reason = failure.kind, _where(build, failure.reason)
+        ending.outcome, ending.reason = failure.kind, build.where(failure.reason)
         print(f"rcc build: {ending.outcome}: {ending.reason}; stopping the rovers", file=sys.stderr, flush=True)
         run_command._stop_rovers(link)
     except (KeyboardInterrupt, Terminated) as stop:
         ending.interrupted = _signal_name(stop)
-        ending.outcome, ending.reason = ERROR, _where(build, f"interrupted by {ending.interrupted}")
+        ending.outcome, ending.reason = ERROR, build.where(f"interrupted by {ending.interrupted}")
         print(f"rcc build: {ending.reason}; stopping the rovers", file=sys.stderr, flush=True)
         run_command._stop_rovers(link)
     finally:
@@ -119,14 +122,10 @@ def fly(args, plan, link, ending: BuildEnding, site: SiteMap) -> None:
         link.spin(0.2)
         ending.commands = dict(vars(client.counts))
         ending.seated_by_truth = truth.seated_placed_beams()
+        build.close()
         truth.close()
         client.close()
         link.stop_heartbeat()
-
-
-def _where(build: Build, reason: str) -> str:
-    row = build.current
-    return reason if row is None else f"beam {row.beam} (wall {row.wall}, course {row.course}), {build.step}: {reason}"
 
 
 def summarize(args, plan, link, ending: BuildEnding, exit_code: int, wall_s: float) -> dict:
@@ -137,6 +136,8 @@ def summarize(args, plan, link, ending: BuildEnding, exit_code: int, wall_s: flo
                "beams": [b.row() for b in rec.beams], "site_map": ending.site_map,
                "commands": ending.commands, "wall_s": wall_s, "simulated_s": link.last_executive_utime * 1e-6,
                "executive_exit_code": exit_code, "dropped": link.inbox.summary(), "resends": link.counters.resends,
+               "contacts": {"episodes": rec.contact_episodes, "robot": len(rec.robot_contacts()),
+                            "list": rec.contacts},
                "paths": rec.paths}
     s = plan.settings
     summary.update(config_files=list(s.files), overrides=list(s.overrides), config_sha256=s.digest, config=s.values)
@@ -160,6 +161,9 @@ def print_outcome(summary: dict, folder_line: str) -> None:
     print(f"outcome: {summary['outcome']} ({summary['reason']})")
     print(f"structure: {st['placed']} of {st['planned']} beams placed by vision, {st['seated_by_truth']} seated "
           f"by truth; {summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.1f} s wall")
+    c = summary["contacts"]
+    print(f"contacts with a wall or the rack: {c['robot']} by a robot part, "
+          f"{c['episodes'] - c['robot']} by a placed beam's own parts (its cones in the course below)")
     for b in summary["beams"]:
         err = ", ".join(f"{r} {e * 1000:.1f} mm" for r, e in b["alignment_error_m"].items())
         print(f"  beam {b['beam']}: wall {b['wall']} course {b['course']}: {b['outcome']}"

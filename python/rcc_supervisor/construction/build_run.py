@@ -35,11 +35,16 @@ from ..mission.sequence import Mission
 from ..mission.state_publisher import StatePublisher
 from ..mission.team_client import TeamClient
 from ..mission.truth import TruthMonitor
+from .formation_relief import MAX_STEPS as MAX_RELIEF_STEPS
+from .formation_relief import MAX_STEP_M, PROBE_M, RELIEVED, WristWatch, remaining
 from .plan import BeamPlan, plan_build
 from .route import ArmsTo, Pose2, Router, Step
 from .site_map import SiteMap
 
 Cmd = rcc.command_t
+Result = rcc.motion_result_t
+OTHER = {"srr": "srr2k", "srr2k": "srr"}
+MAX_RECOVERIES = 3   # formation stops recovered per beam before the build gives up
 PLACE_ATTEMPTS = 3   # placements of one beam before the build gives up on it
 RELOCALIZE_TRIES = 6             # observations at the front wall to square up and stand in place
 RELOCALIZE_LATERAL_M = 0.015     # each gripper this near its place along the wall (a vision fit's noise at 2 m: ~5 mm)
@@ -65,13 +70,15 @@ class BeamRecord:
     simulated_s: float = 0.0
     seated_by_vision: bool = False
     seat_check: dict = field(default_factory=dict)
+    recoveries: int = 0   # formation stops recovered by a relief move
 
     def row(self) -> dict:
         return {"beam": self.beam, "wall": self.wall, "course": self.course, "stored_index": self.stored_index,
                 "outcome": self.outcome, "reason": self.reason, "step": self.step,
                 "alignment_error_m": dict(self.alignment_error_m), "iterations": dict(self.iterations),
                 "attempts": self.attempts, "simulated_s": self.simulated_s,
-                "seated_by_vision": self.seated_by_vision, "seat_check": self.seat_check}
+                "seated_by_vision": self.seated_by_vision, "seat_check": self.seat_check,
+                "recoveries": self.recoveries}
 
 
 @dataclass
@@ -79,6 +86,14 @@ class BuildRecord:
     beams: list[BeamRecord] = field(default_factory=list)
     planned: int = 0
     paths: list[dict] = field(default_factory=list)   # per beam: the planned carry and return, world (x, y)
+    contact_episodes: int = 0                         # SIM_TRUTH's count (report only)
+    contacts: list[dict] = field(default_factory=list)  # each episode seen: body, other, start_s, peak, beam, step
+
+    def robot_contacts(self) -> list[dict]:
+        """Contacts other than a carried beam's own parts on a wall (its cones finding the holes
+        of the course below as it is placed): a wheel, chassis, arm or wrist on anything, or a
+        beam on the rack."""
+        return [c for c in self.contacts if not (c["body"].startswith("beam") and c["other"].startswith(("wall", "beam")))]
 
     @property
     def placed(self) -> int:
@@ -93,7 +108,10 @@ class Build:
 
     def __init__(self, client: TeamClient, settings: dict, truth: TruthMonitor, publisher: StatePublisher,
                  site: SiteMap, procedure: Procedure = Procedure.DESCRIBED, progress=print,
-                 place_attempts: int = PLACE_ATTEMPTS):
+                 place_attempts: int = PLACE_ATTEMPTS, place_bias_m: dict[int, float] | None = None):
+        """place_bias_m: fault injection, beam -> m: phase 2's goal of that beam moved this far in
+        range (+: short of the wall) on every placement, as an error in the camera-to-arm
+        calibration would (§3.1); the vision check must find it and the placement again undo it."""
         self.client = client
         self.cfg = settings
         self.truth = truth
@@ -102,7 +120,12 @@ class Build:
         self.procedure = procedure
         self.progress = progress
         self.place_attempts = place_attempts
+        self.place_bias_m = dict(place_bias_m or {})
         self.router = Router(site, settings)
+        self.watch = WristWatch(client.link)
+        self.limits = (settings["safety"]["max_torque_z_nm"], settings["safety"]["max_force_y_n"])
+        self._recovering = False
+        client.recover = self._recover
         self.record = BuildRecord()
         self.current: BeamRecord | None = None
         self.mission: Mission | None = None
@@ -114,6 +137,11 @@ class Build:
     @property
     def step(self) -> str:
         return self.mission.step if self.mission is not None else "start"
+
+    def where(self, reason: str) -> str:
+        """`reason` prefixed with the beam and the step it happened in."""
+        row = self.current
+        return reason if row is None else f"beam {row.beam} (wall {row.wall}, course {row.course}), {self.step}: {reason}"
 
     def run(self, beams: int | None = None) -> BuildRecord:
         """Every beam of the plan in order; a MissionFailure ends the build (the beam's row says why)."""
@@ -145,6 +173,8 @@ class Build:
         task = plan.task
         self.mission = Mission(self.client, self.cfg, self.truth, self.publisher, self.procedure,
                                progress=self.progress, wall=task.wall, course=task.course)
+        self.mission.on_step_end = self._note_contacts
+        self.mission.place_correction_m = (self.place_bias_m.get(task.beam, 0.0), 0.0)
         m = self.mission
         m.grasp(m.storage())
         self._follow("carry", plan.carry)
@@ -183,6 +213,9 @@ class Build:
         self.client.act(Drive(along))
         self.client.arm("arms to the carry pose", 0.0, 0.0)
         m._end()
+        # With no beam between them the two rovers' headings drift apart on the reverse (each on
+        # its own wheels): each squares up to the stored beam before the storage alignment.
+        self._square_up("storage")
 
     def _relocalize(self) -> None:
         """Against the front wall's top course: the team crabs and drives by both rovers' mean
@@ -267,6 +300,68 @@ class Build:
             self._copy(row)
             return
 
+    def close(self) -> None:
+        self.watch.close()
+        self.client.recover = None
+
+    # -- a formation stop's recovery ------------------------------------------------------------------
+    def _recover(self, kind: int, what: str, fields: dict, stopped) -> object | None:
+        """Reset the latch, relieve the wrists, then the rest of the motion (formation_relief.py);
+        None (the stop stands) when the relief cannot bring the wrists under their limits."""
+        row = self.current
+        if self._recovering or row is None or row.recoveries >= MAX_RECOVERIES:
+            return None
+        self._recovering = True
+        row.recoveries += 1
+        try:
+            self.progress(f"[relief] {what}: {stopped.reason}; reset the latch and relieve the wrists")
+            reset = self.client.execute(Cmd.KIND_RESET_LATCH, "reset the latched stop")
+            if reset.status != Result.STATUS_DONE:
+                return None
+            if not self._relieve(stopped.first_tripped_rover or OTHER[self.leader]):
+                return None
+            rest = remaining(kind, fields, stopped, self.leader)
+            if rest is None:
+                return reset
+            return self.client.motion(kind, f"{what} (the rest, after the relief)", **rest)
+        finally:
+            self._recovering = False
+
+    def _relieve(self, tripped: str) -> bool:
+        follower = OTHER[self.leader]
+        self.watch.fresh()
+        worst, per = self.watch.excess(self.limits)
+        for _ in range(MAX_RELIEF_STEPS):
+            self.progress(f"[relief] wrists at {worst:.2f} of their limits: " + ", ".join(
+                f"{r} T_Z-T_Z0 {t:+.2f} N·m, F_Y-F_Y0 {f:+.1f} N" for r, (t, f) in per.items()))
+            if worst <= RELIEVED or tripped not in per:
+                break
+            t0 = per[tripped][0]
+            self.client.act(_own_drive(follower, PROBE_M))
+            self.watch.fresh()
+            worst, per = self.watch.excess(self.limits)
+            slope = (per[tripped][0] - t0) / PROBE_M
+            if not math.isfinite(slope) or abs(slope) < 1e-3:
+                break
+            step = max(-MAX_STEP_M, min(MAX_STEP_M, -per[tripped][0] / slope))
+            if abs(step) >= 0.001:
+                self.client.act(_own_drive(follower, step))
+            self.watch.fresh()
+            worst, per = self.watch.excess(self.limits)
+        self.progress(f"[relief] wrists at {worst:.2f} of their limits")
+        return worst < 1.0
+
+    def _note_contacts(self, step: str) -> None:
+        """The contact episodes SIM_TRUTH lists that are new since the last step (report only)."""
+        total, latest = self.truth.contacts()
+        known = {(c["body"], c["other"], c["start_s"]) for c in self.record.contacts}
+        for c in latest:
+            if (c["body"], c["other"], c["start_s"]) not in known:
+                self.record.contacts.append({**c, "beam": self.current.beam if self.current else 0, "step": step})
+                self.progress(f"[contact] {c['body']} touched {c['other']} at {c['start_s']:.1f} s "
+                              f"(peak {c['peak_force_n']:.0f} N) in {step}")
+        self.record.contact_episodes = total
+
     def _correct_placement(self, checks: dict) -> None:
         """Phase 2's goal for the next placement moved by the placement error the vision check saw
         (both rovers' mean): the range shift (the new course's face this much nearer than the
@@ -307,6 +402,9 @@ class Build:
         self.client.motion(Cmd.KIND_DRIVE, f"back off {back:.2f} m to phase 1", distance_m=-back)
         self.client.arm("arms to the carry pose", 0.0, 0.0)
         m._end()
+        # With no beam between them the two rovers' headings drift apart on the reverse (each on
+        # its own wheels): each squares up to the stored beam before the storage alignment.
+        self._square_up("storage")
 
     def _back_off(self, wall: int) -> None:
         """From the placing range back to the wall's approach (the return route's start)."""
@@ -327,6 +425,46 @@ class Build:
             else:
                 raise TypeError(f"not a route step: {a!r}")
         self.mission._end()
+
+
+@dataclass
+class BuildResult:
+    outcome: str
+    reason: str
+    record: BuildRecord
+    simulated_s: float
+    commands: dict
+    seated_by_truth: int
+
+
+def run_build(link, settings: dict, site: SiteMap, procedure: Procedure, *, beams: int | None = None,
+              world_seed: int | None = None, progress=None) -> BuildResult:
+    """A whole build on a link that answers (a campaign's trial): the world reset to world_seed
+    first when given; the outcome ERROR only for the harness (a refused command, a lost executive)."""
+    from ..mission.runner import quiet
+
+    truth = TruthMonitor(link.lc, link.inbox)
+    publisher = StatePublisher(link)
+    client = TeamClient.from_settings(link, settings)
+    build = Build(client, settings, truth, publisher, site, procedure, progress=progress or quiet)
+    outcome, reason = SUCCESS, ""
+    try:
+        if world_seed is not None:
+            client.execute(Cmd.KIND_RESET_WORLD, "reset the world", world_seed=world_seed)
+        build.run(beams)
+        reason = f"{build.record.placed} of {build.record.planned} beams placed"
+    except MissionFailure as failure:
+        outcome, reason = failure.kind, build.where(failure.reason)
+    finally:
+        seated = truth.seated_placed_beams()
+        build.close()
+        truth.close()
+        client.close()
+    return BuildResult(outcome, reason, build.record, client.counts.simulated_s, dict(vars(client.counts)), seated)
+
+
+def _own_drive(rover: str, distance_m: float) -> IndependentDrive:
+    return IndependentDrive(distance_m if rover == "srr" else 0.0, distance_m if rover == "srr2k" else 0.0)
 
 
 def _path(steps: list[Step]) -> list[tuple[float, float]]:

@@ -33,8 +33,8 @@ from .footprint import team_parts
 from .order import BeamTask
 from .site_map import Landmark, SiteMap
 
-EPS_M = 1e-6
-EPS_RAD = 1e-6
+EPS_M = 1e-3         # m: likewise a shorter drive or crab
+EPS_RAD = 1e-3       # rad: a smaller turn is not worth making (the executive refuses it)
 
 
 def wrap(a: float) -> float:

@@ -74,6 +74,7 @@ class Mission:
         # beam (a placement again after one not seated): range (+: farther from the structure)
         # and along the wall (+: the beam's +y), m.
         self.place_correction_m = (0.0, 0.0)
+        self.on_step_end = None   # called with the step's name as each step ends (the build's contact log)
 
     # -- bookkeeping ------------------------------------------------------------------------------
     def _begin(self, step: str) -> None:
@@ -89,6 +90,8 @@ class Mission:
 
     def _end(self) -> None:
         self.record.steps[-1]["end_utime"] = self.client.link.last_executive_utime
+        if self.on_step_end is not None:
+            self.on_step_end(self.step)
 
     # -- the alignment loop -------------------------------------------------------------------------
     def align(self, step: str, target: AlignmentTarget, phase: int) -> dict[str, RoverView]:

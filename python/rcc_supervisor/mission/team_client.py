@@ -69,6 +69,9 @@ class TeamClient:
     # start delay (§3.2.2). Without one there is nothing for the wrist to sense: both rovers run
     # the same profile on their own odometry and start together.
     carrying: bool = True
+    # A formation stop's recovery (the build's, construction/formation_relief.py):
+    # (kind, what, fields, result) -> the recovered motion's result, or None to fail as before.
+    recover: object = None
     _observations: dict = field(default_factory=dict)
     _last_exchange: object = None
     _subscriptions: list = field(default_factory=list)
@@ -130,6 +133,7 @@ class TeamClient:
     def motion(self, kind: int, what: str, **fields) -> rcc.motion_result_t:
         """A team motion or arm move; a safety stop is a formation failure, any other failure an
         error (watchdog, timeout, plant fault: the harness, not the formation)."""
+        asked = dict(fields)
         coupling = {} if self.carrying else {"velocity_control": False, "leader_delay_s": 0.0}
         if self.carrying and kind in (Cmd.KIND_DRIVE, Cmd.KIND_CRAB) and "leader_delay_s" not in fields:
             speed = self.drive_speed_mps if kind == Cmd.KIND_DRIVE else self.crab_speed_mps
@@ -140,6 +144,10 @@ class TeamClient:
         if result.status == Result.STATUS_DONE:
             return result
         if result.reason_code == Result.REASON_SAFETY_STOP:
+            if self.recover is not None and self.carrying:
+                recovered = self.recover(kind, what, asked, result)
+                if recovered is not None:
+                    return recovered
             raise MissionFailure(FORMATION, f"{what}: {result.reason}")
         raise MissionFailure(ERROR, f"{what} failed: {result.reason}")
 

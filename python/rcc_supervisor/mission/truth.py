@@ -135,5 +135,19 @@ class TruthMonitor:
                              "distance_m": float(math.hypot(range_error, lateral_error))}
         return errors
 
+    def contacts(self) -> tuple[int, list[dict]]:
+        """(every contact episode of a robot part or a gripped beam with a wall or the rack since
+        the world was built, the latest of them as the executive lists them: body, other,
+        start_s, peak_force_n); (0, []) before any sample."""
+        t = self.latest
+        if t is None:
+            return 0, []
+        rows = []
+        for i in range(t.n_contacts):
+            body, _, other = t.contact_pairs[i].partition("|")
+            rows.append({"body": body, "other": other, "start_s": t.contact_start_s[i],
+                         "peak_force_n": t.contact_peak_force_n[i]})
+        return t.contact_episodes, rows
+
     def seated_placed_beams(self) -> int:
         return sum(1 for _name, body in self.beams("free") if body[2])

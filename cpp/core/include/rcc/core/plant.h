@@ -118,10 +118,20 @@ struct RoverTruth {
   double steering_offset_rad = 0.0;
 };
 
+/// One episode of a robot part or a carried beam touching a wall or the rack (a simulator's
+/// collision log; an empty list where the plant has none).
+struct ContactEpisodeTruth {
+  std::string body;          // e.g. "srr/wheel0", "beam3/cone1"
+  std::string other;         // e.g. "wall1/course0", "rack/support0"
+  double start_s = 0.0;      // simulated time of its first step
+  double peak_force_n = 0.0;
+};
+
 struct PlantTruth {
   double time_s = 0.0;
   std::array<RoverTruth, kRoverCount> rovers;
   std::vector<BeamState> beams;
+  std::vector<ContactEpisodeTruth> contacts;  // every episode since the world was built, in order
   double kinetic_energy_j = 0.0;     // of every dynamic body
   double max_joint_force_n = 0.0;    // largest wrist/grasp joint force this step
 };

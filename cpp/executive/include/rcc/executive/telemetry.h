@@ -87,6 +87,12 @@ struct TruthRecord {
   std::array<Vec3, kMaxBodies> linear_velocity_mps;
   std::array<Vec3, kMaxBodies> angular_velocity_radps;
   std::array<bool, kMaxBodies> seated;  // beams: seated in the structure (core::BeamState::seated)
+  static constexpr int kMaxContacts = 8;  // the latest episodes; contact_episodes counts them all
+  int contact_episodes;
+  int n_contacts;
+  std::array<std::array<char, 48>, kMaxContacts> contact_pairs;  // "body|other"
+  std::array<double, kMaxContacts> contact_start_s;
+  std::array<double, kMaxContacts> contact_peak_force_n;
 };
 
 /// The rings, sized for several seconds of --fast running between two drains.

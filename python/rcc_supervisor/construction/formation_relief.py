@@ -1,0 +1,82 @@
+"""Recovering a formation stop with the beam held (§3.2.2: a rover whose wrist stays beyond its
+threshold stops the team; the stop latches until the owner's KIND_RESET_LATCH).
+
+A stopped wrist does not relax by itself: the beam is rigid, the wheels are stopped, so the twist
+and the lateral slide that tripped the monitor stay. The relief move takes them out:
+  1. KIND_RESET_LATCH (the owner's, authenticated);
+  2. the wrists read from RCC_ROVER_STATUS_* (the executive's, authenticated by the link's inbox):
+     the excess e = max over both rovers of |T_Z − T_Z0| / limit_T and |F_Y − F_Y0| / limit_F;
+  3. while e > RELIEVED (half the limits): the follower drives on its own by PROBE_M, the slope
+     of T_Z − T_Z0 (the tripped rover's) against that drive is read, and the follower drives the
+     Newton step that nulls it (clamped to MAX_STEP_M); at most MAX_STEPS steps;
+  4. then the rest of the interrupted motion as a new motion (the two-step resume: reset, then
+     a new command, never the old one).
+The independent drive is the only motion the executive allows with a beam held besides team
+motions (docs/messages.md); a lateral excess left after it ends the build (reported).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import rcc
+
+from .. import _channels as channels
+
+Cmd = rcc.command_t
+Result = rcc.motion_result_t
+STATUS = {"srr": channels.RCC_ROVER_STATUS_SRR, "srr2k": channels.RCC_ROVER_STATUS_SRR2K}
+PROBE_M = 0.01        # m, the follower's probing drive
+MAX_STEP_M = 0.08     # m, the largest relief step
+MAX_STEPS = 4
+RELIEVED = 0.5        # of the stop thresholds: the wrists are relieved under this
+SETTLE_S = 1.5        # s of wall time at most for both statuses
+
+
+class WristWatch:
+    """The newest status of each rover (authentic, this executive's), for the wrench."""
+
+    def __init__(self, link):
+        self.link = link
+        self.latest: dict[str, rcc.rover_status_t] = {}
+        self._subs = [link.subscribe(ch, self._on_status) for ch in STATUS.values()]
+
+    def close(self) -> None:
+        for s in self._subs:
+            self.link.lc.unsubscribe(s)
+        self._subs = []
+
+    def _on_status(self, channel: str, data: bytes) -> None:
+        status = self.link.inbox.open(channel, rcc.rover_status_t, data)
+        if status is not None and status.rover in STATUS:
+            self.latest[status.rover] = status
+
+    def excess(self, limits: tuple[float, float]) -> tuple[float, dict[str, tuple[float, float]]]:
+        """(the largest |T_Z| / limit_T or |F_Y| / limit_F of both rovers, as the safety monitor
+        judges them; per rover (T_Z − T_Z0, F_Y − F_Y0), the formation's own error)."""
+        out, worst = {}, (math.inf if len(self.latest) < 2 else 0.0)
+        for rover, s in self.latest.items():
+            out[rover] = (s.avg_torque_nm[2] - s.reference_torque_z_nm, s.avg_force_n[1] - s.reference_force_y_n)
+            worst = max(worst, abs(s.avg_torque_nm[2]) / limits[0], abs(s.avg_force_n[1]) / limits[1])
+        return worst, out
+
+    def fresh(self, seconds: float = SETTLE_S) -> None:
+        """The statuses of the move just ended taken in (the executive publishes them while a
+        motion runs and once stopped, not while idle: the newest is the move's end)."""
+        self.link.spin(0.05)
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline and len(self.latest) < 2:
+            self.link.spin(0.02)
+
+
+def remaining(kind: int, fields: dict, result, leader: str) -> dict | None:
+    """The rest of an interrupted team motion as a new command's fields; None: nothing left."""
+    if kind in (Cmd.KIND_DRIVE, Cmd.KIND_CRAB):
+        done = result.srr_achieved_m if leader == "srr" else result.srr2k_achieved_m
+        left = fields["distance_m"] - done
+        return None if abs(left) < 0.002 or left * fields["distance_m"] < 0 else {**fields, "distance_m": left}
+    if kind == Cmd.KIND_TURN:
+        left = fields["angle_rad"] - result.achieved_angle_rad
+        return None if abs(left) < 0.002 or left * fields["angle_rad"] < 0 else {**fields, "angle_rad": left}
+    return dict(fields)

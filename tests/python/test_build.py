@@ -1,0 +1,98 @@
+"""The build (`rcc build`) over real LCM: lcm-logger and rcc-executive on the build site
+(config/scenarios/build.toml), beams placed one after another on the walls in the build order,
+judged against SIM_TRUTH (the placed beams seated, their grasp-point errors, every contact of a
+robot part with a wall or the rack), never only against the supervisor's belief.
+
+World and survey seeds here (world 5 and 6, survey 1 and 2) are not the ones the build's
+procedure was tuned on (world 7, exact map; docs/build.md)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from rcc_supervisor import cli
+from rcc_supervisor.construction.site_map import SiteMap
+from rcc_supervisor.mission.runner import scenario_path
+from rcc_supervisor.mission.truth import Slot
+from rcc_supervisor.settings import load_settings
+
+pytestmark = [pytest.mark.integration]
+
+
+def run_build(lcm_url, tmp_path, *extra):
+    code = cli.main(["build", "--lcm-url", lcm_url, "--runs-dir", str(tmp_path), *extra])
+    (run_dir,) = list(Path(tmp_path).iterdir())
+    return code, json.loads((run_dir / "summary.json").read_text()), run_dir
+
+
+def build_settings() -> dict:
+    return load_settings([str(scenario_path("build"))], []).values
+
+
+@pytest.mark.slow
+def test_a_build_from_a_site_map_10_cm_off_reaches_the_walls_in_order_and_seats_each_beam(lcm_url, tmp_path):
+    code, summary, run_dir = run_build(lcm_url, tmp_path, "--seed", "5", "--beams", "2", "--survey-seed", "1")
+    # The map the supervisor planned by is off the world's layout (the survey error, within its bound).
+    truth = SiteMap.from_settings(build_settings())
+    moved = [abs(summary["site_map"][k]["x_m"] - getattr(truth, k).x_m) for k in ("storage", "structure")]
+    assert max(moved) > 0.02 and max(moved) <= 0.10
+    assert code == 0 and summary["outcome"] == "success"
+    assert [(b["wall"], b["course"]) for b in summary["beams"]] == [(0, 1), (1, 1)]
+    assert summary["structure"] == {"placed": 2, "planned": 2, "complete": True, "seated_by_truth": 2}
+    for b in summary["beams"]:
+        assert b["outcome"] == "success" and b["seated_by_vision"]
+        assert max(b["alignment_error_m"].values()) <= 0.01, b
+    assert summary["contacts"]["robot"] == 0, summary["contacts"]["list"]
+    assert (run_dir / "build_paths.png").stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_a_beam_placed_badly_on_purpose_is_found_by_the_vision_check_and_placed_again(lcm_url, tmp_path):
+    # Phase 2's goal 2.5 cm short of the wall on every placement of beam 1 (a camera-to-arm
+    # calibration error): the cones miss the holes (capture 1 cm), the vision check sees it, the
+    # beam is lifted, and phase 2's goal moved by the error it measured.
+    code, summary, _ = run_build(lcm_url, tmp_path, "--seed", "6", "--beams", "1", "--place-bias", "1:0.025")
+    (beam,) = summary["beams"]
+    assert code == 0 and beam["outcome"] == "success", summary["reason"]
+    assert beam["attempts"] >= 2
+    assert summary["structure"]["seated_by_truth"] == 1
+    assert max(beam["alignment_error_m"].values()) <= 0.01
+
+
+def test_the_wall_slots_the_build_scores_by_are_where_the_simulator_builds_its_walls():
+    from rcc_supervisor import _core
+
+    settings = build_settings()
+    world = _core.make_world(_core.load_config([str(scenario_path("build"))], []))
+    walls = {}
+    for b in world.beams():
+        if b.where == "structure" and b.course == 0:
+            walls[len(walls)] = b
+    assert len(walls) == 4
+    for wall in range(4):
+        slot = Slot.of_wall(settings["world"], wall, 0)
+        nearest = min(walls.values(), key=lambda b: math.hypot(b.pose.position_m[0] - slot.centre_xy[0],
+                                                                b.pose.position_m[1] - slot.centre_xy[1]))
+        assert math.hypot(nearest.pose.position_m[0] - slot.centre_xy[0],
+                          nearest.pose.position_m[1] - slot.centre_xy[1]) < 1e-9, wall
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--beams", "9"], "a build places 1..8 beams"),
+    (["--beams", "0"], "a build places 1..8 beams"),
+])
+def test_a_build_of_too_many_or_no_beams_is_refused_before_anything_starts(tmp_path, capsys, argv, message):
+    code = cli.main(["build", "--lcm-url", "udpm://239.255.76.67:7199?ttl=0", "--runs-dir", str(tmp_path), *argv])
+    assert code == 2
+    assert message in capsys.readouterr().err
+    assert not any(Path(tmp_path).iterdir())   # no run folder, no executive
+
+
+def test_a_malformed_place_bias_is_refused_naming_what_was_wrong(capsys):
+    with pytest.raises(SystemExit):
+        cli.main(["build", "--place-bias", "one:2"])
+    assert "--place-bias 'one:2': accepted BEAM:METRES" in capsys.readouterr().err
