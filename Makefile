@@ -42,7 +42,7 @@ help:
 	@echo "make test-sanitize - build the C++ tests with ASan+UBSan (build/sanitize) and run them"
 
 run: build lcm-route
-	$(VENV)/bin/rcc run --lcm-url '$(LCM_URL)'
+	$(VENV)/bin/rcc build --lcm-url '$(LCM_URL)'
 
 test: build lcm-route
 	status=0

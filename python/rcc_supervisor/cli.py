@@ -158,6 +158,13 @@ def _add_build(sub) -> None:
                        help="camera images of every observation into the log (default: none)")
     build.add_argument("--fault", action="append", default=[], metavar="NAME:key=value,...",
                        help="inject a fault (as rcc run; docs/faults.md)")
+    build.add_argument("--stop-after", type=int, default=None, metavar="BEAM",
+                       help="pause once beam BEAM is placed and the team is back at the rack (resumable)")
+    build.add_argument("--resume", metavar="RUN", default=None,
+                       help="continue the build a stopped run (its run folder) left: its placed beams, its plan")
+    build.add_argument("--attach", action="store_true",
+                       help="use the rcc-executive already serving on --lcm-url (started with "
+                            "--config config/scenarios/build.toml) instead of starting one; it keeps its world")
     build.add_argument("--place-bias", action="append", default=[], metavar="BEAM:METRES",
                        type=parse_place_bias,
                        help="fault injection: phase 2's goal of beam BEAM off by METRES in range on every "

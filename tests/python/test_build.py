@@ -47,7 +47,8 @@ def test_a_build_from_a_site_map_10_cm_off_reaches_the_walls_in_order_and_seats_
         assert b["outcome"] == "success" and b["seated_by_vision"]
         assert max(b["alignment_error_m"].values()) <= 0.01, b
     assert summary["contacts"]["robot"] == 0, summary["contacts"]["list"]
-    assert (run_dir / "build_paths.png").stat().st_size > 0
+    for name in ("build_plan.png", "build_topdown.png", "build_structure.png", "rcc.lcmlog"):
+        assert (run_dir / name).stat().st_size > 0, name
 
 
 @pytest.mark.slow
@@ -96,3 +97,27 @@ def test_a_malformed_place_bias_is_refused_naming_what_was_wrong(capsys):
     with pytest.raises(SystemExit):
         cli.main(["build", "--place-bias", "one:2"])
     assert "--place-bias 'one:2': accepted BEAM:METRES" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_a_build_stopped_after_beam_3_and_resumed_finishes_the_structure(lcm_url, tmp_path):
+    # One executive keeps its world across two supervisors: the first stops once beam 3 is placed
+    # and the team is back at the rack, the second (--resume) takes up beam 4 from there.
+    from rcc_supervisor import processes
+    from rcc_supervisor.executive_link import ExecutiveLink
+
+    executive = processes.start_executive(lcm_url, [str(scenario_path("build"))], ["world.seed=8"],
+                                          exit_with_parent=True)
+    try:
+        with ExecutiveLink(lcm_url) as probe:
+            probe.wait_for_executive(30.0)
+        first, second = tmp_path / "first", tmp_path / "second"
+        code, summary, run_dir = run_build(lcm_url, first, "--attach", "--survey-seed", "2", "--stop-after", "3")
+        assert code == 0 and summary["outcome"] == "stopped", summary["reason"]
+        assert summary["structure"]["placed"] == 3 and summary["team_at"] == "storage start"
+        code, summary, _ = run_build(lcm_url, second, "--attach", "--resume", str(run_dir))
+        assert code == 0 and summary["outcome"] == "success", summary["reason"]
+        assert summary["structure"] == {"placed": 8, "planned": 8, "complete": True, "seated_by_truth": 8}
+        assert summary["contacts"]["robot"] == 0, summary["contacts"]["list"]
+    finally:
+        processes.stop_process(executive)

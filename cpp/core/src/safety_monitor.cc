@@ -1,6 +1,8 @@
 // The safety monitor (see safety_monitor.h).
 #include "rcc/core/safety_monitor.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "rcc/core/params.h"
@@ -58,7 +60,24 @@ std::string describe(const SafetyStop& stop) {
   }
 }
 
-SafetyMonitor::SafetyMonitor(const SafetyConfig& config) : config_(validated(config)) {}
+SafetyMonitor::SafetyMonitor(const SafetyConfig& config)
+    : config_(validated(config)),
+      torque_limit_nm_(config_.max_torque_z_nm),
+      force_limit_n_(config_.max_force_y_n) {}
+
+void SafetyMonitor::allow_relief(const Wrench& now) noexcept {
+  const double t = std::abs(now.torque_nm.z()) + kReliefMarginTorqueNm;
+  const double f = std::abs(now.force_n.y()) + kReliefMarginForceN;
+  torque_limit_nm_ = std::isfinite(t) ? std::clamp(t, config_.max_torque_z_nm, kReliefCap * config_.max_torque_z_nm)
+                                      : config_.max_torque_z_nm;
+  force_limit_n_ = std::isfinite(f) ? std::clamp(f, config_.max_force_y_n, kReliefCap * config_.max_force_y_n)
+                                    : config_.max_force_y_n;
+}
+
+void SafetyMonitor::end_relief() noexcept {
+  torque_limit_nm_ = config_.max_torque_z_nm;
+  force_limit_n_ = config_.max_force_y_n;
+}
 
 void SafetyMonitor::latch(SafetyAxis axis, double value, double threshold, int samples,
                           const char* component) noexcept {
@@ -89,12 +108,12 @@ bool SafetyMonitor::check(const Wrench& sample) noexcept {
   }
   const double t_z = sample.torque_nm.z();
   const double f_y = sample.force_n.y();
-  torque_count_ = std::abs(t_z) > config_.max_torque_z_nm ? torque_count_ + 1 : 0;
-  force_count_ = std::abs(f_y) > config_.max_force_y_n ? force_count_ + 1 : 0;
+  torque_count_ = std::abs(t_z) > torque_limit_nm_ ? torque_count_ + 1 : 0;
+  force_count_ = std::abs(f_y) > force_limit_n_ ? force_count_ + 1 : 0;
   if (torque_count_ >= config_.sustain_samples) {
-    latch(SafetyAxis::kTorqueZ, t_z, config_.max_torque_z_nm, torque_count_, kComponents[5]);
+    latch(SafetyAxis::kTorqueZ, t_z, torque_limit_nm_, torque_count_, kComponents[5]);
   } else if (force_count_ >= config_.sustain_samples) {
-    latch(SafetyAxis::kForceY, f_y, config_.max_force_y_n, force_count_, kComponents[1]);
+    latch(SafetyAxis::kForceY, f_y, force_limit_n_, force_count_, kComponents[1]);
   }
   ++samples_seen_;
   return tripped();

@@ -24,7 +24,7 @@ constexpr KindSpec kKinds[] = {
      Latch::kRefused, HeldBeam::kAllowed, Handler::kJobMotion, team_distance_rules},
     {Cmd::KIND_TURN, "turn", kTeamAngle | kMoves, MotionKind::kTurn,
      Latch::kRefused, HeldBeam::kAllowed, Handler::kJobMotion, team_angle_rules},
-    {Cmd::KIND_INDEPENDENT_DRIVE, "independent_drive", kOwnDistances | kMoves, MotionKind::kIndependentDrive,
+    {Cmd::KIND_INDEPENDENT_DRIVE, "independent_drive", kOwnDistances | kMoves | kReliefOption, MotionKind::kIndependentDrive,
      Latch::kRefused, HeldBeam::kAllowed, Handler::kJobMotion, own_distance_rules},
     {Cmd::KIND_ARM, "arm", kRoverField | kArmTarget | kMotionOptions, MotionKind::kArm,
      Latch::kRefused, HeldBeam::kAllowed, Handler::kJobMotion, arm_rules},
@@ -135,6 +135,7 @@ std::string unused_field_set(const Cmd& c) {
       {kFaultFields, c.fault_start_s != 0.0, "fault_start_s"},
       {kFaultFields, c.fault_duration_s != 0.0, "fault_duration_s"},
       {kFaultFields, c.fault_magnitude != 0.0, "fault_magnitude"},
+      {kReliefOption, c.relief != 0, "relief"},
   };
   for (const FieldUse& f : fields) {
     const bool used = spec->uses(f.group) && (f.group != kStartPose || c.set_start != 0);

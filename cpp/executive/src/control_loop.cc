@@ -195,7 +195,7 @@ MotionState ControlLoop::begin_motion(const MotionRequest& request, Pacer* pacer
   statistics_.clear();
   for (auto& stack : stacks_) {
     stack.reset_safety();
-    stack.begin(motion_id_, plant_->odometry(stack.id()));
+    stack.begin(motion_id_, plant_->odometry(stack.id()), request.relief);
   }
   if (request.kind == MotionKind::kArm) {
     for (auto& stack : stacks_) {

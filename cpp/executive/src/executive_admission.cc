@@ -263,6 +263,7 @@ MotionRequest ExecutiveNode::to_request(const rcc::command_t& c) const {
                                         : config_.control.drive.base_speed_cmps;
   r.base_speed_mps = c.speed_mps > 0.0 ? c.speed_mps : default_speed_cmps * 0.01;
   r.velocity_control = c.velocity_control;
+  r.relief = c.relief;
   r.formation_law = c.formation_law == rcc::command_t::FORMATION_DEFAULT
                         ? core::formation_law_named(config_.control.formation)
                         : static_cast<core::FormationLaw>(c.formation_law);

@@ -108,7 +108,12 @@ bool RoverStack::on_partner(bool partner_stopped, const char* partner, double pa
   return safety_.tripped();
 }
 
-void RoverStack::begin(int64_t motion_id, const core::WheelOdometry& odometry) noexcept {
+void RoverStack::begin(int64_t motion_id, const core::WheelOdometry& odometry, bool relief) noexcept {
+  if (relief) {
+    safety_.allow_relief(averager_.mean());
+  } else {
+    safety_.end_relief();
+  }
   motion_id_ = motion_id;
   active_ = true;
   moving_ = false;

@@ -45,6 +45,7 @@ Cmd = rcc.command_t
 Result = rcc.motion_result_t
 OTHER = {"srr": "srr2k", "srr2k": "srr"}
 MAX_RECOVERIES = 3   # formation stops recovered per beam before the build gives up
+AFTER_TURN = 0.5     # of the stop limits: a carried turn's strain above this is relieved (ours)
 PLACE_ATTEMPTS = 3   # placements of one beam before the build gives up on it
 RELOCALIZE_TRIES = 6             # observations at the front wall to square up and stand in place
 RELOCALIZE_LATERAL_M = 0.015     # each gripper this near its place along the wall (a vision fit's noise at 2 m: ~5 mm)
@@ -65,6 +66,7 @@ class BeamRecord:
     reason: str = ""
     step: str = ""
     alignment_error_m: dict[str, float] = field(default_factory=dict)
+    alignment_error_detail_m: dict = field(default_factory=dict)   # per rover: range_m, lateral_m
     iterations: dict[str, int] = field(default_factory=dict)
     attempts: int = 0
     simulated_s: float = 0.0
@@ -75,7 +77,8 @@ class BeamRecord:
     def row(self) -> dict:
         return {"beam": self.beam, "wall": self.wall, "course": self.course, "stored_index": self.stored_index,
                 "outcome": self.outcome, "reason": self.reason, "step": self.step,
-                "alignment_error_m": dict(self.alignment_error_m), "iterations": dict(self.iterations),
+                "alignment_error_m": dict(self.alignment_error_m),
+                "alignment_error_detail_m": dict(self.alignment_error_detail_m), "iterations": dict(self.iterations),
                 "attempts": self.attempts, "simulated_s": self.simulated_s,
                 "seated_by_vision": self.seated_by_vision, "seat_check": self.seat_check,
                 "recoveries": self.recoveries}
@@ -86,7 +89,14 @@ class BuildRecord:
     beams: list[BeamRecord] = field(default_factory=list)
     planned: int = 0
     paths: list[dict] = field(default_factory=list)   # per beam: the planned carry and return, world (x, y)
+    # Where the team stands between beams: "storage start" (after a return, before the next
+    # storage alignment), "wall approach" (after the last beam), "" (mid-beam, or not started).
+    team_at: str = ""
+    stopped_after: int | None = None                  # --stop-after: the build paused after this beam
     contact_episodes: int = 0                         # SIM_TRUTH's count (report only)
+    # The team as SIM_TRUTH saw it after each command (report only): [t_s, beam, srr x, y, srr2k x, y]
+    trace: list[list[float]] = field(default_factory=list)
+    placed_poses: list[dict] = field(default_factory=list)   # the free beams at the end (truth)
     contacts: list[dict] = field(default_factory=list)  # each episode seen: body, other, start_s, peak, beam, step
 
     def robot_contacts(self) -> list[dict]:
@@ -126,6 +136,7 @@ class Build:
         self.limits = (settings["safety"]["max_torque_z_nm"], settings["safety"]["max_force_y_n"])
         self._recovering = False
         client.recover = self._recover
+        client.on_result = self._trace
         self.record = BuildRecord()
         self.current: BeamRecord | None = None
         self.mission: Mission | None = None
@@ -143,16 +154,34 @@ class Build:
         row = self.current
         return reason if row is None else f"beam {row.beam} (wall {row.wall}, course {row.course}), {self.step}: {reason}"
 
-    def run(self, beams: int | None = None) -> BuildRecord:
-        """Every beam of the plan in order; a MissionFailure ends the build (the beam's row says why)."""
+    def run(self, beams: int | None = None, placed: dict[int, dict] | None = None, team_at: str = "",
+            stop_after: int | None = None) -> BuildRecord:
+        """Every beam of the plan in order; a MissionFailure ends the build (the beam's row says why).
+        A resumed build (`placed`: beam -> its row from the stopped run, `team_at`: where that run
+        left the team) takes up the first beam not placed; from a wall's approach it first returns
+        to the rack. `stop_after`: pause once beam `stop_after` is placed and the team is back at
+        the rack (the record's stopped_after)."""
         plans = plan_build(self.site, self.cfg, beams, self.router, check=False)
+        placed = placed or {}
         self.record.planned = len(plans)
         self.record.beams = [BeamRecord(p.task.beam, p.task.wall, p.task.course, p.task.stored_index) for p in plans]
         self.record.paths = [{"beam": p.task.beam, "carry": _path(p.carry), "back": _path(p.back)} for p in plans]
+        for row in self.record.beams:
+            if row.beam in placed:
+                _restore(row, placed[row.beam])
         self.client.set_leader(self.cfg["formation"]["leader"])
         self.client.carrying = False
+        todo = [k for k, row in enumerate(self.record.beams) if row.beam not in placed]
+        if todo and todo[0] > 0 and team_at == "wall approach":
+            self._return_from(plans[todo[0] - 1].task, plans[todo[0]].task.stored_index)
         for k, (plan, row) in enumerate(zip(plans, self.record.beams)):
+            if row.beam in placed:
+                continue
+            if stop_after is not None and k > 0 and self.record.beams[k - 1].beam == stop_after:
+                self.record.stopped_after = stop_after
+                break
             self.current = row
+            self.record.team_at = ""
             self.progress(f"[build] beam {row.beam}/{len(plans)}: stored beam {row.stored_index} -> "
                           f"wall {row.wall} course {row.course}")
             start_s = self.client.counts.simulated_s
@@ -182,8 +211,21 @@ class Build:
         row.outcome, row.reason, row.step = SUCCESS, "placed, seated by the vision check", "return"
         if next_index is not None:
             self._return(task, next_index)
+            self.record.team_at = "storage start"
         else:
             self._back_off(task.wall)
+            self.record.team_at = "wall approach"
+
+    def _return_from(self, task, next_index: int) -> None:
+        """A resumed build's first move: from the approach of the wall where the stopped run left
+        the team, the return to the rack (the team's pose there is seen again at the front wall)."""
+        self.mission = Mission(self.client, self.cfg, self.truth, self.publisher, self.procedure,
+                               progress=self.progress, wall=task.wall, course=task.course)
+        self.mission.on_step_end = self._note_contacts
+        self.progress(f"[build] resume: from wall {task.wall}'s approach back to the rack")
+        self._follow("return", self.router.to_front(task.wall))
+        self._relocalize()
+        self._reverse_to(next_index)
 
     def _return(self, task, next_index: int) -> None:
         """From the placed beam back to the next stored beam's storage start: back off to the
@@ -196,6 +238,11 @@ class Build:
         self._back_off(task.wall)
         self._follow("return", self.router.to_front(task.wall))
         self._relocalize()
+        self._reverse_to(next_index)
+
+    def _reverse_to(self, next_index: int) -> None:
+        """From phase 1's standoff at the front wall, arms up, crab onto the rack's axis and reverse
+        along it to stored beam `next_index`'s storage start; arms down; square up to it."""
         m, lift = self.mission, self.router.p.lift_m
         m._begin("rack")
         top = max(b.course for b in self.record.beams if b.wall == 0 and b.outcome == SUCCESS)
@@ -226,13 +273,19 @@ class Build:
         a = self.cfg["alignment"]
         free = AlignmentTarget("structure", a["phase1_standoff_m"], tolerance_m=a["phase1_tolerance_m"], free_rovers=True)
         self.mission._begin("relocalize")
-        for _ in range(2):
-            views = self._see("structure")
-            corr = {r: correction(v, self.mission.team.rovers[r], free) for r, v in views.items()}
-            drive = sum(c[0] for c in corr.values()) / 2.0
-            crab = sum(c[1] for c in corr.values()) / 2.0
-            self.progress(f"[relocalize] team correction to the front wall: drive {drive:+.3f} m, crab {crab:+.3f} m")
-            if abs(drive) < 0.05 and abs(crab) < 0.05:
+        for _ in range(3):
+            views, _raw = self.client.observe("structure")
+            seen = {r: v for r, v in views.items() if v.sees}
+            if not seen:   # the map's approach left the wall out of view: step ahead and look again
+                self.progress("[relocalize] neither rover sees the front wall: drive 0.3 m and look again")
+                self.client.act(Drive(0.3))
+                continue
+            corr = {r: correction(v, self.mission.team.rovers[r], free) for r, v in seen.items()}
+            drive = sum(c[0] for c in corr.values()) / len(corr)
+            crab = sum(c[1] for c in corr.values()) / len(corr)
+            self.progress(f"[relocalize] team correction to the front wall ({', '.join(seen)} sees): "
+                          f"drive {drive:+.3f} m, crab {crab:+.3f} m")
+            if len(seen) == 2 and abs(drive) < 0.05 and abs(crab) < 0.05:
                 break
             if abs(crab) >= 0.005:
                 self.client.act(Crab(crab))
@@ -303,6 +356,18 @@ class Build:
     def close(self) -> None:
         self.watch.close()
         self.client.recover = None
+        self.client.on_result = None
+        self.record.placed_poses = [
+            {"name": name, "x_m": body[0][0], "y_m": body[0][1], "z_m": body[0][2],
+             "yaw_rad": _yaw(body[1]), "seated": bool(body[2])}
+            for name, body in self.truth.beams("free")]
+
+    def _trace(self, result) -> None:
+        bodies = self.truth.bodies()
+        a, b = bodies.get("srr/chassis"), bodies.get("srr2k/chassis")
+        if a is not None and b is not None:
+            self.record.trace.append([round(result.utime * 1e-6, 2), self.current.beam if self.current else 0,
+                                      round(a[0][0], 3), round(a[0][1], 3), round(b[0][0], 3), round(b[0][1], 3)])
 
     # -- a formation stop's recovery ------------------------------------------------------------------
     def _recover(self, kind: int, what: str, fields: dict, stopped) -> object | None:
@@ -318,7 +383,7 @@ class Build:
             reset = self.client.execute(Cmd.KIND_RESET_LATCH, "reset the latched stop")
             if reset.status != Result.STATUS_DONE:
                 return None
-            if not self._relieve(stopped.first_tripped_rover or OTHER[self.leader]):
+            if not self._relieve(relief=True):
                 return None
             rest = remaining(kind, fields, stopped, self.leader)
             if rest is None:
@@ -327,29 +392,47 @@ class Build:
         finally:
             self._recovering = False
 
-    def _relieve(self, tripped: str) -> bool:
+    def _relieve(self, target: float = RELIEVED, relief: bool = False) -> bool:
+        """The follower's independent drives until the wrists are under `target` of their limits
+        (or MAX_RELIEF_STEPS). An along-track drive of the follower twists both wrists alike (the
+        beam is rigid); their difference is the lateral force's l·F_Y, which no drive removes.
+        Each step probes PROBE_M, reads both slopes of T_Z − T_Z0 and drives the least-squares
+        step that brings both toward their references. True when the wrists end under the limits."""
         follower = OTHER[self.leader]
         self.watch.fresh()
         worst, per = self.watch.excess(self.limits)
+        if worst <= target:
+            return True
         for _ in range(MAX_RELIEF_STEPS):
+            if worst <= target or len(per) < 2:
+                break
             self.progress(f"[relief] wrists at {worst:.2f} of their limits: " + ", ".join(
                 f"{r} T_Z-T_Z0 {t:+.2f} N·m, F_Y-F_Y0 {f:+.1f} N" for r, (t, f) in per.items()))
-            if worst <= RELIEVED or tripped not in per:
-                break
-            t0 = per[tripped][0]
-            self.client.act(_own_drive(follower, PROBE_M))
+            before = {r: v[0] for r, v in per.items()}
+            self._own_drive(follower, PROBE_M, relief)
             self.watch.fresh()
             worst, per = self.watch.excess(self.limits)
-            slope = (per[tripped][0] - t0) / PROBE_M
-            if not math.isfinite(slope) or abs(slope) < 1e-3:
+            slopes = {r: (per[r][0] - before[r]) / PROBE_M for r in per}
+            norm = sum(a * a for a in slopes.values())
+            if not math.isfinite(norm) or norm < 1e-6:
                 break
-            step = max(-MAX_STEP_M, min(MAX_STEP_M, -per[tripped][0] / slope))
-            if abs(step) >= 0.001:
-                self.client.act(_own_drive(follower, step))
+            step = -sum(per[r][0] * slopes[r] for r in per) / norm
+            step = max(-MAX_STEP_M, min(MAX_STEP_M, step))
+            if abs(step) < 0.001:
+                break
+            self._own_drive(follower, step, relief)
             self.watch.fresh()
             worst, per = self.watch.excess(self.limits)
         self.progress(f"[relief] wrists at {worst:.2f} of their limits")
         return worst < 1.0
+
+    def _own_drive(self, rover: str, distance_m: float, relief: bool) -> None:
+        """The follower's own drive; `relief`: a relief move (command_t.relief: the stop
+        thresholds from the wrench at its start, so a wrist left beyond its limit may come back)."""
+        d = _own_drive(rover, distance_m)
+        self.client.motion(Cmd.KIND_INDEPENDENT_DRIVE, d.describe() + (" (relief)" if relief else ""),
+                           srr_distance_m=d.srr_distance_m, srr2k_distance_m=d.srr2k_distance_m,
+                           **({"relief": True} if relief else {}))
 
     def _note_contacts(self, step: str) -> None:
         """The contact episodes SIM_TRUTH lists that are new since the last step (report only)."""
@@ -379,6 +462,7 @@ class Build:
     def _copy(self, row: BeamRecord) -> None:
         r = self.mission.record
         row.alignment_error_m = dict(r.alignment_error_m)
+        row.alignment_error_detail_m = dict(r.alignment_error_detail)
         row.iterations = {k: r.iterations.get(k, 0) for k in ("storage", "phase1", "phase2")}
         row.seated_by_vision, row.seat_check = r.seated_by_vision, dict(r.seat_check)
 
@@ -422,6 +506,10 @@ class Build:
                 self.client.arm(a.describe(), 0.0, a.lift_m)
             elif isinstance(a, (Drive, Crab, Turn)):
                 self.client.act(a)
+                if isinstance(a, Turn) and self.client.carrying:
+                    # A team turn leaves the formation strained (the follower's arc is not the
+                    # leader's); relieved before the next leg accelerates onto it.
+                    self._relieve(AFTER_TURN)
             else:
                 raise TypeError(f"not a route step: {a!r}")
         self.mission._end()
@@ -461,6 +549,19 @@ def run_build(link, settings: dict, site: SiteMap, procedure: Procedure, *, beam
         truth.close()
         client.close()
     return BuildResult(outcome, reason, build.record, client.counts.simulated_s, dict(vars(client.counts)), seated)
+
+
+def _yaw(q_wxyz) -> float:
+    w, x, y, z = q_wxyz
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def _restore(row: BeamRecord, saved: dict) -> None:
+    """A placed beam's row as the stopped run recorded it."""
+    for key in ("outcome", "reason", "step", "alignment_error_m", "alignment_error_detail_m", "iterations", "attempts", "simulated_s",
+                "seated_by_vision", "seat_check", "recoveries"):
+        if key in saved:
+            setattr(row, key, saved[key])
 
 
 def _own_drive(rover: str, distance_m: float) -> IndependentDrive:

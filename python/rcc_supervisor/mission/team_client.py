@@ -72,6 +72,7 @@ class TeamClient:
     # A formation stop's recovery (the build's, construction/formation_relief.py):
     # (kind, what, fields, result) -> the recovered motion's result, or None to fail as before.
     recover: object = None
+    on_result: object = None   # called with each command's result (the build's trace of the team)
     _observations: dict = field(default_factory=dict)
     _last_exchange: object = None
     _subscriptions: list = field(default_factory=list)
@@ -128,6 +129,8 @@ class TeamClient:
         self.counts.answered += 1
         self.counts.simulated_s += result.duration_s
         self._last_exchange = exchange
+        if self.on_result is not None:
+            self.on_result(result)
         return result
 
     def motion(self, kind: int, what: str, **fields) -> rcc.motion_result_t:

@@ -203,5 +203,33 @@ TEST(SafetyMonitorConstructionTest, InvalidConfigThrowsNamingTheKey) {
   EXPECT_THROW(SafetyMonitor m(config), ConfigError);
 }
 
+// A relief move after a stop starts with the wrist beyond its limit: moving it back under the
+// limit must not trip again, twisting it further past the allowance must, and the limits come
+// back once the relief ends.
+TEST_F(SafetyMonitorTest, AReliefMoveMayBringAWristBackUnderItsLimitButNotTwistItFurther) {
+  const Wrench stuck = make_wrench(0.0, 4.2);          // left beyond 4 N·m by a stop
+  dut->allow_relief(stuck);
+  EXPECT_DOUBLE_EQ(dut->torque_threshold_nm(), 4.2 + kReliefMarginTorqueNm);
+  EXPECT_DOUBLE_EQ(dut->force_threshold_n(), 44.6);    // F_Y was far under its limit
+  EXPECT_FALSE(feed(stuck, 5 * n));                    // where the stop left it
+  EXPECT_FALSE(feed(make_wrench(0.0, 3.0), 5 * n));    // relieved
+  EXPECT_TRUE(feed(make_wrench(0.0, 4.6), n));         // twisted further than the allowance
+  EXPECT_EQ(dut->reason().axis, SafetyAxis::kTorqueZ);
+  EXPECT_DOUBLE_EQ(dut->reason().threshold, 4.5);
+}
+
+TEST_F(SafetyMonitorTest, AReliefAllowanceIsCappedAndEndsWithTheRelief) {
+  dut->allow_relief(make_wrench(-60.0, -9.0));
+  EXPECT_DOUBLE_EQ(dut->torque_threshold_nm(), kReliefCap * 4.0);
+  EXPECT_DOUBLE_EQ(dut->force_threshold_n(), kReliefCap * 44.6);
+  dut->reset();                                         // a reset keeps the allowance
+  EXPECT_DOUBLE_EQ(dut->torque_threshold_nm(), kReliefCap * 4.0);
+  dut->end_relief();
+  EXPECT_TRUE(feed(make_wrench(0.0, 4.2), n));          // the limit again
+  dut->reset();
+  dut->allow_relief(make_wrench(kNaN, kNaN));           // nothing finite to relieve from
+  EXPECT_DOUBLE_EQ(dut->torque_threshold_nm(), 4.0);
+}
+
 }  // namespace
 }  // namespace rcc::core

@@ -20,6 +20,10 @@
 //    (kPartnerStopped): "stop both rovers upon failure" (§3.2.2).
 //  - The first stop's reason is kept (axis, value, threshold, samples); later samples change
 //    nothing until reset().
+//  - allow_relief(now): for a relief move after a stop (a wrist left beyond its limit, which no
+//    stopped rover relaxes), each axis' threshold becomes max(limit, |now| + kReliefMargin),
+//    at most kReliefCap × the limit: the move may bring the wrist back under its limit, not
+//    twist it further. end_relief() restores the limits; reset() keeps the allowance.
 //
 // check(), tripped(), reason() and reset() are RT safe: no allocation, no exceptions.
 #pragma once
@@ -63,6 +67,13 @@ struct SafetyStop {
 std::string describe(const SafetyStop& stop);
 const char* to_string(SafetyAxis axis) noexcept;
 
+/// A relief move's allowance over the wrist's value at its start (ours): the F/T noise of a few
+/// samples (0.05 N·m, 0.5 N at 1 σ: docs/world.md) and the small twist its first samples add.
+inline constexpr double kReliefMarginTorqueNm = 0.3;
+inline constexpr double kReliefMarginForceN = 3.0;
+/// The allowance never exceeds this multiple of the limits (ours).
+inline constexpr double kReliefCap = 1.25;
+
 class SafetyMonitor {
  public:
   /// Validates `config` (as [safety]); throws ConfigError naming the key. Not RT safe.
@@ -85,6 +96,11 @@ class SafetyMonitor {
   int force_count() const noexcept { return force_count_; }
   /// Clears the latch and the counts: the only way out of a stop. RT safe.
   void reset() noexcept;
+  /// A relief move's thresholds from the wrist `now` (see the header). RT safe.
+  void allow_relief(const Wrench& now) noexcept;
+  void end_relief() noexcept;
+  double torque_threshold_nm() const noexcept { return torque_limit_nm_; }
+  double force_threshold_n() const noexcept { return force_limit_n_; }
 
   const SafetyConfig& config() const noexcept { return config_; }
 
@@ -93,6 +109,8 @@ class SafetyMonitor {
              const char* component) noexcept;
 
   SafetyConfig config_;
+  double torque_limit_nm_;  // the thresholds in force: config_'s, or a relief move's
+  double force_limit_n_;
   int torque_count_ = 0;
   int force_count_ = 0;
   long samples_seen_ = 0;

@@ -39,6 +39,7 @@ enum CommandFields : uint32_t {
   kWorldReset = 1u << 10,     // world_seed, formation_error_x_m, formation_error_y_m, set_start
   kStartPose = 1u << 11,      // start_x_m, start_y_m, start_yaw_rad, start_grasped (with set_start)
   kFaultFields = 1u << 12,    // fault, fault_start_s, fault_duration_s, fault_magnitude
+  kReliefOption = 1u << 13,   // relief
 };
 
 /// What a latched safety stop does to a kind.

@@ -55,6 +55,7 @@ struct MotionRequest {
   /// (resolved from control.formation when the command leaves it to the config).
   core::FormationLaw formation_law = core::FormationLaw::kPaper;
   double leader_delay_s = 2.0;   // resolved from the config when the command says < 0
+  bool relief = false;           // a relief move: the stop thresholds from the wrench at its start
   std::array<double, core::kRoverCount> own_distance_m{};  // independent drives and crabs
   std::array<double, core::kRoverCount> own_angle_rad{};   // independent turns
   core::ArmCommand arm;          // arm moves

@@ -80,7 +80,8 @@ class RoverStack {
 
   /// Starts a motion: the leader from the request it was given, the follower when its action
   /// arrives (see on_action_tick). `odometry` is this rover's at the start.
-  void begin(int64_t motion_id, const core::WheelOdometry& odometry) noexcept;
+  /// relief: a relief move (the stop thresholds from the wrench now: core::SafetyMonitor).
+  void begin(int64_t motion_id, const core::WheelOdometry& odometry, bool relief = false) noexcept;
 
   /// One action tick at simulated time now_s: returns the body velocity to command.
   /// `action` is, for the leader, its own action; for the follower, the newest one delivered by
