@@ -24,8 +24,13 @@ import rcc
 
 from .. import _channels as channels
 
+from ..alignment.actions import IndependentDrive
+
 Cmd = rcc.command_t
 Result = rcc.motion_result_t
+OTHER = {"srr": "srr2k", "srr2k": "srr"}
+MAX_RECOVERIES = 3   # formation stops recovered per beam before the build gives up
+AFTER_TURN = 0.5     # of the stop limits: a carried turn's strain above this is relieved (ours)
 STATUS = {"srr": channels.RCC_ROVER_STATUS_SRR, "srr2k": channels.RCC_ROVER_STATUS_SRR2K}
 PROBE_M = 0.01        # m, the follower's probing drive
 MAX_STEP_M = 0.08     # m, the largest relief step
@@ -80,3 +85,75 @@ def remaining(kind: int, fields: dict, result, leader: str) -> dict | None:
         left = fields["angle_rad"] - result.achieved_angle_rad
         return None if abs(left) < 0.002 or left * fields["angle_rad"] < 0 else {**fields, "angle_rad": left}
     return dict(fields)
+
+
+class FormationRelief:
+    """A mixin of Build (construction/build_run.py): the recovery of a formation stop and the
+    relief after a carried turn; uses the build's client, watch, limits, current row and progress."""
+
+    def _recover(self, kind: int, what: str, fields: dict, stopped) -> object | None:  # noqa: C901
+        """Reset the latch, relieve the wrists, then the rest of the motion (formation_relief.py);
+        None (the stop stands) when the relief cannot bring the wrists under their limits."""
+        row = self.current
+        if self._recovering or row is None or row.recoveries >= MAX_RECOVERIES:
+            return None
+        self._recovering = True   # a relief move that stops again is not relieved in turn
+        row.recoveries += 1
+        try:
+            self.progress(f"[relief] {what}: {stopped.reason}; reset the latch and relieve the wrists")
+            reset = self.client.execute(Cmd.KIND_RESET_LATCH, "reset the latched stop")
+            if reset.status != Result.STATUS_DONE or not self._relieve(relief=True):
+                return None
+        finally:
+            self._recovering = False
+        rest = remaining(kind, fields, stopped, self.leader)
+        if rest is None:
+            return reset
+        # The rest as a new command; a stop in it is recovered again (MAX_RECOVERIES per beam).
+        return self.client.motion(kind, f"{what} (the rest, after the relief)", **rest)
+
+    def _relieve(self, target: float = RELIEVED, relief: bool = False) -> bool:
+        """The follower's independent drives until the wrists are under `target` of their limits
+        (or MAX_STEPS). An along-track drive of the follower twists both wrists alike (the
+        beam is rigid); their difference is the lateral force's l·F_Y, which no drive removes.
+        Each step probes PROBE_M, reads both slopes of T_Z − T_Z0 and drives the least-squares
+        step that brings both toward their references. True when the wrists end under the limits."""
+        follower = OTHER[self.leader]
+        self.watch.fresh()
+        worst, per = self.watch.excess(self.limits)
+        if worst <= target:
+            return True
+        for _ in range(MAX_STEPS):
+            if worst <= target or len(per) < 2:
+                break
+            self.progress(f"[relief] wrists at {worst:.2f} of their limits: " + ", ".join(
+                f"{r} T_Z-T_Z0 {t:+.2f} N·m, F_Y-F_Y0 {f:+.1f} N" for r, (t, f) in per.items()))
+            before = {r: v[0] for r, v in per.items()}
+            self._own_drive(follower, PROBE_M, relief)
+            self.watch.fresh()
+            worst, per = self.watch.excess(self.limits)
+            slopes = {r: (per[r][0] - before[r]) / PROBE_M for r in per}
+            norm = sum(a * a for a in slopes.values())
+            if not math.isfinite(norm) or norm < 1e-6:
+                break
+            step = -sum(per[r][0] * slopes[r] for r in per) / norm
+            step = max(-MAX_STEP_M, min(MAX_STEP_M, step))
+            if abs(step) < 0.001:
+                break
+            self._own_drive(follower, step, relief)
+            self.watch.fresh()
+            worst, per = self.watch.excess(self.limits)
+        self.progress(f"[relief] wrists at {worst:.2f} of their limits")
+        return worst < 1.0
+
+    def _own_drive(self, rover: str, distance_m: float, relief: bool) -> None:
+        """The follower's own drive; `relief`: a relief move (command_t.relief: the stop
+        thresholds from the wrench at its start, so a wrist left beyond its limit may come back)."""
+        d = _own_drive(rover, distance_m)
+        self.client.motion(Cmd.KIND_INDEPENDENT_DRIVE, d.describe() + (" (relief)" if relief else ""),
+                           srr_distance_m=d.srr_distance_m, srr2k_distance_m=d.srr2k_distance_m,
+                           **({"relief": True} if relief else {}))
+
+
+def _own_drive(rover: str, distance_m: float) -> IndependentDrive:
+    return IndependentDrive(distance_m if rover == "srr" else 0.0, distance_m if rover == "srr2k" else 0.0)
