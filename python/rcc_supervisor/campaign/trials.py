@@ -218,7 +218,9 @@ EXPERIMENTS: dict[str, Experiment] = {
     "mission": Experiment("mission", "the single-beam mission end to end (rcc run)", (Procedure.DESCRIBED.value,),
                           scenario="single_beam", run=_run_mission),
     "build": Experiment("build", "the four-sided structure, 8 beams, from a site map surveyed 10 cm off (rcc build)",
-                        (Procedure.DESCRIBED.value,), scenario="build", run=_run_build),
+                        (Procedure.DESCRIBED.value,), scenario="build",
+                        # the rovers' statuses: the wrists the build relieves after turns and stops
+                        executive_overrides=("motion.telemetry=true",), run=_run_build),
 }
 
 

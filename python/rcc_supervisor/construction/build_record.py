@@ -29,6 +29,7 @@ class BeamRecord:
     seated_by_vision: bool = False
     seat_check: dict = field(default_factory=dict)
     recoveries: int = 0   # formation stops recovered by a relief move
+    realignments: int = 0  # alignments backed off and approached again
 
     def row(self) -> dict:
         return {"beam": self.beam, "wall": self.wall, "course": self.course, "stored_index": self.stored_index,
@@ -37,7 +38,7 @@ class BeamRecord:
                 "alignment_error_detail_m": dict(self.alignment_error_detail_m), "iterations": dict(self.iterations),
                 "attempts": self.attempts, "simulated_s": self.simulated_s,
                 "seated_by_vision": self.seated_by_vision, "seat_check": self.seat_check,
-                "recoveries": self.recoveries}
+                "recoveries": self.recoveries, "realignments": self.realignments}
 
 
 @dataclass
@@ -79,6 +80,6 @@ def yaw_of(q_wxyz) -> float:
 def restore_row(row: BeamRecord, saved: dict) -> None:
     """A placed beam's row as the stopped run recorded it."""
     for key in ("outcome", "reason", "step", "alignment_error_m", "alignment_error_detail_m", "iterations", "attempts", "simulated_s",
-                "seated_by_vision", "seat_check", "recoveries"):
+                "seated_by_vision", "seat_check", "recoveries", "realignments"):
         if key in saved:
             setattr(row, key, saved[key])

@@ -28,7 +28,7 @@ import rcc
 
 from ..alignment import Procedure
 from ..alignment.actions import Crab, Drive, Turn
-from ..mission.outcome import PLACEMENT, SUCCESS, MissionFailure
+from ..mission.outcome import ALIGNMENT, PLACEMENT, SUCCESS, MissionFailure
 from ..mission.sequence import Mission
 from ..mission.state_publisher import StatePublisher
 from ..mission.team_client import TeamClient
@@ -42,6 +42,9 @@ from .site_map import SiteMap
 
 Cmd = rcc.command_t
 PLACE_ATTEMPTS = 3   # placements of one beam before the build gives up on it
+ALIGN_ATTEMPTS = 3   # approaches of one alignment (storage, or phases 1 and 2) before it gives up
+STORAGE_BACK_OFF_M = 0.4     # m: about the storage alignment's start, clear of the next stored beam
+STRUCTURE_BACK_OFF_M = 0.6   # m: phase 2's range back to near phase 1's start (ours)
 
 
 class Build(RackReturn, FormationRelief):
@@ -136,7 +139,7 @@ class Build(RackReturn, FormationRelief):
         self.mission.on_step_end = self._note_contacts
         self.mission.place_correction_m = (self.place_bias_m.get(task.beam, 0.0), 0.0)
         m = self.mission
-        m.grasp(m.storage())
+        m.grasp(self._again_on_alignment_failure(m.storage, self._back_from_storage))
         self._follow("carry", plan.carry)
         self._place_until_seated(row)
         row.outcome, row.reason, row.step = SUCCESS, "placed, seated by the vision check", "return"
@@ -151,7 +154,7 @@ class Build(RackReturn, FormationRelief):
         m = self.mission
         for attempt in range(1, self.place_attempts + 1):
             row.attempts = attempt
-            aligned = m.align_structure()
+            aligned = self._again_on_alignment_failure(m.align_structure, self._back_from_structure)
             m.place(aligned)
             try:
                 m.verify(aligned)
@@ -167,6 +170,29 @@ class Build(RackReturn, FormationRelief):
                 continue
             self._copy(row)
             return
+
+    def _again_on_alignment_failure(self, align, back_off):
+        """align() again after back_off() when it fails as an alignment (no convergence, a rover
+        that loses sight at the end of its approach): at most ALIGN_ATTEMPTS in all."""
+        for attempt in range(1, ALIGN_ATTEMPTS + 1):
+            try:
+                return align()
+            except MissionFailure as failure:
+                if failure.kind != ALIGNMENT or attempt == ALIGN_ATTEMPTS:
+                    raise
+                self.progress(f"[build] {failure.reason}; back off and approach again "
+                              f"(attempt {attempt + 1} of {ALIGN_ATTEMPTS})")
+                self.current.realignments += 1
+                back_off()
+
+    def _back_from_storage(self) -> None:
+        """Without a beam: back STORAGE_BACK_OFF_M along the rack, each rover squared up again."""
+        self.client.act(Drive(-STORAGE_BACK_OFF_M))
+        self._square_up("storage")
+
+    def _back_from_structure(self) -> None:
+        """With the beam held: back to phase 1's start at the wall."""
+        self.client.act(Drive(-STRUCTURE_BACK_OFF_M))
 
     def close(self) -> None:
         self.watch.close()

@@ -6,9 +6,10 @@ and the lateral slide that tripped the monitor stay. The relief move takes them 
   1. KIND_RESET_LATCH (the owner's, authenticated);
   2. the wrists read from RCC_ROVER_STATUS_* (the executive's, authenticated by the link's inbox):
      the excess e = max over both rovers of |T_Z − T_Z0| / limit_T and |F_Y − F_Y0| / limit_F;
-  3. while e > RELIEVED (half the limits): the follower drives on its own by PROBE_M, the slope
-     of T_Z − T_Z0 (the tripped rover's) against that drive is read, and the follower drives the
-     Newton step that nulls it (clamped to MAX_STEP_M); at most MAX_STEPS steps;
+  3. while e > RELIEVED (half the limits): the follower drives on its own by PROBE_M the way that
+     untwists the most twisted wrist (the sign convention of correction_sign.h), both wrists'
+     slopes of T_Z − T_Z0 against that drive are read, and the follower drives the least-squares
+     step that brings both toward their references (clamped to MAX_STEP_M); at most MAX_STEPS;
   4. then the rest of the interrupted motion as a new motion (the two-step resume: reset, then
      a new command, never the old one).
 The independent drive is the only motion the executive allows with a beam held besides team
@@ -29,6 +30,7 @@ from ..alignment.actions import IndependentDrive
 Cmd = rcc.command_t
 Result = rcc.motion_result_t
 OTHER = {"srr": "srr2k", "srr2k": "srr"}
+RIGHT_ROVER = "srr2k"   # at −y of the other along the beam (SRR holds the beam's +y end)
 MAX_RECOVERIES = 3   # formation stops recovered per beam before the build gives up
 AFTER_TURN = 0.5     # of the stop limits: a carried turn's strain above this is relieved (ours)
 STATUS = {"srr": channels.RCC_ROVER_STATUS_SRR, "srr2k": channels.RCC_ROVER_STATUS_SRR2K}
@@ -36,6 +38,7 @@ PROBE_M = 0.01        # m, the follower's probing drive
 MAX_STEP_M = 0.08     # m, the largest relief step
 MAX_STEPS = 4
 RELIEVED = 0.5        # of the stop thresholds: the wrists are relieved under this
+SAFE_FRACTION = 0.85  # of the T_Z limit: no relief step is aimed past it on either wrist
 SETTLE_S = 1.5        # s of wall time at most for both statuses
 
 
@@ -129,15 +132,28 @@ class FormationRelief:
             self.progress(f"[relief] wrists at {worst:.2f} of their limits: " + ", ".join(
                 f"{r} T_Z-T_Z0 {t:+.2f} N·m, F_Y-F_Y0 {f:+.1f} N" for r, (t, f) in per.items()))
             before = {r: v[0] for r, v in per.items()}
-            self._own_drive(follower, PROBE_M, relief)
+            # The probe goes the way that untwists the most twisted wrist: the follower driving
+            # ahead twists both wrists counter-clockwise (T_Z > 0) when it is on the leader's
+            # right, clockwise on its left (cpp/core/include/rcc/core/correction_sign.h).
+            worst_rover = max(self.watch.latest, key=lambda r: abs(self.watch.latest[r].avg_torque_nm[2]))
+            ahead_sign = 1.0 if follower == RIGHT_ROVER else -1.0
+            probe = -ahead_sign * math.copysign(PROBE_M, self.watch.latest[worst_rover].avg_torque_nm[2])
+            self._own_drive(follower, probe, relief)
             self.watch.fresh()
             worst, per = self.watch.excess(self.limits)
-            slopes = {r: (per[r][0] - before[r]) / PROBE_M for r in per}
+            slopes = {r: (per[r][0] - before[r]) / probe for r in per}
             norm = sum(a * a for a in slopes.values())
             if not math.isfinite(norm) or norm < 1e-6:
                 break
             step = -sum(per[r][0] * slopes[r] for r in per) / norm
             step = max(-MAX_STEP_M, min(MAX_STEP_M, step))
+            # No wrist predicted past SAFE_FRACTION of its limit (the step that suits both on
+            # average may twist one too far): halved until none is.
+            now = {r: self.watch.latest[r].avg_torque_nm[2] for r in per}
+            for _ in range(6):
+                if all(abs(now[r] + slopes[r] * step) <= SAFE_FRACTION * self.limits[0] for r in per):
+                    break
+                step /= 2.0
             if abs(step) < 0.001:
                 break
             self._own_drive(follower, step, relief)
