@@ -95,28 +95,34 @@ def _add_keygen(sub) -> None:
     keygen.set_defaults(handler="rcc_supervisor.commands.keygen:main")
 
 
+def add_process_options(parser, images_default: str, fault_help: str) -> None:
+    """What `rcc run` and `rcc build` share: they start lcm-logger and rcc-executive, watch it,
+    write a run folder and may pace, inject faults or run without a key."""
+    add_lcm_url(parser)
+    add_config_options(parser)
+    parser.add_argument("--seed", type=int, default=7, help="the world's seed")
+    add_timeout(parser, 30.0)
+    parser.add_argument("--executive-silence-s", type=float, default=1.0,
+                        help="report 'executive lost' after this long without an executive heartbeat")
+    parser.add_argument("--runs-dir", default="runs", help="where the run folder is written")
+    parser.add_argument("--realtime", type=float, nargs="?", const=1.0, default=None, metavar="FACTOR",
+                        help="pace the executive to the wall clock (FACTOR x real time; default 1)")
+    parser.add_argument("--procedure", choices=["described", "previous"], default="described",
+                        help="the alignment procedure of §4.2 (default: the described one)")
+    parser.add_argument("--images", choices=["none", "downscaled", "full"], default=images_default,
+                        help=f"camera images of every observation into the log (default: {images_default})")
+    parser.add_argument("--fault", action="append", default=[], metavar="NAME:key=value,...", help=fault_help)
+    parser.add_argument("--insecure-no-auth", action="store_true",
+                        help="run executive and supervisor without a key (no mac; prints a warning)")
+
+
 def _add_run(sub) -> None:
     """rcc run: the main job, the single-beam mission."""
     run = sub.add_parser("run", help="the main job: start the executive and run the single-beam mission")
-    add_lcm_url(run)
-    add_config_options(run)
-    run.add_argument("--seed", type=int, default=7, help="the one seed of the run")
-    add_timeout(run, 30.0)
-    run.add_argument("--executive-silence-s", type=float, default=1.0,
-                     help="report 'executive lost' after this long without an executive heartbeat")
-    run.add_argument("--runs-dir", default="runs", help="where the run folder is written")
-    run.add_argument("--realtime", type=float, nargs="?", const=1.0, default=None, metavar="FACTOR",
-                     help="pace the executive to the wall clock (FACTOR x real time; default 1)")
-    run.add_argument("--procedure", choices=["described", "previous"], default="described",
-                     help="the alignment procedure of §4.2 (default: the described one)")
-    run.add_argument("--images", choices=["none", "downscaled", "full"], default="downscaled",
-                     help="camera images of every observation into the log (default: downscaled 4x)")
-    run.add_argument("--fault", action="append", default=[], metavar="NAME:key=value,...",
-                     help="inject a fault (simulation only, authenticated KIND_INJECT_FAULT before the "
-                          "mission), e.g. ft_nan:rover=srr,start_s=30,duration_s=0.1; repeatable; "
-                          "names and keys in docs/faults.md")
-    run.add_argument("--insecure-no-auth", action="store_true",
-                     help="run executive and supervisor without a key (no mac; prints a warning)")
+    add_process_options(run, images_default="downscaled",
+                        fault_help="inject a fault (simulation only, authenticated KIND_INJECT_FAULT before the "
+                                   "mission), e.g. ft_nan:rover=srr,start_s=30,duration_s=0.1; repeatable; "
+                                   "names and keys in docs/faults.md")
     run.add_argument("--foxglove", type=int, nargs="?", const=8765, default=None, metavar="PORT",
                      help="serve the running mission live to Foxglove over WebSocket on 127.0.0.1:PORT "
                           "(default 8765; needs the [viewers] extra)")
@@ -138,26 +144,12 @@ def parse_place_bias(text: str) -> tuple[int, float]:
 def _add_build(sub) -> None:
     """rcc build: the four-sided structure, beam after beam."""
     build = sub.add_parser("build", help="start the executive on the build site and build the structure, beam after beam")
-    add_lcm_url(build)
-    add_config_options(build)
-    build.add_argument("--seed", type=int, default=7, help="the world's seed")
+    add_process_options(build, images_default="none", fault_help="inject a fault (as rcc run; docs/faults.md)")
     build.add_argument("--beams", type=int, default=None, help="place the first N beams of the plan (default: all 8)")
     build.add_argument("--survey-seed", type=int, default=None,
                        help="draw the supervisor's site map with a survey error from this seed (default: the exact layout)")
     build.add_argument("--survey-error-m", type=float, default=0.10,
                        help="the survey error's bound per axis, m (heading ±2 deg), with --survey-seed")
-    add_timeout(build, 30.0)
-    build.add_argument("--executive-silence-s", type=float, default=1.0,
-                       help="report 'executive lost' after this long without an executive heartbeat")
-    build.add_argument("--runs-dir", default="runs", help="where the run folder is written")
-    build.add_argument("--realtime", type=float, nargs="?", const=1.0, default=None, metavar="FACTOR",
-                       help="pace the executive to the wall clock (FACTOR x real time; default 1)")
-    build.add_argument("--procedure", choices=["described", "previous"], default="described",
-                       help="the alignment procedure of §4.2 (default: the described one)")
-    build.add_argument("--images", choices=["none", "downscaled", "full"], default="none",
-                       help="camera images of every observation into the log (default: none)")
-    build.add_argument("--fault", action="append", default=[], metavar="NAME:key=value,...",
-                       help="inject a fault (as rcc run; docs/faults.md)")
     build.add_argument("--stop-after", type=int, default=None, metavar="BEAM",
                        help="pause once beam BEAM is placed and the team is back at the rack (resumable)")
     build.add_argument("--resume", metavar="RUN", default=None,
@@ -169,8 +161,6 @@ def _add_build(sub) -> None:
                        type=parse_place_bias,
                        help="fault injection: phase 2's goal of beam BEAM off by METRES in range on every "
                             "placement (a camera-to-arm calibration error; docs/build.md)")
-    build.add_argument("--insecure-no-auth", action="store_true",
-                       help="run executive and supervisor without a key (no mac; prints a warning)")
     build.set_defaults(handler="rcc_supervisor.commands.build:main")
 
 
