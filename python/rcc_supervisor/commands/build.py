@@ -4,11 +4,13 @@
 Starts lcm-logger and rcc-executive as `rcc run` does (commands/run.py: process hygiene, the
 watched executive, summary.json on every exit path), draws the supervisor's site map from the
 world's layout with a survey error (--survey-seed; construction/site_map.py), plans the build
-(construction/plan.py) and runs it, printing a line per beam. The run folder holds what a mission
-writes plus, in summary.json, "beams" (one row per planned beam) and "structure" (placed,
-planned, complete), and build_paths.png (every planned route on the site). Exits 0 only when
-every planned beam is seated by the vision check; on a failure the rovers are stopped first and
-the summary says which beam, which step and why.
+(construction/plan.py) and runs it, printing a line per beam. The run folder holds the LCM log,
+summary.json ("beams": one row per planned beam; "structure": placed, planned, complete;
+"contacts"; "team_at"; the truth trace) and the pictures (build_plan.png, build_topdown.png,
+build_structure.png: construction/build_figures.py). Exits 0 only when every planned beam is
+seated by the vision check (or, with --stop-after, the build paused there); on a failure the
+rovers are stopped first and the summary says which beam, which step and why. --attach uses an
+executive already running (its world outlives this process: --stop-after, --resume RUN).
 """
 
 from __future__ import annotations
