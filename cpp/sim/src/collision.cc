@@ -152,14 +152,7 @@ void World::Impl::robot_collide(dGeomID a, dGeomID b) {
       log_contact(nullptr, *ia, *ib, geoms[i]);
       continue;
     }
-    dContact c{};
-    c.geom = geoms[i];
-    c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-    c.surface.mu = 0.6;
-    c.surface.soft_erp = beam_contact.erp;
-    c.surface.soft_cfm = beam_contact.cfm;
-    dJointID j = dJointCreateContact(world, contacts, &c);
-    dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+    dJointID j = beam_contact_joint(geoms[i], dGeomGetBody(a), dGeomGetBody(b));
     log_contact(j, *ia, *ib, geoms[i]);
   }
 }

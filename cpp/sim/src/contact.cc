@@ -65,14 +65,7 @@ void World::Impl::collide(dGeomID a, dGeomID b) {
   dContactGeom geoms[detail::kMaxBeamContacts];
   const int n = dCollide(a, b, detail::kMaxBeamContacts, geoms, sizeof(dContactGeom));
   for (int i = 0; i < n; ++i) {
-    dContact c{};
-    c.geom = geoms[i];
-    c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-    c.surface.mu = 0.6;
-    c.surface.soft_erp = beam_contact.erp;
-    c.surface.soft_cfm = beam_contact.cfm;
-    dJointID j = dJointCreateContact(world, contacts, &c);
-    dJointAttach(j, ba, bb);
+    dJointID j = beam_contact_joint(geoms[i], ba, bb);
     // The log (collision.cc): a carried beam against a wall or the rack.
     if (is_carried(*ia) && is_wall_or_rack(*ib)) log_contact(j, *ia, *ib, geoms[i]);
     if (is_carried(*ib) && is_wall_or_rack(*ia)) log_contact(j, *ib, *ia, geoms[i]);
@@ -175,6 +168,18 @@ void World::Impl::rolling_resistance(Rover& rv) {
     const Vector3d f = -c_rr * wh.static_load_n * std::tanh(roll / 1e-3) * d;
     dBodyAddForceAtPos(rv.chassis, f.x(), f.y(), f.z(), p.x(), p.y(), p.z());
   }
+}
+
+dJointID World::Impl::beam_contact_joint(const dContactGeom& where, dBodyID a, dBodyID b) {
+  dContact c{};
+  c.geom = where;
+  c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+  c.surface.mu = 0.6;
+  c.surface.soft_erp = beam_contact.erp;
+  c.surface.soft_cfm = beam_contact.cfm;
+  dJointID j = dJointCreateContact(world, contacts, &c);
+  dJointAttach(j, a, b);
+  return j;
 }
 
 }  // namespace rcc::sim

@@ -225,6 +225,9 @@ struct World::Impl {
   bool is_wall_or_rack(const GeomInfo& info) const;
   bool is_carried(const GeomInfo& info) const;
   void log_contact(dJointID j, const GeomInfo& a, const GeomInfo& b, const dContactGeom& where);
+  /// The soft contact every beam, wall and rack contact gets (mu 0.6, beam_contact's ERP and
+  /// CFM), attached between bodies a and b (0 for the static world); contact.cc, collision.cc.
+  dJointID beam_contact_joint(const dContactGeom& where, dBodyID a, dBodyID b);
   void close_contact_step();
 
   // contact.cc
