@@ -37,6 +37,7 @@ void ActionTick::exchange(Team& team, TeamRadio& radio, core::FaultSchedule& fau
   action.sent_s = now_s;
   action.leader_stopped = lead.tripped();
   action.leader_drive_error_nm = core::drive_error_nm(lead.mean(), lead.reference(), lever_arm_m_);
+  action.leader_speed = lead.commanded_speed();
   const FollowerNotice notice{action.motion_id, follow.tripped(), heard.follower_clock_s};
   if (faults.link_drops(now_s)) {  // injected link fault: the radio is down both ways
     radio.to_follower.lose();

@@ -238,7 +238,7 @@ RoverStack::TickPlan RoverStack::follow(double now_s, const core::WheelOdometry&
   } else if (now_s + 1e-9 < start_at) {
     plan.mode = RoverMode::kWaitingStart;
   } else {
-    plan.command = move(now_s, r, remaining, plan);
+    plan.command = move(now_s, action, remaining, plan);
     steer(action, plan.command);
   }
   if (finished_ || safety_.tripped()) {
@@ -248,8 +248,9 @@ RoverStack::TickPlan RoverStack::follow(double now_s, const core::WheelOdometry&
   return plan;
 }
 
-core::BodyVelocityCommand RoverStack::move(double now_s, const MotionRequest& r, double remaining,
+core::BodyVelocityCommand RoverStack::move(double now_s, const TeamAction& action, double remaining,
                                            TickPlan& plan) noexcept {
+  const MotionRequest& r = action.request;
   if (!moving_) {
     moving_ = true;
     started_at_s_ = now_s;
@@ -262,9 +263,13 @@ core::BodyVelocityCommand RoverStack::move(double now_s, const MotionRequest& r,
   const bool leader = role_ == Role::kLeader;
   const bool formation_move = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab;
   const bool closed_loop = !leader && formation_move && r.velocity_control;
+  const bool leaders_arc = !leader && r.kind == MotionKind::kTurn && r.velocity_control &&
+                           r.formation_law == core::FormationLaw::kSteering;
   double speed = 0.0;
   if (closed_loop) {
     speed = follower_speed(r, plan.pi);
+  } else if (leaders_arc) {
+    speed = std::isfinite(action.leader_speed) ? std::clamp(action.leader_speed, 0.0, max_speed) : 0.0;
   } else if (remaining <= tolerance) {
     finished_ = true;
     speed = 0.0;

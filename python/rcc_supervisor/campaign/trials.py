@@ -212,7 +212,7 @@ EXPERIMENTS: dict[str, Experiment] = {
     "table3": Experiment("table3", "Table III: alignment and placement from random initial conditions (§4.2)",
                          (Procedure.DESCRIBED.value, Procedure.PREVIOUS.value),
                          executive_overrides=("world.start_grasped=true",), run=_run_table3),
-    "formation": Experiment("formation", "10 m carried drives and ±90°, ±180° team turns under each formation law",
+    "formation": Experiment("formation", "10 m carried drives, ±90°, ±180° team turns and turns then drives under each formation law",
                             formation_trials.CONDITION_NAMES, executive_overrides=("motion.telemetry=true",),
                             run=_run_formation),
     "mission": Experiment("mission", "the single-beam mission end to end (rcc run)", (Procedure.DESCRIBED.value,),

@@ -1,11 +1,14 @@
 """Formation trials: carried drives and team turns under each formation law (docs/steering.md).
 
 One trial: the world rebuilt from its seed with the beam held (world.start_grasped), both
-rovers' references captured in it (KIND_CAPTURE_REFERENCES), then one motion under the law the
-condition names, through the real executive over LCM:
+rovers' references captured in it (KIND_CAPTURE_REFERENCES), then the condition's motions under the law it
+names, through the real executive over LCM:
 
   drive       a 10 m carried drive, the mission's leader delay (supervisor.leader_delay_s, 0.5 s)
   turn+90 ... a team turn about the beam's midpoint by ±90° or ±180°
+  turn+90+drive, turn-90+drive
+              a ±90° team turn, then a carried drive of the build's carry legs (DRIVE_AFTER_TURN_M,
+              the mission's leader delay): the drive that starts on what the turn left
 
 What a trial measures (docs/steering.md):
   - peaks of |T_Z| and |F_Y| on each wrist over the 20-sample averages the law reads
@@ -35,9 +38,10 @@ Result = rcc.motion_result_t
 
 LEADER, FOLLOWER = "srr", "srr2k"
 DRIVE_DISTANCE_M = 10.0
+DRIVE_AFTER_TURN_M = 3.6       # m: the build's carry leg after a turn (docs/build.md)
 MISSION_LEADER_DELAY_S = 0.5   # supervisor.leader_delay_s
 LAWS = {"paper": Cmd.FORMATION_PAPER, "steering": Cmd.FORMATION_STEERING}
-MOTIONS = ("drive", "turn+90", "turn-90", "turn+180", "turn-180")
+MOTIONS = ("drive", "turn+90", "turn-90", "turn+180", "turn-180", "turn+90+drive", "turn-90+drive")
 
 
 @dataclass(frozen=True)
@@ -79,11 +83,17 @@ def relative_formation(truth: rcc.sim_truth_t, part: str) -> np.ndarray:
     return np.array([c * dx + s * dy, -s * dx + c * dy])
 
 
-def motion_fields(condition: FormationCondition) -> tuple[int, dict]:
+def motion_fields(condition: FormationCondition) -> list[tuple[int, dict]]:
+    """The condition's motions in order, each as (kind, command fields)."""
     fields = {"velocity_control": True, "formation_law": LAWS[condition.law]}
     if condition.motion == "drive":
-        return Cmd.KIND_DRIVE, {**fields, "distance_m": DRIVE_DISTANCE_M, "leader_delay_s": MISSION_LEADER_DELAY_S}
-    return Cmd.KIND_TURN, {**fields, "angle_rad": math.radians(float(condition.motion.removeprefix("turn")))}
+        return [(Cmd.KIND_DRIVE, {**fields, "distance_m": DRIVE_DISTANCE_M, "leader_delay_s": MISSION_LEADER_DELAY_S})]
+    turn_deg = float(condition.motion.removeprefix("turn").removesuffix("+drive"))
+    motions = [(Cmd.KIND_TURN, {**fields, "angle_rad": math.radians(turn_deg)})]
+    if condition.motion.endswith("+drive"):
+        motions.append((Cmd.KIND_DRIVE, {**fields, "distance_m": DRIVE_AFTER_TURN_M,
+                                         "leader_delay_s": MISSION_LEADER_DELAY_S}))
+    return motions
 
 
 def _peaks(series) -> dict:
@@ -116,8 +126,12 @@ def run_trial(link: ExecutiveLink, condition: FormationCondition, world_seed: in
         at_capture = truth.latest
         truth.mark()
         recorder.take()
-        kind, fields = motion_fields(condition)
-        result = execute(link, kind, 3600.0, **fields)
+        duration_s = 0.0
+        for kind, fields in motion_fields(condition):
+            result = execute(link, kind, 3600.0, **fields)
+            duration_s += float(result.duration_s)
+            if result.status != Result.STATUS_DONE:
+                break
         link.spin(0.05)
         series, at_end = recorder.take(), truth.latest
         at_capture = at_capture or truth.first_since_mark  # the motion's first: the world is at rest
@@ -136,4 +150,4 @@ def run_trial(link: ExecutiveLink, condition: FormationCondition, world_seed: in
             "gripper_error_m": gripper.tolist(), "chassis_error_m": chassis.tolist(),
             "peak_torque_z_nm": [peaks[LEADER][0], peaks[FOLLOWER][0]],
             "peak_force_y_n": [peaks[LEADER][1], peaks[FOLLOWER][1]],
-            "duration_s": float(result.duration_s)}
+            "duration_s": duration_s}

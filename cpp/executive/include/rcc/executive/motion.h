@@ -75,6 +75,9 @@ struct TeamAction {
   /// The leader's E_D (Eq. 5, N·m) of its last averaged wrench, for the follower's heading
   /// steering (formation_steering.h); NaN when it has none.
   double leader_drive_error_nm = std::numeric_limits<double>::quiet_NaN();
+  /// The leader's commanded speed of its last tick (m/s; rad/s for a turn), >= 0: a follower in
+  /// a steered team turn runs it instead of its own profile (rover_stack.h). NaN when it has none.
+  double leader_speed = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Wrench statistics of one rover over the motion's steady window (Tables I and II).

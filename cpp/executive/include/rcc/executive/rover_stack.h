@@ -17,7 +17,10 @@
 // target, on the rover's own odometry progress. The leader starts leader_delay_s after the sync
 // instant; the follower starts as soon as the action arrives (follower first). The leader's
 // motion ends when it reaches its target; the follower stops when the leader says so (over the
-// link) — or when its own monitor trips. A rover whose monitor trips tells its partner over the
+// link) — or when its own monitor trips. In a team turn under the steering law the follower runs
+// the leader's commanded speed (sent with the action, one tick late) in place of its own profile,
+// so that the two odometries' disagreement (each rover's wheels slip on their own) never ends
+// the follower's arc before the leader's: the follower's wrist keeps its place on the arc. A rover whose monitor trips tells its partner over the
 // link, and the partner stops too (on_partner; the beam stops it when the radio is down). Turns
 // use the formation's believed geometry: both rovers yaw at the same rate about the beam's
 // midpoint.
@@ -108,6 +111,8 @@ class RoverStack {
   /// When this rover started moving in this motion (negative before).
   double start_time_s() const noexcept { return started_at_s_; }
   double progress() const noexcept { return progress_; }
+  /// The speed this rover commanded on its last tick along its motion (m/s; rad/s for a turn).
+  double commanded_speed() const noexcept { return commanded_speed_; }
   /// Clears a latched safety stop (only between motions, on a new command).
   void reset_safety() noexcept { safety_.reset(); }
   void end_motion() noexcept;
@@ -128,7 +133,7 @@ class RoverStack {
   /// leader done, an arm at its targets), the wait for the start, or move().
   TickPlan follow(double now_s, const core::WheelOdometry& odometry, const TeamAction& action) noexcept;
   /// Moving: the speed from the PI law (a closed-loop follower) or the profile, and its command.
-  core::BodyVelocityCommand move(double now_s, const MotionRequest& r, double remaining,
+  core::BodyVelocityCommand move(double now_s, const TeamAction& action, double remaining,
                                  TickPlan& plan) noexcept;
   /// The closed-loop follower's speed: the first step from rest while the wheels steer, then
   /// Eq. 4-7 on the tick's averaged wrench.
