@@ -1,7 +1,8 @@
 """The build's way back to the rack after a placement, by the cameras (construction/build_run.py):
 back off to the wall's approach, round the ring to the front wall's approach, relocalize there by
 the front wall's fiducials, then a straight reverse along the rack's axis to the next stored
-beam's storage start, each rover squared up to it. A mixin of Build: it uses the build's client,
+beam's storage start, each rover squared up to it. The reverse is resolved along the structure's
+heading as the carries measured it (heading_seen.py), not the map's. A mixin of Build: it uses the build's client,
 mission, router, site, record and progress.
 
 Why: team turns with no beam let each rover's heading drift on its own wheels; a return round the
@@ -61,9 +62,10 @@ class RackReturn:
         m, lift = self.mission, self.router.p.lift_m
         m._begin("rack")
         top = max(b.course for b in self.record.beams if b.wall == 0 and b.outcome == SUCCESS)
-        x, y, _z = self.site.slot(0, top)
-        h = self.site.wall_heading_rad(0)
-        back_m = self.site.beam_width_m / 2 + self.cfg["alignment"]["phase1_standoff_m"]
+        site = self.heading.site(self.site)   # the structure's heading as the carries saw it
+        x, y, _z = site.slot(0, top)
+        h = site.wall_heading_rad(0)
+        back_m = site.beam_width_m / 2 + self.cfg["alignment"]["phase1_standoff_m"]
         here = Pose2(x - back_m * math.cos(h), y - back_m * math.sin(h), h)
         goal = self.router.storage_start(next_index)
         c, s = math.cos(h), math.sin(h)
@@ -135,8 +137,13 @@ class RackReturn:
 
     def _square_up(self, name: str) -> None:
         """Each rover turns about its own centre by its own Eq. 2 angle to `name`'s beam until both
-        are within SQUARE_RAD (no beam between them)."""
+        are within SQUARE_RAD (no beam between them); then each crabs its own Eq. 1 lateral
+        correction to the stored beam when either is over RELOCALIZE_LATERAL_M. A reverse with no
+        beam lets the two rovers' spacing drift (each heading on its own wheels: 2° over 8 m is
+        0.28 m), and the storage alignment moves the team by one rover's view while the other
+        does not see its end of the beam."""
         self.mission._begin("square")
+        views = {}
         for _ in range(SQUARE_TRIES):
             views = self._see(name)
             turns = {r: eq2_turn_rad(v) for r, v in views.items()}
@@ -145,7 +152,21 @@ class RackReturn:
             if all(abs(a) <= SQUARE_RAD for a in turns.values()):
                 break
             self._act_own(IndependentTurn, turns["srr"], turns["srr2k"], 0.001)
+        else:
+            views = self._see(name)   # after the last turn
+        if name == "storage":
+            crabs = {r: correction(v, self.mission.team.rovers[r], self._storage_target())[1] for r, v in views.items()}
+            if any(abs(c) > RELOCALIZE_LATERAL_M for c in crabs.values()):
+                self.progress("[square] each rover crabs to its end of the stored beam: "
+                              + ", ".join(f"{r} {c:+.3f} m" for r, c in crabs.items()))
+                self._act_own(IndependentCrab, crabs["srr"], crabs["srr2k"], 0.001)
         self.mission._end()
+
+    def _storage_target(self) -> AlignmentTarget:
+        """The storage alignment's target (mission/sequence.py, Mission.storage)."""
+        spacing = self.cfg["world"]["storage"]["spacing_m"]
+        return AlignmentTarget("storage", -self.cfg["world"]["beam"]["width_m"] / 2.0, held_above_target_m=0.0,
+                               same_beam_range_m=spacing / 2.0, free_rovers=True)
 
     def _act_own(self, kind, srr: float, srr2k: float, least: float) -> None:
         """An independent motion of each rover its own amount; one under `least` (the executive's
