@@ -4,6 +4,7 @@
 #include "rcc/executive/rover_stack.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -111,6 +112,50 @@ TEST_F(RoverStackTest, TurnMovesEachChassisOnACircleAboutTheBeamMidpoint) {
   EXPECT_LT(command.vx_mps, 0.0) << "the left rover backs up in a counter-clockwise turn";
   EXPECT_GT(place.y_m, 0.0);
   EXPECT_LT(place.x_m, 0.0);
+}
+
+TEST_F(RoverStackTest, SteeredTurnFollowerRunsTheLeadersSpeedPastItsOwnTargetUntilTheLeaderIsDone) {
+  action.request.kind = MotionKind::kTurn;
+  action.request.angle_rad = 0.02;
+  action.request.velocity_control = true;
+  action.request.formation_law = core::FormationLaw::kSteering;
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
+  dut.set_role(Role::kFollower);
+  dut.begin(1, odometry);
+  action.leader_speed = std::numeric_limits<double>::quiet_NaN();
+  action.sent_s = now;
+  EXPECT_EQ(tick(dut, &action).yaw_rate_radps, 0.0) << "no leader speed over the link yet: stand";
+  // The leader, behind on its own odometry, still turns at a slow 0.004 rad/s after the
+  // follower's odometry has passed the 0.02 rad target: the follower keeps turning with it.
+  action.leader_speed = 0.004;
+  for (int i = 0; i < 100; ++i) {
+    action.sent_s = now;
+    const core::BodyVelocityCommand command = tick(dut, &action);
+    ASSERT_NEAR(command.yaw_rate_radps, 0.004, 1e-9) << "tick " << i << ": the leader's speed, not a profile";
+    ASSERT_FALSE(dut.finished());
+  }
+  EXPECT_GT(odometry.yaw_rad, 0.02 + 0.01) << "past its own target, still following the leader";
+  TeamAction done = action;
+  done.leader_done = true;
+  EXPECT_EQ(tick(dut, &done).yaw_rate_radps, 0.0);
+  EXPECT_TRUE(dut.finished());
+}
+
+TEST_F(RoverStackTest, PaperTurnFollowerEndsOnItsOwnProfile) {
+  action.request.kind = MotionKind::kTurn;
+  action.request.angle_rad = 0.02;
+  action.request.velocity_control = true;
+  action.request.formation_law = core::FormationLaw::kPaper;
+  action.leader_speed = 0.004;
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
+  dut.set_role(Role::kFollower);
+  dut.begin(1, odometry);
+  for (int i = 0; i < 3000 && !dut.finished(); ++i) {
+    action.sent_s = now;
+    tick(dut, &action);
+  }
+  EXPECT_TRUE(dut.finished()) << "the paper's open-loop turn ends at its own target";
+  EXPECT_NEAR(odometry.yaw_rad, 0.02, 2e-3);
 }
 
 // Independent crabs and turns: each rover to its own signed target, whatever its role, and the
