@@ -22,7 +22,6 @@ step and why.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import rcc
@@ -36,7 +35,7 @@ from ..mission.team_client import TeamClient
 from ..mission.truth import TruthMonitor
 from .build_record import BeamRecord, BuildRecord, restore_row, yaw_of
 from .formation_relief import AFTER_TURN, FormationRelief, WristWatch
-from .heading_seen import HeadingSeen
+from .rack_frame import RackFrame
 from .plan import BeamPlan, plan_build
 from .rack_return import RackReturn
 from .route import ArmsTo, Pose2, Router, Step
@@ -71,7 +70,7 @@ class Build(RackReturn, FormationRelief):
         self.watch = WristWatch(client.link)
         self.limits = (settings["safety"]["max_torque_z_nm"], settings["safety"]["max_force_y_n"])
         self._recovering = False
-        self.heading = HeadingSeen()
+        self.rack = RackFrame(settings["formation"]["leader"])
         client.recover = self._recover
         client.on_result = self._trace
         self.record = BuildRecord()
@@ -143,7 +142,8 @@ class Build(RackReturn, FormationRelief):
         self.mission.place_correction_m = (self.place_bias_m.get(task.beam, 0.0), 0.0)
         m = self.mission
         m.grasp(self._again_on_alignment_failure(m.storage, self._back_from_storage))
-        self.heading.grasped()
+        if task.wall == 0:   # the front wall's carry and return measure where it stands (rack_frame.py)
+            self.rack.grasped(self.site, task.stored_index)
         self._follow("carry", plan.carry)
         self._place_until_seated(row)
         row.outcome, row.reason, row.step = SUCCESS, "placed, seated by the vision check", "return"
@@ -159,10 +159,6 @@ class Build(RackReturn, FormationRelief):
         for attempt in range(1, self.place_attempts + 1):
             row.attempts = attempt
             aligned = self._again_on_alignment_failure(m.align_structure, self._back_from_structure)
-            if attempt == 1:
-                yaw = self.heading.aligned_at(self.site, row.wall)
-                self.progress(f"[map] the structure's heading seen from the rack: {math.degrees(yaw):+.2f} deg "
-                              f"(map {math.degrees(self.site.structure.yaw_rad):+.2f} deg)")
             m.place(aligned)
             try:
                 m.verify(aligned)
@@ -212,8 +208,7 @@ class Build(RackReturn, FormationRelief):
             for name, body in self.truth.beams("free")]
 
     def _trace(self, result) -> None:
-        if result.kind == Cmd.KIND_TURN:
-            self.heading.turned(result.achieved_angle_rad)
+        self.rack.moved(self.client.last_command, result)
         bodies = self.truth.bodies()
         a, b = bodies.get("srr/chassis"), bodies.get("srr2k/chassis")
         if a is not None and b is not None:

@@ -81,7 +81,9 @@ class WristWatch:
 def remaining(kind: int, fields: dict, result, leader: str) -> dict | None:
     """The rest of an interrupted team motion as a new command's fields; None: nothing left."""
     if kind in (Cmd.KIND_DRIVE, Cmd.KIND_CRAB):
-        done = result.srr_achieved_m if leader == "srr" else result.srr2k_achieved_m
+        # achieved_m counts along the commanded direction (a reverse drive's is positive)
+        done = math.copysign(result.srr_achieved_m if leader == "srr" else result.srr2k_achieved_m,
+                             fields["distance_m"])
         left = fields["distance_m"] - done
         return None if abs(left) < 0.002 or left * fields["distance_m"] < 0 else {**fields, "distance_m": left}
     if kind == Cmd.KIND_TURN:

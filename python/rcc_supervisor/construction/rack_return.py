@@ -1,8 +1,8 @@
 """The build's way back to the rack after a placement, by the cameras (construction/build_run.py):
 back off to the wall's approach, round the ring to the front wall's approach, relocalize there by
 the front wall's fiducials, then a straight reverse along the rack's axis to the next stored
-beam's storage start, each rover squared up to it. The reverse is resolved along the structure's
-heading as the carries measured it (heading_seen.py), not the map's. A mixin of Build: it uses the build's client,
+beam's storage start, each rover squared up to it. The crab and the reverse are resolved in the rack's
+frame from where the front wall's carry measured that wall to stand (rack_frame.py), not the map's. A mixin of Build: it uses the build's client,
 mission, router, site, record and progress.
 
 Why: team turns with no beam let each rover's heading drift on its own wheels; a return round the
@@ -17,10 +17,11 @@ import math
 
 import rcc
 
-from ..alignment.actions import Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn
+from ..alignment.actions import Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn, Turn
 from ..alignment.geometry import AlignmentTarget, correction, eq2_turn_rad
 from ..mission.outcome import ALIGNMENT, SUCCESS, MissionFailure
 from ..mission.sequence import Mission
+from .rack_frame import to_rack
 from .route import Pose2
 
 Cmd = rcc.command_t
@@ -29,6 +30,7 @@ RELOCALIZE_LATERAL_M = 0.015     # each gripper this near its place along the wa
 RELOCALIZE_RANGE_M = 0.03        # and in range
 SQUARE_TRIES = 3                 # independent turns to square up before an alignment with free rovers
 SQUARE_RAD = math.radians(1.0)   # each rover's Eq. 2 angle this small is square
+REVERSE_MIN_TURN_RAD = math.radians(0.3)   # a smaller turn onto the rack's axis is not made
 
 
 class RackReturn:
@@ -62,16 +64,11 @@ class RackReturn:
         m, lift = self.mission, self.router.p.lift_m
         m._begin("rack")
         top = max(b.course for b in self.record.beams if b.wall == 0 and b.outcome == SUCCESS)
-        site = self.heading.site(self.site)   # the structure's heading as the carries saw it
-        x, y, _z = site.slot(0, top)
-        h = site.wall_heading_rad(0)
-        back_m = site.beam_width_m / 2 + self.cfg["alignment"]["phase1_standoff_m"]
-        here = Pose2(x - back_m * math.cos(h), y - back_m * math.sin(h), h)
-        goal = self.router.storage_start(next_index)
-        c, s = math.cos(h), math.sin(h)
-        dx, dy = goal.x_m - here.x_m, goal.y_m - here.y_m
-        along, lateral = c * dx + s * dy, -s * dx + c * dy
+        self.rack.relocalized(top)
+        turn, along, lateral = self._reverse_legs(top, next_index)
         self.client.arm(f"arms up {lift * 100:.0f} cm over the stored beams", 0.0, lift)
+        if abs(turn) > REVERSE_MIN_TURN_RAD:
+            self.client.act(Turn(turn))
         if abs(lateral) > 0.005:
             self.client.act(Crab(lateral))
         self.client.act(Drive(along))
@@ -80,6 +77,29 @@ class RackReturn:
         # With no beam between them the two rovers' headings drift apart on the reverse (each on
         # its own wheels): each squares up to the stored beam before the storage alignment.
         self._square_up("storage")
+
+    def _reverse_legs(self, top: int, next_index: int) -> tuple[float, float, float]:
+        """(turn onto the rack's axis, drive, crab) from the relocalization pose against the front
+        wall's course `top` to stored beam `next_index`'s storage start: in the rack frame from
+        the anchor (rack_frame.py), else (no front-wall carry seen: a resumed build) by the map."""
+        x, y, _z = self.site.slot(0, top)
+        h = self.site.wall_heading_rad(0)
+        back_m = self.site.beam_width_m / 2 + self.cfg["alignment"]["phase1_standoff_m"]
+        here = Pose2(x - back_m * math.cos(h), y - back_m * math.sin(h), h)
+        goal = self.router.storage_start(next_index)
+        c, s = math.cos(h), math.sin(h)
+        dx, dy = goal.x_m - here.x_m, goal.y_m - here.y_m
+        by_map = (0.0, c * dx + s * dy, -s * dx + c * dy)
+        seen = self.rack.here(self.site, top)
+        if seen is None:
+            self.progress(f"[rack] by the map: drive {by_map[1]:+.3f} m, crab {by_map[2]:+.3f} m")
+            return by_map
+        gx, gy = to_rack(self.site, goal.x_m, goal.y_m)
+        legs = (math.atan2(-math.sin(seen.heading_rad), math.cos(seen.heading_rad)), gx - seen.x_m, gy - seen.y_m)
+        self.progress(f"[rack] from the front wall as the carry measured it: turn {math.degrees(legs[0]):+.2f} deg, "
+                      f"drive {legs[1]:+.3f} m, crab {legs[2]:+.3f} m (the map: drive {by_map[1]:+.3f} m, "
+                      f"crab {by_map[2]:+.3f} m)")
+        return legs
 
     def _relocalize(self) -> None:
         """Against the front wall's top course: the team crabs and drives by both rovers' mean

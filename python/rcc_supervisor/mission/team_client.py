@@ -133,6 +133,11 @@ class TeamClient:
             self.on_result(result)
         return result
 
+    @property
+    def last_command(self) -> rcc.command_t | None:
+        """The command of the last result execute() returned (on_result sees it beside it)."""
+        return self._last_exchange.command if self._last_exchange is not None else None
+
     def motion(self, kind: int, what: str, **fields) -> rcc.motion_result_t:
         """A team motion or arm move; a safety stop is a formation failure, any other failure an
         error (watchdog, timeout, plant fault: the harness, not the formation)."""

@@ -1,0 +1,117 @@
+"""Where the front wall stands in the rack's own frame, as the team's motions measured it, for the
+return's dead reckoning along the rack (construction/rack_return.py).
+
+Why: the site map places the rack and the structure each within ±10 cm and ±2° (site_map.py).
+Resolved in the map, the return's 8-10 m reverse from the front wall to the next stored beam can
+end 0.6 m across the rack (2° of the wall's heading over 8.4 m is 0.3 m, 2° of the rack's over its
+9 m from the structure as much again), past the 0.42 m between the tyres and the rack's
+supports: campaign seeds 7171 and 8181 had a wheel on a support and the storage out of view.
+
+Contract. Rack frame r: x along the rack's axis (toward the structure), y left, origin the rack's
+centre; the stored beams' grasp poses in it are exact (the rack's own layout). The team centre
+(the grippers' midpoint) is dead-reckoned in r from a grasp, where the storage alignment has just
+put it on stored beam j square to it, through every motion the executive reports done or stopped
+(motion_result_t: the leader's achieved distance or angle for a team motion, the two rovers' mean
+for an independent one), up to the end of the relocalization at the front wall that follows the
+placement on that wall: that pose, with the top course then, is the anchor. A later return, from
+any wall, relocalizes at the same place relative to the front wall's top course; from the anchor
+it turns onto the rack's axis, crabs onto it and reverses along it. Dead reckoning spans the carry
+(5-7 m with the beam held, velocity control), the back-off and the relocalization's small moves.
+Without an anchor (a resumed build) the return uses the map.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import rcc
+
+from .route import Pose2
+from .site_map import SiteMap
+
+Cmd = rcc.command_t
+
+
+def _wrap(a: float) -> float:
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+def to_rack(site: SiteMap, x_m: float, y_m: float) -> tuple[float, float]:
+    """A map (world) point in the rack frame of `site`'s storage landmark."""
+    s = site.storage
+    c, sn = math.cos(s.yaw_rad), math.sin(s.yaw_rad)
+    dx, dy = x_m - s.x_m, y_m - s.y_m
+    return c * dx + sn * dy, -sn * dx + c * dy
+
+
+@dataclass(frozen=True)
+class Anchor:
+    pose: Pose2      # the team centre at the relocalization pose, rack frame
+    top_course: int  # the front wall's top course it was seen against
+
+
+class RackFrame:
+    def __init__(self, leader: str = "srr") -> None:
+        self.leader = leader
+        self.pose: Pose2 | None = None     # dead-reckoned team centre, rack frame (None: not tracking)
+        self.anchor: Anchor | None = None
+
+    def grasped(self, site: SiteMap, stored_index: int) -> None:
+        """The team has just gripped stored beam `stored_index`, square to it: track from there."""
+        x, y = to_rack(site, *site.stored_beam_x(stored_index))
+        self.pose = Pose2(x, y, 0.0)
+
+    def moved(self, command, result) -> None:
+        """One motion's result (its command beside it): the pose moved by what was achieved."""
+        if self.pose is None or command is None:
+            return
+        along, lateral, turn = self._achieved(command, result)
+        p = self.pose
+        c, s = math.cos(p.heading_rad), math.sin(p.heading_rad)
+        self.pose = Pose2(p.x_m + c * along - s * lateral, p.y_m + s * along + c * lateral,
+                          _wrap(p.heading_rad + turn))
+
+    def _achieved(self, command, result) -> tuple[float, float, float]:
+        """(along, lateral, yaw) of the team centre in its own frame before the motion."""
+        k = command.kind
+        lead = result.srr_achieved_m if self.leader == "srr" else result.srr2k_achieved_m
+        if k == Cmd.KIND_DRIVE:
+            return math.copysign(lead, command.distance_m), 0.0, 0.0
+        if k == Cmd.KIND_CRAB:
+            return 0.0, math.copysign(lead, command.distance_m), 0.0
+        if k == Cmd.KIND_TURN:
+            return 0.0, 0.0, result.achieved_angle_rad
+        own = (math.copysign(result.srr_achieved_m, command.srr_distance_m) +
+               math.copysign(result.srr2k_achieved_m, command.srr2k_distance_m)) / 2.0
+        if k == Cmd.KIND_INDEPENDENT_DRIVE:
+            return own, 0.0, 0.0
+        if k == Cmd.KIND_INDEPENDENT_CRAB:
+            return 0.0, own, 0.0
+        if k == Cmd.KIND_INDEPENDENT_TURN:
+            turn = (math.copysign(result.srr_achieved_m, command.srr_angle_rad) +
+                    math.copysign(result.srr2k_achieved_m, command.srr2k_angle_rad)) / 2.0
+            return 0.0, 0.0, turn
+        return 0.0, 0.0, 0.0
+
+    def relocalized(self, top_course: int) -> None:
+        """The team stands at the relocalization pose of the front wall's `top_course`: when it
+        was tracked there, that is the anchor (tracking ends)."""
+        if self.pose is not None:
+            self.anchor = Anchor(self.pose, top_course)
+        self.pose = None
+
+    def here(self, site: SiteMap, top_course: int) -> Pose2 | None:
+        """The relocalization pose against `top_course` in the rack frame: the anchor moved by the
+        two courses' offset along the wall (the map's structure geometry, exact within it)."""
+        a = self.anchor
+        if a is None:
+            return None
+        x0, y0, _ = site.slot(0, a.top_course)
+        x1, y1, _ = site.slot(0, top_course)
+        h = site.wall_heading_rad(0)
+        c, s = math.cos(h), math.sin(h)
+        along, lateral = c * (x1 - x0) + s * (y1 - y0), -s * (x1 - x0) + c * (y1 - y0)
+        p = a.pose
+        cp, sp = math.cos(p.heading_rad), math.sin(p.heading_rad)
+        return Pose2(p.x_m + cp * along - sp * lateral, p.y_m + sp * along + cp * lateral, p.heading_rad)
