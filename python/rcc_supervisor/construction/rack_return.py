@@ -1,9 +1,10 @@
 """The build's way back to the rack after a placement, by the cameras (construction/build_run.py):
 back off to the wall's approach, round the ring to the front wall's approach, relocalize there by
 the front wall's fiducials, then a straight reverse along the rack's axis to the next stored
-beam's storage start, each rover squared up to it. The crab and the reverse are resolved in the rack's
-frame from where the front wall's carry measured that wall to stand (rack_frame.py), not the map's. A mixin of Build: it uses the build's client,
-mission, router, site, record and progress.
+beam's storage start, each rover squared up to it. The crab and the reverse are resolved in the
+rack's frame from where the front wall's carry measured that wall to stand (rack_frame.py), not
+the map's. A mixin of Build: it uses the build's client, mission, router, site, record, rack and
+progress.
 
 Why: team turns with no beam let each rover's heading drift on its own wheels; a return round the
 rack (3-4 such turns) arrived 0.3 m to the side with the headings 6° and 11° off (seed 7, exact
