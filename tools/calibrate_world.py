@@ -103,7 +103,6 @@ def run_motion(
     sign = 1.0 if distance_m >= 0 else -1.0
     follower = c.RoverId.SRR2K if cfg.formation.leader == "srr" else c.RoverId.SRR
     leader = c.RoverId.SRR if follower == c.RoverId.SRR2K else c.RoverId.SRR2K
-    axis = 2 if motion == "drive" else 1  # torque z or force y
     threshold = cfg.safety.max_torque_z_nm if motion == "drive" else cfg.safety.max_force_y_n
 
     def reading(w):

@@ -202,7 +202,7 @@ class Mission:
         self._end()
         if problems:
             raise MissionFailure(PLACEMENT, "; ".join(problems))
-        self.progress(f"[verify] vision: seated (" + ", ".join(
+        self.progress("[verify] vision: seated (" + ", ".join(
             f"{r} rose {c['rise_m'] * 100:.1f} cm, offset {c['lateral_shift_m'] * 100:+.1f} cm" for r, c in checks.items()) + ")")
 
     def depart(self) -> None:

@@ -143,7 +143,7 @@ def footprint(shape: Shape, bodies: dict) -> np.ndarray | None:
     if placed is None:
         return None
     centre, q = placed
-    hx, hy, hz = shape.size[0] / 2.0, shape.size[1] / 2.0, shape.size[2] / 2.0
+    hx, hy = shape.size[0] / 2.0, shape.size[1] / 2.0
     if shape.kind == "cylinder" and shape.quaternion != IDENTITY:   # a wheel: height along chassis y
         hx, hy = shape.size[0] / 2.0, shape.size[2] / 2.0
         q = bodies[shape.frame][1] if shape.frame in bodies else q
