@@ -89,3 +89,14 @@ def test_without_a_front_wall_carry_there_is_no_anchor_and_other_walls_do_not_ma
     frame.moved(command(Cmd.KIND_DRIVE, distance_m=1.0), result(srr=1.0))   # not tracking: ignored
     frame.relocalized(1)
     assert frame.here(site, 1) is None
+
+
+def test_an_anchor_survives_the_summary_and_a_broken_one_is_refused_by_name():
+    from rcc_supervisor.construction.rack_frame import Anchor
+    from rcc_supervisor.construction.route import Pose2
+    a = Anchor(Pose2(3.5, -0.1, 0.02), 1)
+    assert Anchor.of_row(a.row()) == a
+    with pytest.raises(ValueError, match="top_course"):
+        Anchor.of_row({"x_m": 1.0, "y_m": 0.0, "heading_rad": 0.0})
+    with pytest.raises(ValueError, match="not finite"):
+        Anchor.of_row({"x_m": float("nan"), "y_m": 0.0, "heading_rad": 0.0, "top_course": 1})

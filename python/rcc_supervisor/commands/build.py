@@ -27,6 +27,7 @@ from ..alignment import Procedure
 from ..executive_link import with_receive_buffer
 from ..construction.build_run import Build, BuildRecord
 from ..construction.order import build_order
+from ..construction.rack_frame import Anchor
 from ..construction.site_map import SiteMap
 from ..mission.outcome import ERROR, SUCCESS, MissionFailure
 from ..mission.runner import scenario_path
@@ -64,6 +65,7 @@ class Resume:
     team_at: str
     survey_seed: int | None
     planned: int
+    rack_anchor: dict | None = None
 
     @staticmethod
     def read(run_dir: str) -> Resume:
@@ -78,7 +80,13 @@ class Resume:
         if len(placed) < len(beams) and team_at not in ("storage start", "wall approach"):
             raise ValueError(f"--resume {run_dir}: the build stopped mid-beam ({summary.get('reason', '')}); "
                              "it resumes only from between two beams (the team at the rack or at a wall's approach)")
-        return Resume(str(run_dir), placed, team_at, summary.get("survey_seed"), len(beams))
+        anchor = summary.get("rack_anchor")
+        if anchor is not None:
+            try:
+                Anchor.of_row(anchor)
+            except ValueError as error:
+                raise ValueError(f"--resume {run_dir}: {error}") from error
+        return Resume(str(run_dir), placed, team_at, summary.get("survey_seed"), len(beams), anchor)
 
 
 def main(args) -> int:
@@ -162,7 +170,7 @@ def fly(args, plan, link, ending: BuildEnding, site: SiteMap, resume: Resume | N
     ending.record = build.record
     try:
         build.run(args.beams, placed=resume.placed if resume else None, team_at=resume.team_at if resume else "",
-                  stop_after=args.stop_after)
+                  stop_after=args.stop_after, rack_anchor=resume.rack_anchor if resume else None)
         rec = build.record
         if rec.stopped_after is not None:
             ending.outcome = STOPPED
@@ -196,7 +204,7 @@ def summarize(args, plan, link, ending: BuildEnding, exit_code: int, wall_s: flo
     summary = {"outcome": ending.outcome, "reason": ending.reason, "seed": args.seed,
                "survey_seed": args.survey_seed, "procedure": args.procedure, "lcm_url": args.lcm_url,
                "structure": {**rec.structure(), "seated_by_truth": ending.seated_by_truth},
-               "team_at": rec.team_at, "resumed_from": args.resume,
+               "team_at": rec.team_at, "resumed_from": args.resume, "rack_anchor": rec.rack_anchor,
                "beams": [b.row() for b in rec.beams], "site_map": ending.site_map,
                "commands": ending.commands, "wall_s": wall_s, "simulated_s": link.last_executive_utime * 1e-6,
                "executive_exit_code": exit_code, "dropped": link.inbox.summary(), "resends": link.counters.resends,

@@ -55,6 +55,7 @@ class BuildRecord:
     trace: list[list[float]] = field(default_factory=list)
     placed_poses: list[dict] = field(default_factory=list)   # the free beams at the end (truth)
     contacts: list[dict] = field(default_factory=list)  # each episode seen: body, other, start_s, peak, beam, step
+    rack_anchor: dict | None = None   # where the front wall stands in the rack's frame (rack_frame.py)
 
     def robot_contacts(self) -> list[dict]:
         """Contacts other than a carried beam's own parts on a wall (its cones finding the holes

@@ -35,7 +35,7 @@ from ..mission.team_client import TeamClient
 from ..mission.truth import TruthMonitor
 from .build_record import BeamRecord, BuildRecord, restore_row, yaw_of
 from .formation_relief import AFTER_TURN, FormationRelief, WristWatch
-from .rack_frame import RackFrame
+from .rack_frame import Anchor, RackFrame
 from .plan import BeamPlan, plan_build
 from .rack_return import RackReturn
 from .route import ArmsTo, Pose2, Router, Step
@@ -91,14 +91,16 @@ class Build(RackReturn, FormationRelief):
         return reason if row is None else f"beam {row.beam} (wall {row.wall}, course {row.course}), {self.step}: {reason}"
 
     def run(self, beams: int | None = None, placed: dict[int, dict] | None = None, team_at: str = "",
-            stop_after: int | None = None) -> BuildRecord:
+            stop_after: int | None = None, rack_anchor: dict | None = None) -> BuildRecord:
         """Every beam of the plan in order; a MissionFailure ends the build (the beam's row says why).
         A resumed build (`placed`: beam -> its row from the stopped run, `team_at`: where that run
         left the team) takes up the first beam not placed; from a wall's approach it first returns
         to the rack. `stop_after`: pause once beam `stop_after` is placed and the team is back at
-        the rack (the record's stopped_after)."""
+        the rack (the record's stopped_after). `rack_anchor`: the stopped run's (rack_frame.py)."""
         plans = plan_build(self.site, self.cfg, beams, self.router, check=False)
         placed = placed or {}
+        if rack_anchor is not None:
+            self.rack.anchor = Anchor.of_row(rack_anchor)
         self.record.planned = len(plans)
         self.record.beams = [BeamRecord(p.task.beam, p.task.wall, p.task.course, p.task.stored_index) for p in plans]
         self.record.paths = [{"beam": p.task.beam, "carry": _path(p.carry), "back": _path(p.back)} for p in plans]
@@ -200,6 +202,7 @@ class Build(RackReturn, FormationRelief):
 
     def close(self) -> None:
         self.watch.close()
+        self.record.rack_anchor = self.rack.anchor.row() if self.rack.anchor is not None else None
         self.client.recover = None
         self.client.on_result = None
         self.record.placed_poses = [

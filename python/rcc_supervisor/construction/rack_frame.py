@@ -17,7 +17,8 @@ placement on that wall: that pose, with the top course then, is the anchor. A la
 any wall, relocalizes at the same place relative to the front wall's top course; from the anchor
 it turns onto the rack's axis, crabs onto it and reverses along it. Dead reckoning spans the carry
 (5-7 m with the beam held, velocity control), the back-off and the relocalization's small moves.
-Without an anchor (a resumed build) the return uses the map.
+A resumed build takes the stopped run's anchor from its summary ("rack_anchor"); without one
+the return uses the map.
 """
 
 from __future__ import annotations
@@ -49,6 +50,23 @@ def to_rack(site: SiteMap, x_m: float, y_m: float) -> tuple[float, float]:
 class Anchor:
     pose: Pose2      # the team centre at the relocalization pose, rack frame
     top_course: int  # the front wall's top course it was seen against
+
+    def row(self) -> dict:
+        """As the run's summary keeps it ("rack_anchor"), for a resume."""
+        return {"x_m": self.pose.x_m, "y_m": self.pose.y_m, "heading_rad": self.pose.heading_rad,
+                "top_course": self.top_course}
+
+    @staticmethod
+    def of_row(row: dict) -> Anchor:
+        """From a summary's "rack_anchor"; ValueError naming what is missing or not finite."""
+        try:
+            values = [float(row[k]) for k in ("x_m", "y_m", "heading_rad")]
+            top = int(row["top_course"])
+        except (KeyError, TypeError, ValueError) as error:
+            raise ValueError(f"rack_anchor {row!r}: needs x_m, y_m, heading_rad and top_course ({error})") from error
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError(f"rack_anchor {row!r}: not finite")
+        return Anchor(Pose2(*values), top)
 
 
 class RackFrame:
