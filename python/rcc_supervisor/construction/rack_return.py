@@ -26,7 +26,9 @@ from .rack_frame import to_rack
 from .route import Pose2
 
 Cmd = rcc.command_t
-RELOCALIZE_TRIES = 6             # observations at the front wall to square up and stand in place
+RELOCALIZE_TRIES = 10            # observations at the front wall to square up and stand in place: an
+                                 # independent crab turns a rover by up to 1° (campaign seed 9191, trial 2:
+                                 # at 6 the observations alternated a turn and a crab to the end)
 RELOCALIZE_LATERAL_M = 0.015     # each gripper this near its place along the wall (a vision fit's noise at 2 m: ~5 mm)
 RELOCALIZE_RANGE_M = 0.03        # and in range
 SQUARE_TRIES = 3                 # independent turns to square up before an alignment with free rovers
