@@ -28,14 +28,16 @@ from dataclasses import dataclass
 
 import rcc
 
-from .route import Pose2
+from .route import Pose2, wrap
 from .site_map import SiteMap
 
 Cmd = rcc.command_t
 
 
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
+def moved_by(p: Pose2, along_m: float, lateral_m: float, turn_rad: float = 0.0) -> Pose2:
+    """`p` moved `along_m` ahead and `lateral_m` to its left in its own frame, then turned."""
+    c, s = math.cos(p.heading_rad), math.sin(p.heading_rad)
+    return Pose2(p.x_m + c * along_m - s * lateral_m, p.y_m + s * along_m + c * lateral_m, wrap(p.heading_rad + turn_rad))
 
 
 def to_rack(site: SiteMap, x_m: float, y_m: float) -> tuple[float, float]:
@@ -84,11 +86,7 @@ class RackFrame:
         """One motion's result (its command beside it): the pose moved by what was achieved."""
         if self.pose is None or command is None:
             return
-        along, lateral, turn = self._achieved(command, result)
-        p = self.pose
-        c, s = math.cos(p.heading_rad), math.sin(p.heading_rad)
-        self.pose = Pose2(p.x_m + c * along - s * lateral, p.y_m + s * along + c * lateral,
-                          _wrap(p.heading_rad + turn))
+        self.pose = moved_by(self.pose, *self._achieved(command, result))
 
     def _achieved(self, command, result) -> tuple[float, float, float]:
         """(along, lateral, yaw) of the team centre in its own frame before the motion."""
@@ -130,6 +128,4 @@ class RackFrame:
         h = site.wall_heading_rad(0)
         c, s = math.cos(h), math.sin(h)
         along, lateral = c * (x1 - x0) + s * (y1 - y0), -s * (x1 - x0) + c * (y1 - y0)
-        p = a.pose
-        cp, sp = math.cos(p.heading_rad), math.sin(p.heading_rad)
-        return Pose2(p.x_m + cp * along - sp * lateral, p.y_m + sp * along + cp * lateral, p.heading_rad)
+        return moved_by(a.pose, along, lateral)

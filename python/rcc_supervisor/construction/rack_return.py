@@ -23,7 +23,7 @@ from ..alignment.geometry import AlignmentTarget, correction, eq2_turn_rad
 from ..mission.outcome import ALIGNMENT, SUCCESS, MissionFailure
 from ..mission.sequence import Mission
 from .rack_frame import to_rack
-from .route import Pose2
+from .route import Pose2, wrap
 
 Cmd = rcc.command_t
 RELOCALIZE_TRIES = 10            # observations at the front wall to square up and stand in place: an
@@ -98,7 +98,7 @@ class RackReturn:
             self.progress(f"[rack] by the map: drive {by_map[1]:+.3f} m, crab {by_map[2]:+.3f} m")
             return by_map
         gx, gy = to_rack(self.site, goal.x_m, goal.y_m)
-        legs = (math.atan2(-math.sin(seen.heading_rad), math.cos(seen.heading_rad)), gx - seen.x_m, gy - seen.y_m)
+        legs = (wrap(-seen.heading_rad), gx - seen.x_m, gy - seen.y_m)
         self.progress(f"[rack] from the front wall as the carry measured it: turn {math.degrees(legs[0]):+.2f} deg, "
                       f"drive {legs[1]:+.3f} m, crab {legs[2]:+.3f} m (the map: drive {by_map[1]:+.3f} m, "
                       f"crab {by_map[2]:+.3f} m)")
@@ -166,7 +166,6 @@ class RackReturn:
         0.28 m), and the storage alignment moves the team by one rover's view while the other
         does not see its end of the beam."""
         self.mission._begin("square")
-        views = {}
         for _ in range(SQUARE_TRIES):
             views = self._see(name)
             turns = {r: eq2_turn_rad(v) for r, v in views.items()}
@@ -178,18 +177,13 @@ class RackReturn:
         else:
             views = self._see(name)   # after the last turn
         if name == "storage":
-            crabs = {r: correction(v, self.mission.team.rovers[r], self._storage_target())[1] for r, v in views.items()}
+            target = self.mission.storage_target()
+            crabs = {r: correction(v, self.mission.team.rovers[r], target)[1] for r, v in views.items()}
             if any(abs(c) > RELOCALIZE_LATERAL_M for c in crabs.values()):
                 self.progress("[square] each rover crabs to its end of the stored beam: "
                               + ", ".join(f"{r} {c:+.3f} m" for r, c in crabs.items()))
                 self._act_own(IndependentCrab, crabs["srr"], crabs["srr2k"], 0.001)
         self.mission._end()
-
-    def _storage_target(self) -> AlignmentTarget:
-        """The storage alignment's target (mission/sequence.py, Mission.storage)."""
-        spacing = self.cfg["world"]["storage"]["spacing_m"]
-        return AlignmentTarget("storage", -self.cfg["world"]["beam"]["width_m"] / 2.0, held_above_target_m=0.0,
-                               same_beam_range_m=spacing / 2.0, free_rovers=True)
 
     def _act_own(self, kind, srr: float, srr2k: float, least: float) -> None:
         """An independent motion of each rover its own amount; one under `least` (the executive's

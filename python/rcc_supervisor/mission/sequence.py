@@ -120,12 +120,16 @@ class Mission:
                 self.client.act(action)
 
     # -- the steps -----------------------------------------------------------------------------------
+    def storage_target(self) -> AlignmentTarget:
+        """The storage alignment's target: each gripper at its grasp point on the nearest stored
+        beam (free rovers; a beam a spacing farther is set aside)."""
+        spacing = self.cfg["world"]["storage"]["spacing_m"]
+        return AlignmentTarget("storage", -self.beam["width_m"] / 2.0, held_above_target_m=0.0,
+                               same_beam_range_m=spacing / 2.0, free_rovers=True)
+
     def storage(self) -> dict[str, RoverView]:
         self._begin("storage")
-        spacing = self.cfg["world"]["storage"]["spacing_m"]
-        views = self.align("storage", AlignmentTarget("storage", -self.beam["width_m"] / 2.0,
-                                                      held_above_target_m=0.0, same_beam_range_m=spacing / 2.0,
-                                                      free_rovers=True), 1)
+        views = self.align("storage", self.storage_target(), 1)
         self._end()
         return views
 
