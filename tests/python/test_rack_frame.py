@@ -33,10 +33,13 @@ def command(kind, **fields):
     return c
 
 
-def result(srr=0.0, srr2k=0.0, angle=0.0):
+def result(srr=0.0, srr2k=0.0, angle=0.0, gyro=None):
     # motion_result_t counts each rover's progress along the commanded direction (>= 0 when it
-    # moved that way) and a team turn's signed yaw
-    return SimpleNamespace(srr_achieved_m=srr, srr2k_achieved_m=srr2k, achieved_angle_rad=angle)
+    # moved that way), a team turn's signed yaw (wheel odometry) and each rover's gyro heading
+    # change (+ counter-clockwise); by default the gyros saw the turn's yaw
+    gyro = (angle, angle) if gyro is None else gyro
+    return SimpleNamespace(srr_achieved_m=srr, srr2k_achieved_m=srr2k, achieved_angle_rad=angle,
+                           gyro_yaw_change_rad=list(gyro))
 
 
 def test_the_grasp_puts_the_team_on_the_stored_beam_square_to_the_rack(site):
@@ -66,8 +69,25 @@ def test_independent_moves_move_the_team_centre_by_the_two_rovers_mean(site):
     frame.moved(command(Cmd.KIND_INDEPENDENT_DRIVE, srr_distance_m=0.03, srr2k_distance_m=-0.01),
                 result(srr=0.03, srr2k=0.01))
     frame.moved(command(Cmd.KIND_INDEPENDENT_TURN, srr_angle_rad=0.02, srr2k_angle_rad=0.04),
-                result(srr=0.02, srr2k=0.04))
+                result(srr=0.02, srr2k=0.04, gyro=(0.02, 0.04)))
     assert (frame.pose.x_m - x0, frame.pose.heading_rad) == pytest.approx((0.01, 0.03), abs=1e-12)
+
+
+def test_the_heading_follows_the_gyros_and_a_drive_that_slips_round_a_turn_bends(site):
+    # A 5 m drive with no turn commanded whose gyros saw the team turn 5.3° (slip): the heading
+    # is the gyros' mean, the drive goes along the heading halfway through it (the chord of the
+    # arc), and a team turn counts what the gyros saw, not the wheels' 90°.
+    frame = RackFrame("srr")
+    frame.grasped(site, 0)
+    x0 = frame.pose.x_m
+    slip = math.radians(5.3)
+    frame.moved(command(Cmd.KIND_DRIVE, distance_m=5.0), result(srr=5.0, srr2k=5.0, gyro=(slip - 0.001, slip + 0.001)))
+    p = frame.pose
+    assert p.heading_rad == pytest.approx(slip, abs=1e-12)
+    assert (p.x_m - x0, p.y_m) == pytest.approx((5.0 * math.cos(slip / 2), 5.0 * math.sin(slip / 2)), abs=1e-12)
+    frame.moved(command(Cmd.KIND_TURN, angle_rad=math.pi / 2), result(angle=math.pi / 2, gyro=(1.55, 1.55)))
+    assert frame.pose.heading_rad == pytest.approx(slip + 1.55, abs=1e-12)
+    assert (frame.pose.x_m, frame.pose.y_m) == pytest.approx((p.x_m, p.y_m), abs=1e-12), "a turn about the team centre"
 
 
 def test_the_anchor_moves_with_the_front_walls_top_course_along_the_wall(site):

@@ -279,6 +279,8 @@ MotionOutcome ControlLoop::finish_motion(const MotionRequest& request, MotionSta
   for (int r = 0; r < core::kRoverCount; ++r) {
     RoverStack& stack = stacks_[static_cast<std::size_t>(r)];
     outcome.achieved_m[static_cast<std::size_t>(r)] = stack.progress();
+    outcome.gyro_yaw_change_rad[static_cast<std::size_t>(r)] =
+        plant_->odometry(stack.id()).gyro_yaw_rad - stack.start_odometry().gyro_yaw_rad;
     stack.end_motion();
   }
   if (request.kind == MotionKind::kTurn) {

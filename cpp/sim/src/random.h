@@ -22,6 +22,7 @@ enum Stream : std::uint64_t {
   kStreamSoil = 7,
   kStreamDriveRipple = 8,
   kStreamFurrows = 9,
+  kStreamGyro = 10,
 };
 
 /// A portable seeded Gaussian source (splitmix64 + Box–Muller), so the same seed gives the same

@@ -155,6 +155,11 @@ void World::Impl::update_odometry() {
     rv.odom.y_m += (s * vx + c * vy) * dt;
     rv.odom.yaw_rad = wrap_angle(rv.odom.yaw_rad + w * dt);
     rv.odom.distance_m += std::hypot(vx, vy) * dt;
+    // The gyro: the chassis' rate about world up (an attitude-compensated heading rate), its bias
+    // and an angle random walk of arw · √dt per step.
+    const double rate_radps = dBodyGetAngularVel(rv.chassis)[2] + rv.gyro_bias_radps;
+    rv.odom.gyro_yaw_rad += rate_radps * dt +
+                            cfg.gyro.angle_random_walk_rad_per_rts * std::sqrt(dt) * rv.gyro_noise->normal();
     rv.odom.arm_position_m = {rv.lift_sign * dJointGetSliderPosition(rv.lift_joint),
                               rv.extend_sign * dJointGetPRPosition(rv.extend_yaw)};
   }
@@ -162,7 +167,7 @@ void World::Impl::update_odometry() {
 
 void World::Impl::reset_odometry(int r) {
   Rover& rv = rovers[static_cast<std::size_t>(r)];
-  rv.odom.x_m = rv.odom.y_m = rv.odom.yaw_rad = rv.odom.distance_m = 0.0;
+  rv.odom.x_m = rv.odom.y_m = rv.odom.yaw_rad = rv.odom.distance_m = rv.odom.gyro_yaw_rad = 0.0;
 }
 
 }  // namespace rcc::sim

@@ -96,6 +96,10 @@ World::Impl::Impl(const WorldConfig& config, double physics_dt) : cfg(config), d
     rovers[static_cast<std::size_t>(r)].sensor = std::make_unique<detail::FtSensor>(
         cfg.ft_sensor, detail::mix_seed(seed, detail::kStreamSensorBias + 100 * r),
         detail::mix_seed(seed, r == 0 ? detail::kStreamSensorNoiseSrr : detail::kStreamSensorNoiseSrr2k));
+    detail::Gaussian bias(detail::mix_seed(seed, detail::kStreamGyro + 100 * r));
+    rovers[static_cast<std::size_t>(r)].gyro_bias_radps = cfg.gyro.bias_sigma_radps * bias.normal();
+    rovers[static_cast<std::size_t>(r)].gyro_noise =
+        std::make_unique<detail::Gaussian>(detail::mix_seed(seed, detail::kStreamGyro + 100 * r + 1));
   }
   build_structure();
   build_storage();

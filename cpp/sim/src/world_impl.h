@@ -95,6 +95,8 @@ struct Rover {
   double yaw_rest_rad = 0.0;  // the T_Z spring's rest angle (ODE's raw PR angle)
   std::unique_ptr<detail::FtSensor> sensor;
   core::WheelOdometry odom;
+  double gyro_bias_radps = 0.0;                  // drawn per rover (GyroConfig)
+  std::unique_ptr<detail::Gaussian> gyro_noise;  // its white noise
   std::array<GeomInfo, 3> part_infos;  // chassis, arm link, wrist (collision.cc)
   double traction_scale = 1.0, traction_from_s = 0.0, traction_until_s = 0.0;  // slip fault
 };

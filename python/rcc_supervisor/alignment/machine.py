@@ -1,5 +1,9 @@
 """The alignment state machine (Fig. 2): one decision per iteration, from both rovers' views.
 
+    near beam out -> SEARCH back: among parallel stored beams a view more than half the spacing
+                     farther than the last view and drive predict is the next beam (the near
+                     one left the bottom of the view): set aside; when neither rover is left
+                     seeing, back search_step_m and look again (counted as a search step)
     neither sees  -> SEARCH: drive forward search_step_m (at most search_budget_steps in a row;
                      the "previous" procedure of §4.2 has no such recovery: alignment failure)
     one sees      -> COARSE: from that rover alone, crab D_y and drive D_x (Eq. 1) for the whole
@@ -104,6 +108,8 @@ class AlignmentMachine:
         self.search_steps = 0
         self._after_local_turn = False  # the last step was COARSE: its turn came from local angles
         self.last: Decision | None = None
+        self._predicted_range: dict[str, float] = {}  # each rover's D_x expected at the next view
+        self._gated: dict[str, float] = {}            # rovers whose view the gate set aside, their expected D_x
 
     # ------------------------------------------------------------------------------------------
     def decide(self, views: dict[str, RoverView], leader: str) -> Decision:
@@ -114,9 +120,12 @@ class AlignmentMachine:
             raise ValueError(f"no view of {missing}: the leader decides from both rovers' observations")
         if self.last is not None and (self.last.aligned or self.last.failed):
             raise RuntimeError(f"the alignment already ended ({self.last.state.value}); start a new one")
+        views, edge = self._near_beam_gate(views)
         views = self._one_beam(views)
         seeing = [r for r in ROVERS if views[r].sees]
-        if not seeing:
+        if not seeing and edge:
+            decision = self._back_into_view(views, leader)
+        elif not seeing:
             decision = self._search(views, leader)
         else:
             self.search_steps = 0
@@ -125,7 +134,57 @@ class AlignmentMachine:
             else:
                 decision = self._coarse(views, leader, seeing[0])
         self.last = decision
+        self._predict_ranges(decision)
         return decision
+
+    def _near_beam_gate(self, views: dict[str, RoverView]) -> tuple[dict[str, RoverView], bool]:
+        """Among parallel stored beams (same_beam_range_m set) each rover's D_x is predicted from
+        its last view and the drive since; a view more than same_beam_range_m farther than that is
+        the next beam: the near one has left the bottom of the view (the cameras see a stored beam
+        from about 0.5 m, its grasp range: campaign seed 10101, trial 6, a rover 4 cm short of the
+        grasp saw the beam behind it and the team drove on to that one). Such a view is set aside
+        ("not visible", with the reason); the second value says whether any was."""
+        limit = self.target.same_beam_range_m
+        self._gated = {}
+        if limit is None or not self._predicted_range:
+            return views, False
+        out, edge = dict(views), False
+        for r, expected in self._predicted_range.items():
+            if not views[r].sees:
+                continue
+            seen = correction(views[r], self.team.rovers[r], self.target)[0]
+            if seen - expected > limit:
+                edge = True
+                self._gated[r] = expected
+                out[r] = RoverView.blind(r, f"sees a {self.target.name} beam {(seen - expected) * 100:.0f} cm "
+                                            f"farther than its last view and drive predict: the near beam "
+                                            f"left the bottom of the view, the next one set aside")
+        return out, edge
+
+    def _predict_ranges(self, decision: Decision) -> None:
+        """Each seeing rover's D_x after this decision's drives (turns and crabs move it by
+        millimetres: within the gate's half spacing)."""
+        drive = {r: 0.0 for r in ROVERS}
+        for a in decision.actions:
+            if isinstance(a, Drive):
+                drive = {r: d + a.distance_m for r, d in drive.items()}
+            elif isinstance(a, IndependentDrive):
+                drive["srr"] += a.srr_distance_m
+                drive["srr2k"] += a.srr2k_distance_m
+        seen = {r: correction(v, self.team.rovers[r], self.target)[0]
+                for r, v in decision.views.items() if v.sees}
+        self._predicted_range = {r: x - drive[r] for r, x in {**self._gated, **seen}.items()}
+
+    def _back_into_view(self, views, leader) -> Decision:
+        """Both rovers' near beam left the bottom of the view: back up search_step_m and look
+        again (a search step, counted in its budget)."""
+        if self.search_steps >= self.params.search_budget_steps:
+            return self._fail(leader, f"the near {self.target.name} beam stays below the view after "
+                              f"{self.search_steps} steps back", views)
+        self.search_steps += 1
+        return self._make(State.SEARCH, leader, [Drive(-self.params.search_step_m)],
+                          f"the near {self.target.name} beam left the bottom of both views: back "
+                          f"{self.params.search_step_m * 100:.0f} cm and look again", views)
 
     def _one_beam(self, views: dict[str, RoverView]) -> dict[str, RoverView]:
         """Both rovers must see the same beam. Among parallel stored beams a rover whose nearer

@@ -133,6 +133,50 @@ TEST_F(WorldTest, AckermannTurnYawsAboutTheExpectedPoint) {
   EXPECT_LT(std::hypot(moved.x(), moved.y()), 0.02) << "the pivot moved " << moved.transpose();
 }
 
+// The gyro heading follows the chassis: through the 5° team turn each rover's gyro heading
+// change equals its true yaw change within the gyro's bias and random walk over the 12 s
+// (8°/h and 0.34°/√h: under 0.1 mrad, well inside the 1 mrad asked), where the wheel odometry's
+// yaw comes from the wheels alone.
+TEST_F(WorldTest, GyroHeadingFollowsTheChassisThroughATurn) {
+  const Eigen::Vector3d c = carried_beam().pose.position_m;
+  const double w = 0.01;  // rad/s
+  for (RoverId r : {RoverId::kSrr, RoverId::kSrr2k}) {
+    const Eigen::Vector3d p = dut->chassis_pose(r).position_m - c;
+    drive(r, -w * p.y(), w * p.x(), w);
+  }
+  const double yaw0[2] = {dut->chassis_pose(RoverId::kSrr).yaw_rad(), dut->chassis_pose(RoverId::kSrr2k).yaw_rad()};
+  const double gyro0[2] = {dut->odometry(RoverId::kSrr).gyro_yaw_rad, dut->odometry(RoverId::kSrr2k).gyro_yaw_rad};
+  run(11.7);
+  stop_all();
+  run(0.5);
+  for (int r = 0; r < 2; ++r) {
+    const RoverId id = r == 0 ? RoverId::kSrr : RoverId::kSrr2k;
+    const double turned = dut->chassis_pose(id).yaw_rad() - yaw0[r];
+    EXPECT_GT(turned, 0.05);
+    EXPECT_NEAR(dut->odometry(id).gyro_yaw_rad - gyro0[r], turned, 1e-3) << core::rover_name(id);
+  }
+}
+
+// Standing still, a gyro's heading walks off by its bias: drawn per rover from the seed (with
+// a bias of σ 0.01 rad/s and no noise, 10 s give each rover its own ~0.1 rad), and reset to 0 with
+// the odometry.
+TEST_F(WorldTest, GyroBiasIsDrawnPerRoverAndIntegratesStandingStill) {
+  WorldConfig c;
+  c.gyro.bias_sigma_radps = 0.01;
+  c.gyro.angle_random_walk_rad_per_rts = 0.0;
+  make(c);
+  dut->reset_odometry(RoverId::kSrr);
+  dut->reset_odometry(RoverId::kSrr2k);
+  const double yaw0 = dut->chassis_pose(RoverId::kSrr).yaw_rad();
+  run(10.0);
+  const double a = dut->odometry(RoverId::kSrr).gyro_yaw_rad, b = dut->odometry(RoverId::kSrr2k).gyro_yaw_rad;
+  EXPECT_NEAR(dut->chassis_pose(RoverId::kSrr).yaw_rad(), yaw0, 1e-3) << "the rover stood still";
+  EXPECT_GT(std::abs(a), 1e-3);
+  EXPECT_GT(std::abs(b), 1e-3);
+  EXPECT_GT(std::abs(a - b), 1e-4) << "each rover its own bias";
+  EXPECT_LT(std::max(std::abs(a), std::abs(b)), 0.5) << "10 s of a 4-sigma bias at most";
+}
+
 // On sand a driven wheel needs traction against rolling resistance, and traction means slip:
 // a drive the odometry measures as 300 cm covers less ground. With the seeded terrain and the
 // seeded wheel-radius errors, the shortfall is a few per cent and differs from seed to seed.

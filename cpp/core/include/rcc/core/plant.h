@@ -25,7 +25,8 @@
 //     origin, with the sensor's noise, bias and saturation. Each call draws fresh noise: call it
 //     at the F/T rate, after the physics steps of that sample period.
 //   - wheel odometry (pose integrated from the wheels' measured spin and steer angles with the
-//     nominal radius: what the rover believes, not the truth).
+//     nominal radius: what the rover believes, not the truth) and beside it the heading
+//     integrated from a yaw-rate gyro (its bias and noise in it).
 //   - ground truth for rendering and for the SIM_TRUTH channel (never read by control code).
 // Fault injection (simulation only) reaches the physics through fault_port(), never a downcast.
 //
@@ -91,6 +92,10 @@ struct WheelOdometry {
   double y_m = 0.0;
   double yaw_rad = 0.0;
   double distance_m = 0.0;  // path length of the chassis centre
+  /// Heading integrated from the chassis yaw-rate gyro since the last reset (rad, not wrapped,
+  /// + counter-clockwise about up): the yaw slip turns that no wheel measures, with the gyro's
+  /// bias and noise.
+  double gyro_yaw_rad = 0.0;
   std::array<double, kWheelCount> wheel_angle_rad{};
   std::array<double, kWheelCount> steer_rad{};
   std::array<double, 2> arm_position_m{};  // lift, extension (measured)

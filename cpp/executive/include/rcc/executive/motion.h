@@ -121,6 +121,7 @@ struct MotionOutcome {
   std::array<int64_t, core::kRoverCount> trip_tick{{-1, -1}};  // action tick of each rover's trip
   std::array<double, core::kRoverCount> achieved_m{};  // along the motion axis, odometry
   double achieved_angle_rad = 0.0;
+  std::array<double, core::kRoverCount> gyro_yaw_change_rad{};  // each rover's gyro heading change
   double start_time_s = 0.0;
   double end_time_s = 0.0;
   std::array<WrenchStats, core::kRoverCount> stats{};

@@ -111,6 +111,8 @@ class RoverStack {
   /// When this rover started moving in this motion (negative before).
   double start_time_s() const noexcept { return started_at_s_; }
   double progress() const noexcept { return progress_; }
+  /// This rover's odometry when the motion began.
+  const core::WheelOdometry& start_odometry() const noexcept { return start_odometry_; }
   /// The speed this rover commanded on its last tick along its motion (m/s; rad/s for a turn).
   double commanded_speed() const noexcept { return commanded_speed_; }
   /// Clears a latched safety stop (only between motions, on a new command).

@@ -254,6 +254,21 @@ struct KinematicErrorConfig {
   }
 };
 
+/// Each rover's yaw-rate gyro, integrated into a heading beside the wheel odometry: the chassis'
+/// rate about world up + a constant bias drawn per rover from the seed + white noise. Defaults:
+/// an ADIS16470-class MEMS gyro's datasheet, in-run bias stability 8°/h (the residual after the
+/// standstill calibration a rover makes before it moves) and angle random walk 0.34°/√h.
+struct GyroConfig {
+  double bias_sigma_radps = 3.9e-5;             // 8°/h
+  double angle_random_walk_rad_per_rts = 9.9e-5;  // 0.34°/√h
+
+  template <class V>
+  void visit(V& v) {
+    v.real("bias_sigma_radps", bias_sigma_radps, {0.0, 0.1}, "rad/s");
+    v.real("angle_random_walk_rad_per_rts", angle_random_walk_rad_per_rts, {0.0, 0.1}, "rad/√s");
+  }
+};
+
 /// The compliant wrist between arm and gripper: a slide along the beam (F_Y) and a twist about the
 /// vertical (T_Z), each a physical spring–damper, plus a stiffer two-axis tilt (roll, pitch). Both
 /// pivots sit at the F/T sensor origin, sensor_to_grasp_m behind the grasp point.
@@ -383,6 +398,7 @@ struct WorldConfig {
   RoverConfig srr = srr_defaults();
   RoverConfig srr2k = srr2k_defaults();
   KinematicErrorConfig kinematic_error;
+  GyroConfig gyro;
   WristConfig wrist;
   FtSensorConfig ft_sensor;
   StructureConfig structure;
@@ -405,6 +421,7 @@ struct WorldConfig {
     v.section("srr", srr);
     v.section("srr2k", srr2k);
     v.section("kinematic_error", kinematic_error);
+    v.section("gyro", gyro);
     v.section("wrist", wrist);
     v.section("ft_sensor", ft_sensor);
     v.section("structure", structure);
