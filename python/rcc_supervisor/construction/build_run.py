@@ -35,7 +35,9 @@ from ..mission.team_client import TeamClient
 from ..mission.truth import TruthMonitor
 from .build_record import BeamRecord, BuildRecord, restore_row, yaw_of
 from .formation_relief import AFTER_TURN, FormationRelief, WristWatch
+from .dead_reckoning import advanced
 from .rack_frame import Anchor, RackFrame
+from .route_follow import after_drive, final_turn, leg
 from .plan import BeamPlan, plan_build
 from .rack_return import RackReturn
 from .route import ArmsTo, Pose2, Router, Step
@@ -70,6 +72,7 @@ class Build(RackReturn, FormationRelief):
         self.watch = WristWatch(client.link)
         self.limits = (settings["safety"]["max_torque_z_nm"], settings["safety"]["max_force_y_n"])
         self._recovering = False
+        self.track: Pose2 | None = None   # the team centre, map frame, while a route is followed
         self.rack = RackFrame(settings["formation"]["leader"])
         client.recover = self._recover
         client.on_result = self._trace
@@ -211,7 +214,10 @@ class Build(RackReturn, FormationRelief):
             for name, body in self.truth.beams("free")]
 
     def _trace(self, result) -> None:
-        self.rack.moved(self.client.last_command, result)
+        command = self.client.last_command
+        self.rack.moved(command, result)
+        if self.track is not None and command is not None:
+            self.track = advanced(self.track, command, result, self.rack.leader)
         bodies = self.truth.bodies()
         a, b = bodies.get("srr/chassis"), bodies.get("srr2k/chassis")
         if a is not None and b is not None:
@@ -276,21 +282,32 @@ class Build(RackReturn, FormationRelief):
         self._square_up("storage")
 
     def _follow(self, name: str, steps: list[Step]) -> None:
-        """A route's motions in order (the map's legs: drives, crabs, team turns, arm moves)."""
+        """A route's steps in order (the map's legs: drives, crabs, team turns, arm moves), each
+        motion re-aimed from the team's dead-reckoned pose (route_follow.py)."""
         self.mission._begin(name)
-        for st in steps:
-            a = st.action
-            if isinstance(a, ArmsTo):
-                self.client.arm(a.describe(), 0.0, a.lift_m)
-            elif isinstance(a, (Drive, Crab, Turn)):
-                self.client.act(a)
-                if isinstance(a, Turn) and self.client.carrying:
-                    # A team turn leaves the formation strained (the follower's arc is not the
-                    # leader's); relieved before the next leg accelerates onto it.
-                    self._relieve(AFTER_TURN)
-            else:
-                raise TypeError(f"not a route step: {a!r}")
+        self.track = steps[0].start if steps else None
+        try:
+            for st in steps:
+                if isinstance(st.action, ArmsTo):
+                    self.client.arm(st.action.describe(), 0.0, st.action.lift_m)
+                    continue
+                self._move(leg(st, self.track))
+                if isinstance(st.action, Drive):
+                    self._move(after_drive(st, self.track, self.router.p.crab_max_m))
+            if steps:
+                self._move(final_turn(steps, self.track))
+        finally:
+            self.track = None
         self.mission._end()
+
+    def _move(self, action: Drive | Crab | Turn | None) -> None:
+        if action is None:
+            return
+        self.client.act(action)
+        if isinstance(action, Turn) and self.client.carrying:
+            # A team turn leaves the formation strained (the follower's arc is not the
+            # leader's); relieved before the next leg accelerates onto it.
+            self._relieve(AFTER_TURN)
 
 
 @dataclass

@@ -11,10 +11,8 @@ Contract. Rack frame r: x along the rack's axis (toward the structure), y left, 
 centre; the stored beams' grasp poses in it are exact (the rack's own layout). The team centre
 (the grippers' midpoint) is dead-reckoned in r from a grasp, where the storage alignment has just
 put it on stored beam j square to it, through every motion the executive reports done or stopped
-(motion_result_t: the leader's achieved distance for a team motion, the two rovers' mean for an
-independent one, along the heading halfway through the motion; the heading changes by the mean of
-the two rovers' gyro headings, gyro_yaw_change_rad, which holds the slip turns no wheel measures:
-campaign seed 10101 trial 9, a carried 5 m drive turned the team 5.3° with no turn commanded), up to the end of the relocalization at the front wall that follows the
+(dead_reckoning.py: achieved distances and the gyros' heading; campaign seed 10101 trial 9, a
+carried 5 m drive turned the team 5.3° with no turn commanded), up to the end of the relocalization at the front wall that follows the
 placement on that wall: that pose, with the top course then, is the anchor. A later return, from
 any wall, relocalizes at the same place relative to the front wall's top course; from the anchor
 it turns onto the rack's axis, crabs onto it and reverses along it. Dead reckoning spans the carry
@@ -28,18 +26,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import rcc
-
-from .route import Pose2, wrap
+from .dead_reckoning import advanced, moved_by
+from .route import Pose2
 from .site_map import SiteMap
-
-Cmd = rcc.command_t
-
-
-def moved_by(p: Pose2, along_m: float, lateral_m: float, turn_rad: float = 0.0) -> Pose2:
-    """`p` moved `along_m` ahead and `lateral_m` to its left in its own frame, then turned."""
-    c, s = math.cos(p.heading_rad), math.sin(p.heading_rad)
-    return Pose2(p.x_m + c * along_m - s * lateral_m, p.y_m + s * along_m + c * lateral_m, wrap(p.heading_rad + turn_rad))
 
 
 def to_rack(site: SiteMap, x_m: float, y_m: float) -> tuple[float, float]:
@@ -88,26 +77,7 @@ class RackFrame:
         """One motion's result (its command beside it): the pose moved by what was achieved."""
         if self.pose is None or command is None:
             return
-        along, lateral = self._achieved(command, result)
-        turn = sum(result.gyro_yaw_change_rad) / len(result.gyro_yaw_change_rad)
-        halfway = moved_by(self.pose, 0.0, 0.0, turn / 2.0)
-        self.pose = moved_by(halfway, along, lateral, turn / 2.0)
-
-    def _achieved(self, command, result) -> tuple[float, float]:
-        """(along, lateral) of the team centre in its own frame (a turn's is none)."""
-        k = command.kind
-        lead = result.srr_achieved_m if self.leader == "srr" else result.srr2k_achieved_m
-        if k == Cmd.KIND_DRIVE:
-            return math.copysign(lead, command.distance_m), 0.0
-        if k == Cmd.KIND_CRAB:
-            return 0.0, math.copysign(lead, command.distance_m)
-        own = (math.copysign(result.srr_achieved_m, command.srr_distance_m) +
-               math.copysign(result.srr2k_achieved_m, command.srr2k_distance_m)) / 2.0
-        if k == Cmd.KIND_INDEPENDENT_DRIVE:
-            return own, 0.0
-        if k == Cmd.KIND_INDEPENDENT_CRAB:
-            return 0.0, own
-        return 0.0, 0.0
+        self.pose = advanced(self.pose, command, result, self.leader)
 
     def relocalized(self, top_course: int) -> None:
         """The team stands at the relocalization pose of the front wall's `top_course`: when it
