@@ -10,7 +10,7 @@ from types import SimpleNamespace
 import pytest
 
 import rcc
-from rcc_supervisor.alignment import Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn
+from rcc_supervisor.alignment import Crab, Drive, IndependentCrab, IndependentDrive, IndependentTurn, Turn
 from rcc_supervisor.mission.team_client import HEAD_START_FRACTION, TeamClient
 
 Cmd = rcc.command_t
@@ -85,3 +85,15 @@ def test_independent_crabs_and_turns_go_out_as_one_command_with_each_rovers_own_
     assert kind == Cmd.KIND_INDEPENDENT_TURN
     assert (fields["srr_angle_rad"], fields["srr2k_angle_rad"]) == (0.01, -0.02)
     assert fields["velocity_control"] is False and fields["leader_delay_s"] == 0.0
+
+
+def test_an_unladen_leg_runs_at_the_speed_asked_and_a_carried_one_at_the_base_speed():
+    free, link = client(carrying=False)
+    free.act(Drive(4.0), 0.06)
+    free.act(Turn(1.5), 0.06)
+    assert [f.get("speed_mps") for _, f in link.sent] == [0.06, 0.06]
+    free.act(Crab(0.2))                      # no speed asked: the executive's configured base speed
+    assert "speed_mps" not in link.sent[-1][1]
+    held, link = client(carrying=True)
+    held.act(Drive(4.0), 0.06)               # with the beam held the follower's law sets the pace
+    assert "speed_mps" not in link.sent[-1][1]

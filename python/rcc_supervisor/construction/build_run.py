@@ -73,6 +73,7 @@ class Build(RackReturn, FormationRelief):
         self.limits = (settings["safety"]["max_torque_z_nm"], settings["safety"]["max_force_y_n"])
         self._recovering = False
         self.track: Pose2 | None = None   # the team centre, map frame, while a route is followed
+        self.unladen_speed_mps = settings["mission"]["unladen_speed_cmps"] / 100.0  # route legs, no beam
         self.rack = RackFrame(settings["formation"]["leader"])
         client.recover = self._recover
         client.on_result = self._trace
@@ -303,7 +304,7 @@ class Build(RackReturn, FormationRelief):
     def _move(self, action: Drive | Crab | Turn | None) -> None:
         if action is None:
             return
-        self.client.act(action)
+        self.client.act(action, self.unladen_speed_mps)   # a carried leg keeps the base speed
         if isinstance(action, Turn) and self.client.carrying:
             # A team turn leaves the formation strained (the follower's arc is not the
             # leader's); relieved before the next leg accelerates onto it.

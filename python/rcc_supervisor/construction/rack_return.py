@@ -71,10 +71,10 @@ class RackReturn:
         turn, along, lateral = self._reverse_legs(top, next_index)
         self.client.arm(f"arms up {lift * 100:.0f} cm over the stored beams", 0.0, lift)
         if abs(turn) > REVERSE_MIN_TURN_RAD:
-            self.client.act(Turn(turn))
+            self.client.act(Turn(turn), self.unladen_speed_mps)
         if abs(lateral) > 0.005:
-            self.client.act(Crab(lateral))
-        self.client.act(Drive(along))
+            self.client.act(Crab(lateral), self.unladen_speed_mps)
+        self.client.act(Drive(along), self.unladen_speed_mps)
         self.client.arm("arms to the carry pose", 0.0, 0.0)
         m._end()
         # With no beam between them the two rovers' headings drift apart on the reverse (each on
@@ -196,5 +196,6 @@ class RackReturn:
         """From the placing range back to the wall's approach (the return route's start)."""
         distance = self.router.p.approach_m - self.cfg["mission"]["place_extension_m"]
         self.mission._begin("depart")
-        self.client.motion(Cmd.KIND_DRIVE, f"back off {distance:.2f} m to the approach", distance_m=-distance)
+        self.client.motion(Cmd.KIND_DRIVE, f"back off {distance:.2f} m to the approach", distance_m=-distance,
+                           speed_mps=self.unladen_speed_mps)
         self.mission._end()

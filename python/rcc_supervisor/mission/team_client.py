@@ -159,13 +159,16 @@ class TeamClient:
             raise MissionFailure(FORMATION, f"{what}: {result.reason}")
         raise MissionFailure(ERROR, f"{what} failed: {result.reason}")
 
-    def act(self, action: Action) -> rcc.motion_result_t:
+    def act(self, action: Action, speed_mps: float | None = None) -> rcc.motion_result_t:
+        """One action; `speed_mps` (team drives, crabs and turns with no beam held) replaces the
+        configured base speed."""
+        speed = {} if speed_mps is None or self.carrying else {"speed_mps": speed_mps}
         if isinstance(action, Drive):
-            return self.motion(Cmd.KIND_DRIVE, action.describe(), distance_m=action.distance_m)
+            return self.motion(Cmd.KIND_DRIVE, action.describe(), distance_m=action.distance_m, **speed)
         if isinstance(action, Crab):
-            return self.motion(Cmd.KIND_CRAB, action.describe(), distance_m=action.distance_m)
+            return self.motion(Cmd.KIND_CRAB, action.describe(), distance_m=action.distance_m, **speed)
         if isinstance(action, Turn):
-            return self.motion(Cmd.KIND_TURN, action.describe(), angle_rad=action.angle_rad)
+            return self.motion(Cmd.KIND_TURN, action.describe(), angle_rad=action.angle_rad, **speed)
         if isinstance(action, (IndependentDrive, IndependentCrab)):
             kind = Cmd.KIND_INDEPENDENT_DRIVE if isinstance(action, IndependentDrive) else Cmd.KIND_INDEPENDENT_CRAB
             return self.motion(kind, action.describe(),

@@ -118,6 +118,10 @@ struct MissionConfig {
   double place_clearance_m = 0.01;
   /// After the vision check the team backs away this far (ours).
   double depart_m = 0.5;
+  /// The build's route legs with no beam held (the return round the structure and the reverse
+  /// into the rack): drives and crabs at this speed, team turns at it over the turn radius. No
+  /// wrist to sense and no formation to keep (ours; the alignments keep control.*.base_speed_cmps).
+  double unladen_speed_cmps = 6.0;
   /// Vision check after release: the new top course must be one beam height above the course
   /// observed before placement within this (a beam on its cone tips sits world.beam.cone_height_m
   /// too high), and at the planned lateral offset and range within alignment.tolerance_m.
@@ -135,6 +139,7 @@ struct MissionConfig {
     v.real("place_extension_m", place_extension_m, {-0.05, 0.35}, "m");
     v.real("place_clearance_m", place_clearance_m, {0.0, 0.05}, "m");
     v.real("depart_m", depart_m, {0.0, 3.0}, "m");
+    v.real("unladen_speed_cmps", unladen_speed_cmps, {0.2, 50.0}, "cm/s");
     v.real("seat_height_tolerance_m", seat_height_tolerance_m, {0.001, 0.05}, "m");
     v.text("leader_swap_at", leader_swap_at,
            {"never", "storage", "transport", "phase1", "phase2", "place"});
