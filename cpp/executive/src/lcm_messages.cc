@@ -154,11 +154,11 @@ rcc::motion_result_t to_message(const JobResult& job) {
   result.srr_achieved_m = o.achieved_m[0];
   result.srr2k_achieved_m = o.achieved_m[1];
   result.achieved_angle_rad = o.achieved_angle_rad;
-  for (int r = 0; r < core::kRoverCount; ++r) result.gyro_yaw_change_rad[r] = o.gyro_yaw_change_rad[static_cast<std::size_t>(r)];
   result.duration_s = o.end_time_s - o.start_time_s;
   for (int r = 0; r < core::kRoverCount; ++r) {
     const auto i = static_cast<std::size_t>(r);
     result.trip_tick[r] = o.trip_tick[i];
+    result.gyro_yaw_change_rad[r] = o.gyro_yaw_change_rad[i];
     result.trip_utime[r] = 0;
     result.stats_ticks[r] = static_cast<int32_t>(o.stats[i].samples);
     result.torque_z_mean_nm[r] = o.stats[i].torque_z_mean_nm;

@@ -12,8 +12,8 @@ centre; the stored beams' grasp poses in it are exact (the rack's own layout). T
 (the grippers' midpoint) is dead-reckoned in r from a grasp, where the storage alignment has just
 put it on stored beam j square to it, through every motion the executive reports done or stopped
 (dead_reckoning.py: achieved distances and the gyros' heading; campaign seed 10101 trial 9, a
-carried 5 m drive turned the team 5.3° with no turn commanded), up to the end of the relocalization at the front wall that follows the
-placement on that wall: that pose, with the top course then, is the anchor. A later return, from
+carried 5 m drive turned the team 5.3° with no turn commanded), up to the end of the
+relocalization at the front wall that follows the placement on that wall: that pose, with the top course then, is the anchor. A later return, from
 any wall, relocalizes at the same place relative to the front wall's top course; from the anchor
 it turns onto the rack's axis, crabs onto it and reverses along it. Dead reckoning spans the carry
 (5-7 m with the beam held, velocity control), the back-off and the relocalization's small moves.
