@@ -34,9 +34,7 @@ from .site_map import SiteMap
 def to_rack(site: SiteMap, x_m: float, y_m: float) -> tuple[float, float]:
     """A map (world) point in the rack frame of `site`'s storage landmark."""
     s = site.storage
-    c, sn = math.cos(s.yaw_rad), math.sin(s.yaw_rad)
-    dx, dy = x_m - s.x_m, y_m - s.y_m
-    return c * dx + sn * dy, -sn * dx + c * dy
+    return Pose2(s.x_m, s.y_m, s.yaw_rad).local(x_m, y_m)
 
 
 @dataclass(frozen=True)
@@ -94,7 +92,5 @@ class RackFrame:
             return None
         x0, y0, _ = site.slot(0, a.top_course)
         x1, y1, _ = site.slot(0, top_course)
-        h = site.wall_heading_rad(0)
-        c, s = math.cos(h), math.sin(h)
-        along, lateral = c * (x1 - x0) + s * (y1 - y0), -s * (x1 - x0) + c * (y1 - y0)
+        along, lateral = Pose2(x0, y0, site.wall_heading_rad(0)).local(x1, y1)
         return moved_by(a.pose, along, lateral)

@@ -90,9 +90,7 @@ class RackReturn:
         back_m = self.site.beam_width_m / 2 + self.cfg["alignment"]["phase1_standoff_m"]
         here = Pose2(x - back_m * math.cos(h), y - back_m * math.sin(h), h)
         goal = self.router.storage_start(next_index)
-        c, s = math.cos(h), math.sin(h)
-        dx, dy = goal.x_m - here.x_m, goal.y_m - here.y_m
-        by_map = (0.0, c * dx + s * dy, -s * dx + c * dy)
+        by_map = (0.0, *here.local(goal.x_m, goal.y_m))
         seen = self.rack.here(self.site, top)
         if seen is None:
             self.progress(f"[rack] by the map: drive {by_map[1]:+.3f} m, crab {by_map[2]:+.3f} m")

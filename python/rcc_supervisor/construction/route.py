@@ -47,6 +47,12 @@ class Pose2:
     y_m: float
     heading_rad: float
 
+    def local(self, x_m: float, y_m: float) -> tuple[float, float]:
+        """(along, left) of the point (x_m, y_m) in this pose's frame."""
+        c, s = math.cos(self.heading_rad), math.sin(self.heading_rad)
+        dx, dy = x_m - self.x_m, y_m - self.y_m
+        return c * dx + s * dy, -s * dx + c * dy
+
 
 @dataclass(frozen=True)
 class ArmsTo:

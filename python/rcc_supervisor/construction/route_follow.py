@@ -23,20 +23,13 @@ LATERAL_FIX_M = 0.08                  # a drive's end point farther across is cr
 HEADING_FIX_RAD = math.radians(1.0)   # the route's end heading: a larger error is turned away
 
 
-def in_team_frame(here: Pose2, x_m: float, y_m: float) -> tuple[float, float]:
-    """(along, left) of a point from the team's pose."""
-    c, s = math.cos(here.heading_rad), math.sin(here.heading_rad)
-    dx, dy = x_m - here.x_m, y_m - here.y_m
-    return c * dx + s * dy, -s * dx + c * dy
-
-
 def leg(step: Step, here: Pose2) -> Drive | Crab | Turn | None:
     """The motion that takes the team from `here` to the step's end (None: already there)."""
     a = step.action
     if isinstance(a, Turn):
         d = wrap(step.end.heading_rad - here.heading_rad)
         return Turn(d) if abs(d) > EPS_RAD else None
-    along, left = in_team_frame(here, step.end.x_m, step.end.y_m)
+    along, left = here.local(step.end.x_m, step.end.y_m)
     if isinstance(a, Drive):
         return Drive(along) if abs(along) > EPS_M else None
     if isinstance(a, Crab):
@@ -47,7 +40,7 @@ def leg(step: Step, here: Pose2) -> Drive | Crab | Turn | None:
 def after_drive(step: Step, here: Pose2, crab_max_m: float) -> Crab | None:
     """After a drive step: the crab onto its end point when it lies beyond LATERAL_FIX_M across
     (at most crab_max_m; a larger miss is left to the next legs, which aim from here)."""
-    _along, left = in_team_frame(here, step.end.x_m, step.end.y_m)
+    _along, left = here.local(step.end.x_m, step.end.y_m)
     if abs(left) <= LATERAL_FIX_M:
         return None
     return Crab(math.copysign(min(abs(left), crab_max_m), left))
