@@ -129,32 +129,41 @@ def link(executive):
         yield session
 
 
-@pytest.fixture(scope="session")
-def mission_run(tmp_path_factory):
-    """One `rcc run` (the `make run` mission, with its images) per test run, shared by every
-    xdist worker (the first one to ask runs it under a file lock), for the tests that read a run
-    folder (the mission's outcome, exports, Rerun, animation, gaps); the path of its run folder,
-    with the command's stdout, stderr and exit code beside the folder's own files."""
-    import sys
-
+def shared_across_workers(tmp_path_factory, name: str, produce) -> Path:
+    """The folder `name`, filled once per test run by `produce(folder, lcm_url)` and shared by
+    every xdist worker: the first to ask runs it under a file lock, the others wait and read what
+    it left (a long run costs one worker's time, not one per worker that needs it)."""
     from filelock import FileLock
 
     shared = tmp_path_factory.getbasetemp()
     if "PYTEST_XDIST_WORKER" in os.environ:
         shared = shared.parent  # the same for every worker of this run
-    runs = shared / "mission-run"
-    with FileLock(str(shared / "mission-run.lock")):
-        if not (shared / "mission-run.done").exists():
-            runs.mkdir(exist_ok=True)
-            url = _url_with_port(_BASE_URL, next_port())
-            done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
-                                   "--runs-dir", str(runs)], capture_output=True, text=True, timeout=600)
-            (run_dir,) = list(runs.iterdir())
-            run_dir.joinpath("rcc-run.stdout").write_text(done.stdout)
-            run_dir.joinpath("rcc-run.stderr").write_text(done.stderr)
-            run_dir.joinpath("rcc-run.exit").write_text(str(done.returncode))
-            (shared / "mission-run.done").write_text(str(run_dir))
-    run_dir = Path((shared / "mission-run.done").read_text())
+    folder, done = shared / name, shared / f"{name}.done"
+    with FileLock(str(shared / f"{name}.lock")):
+        if not done.exists():
+            folder.mkdir(exist_ok=True)
+            produce(folder, _url_with_port(_BASE_URL, next_port()))
+            done.write_text("done")
+    return folder
+
+
+@pytest.fixture(scope="session")
+def mission_run(tmp_path_factory):
+    """One `rcc run` (the `make run` mission, with its images) per test run, shared by every
+    xdist worker, for the tests that read a run folder (the mission's outcome, exports, Rerun,
+    animation, gaps); the path of its run folder, with the command's stdout, stderr and exit code
+    beside the folder's own files."""
+    import sys
+
+    def produce(runs: Path, url: str) -> None:
+        done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
+                               "--runs-dir", str(runs)], capture_output=True, text=True, timeout=600)
+        (run_dir,) = list(runs.iterdir())
+        run_dir.joinpath("rcc-run.stdout").write_text(done.stdout)
+        run_dir.joinpath("rcc-run.stderr").write_text(done.stderr)
+        run_dir.joinpath("rcc-run.exit").write_text(str(done.returncode))
+
+    (run_dir,) = list(shared_across_workers(tmp_path_factory, "mission-run", produce).iterdir())
     code = int(run_dir.joinpath("rcc-run.exit").read_text())
     assert code == 0, run_dir.joinpath("rcc-run.stdout").read_text()[-3000:] + \
         run_dir.joinpath("rcc-run.stderr").read_text()[-3000:]

@@ -6,9 +6,11 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import shared_across_workers
 
 pytestmark = [pytest.mark.integration, pytest.mark.slow]
 
@@ -22,18 +24,32 @@ def experiment(table: str, lcm_url: str, tmp_path, *extra: str) -> tuple[dict, s
     return json.loads(out.read_text()), done.stdout
 
 
-_TABLE1: dict = {}
+def shared_table(tmp_path_factory, table: str) -> tuple[dict, str, Path]:
+    """`rcc experiment TABLE` at its defaults (seed 7), run once per test run for every worker
+    (conftest.shared_across_workers): its document, its stdout and its folder (plots/ inside)."""
+    def produce(folder: Path, url: str) -> None:
+        document, stdout = experiment(table, url, folder, "--out-dir", str(folder / "plots"))
+        (folder / "document.json").write_text(json.dumps(document))
+        (folder / "stdout.txt").write_text(stdout)
+
+    folder = shared_across_workers(tmp_path_factory, f"experiment-{table}", produce)
+    return json.loads((folder / "document.json").read_text()), (folder / "stdout.txt").read_text(), folder
 
 
-def table1_document(lcm_url, tmp_path) -> tuple[dict, str]:
-    """Table I at seed 7, 5 runs per condition: run once, shared by the tests below."""
-    if not _TABLE1:
-        _TABLE1["result"] = experiment("table1", lcm_url, tmp_path, "--out-dir", str(tmp_path / "plots"))
-    return _TABLE1["result"]
+@pytest.fixture(scope="session")
+def table1(tmp_path_factory) -> tuple[dict, str, Path]:
+    """Table I at seed 7, 5 runs per condition."""
+    return shared_table(tmp_path_factory, "table1")
 
 
-def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
-    document, stdout = table1_document(lcm_url, tmp_path)
+@pytest.fixture(scope="session")
+def table2(tmp_path_factory) -> tuple[dict, str, Path]:
+    """Table II at seed 7, 3 runs per distance and condition."""
+    return shared_table(tmp_path_factory, "table2")
+
+
+def test_table1_velocity_control_keeps_torque_near_zero(table1):
+    document, stdout, tmp_path = table1
     assert document["table"] == "I" and document["unit"] == "N·m" and document["seed"] == 7
     conditions = document["conditions"]
     assert [len(conditions[k]) for k in ("velocity_control", "no_control_no_delay", "no_control_delay")] == [5, 5, 5]
@@ -61,11 +77,11 @@ def test_table1_velocity_control_keeps_torque_near_zero(lcm_url, tmp_path):
     assert (tmp_path / "plots" / "figure7_velocity_drive.png").stat().st_size > 10_000
 
 
-def test_figure7_the_follower_waits_for_the_leader_then_returns_to_its_base_speed(lcm_url, tmp_path):
+def test_figure7_the_follower_waits_for_the_leader_then_returns_to_its_base_speed(table1):
     # Fig. 7: "the velocity slows to zero while the follower waits for the leader to catch up, then
     # increases to nominal". The bounds: below 0.2·V_B in the delay, back within 10 % of V_B
     # (for 5 s) within 30 s. With the gains read per N·m the lowest speed was 0.67·V_B.
-    document, _ = table1_document(lcm_url, tmp_path)
+    document, _, _ = table1
     for run in document["conditions"]["velocity_control"]:
         assert run["min_speed_during_delay_of_vb"] < 0.2, run
         assert run["recovery_s"] is not None and run["recovery_s"] <= 30.0, run
@@ -77,28 +93,16 @@ def test_figure7_the_follower_waits_for_the_leader_then_returns_to_its_base_spee
     "slides, which the paper's law (the follower's speed only) does not correct; over 50 runs at "
     "seed 90210 the controlled |mean| has a median of 0.078 N·m and a max of 0.306 (E_D's max: "
     "0.030), σ a max of 0.199 (docs/calibration.md, Calibration table)"))
-def test_table1_velocity_control_is_within_the_papers_bounds_in_every_run(lcm_url, tmp_path):
-    document, _ = table1_document(lcm_url, tmp_path)
+def test_table1_velocity_control_is_within_the_papers_bounds_in_every_run(table1):
+    document, _, _ = table1
     runs = document["conditions"]["velocity_control"]
     means, stds = [abs(r["mean"]) for r in runs], [r["std"] for r in runs]
     assert max(means) <= 0.1 and float(np.median(means)) <= 0.1, means
     assert max(stds) <= 0.22, stds
 
 
-_TABLE2: dict = {}
-
-
-def table2_document(lcm_url, tmp_path) -> dict:
-    """Table II at seed 7, 3 runs per distance and condition: run once, shared below."""
-    if not _TABLE2:
-        _TABLE2["document"] = experiment("table2", lcm_url, tmp_path, "--out-dir", str(tmp_path / "plots"))[0]
-        _TABLE2["plots"] = tmp_path / "plots"
-    return _TABLE2["document"]
-
-
-def test_table2_velocity_control_lowers_the_lateral_force_spread(lcm_url, tmp_path):
-    document = table2_document(lcm_url, tmp_path)
-    tmp_path = _TABLE2["plots"].parent
+def test_table2_velocity_control_lowers_the_lateral_force_spread(table2):
+    document, _, tmp_path = table2
     assert document["table"] == "II" and document["unit"] == "N"
     conditions = document["conditions"]
     controlled, baseline = conditions["velocity_control"], conditions["no_control_no_delay"]
@@ -114,10 +118,10 @@ def test_table2_velocity_control_lowers_the_lateral_force_spread(lcm_url, tmp_pa
     assert (tmp_path / "plots" / "figure8_velocity_crab.png").exists()
 
 
-def test_table2_velocity_control_beats_no_control_in_every_run(lcm_url, tmp_path):
+def test_table2_velocity_control_beats_no_control_in_every_run(table2):
     # It failed while the crab's ΔV_MAX was 0.5 cm/s per tick: the integrator wound up through
     # the slew limit into a ±10-15 N cycle (seed 7, +80 cm: 5.6 N against 2.4 N uncontrolled).
-    conditions = table2_document(lcm_url, tmp_path)["conditions"]
+    conditions = table2[0]["conditions"]
     for with_control, without in zip(conditions["velocity_control"], conditions["no_control_no_delay"]):
         assert with_control["std"] < without["std"], (with_control, without)
 

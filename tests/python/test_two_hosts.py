@@ -19,7 +19,9 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "tools"))  # noqa: E402
 import netns_team  # noqa: E402
 
-pytestmark = [pytest.mark.integration, pytest.mark.serial,  # namespaces and a bridge: alone, after the rest
+# Each test's namespaces, bridge and subnet are named from its own LCM port, and nothing outside
+# them changes, so the tests run beside the rest; none of them compares wall-clock behaviour.
+pytestmark = [pytest.mark.integration,
               pytest.mark.skipif(os.geteuid() != 0, reason="network namespaces need root (ip netns add)")]
 
 TOOLS = REPO / "tools"
