@@ -2,7 +2,8 @@
 
 The base install runs the executive, the mission, the experiments and the CLI. `[viewers]` adds
 Rerun, Foxglove's SDK and MCAP (rcc view, rcc log export); `[campaign]` adds Dask, pyarrow, rich
-and SciPy (rcc campaign, rcc bench campaign); `[all]` both. A command whose extra is missing ends
+and SciPy (rcc campaign, rcc bench campaign); `[pandas]` the API's DataFrames
+(Team.status_frame, Wrench.dataframe); `[all]` all three. A command whose extra is missing ends
 with one line naming the extra to install, never a traceback (cli.main)."""
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 EXTRA_OF_MODULE = {
     "rerun": "viewers", "foxglove": "viewers", "mcap": "viewers",
     "dask": "campaign", "distributed": "campaign", "pyarrow": "campaign", "rich": "campaign",
-    "scipy": "campaign",
+    "scipy": "campaign", "pandas": "pandas",
 }
 
 

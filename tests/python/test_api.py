@@ -108,28 +108,41 @@ def test_bad_requests_are_refused_by_name_before_anything_moves(lcm_url):
         assert team.status("srr")["odometry_m"].size == 0 or not math.isnan(team.time_s)
 
 
-def test_status_and_wrench_come_as_arrays_and_as_frames_when_pandas_is_there(lcm_url):
+def test_status_and_wrench_come_as_arrays_and_as_pandas_frames_of_the_same_samples(lcm_url, monkeypatch):
+    import pandas as pd
+
     with Team.start(lcm_url, scenario=None, seed=3) as team:
         team.drive(0.05)
         status, wrench = team.status("srr2k"), team.wrench("srr2k")
-        frame = team.status_frame("srr2k") if _has_pandas() else None
+        frame = team.status_frame("srr2k")
+        samples = wrench.dataframe()
+        # Without pandas (the [pandas] extra) the call names the extra to install.
+        with monkeypatch.context() as without:
+            without.setitem(sys.modules, "pandas", None)
+            with pytest.raises(ModuleNotFoundError, match=r"needs the \[pandas\] extra.*rcc-supervisor\[pandas\]"):
+                team.status_frame("srr2k")
+            with pytest.raises(ModuleNotFoundError, match=r"\[pandas\] extra"):
+                team.wrench("srr2k").dataframe()
     n = status["time_s"].size
     assert status["force_n"].shape == (n, 3) and status["torque_nm"].shape == (n, 3)
     assert wrench.force_n.shape == wrench.torque_nm.shape == (wrench.time_s.size, 3)
     t = wrench.time_s
     assert (t.size - 1) / (t[-1] - t[0]) == pytest.approx(200.0, rel=0.01)   # world.wrist sample_rate_hz
     assert n > 0 and t[0] <= status["time_s"][0] and status["time_s"][-1] <= t[-1] + 0.1
-    if frame is not None:
-        assert list(frame.columns[:2]) == ["time_s", "tick"] and "torque_z_nm" in frame.columns
-        assert set(frame["mode"]) <= {"idle", "drive", "waiting_start", "stopped"}
-
-
-def _has_pandas() -> bool:
-    try:
-        import pandas  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    # The status frame: one row per tick, 3-vectors split by axis, modes by name, same numbers.
+    assert isinstance(frame, pd.DataFrame) and len(frame) == n
+    assert list(frame.columns[:2]) == ["time_s", "tick"]
+    assert frame["torque_z_nm"].to_numpy() == pytest.approx(status["torque_nm"][:, 2])
+    assert frame["force_y_n"].to_numpy() == pytest.approx(status["force_n"][:, 1])
+    assert frame["actual_velocity_mps"].to_numpy() == pytest.approx(status["actual_velocity_mps"])
+    assert "drive" in set(frame["mode"]) and set(frame["mode"]) <= {"idle", "drive", "waiting_start", "stopped"}
+    assert frame["actual_velocity_mps"][frame["mode"] == "drive"].max() > 0.01   # the drive moved it
+    # The wrench frame: every F/T sample, in time order, columns in SI units.
+    assert list(samples.columns) == ["time_s", "force_x_n", "force_y_n", "force_z_n",
+                                     "torque_x_nm", "torque_y_nm", "torque_z_nm"]
+    assert len(samples) == t.size and samples["time_s"].is_monotonic_increasing
+    assert samples["torque_z_nm"].to_numpy() == pytest.approx(wrench.torque_nm[:, 2])
+    assert samples["force_x_n"].to_numpy() == pytest.approx(wrench.force_n[:, 0])
 
 
 def test_the_api_is_importable_from_the_package_without_loading_it_for_the_cli():

@@ -17,7 +17,7 @@ from rcc_supervisor.extras import EXTRA_OF_MODULE
 ROOT = Path(__file__).resolve().parents[2]
 # The importable module of each distribution the extras name.
 MODULE_OF_PACKAGE = {"mcap": "mcap", "foxglove-sdk": "foxglove", "rerun-sdk": "rerun", "dask": "dask",
-                     "pyarrow": "pyarrow", "rich": "rich", "scipy": "scipy"}
+                     "pyarrow": "pyarrow", "rich": "rich", "scipy": "scipy", "pandas": "pandas"}
 
 
 def run_without(module: str, *argv: str) -> subprocess.CompletedProcess:
@@ -42,7 +42,7 @@ def test_a_command_without_its_extra_names_the_extra_in_one_line(module, argv, e
 
 def test_every_package_of_every_extra_is_in_the_table_of_modules():
     extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
-    for extra in ("viewers", "campaign"):
+    for extra in ("viewers", "campaign", "pandas"):
         for requirement in extras[extra]:
             package = requirement.split("[")[0].split(">")[0].split("<")[0].split("=")[0].strip()
             assert EXTRA_OF_MODULE.get(MODULE_OF_PACKAGE[package]) == extra, (extra, package)

@@ -1,5 +1,5 @@
 """What a Team hands back to a script: each rover's per-tick status and its wrist wrench as numpy
-arrays (pandas frames when pandas is installed), and an observation as a plain record.
+arrays (pandas DataFrames with the [pandas] extra), and an observation as a plain record.
 
 Units and frames are the messages' (lcm_types/rover_status_t.lcm, wrench_t.lcm,
 fiducial_observation_t.lcm): SI, the wrench on the gripper in the wrist sensor's frame (x forward,
@@ -35,9 +35,9 @@ class Wrench:
     torque_nm: np.ndarray
 
     def dataframe(self):
-        """The samples as a pandas DataFrame (columns time_s, force_x_n ... torque_z_nm); pandas
-        is not a dependency of the package: ImportError when it is not installed."""
-        import pandas as pd
+        """The samples as a pandas DataFrame (columns time_s, force_x_n ... torque_z_nm); without
+        pandas a ModuleNotFoundError naming the [pandas] extra."""
+        pd = _pandas("Wrench.dataframe")
 
         columns = {"time_s": self.time_s}
         for name, values, unit in (("force", self.force_n, "n"), ("torque", self.torque_nm, "nm")):
@@ -64,6 +64,16 @@ class Observation:
     def of(cls, o: rcc.fiducial_observation_t) -> Observation:
         pose = (o.range_x_m, o.lateral_y_m, o.heading_rad, o.residual_m) if o.valid else (math.nan,) * 4
         return cls(o.rover, bool(o.valid), o.reason, *map(float, pose), int(o.n_points), o)
+
+
+def _pandas(call: str):
+    """The pandas module, or a ModuleNotFoundError that says which extra installs it."""
+    try:
+        import pandas
+    except ModuleNotFoundError as missing:
+        raise ModuleNotFoundError(f"{call} needs the [pandas] extra (pandas is not installed): "
+                                  "pip install 'rcc-supervisor[pandas]'", name="pandas") from missing
+    return pandas
 
 
 def _keep_bytes(store: list[bytes]):
@@ -154,8 +164,8 @@ def _rover(name: str) -> str:
 
 def status_dataframe(arrays: dict[str, np.ndarray]):
     """Team.status(rover) as a pandas DataFrame (3-vectors split into _x, _y, _z columns, mode by
-    name); ImportError when pandas is not installed."""
-    import pandas as pd
+    name); without pandas a ModuleNotFoundError naming the [pandas] extra."""
+    pd = _pandas("Team.status_frame")
 
     columns = {}
     for name, values in arrays.items():

@@ -202,7 +202,8 @@ class Team:
         return self.records.status(rover)
 
     def status_frame(self, rover: str):
-        """status(rover) as a pandas DataFrame (needs pandas, not a dependency)."""
+        """status(rover) as a pandas DataFrame (the [pandas] extra; without it a
+        ModuleNotFoundError that names it)."""
         return status_dataframe(self.status(rover))
 
     def wrench(self, rover: str) -> Wrench:
