@@ -1,10 +1,12 @@
 """A small lcm-logger log written with the real message types, for tests that draw or export a
 run without running one: two rovers driving along x for 190 s of simulated time past the
 mission's steps (STEPS: a 3 s grasp between a long storage and a long transport), every F/T
-sample of both wrists, SIM_TRUTH every 0.5 s and the supervisor's state every 2 s."""
+sample of both wrists, SIM_TRUTH every 0.5 s and the supervisor's state every 2 s; with
+`images`, a stereo pair of 256 x 192 PNGs (4x downscaled) from each rover at 20 s and 150 s."""
 
 from __future__ import annotations
 
+import io
 import itertools
 import math
 from pathlib import Path
@@ -53,7 +55,21 @@ def _state(t_s: float, step: str, state: str) -> rcc.supervisor_state_t:
     return m
 
 
-def write_small_log(path: Path) -> Path:
+def _image(rover: str, camera: str, t_s: float) -> rcc.image_t:
+    from PIL import Image
+
+    png = io.BytesIO()
+    Image.new("L", (256, 192), 40).save(png, format="PNG")
+    m = rcc.image_t()
+    m.utime, m.rover, m.camera, m.attempt = int(t_s * 1e6), rover, camera, 1
+    m.width, m.height, m.downscale, m.format = 256, 192, 4, rcc.image_t.FORMAT_PNG
+    m.data = png.getvalue()
+    m.size = len(m.data)
+    m.mac = bytes(32)
+    return m
+
+
+def write_small_log(path: Path, images: bool = False) -> Path:
     log = lcm.EventLog(str(path), "w", overwrite=True)
     wall = itertools.count(1_000_000, 1000)
     for tick in range(0, 1900):
@@ -62,6 +78,10 @@ def write_small_log(path: Path) -> Path:
             log.write_event(next(wall), "SIM_TRUTH", _truth(t_s).encode())
         for rover in ("srr", "srr2k"):
             log.write_event(next(wall), f"RCC_WRENCH_{rover.upper()}", _wrench(rover, tick).encode())
+        if images and tick in (200, 1500):
+            for rover in ("srr", "srr2k"):
+                for camera in ("left", "right"):
+                    log.write_event(next(wall), f"RCC_IMAGE_{rover.upper()}", _image(rover, camera, t_s).encode())
         if tick % 20 == 0:
             step = next(name for name, start, end in STEPS if start <= t_s < end or name == "depart")
             state = "ALIGNED" if step in ("storage", "phase1", "phase2") and tick % 40 == 0 else "FINE"

@@ -53,7 +53,10 @@ def check_images_are_placed(mcap_path) -> None:
         assert calibration.frame_id == frame
         assert calibration.width * 4 == 1024 and calibration.K[0] * 4 == pytest.approx(760.0)  # --images downscaled (4x)
     for rover in ("srr", "srr2k"):
-        assert parents[f"{rover}/wrist_ft"] == f"{rover}/gripper" and parents[f"{rover}/gripper"] == "world"
+        # the wrist sensor on the gripper, the gripper at the end of the URDF's arm joints
+        assert parents[f"{rover}/wrist_ft"] == f"{rover}/gripper"
+        assert [parents[f"{rover}/{f}"] for f in ("gripper", "arm_extension", "arm_slide", "chassis")] == [
+            f"{rover}/arm_extension", f"{rover}/arm_slide", f"{rover}/chassis", "world"]
 
 
 def log_counts(path) -> collections.Counter:
@@ -118,15 +121,16 @@ def test_rerun_recording_has_the_scene_cameras_series_and_decisions_over_the_run
         if "sim_time" in chunk.timeline_names:
             column = chunk.to_record_batch().column("sim_time").to_pylist()
             times[chunk.entity_path] += [t.total_seconds() if hasattr(t, "total_seconds") else t * 1e-9 for t in column]
-    for entity in ("/world/terrain", "/world/srr/chassis", "/world/srr/chassis/wheel_fl", "/world/srr2k/chassis/shape",
-                   "/world/srr/gripper", "/world/srr/arm", "/world/beams/beam0", "/camera/srr/left",
+    for entity in ("/world/terrain", "/world/srr/chassis", "/frames/srr/chassis", "/frames/srr2k/camera_left",
+                   "/frames/srr/gripper", "/world/srr/gripper", "/world/beams/beam0", "/camera/srr/left",
                    "/observation/srr2k/fiducials", "/plots/srr/torque_z_nm", "/plots/srr2k/commanded_mps",
                    "/supervisor/log"):
         assert rows[entity] > 0, entity
     truth = [rcc.sim_truth_t.decode(e.data).utime * 1e-6 for e in lcm.EventLog(str(mission_run / "rcc.lcmlog"), "r")
              if e.channel == "SIM_TRUTH"]
+    assert any(e.startswith("/world/srr2k/robot/") for e in rows), "no URDF geometry"
     chassis = times["/world/srr/chassis"]
-    assert len(chassis) == len(truth)
+    assert len(chassis) == len(truth) == len(times["/frames/srr2k/arm_slide"])
     assert min(chassis) == pytest.approx(min(truth), abs=1e-6)
     assert max(chassis) == pytest.approx(max(truth), abs=1e-6)
     assert max(truth) - min(truth) > 100          # the whole mission, not a slice

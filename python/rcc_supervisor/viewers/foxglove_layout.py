@@ -1,6 +1,7 @@
 """The Foxglove layout that opens an exported run ready to look at (foxglove-sdk's layouts API).
 
-Left: the 3D scene (/scene, /tf) over the camera images. Right, stacked: both rovers' wrist
+Left: the 3D scene (/scene, /tf, and a URDF layer per rover from its robot_description topic)
+over the camera images. Right, stacked: both rovers' wrist
 torque T_Z (N·m) and lateral force F_Y (N) per F/T sample, one plot per unit, the velocities along the motion (commanded and odometry), the
 supervisor's states (mission step, alignment state) and its decision log. Import it in Foxglove
 with Layouts -> Import from file, then open the .mcap.
@@ -22,9 +23,14 @@ def _plot(title: str, series: list[tuple[str, str, str]], y_label: str) -> L.Plo
         show_legend=True, legend_display="top", y_axis_label=y_label, is_synced=True))
 
 
-def build_layout(image_topics: list[str]) -> L.Layout:
+def build_layout(image_topics: list[str], urdf_topics: list[str] = ()) -> L.Layout:
+    # Each rover's URDF from its topic; its moving joints follow /tf ("transforms").
+    layers = {f"urdf-{topic.strip('/').split('/')[0]}": L.BaseRendererUrdfLayerSettings(
+        instance_id=f"urdf-{topic.strip('/').split('/')[0]}", label=topic.strip("/").split("/")[0].upper(),
+        source_type="topic", topic=topic, control_mode="transforms", display_mode="visual", visible=True)
+        for topic in urdf_topics}
     three_d = L.ThreeDeePanel(title="scene (SIM_TRUTH)", config=L.ThreeDeeConfig(
-        topics={"/scene": L.BaseRendererSceneUpdateTopicSettings(visible=True)},
+        topics={"/scene": L.BaseRendererSceneUpdateTopicSettings(visible=True)}, layers=layers or None,
         follow_tf="world", fixed_frame="world",
         camera_state=L.ThreeDeeCameraState(distance=14.0, perspective=True, phi=50.0, target=(0.5, 0.0, 0.0),
                                            theta_offset=0.0)))
@@ -53,5 +59,5 @@ def build_layout(image_topics: list[str]) -> L.Layout:
         L.SplitItem(proportion=2, content=right)]))
 
 
-def layout_json(image_topics: list[str]) -> str:
-    return build_layout(image_topics).to_json()
+def layout_json(image_topics: list[str], urdf_topics: list[str] = ()) -> str:
+    return build_layout(image_topics, urdf_topics).to_json()

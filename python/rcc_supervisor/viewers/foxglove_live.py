@@ -2,11 +2,12 @@
 (foxglove-sdk's server), for Foxglove's "Open connection" (ws://127.0.0.1:PORT).
 
 The topics are those of the MCAP export (viewers/mcap_export.py), with the same messages and
-schemas: /scene and /tf (the frames of viewers/frames.py too), /camera/<rover>/<cam> with its
+schemas: /scene and /tf (the URDFs' joints too: robot_description.py), /camera/<rover>/<cam> with its
 /calibration, /<rover>/velocity, /supervisor/state and /supervisor/log. Two differences keep the
 view light on a loaded machine while the executive runs many times faster than real time:
 /scene and /tf are sent at most every `scene_period_s` of wall time (the latest SIM_TRUTH), and
-/<rover>/wrench sends each action tick's last F/T sample (the MCAP has every sample).
+/<rover>/wrench sends each action tick's last F/T sample (the MCAP has every sample). And /scene
+draws the rovers as boxes (scene.py), since a client that joins late would miss a URDF sent once.
 
 The view listens on an LCM instance of its own in a thread of its own: the mission's link never
 waits for it, so a run with the view takes the same decisions as one without (the lockstep is
@@ -28,7 +29,7 @@ import rcc
 
 from .. import _channels as channels
 from ..executive_link import with_receive_buffer
-from . import frames, scene
+from . import frames, robot_description, scene
 from .mcap_export import (
     camera_calibration, compressed_image, decision_log, derived_schema, frame_transforms, scene_update,
     state_payload, velocity_payload, wrench_sample,
@@ -99,7 +100,7 @@ class LiveView:
         world = self.config["world"]
         self._statics = scene.static_shapes(world)
         self._rovers = {rover: scene.rover_shapes(world, rover) for rover in scene.ROVERS}
-        self._fixed = frames.fixed_transforms(self.config)
+        self._fixed = robot_description.fixed_transforms(self.config)
 
     def _count(self, topic: str) -> None:
         self.sent[topic] = self.sent.get(topic, 0) + 1
@@ -115,7 +116,7 @@ class LiveView:
             if now >= self._next_scene_s:
                 self._next_scene_s = now + self.scene_period_s
                 self._scene.log(scene_update(self.config["world"], message, self._statics, self._rovers), log_time=log_time)
-                self._tf.log(frame_transforms(message, self._fixed), log_time=log_time)
+                self._tf.log(frame_transforms(message, self.config, self._fixed), log_time=log_time)
                 self._count("/scene")
         elif isinstance(message, rcc.wrench_t) and message.n_samples:
             last = message.n_samples - 1

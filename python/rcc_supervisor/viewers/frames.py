@@ -1,13 +1,12 @@
-"""The frames a run's messages name that SIM_TRUTH does not carry, and each camera's intrinsics, for
-the viewers (MCAP /tf and CameraCalibration, the Rerun recording, the live Foxglove view).
+"""The camera frames a run's images name, which SIM_TRUTH does not carry, and each camera's
+intrinsics, for the viewers (MCAP /tf and CameraCalibration, the Rerun recording, the live
+Foxglove view). The rest of each rover's frames (arm, wrist sensor, wheels) are its URDF's
+(robot_description.py), which places the cameras with camera_transforms.
 
   <rover>/camera_left, <rover>/camera_right  child of <rover>/chassis: the OpenCV optical frame
       (z along the optical axis, x right, y down) where the software believes it is, the
       camera-to-arm correction C applied: C · chassis_from_camera (rcc/core/stereo_camera.h,
       through _core so the two cannot differ). Images (image_t) are in these frames.
-  <rover>/wrist_ft  child of <rover>/gripper (SIM_TRUTH's grasp point): the wrist sensor's origin,
-      world.wrist.sensor_to_grasp_m behind it along the gripper's x (sim/arm.cc). The wrench
-      (wrench_t.frame) is in this frame.
 Each transform is (parent, child, translation (m), quaternion w, x, y, z).
 """
 
@@ -60,16 +59,6 @@ def camera_transforms(config: dict) -> list[tuple[str, str, tuple, tuple]]:
             transforms.append((f"{rover}/chassis", f"{rover}/camera_{name}", tuple(float(v) for v in pose[:3, 3]),
                                quaternion_wxyz(pose[:3, :3])))
     return transforms
-
-
-def wrist_transforms(config: dict) -> list[tuple[str, str, tuple, tuple]]:
-    behind_m = float(config["world"]["wrist"]["sensor_to_grasp_m"])
-    return [(f"{rover}/gripper", f"{rover}/wrist_ft", (-behind_m, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0)) for rover in ROVERS]
-
-
-def fixed_transforms(config: dict) -> list[tuple[str, str, tuple, tuple]]:
-    """Every transform of this module: the cameras, then the wrists."""
-    return camera_transforms(config) + wrist_transforms(config)
 
 
 def intrinsics(config: dict, rover: str, width_px: int) -> dict:

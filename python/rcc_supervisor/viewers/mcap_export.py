@@ -4,11 +4,14 @@ Every LCM channel of the log becomes an MCAP topic of the same name with one mes
 event (JSON, with a JSON Schema generated from the LCM type; byte arrays as base64; NaN and
 infinities as null; foreign channels as their raw bytes in base64). Derived topics use Foxglove's
 well-known schemas (foxglove-sdk):
-  /scene                 foxglove.SceneUpdate     terrain, pads, rovers (chassis, wheels, arm,
-                                                  gripper), every beam; one per SIM_TRUTH sample
-  /tf                    foxglove.FrameTransforms world -> every SIM_TRUTH body, and the frames
-                                                  of frames.py (cameras on the chassis, wrist
-                                                  sensors on the grippers)
+  /scene                 foxglove.SceneUpdate     terrain, pads and every beam; one per
+                                                  SIM_TRUTH sample (the rovers are their URDFs)
+  /<rover>/robot_description  std_msgs/msg/String the rover's URDF (robot_description.py), once,
+                                                  for the layout's URDF layers
+  /tf                    foxglove.FrameTransforms world -> each chassis and beam (SIM_TRUTH),
+                                                  each arm's moving joints from SIM_TRUTH, and
+                                                  every fixed joint of the URDFs (cameras,
+                                                  wheels, wrist sensors, grasp points)
   /camera/<rover>/<cam>  foxglove.CompressedImage the annotated observation images (PNG), in
                                                   frame <rover>/camera_<cam>
   /camera/<rover>/<cam>/calibration  foxglove.CameraCalibration  that camera's intrinsics at the
@@ -40,7 +43,7 @@ from foxglove.messages import (
 
 import rcc
 
-from . import frames, scene
+from . import frames, robot_description, scene
 from .foxglove_layout import layout_json
 from .run_log import RunLog
 
@@ -131,8 +134,9 @@ def _primitive(shape: scene.Shape, placed):
                                   color=_colour(shape.colour))
 
 
-def scene_update(world: dict, truth, static: list[scene.Shape], rovers: dict) -> SceneUpdate:
-    """All entities of one SIM_TRUTH sample, placed in the world frame."""
+def scene_update(world: dict, truth, static: list[scene.Shape], rovers: dict, arms: bool = True) -> SceneUpdate:
+    """All entities of one SIM_TRUTH sample, placed in the world frame: `static`, the `rovers`'
+    shapes, every beam, and each arm as a bar when `arms`."""
     bodies = scene.truth_bodies(truth)
     stamp = _ts(truth.utime)
     groups: dict[str, dict[str, list]] = {}
@@ -147,7 +151,7 @@ def scene_update(world: dict, truth, static: list[scene.Shape], rovers: dict) ->
         entity = shape.entity.split("/")[0] if shape.entity.startswith(scene.ROVERS) else shape.entity
         kind, primitive = _primitive(shape, placed)
         groups.setdefault(entity, {}).setdefault(kind, []).append(primitive)
-    for rover in scene.ROVERS:
+    for rover in scene.ROVERS if arms else ():
         segment = scene.arm_segment(world, rover, bodies)
         if segment is not None:
             line = LinePrimitive(type=LinePrimitiveLineType.LineStrip, pose=_pose((0, 0, 0), scene.IDENTITY),
@@ -160,14 +164,22 @@ def scene_update(world: dict, truth, static: list[scene.Shape], rovers: dict) ->
     return SceneUpdate(entities=entities)
 
 
-def frame_transforms(truth, fixed: list[tuple] = ()) -> FrameTransforms:
-    """world -> every SIM_TRUTH body, then the `fixed` (parent, child, translation, wxyz) ones."""
+def truth_transforms(truth, config: dict, fixed: list[tuple] = ()) -> list[tuple]:
+    """/tf's (parent, child, translation, wxyz) for one SIM_TRUTH sample: world -> every body but
+    the grippers, each arm's joints down to its gripper (robot_description.arm_transforms), then
+    the `fixed` ones."""
+    bodies = scene.truth_bodies(truth)
+    placed = [("world", name, position, q) for name, (position, q) in bodies.items() if not name.endswith("/gripper")]
+    return placed + robot_description.arm_transforms(config, bodies) + list(fixed)
+
+
+def frame_transforms(truth, config: dict, fixed: list[tuple] = ()) -> FrameTransforms:
+    """truth_transforms as Foxglove's FrameTransforms, stamped with the sample's time."""
     stamp = _ts(truth.utime)
-    placed = [("world", name, position, q) for name, (position, q) in scene.truth_bodies(truth).items()]
     transforms = [FrameTransform(timestamp=stamp, parent_frame_id=parent, child_frame_id=child,
                                  translation=Vector3(x=float(t[0]), y=float(t[1]), z=float(t[2])),
                                  rotation=Quaternion(x=float(q[1]), y=float(q[2]), z=float(q[3]), w=float(q[0])))
-                  for parent, child, t, q in [*placed, *fixed]]
+                  for parent, child, t, q in truth_transforms(truth, config, fixed)]
     return FrameTransforms(transforms=transforms)
 
 
@@ -233,10 +245,10 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
     log_channel = LogChannel("/supervisor/log", context=context)
     image_channels: dict[str, CompressedImageChannel] = {}
     calibration_channels: dict[str, CameraCalibrationChannel] = {}
-    fixed = frames.fixed_transforms(log.config)
+    fixed = robot_description.fixed_transforms(log.config)
     world = log.world
     static = scene.static_shapes(world)
-    rovers = {rover: scene.rover_shapes(world, rover) for rover in scene.ROVERS}
+    no_rovers = {rover: [] for rover in scene.ROVERS}
 
     def count(topic: str, n: int = 1) -> None:
         counts[topic] = counts.get(topic, 0) + n
@@ -245,6 +257,13 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
         if topic not in json_channels:
             json_channels[topic] = foxglove.Channel(topic, schema=derived_schema(topic), context=context)
         json_channels[topic].log(payload, log_time=log_time)
+        count(topic)
+
+    first_time = log.events[0].sim_utime * 1000 if log.events else 0
+    for rover in scene.ROVERS:   # each URDF once, at the log's start
+        topic = robot_description.TOPIC_FORMAT.format(rover=rover)
+        described = foxglove.Channel(topic, schema=robot_description.STRING_SCHEMA, context=context)
+        described.log({"data": robot_description.urdf(log.config, rover)}, log_time=first_time)
         count(topic)
 
     for event in log.events:
@@ -264,8 +283,8 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
                     {"lcm_base64": base64.b64encode(event.data).decode("ascii")}, log_time=log_time)
         count(event.channel)
         if isinstance(message, rcc.sim_truth_t):
-            scene_channel.log(scene_update(world, message, static, rovers), log_time=log_time)
-            tf_channel.log(frame_transforms(message, fixed), log_time=log_time)
+            scene_channel.log(scene_update(world, message, static, no_rovers, arms=False), log_time=log_time)
+            tf_channel.log(frame_transforms(message, log.config, fixed), log_time=log_time)
             count("/scene")
             count("/tf")
         elif isinstance(message, rcc.image_t):
@@ -291,5 +310,6 @@ def export_mcap(log: RunLog, out: Path) -> dict[str, int]:
                                   "time": "log time is simulated time, ns since the world started"})
     writer.close()
     layout_path = out.with_suffix(".layout.json")
-    layout_path.write_text(layout_json(sorted(image_channels)))
+    layout_path.write_text(layout_json(sorted(image_channels), urdf_topics=[
+        robot_description.TOPIC_FORMAT.format(rover=rover) for rover in scene.ROVERS]))
     return counts

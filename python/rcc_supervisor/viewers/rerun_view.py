@@ -2,11 +2,21 @@
 
 Timeline `sim_time` (simulated seconds). Entities:
   world/terrain, world/structure_pad, world/storage_pad   static boxes and discs
-  world/<rover>/chassis (+ wheel_*), world/<rover>/gripper  Transform3D per SIM_TRUTH sample,
-                                                           boxes and cylinders in the body frame
-  world/<rover>/arm                                        the arm bar, per sample
+  world/<rover>/chassis, world/<rover>/gripper             Transform3D per SIM_TRUTH sample
+  world/<rover>/robot                                      the rover's URDF (robot_description.py,
+                                                           Rerun's URDF loader): its links' boxes
+                                                           and cylinders in the named frames of its
+                                                           links (<rover>/chassis ...)
+  frames/<frame>                                           the named frames' transforms: the URDF's
+                                                           root on world/<rover>/chassis, its fixed
+                                                           joints (static) and its arm joints per
+                                                           SIM_TRUTH sample (the MCAP's /tf)
   world/beams/beam<i>                                      every beam's pose and box
   camera/<rover>/<left|right>                              the annotated observation images (PNG)
+                                                           in the image plane of a Pinhole (the
+                                                           camera's intrinsics at the image's size,
+                                                           frames.py) under frame <rover>/camera_<side>,
+                                                           so they sit in the 3D view
   observation/<rover>/fiducials                            triangulated fiducial centres (rover frame)
   plots/<rover>/torque_z_nm, force_y_n                     every F/T sample
   plots/<rover>/commanded_mps, actual_mps                  per action tick
@@ -20,6 +30,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +38,7 @@ import rerun as rr
 
 import rcc
 
-from . import scene
+from . import frames, robot_description, scene
 from .run_log import RunLog
 
 TIMELINE = "sim_time"
@@ -58,6 +69,38 @@ def _body_entity(name: str) -> str:
     return f"world/{name}"
 
 
+def _xyzw(q) -> list[float]:
+    return [q[1], q[2], q[3], q[0]]
+
+
+def log_robots(rec: rr.RecordingStream, config: dict) -> None:
+    """Each rover's URDF through Rerun's URDF loader (links' geometry in their named frames), its
+    root frame on the chassis entity SIM_TRUTH places, and its fixed joints as static transforms
+    (the same numbers as the MCAP's /tf; the loader's own joint transforms are left out so that
+    the arm's joints come from SIM_TRUTH alone)."""
+    with tempfile.TemporaryDirectory(prefix="rcc-urdf-") as folder:
+        for rover in scene.ROVERS:
+            path = Path(folder) / f"{rover}.urdf"
+            path.write_text(robot_description.urdf(config, rover))
+            tree = rr.urdf.UrdfTree.from_file_path(path, entity_path_prefix=f"world/{rover}/robot")
+            rec.send_chunks(tree.stream(include_joint_transforms=False))
+            rec.log(f"frames/{rover}/chassis", rr.Transform3D(parent_frame=f"tf#/world/{rover}/chassis",
+                                                              child_frame=f"{rover}/chassis"), static=True)
+    for parent, child, t, q in robot_description.fixed_transforms(config):
+        rec.log(f"frames/{child}", rr.Transform3D(translation=t, quaternion=_xyzw(q), parent_frame=parent,
+                                                  child_frame=child), static=True)
+
+
+def camera_pinhole(config: dict, image: rcc.image_t) -> rr.Pinhole:
+    """The pinhole of the camera that took `image`, at its size, from frame <rover>/camera_<side>
+    (OpenCV's optical frame: x right, y down, z forward) to its image plane."""
+    model = frames.intrinsics(config, image.rover, image.width)
+    frame = f"{image.rover}/camera_{image.camera}"
+    return rr.Pinhole(image_from_camera=np.reshape(model["K"], (3, 3)), resolution=[model["width"], model["height"]],
+                      camera_xyz=rr.ViewCoordinates.RDF, parent_frame=frame, child_frame=f"{frame}/image",
+                      image_plane_distance=0.4)
+
+
 def write_recording(log: RunLog, out: Path, application_id: str = "rcc") -> Path:
     out = Path(out)
     rec = rr.RecordingStream(application_id, recording_id=str(log.path.resolve()))
@@ -66,15 +109,11 @@ def write_recording(log: RunLog, out: Path, application_id: str = "rcc") -> Path
     world = log.world
     for shape in scene.static_shapes(world):
         _log_shape(rec, f"world/{shape.entity}", shape)
-    for rover in scene.ROVERS:
-        for shape in scene.rover_shapes(world, rover):
-            body = _body_entity(shape.frame)
-            path = body if shape.entity == shape.frame else f"{body}/{shape.entity.split('/')[1]}"
-            _log_shape(rec, path + ("/shape" if path == body else ""), shape)
+    log_robots(rec, log.config)
 
-    # Body poses: one column per body.
+    # Body poses: one column per body; the arms' joints: one column per named frame.
     poses: dict[str, tuple[list, list, list]] = {}
-    arms: dict[str, tuple[list, list]] = {r: ([], []) for r in scene.ROVERS}
+    joints: dict[tuple[str, str], tuple[list, list, list]] = {}
     beams_drawn: set[str] = set()
     for event in log.of_type(rcc.sim_truth_t):
         truth = event.message
@@ -89,18 +128,19 @@ def write_recording(log: RunLog, out: Path, application_id: str = "rcc") -> Path
             if name.startswith("beam") and entity not in beams_drawn:
                 beams_drawn.add(entity)
                 _log_shape(rec, f"{entity}/shape", scene.beam_shape(world, name))
-        for rover in scene.ROVERS:
-            segment = scene.arm_segment(world, rover, bodies)
-            if segment is not None:
-                arms[rover][0].append(t)
-                arms[rover][1].append(np.stack(segment))
+        for parent, child, translation, q in robot_description.arm_transforms(log.config, bodies):
+            times, translations, quaternions = joints.setdefault((parent, child), ([], [], []))
+            times.append(t)
+            translations.append(translation)
+            quaternions.append(_xyzw(q))
     for entity, (times, translations, quaternions) in poses.items():
         rec.send_columns(entity, indexes=[rr.TimeColumn(TIMELINE, duration=times)],
                          columns=rr.Transform3D.columns(translation=translations, quaternion=quaternions))
-    for rover, (times, strips) in arms.items():
-        for t, strip in zip(times[::5], strips[::5]):   # the arm moves slowly: 2 Hz is plenty
-            rec.set_time(TIMELINE, duration=t)
-            rec.log(f"world/{rover}/arm", rr.LineStrips3D([strip], radii=[0.015], colors=[_rgba(scene.COLOURS["arm"])]))
+    for (parent, child), (times, translations, quaternions) in joints.items():
+        rec.send_columns(f"frames/{child}", indexes=[rr.TimeColumn(TIMELINE, duration=times)],
+                         columns=rr.Transform3D.columns(translation=translations, quaternion=quaternions,
+                                                        parent_frame=[parent] * len(times),
+                                                        child_frame=[child] * len(times)))
 
     # Time series.
     series: dict[str, tuple[list, list]] = {}
@@ -110,6 +150,7 @@ def write_recording(log: RunLog, out: Path, application_id: str = "rcc") -> Path
         times.append(t)
         values.append(value)
 
+    placed_cameras: set[str] = set()
     for event in log.events:
         m = event.message
         if isinstance(m, rcc.wrench_t):
@@ -122,8 +163,13 @@ def write_recording(log: RunLog, out: Path, application_id: str = "rcc") -> Path
             add(f"plots/{m.rover}/commanded_mps", t, m.commanded_velocity_mps)
             add(f"plots/{m.rover}/actual_mps", t, m.actual_velocity_mps)
         elif isinstance(m, rcc.image_t):
+            entity = f"camera/{m.rover}/{m.camera}"
+            if entity not in placed_cameras:   # each camera's pinhole once: the images keep their size
+                placed_cameras.add(entity)
+                rec.log(entity, camera_pinhole(log.config, m), rr.CoordinateFrame(f"{m.rover}/camera_{m.camera}/image"),
+                        static=True)
             rec.set_time(TIMELINE, duration=m.utime * 1e-6)
-            rec.log(f"camera/{m.rover}/{m.camera}", rr.EncodedImage(contents=bytes(m.data), media_type="image/png"))
+            rec.log(entity, rr.EncodedImage(contents=bytes(m.data), media_type="image/png"))
         elif isinstance(m, rcc.fiducial_observation_t) and m.valid and m.n_points > 0:
             rec.set_time(TIMELINE, duration=m.utime * 1e-6)
             rec.log(f"observation/{m.rover}/fiducials", rr.Points3D(m.points_m, radii=[0.012],
