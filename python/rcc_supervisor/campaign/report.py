@@ -5,7 +5,8 @@ interval (95 %); for trials with statistics (Tables I, II) the median and mean o
 means and σ (σ over the 20-sample averages, as the paper's tables, and over the raw 200 Hz
 samples) with percentile-bootstrap intervals (95 %, 2,000 resamples, seeded: the report is
 repeatable) and, from SIM_TRUTH, the median follower formation error at the end of the run
-(along track and lateral, every trial that ran to its end); for Table III and the mission, the
+(along track and lateral, every trial that ran to its end: the chassis in the start's world frame,
+and the grippers in the team frame); for Table III and the mission, the
 mean iterations and the largest grasp-point error. Errors (harness problems) are listed apart and never counted as failures.
 Plots: campaign/report_plots.py.
 """
@@ -77,6 +78,12 @@ def summarize(rows: list[dict]) -> dict[str, dict]:
                 entry[f"formation_{axis}_median_m"] = float(np.nanmedian(drift))
                 entry[f"formation_{axis}_median_ci"] = bootstrap(drift, np.median)
                 entry[f"formation_{axis}_max_abs_m"] = float(np.nanmax(np.abs(drift)))
+        grippers = np.array([(r.get("statistics") or {}).get("gripper_error_m") or [math.nan, math.nan]
+                             for r in valid], dtype=float).reshape(-1, 2)
+        if np.isfinite(grippers).any():
+            entry["gripper_along_median_abs_m"] = float(np.nanmedian(np.abs(grippers[:, 0])))
+            entry["gripper_lateral_median_abs_m"] = float(np.nanmedian(np.abs(grippers[:, 1])))
+            entry["gripper_lateral_max_abs_m"] = float(np.nanmax(np.abs(grippers[:, 1])))
         iterations = np.array([r["iterations"] for r in valid], dtype=float)
         if iterations.any():
             errors = np.array([max(r["alignment_error_srr_m"], r["alignment_error_srr2k_m"]) for r in ok], dtype=float)
@@ -132,7 +139,11 @@ def format_report(definition: dict, summary: dict[str, dict]) -> str:
                 ci = "" if math.isnan(low) else f" [{low * 1000:+.1f}, {high * 1000:+.1f}]"
                 parts.append(f"{axis} {s[f'formation_{axis}_median_m'] * 1000:+.1f}{ci} mm "
                              f"(largest |{s[f'formation_{axis}_max_abs_m'] * 1000:.1f}|)")
-            lines.append(f"{'':<30}formation error at the end (truth, median): " + ", ".join(parts))
+            lines.append(f"{'':<30}formation error at the end (truth, median; chassis, world frame): " + ", ".join(parts))
+        if "gripper_lateral_median_abs_m" in s:
+            lines.append(f"{'':<30}grippers in the team frame, change since the start: |along| median "
+                         f"{s['gripper_along_median_abs_m'] * 1000:.2f} mm, |lateral| median "
+                         f"{s['gripper_lateral_median_abs_m'] * 1000:.2f} mm (largest {s['gripper_lateral_max_abs_m'] * 1000:.2f})")
         lines.extend(format_formation(s, " " * 30))
         lines.extend(format_build(s, " " * 30))
         if s["failures_by_kind"]:

@@ -20,7 +20,8 @@ Eq. 6's F_Y - F_Y0 for a crab), simulated_s, wall_s (float); also campaign,
 experiment, repetition, attempts, worker, iterations, stats_ticks, alignment_error_srr_m,
 alignment_error_srr2k_m, formation_error_along_m and formation_error_lateral_m (Tables I and II:
 the follower's position relative to the leader at the end of the motion minus at its start, from
-SIM_TRUTH, in the start's world frame), initial_conditions and statistics (JSON text), version
+SIM_TRUTH, in the start's world frame; the grippers' change in the team frame is the statistic
+gripper_error_m, [along, lateral]), initial_conditions and statistics (JSON text), version
 and config_hash.
 """
 

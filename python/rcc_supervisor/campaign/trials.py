@@ -108,7 +108,8 @@ def _carry_row(condition_name: str, repetition: int, distance_cm: int, world: be
                initial_conditions={"world_seed": world.seed, "distance_cm": distance_cm,
                                    "formation_error_m": [world.formation_error_x_m,
                                                          world.formation_error_y_m]},
-               statistics={k: record[k] for k in ("achieved_cm", "first_tripped_rover", "first_trip_s")})
+               statistics={**{k: record[k] for k in ("achieved_cm", "first_tripped_rover", "first_trip_s")},
+                           "gripper_error_m": record.get("gripper_error_m")})
     if record["failed"]:
         safety = "safety stop" in (record["reason"] or "")
         if not safety:

@@ -20,6 +20,7 @@ says under which link (latency, loss, clock skew) the table was run.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -30,6 +31,7 @@ import rcc
 from ..executive_link import ExecutiveLink
 from ..mission.truth import TruthMonitor
 from ..status_recorder import StatusRecorder
+from ..viewers.scene import yaw_of
 
 Cmd = rcc.command_t
 Result = rcc.motion_result_t
@@ -115,6 +117,19 @@ def follower_relative_xy(truth: TruthMonitor, sample=None) -> tuple[float, float
         return None
     f, le = bodies[f"{FOLLOWER}/chassis"][0], bodies[f"{LEADER}/chassis"][0]
     return float(f[0] - le[0]), float(f[1] - le[1])
+
+
+def relative_formation(truth: rcc.sim_truth_t, part: str) -> np.ndarray:
+    """The follower's `part` ("gripper" or "chassis") relative to the leader's, in the team frame
+    (x along the mean chassis heading, y left), m."""
+    idx = {n: i for i, n in enumerate(truth.body_names)}
+    lead, follow = truth.position_m[idx[f"{LEADER}/{part}"]], truth.position_m[idx[f"{FOLLOWER}/{part}"]]
+    yl = yaw_of(truth.quaternion_wxyz[idx[f"{LEADER}/chassis"]])
+    yf = yaw_of(truth.quaternion_wxyz[idx[f"{FOLLOWER}/chassis"]])
+    heading = math.atan2(math.sin(yl) + math.sin(yf), math.cos(yl) + math.cos(yf))
+    c, s = math.cos(heading), math.sin(heading)
+    dx, dy = follow[0] - lead[0], follow[1] - lead[1]
+    return np.array([c * dx + s * dy, -s * dx + c * dy])
 
 
 def speed_profile_numbers(series, delay_s: float, base_speed_mps: float) -> dict:
@@ -210,6 +225,8 @@ def run_once(link: ExecutiveLink, spec: TableSpec, condition: Condition, distanc
     record = run_record(spec, distance_cm, result, world)
     if start is not None and end is not None:
         record["formation_error_truth_m"] = {"along_track": end[0] - start[0], "lateral": end[1] - start[1]}
+        moved = relative_formation(truth.latest, "gripper") - relative_formation(truth.first_since_mark, "gripper")
+        record["gripper_error_m"] = [float(moved[0]), float(moved[1])]
     return record
 
 
@@ -322,6 +339,11 @@ def summary_lines(document: dict) -> list[str]:
             line += (f"; SIM_TRUTH formation error at the end, median |along| "
                      f"{1000 * np.median([abs(e['along_track']) for e in errors]):.1f} mm, |lateral| "
                      f"{1000 * np.median([abs(e['lateral']) for e in errors]):.1f} mm")
+        grippers = [r["gripper_error_m"] for r in records if r.get("gripper_error_m")]
+        if grippers:
+            line += (f" (chassis, world frame); grippers in the team frame, median |along| "
+                     f"{1000 * np.median([abs(g[0]) for g in grippers]):.1f} mm, |lateral| "
+                     f"{1000 * np.median([abs(g[1]) for g in grippers]):.1f} mm")
         lows = [r["min_speed_during_delay_of_vb"] for r in records if r.get("min_speed_during_delay_of_vb") is not None]
         if lows:
             rec = [r["recovery_s"] for r in records if r.get("recovery_s") is not None]

@@ -30,8 +30,7 @@ import rcc
 from ..executive_link import ExecutiveLink
 from ..mission.truth import TruthMonitor
 from ..status_recorder import StatusRecorder
-from ..viewers.scene import yaw_of
-from .beam_carry import ExperimentError, execute
+from .beam_carry import ExperimentError, execute, relative_formation
 
 Cmd = rcc.command_t
 Result = rcc.motion_result_t
@@ -68,19 +67,6 @@ CONDITION_NAMES = tuple(FormationCondition(law, m).name for m in MOTIONS for law
 def world_seed_of(seed: int, repetition: int) -> int:
     """The world of repetition r: shared by every condition (conditions compare pairwise)."""
     return int(np.random.default_rng([seed, repetition, 30]).integers(0, 2**31 - 1))
-
-
-def relative_formation(truth: rcc.sim_truth_t, part: str) -> np.ndarray:
-    """The follower's `part` ("gripper" or "chassis") relative to the leader's, in the team frame
-    (x along the mean chassis heading, y left), m."""
-    idx = {n: i for i, n in enumerate(truth.body_names)}
-    lead, follow = truth.position_m[idx[f"{LEADER}/{part}"]], truth.position_m[idx[f"{FOLLOWER}/{part}"]]
-    yl = yaw_of(truth.quaternion_wxyz[idx[f"{LEADER}/chassis"]])
-    yf = yaw_of(truth.quaternion_wxyz[idx[f"{FOLLOWER}/chassis"]])
-    heading = math.atan2(math.sin(yl) + math.sin(yf), math.cos(yl) + math.cos(yf))
-    c, s = math.cos(heading), math.sin(heading)
-    dx, dy = follow[0] - lead[0], follow[1] - lead[1]
-    return np.array([c * dx + s * dy, -s * dx + c * dy])
 
 
 def motion_fields(condition: FormationCondition) -> list[tuple[int, dict]]:
