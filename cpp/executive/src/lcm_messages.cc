@@ -169,6 +169,8 @@ rcc::motion_result_t to_message(const JobResult& job) {
     result.force_y_raw_std_n[r] = o.stats[i].force_y_raw_std_n;
     result.drive_error_mean_nm[r] = o.stats[i].drive_error_mean_nm;
     result.drive_error_std_nm[r] = o.stats[i].drive_error_std_nm;
+    result.peak_torque_z_nm[r] = o.stats[i].peak_torque_z_nm;
+    result.peak_force_y_n[r] = o.stats[i].peak_force_y_n;
   }
   if (o.first_tripped_rover >= 0) result.trip_utime[o.first_tripped_rover] = to_utime(o.first_trip_time_s);
   result.stats_start_utime = to_utime(o.stats[0].window_start_s);

@@ -37,6 +37,7 @@ void WrenchStatistics::close_tick(core::RoverId rover, double time_s, const core
   ticks_[r].push_back(TickSample{time_s, mean.torque_nm.z() - reference.torque_z0_nm,
                                  mean.force_n.y() - reference.force_y0_n,
                                  core::drive_error_nm(mean, reference, lever_arm_m),
+                                 std::abs(mean.torque_nm.z()), std::abs(mean.force_n.y()),
                                  raw_since_tick_[r]});
   raw_since_tick_[r] = RawSums{};
 }
@@ -59,6 +60,8 @@ WrenchStats WrenchStatistics::finish_rover(const std::vector<TickSample>& ticks,
   double sum_t = 0, sum_tt = 0, sum_f = 0, sum_ff = 0, sum_e = 0, sum_ee = 0;
   RawSums raw;
   for (const TickSample& s : ticks) {
+    stats.peak_torque_z_nm = std::max(stats.peak_torque_z_nm, s.abs_torque_z_nm);
+    stats.peak_force_y_n = std::max(stats.peak_force_y_n, s.abs_force_y_n);
     if (s.time_s < window_start_s || s.time_s > window_end_s) continue;
     ++stats.samples;
     sum_t += s.torque_z_nm;

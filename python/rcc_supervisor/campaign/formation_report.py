@@ -1,6 +1,7 @@
 """The formation campaign's figures per condition (experiments/formation_trials.py): the peaks of
 the 20-sample averages on each wrist and the formation error at the end (SIM_TRUTH, the change
-since the references' capture; grippers, and chassis beside them), over the trials that ran."""
+since the references' capture; grippers, and chassis beside them), over the trials that ran; and
+the mission's transport peak of the leader's |T_Z|."""
 
 from __future__ import annotations
 
@@ -28,7 +29,22 @@ def formation_summary(valid: list[dict]) -> dict:
             "chassis_lateral_median_abs_m": float(np.nanmedian(np.abs(chassis[:, 1])))}
 
 
+def transport_summary(valid: list[dict]) -> dict:
+    """The mission's transport: the leader's largest |T_Z| of its averaged wrench over the trials
+    that reached it (the executive's motion results, mission/runner.py); {} for other experiments."""
+    leader = np.array([r["statistics"]["transport_leader_peak_torque_z_nm"] for r in valid
+                       if (r.get("statistics") or {}).get("transport_leader_peak_torque_z_nm") is not None], dtype=float)
+    if not len(leader):
+        return {}
+    return {"transport_trials": int(len(leader)), "transport_leader_peak_torque_z_max_nm": float(leader.max()),
+            "transport_leader_peak_torque_z_median_nm": float(np.median(leader))}
+
+
 def format_formation(s: dict, indent: str) -> list[str]:
+    if "transport_trials" in s:
+        return [f"{indent}transport ({s['transport_trials']} trials): the leader's peak |T_Z| largest "
+                f"{s['transport_leader_peak_torque_z_max_nm']:.2f} N·m, median "
+                f"{s['transport_leader_peak_torque_z_median_nm']:.2f}"]
     if "peak_torque_z_max_nm" not in s:
         return []
     return [f"{indent}peaks (20-sample averages): |T_Z| largest {s['peak_torque_z_max_nm']:.2f} N·m "

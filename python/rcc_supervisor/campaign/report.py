@@ -20,7 +20,7 @@ import numpy as np
 from scipy import stats
 
 from .build_report import build_summary, format_build
-from .formation_report import format_formation, formation_summary
+from .formation_report import format_formation, formation_summary, transport_summary
 from .store import read_table
 
 CONFIDENCE = 0.95
@@ -90,6 +90,7 @@ def summarize(rows: list[dict]) -> dict[str, dict]:
             entry.update(iterations_mean=float(iterations.mean()), iterations_mean_ci=bootstrap(iterations, np.mean),
                          largest_error_m=float(np.nanmax(errors)) if np.isfinite(errors).any() else math.nan)
         entry.update(formation_summary(valid))
+        entry.update(transport_summary(valid))
         entry.update(build_summary(valid, wilson))
         walls = np.array([r["wall_s"] for r in valid], dtype=float)
         entry["wall_s_per_trial"] = float(np.nanmean(walls)) if len(walls) else math.nan

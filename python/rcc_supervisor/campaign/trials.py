@@ -198,7 +198,9 @@ def _mission_row(condition: str, repetition: int, result: MissionResult, *, seed
                alignment_error_srr_m=float(errors.get("srr", NAN)),
                alignment_error_srr2k_m=float(errors.get("srr2k", NAN)),
                initial_conditions=initial_conditions or {},
-               statistics={"lost_sight_of_both": bool(result.lost_sight_of_both), "redraws": int(redraws)},
+               statistics={"lost_sight_of_both": bool(result.lost_sight_of_both), "redraws": int(redraws),
+                           "transport_leader_peak_torque_z_nm": result.leader_peak_torque_z_nm("transport"),
+                           "peaks": result.peaks},
                simulated_s=float(result.simulated_s), reason=result.reason)
     if result.outcome != SUCCESS:
         row.update(outcome="failure", failure_kind=result.outcome.removesuffix("_failure"))

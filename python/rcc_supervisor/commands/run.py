@@ -282,7 +282,8 @@ def summarize(args, plan: Plan, link: ExecutiveLink, ending: Ending, exit_code: 
     if ending.faults:
         summary["faults"] = list(ending.faults)
     if ending.result is not None:
-        summary.update(commands=ending.result.commands, seated_by_truth=ending.result.seated_by_truth)
+        summary.update(commands=ending.result.commands, seated_by_truth=ending.result.seated_by_truth,
+                       peaks=ending.result.peaks)
     summary.update(wall_s=wall_s, simulated_s=link.last_executive_utime * 1e-6, executive_exit_code=exit_code)
     # What the supervisor dropped, per channel and why (inbox.py): junk, forgeries, replays.
     summary.update(dropped=link.inbox.summary(), resends=link.counters.resends)

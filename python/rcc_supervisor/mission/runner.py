@@ -19,7 +19,7 @@ Nothing here stops the rovers, writes files or prints: the callers do what they 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 from typing import Callable
@@ -74,6 +74,16 @@ class MissionResult:
     seated_by_truth: bool               # SIM_TRUTH shows a placed beam seated
     commands: dict[str, float]          # sent, acknowledged, accepted, answered, simulated_s
     record: MissionRecord | None        # None: the set-up failed and the mission never started
+    # Per step: each rover's largest |T_Z| (N·m) and |F_Y| (N) of its averaged wrench, [SRR, SRR2K],
+    # and the step's leader (TeamClient.peaks, the executive's motion results).
+    peaks: dict[str, dict] = field(default_factory=dict)
+
+    def leader_peak_torque_z_nm(self, step: str) -> float | None:
+        """The step's leader's largest |T_Z|; None when the step never ran."""
+        entry = self.peaks.get(step)
+        if not entry or entry.get("leader") not in ("srr", "srr2k"):
+            return None
+        return entry["torque_z_nm"][0 if entry["leader"] == "srr" else 1]
 
     @property
     def total_iterations(self) -> int:
@@ -153,7 +163,12 @@ class MissionRun:
             alignment_error_m=dict(record.alignment_error_m) if record else {},
             lost_sight_of_both=record.lost_sight_of_both if record else False,
             simulated_s=self.client.counts.simulated_s, seated_by_truth=self.truth.seated_placed_beams() > 0,
-            commands=dict(vars(self.client.counts)), record=record)
+            commands=dict(vars(self.client.counts)), record=record, peaks=self._peaks(record))
+
+    def _peaks(self, record: MissionRecord | None) -> dict[str, dict]:
+        leaders = {s["step"]: s.get("leader") for s in record.steps} if record else {}
+        return {step: {**entry, "leader": leaders.get(step)}
+                for step, entry in self.client.peaks.items() if step in leaders}
 
 
 def run_mission(link: ExecutiveLink, settings: dict, procedure: Procedure, steps: Steps,

@@ -85,7 +85,9 @@ class Mission:
             self.client.set_leader(self.leader)
             self.record.leader_changes.append(f"{step}: {self.leader} leads")
             self.progress(f"[{step}] roles change: {self.leader} leads, {OTHER[self.leader]} follows")
-        self.record.steps.append({"step": step, "start_utime": self.client.link.last_executive_utime})
+        self.client.step = step
+        self.record.steps.append({"step": step, "leader": self.leader,
+                                  "start_utime": self.client.link.last_executive_utime})
         self.publisher.publish(step, "BEGIN", self.leader, f"{step} begins")
 
     def _end(self) -> None:

@@ -73,6 +73,11 @@ class TeamClient:
     # (kind, what, fields, result) -> the recovered motion's result, or None to fail as before.
     recover: object = None
     on_result: object = None   # called with each command's result (the build's trace of the team)
+    # The step the results count for (the mission sets it as each step begins), and per step the
+    # largest |T_Z| (N·m) and |F_Y| (N) of each rover's averaged wrench over its motions
+    # (motion_result_t.peak_*; index 0 SRR, 1 SRR2K).
+    step: str = ""
+    peaks: dict = field(default_factory=dict)
     _observations: dict = field(default_factory=dict)
     _last_exchange: object = None
     _subscriptions: list = field(default_factory=list)
@@ -129,9 +134,16 @@ class TeamClient:
         self.counts.answered += 1
         self.counts.simulated_s += result.duration_s
         self._last_exchange = exchange
+        self._note_peaks(result)
         if self.on_result is not None:
             self.on_result(result)
         return result
+
+    def _note_peaks(self, result: rcc.motion_result_t) -> None:
+        entry = self.peaks.setdefault(self.step, {"torque_z_nm": [0.0, 0.0], "force_y_n": [0.0, 0.0]})
+        for i in range(2):
+            entry["torque_z_nm"][i] = max(entry["torque_z_nm"][i], float(result.peak_torque_z_nm[i]))
+            entry["force_y_n"][i] = max(entry["force_y_n"][i], float(result.peak_force_y_n[i]))
 
     @property
     def last_command(self) -> rcc.command_t | None:

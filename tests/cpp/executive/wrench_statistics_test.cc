@@ -59,6 +59,19 @@ TEST(WrenchStatisticsTest, ValuesAreRelativeToTheReferenceAndTheDriveErrorIsEqua
   EXPECT_NEAR(stats[1].drive_error_std_nm, 0.6 / std::sqrt(2.0), 1e-12);  // two values 0.6 apart
 }
 
+TEST(WrenchStatisticsTest, PeaksAreOfTheAveragedWrenchOverTheWholeMotionNotTheReference) {
+  WrenchStatistics dut(16);
+  const core::FormationReference reference{0.5, 2.0};  // T_Z0, F_Y0: the peaks do not subtract them
+  dut.close_tick(kSrr, 1.0, wrench(-3.2, 1.0), reference, 0.0);   // before the window
+  dut.close_tick(kSrr, 5.0, wrench(0.8, -11.5), reference, 0.0);  // inside it
+  dut.close_tick(kSrr, 9.0, wrench(1.1, 4.0), reference, 0.0);    // after it
+  const auto stats = dut.finish(4.0, 6.0);
+  EXPECT_EQ(stats[0].samples, 1);
+  EXPECT_DOUBLE_EQ(stats[0].peak_torque_z_nm, 3.2) << "the largest |T_Z|, of a tick outside the window";
+  EXPECT_DOUBLE_EQ(stats[0].peak_force_y_n, 11.5) << "the largest |F_Y|, negative";
+  EXPECT_EQ(stats[1].peak_torque_z_nm, 0.0) << "SRR2K had no tick";
+}
+
 TEST(WrenchStatisticsTest, RawSamplesGoWithTheTickTheyPrecede) {
   WrenchStatistics dut(16);
   const core::FormationReference reference{1.0, 0.0};

@@ -96,6 +96,10 @@ struct WrenchStats {
   double force_y_raw_std_n = 0.0;
   double window_start_s = 0.0;
   double window_end_s = 0.0;
+  /// The largest |T_Z| and |F_Y| of the averaged wrench over every tick of the motion (not only
+  /// the window; not relative to the reference): what the law and the safety monitor read.
+  double peak_torque_z_nm = 0.0;
+  double peak_force_y_n = 0.0;
 };
 
 enum class MotionStatus : int8_t { kDone = 0, kFailed = 1, kStopped = 2 };

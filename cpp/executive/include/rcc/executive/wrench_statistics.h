@@ -6,7 +6,8 @@
 //   every action tick:     close_tick   the tick's averaged T_Z − T_Z0, F_Y − F_Y0 and Eq. 5's
 //                                       E_D = T_Z − T_Z0 − l·F_Y, with the raw samples since the
 //                                       previous tick
-//   at the end:            finish       over the ticks with window_start_s <= t <= window_end_s
+//   at the end:            finish       over the ticks with window_start_s <= t <= window_end_s;
+//                                       the peaks of |T_Z| and |F_Y| over every tick
 //
 // Everything is relative to the rover's formation reference (the paper zeroes forces and torques
 // before setting the references to the initial values, §4.1). σ is the sample standard deviation
@@ -58,6 +59,8 @@ struct TickSample {
   double torque_z_nm;     // the tick's averaged wrench
   double force_y_n;
   double drive_error_nm;  // Eq. 5's E_D of the tick's averaged wrench
+  double abs_torque_z_nm; // |T_Z| and |F_Y| of the averaged wrench itself (for the peaks)
+  double abs_force_y_n;
   RawSums raw;            // the tick's raw samples
 };
 
