@@ -48,7 +48,7 @@ def test_statistics_are_medians_over_the_trials_that_ended_and_the_formation_err
     assert s["formation_lateral_median_m"] == pytest.approx(-0.0035)
     assert s["formation_along_max_abs_m"] == pytest.approx(0.100)
     text = format_report({"name": "t", "experiment": "table1", "seed": 1, "trials": 6}, {"c": s})
-    assert "formation error at the end (truth, median): along +3.5" in text
+    assert "formation error at the end (truth, median; chassis, world frame): along +3.5" in text
     assert "lateral -3.5" in text and "largest |100.0|" in text
     assert "over the raw 200 Hz samples: median 2.800" in text
 
