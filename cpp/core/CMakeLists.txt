@@ -6,6 +6,7 @@ add_library(rcc_core STATIC
   src/pi_velocity.cc
   src/follower_velocity.cc
   src/formation_steering.cc
+  src/formation_settle.cc
   src/ft_averager.cc
   src/safety_monitor.cc
   src/fault_schedule.cc

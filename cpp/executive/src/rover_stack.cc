@@ -63,6 +63,7 @@ RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config,
       safety_(config.safety),
       follower_(config.control),
       steering_(config.control.steering),
+      settle_(config.control.steering.settle),
       first_step_mps_{config.control.drive.max_step_cmps * 0.01, config.control.crab.max_step_cmps * 0.01} {}
 
 bool RoverStack::on_ft_sample(const core::Wrench& sample) noexcept {
@@ -129,6 +130,7 @@ void RoverStack::begin(int64_t motion_id, const core::WheelOdometry& odometry, b
   commanded_speed_ = 0.0;
   follower_.end_motion();
   steering_.begin();
+  settle_start_s_ = -1.0;
 }
 
 void RoverStack::end_motion() noexcept {
@@ -226,8 +228,10 @@ RoverStack::TickPlan RoverStack::follow(double now_s, const core::WheelOdometry&
   } else if (finished_) {
     plan.mode = RoverMode::kStopped;
   } else if (!leader && action.leader_done && !is_independent(r.kind)) {
-    finished_ = true;  // the leader reached its target: stop with it
-    plan.mode = RoverMode::kStopped;
+    if (!settle(now_s, action, plan)) {
+      finished_ = true;  // the leader reached its target: stop with it (a turn: once settled)
+      plan.mode = RoverMode::kStopped;
+    }
   } else if (r.kind == MotionKind::kArm) {
     const double lift_error = std::abs(odometry.arm_position_m[0] - r.arm.lift_m);
     const double extend_error = std::abs(odometry.arm_position_m[1] - r.arm.extend_m);
@@ -305,6 +309,27 @@ double RoverStack::follower_speed(const MotionRequest& r, core::PiStep& pi) noex
   }
   pi = follower_.step(averager_.mean());
   return pi.velocity_mps;
+}
+
+bool RoverStack::settle(double now_s, const TeamAction& action, TickPlan& plan) noexcept {
+  const MotionRequest& r = action.request;
+  if (r.kind != MotionKind::kTurn || !r.velocity_control ||
+      r.formation_law != core::FormationLaw::kSteering || !settle_.enabled()) {
+    return false;
+  }
+  if (settle_start_s_ < 0.0) {
+    settle_start_s_ = now_s;
+    settle_.begin();
+  }
+  if (now_s - settle_start_s_ > settle_.duration_max_s()) return false;
+  const double own = core::drive_error_nm(averager_.mean(), follower_.reference(), follower_.lever_arm_m());
+  const core::SettleStep step = settle_.step(place_.side, 0.5 * (own + action.leader_drive_error_nm));
+  if (step.settled) return false;
+  plan.mode = RoverMode::kTurn;
+  plan.command = core::BodyVelocityCommand{};
+  plan.command.vx_mps = step.vx_mps;
+  commanded_speed_ = std::abs(step.vx_mps);
+  return true;
 }
 
 void RoverStack::steer(const TeamAction& action, core::BodyVelocityCommand& command) noexcept {

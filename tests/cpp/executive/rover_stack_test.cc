@@ -141,6 +141,66 @@ TEST_F(RoverStackTest, SteeredTurnFollowerRunsTheLeadersSpeedPastItsOwnTargetUnt
   EXPECT_TRUE(dut.finished());
 }
 
+TEST_F(RoverStackTest, AfterASteeredTurnTheFollowerBacksOffItsLeadUntilBothWristsAreQuiet) {
+  config.control.steering.settle.duration_max_s = 5.0;
+  action.request.kind = MotionKind::kTurn;
+  action.request.angle_rad = 0.02;
+  action.request.velocity_control = true;
+  action.request.formation_law = core::FormationLaw::kSteering;
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);  // on the right of the leader
+  dut.set_role(Role::kFollower);
+  const auto feed = [&](double torque_z_nm) {  // ±0.1 mN·m apart: a sensor that is not stuck
+    core::Wrench w;
+    for (int i = 0; i < config.timing.ft_samples_per_action; ++i) {
+      w.torque_nm.z() = torque_z_nm + (i % 2 == 0 ? 1e-4 : -1e-4);
+      dut.on_ft_sample(w);
+    }
+  };
+  feed(0.0);
+  ASSERT_TRUE(dut.capture_reference());
+  dut.begin(1, odometry);
+  TeamAction done = action;
+  done.leader_done = true;
+  // Ahead on the arc, on the right: both wrists twist T_Z > 0 (E_A = 0.3 N·m).
+  feed(0.3);
+  done.leader_drive_error_nm = 0.3;
+  done.sent_s = now;
+  const core::BodyVelocityCommand back = tick(dut, &done);
+  EXPECT_LT(back.vx_mps, 0.0) << "a follower ahead backs";
+  EXPECT_NEAR(back.vx_mps, -0.006, 1e-9) << "K·E_A = 0.02 · 0.3";
+  EXPECT_FALSE(dut.finished());
+  feed(0.0);
+  done.leader_drive_error_nm = 0.0;
+  for (int i = 0; i < config.control.steering.settle.hold_ticks - 1; ++i) {
+    done.sent_s = now;
+    tick(dut, &done);
+    ASSERT_FALSE(dut.finished()) << "tick " << i << " inside the deadband, not yet hold_ticks";
+  }
+  done.sent_s = now;
+  EXPECT_EQ(tick(dut, &done).vx_mps, 0.0);
+  EXPECT_TRUE(dut.finished()) << "hold_ticks inside the deadband: settled";
+}
+
+TEST_F(RoverStackTest, ASettleEndsAfterItsLongestDurationEvenWithTheWristStillTwisted) {
+  config.control.steering.settle.duration_max_s = 1.0;
+  action.request.kind = MotionKind::kTurn;
+  action.request.velocity_control = true;
+  action.request.formation_law = core::FormationLaw::kSteering;
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
+  dut.set_role(Role::kFollower);
+  dut.begin(1, odometry);
+  TeamAction done = action;
+  done.leader_done = true;
+  done.leader_drive_error_nm = 0.5;  // never settles: E_A = 0.25 with the follower's own at 0
+  int ticks = 0;
+  for (; ticks < 50 && !dut.finished(); ++ticks) {
+    done.sent_s = now;
+    tick(dut, &done);
+  }
+  EXPECT_GE(ticks, 10);
+  EXPECT_LE(ticks, 12) << "1 s of 10 Hz ticks, then the turn ends";
+}
+
 TEST_F(RoverStackTest, PaperTurnFollowerEndsOnItsOwnProfile) {
   action.request.kind = MotionKind::kTurn;
   action.request.angle_rad = 0.02;

@@ -33,6 +33,25 @@ struct SteeringChannelConfig {
   }
 };
 
+/// [control.steering.settle]: after a team turn under the steering law, the leader at rest, the
+/// follower's own move against the along-arc error (formation_settle.h).
+struct SettleConfig {
+  double duration_max_s = 0.0;          // s; 0: the turn ends with the leader (no settle)
+  double along_gain_mps_per_nm = 0.02;  // m/s per N·m of E_A
+  double max_speed_mps = 0.01;          // |v_x| limit, m/s
+  double along_deadband_nm = 0.03;      // |E_A| within it for hold_ticks ticks: settled
+  int hold_ticks = 3;                   // action ticks in a row
+
+  template <class V>
+  void visit(V& v) {
+    v.real("duration_max_s", duration_max_s, {0.0, 60.0}, "s");
+    v.real("along_gain_mps_per_nm", along_gain_mps_per_nm, {0.0, 1.0}, "m/s per N·m");
+    v.real("max_speed_mps", max_speed_mps, {0.0, 0.1}, "m/s");
+    v.real("along_deadband_nm", along_deadband_nm, {0.0, 1.0}, "N·m");
+    v.integer("hold_ticks", hold_ticks, {1, 100});
+  }
+};
+
 /// [control.steering]: the follower's corrections across the motion.
 struct SteeringConfig {
   /// Spacing, drives and turns: a crab angle (rad) against E_S = F_Y − F_Y0 (N).
@@ -43,6 +62,8 @@ struct SteeringConfig {
   SteeringChannelConfig along_turn{0.3, 0.03, 3.0, 0.15, 0.01, "N·m", "rad"};
   /// Heading, every formation motion: a curvature (1/m) against E_H = E_D,L − E_D,F (N·m).
   SteeringChannelConfig heading{0.15, 0.0, 0.0, 0.3, 0.05, "N·m", "1/m"};
+  /// After a team turn: the follower's settle against the along-arc error.
+  SettleConfig settle;
 
   template <class V>
   void visit(V& v) {
@@ -50,6 +71,7 @@ struct SteeringConfig {
     v.section("along_crab", along_crab);
     v.section("along_turn", along_turn);
     v.section("heading", heading);
+    v.section("settle", settle);
   }
 };
 

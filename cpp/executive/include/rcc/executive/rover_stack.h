@@ -34,6 +34,7 @@
 
 #include "rcc/config/rcc_config.h"
 #include "rcc/core/follower_velocity.h"
+#include "rcc/core/formation_settle.h"
 #include "rcc/core/formation_steering.h"
 #include "rcc/core/ft_averager.h"
 #include "rcc/core/plant.h"
@@ -146,6 +147,9 @@ class RoverStack {
   /// The follower's steering corrections added to `command` (formation_steering.h), when the
   /// motion asks for the steering law.
   void steer(const TeamAction& action, core::BodyVelocityCommand& command) noexcept;
+  /// After a steering-law team turn whose leader is done: the follower's settle against the
+  /// along-arc error (formation_settle.h) into plan; false once settled, timed out or not asked.
+  bool settle(double now_s, const TeamAction& action, TickPlan& plan) noexcept;
   void fill_status(const TickPlan& plan, RoverStatusRecord& status) const noexcept;
   double progress_along(const TeamAction& action, const core::WheelOdometry& odometry) const noexcept;
   double target_of(const TeamAction& action) const noexcept;
@@ -164,6 +168,7 @@ class RoverStack {
   core::SafetyMonitor safety_;
   core::FollowerVelocityController follower_;
   core::FormationSteering steering_;
+  core::FormationSettle settle_;
   std::array<double, 2> first_step_mps_;  // ΔV_MAX of the drive and crab laws, m/s
   bool tick_ready_ = false;
 
@@ -182,6 +187,7 @@ class RoverStack {
   bool rolling_ = false;          // the wheels have begun to roll in this motion
   double profile_speed_ = 0.0;   // the trapezoid's current speed (open loop)
   double commanded_speed_ = 0.0;
+  double settle_start_s_ = -1.0;  // when the follower's settle began (-1: not yet)
 };
 
 }  // namespace rcc::executive
