@@ -1,8 +1,6 @@
 // The TOML document of a simulated run (see sim_run_config.h).
 #include "rcc/apps/sim_run_config.h"
 
-#include <cmath>
-
 #include "rcc/config/schema.h"
 #include "rcc/config/toml_document.h"
 
@@ -11,13 +9,6 @@ namespace rcc::apps {
 void SimRunConfig::validate() const {
   core::validate_fields(*this, "");
   timing.physics_steps_per_ft_sample();
-  if (std::abs(control.lateral_force_lever_arm_m - world.wrist.sensor_to_grasp_m) > 1e-3) {
-    throw core::ConfigError(
-        "control.lateral_force_lever_arm_m = " + core::format_value(control.lateral_force_lever_arm_m) +
-        " does not match world.wrist.sensor_to_grasp_m = " +
-        core::format_value(world.wrist.sensor_to_grasp_m) +
-        "; accepted: equal within 0.001 m (the lever arm of T_FY is the sensor-to-grasp distance)");
-  }
   validate_rules();
 }
 

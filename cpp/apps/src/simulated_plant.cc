@@ -3,7 +3,9 @@
 
 #include <memory>
 
+#include "rcc/sim/hardware_errors.h"
 #include "rcc/sim/world.h"
+#include "rcc/vision/renderer.h"
 
 namespace rcc::apps {
 
@@ -32,6 +34,13 @@ executive::PlantSetup simulated_plant(const sim::WorldConfig& world, double phys
       built.start_grasped = request.start->grasped;
     }
     return std::unique_ptr<core::Plant>(std::make_unique<sim::World>(built, physics_dt_s));
+  };
+  // The rovers' builds do not change with the world's seed: one draw serves every reset.
+  setup.make_renderer = [errors = sim::draw_hardware_errors(world.errors)](
+                            core::RoverId rover, const core::StereoCameraConfig& believed,
+                            const core::RenderConfig& render, std::uint64_t noise_seed) {
+    return std::make_unique<vision::StereoRenderer>(sim::camera_as_built(believed, errors, rover),
+                                                    render, noise_seed);
   };
   return setup;
 }

@@ -48,7 +48,8 @@ ExecutiveNode::ExecutiveNode(const config::RccConfig& config, PlantSetup plant, 
                 config_.executive.watchdog_timeout_s, config_.executive.lockstep_beacon_margin_s) {
   interrupts_.watchdog_timeout_s = config_.executive.watchdog_timeout_s;
   const PlantSetup& setup = plant_setup_;
-  observation_ = std::make_unique<ObservationService>(config_, setup.geometry.beam, setup.world_seed);
+  observation_ = std::make_unique<ObservationService>(config_, setup.geometry.beam, setup.world_seed,
+                                                      setup.make_renderer);
   plant_ = setup.make_plant(PlantRequest{static_cast<int64_t>(setup.world_seed), std::nullopt});
   loop_ = std::make_unique<ControlLoop>(*plant_, config_, setup.geometry, setup.world_seed, telemetry_);
   loop_->settle_and_capture(1.0 / config_.timing.action_rate_hz);

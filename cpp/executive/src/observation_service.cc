@@ -2,6 +2,7 @@
 #include "rcc/executive/observation_service.h"
 
 #include <cmath>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -27,8 +28,9 @@ EncodedImage encode(const cv::Mat& image, int downscale) {
 }  // namespace
 
 ObservationService::ObservationService(const config::RccConfig& config,
-                                       const core::BeamGeometry& beam, std::uint64_t world_seed)
-    : config_(config), beam_(beam) {
+                                       const core::BeamGeometry& beam, std::uint64_t world_seed,
+                                       RendererFactory make_renderer)
+    : config_(config), beam_(beam), make_renderer_(std::move(make_renderer)) {
   for (int r = 0; r < core::kRoverCount; ++r) {
     const auto id = static_cast<core::RoverId>(r);
     const core::StereoCameraConfig& camera = config_.cameras.of(core::rover_name(id));
@@ -45,9 +47,14 @@ void ObservationService::reseed(std::uint64_t world_seed) {
     const core::StereoCameraConfig& camera = config_.cameras.of(core::rover_name(id));
     // One seed per world: the renderers' noise streams derive from the world's seed.
     const auto seed = world_seed * 2 + static_cast<std::uint64_t>(r);
-    renderers_[static_cast<std::size_t>(r)] =
-        std::make_unique<vision::StereoRenderer>(camera, config_.vision.render, seed);
+    renderers_[static_cast<std::size_t>(r)] = renderer(id, camera, seed);
   }
+}
+
+std::unique_ptr<vision::StereoRenderer> ObservationService::renderer(
+    core::RoverId rover, const core::StereoCameraConfig& believed, std::uint64_t noise_seed) const {
+  if (make_renderer_) return make_renderer_(rover, believed, config_.vision.render, noise_seed);
+  return std::make_unique<vision::StereoRenderer>(believed, config_.vision.render, noise_seed);
 }
 
 ObservationService::~ObservationService() = default;
@@ -64,11 +71,11 @@ RoverObservation ObservationService::observe(core::Plant& plant, core::RoverId r
   const double baseline_error = faults != nullptr ? faults->camera_baseline_error(r, now_s) : 0.0;
   std::unique_ptr<vision::StereoRenderer> miscalibrated;
   if (yaw_error != 0.0 || baseline_error != 0.0) {  // fault injection: the true camera differs
-    core::StereoCameraConfig truth = config_.cameras.of(core::rover_name(rover));
-    truth.mount_yaw_rad += yaw_error;
-    truth.baseline_m *= 1.0 + baseline_error;
-    miscalibrated = std::make_unique<vision::StereoRenderer>(
-        truth, config_.vision.render, (world_seed_ * 2 + static_cast<std::uint64_t>(r)) ^ 0x4D495343ULL);
+    core::StereoCameraConfig faulty = config_.cameras.of(core::rover_name(rover));
+    faulty.mount_yaw_rad += yaw_error;
+    faulty.baseline_m *= 1.0 + baseline_error;
+    miscalibrated =
+        renderer(rover, faulty, (world_seed_ * 2 + static_cast<std::uint64_t>(r)) ^ 0x4D495343ULL);
   }
   vision::StereoRenderer& renderer =
       miscalibrated ? *miscalibrated : *renderers_[static_cast<std::size_t>(rover)];

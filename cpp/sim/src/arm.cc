@@ -52,7 +52,7 @@ void World::Impl::build_arm(int r, const Vector3d& grasp_p) {
   const Eigen::Matrix3d R = team_rotation();
   // The wrist (gripper + sensor) has its centre at the sensor origin, sensor_to_grasp_m behind
   // the grasp point.
-  const double l = cfg.wrist.sensor_to_grasp_m;
+  const double l = rv.sensor_to_grasp_m;
   const Vector3d sensor_p = grasp_p + R * Vector3d(-l, 0, 0);
   rv.extension = detail::make_box_body(world, sensor_p + R * Vector3d(-0.5 * detail::kArmLinkLengthM, 0, 0), R,
                                        c.arm_mass_kg, Vector3d(detail::kArmLinkLengthM, 0.08, 0.08));
@@ -109,7 +109,7 @@ void World::Impl::apply_arm_servos(Rover& rv) {
 
 Vector3d World::Impl::grasp_point(const Rover& rv) const {
   return to_eigen(dBodyGetPosition(rv.wrist)) +
-         rotation_of(rv.wrist) * Vector3d(cfg.wrist.sensor_to_grasp_m, 0.0, 0.0);
+         rotation_of(rv.wrist) * Vector3d(rv.sensor_to_grasp_m, 0.0, 0.0);
 }
 
 void World::Impl::attach(int r, int beam_id) {

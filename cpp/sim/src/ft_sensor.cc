@@ -25,7 +25,18 @@ double FtSensor::torque_noise_sigma_nm() const {
   return cfg_.torque_noise_density_nm_per_rthz * std::sqrt(cfg_.sample_rate_hz / 2.0);
 }
 
-core::Wrench FtSensor::read(const core::Wrench& wrench, double now_s) {
+void FtSensor::set_gain(const Eigen::Matrix3d& force_gain, const Eigen::Matrix3d& torque_gain) {
+  gained_ = true;
+  force_gain_ = force_gain;
+  torque_gain_ = torque_gain;
+}
+
+core::Wrench FtSensor::read(const core::Wrench& input, double now_s) {
+  core::Wrench wrench = input;
+  if (gained_) {
+    wrench.force_n = force_gain_ * input.force_n;
+    wrench.torque_nm = torque_gain_ * input.torque_nm;
+  }
   const double elapsed = read_before_ ? std::max(now_s - last_read_s_, 0.0) : 0.0;
   last_read_s_ = now_s;
   read_before_ = true;

@@ -77,6 +77,7 @@ void World::Impl::build_rovers(std::uint64_t kinematic_seed, std::uint64_t rippl
       wh.ripple_phi2 = 2.0 * M_PI * ripple.uniform();
     }
     const Vector3d grasp_p(grasp_xy.x(), grasp_xy.y(), ground_z + 0.005 + c.carry_height_m);
+    rv.sensor_to_grasp_m = cfg.wrist.sensor_to_grasp_m + errors.rovers[static_cast<std::size_t>(r)].lever_arm_m;
     build_arm(r, grasp_p);
   }
 }

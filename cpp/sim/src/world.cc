@@ -50,9 +50,11 @@ bool is_power_of_ten(std::int64_t n) {
 
 }  // namespace
 
-World::Impl::Impl(const WorldConfig& config, double physics_dt) : cfg(config), dt(physics_dt) {
+World::Impl::Impl(const WorldConfig& config, double physics_dt)
+    : errors(draw_hardware_errors(config.errors)), cfg(config), dt(physics_dt) {
   core::validate_fields(cfg, "world");
   check_cross_field(cfg);
+  cfg = as_built(config, errors);
   if (!(physics_dt > 0.0) || physics_dt > 0.02) {
     throw core::ConfigError("physics_dt_s = " + core::format_value(physics_dt) +
                             ": accepted (0, 0.02] s");
@@ -96,6 +98,10 @@ World::Impl::Impl(const WorldConfig& config, double physics_dt) : cfg(config), d
     rovers[static_cast<std::size_t>(r)].sensor = std::make_unique<detail::FtSensor>(
         cfg.ft_sensor, detail::mix_seed(seed, detail::kStreamSensorBias + 100 * r),
         detail::mix_seed(seed, r == 0 ? detail::kStreamSensorNoiseSrr : detail::kStreamSensorNoiseSrr2k));
+    if (errors.drawn) {
+      const RoverHardwareErrors& e = errors.rovers[static_cast<std::size_t>(r)];
+      rovers[static_cast<std::size_t>(r)].sensor->set_gain(e.force_gain, e.torque_gain);
+    }
     detail::Gaussian bias(detail::mix_seed(seed, detail::kStreamGyro + 100 * r));
     rovers[static_cast<std::size_t>(r)].gyro_bias_radps = cfg.gyro.bias_sigma_radps * bias.normal();
     rovers[static_cast<std::size_t>(r)].gyro_noise =
@@ -309,6 +315,7 @@ std::vector<core::BeamState> World::beams() const {
 }
 core::PlantTruth World::truth() const { return impl_->truth(); }
 const WorldConfig& World::config() const { return impl_->cfg; }
+const HardwareErrors& World::hardware_errors() const { return impl_->errors; }
 double World::physics_dt_s() const { return impl_->dt; }
 double World::terrain_height(double x_m, double y_m) const { return impl_->ground(x_m, y_m); }
 core::Pose3 World::structure_slot_pose(int course) const { return impl_->wall_pose(0, course); }

@@ -22,6 +22,7 @@
 #include "ft_sensor.h"
 #include "ode_util.h"
 #include "random.h"
+#include "rcc/sim/hardware_errors.h"
 #include "rcc/sim/world.h"
 #include "terrain.h"
 
@@ -93,6 +94,7 @@ struct Rover {
   /// ODE's sign of each joint position relative to the arm's + direction (probed at build).
   double lift_sign = 1.0, extend_sign = 1.0, grasp_slide_sign = 1.0, yaw_sign = 1.0;
   double yaw_rest_rad = 0.0;  // the T_Z spring's rest angle (ODE's raw PR angle)
+  double sensor_to_grasp_m = 0.0;  // as built: world.wrist.sensor_to_grasp_m + the lever-arm error
   std::unique_ptr<detail::FtSensor> sensor;
   core::WheelOdometry odom;
   double gyro_bias_radps = 0.0;                  // drawn per rover (GyroConfig)
@@ -126,7 +128,8 @@ struct World::Impl {
   using GeomInfo = detail::GeomInfo;
   using Softness = detail::Softness;
 
-  WorldConfig cfg;
+  HardwareErrors errors;  // the rovers' builds (hardware_errors.h), drawn before cfg is built
+  WorldConfig cfg;        // as built: the given config with the drawn arm and wheel errors
   double dt = 0.005;
   double time = 0.0;
   std::int64_t steps = 0;

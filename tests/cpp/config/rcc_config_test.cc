@@ -121,9 +121,12 @@ TEST_F(RccConfigTest, OverridesApplyInOrderOnTopOfFiles) {
   EXPECT_EQ(config.control.drive.kp_cmps_per_unit, 0.4);  // untouched keys keep their defaults
 }
 
-TEST_F(RccConfigTest, LeverArmMustBeTheWristSensorToGraspDistance) {
-  RCC_EXPECT_THROW_MATCHING(load_config({}, {"control.lateral_force_lever_arm_m=0.05"}), ConfigError,
-                            R"(control\.lateral_force_lever_arm_m = 0\.05 does not match world\.wrist\.sensor_to_grasp_m = 0\.04)");
+// The controller's lever arm is a belief, the wrist's a fact of the world: a build whose wrist
+// differs from the controller's figure is a world to run in, not a configuration error.
+TEST_F(RccConfigTest, TheControllersLeverArmMayDifferFromTheWorldsWrist) {
+  const SimRunConfig config = load_config({}, {"control.lateral_force_lever_arm_m=0.05"});
+  EXPECT_EQ(config.control.lateral_force_lever_arm_m, 0.05);
+  EXPECT_EQ(config.world.wrist.sensor_to_grasp_m, 0.04);
 }
 
 TEST_F(RccConfigTest, LockstepLeadMayNotExceedTheWatchdog) {

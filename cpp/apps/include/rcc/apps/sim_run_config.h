@@ -9,9 +9,10 @@
 // hashes the listing.
 //
 // Validation: the ranges of every field, then the cross-field rules in this order: the physics
-// step divides the F/T period; control.lateral_force_lever_arm_m equals
-// world.wrist.sensor_to_grasp_m within 1 mm (Eq. 5's lever arm is the wrist's sensor-to-grasp
-// distance: one physical length, two users); RccConfig::validate_rules().
+// step divides the F/T period; RccConfig::validate_rules(). Nothing compares the software's
+// belief with the world: control.lateral_force_lever_arm_m (Eq. 5's lever arm as the controller
+// believes it) and world.wrist.sensor_to_grasp_m (the wrist as designed, before the build's
+// drawn error, [world.errors]) are two statements of one length and may differ.
 #pragma once
 
 #include <string>

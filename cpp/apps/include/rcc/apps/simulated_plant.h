@@ -6,7 +6,10 @@
 //                              world is built from, before any per-run error)
 //   simulated_plant(world, dt) the PlantSetup: that geometry, the world's seed and start_grasped,
 //                              and a factory that builds sim::World from `world` with the
-//                              request's seed and, when given, its start pose and grasp
+//                              request's seed and, when given, its start pose and grasp; and
+//                              the renderers of the cameras as built (the configured camera
+//                              with the rover's drawn mount, baseline and focal-length errors,
+//                              rcc/sim/hardware_errors.h), which the executive only calls
 //
 // The factory keeps its own copy of `world`; each call builds a new world (not RT safe).
 #pragma once

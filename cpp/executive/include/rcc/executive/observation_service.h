@@ -3,11 +3,14 @@
 // For one rover: build the scene from the plant's beams (structure, storage and the carried one,
 // which the model fit tells apart by height) with the believed beam model (believed_geometry.h:
 // the plant reports the beams' poses, not their shape), render the rover's stereo pair from its
-// true chassis pose through its camera mount (or, on a real rover, grab it), detect and fit the
+// true chassis pose through its camera as the plant builds it (PlantSetup::make_renderer; on a
+// real rover, grab it), detect and fit the
 // three-fiducial model of the rover's own end of the structure beam (SRR the left, SRR2K the
 // right), and repeat up to `attempts` times until an observation is valid (vision.max_attempts
 // when the command says 0). Invalid means "not visible", with its reason — never a wrong pose.
-// Optionally the annotated images of the last attempt, PNG-encoded.
+// Optionally the annotated images of the last attempt, PNG-encoded. The fit reads the images
+// through the configured (believed) camera and its calib_* only: the renderer's camera is the
+// plant's, never seen here.
 //
 // Not RT safe (renders, allocates): runs on the control thread between motions, with the world
 // frozen. Deterministic: the renderers' noise comes from the world's seed.
@@ -22,6 +25,7 @@
 #include "rcc/core/beam_geometry.h"
 #include "rcc/core/fault_schedule.h"
 #include "rcc/core/plant.h"
+#include "rcc/executive/plant_factory.h"
 #include "rcc/vision/observation.h"
 
 namespace rcc::vision {
@@ -53,8 +57,9 @@ class ObservationService {
   /// `beam`: the beam model the scene is built from and the fit looks for (the believed
   /// geometry's); the renderers' noise starts from `world_seed` (reseed). Throws
   /// core::ConfigError for an invalid camera or vision configuration.
+  /// `make_renderer`: the plant's images (plant_factory.h); empty: the configured cameras render.
   ObservationService(const config::RccConfig& config, const core::BeamGeometry& beam,
-                     std::uint64_t world_seed);
+                     std::uint64_t world_seed, RendererFactory make_renderer = {});
   ~ObservationService();
 
   /// Restarts both renderers' noise streams from `world_seed` (a rebuilt world): the images after
@@ -72,9 +77,14 @@ class ObservationService {
                            const core::FaultSchedule* faults = nullptr);
 
  private:
+  std::unique_ptr<vision::StereoRenderer> renderer(core::RoverId rover,
+                                                   const core::StereoCameraConfig& believed,
+                                                   std::uint64_t noise_seed) const;
+
   config::RccConfig config_;
   core::BeamGeometry beam_;
   std::uint64_t world_seed_ = 0;
+  RendererFactory make_renderer_;
   std::array<std::unique_ptr<vision::StereoRenderer>, core::kRoverCount> renderers_;
   std::array<std::unique_ptr<vision::StereoObserver>, core::kRoverCount> observers_;
 };

@@ -5,6 +5,8 @@
 // executive's own streams need: the seed of the world it starts in (the inter-rover link's loss
 // draws, the fault schedule's and the renderers' noise derive from it) and whether both
 // grippers hold a beam at start (what it believes its grippers hold until it grips or releases).
+// And where its images come from: a renderer per rover (a simulated run renders through each
+// rover's cameras as built, which the executive is never told; a real team would grab frames).
 //
 // Not RT safe: building a plant takes a moment (the control thread does it between jobs).
 #pragma once
@@ -15,7 +17,13 @@
 #include <optional>
 
 #include "rcc/core/plant.h"
+#include "rcc/core/stereo_camera.h"
+#include "rcc/core/vision_config.h"
 #include "rcc/executive/believed_geometry.h"
+
+namespace rcc::vision {
+class StereoRenderer;
+}  // namespace rcc::vision
 
 namespace rcc::executive {
 
@@ -37,12 +45,20 @@ struct PlantRequest {
 /// Builds a plant; throws (core::ConfigError, std::exception) when it cannot.
 using PlantFactory = std::function<std::unique_ptr<core::Plant>(const PlantRequest&)>;
 
+/// The stereo images of one rover: a renderer of `believed` (the configured camera, with any
+/// injected camera fault) as the plant's camera really is, its noise from `noise_seed`. Empty: the
+/// believed camera itself renders (an exact world).
+using RendererFactory = std::function<std::unique_ptr<vision::StereoRenderer>(
+    core::RoverId rover, const core::StereoCameraConfig& believed, const core::RenderConfig& render,
+    std::uint64_t noise_seed)>;
+
 /// Everything the executive is told about its plant besides its own configuration.
 struct PlantSetup {
   BelievedGeometry geometry;
   uint64_t world_seed = 0;     // of the world it starts in
   bool start_grasped = false;  // both grippers hold a beam in the world it starts in
   PlantFactory make_plant;
+  RendererFactory make_renderer;  // empty: render through the believed cameras
 };
 
 }  // namespace rcc::executive

@@ -15,7 +15,8 @@
 //   beams      cpp/sim/src/beams.cc    beams, the structure, the storage, seating
 //   contacts   cpp/sim/src/contact.cc  wheel–sand (envelope, soil-dependent slip, sinkage and
 //                                      rolling resistance) and beam–anything
-// Every random draw comes from config.seed (cpp/sim/src/random.h).
+// Every random draw comes from config.seed (cpp/sim/src/random.h), but the rovers' builds: from
+// config.errors.hardware_seed (rcc/sim/hardware_errors.h), so a world reset keeps the same rovers.
 //
 // Determinism: same WorldConfig and the same sequence of calls give bit-identical truth. The world
 // uses ODE's direct step (or QuickStep with fixed iterations), no threading, and ODE's random
@@ -31,6 +32,7 @@
 
 #include "rcc/core/fault_port.h"
 #include "rcc/core/plant.h"
+#include "rcc/sim/hardware_errors.h"
 #include "rcc/sim/world_config.h"
 
 namespace rcc::sim {
@@ -84,7 +86,10 @@ class World final : public core::Plant, public core::FaultPort {
   void set_traction_scale(core::RoverId rover, double scale, double from_s, double until_s) override;
 
   // Beyond the plant interface: for tests, tools and the renderer.
+  /// The world as built: the given config with its rovers' drawn arm and wheel errors.
   const WorldConfig& config() const;
+  /// The rovers' builds drawn from config.errors (hardware_errors.h): for tests and truth reports.
+  const HardwareErrors& hardware_errors() const;
   double physics_dt_s() const;
   /// Terrain height at (x, y), m (bilinear in the heightfield samples).
   double terrain_height(double x_m, double y_m) const;

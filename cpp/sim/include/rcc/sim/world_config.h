@@ -279,7 +279,8 @@ struct WristConfig {
   double lateral_damping_ns_per_m = 300.0;
   double tilt_stiffness_nm_per_rad = 20.0;
   double tilt_damping_nms_per_rad = 2.0;
-  /// x distance (sensor frame) from the sensor origin to the grasp point; equals
+  /// x distance (sensor frame) from the sensor origin to the grasp point, as designed (each
+  /// rover's build adds its drawn lever-arm error, [world.errors]); the controller believes
   /// control.lateral_force_lever_arm_m (Eq. 5's T_FY = l · F_Y).
   double sensor_to_grasp_m = 0.04;
   /// grip() attaches a beam end whose grasp point lies within this distance of the gripper's.
@@ -378,6 +379,49 @@ struct StorageConfig {
   }
 };
 
+/// [world.errors]: what a real build of each rover gets wrong against its design, drawn per rover
+/// from hardware_seed (the rover's build: its own random stream, independent of the world's seed,
+/// so it stays fixed across world resets and trials; a campaign varies it explicitly). Each draw
+/// is N(0, σ · scale) truncated at ±3σ · scale; scale 0 draws nothing and builds the nominal
+/// world exactly. The world (cpp/sim) and the renderer (its cameras as built) use the drawn
+/// values; the software (the executive's control, the estimator, the supervisor) knows only the
+/// nominal config and its own calibration (sim/hardware_errors.h). σ per quantity:
+///   camera mount: position per axis (m), angle per axis (rad), in the chassis frame
+///   stereo: baseline and focal length (fraction)
+///   F/T: gain per axis (fraction), cross-axis coupling per off-diagonal term (fraction), within
+///        the forces and within the torques
+///   wheels: effective radius of the rover's four (fraction)
+///   wrist: sensor-to-grasp lever arm (m)
+///   arm: grasp point in the carry pose, per axis: reach, lateral offset, height (m)
+struct HardwareErrorConfig {
+  double scale = 0.0;
+  int hardware_seed = 1;
+  double camera_position_sigma_m = 0.002;
+  double camera_angle_sigma_rad = 0.0035;
+  double stereo_baseline_sigma = 0.001;
+  double focal_length_sigma = 0.002;
+  double ft_gain_sigma = 0.01;
+  double ft_coupling_sigma = 0.005;
+  double wheel_radius_sigma = 0.002;
+  double lever_arm_sigma_m = 0.001;
+  double arm_sigma_m = 0.002;
+
+  template <class V>
+  void visit(V& v) {
+    v.real("scale", scale, {0.0, 10.0});
+    v.integer("hardware_seed", hardware_seed, {0, 2147483647});
+    v.real("camera_position_sigma_m", camera_position_sigma_m, {0.0, 0.1}, "m");
+    v.real("camera_angle_sigma_rad", camera_angle_sigma_rad, {0.0, 0.1}, "rad");
+    v.real("stereo_baseline_sigma", stereo_baseline_sigma, {0.0, 0.1});
+    v.real("focal_length_sigma", focal_length_sigma, {0.0, 0.1});
+    v.real("ft_gain_sigma", ft_gain_sigma, {0.0, 0.2});
+    v.real("ft_coupling_sigma", ft_coupling_sigma, {0.0, 0.2});
+    v.real("wheel_radius_sigma", wheel_radius_sigma, {0.0, 0.05});
+    v.real("lever_arm_sigma_m", lever_arm_sigma_m, {0.0, 0.05}, "m");
+    v.real("arm_sigma_m", arm_sigma_m, {0.0, 0.05}, "m");
+  }
+};
+
 struct WorldConfig {
   int seed = 1;
   /// Start with a beam held by both grippers (the transport experiments of §4.1).
@@ -404,6 +448,7 @@ struct WorldConfig {
   StructureConfig structure;
   StorageConfig storage;
   core::BeamGeometry beam;
+  HardwareErrorConfig errors;
 
   template <class V>
   void visit(V& v) {
@@ -427,6 +472,7 @@ struct WorldConfig {
     v.section("structure", structure);
     v.section("storage", storage);
     v.section("beam", beam);
+    v.section("errors", errors);
   }
 };
 
