@@ -6,6 +6,7 @@
 #include "bindings.h"
 #include "rcc/apps/sim_run_config.h"
 #include "rcc/core/plant.h"
+#include "rcc/sim/hardware_errors.h"
 #include "rcc/sim/world.h"
 #include "rcc/sim/world_config.h"
 
@@ -137,13 +138,43 @@ void init_sim(py::module_& m) {
       .def("solver_failed_steps", &sim::World::solver_failed_steps)
       .def("drop_beam", &sim::World::drop_beam, py::arg("x_m"), py::arg("y_m"), py::arg("z_m"),
            py::arg("yaw_rad"), "A free beam at a pose (tests of seating and interlock); its id")
-      .def("contacts", &sim::World::contacts, "Every contact episode of a robot or carried beam with a wall or the rack");
+      .def("contacts", &sim::World::contacts, "Every contact episode of a robot or carried beam with a wall or the rack")
+      .def("hardware_errors", &sim::World::hardware_errors, py::return_value_policy::copy,
+           "The rovers' builds this world was built with ([world.errors])");
 
   m.def("make_world", [](const apps::SimRunConfig& config) {
         return std::make_unique<sim::World>(config.world, config.timing.physics_dt_s);
       }, py::arg("config"), "The world from a loaded RccConfig ([world], timing.physics_dt_s)");
   m.def("world_config_of", [](const apps::SimRunConfig& config) { return config.world; },
         py::arg("config"), "A copy of the [world] section of a loaded RccConfig");
+  // The rovers' builds: for tests, the calibration's simulated rig and truth reports only
+  // (rcc/sim/hardware_errors.h; tests/python/test_belief_truth.py keeps the supervisor's decisions off them).
+  py::class_<sim::RoverHardwareErrors>(m, "RoverHardwareErrors", "One rover's drawn build errors")
+      .def_readonly("camera_x_m", &sim::RoverHardwareErrors::camera_x_m)
+      .def_readonly("camera_y_m", &sim::RoverHardwareErrors::camera_y_m)
+      .def_readonly("camera_z_m", &sim::RoverHardwareErrors::camera_z_m)
+      .def_readonly("camera_roll_rad", &sim::RoverHardwareErrors::camera_roll_rad)
+      .def_readonly("camera_pitch_rad", &sim::RoverHardwareErrors::camera_pitch_rad)
+      .def_readonly("camera_yaw_rad", &sim::RoverHardwareErrors::camera_yaw_rad)
+      .def_readonly("baseline_fraction", &sim::RoverHardwareErrors::baseline_fraction)
+      .def_readonly("focal_length_fraction", &sim::RoverHardwareErrors::focal_length_fraction)
+      .def_readonly("force_gain", &sim::RoverHardwareErrors::force_gain)
+      .def_readonly("torque_gain", &sim::RoverHardwareErrors::torque_gain)
+      .def_readonly("wheel_radius_fraction", &sim::RoverHardwareErrors::wheel_radius_fraction)
+      .def_readonly("lever_arm_m", &sim::RoverHardwareErrors::lever_arm_m)
+      .def_readonly("arm_reach_m", &sim::RoverHardwareErrors::arm_reach_m)
+      .def_readonly("gripper_offset_y_m", &sim::RoverHardwareErrors::gripper_offset_y_m)
+      .def_readonly("carry_height_m", &sim::RoverHardwareErrors::carry_height_m);
+  py::class_<sim::HardwareErrors>(m, "HardwareErrors", "Both rovers' drawn build errors ([world.errors])")
+      .def_readonly("drawn", &sim::HardwareErrors::drawn)
+      .def("of", &sim::HardwareErrors::of, py::arg("rover"), py::return_value_policy::copy);
+  m.def("hardware_errors", [](const apps::SimRunConfig& config) {
+        return sim::draw_hardware_errors(config.world.errors);
+      }, py::arg("config"), "The rovers' builds drawn from [world.errors] of a loaded RccConfig");
+  m.def("camera_as_built", [](const apps::SimRunConfig& config, RoverId rover) {
+        return sim::camera_as_built(config.cameras.of(core::rover_name(rover)),
+                                    sim::draw_hardware_errors(config.world.errors), rover);
+      }, py::arg("config"), py::arg("rover"), "A rover's camera as built (the renderer's camera)");
   m.def("hash_truth", &sim::hash_truth, py::arg("truth"), py::arg("h") = 14695981039346656037ull,
         "FNV-1a of a truth sample chained through h (determinism fingerprint)");
 }

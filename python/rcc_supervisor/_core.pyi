@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmCommand', 'BeamGeometry', 'BeamInstance', 'BeamState', 'BodyVelocityCommand', 'CamerasConfig', 'Candidate', 'ClutterSpot', 'ConfigError', 'ContactEpisode', 'ControlConfig', 'DetectConfig', 'Detection', 'Direction', 'EndSelection', 'ExecutiveConfig', 'FollowerSide', 'FollowerVelocityController', 'FormationConfig', 'FormationReference', 'FtAverager', 'ImageStats', 'LinkConfig', 'ModelConfig', 'MotionAxis', 'Observation', 'ObserveTarget', 'PiGainsConfig', 'PiGainsSi', 'PiStatus', 'PiStep', 'PiVelocityLaw', 'PlantTruth', 'Pose3', 'RccConfig', 'ReasonCode', 'RenderConfig', 'RoverId', 'RoverTruth', 'SafetyAxis', 'SafetyConfig', 'SafetyMonitor', 'SafetyStop', 'StereoCameraConfig', 'StereoMatch', 'StereoObserver', 'StereoRenderer', 'StereoSide', 'TimingConfig', 'VisionConfig', 'VisionScene', 'WheelCommand', 'WheelOdometry', 'World', 'WorldConfig', 'Wrench', 'annotate_pair', 'apply_override', 'apply_toml', 'aruco_detect', 'correction_sign', 'crab_error_n', 'downscale_image', 'drive_error_nm', 'hash_truth', 'lateral_force_torque_nm', 'load_config', 'make_world', 'observe_repeated', 'paper_crab_gains', 'paper_drive_gains', 'pixel_to_normalised', 'project_point', 'reference_from', 'to_si', 'truth_observation', 'vision_set_num_threads', 'world_config_of']
+__all__: list[str] = ['ArmCommand', 'BeamGeometry', 'BeamInstance', 'BeamState', 'BodyVelocityCommand', 'CamerasConfig', 'Candidate', 'ClutterSpot', 'ConfigError', 'ContactEpisode', 'ControlConfig', 'DetectConfig', 'Detection', 'Direction', 'EndSelection', 'ExecutiveConfig', 'FollowerSide', 'FollowerVelocityController', 'FormationConfig', 'FormationReference', 'FtAverager', 'HardwareErrors', 'ImageStats', 'LinkConfig', 'ModelConfig', 'MotionAxis', 'Observation', 'ObserveTarget', 'PiGainsConfig', 'PiGainsSi', 'PiStatus', 'PiStep', 'PiVelocityLaw', 'PlantTruth', 'Pose3', 'RccConfig', 'ReasonCode', 'RenderConfig', 'RoverHardwareErrors', 'RoverId', 'RoverTruth', 'SafetyAxis', 'SafetyConfig', 'SafetyMonitor', 'SafetyStop', 'StereoCameraConfig', 'StereoMatch', 'StereoObserver', 'StereoRenderer', 'StereoSide', 'TimingConfig', 'VisionConfig', 'VisionScene', 'WheelCommand', 'WheelOdometry', 'World', 'WorldConfig', 'Wrench', 'annotate_pair', 'apply_override', 'apply_toml', 'aruco_detect', 'camera_as_built', 'correction_sign', 'crab_error_n', 'downscale_image', 'drive_error_nm', 'hardware_errors', 'hash_truth', 'lateral_force_torque_nm', 'load_config', 'make_world', 'observe_repeated', 'paper_crab_gains', 'paper_drive_gains', 'pixel_to_normalised', 'project_point', 'reference_from', 'to_si', 'truth_observation', 'vision_set_num_threads', 'world_config_of']
 class ConfigError(ValueError):
     pass
 class Wrench:
@@ -1227,6 +1227,10 @@ class World:
         """
     def grip(self, rover: RoverId) -> bool:
         ...
+    def hardware_errors(self) -> ...:
+        """
+        The rovers' builds this world was built with ([world.errors])
+        """
     def joint_wrench(self, rover: RoverId) -> Wrench:
         ...
     def odometry(self, rover: RoverId) -> WheelOdometry:
@@ -1258,6 +1262,64 @@ class World:
     def true_wrench(self, rover: RoverId) -> Wrench:
         ...
     def truth(self) -> PlantTruth:
+        ...
+class RoverHardwareErrors:
+    """
+    One rover's drawn build errors
+    """
+    @property
+    def arm_reach_m(self) -> float:
+        ...
+    @property
+    def baseline_fraction(self) -> float:
+        ...
+    @property
+    def camera_pitch_rad(self) -> float:
+        ...
+    @property
+    def camera_roll_rad(self) -> float:
+        ...
+    @property
+    def camera_x_m(self) -> float:
+        ...
+    @property
+    def camera_y_m(self) -> float:
+        ...
+    @property
+    def camera_yaw_rad(self) -> float:
+        ...
+    @property
+    def camera_z_m(self) -> float:
+        ...
+    @property
+    def carry_height_m(self) -> float:
+        ...
+    @property
+    def focal_length_fraction(self) -> float:
+        ...
+    @property
+    def force_gain(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def gripper_offset_y_m(self) -> float:
+        ...
+    @property
+    def lever_arm_m(self) -> float:
+        ...
+    @property
+    def torque_gain(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def wheel_radius_fraction(self) -> float:
+        ...
+class HardwareErrors:
+    """
+    Both rovers' drawn build errors ([world.errors])
+    """
+    def of(self, rover: RoverId) -> RoverHardwareErrors:
+        ...
+    @property
+    def drawn(self) -> bool:
         ...
 class BeamGeometry:
     """
@@ -2325,6 +2387,10 @@ def aruco_detect(image: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8]) -
     """
     Markers found by OpenCV's ArUco detector (DICT_4X4_50)
     """
+def camera_as_built(config: RccConfig, rover: RoverId) -> ...:
+    """
+    A rover's camera as built (the renderer's camera)
+    """
 def correction_sign(axis: MotionAxis, direction: Direction, side: FollowerSide) -> int:
     """
     s of V_NEW = V_B + s·(K_P·E + K_I·ΣE): +1 or -1 (Fig. 4)
@@ -2338,6 +2404,10 @@ def downscale_image(image: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8]
 def drive_error_nm(wrench: Wrench, reference: FormationReference, lever_arm_m: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
     Eq. 5: E_D = T_Z - T_Z0 - l·F_Y, N·m
+    """
+def hardware_errors(config: RccConfig) -> HardwareErrors:
+    """
+    The rovers' builds drawn from [world.errors] of a loaded RccConfig
     """
 def hash_truth(truth: PlantTruth, h: typing.SupportsInt | typing.SupportsIndex = 14695981039346656037) -> int:
     """

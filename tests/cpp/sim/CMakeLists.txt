@@ -6,6 +6,7 @@ rcc_add_gtest(rcc_sim_test
     world_grasp_test.cc
     world_determinism_test.cc
     world_solver_test.cc
+    hardware_errors_test.cc
   LIBS rcc_sim)
 # The sensor model is internal to rcc_sim: its test reads the private header.
 rcc_add_gtest(rcc_ft_sensor_test SOURCES ft_sensor_test.cc LIBS rcc_sim)
