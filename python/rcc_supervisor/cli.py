@@ -114,6 +114,8 @@ def add_process_options(parser, images_default: str, fault_help: str) -> None:
     parser.add_argument("--fault", action="append", default=[], metavar="NAME:key=value,...", help=fault_help)
     parser.add_argument("--insecure-no-auth", action="store_true",
                         help="run executive and supervisor without a key (no mac; prints a warning)")
+    parser.add_argument("--calibration", default=None, metavar="FILE",
+                        help="the camera-to-arm calibration `rcc calibrate` wrote (applied after --config)")
 
 
 def _add_run(sub) -> None:
@@ -127,6 +129,18 @@ def _add_run(sub) -> None:
                      help="serve the running mission live to Foxglove over WebSocket on 127.0.0.1:PORT "
                           "(default 8765; needs the [viewers] extra)")
     run.set_defaults(handler="rcc_supervisor.commands.run:main")
+
+
+def _add_calibrate(sub) -> None:
+    """rcc calibrate: the camera-to-arm calibration of both rovers (§3.1)."""
+    calibrate = sub.add_parser("calibrate", help="camera-to-arm calibration: each rover shows a held beam end to "
+                                                 "its cameras in several arm poses; writes the calibration file")
+    add_config_options(calibrate)
+    calibrate.add_argument("--poses", type=int, default=9, help="arm poses of the 3 x 3 plan to show (3-9, default 9)")
+    calibrate.add_argument("--seed", type=int, default=1, help="the renderers' noise seed")
+    calibrate.add_argument("--out", default="calibration.toml", metavar="FILE",
+                           help="the calibration file to write (default calibration.toml)")
+    calibrate.set_defaults(handler="rcc_supervisor.commands.calibrate:main")
 
 
 def parse_place_bias(text: str) -> tuple[int, float]:
@@ -324,8 +338,8 @@ def _add_bench(sub) -> None:
 
 
 # The subcommands, in the order `rcc --help` lists them.
-SUBCOMMANDS = (_add_ping, _add_keygen, _add_run, _add_build, _add_experiment, _add_campaign, _add_observe, _add_spy,
-               _add_log, _add_view, _add_bench)
+SUBCOMMANDS = (_add_ping, _add_keygen, _add_run, _add_build, _add_calibrate, _add_experiment, _add_campaign,
+               _add_observe, _add_spy, _add_log, _add_view, _add_bench)
 
 
 def _command_of(args: argparse.Namespace) -> str:

@@ -19,10 +19,10 @@ DIMENSIONLESS = {"seed", "runs", "trials", "count", "repeats", "timing_pairs", "
                  "experiment", "workers", "scheduler", "condition", "lcm_port_base", "quiet", "directory",
                  "trial", "key_file", "force", "conditions",
                  "fault", "insecure_no_auth", "lcm_ttl", "foxglove", "web",
-                 "beams", "survey_seed", "stop_after", "resume", "attach",
+                 "beams", "survey_seed", "stop_after", "resume", "attach", "calibration", "poses",
                  "place_bias"}  # fault, place_bias: specs whose keys carry their units; ttl: hops; ports
 UNITS = {"m", "s", "deg"}
-LOADS_CONFIG = {"run", "build", "experiment", "campaign run", "bench sim", "bench vision", "bench executive",
+LOADS_CONFIG = {"run", "build", "calibrate", "experiment", "campaign run", "bench sim", "bench vision", "bench executive",
                 "bench campaign"}
 
 

@@ -120,9 +120,10 @@ def main(args) -> int:
 
 # -- plan and start ----------------------------------------------------------------------------------
 def make_plan(args, scenario: Path | None = None) -> Plan:
-    """The configuration (the scenario, default the single-beam mission's, then --config and
-    --set) and the faults, validated."""
-    config_files = [str(scenario or scenario_path()), *args.config]
+    """The configuration (the scenario, default the single-beam mission's, then --config, the
+    --calibration file and --set) and the faults, validated."""
+    calibration = getattr(args, "calibration", None)
+    config_files = [str(scenario or scenario_path()), *args.config, *([calibration] if calibration else [])]
     overrides = [f"world.seed={args.seed}", *args.overrides]
     settings = load_settings(config_files, overrides)   # refuse a bad config before starting anything
     insecure = getattr(args, "insecure_no_auth", False)

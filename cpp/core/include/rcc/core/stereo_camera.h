@@ -20,7 +20,8 @@
 //
 // Calibration offsets: the estimator reports points as  p_arm = C · chassis_from_camera · p_cam,
 // where C = Trans(calib_x, calib_y, calib_z) · Rz(calib_yaw) · Ry(calib_pitch) · Rx(calib_roll) is
-// the correction tools/calibrate_camera_arm.py estimates from observations of a known target.
+// the correction `rcc calibrate` estimates from views of a beam end held in the arm
+// (rcc_supervisor/calibration/camera_arm.py).
 // The renderer (the simulated "as built" camera) ignores C: it renders from the mount alone.
 #pragma once
 
