@@ -37,7 +37,7 @@ def one_build(seed: int, poses: int, overrides: list[str]) -> dict[str, list[flo
         build = Build.from_config(config, rover)
         rig = SimulatedRig(build, HeldEnd.from_config(values, rover), config.vision.render, believed_beam(values), seed)
         calibration = calibrate_rover(config, values, rover, rig, pose_plan(poses))
-        exact = ideal_correction(build, values["world"][rover], config.cameras.of(rover))
+        exact = ideal_correction(build, config.cameras.of(rover))
         d = offsets_from_transform(np.linalg.inv(exact) @ calibration.transform)
         scaled = [d[0] * 1e3, d[1] * 1e3, d[2] * 1e3, *(math.degrees(a) for a in d[3:])]
         out[rover] = [*scaled, calibration.rms_m * 1e3, calibration.poses_used,

@@ -51,7 +51,7 @@ def test_the_calibration_recovers_an_injected_mount_and_arm_error(config, rover)
     loaded, _ = config
     build = Build.injected(loaded.cameras.of(rover), MOUNT_ERROR, ARM_ERROR_M)
     calibration = _calibrate(config, rover, build)
-    exact = ideal_correction(build, None, loaded.cameras.of(rover))
+    exact = ideal_correction(build, loaded.cameras.of(rover))
     assert calibration.poses_used >= 6, "most of the plan's poses are in view"
     assert transform_error_at(np.eye(4), exact, TARGET_POINTS_M) > 0.01, "the injected error matters"
     assert transform_error_at(calibration.transform, exact, TARGET_POINTS_M) <= STATED_TARGET_ERROR_M

@@ -15,11 +15,12 @@ This module and the truth reports are the only supervisor code that reads the wo
 
 from __future__ import annotations
 
+import tomllib
 from dataclasses import dataclass
 
 import numpy as np
 
-from .camera_arm import ArmPose, HeldEnd, chassis_from_held_beam, transform_from_offsets
+from .camera_arm import ArmPose, HeldEnd, chassis_from_held_beam, offsets_from_transform, transform_from_offsets
 
 
 def _core():
@@ -59,8 +60,6 @@ class Build:
             setattr(real, key, getattr(design_camera, key))
         real.baseline_m = design_camera.baseline_m * (1.0 + baseline_fraction)
         rig = transform_from_offsets(mount_error) @ np.asarray(design_camera.chassis_from_rig())
-        from .camera_arm import offsets_from_transform  # noqa: PLC0415
-
         x, y, z, roll, pitch, yaw = offsets_from_transform(rig)
         real.mount_x_m, real.mount_y_m, real.mount_z_m = x, y, z
         real.mount_roll_rad, real.mount_pitch_rad, real.mount_yaw_rad = roll, pitch, yaw
@@ -68,8 +67,6 @@ class Build:
 
 
 def config_values(config) -> dict:
-    import tomllib  # noqa: PLC0415
-
     return tomllib.loads(config.to_toml())
 
 

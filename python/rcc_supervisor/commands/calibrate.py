@@ -32,7 +32,7 @@ ROVERS = ("srr", "srr2k")
 TARGET_POINTS_M = np.array([[x, y, -0.3] for x in (0.8, 1.2, 1.6) for y in (-0.2, 0.0, 0.2)])
 
 
-def ideal_correction(build: Build, rover_values: dict, design_camera) -> np.ndarray:
+def ideal_correction(build: Build, design_camera) -> np.ndarray:
     """The correction an exact calibration finds: the rig's error (as built against the design) with
     the arm's error taken back (what the rover's believed arm frame makes of the true points)."""
     as_built = np.asarray(build.camera.chassis_from_rig())
@@ -61,7 +61,7 @@ def main(args) -> int:
             print(f"rcc calibrate: {error}", file=sys.stderr)
             return 1
         results.append(calibration)
-        truth = ideal_correction(build, values["world"][rover], config.cameras.of(rover))
+        truth = ideal_correction(build, config.cameras.of(rover))
         error_m = transform_error_at(calibration.transform, truth, TARGET_POINTS_M)
         uncalibrated_m = transform_error_at(transform_from_offsets((0.0,) * 6), truth, TARGET_POINTS_M)
         print(f"{rover}: {calibration.poses_used} of {calibration.poses_shown} poses seen, residual RMS "
