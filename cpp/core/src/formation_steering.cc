@@ -62,7 +62,7 @@ SteeringStep FormationSteering::step(const SteeringInput& in) noexcept {
   out.held = !std::isfinite(in.spacing_error_n) || !std::isfinite(in.drive_error_nm) ||
              !std::isfinite(in.leader_drive_error_nm);
   if (in.motion != SteeredMotion::kCrab) out.crab_angle_rad = spacing_.step(in.spacing_error_n);
-  const double along = 0.5 * (in.drive_error_nm + in.leader_drive_error_nm);
+  const double along = along_error_nm(in.drive_error_nm, in.leader_drive_error_nm);
   if (in.motion == SteeredMotion::kCrab) out.drive_angle_rad = sigma * along_crab_.step(along);
   if (in.motion == SteeredMotion::kTurn) out.drive_angle_rad = sigma * along_turn_.step(along);
   out.curvature_per_m = -heading_.step(in.leader_drive_error_nm - in.drive_error_nm);

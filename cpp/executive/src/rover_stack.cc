@@ -323,7 +323,8 @@ bool RoverStack::settle(double now_s, const TeamAction& action, TickPlan& plan) 
   }
   if (now_s - settle_start_s_ > settle_.duration_max_s()) return false;
   const double own = core::drive_error_nm(averager_.mean(), follower_.reference(), follower_.lever_arm_m());
-  const core::SettleStep step = settle_.step(place_.side, 0.5 * (own + action.leader_drive_error_nm));
+  const double along = core::along_error_nm(own, action.leader_drive_error_nm);
+  const core::SettleStep step = settle_.step(place_.side, along);
   if (step.settled) return false;
   plan.mode = RoverMode::kTurn;
   plan.command = core::BodyVelocityCommand{};

@@ -220,12 +220,13 @@ def run_once(link: ExecutiveLink, spec: TableSpec, condition: Condition, distanc
                      leader_delay_s=condition.leader_delay_s, formation_law=condition.formation_law)
     # Everything the motion published reached this LCM instance before its result (the executive
     # drains its records first), so the last status tick and truth are in.
-    start = follower_relative_xy(truth, truth.first_since_mark) if truth and truth.first_since_mark else None
-    end = follower_relative_xy(truth) if truth else None
+    first, last = (truth.first_since_mark, truth.latest) if truth else (None, None)
+    start = follower_relative_xy(truth, first) if first else None
+    end = follower_relative_xy(truth, last) if last else None
     record = run_record(spec, distance_cm, result, world)
     if start is not None and end is not None:
         record["formation_error_truth_m"] = {"along_track": end[0] - start[0], "lateral": end[1] - start[1]}
-        moved = relative_formation(truth.latest, "gripper") - relative_formation(truth.first_since_mark, "gripper")
+        moved = relative_formation(last, "gripper") - relative_formation(first, "gripper")
         record["gripper_error_m"] = [float(moved[0]), float(moved[1])]
     return record
 

@@ -35,7 +35,7 @@ class FormationSettle {
   /// A new settle: no tick within the deadband yet.
   void begin() noexcept { within_ticks_ = 0; }
   /// One action tick with the along-arc error E_A (N·m).
-  SettleStep step(FollowerSide side, double along_error_nm) noexcept;
+  SettleStep step(FollowerSide side, double along_nm) noexcept;
 
  private:
   SettleConfig config_;

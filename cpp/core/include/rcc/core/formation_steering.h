@@ -61,6 +61,11 @@ enum class FormationLaw : int { kPaper = 1, kSteering = 2 };
 FormationLaw formation_law_named(std::string_view name);
 std::string_view formation_law_name(FormationLaw law) noexcept;
 
+/// E_A = (E_D,F + E_D,L)/2: one rover ahead yaws the beam against both wrists alike (N·m).
+inline double along_error_nm(double follower_drive_error_nm, double leader_drive_error_nm) noexcept {
+  return 0.5 * (follower_drive_error_nm + leader_drive_error_nm);
+}
+
 /// The formation motions the steering corrects.
 enum class SteeredMotion { kDrive, kCrab, kTurn };
 
