@@ -32,6 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..rotations import rot_x, rot_y, rot_z
+
 DEFAULT_RANGES_M = (0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0)
 DEFAULT_HEADINGS_DEG = (-20.0, -10.0, 0.0, 10.0, 20.0)
 COURSE_OFFSET_M = 0.08  # lateral offset of each course from the one below (alternating)
@@ -42,20 +44,6 @@ def _core():
 
     return _core
 
-
-def rot_z(angle_rad: float) -> np.ndarray:
-    c, s = math.cos(angle_rad), math.sin(angle_rad)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def rot_y(angle_rad: float) -> np.ndarray:
-    c, s = math.cos(angle_rad), math.sin(angle_rad)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def rot_x(angle_rad: float) -> np.ndarray:
-    c, s = math.cos(angle_rad), math.sin(angle_rad)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def pose(rotation: np.ndarray, translation) -> np.ndarray:

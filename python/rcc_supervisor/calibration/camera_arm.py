@@ -28,22 +28,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..rotations import rot_x, rot_y, rot_z
+
 CALIB_KEYS = ("calib_x_m", "calib_y_m", "calib_z_m", "calib_roll_rad", "calib_pitch_rad", "calib_yaw_rad")
 
-
-def rot_z(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def rot_y(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def rot_x(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def transform_from_offsets(offsets) -> np.ndarray:
