@@ -314,7 +314,7 @@ double RoverStack::follower_speed(const MotionRequest& r, core::PiStep& pi) noex
 bool RoverStack::settle(double now_s, const TeamAction& action, TickPlan& plan) noexcept {
   const MotionRequest& r = action.request;
   if (r.kind != MotionKind::kTurn || !r.velocity_control ||
-      r.formation_law != core::FormationLaw::kSteering || !settle_.enabled()) {
+      r.formation_law != core::FormationLaw::kSteering || !settle_.follows(r.angle_rad)) {
     return false;
   }
   if (settle_start_s_ < 0.0) {

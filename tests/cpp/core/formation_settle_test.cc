@@ -1,5 +1,6 @@
 // The follower's settle after a team turn (formation_settle.h): the sign on either side, the
-// speed limit, the deadband held for hold_ticks ticks, a NaN error, and the loop on an ideal
+// speed limit, the deadband held for hold_ticks ticks, a NaN error, which turns are settled, and
+// the loop on an ideal
 // plant (a lead δ twisting the wrists by k·δ) settling inside the deadband.
 #include "rcc/core/formation_settle.h"
 
@@ -56,9 +57,15 @@ TEST(FormationSettleTest, AnUnknownErrorStandsStillAndIsNotSettled) {
   EXPECT_FALSE(dut.step(FollowerSide::kRight, 0.0).settled) << "the NaN restarted the count";
 }
 
-TEST(FormationSettleTest, DisabledByDefault) {
-  EXPECT_FALSE(FormationSettle(SettleConfig{}).enabled());
-  EXPECT_TRUE(FormationSettle(enabled_config()).enabled());
+TEST(FormationSettleTest, ByDefaultOnlyTurnsOfThirtyDegreesOrMoreAreSettled) {
+  const FormationSettle by_default{SettleConfig{}};
+  EXPECT_TRUE(by_default.follows(M_PI / 2.0));
+  EXPECT_TRUE(by_default.follows(-M_PI));
+  EXPECT_TRUE(by_default.follows(-0.53)) << "30.4°, either sign";
+  EXPECT_FALSE(by_default.follows(0.26)) << "15°: an alignment's Eq. 2 turn";
+  SettleConfig off;
+  off.duration_max_s = 0.0;
+  EXPECT_FALSE(FormationSettle(off).follows(M_PI)) << "duration 0: no settle at any angle";
 }
 
 TEST(FormationSettleTest, AnIdealPlantSettlesALeadOfSevenMillimetresInsideTheDeadband) {

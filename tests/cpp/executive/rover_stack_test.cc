@@ -144,7 +144,7 @@ TEST_F(RoverStackTest, SteeredTurnFollowerRunsTheLeadersSpeedPastItsOwnTargetUnt
 TEST_F(RoverStackTest, AfterASteeredTurnTheFollowerBacksOffItsLeadUntilBothWristsAreQuiet) {
   config.control.steering.settle.duration_max_s = 5.0;
   action.request.kind = MotionKind::kTurn;
-  action.request.angle_rad = 0.02;
+  action.request.angle_rad = M_PI / 2.0;
   action.request.velocity_control = true;
   action.request.formation_law = core::FormationLaw::kSteering;
   RoverStack dut(core::RoverId::kSrr2k, config, geometry);  // on the right of the leader
@@ -184,6 +184,7 @@ TEST_F(RoverStackTest, AfterASteeredTurnTheFollowerBacksOffItsLeadUntilBothWrist
 TEST_F(RoverStackTest, ASettleEndsAfterItsLongestDurationEvenWithTheWristStillTwisted) {
   config.control.steering.settle.duration_max_s = 1.0;
   action.request.kind = MotionKind::kTurn;
+  action.request.angle_rad = -M_PI;
   action.request.velocity_control = true;
   action.request.formation_law = core::FormationLaw::kSteering;
   RoverStack dut(core::RoverId::kSrr2k, config, geometry);
@@ -199,6 +200,22 @@ TEST_F(RoverStackTest, ASettleEndsAfterItsLongestDurationEvenWithTheWristStillTw
   }
   EXPECT_GE(ticks, 10);
   EXPECT_LE(ticks, 12) << "1 s of 10 Hz ticks, then the turn ends";
+}
+
+TEST_F(RoverStackTest, ATurnBelowTheSettlesAngleEndsWithTheLeaderEvenWithTheWristTwisted) {
+  action.request.kind = MotionKind::kTurn;
+  action.request.angle_rad = 0.2;  // 11.5°, under the default 30°
+  action.request.velocity_control = true;
+  action.request.formation_law = core::FormationLaw::kSteering;
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
+  dut.set_role(Role::kFollower);
+  dut.begin(1, odometry);
+  TeamAction done = action;
+  done.leader_done = true;
+  done.leader_drive_error_nm = 0.5;
+  done.sent_s = now;
+  EXPECT_EQ(tick(dut, &done).vx_mps, 0.0);
+  EXPECT_TRUE(dut.finished()) << "no settle: the turn ends with its leader";
 }
 
 TEST_F(RoverStackTest, PaperTurnFollowerEndsOnItsOwnProfile) {

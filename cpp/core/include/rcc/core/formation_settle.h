@@ -7,8 +7,9 @@
 //   v_x = clamp(σ·K·E_A, ±v_max)       σ = +1 for a follower on the leader's left, −1 on the right
 // (the sign of the turn's drive angle β: a follower ahead backs), and is settled once
 // |E_A| <= deadband for hold_ticks action ticks in a row; the settle ends there, or after
-// duration_max_s, whichever comes first. An unknown E_A (NaN: the link has not delivered E_D,L)
-// commands v_x = 0 and does not count as settled.
+// duration_max_s, whichever comes first. Only turns of at least min_turn_rad are settled: the lead
+// a turn leaves grows with its angle, and below it stays near the deadband. An unknown E_A (NaN:
+// the link has not delivered E_D,L) commands v_x = 0 and does not count as settled.
 //
 // Stability: a lead δ twists each wrist by k·δ (k ≈ 0.5 N·m per cm, world.wrist: the twist in
 // series with the beam's lever), so δ̇ = −K·k·δ, time constant 1/(K·k) = 1 s at the default K, ten
@@ -16,6 +17,8 @@
 //
 // RT safe: no allocation, no exceptions.
 #pragma once
+
+#include <cmath>
 
 #include "rcc/core/correction_sign.h"
 #include "rcc/core/steering_config.h"
@@ -31,6 +34,11 @@ class FormationSettle {
  public:
   explicit FormationSettle(const SettleConfig& config) noexcept : config_(config) {}
   bool enabled() const noexcept { return config_.duration_max_s > 0.0; }
+  /// Whether a team turn of angle_rad (either sign) is followed by a settle: enabled and
+  /// |angle_rad| >= min_turn_rad.
+  bool follows(double angle_rad) const noexcept {
+    return enabled() && std::abs(angle_rad) >= config_.min_turn_rad;
+  }
   double duration_max_s() const noexcept { return config_.duration_max_s; }
   /// A new settle: no tick within the deadband yet.
   void begin() noexcept { within_ticks_ = 0; }

@@ -36,7 +36,8 @@ struct SteeringChannelConfig {
 /// [control.steering.settle]: after a team turn under the steering law, the leader at rest, the
 /// follower's own move against the along-arc error (formation_settle.h).
 struct SettleConfig {
-  double duration_max_s = 0.0;          // s; 0: the turn ends with the leader (no settle)
+  double duration_max_s = 8.0;          // s; 0: the turn ends with the leader (no settle)
+  double min_turn_rad = 0.5235987755982988;  // rad (30°): smaller team turns end with the leader
   double along_gain_mps_per_nm = 0.02;  // m/s per N·m of E_A
   double max_speed_mps = 0.01;          // |v_x| limit, m/s
   double along_deadband_nm = 0.03;      // |E_A| within it for hold_ticks ticks: settled
@@ -45,6 +46,7 @@ struct SettleConfig {
   template <class V>
   void visit(V& v) {
     v.real("duration_max_s", duration_max_s, {0.0, 60.0}, "s");
+    v.real("min_turn_rad", min_turn_rad, {0.0, 3.141592653589793}, "rad");
     v.real("along_gain_mps_per_nm", along_gain_mps_per_nm, {0.0, 1.0}, "m/s per N·m");
     v.real("max_speed_mps", max_speed_mps, {0.0, 0.1}, "m/s");
     v.real("along_deadband_nm", along_deadband_nm, {0.0, 1.0}, "N·m");
