@@ -19,9 +19,11 @@ LCM_URL    ?= udpm://239.255.76.67:7667?ttl=0
 TEST_LCM_URL ?= udpm://239.255.76.67:7669?ttl=0
 CTEST_ARGS ?=
 PYTEST_ARGS ?=
-# pytest runs on every core (pytest-xdist; each worker on its own LCM ports), then the `serial`
+# pytest runs one worker more than the cores (pytest-xdist; each worker on its own LCM ports):
+# an integration test waits on LCM, its executive and its logger part of the time (on 2 idle
+# cores the parallel part took 7 min 25 s with 3 workers, 9 min 0 s with 2). Then the `serial`
 # tests, which compare wall-clock behaviour, alone.
-PYTEST_WORKERS ?= 2
+PYTEST_WORKERS ?= $(shell echo $$(( $$(nproc) + 1 )))
 PYTEST = RCC_TEST_LCM_URL='$(TEST_LCM_URL)' RCC_INSTALL_CHECK='$(RCC_INSTALL_CHECK)' $(VENV)/bin/python -m pytest
 # The suite installs this build's wheel into a fresh venv (tests/python/test_install.py);
 # `make test RCC_INSTALL_CHECK=0` skips it.
@@ -59,7 +61,7 @@ check: build lcm-route
 browser-check: build lcm-route debian-test
 	$(PYTEST) -m browser $(PYTEST_ARGS)
 
-# ctest, then pytest on both cores, then the serial tests alone; SUITE_MARKS (a pytest marker
+# ctest, then pytest on every core, then the serial tests alone; SUITE_MARKS (a pytest marker
 # expression) narrows both pytest parts. Called by test and check, after the build.
 SUITE_MARKS ?=
 marks = $(if $(SUITE_MARKS),($(SUITE_MARKS)) and $(1),$(1))

@@ -69,6 +69,7 @@ void init_sim(py::module_& m) {
       .def_readonly("where", &core::BeamState::where)
       .def_readonly("pose", &core::BeamState::pose)
       .def_readonly("seated", &core::BeamState::seated)
+      .def_readonly("at_rest", &core::BeamState::at_rest)
       .def_readonly("course", &core::BeamState::course);
 
   py::class_<core::RoverTruth>(m, "RoverTruth")

@@ -1085,6 +1085,9 @@ class WheelOdometry:
         ...
 class BeamState:
     @property
+    def at_rest(self) -> bool:
+        ...
+    @property
     def course(self) -> int:
         ...
     @property

@@ -1,6 +1,7 @@
 """The interlock (cpp/sim/src/beams.cc): a beam seats when both its cones drop into the holes of
 the beam below, a structure beam or a seated free beam, at the course's alternate offset (Fig. 1);
-off the holes it rests on its cone tips, one cone height high, and is not seated.
+off the holes it rests on its cone tips, one cone height high, and is not seated. A placed beam
+that stays still comes to rest until a beam lowered onto it wakes it.
 """
 
 from __future__ import annotations
@@ -64,3 +65,24 @@ def test_course_two_at_course_ones_offset_does_not_seat() -> None:
     world.step_n(400)
     assert state(world, first).seated
     assert not state(world, wrong).seated
+
+
+def test_a_seated_beam_comes_to_rest_and_a_beam_lowered_onto_it_wakes_it() -> None:
+    # world.solver.rest_*: a free beam still for rest_steps steps is skipped by the solver, its
+    # pose kept exactly, until a moving body touches it.
+    world = build_world()
+    first = drop_on_slot(world, 1)
+    world.step_n(400)
+    rested = state(world, first)
+    assert rested.seated and rested.at_rest
+    world.step_n(200)
+    assert state(world, first).pose.position_m.tolist() == rested.pose.position_m.tolist()
+    second = drop_on_slot(world, 2)
+    woken = False
+    for _ in range(80):
+        world.step_n(5)
+        woken = woken or not state(world, first).at_rest
+    assert woken, "the beam landing on it woke the beam below"
+    assert state(world, second).seated and state(world, first).seated
+    world.step_n(400)
+    assert state(world, first).at_rest and state(world, second).at_rest, "both at rest again"

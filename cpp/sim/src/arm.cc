@@ -115,6 +115,7 @@ Vector3d World::Impl::grasp_point(const Rover& rv) const {
 void World::Impl::attach(int r, int beam_id) {
   Rover& rv = rovers[static_cast<std::size_t>(r)];
   Beam& b = *beams[static_cast<std::size_t>(beam_id)];
+  let_rest(b, false);
   dBodyEnable(b.body);
   const Eigen::Matrix3d R = rotation_of(rv.wrist);
   const Vector3d g = grasp_point(rv);
@@ -182,7 +183,10 @@ void World::Impl::release(int r) {
   rv.grasped_beam = -1;
   const bool still_held = std::any_of(rovers.begin(), rovers.end(),
                                       [&](const Rover& o) { return o.grasped_beam == id; });
-  if (!still_held) beams[static_cast<std::size_t>(id)]->where = "free";
+  if (still_held) return;
+  Beam& b = *beams[static_cast<std::size_t>(id)];
+  b.where = "free";
+  let_rest(b, true);
 }
 
 Eigen::Vector2d World::Impl::wrist_deflection(int r) const {

@@ -7,7 +7,9 @@
 // on top for the next course's cones. Storage: beams lying across two supports, disabled (at
 // rest) until a gripper or a contact wakes them. Seating: a free beam is seated when it rests on
 // a structure beam or on a seated free beam (gap under 4 mm) with both cones within the capture
-// tolerance of its holes; a seated free beam has the next course's holes (the interlock).
+// tolerance of its holes; a seated free beam has the next course's holes (the interlock). A free
+// beam that stays still comes to rest (world.solver.rest_*): ODE skips it until something moving
+// touches it, so a structure of placed beams costs the solver nothing while the team is away.
 #include <algorithm>
 #include <cmath>
 
@@ -101,8 +103,21 @@ void World::Impl::build_storage() {
     p.position_m = Vector3d(s.x_m + (i - (s.count - 1) / 2.0) * s.spacing_m, s.y_m,
                             base + s.support_height_m + g.height_m / 2.0 + 0.0005);
     Beam& b = add_beam(p, true, "storage");
+    let_rest(b, true);
     dBodyDisable(b.body);  // rests until a gripper or a contact wakes it
   }
+}
+
+void World::Impl::let_rest(const Beam& b, bool free) const {
+  const SolverConfig& s = cfg.solver;
+  const bool rests = free && s.rest_steps > 0;
+  dBodySetAutoDisableFlag(b.body, rests ? 1 : 0);
+  if (!rests) return;
+  dBodySetAutoDisableLinearThreshold(b.body, s.rest_speed_mps);
+  dBodySetAutoDisableAngularThreshold(b.body, s.rest_rate_radps);
+  dBodySetAutoDisableSteps(b.body, s.rest_steps);
+  dBodySetAutoDisableTime(b.body, 0.0);
+  dBodySetAutoDisableAverageSamplesCount(b.body, 1);
 }
 
 void World::Impl::build_carried_beam() {
@@ -147,6 +162,7 @@ core::BeamState World::Impl::beam_state(const Beam& b) const {
   s.where = b.where;
   s.course = b.course;
   s.pose = b.body ? detail::pose_of(b.body) : b.static_pose;
+  s.at_rest = b.body != nullptr && !dBodyIsEnabled(b.body);
   if (b.where == "structure") {
     s.seated = true;
   } else if (b.where == "free") {

@@ -211,6 +211,8 @@ struct World::Impl {
 
   // beams.cc
   Beam& add_beam(const core::Pose3& pose, bool dynamic, const std::string& where);
+  /// A free beam may come to rest (world.solver.rest_*); a carried one never does.
+  void let_rest(const Beam& b, bool free) const;
   double structure_base_z() const { return ground(cfg.structure.x_m, cfg.structure.y_m); }
   double course_offset(int course) const;
   core::Pose3 wall_pose(int wall, int course) const;

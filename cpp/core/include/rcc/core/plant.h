@@ -108,6 +108,7 @@ struct BeamState {
   Pose3 pose;         // beam frame (rcc/core/beam_geometry.h) to world
   bool seated = false;  // resting in the structure with both cones in their holes
   int course = -1;      // structure course (0 = first, built) or -1
+  bool at_rest = false;  // a simulator skips it until something moving touches it (never on hardware)
 };
 
 /// Ground truth of one rover.

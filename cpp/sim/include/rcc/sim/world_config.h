@@ -34,6 +34,12 @@ struct SolverConfig {
   double joint_damping_ns_per_m = 2.0e4;
   /// Settling run at construction (bodies start ~1 cm above ground); time restarts at 0 after it.
   double settle_time_s = 1.0;
+  /// A free beam (neither carried nor held) slower than rest_speed_mps and rest_rate_radps for
+  /// rest_steps physics steps in a row comes to rest: ODE disables it, skips its rows until a
+  /// contact with a moving body or a gripper wakes it, and its pose stays as it was. 0: never.
+  double rest_speed_mps = 1.0e-3;
+  double rest_rate_radps = 5.0e-3;
+  int rest_steps = 40;
 
   template <class V>
   void visit(V& v) {
@@ -45,6 +51,9 @@ struct SolverConfig {
     v.real("joint_stiffness_n_per_m", joint_stiffness_n_per_m, {1.0e2, 1.0e9}, "N/m");
     v.real("joint_damping_ns_per_m", joint_damping_ns_per_m, {0.0, 1.0e7}, "N·s/m");
     v.real("settle_time_s", settle_time_s, {0.0, 10.0}, "s");
+    v.real("rest_speed_mps", rest_speed_mps, {0.0, 0.1}, "m/s");
+    v.real("rest_rate_radps", rest_rate_radps, {0.0, 1.0}, "rad/s");
+    v.integer("rest_steps", rest_steps, {0, 100000});
   }
 };
 
