@@ -322,14 +322,16 @@ bool RoverStack::settle(double now_s, const TeamAction& action, TickPlan& plan) 
     settle_.begin();
   }
   if (now_s - settle_start_s_ > settle_.duration_max_s()) return false;
-  const double own = core::drive_error_nm(averager_.mean(), follower_.reference(), follower_.lever_arm_m());
+  const core::Wrench& mean = averager_.mean();
+  const double own = core::drive_error_nm(mean, follower_.reference(), follower_.lever_arm_m());
   const double along = core::along_error_nm(own, action.leader_drive_error_nm);
-  const core::SettleStep step = settle_.step(place_.side, along);
+  const core::SettleStep step = settle_.step(place_.side, along, core::crab_error_n(mean, follower_.reference()));
   if (step.settled) return false;
   plan.mode = RoverMode::kTurn;
   plan.command = core::BodyVelocityCommand{};
   plan.command.vx_mps = step.vx_mps;
-  commanded_speed_ = std::abs(step.vx_mps);
+  plan.command.vy_mps = step.vy_mps;
+  commanded_speed_ = std::hypot(step.vx_mps, step.vy_mps);
   return true;
 }
 

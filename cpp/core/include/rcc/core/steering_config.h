@@ -34,13 +34,15 @@ struct SteeringChannelConfig {
 };
 
 /// [control.steering.settle]: after a team turn under the steering law, the leader at rest, the
-/// follower's own move against the along-arc error (formation_settle.h).
+/// follower's own move against the along-arc and spacing errors (formation_settle.h).
 struct SettleConfig {
   double duration_max_s = 8.0;          // s; 0: the turn ends with the leader (no settle)
   double min_turn_rad = 0.5235987755982988;  // rad (30°): smaller team turns end with the leader
   double along_gain_mps_per_nm = 0.02;  // m/s per N·m of E_A
   double max_speed_mps = 0.01;          // |v_x| limit, m/s
   double along_deadband_nm = 0.03;      // |E_A| within it for hold_ticks ticks: settled
+  double spacing_gain_mps_per_n = 8.5e-4;  // m/s per N of E_S = F_Y − F_Y0
+  double spacing_deadband_n = 1.0;      // |E_S| within it (and |E_A| within its own): settled
   int hold_ticks = 3;                   // action ticks in a row
 
   template <class V>
@@ -50,6 +52,8 @@ struct SettleConfig {
     v.real("along_gain_mps_per_nm", along_gain_mps_per_nm, {0.0, 1.0}, "m/s per N·m");
     v.real("max_speed_mps", max_speed_mps, {0.0, 0.1}, "m/s");
     v.real("along_deadband_nm", along_deadband_nm, {0.0, 1.0}, "N·m");
+    v.real("spacing_gain_mps_per_n", spacing_gain_mps_per_n, {0.0, 0.01}, "m/s per N");
+    v.real("spacing_deadband_n", spacing_deadband_n, {0.0, 20.0}, "N");
     v.integer("hold_ticks", hold_ticks, {1, 100});
   }
 };

@@ -148,7 +148,7 @@ class RoverStack {
   /// motion asks for the steering law.
   void steer(const TeamAction& action, core::BodyVelocityCommand& command) noexcept;
   /// After a steering-law team turn whose leader is done: the follower's settle against the
-  /// along-arc error (formation_settle.h) into plan; false once settled, timed out or not asked.
+  /// along-arc and spacing errors (formation_settle.h) into plan; false once settled, timed out or not asked.
   bool settle(double now_s, const TeamAction& action, TickPlan& plan) noexcept;
   void fill_status(const TickPlan& plan, RoverStatusRecord& status) const noexcept;
   double progress_along(const TeamAction& action, const core::WheelOdometry& odometry) const noexcept;
