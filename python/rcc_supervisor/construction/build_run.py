@@ -278,9 +278,6 @@ class Build(RackReturn, FormationRelief):
         self.client.motion(Cmd.KIND_DRIVE, f"back off {back:.2f} m to phase 1", distance_m=-back)
         self.client.arm("arms to the carry pose", 0.0, 0.0)
         m._end()
-        # With no beam between them the two rovers' headings drift apart on the reverse (each on
-        # its own wheels): each squares up to the stored beam before the storage alignment.
-        self._square_up("storage")
 
     def _follow(self, name: str, steps: list[Step]) -> None:
         """A route's steps in order (the map's legs: drives, crabs, team turns, arm moves), each
