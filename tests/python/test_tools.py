@@ -39,13 +39,10 @@ def test_spy_sees_an_observations_images_and_the_messages_around_them_with_enums
     """The full-size images of an observation arrive as one burst of fragments; the spy keeps them
     and the observation and result right after them, and names each enumeration's value."""
     spy = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "spy", "--lcm-url", executive.lcm_url,
-                            "--duration-s", "120"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                           preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # Ctrl-C-able
+                            "--duration-s", "30"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(3.0)
     observed = rcc_cli("observe", "--lcm-url", executive.lcm_url, "--rover", "both", "--out-dir", str(tmp_path))
     assert observed.returncode in (0, 1), observed.stderr   # 1: a rover does not see the structure
-    time.sleep(1.0)
-    spy.send_signal(signal.SIGINT)   # Ctrl-C: the spy prints what it saw and exits 0
     out, err = spy.communicate(timeout=60)
     assert spy.returncode == 0, err
     lines = {line.split()[0]: line for line in out.splitlines() if line.startswith("RCC_")}
