@@ -27,6 +27,18 @@ class RoverStackTest : public ::testing::Test {
     action.sync_time_s = 0.0;
   }
 
+  /// A team turn of angle_rad under the steering law, the leader done: what the follower's
+  /// settle sees once the turn has reached its angle.
+  TeamAction steered_turn_done(double angle_rad) {
+    action.request.kind = MotionKind::kTurn;
+    action.request.angle_rad = angle_rad;
+    action.request.velocity_control = true;
+    action.request.formation_law = core::FormationLaw::kSteering;
+    TeamAction done = action;
+    done.leader_done = true;
+    return done;
+  }
+
   /// One tick: the stack's command moves the ideal odometry for one tick.
   core::BodyVelocityCommand tick(RoverStack& dut, const TeamAction* seen) {
     const core::BodyVelocityCommand command = dut.on_action_tick(now, odometry, seen, &status);
@@ -143,10 +155,7 @@ TEST_F(RoverStackTest, SteeredTurnFollowerRunsTheLeadersSpeedPastItsOwnTargetUnt
 
 TEST_F(RoverStackTest, AfterASteeredTurnTheFollowerBacksOffItsLeadUntilBothWristsAreQuiet) {
   config.control.steering.settle.duration_max_s = 5.0;
-  action.request.kind = MotionKind::kTurn;
-  action.request.angle_rad = M_PI / 2.0;
-  action.request.velocity_control = true;
-  action.request.formation_law = core::FormationLaw::kSteering;
+  TeamAction done = steered_turn_done(M_PI / 2.0);
   RoverStack dut(core::RoverId::kSrr2k, config, geometry);  // on the right of the leader
   dut.set_role(Role::kFollower);
   const auto feed = [&](double torque_z_nm) {  // ±0.1 mN·m apart: a sensor that is not stuck
@@ -159,8 +168,6 @@ TEST_F(RoverStackTest, AfterASteeredTurnTheFollowerBacksOffItsLeadUntilBothWrist
   feed(0.0);
   ASSERT_TRUE(dut.capture_reference());
   dut.begin(1, odometry);
-  TeamAction done = action;
-  done.leader_done = true;
   // Ahead on the arc, on the right: both wrists twist T_Z > 0 (E_A = 0.3 N·m).
   feed(0.3);
   done.leader_drive_error_nm = 0.3;
@@ -183,15 +190,10 @@ TEST_F(RoverStackTest, AfterASteeredTurnTheFollowerBacksOffItsLeadUntilBothWrist
 
 TEST_F(RoverStackTest, ASettleEndsAfterItsLongestDurationEvenWithTheWristStillTwisted) {
   config.control.steering.settle.duration_max_s = 1.0;
-  action.request.kind = MotionKind::kTurn;
-  action.request.angle_rad = -M_PI;
-  action.request.velocity_control = true;
-  action.request.formation_law = core::FormationLaw::kSteering;
+  TeamAction done = steered_turn_done(-M_PI);
   RoverStack dut(core::RoverId::kSrr2k, config, geometry);
   dut.set_role(Role::kFollower);
   dut.begin(1, odometry);
-  TeamAction done = action;
-  done.leader_done = true;
   done.leader_drive_error_nm = 0.5;  // never settles: E_A = 0.25 with the follower's own at 0
   int ticks = 0;
   for (; ticks < 50 && !dut.finished(); ++ticks) {
@@ -203,15 +205,10 @@ TEST_F(RoverStackTest, ASettleEndsAfterItsLongestDurationEvenWithTheWristStillTw
 }
 
 TEST_F(RoverStackTest, ATurnBelowTheSettlesAngleEndsWithTheLeaderEvenWithTheWristTwisted) {
-  action.request.kind = MotionKind::kTurn;
-  action.request.angle_rad = 0.2;  // 11.5°, under the default 30°
-  action.request.velocity_control = true;
-  action.request.formation_law = core::FormationLaw::kSteering;
+  TeamAction done = steered_turn_done(0.2);  // 11.5°, under the default 30°
   RoverStack dut(core::RoverId::kSrr2k, config, geometry);
   dut.set_role(Role::kFollower);
   dut.begin(1, odometry);
-  TeamAction done = action;
-  done.leader_done = true;
   done.leader_drive_error_nm = 0.5;
   done.sent_s = now;
   EXPECT_EQ(tick(dut, &done).vx_mps, 0.0);
