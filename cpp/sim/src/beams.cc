@@ -34,6 +34,7 @@ World::Impl::Beam& World::Impl::add_beam(const core::Pose3& pose, bool dynamic, 
   if (dynamic) {
     b.body = detail::make_box_body(world, pose.position_m, rot, g.mass_kg, {g.width_m, g.length_m, g.height_m});
     dGeomSetBody(b.box, b.body);
+    let_rest(b, true);  // free until a gripper takes it (attach)
     const double yc = g.length_m / 2.0 - g.cone_inset_m;
     for (std::size_t k = 0; k < 2; ++k) {
       b.cones[k] = dCreateBox(space, 2.0 * g.cone_radius_m, 2.0 * g.cone_radius_m, g.cone_height_m);
@@ -103,7 +104,6 @@ void World::Impl::build_storage() {
     p.position_m = Vector3d(s.x_m + (i - (s.count - 1) / 2.0) * s.spacing_m, s.y_m,
                             base + s.support_height_m + g.height_m / 2.0 + 0.0005);
     Beam& b = add_beam(p, true, "storage");
-    let_rest(b, true);
     dBodyDisable(b.body);  // rests until a gripper or a contact wakes it
   }
 }

@@ -328,9 +328,7 @@ int World::drop_beam(double x_m, double y_m, double z_m, double yaw_rad) {
   core::Pose3 pose;
   pose.position_m = Vector3d(x_m, y_m, z_m);
   pose.orientation = Eigen::Quaterniond(detail::yaw_matrix(yaw_rad));
-  const Impl::Beam& b = impl_->add_beam(pose, true, "free");
-  impl_->let_rest(b, true);
-  return b.id;
+  return impl_->add_beam(pose, true, "free").id;
 }
 
 namespace {
