@@ -49,8 +49,11 @@ async def receive_live(url: str, topics: tuple[str, ...], wanted: int, timeout_s
 
 
 def test_a_running_mission_is_received_live_by_a_websocket_client(lcm_url, tmp_path):
+    # Paced at 5x real time (the default mission then takes over a minute of wall time), so that the SIGTERM
+    # below lands while the mission runs, however fast or loaded the machine is.
     run = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", lcm_url, "--foxglove", "0",
-                            "--runs-dir", str(tmp_path)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                            "--realtime", "5", "--runs-dir", str(tmp_path)],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         line = run.stdout.readline()
         match = re.search(r"Foxglove live view on (ws://\S+)", line)
