@@ -44,13 +44,15 @@ def alive(pid: int) -> bool:
 
 
 class Run:
-    """`rcc run` in a subprocess, its output lines time-stamped as they arrive."""
+    """`rcc run` in a subprocess, its output lines time-stamped as they arrive. The mission is
+    paced at 5x real time (over a minute of wall time), so that what a test does "mid-mission"
+    happens mid-mission however fast or loaded the machine is."""
 
     def __init__(self, lcm_url: str, runs_dir: Path, env: dict | None = None):
         self.lines: list[tuple[float, str]] = []
         self.process = subprocess.Popen(
             [sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", lcm_url, "--images", "none",
-             "--runs-dir", str(runs_dir)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+             "--realtime", "5", "--runs-dir", str(runs_dir)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
             env={**os.environ, "PYTHONUNBUFFERED": "1", **(env or {})})
         self.reader = threading.Thread(target=self._read, daemon=True)
         self.reader.start()
