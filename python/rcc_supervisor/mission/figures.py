@@ -15,19 +15,27 @@ from .. import figure_style as style
 from ..commands.log import read_log
 from ..log_gaps import find_gaps
 from ..log_series import RoverSeries
+from ..viewers.run_log import RunLog
 
 MAP_WIDTH_IN = 8.0   # the map's axes, inches
 STATES = ["BEGIN", "SEARCH", "COARSE", "FINE", "ALIGNED", "FAILED", "SEATED", "NOT_SEATED"]
 
 
-def _collect(log_path: str):
+def _events(log) -> list[tuple[str, object]]:
+    """(channel, decoded message or None) of every event: from a RunLog already read, or read
+    from the log's path."""
+    if isinstance(log, RunLog):
+        return [(e.channel, e.message) for e in log.events]
+    return [(channel, message) for channel, message, _stamp in read_log(str(log))]
+
+
+def _collect(log):
     chassis = {"srr/chassis": [], "srr2k/chassis": []}
     beams: dict[str, list] = {}
     series = RoverSeries()
-    events = []
+    events = _events(log)
     states = []
-    for channel, message, _stamp in read_log(log_path):
-        events.append((channel, message))
+    for channel, message in events:
         series.add(message)
         if isinstance(message, rcc.sim_truth_t):
             for i, name in enumerate(message.body_names):
@@ -43,11 +51,11 @@ def _collect(log_path: str):
     return chassis, beams, series.wrench, states
 
 
-def mission_figures(log_path: str, out_dir: Path, world: dict, steps: list[dict]) -> list[Path]:
-    """The three pictures of a mission's log into out_dir: map_topdown.png, wrench_phases.png and
-    state_timeline.png."""
+def mission_figures(log, out_dir: Path, world: dict, steps: list[dict]) -> list[Path]:
+    """The three pictures of a mission's log (its path, or the RunLog read from it) into out_dir:
+    map_topdown.png, wrench_phases.png and state_timeline.png."""
     plt = style.pyplot()
-    chassis, beams, wrench, states = _collect(log_path)
+    chassis, beams, wrench, states = _collect(log)
     return [_map(plt, out_dir, world, chassis, beams), _wrench(plt, out_dir, wrench, steps),
             _timeline(plt, out_dir, states, steps)]
 

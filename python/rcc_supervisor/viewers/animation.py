@@ -66,19 +66,41 @@ def _draw_key(draw, view: "_View", font) -> None:
     length_m = scale_bar_m(1.0 / view.scale)
     x0, y = 16, HEIGHT - 20
     x1 = x0 + length_m * view.scale
-    draw.rectangle([x0 - 6, y - 22, x1 + 6, y + 10], fill=(255, 255, 255))
-    draw.line([(x0, y), (x1, y)], fill=(0, 0, 0), width=3)
+    draw.rectangle([x0 - 6, y - 22, x1 + 6, y + 10], fill=INK["white"])
+    draw.line([(x0, y), (x1, y)], fill=INK["black"], width=3)
     for x in (x0, x1):
-        draw.line([(x, y - 5), (x, y + 5)], fill=(0, 0, 0), width=2)
-    draw.text((x0, y - 20), f"{length_m:g} m", fill=(0, 0, 0), font=font)
+        draw.line([(x, y - 5), (x, y + 5)], fill=INK["black"], width=2)
+    draw.text((x0, y - 20), f"{length_m:g} m", fill=INK["black"], font=font)
     row_px = 17
     left = WIDTH - 190
     top = HEIGHT - 8 - row_px * len(KEY)
-    draw.rectangle([left - 8, top - 6, WIDTH - 6, HEIGHT - 4], fill=(255, 255, 255))
+    draw.rectangle([left - 8, top - 6, WIDTH - 6, HEIGHT - 4], fill=INK["white"])
     for k, (label, colour) in enumerate(KEY):
         v = top + k * row_px
-        draw.rectangle([left, v + 2, left + 18, v + 12], fill=_rgb(scene.COLOURS[colour]), outline=(20, 20, 20))
-        draw.text((left + 26, v), label, fill=(0, 0, 0), font=font)
+        draw.rectangle([left, v + 2, left + 18, v + 12], fill=_rgb(scene.COLOURS[colour]), outline=INK["outline"])
+        draw.text((left + 26, v), label, fill=INK["black"], font=font)
+
+
+# Colours drawn besides scene.COLOURS: text, outlines, the banner and the key's boxes.
+INK = {"black": (0, 0, 0), "white": (255, 255, 255), "outline": (20, 20, 20), "beam outline": (40, 30, 20),
+       "detail": (60, 60, 60), "headline": (120, 0, 120)}
+RAMP_STEPS = 8   # antialiased text: this many blends of each ink over each ground it is written on
+
+
+def _palette() -> Image.Image:
+    """A "P" image holding every colour a frame draws (scene.COLOURS, INK) and blends of the text's
+    inks over white and the terrain, so that a frame maps onto it pixel by pixel (no dither):
+    a fixed palette is six times faster than quantizing every frame."""
+    solids = [_rgb(c) for c in scene.COLOURS.values()] + list(INK.values())
+    grounds = [INK["white"], _rgb(scene.COLOURS["terrain"])]
+    blends = [tuple(round(g[i] + (ink[i] - g[i]) * k / RAMP_STEPS) for i in range(3))
+              for g in grounds for ink in (INK["black"], INK["detail"], INK["headline"])
+              for k in range(1, RAMP_STEPS)]
+    colours = list(dict.fromkeys(solids + blends))[:256]
+    flat = [v for c in colours for v in c] + [0, 0, 0] * (256 - len(colours))
+    palette = Image.new("P", (1, 1))
+    palette.putpalette(flat)
+    return palette
 
 
 def _font(size: int):
@@ -107,6 +129,7 @@ def write_animation(log: RunLog, out: Path, frame_period_s: float = 2.0, frame_m
     start, end = truth_times[0], truth_times[-1]
     period = int(frame_period_s * 1e6)
     trail = {r: [] for r in scene.ROVERS}
+    palette = _palette()
     for frame_time in list(range(start, end, period)) + [end]:
         truth = truths[max(0, bisect.bisect_right(truth_times, frame_time) - 1)]
         bodies = scene.truth_bodies(truth)
@@ -126,28 +149,28 @@ def write_animation(log: RunLog, out: Path, frame_period_s: float = 2.0, frame_m
             if name.startswith("beam"):
                 shape = scene.beam_shape(world, name)
                 colour = scene.COLOURS["beam/structure"] if name in seated else shape.colour
-                draw.polygon(view(scene.footprint(shape, bodies)), fill=_rgb(colour), outline=(40, 30, 20))
+                draw.polygon(view(scene.footprint(shape, bodies)), fill=_rgb(colour), outline=INK["beam outline"])
         for rover in scene.ROVERS:
             for shape in rovers[rover]:
                 outline = scene.footprint(shape, bodies)
                 if outline is not None:
-                    draw.polygon(view(outline), fill=_rgb(shape.colour), outline=(20, 20, 20))
+                    draw.polygon(view(outline), fill=_rgb(shape.colour), outline=INK["outline"])
             segment = scene.arm_segment(world, rover, bodies)
             if segment is not None:
                 draw.line(view([segment[0][:2], segment[1][:2]]), fill=_rgb(scene.COLOURS["arm"]), width=4)
             if f"{rover}/chassis" in bodies:
                 (u, v), = view([bodies[f"{rover}/chassis"][0][:2]])
-                draw.text((u + 12, v + 12), rover.upper(), fill=(0, 0, 0), font=small)
+                draw.text((u + 12, v + 12), rover.upper(), fill=INK["black"], font=small)
         k = bisect.bisect_right(state_times, frame_time) - 1
         _draw_key(draw, view, small)
-        draw.rectangle([0, 0, WIDTH, BANNER], fill=(255, 255, 255))
-        draw.text((10, 6), f"t = {frame_time * 1e-6:6.1f} s (simulated)", fill=(0, 0, 0), font=big)
+        draw.rectangle([0, 0, WIDTH, BANNER], fill=INK["white"])
+        draw.text((10, 6), f"t = {frame_time * 1e-6:6.1f} s (simulated)", fill=INK["black"], font=big)
         if k >= 0:
             s = states[k][1]
             headline = f"{s.mission_step}  {s.fsm_state}" + (f"  -> {s.outcome}" if s.outcome else "")
-            draw.text((300, 6), headline, fill=(120, 0, 120), font=big)
+            draw.text((300, 6), headline, fill=INK["headline"], font=big)
             detail = s.last_action or s.message
-            draw.text((10, 36), detail[:130], fill=(60, 60, 60), font=small)
-        frames.append(image.quantize(colors=32, method=Image.Quantize.FASTOCTREE))
+            draw.text((10, 36), detail[:130], fill=INK["detail"], font=small)
+        frames.append(image.quantize(palette=palette, dither=Image.Dither.NONE))
     frames[0].save(out, save_all=True, append_images=frames[1:], duration=frame_ms, loop=0, optimize=False)
     return out

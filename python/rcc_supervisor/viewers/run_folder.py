@@ -21,6 +21,7 @@ from pathlib import Path
 from ..log_gaps import find_gaps, gap_lines
 from ..mission.figures import mission_figures
 from ..settings import Settings
+from .run_log import LogError, RunLog
 
 
 @dataclass(frozen=True)
@@ -42,27 +43,32 @@ class RunFolder:
         (self.path / "config.toml").write_text(settings.toml)
         written = [self.log_path, self.path / "summary.json", self.path / "config.toml"]
         try:
-            written += mission_figures(str(self.log_path), self.path, settings.values["world"],
-                                       summary.get("steps", []))
+            log = RunLog.load(self.log_path)   # read once, for the pictures and the animation
+        except LogError as error:
+            print(f"rcc run: warning: {error}", file=sys.stderr)
+            return written
+        try:
+            written += mission_figures(log, self.path, settings.values["world"], summary.get("steps", []))
         except Exception as error:  # pictures must never hide the outcome
             print(f"rcc run: warning: the pictures failed: {error}", file=sys.stderr)
-        written += finish_run_folder(self.log_path, self.path)   # animation; warns when the log has gaps
+        written += finish_run_folder(self.log_path, self.path, log)   # animation; warns when the log has gaps
         return written
 
     def line(self, written: list[Path]) -> str:
         return f"run folder {self.path}: " + ", ".join(p.name for p in written)
 
 
-def finish_run_folder(log_path: Path, run_dir: Path) -> list[Path]:
-    """The animation from the log, and the warning when the log has gaps."""
+def finish_run_folder(log_path: Path, run_dir: Path, log: RunLog | None = None) -> list[Path]:
+    """The animation from the log (read from log_path unless given), and the warning when the
+    log has gaps."""
     from .animation import write_animation
-    from .run_log import LogError, RunLog
 
-    try:
-        log = RunLog.load(log_path)
-    except LogError as error:
-        print(f"rcc run: warning: {error}", file=sys.stderr)
-        return []
+    if log is None:
+        try:
+            log = RunLog.load(log_path)
+        except LogError as error:
+            print(f"rcc run: warning: {error}", file=sys.stderr)
+            return []
     problems = gap_lines(find_gaps((e.channel, e.message) for e in log.events))
     if problems:
         print(f"rcc run: warning: the LCM log {log_path} has gaps (lcm-logger missed messages):", file=sys.stderr)
