@@ -16,7 +16,6 @@ Contract (the executive's side: cpp/executive/include/rcc/executive/message_auth
 
 from __future__ import annotations
 
-import hashlib
 import hmac
 import os
 import stat
@@ -89,7 +88,8 @@ def load_key(path: str | os.PathLike | None = None) -> bytes:
 
 
 def mac_of(key: bytes, signed_part: bytes) -> bytes:
-    return hmac.new(key, signed_part, hashlib.sha256).digest()
+    """HMAC-SHA-256 (the one-shot call: every received message pays it)."""
+    return hmac.digest(key, signed_part, "sha256")
 
 
 def sign(message, key: bytes | None, wall_utime: int | None = None) -> bytes:
