@@ -150,10 +150,16 @@ build: $(STAMPS)/build
 # wheel it makes (build/wheel) installs what a user's install does, no test in it, and the install
 # check installs that same wheel into a fresh venv instead of compiling everything again.
 WHEEL_DIR := build/wheel
-$(STAMPS)/build: $(STAMPS)/venv $(SOURCES)
+# The run-time dependencies (every extra) install while the C++ compiles: pip is mostly download
+# and unpack, the compiler is CPU; the wheel's own install then finds them satisfied.
+$(STAMPS)/build: $(STAMPS)/venv $(SOURCES) tools/project_requirements.py
 	rm -rf $(WHEEL_DIR)
+	mkdir -p build
+	$(PY) tools/project_requirements.py all test > build/requirements-run.txt
+	$(PY) -m pip install --quiet -r build/requirements-run.txt > build/pip-dependencies.log 2>&1 & deps=$$!
 	$(PY) -m pip wheel --quiet --no-deps --no-build-isolation -C build-dir=$(BUILD_DIR) \
-	    -C cmake.define.RCC_BUILD_TESTS=ON -w $(WHEEL_DIR) .
+	    -C cmake.define.RCC_BUILD_TESTS=ON -w $(WHEEL_DIR) . || { wait $$deps; exit 1; }
+	wait $$deps || { cat build/pip-dependencies.log; echo "pip could not install the dependencies (above)"; exit 1; }
 	wheel=$$(ls $(WHEEL_DIR)/rcc_supervisor-*.whl)
 	$(PY) -m pip install --quiet "$$wheel[all,test]"               # its dependencies, every extra
 	$(PY) -m pip install --quiet --force-reinstall --no-deps "$$wheel"  # this build, same version or not
