@@ -22,6 +22,7 @@ add_library(rcc_executive STATIC
   src/motion_end.cc
   src/control_loop.cc
   src/observation_service.cc
+  src/png_encode.cc
   src/lcm_messages.cc
   src/executive_node.cc
   src/executive_admission.cc
@@ -31,7 +32,7 @@ add_library(rcc_executive STATIC
 )
 target_include_directories(rcc_executive PUBLIC include)
 target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_vision rcc_lcmtypes_cpp lcm
-  Threads::Threads PRIVATE RccOpenCV::imgcodecs OpenSSL::Crypto)
+  Threads::Threads PRIVATE PNG::PNG OpenSSL::Crypto)
 target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}")
 # lcm-gen's C++ decoders compute `length - 1` on a string length read from the message: with
 # INT32_MIN that is signed overflow (undefined; found by tests/fuzz). -fwrapv defines it (it wraps,

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <utility>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "rcc/vision/annotate.h"
 #include "rcc/vision/observer.h"
 #include "rcc/vision/renderer.h"
 #include "rcc/vision/scene.h"
+#include "rcc/executive/png_encode.h"
 
 namespace rcc::executive {
 namespace {
@@ -21,7 +21,7 @@ EncodedImage encode(const cv::Mat& image, int downscale) {
   out.width = scaled.cols;
   out.height = scaled.rows;
   out.downscale = downscale;
-  cv::imencode(".png", scaled, out.png);
+  out.png = encode_png(scaled);
   return out;
 }
 
