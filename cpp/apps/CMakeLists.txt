@@ -22,6 +22,9 @@ target_link_libraries(rcc_simulated_plant PUBLIC rcc_executive rcc_sim)
 add_executable(rcc-executive src/rcc_executive_main.cc)
 target_link_libraries(rcc-executive PRIVATE rcc_sim_run_config rcc_simulated_plant rcc_executive
   CLI11::CLI11)
+# The command line and start-up only (the loop is in the libraries, at the build's flags): -O1
+# compiles CLI11's headers in two thirds of -O3's time.
+target_compile_options(rcc-executive PRIVATE -O1)
 set(_pyver python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR})
 set_target_properties(rcc-executive PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin

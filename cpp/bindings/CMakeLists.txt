@@ -1,6 +1,9 @@
 # rcc_supervisor._core: thin pybind11 bindings of core, config (a simulated run's whole document,
 # cpp/apps), sim and vision (declarations only).
 find_package(pybind11 CONFIG REQUIRED)
+# No link-time optimisation of the glue (pybind11 adds -flto unless this is defined): its link
+# would recompile the five files again.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 
 pybind11_add_module(_core MODULE module.cc core_py.cc config_py.cc sim_py.cc vision_py.cc)
 target_link_libraries(_core PRIVATE rcc_core rcc_config rcc_sim_run_config rcc_sim rcc_vision)
