@@ -16,7 +16,7 @@ import pytest
 import rcc
 from rcc_supervisor import _channels as channels
 from rcc_supervisor import auth
-from rcc_supervisor.executive_link import ExecutiveLink
+from rcc_supervisor.executive_link import ExecutiveLink, with_receive_buffer
 from rcc_supervisor.mission.team_client import TeamClient
 from rcc_supervisor.mission.truth import TruthMonitor
 
@@ -108,7 +108,9 @@ def test_a_resend_outside_the_replay_window_is_refused_and_republishes_nothing(e
 
 def test_forged_commands_beyond_the_rate_limit_are_counted_not_answered(executives, lcm_url):
     executives.start(lcm_url, ["executive.unauthenticated_ack_rate_hz=5"])
-    listener = lcm.LCM(lcm_url)
+    # The listener's socket also receives its own 200 commands (multicast loopback): a receive
+    # buffer large enough that the acks behind them are not dropped by its kernel.
+    listener = lcm.LCM(with_receive_buffer(lcm_url))
     acks, statuses = [], []
     listener.subscribe(channels.RCC_COMMAND_ACK, lambda _c, d: acks.append(rcc.command_ack_t.decode(d)))
     listener.subscribe(channels.RCC_LOOP_STATUS, lambda _c, d: statuses.append(rcc.loop_status_t.decode(d)))
