@@ -47,11 +47,7 @@ run: build lcm-route
 	$(VENV)/bin/rcc build --lcm-url '$(LCM_URL)'
 
 test: build lcm-route
-	status=0
-	$(MAKE) --no-print-directory suite SUITE_MARKS="not browser" || status=1
-	echo "=== fuzz smoke ==="
-	$(MAKE) --no-print-directory fuzz-smoke || status=1
-	exit $$status
+	$(MAKE) --no-print-directory suite SUITE_MARKS="not browser" SUITE_BESIDE_SERIAL=fuzz-smoke
 
 check: build lcm-route
 	$(MAKE) --no-print-directory suite SUITE_MARKS="not slow and not install and not browser"
@@ -63,7 +59,11 @@ browser-check: build lcm-route debian-test
 
 # ctest, then pytest on every core, then the serial tests alone; SUITE_MARKS (a pytest marker
 # expression) narrows both pytest parts. Called by test and check, after the build.
+# SUITE_BESIDE_SERIAL names a make target run at nice 19 while the serial tests run (they keep
+# about one core busy; a nice-19 process takes what they leave and yields at once when they
+# wake): its output follows theirs, and its failure fails the suite.
 SUITE_MARKS ?=
+SUITE_BESIDE_SERIAL ?=
 marks = $(if $(SUITE_MARKS),($(SUITE_MARKS)) and $(1),$(1))
 suite:
 	status=0
@@ -71,8 +71,10 @@ suite:
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
 	echo "=== pytest (parallel) ==="
 	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal -m "$(call marks,not serial)" $(PYTEST_ARGS) || status=1
-	echo "=== pytest (serial) ==="
+	echo "=== pytest (serial)$(if $(SUITE_BESIDE_SERIAL), and $(SUITE_BESIDE_SERIAL) beside it at nice 19) ==="
+	$(if $(SUITE_BESIDE_SERIAL),nice -n 19 $(MAKE) --no-print-directory $(SUITE_BESIDE_SERIAL) > build/beside-serial.log 2>&1 & beside=$$!)
 	$(PYTEST) -m "$(call marks,serial)" $(PYTEST_ARGS) || status=1
+	$(if $(SUITE_BESIDE_SERIAL),echo "=== $(SUITE_BESIDE_SERIAL) ==="; wait $$beside || status=1; cat build/beside-serial.log)
 	exit $$status
 
 # libFuzzer targets (tests/fuzz): their own clang build over the main build's generated headers.
