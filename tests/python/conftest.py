@@ -170,6 +170,31 @@ def mission_run(tmp_path_factory):
     return run_dir
 
 
+@pytest.hookimpl(trylast=True)   # after -m and -k have deselected: the shares are of what runs
 def pytest_collection_modifyitems(items):
-    """The slow tests first (a stable sort), so that the parallel run does not end on one of them."""
+    """The slow tests first (a stable sort), so that the parallel run does not end on one of them;
+    under xdist each worker's share starts with one of the `longest` tests."""
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    if workers > 1:
+        items[:] = longest_at_each_share(items, workers)
+
+
+def longest_at_each_share(items: list, workers: int) -> list:
+    """xdist's worksteal hands worker k the k-th of `workers` contiguous shares of the collection
+    (share k: what is left // (workers - k) items) and lets the idle take from the others' ends.
+    Put one `longest` test at the head of each share, so that they start at once on different
+    workers instead of one after the other on the first; the rest keeps its order (tests of one
+    file, sharing a fixture, stay together)."""
+    longest = [item for item in items if item.get_closest_marker("longest") is not None]
+    heads = longest[:workers]
+    rest = [item for item in items if item not in heads]
+    out, left, taken = [], len(items), 0
+    for k in range(workers):
+        size = left // (workers - k)
+        head = heads[k:k + 1]
+        out += head + rest[taken:taken + size - len(head)]
+        taken += size - len(head)
+        left -= size
+    assert len(out) == len(items)
+    return out

@@ -34,6 +34,7 @@ def build_settings() -> dict:
 
 
 @pytest.mark.slow
+@pytest.mark.longest
 def test_a_build_from_a_site_map_10_cm_off_reaches_the_walls_in_order_and_seats_each_beam(lcm_url, tmp_path):
     code, summary, run_dir = run_build(lcm_url, tmp_path, "--seed", "5", "--beams", "2", "--survey-seed", "1")
     # The map the supervisor planned by is off the world's layout (the survey error, within its bound).
@@ -101,6 +102,7 @@ def test_a_malformed_place_bias_is_refused_naming_what_was_wrong(capsys):
 
 
 @pytest.mark.slow
+@pytest.mark.longest
 def test_a_build_stopped_after_beam_3_and_resumed_finishes_the_structure(lcm_url, tmp_path):
     # One executive keeps its world across two supervisors: the first stops once beam 3 is placed
     # and the team is back at the rack, the second (--resume) takes up beam 4 from there.

@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
 import golden_rows  # noqa: E402
 
-pytestmark = [pytest.mark.slow, pytest.mark.integration]
+pytestmark = [pytest.mark.slow, pytest.mark.longest, pytest.mark.integration]
 
 
 def test_pinned_campaigns_give_the_pinned_rows(tmp_path, port_base):
