@@ -1,9 +1,9 @@
 # RCC — the two commands:
 #   make run    set up everything (Debian packages, .venv, build) and run the main job
-#   make test   set up everything and run the whole suite (ctest, pytest with the slow tier and the
-#               install check, the fuzz smoke); non-zero exit on any failure
+#   make test   set up everything and run the whole suite (pytest with the slow tier and the
+#               install check, ctest, the fuzz smoke); non-zero exit on any failure
 # and the inner loop:
-#   make check  the same build, then ctest and pytest without the slow tier (a few minutes)
+#   make check  the same build, then pytest without the slow tier and ctest (a few minutes)
 # All are idempotent; a second run on a built tree only rebuilds what changed.
 
 SHELL := /bin/bash
@@ -36,8 +36,8 @@ SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_type
 
 help:
 	@echo "make run   - set up, build and run the main job"
-	@echo "make test  - set up, build, run the whole suite (ctest, pytest, install check, fuzz smoke)"
-	@echo "make check - set up, build, run ctest and pytest without the slow tier"
+	@echo "make test  - set up, build, run the whole suite (pytest, install check, ctest, fuzz smoke)"
+	@echo "make check - set up, build, run pytest without the slow tier and ctest"
 	@echo "make install-check - pip install a clean clone into a fresh venv, check rcc and rcc-executive"
 	@echo "make fuzz FUZZ_TIME=S - run each libFuzzer target for S seconds (default 60)"
 	@echo "make browser-check - the headless-chromium checks of the viewers (not in make test)"
