@@ -1,9 +1,9 @@
 # RCC — the two commands:
 #   make run    set up everything (Debian packages, .venv, build) and run the main job
-#   make test   set up everything and run the whole suite (pytest with the slow tier and the
-#               install check, ctest, the fuzz smoke); non-zero exit on any failure
+#   make test   set up everything and run the whole suite (ctest, pytest with the slow tier and
+#               the install check, the fuzz smoke); non-zero exit on any failure
 # and the inner loop:
-#   make check  the same build, then pytest without the slow tier and ctest (a few minutes)
+#   make check  the same build, then ctest and pytest without the slow tier (a few minutes)
 # All are idempotent; a second run on a built tree only rebuilds what changed.
 
 SHELL := /bin/bash
@@ -32,12 +32,12 @@ RCC_INSTALL_CHECK ?= 1
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
-.PHONY: run test check browser-check suite cpp-tests setup build debian debian-test venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
+.PHONY: run test check browser-check suite setup build debian debian-test venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
 
 help:
 	@echo "make run   - set up, build and run the main job"
-	@echo "make test  - set up, build, run the whole suite (pytest, install check, ctest, fuzz smoke)"
-	@echo "make check - set up, build, run pytest without the slow tier and ctest"
+	@echo "make test  - set up, build, run the whole suite (ctest, pytest, install check, fuzz smoke)"
+	@echo "make check - set up, build, run ctest and pytest without the slow tier"
 	@echo "make install-check - pip install a clean clone into a fresh venv, check rcc and rcc-executive"
 	@echo "make fuzz FUZZ_TIME=S - run each libFuzzer target for S seconds (default 60)"
 	@echo "make browser-check - the headless-chromium checks of the viewers (not in make test)"
@@ -57,9 +57,8 @@ check: build lcm-route
 browser-check: build lcm-route debian-test
 	$(PYTEST) -m browser $(PYTEST_ARGS)
 
-# pytest on every core (the C++ tests build beside it at nice 19: a parallel run leaves a
-# sixth of the CPU idle, waiting on LCM), ctest, then the serial tests alone; SUITE_MARKS (a pytest
-# marker expression) narrows both pytest parts. Called by test and check, after the build.
+# ctest, then pytest on every core, then the serial tests alone; SUITE_MARKS (a pytest marker
+# expression) narrows both pytest parts. Called by test and check, after the build.
 # SUITE_BESIDE_SERIAL names a make target run at nice 19 while the serial tests run (they keep
 # about one core busy; a nice-19 process takes what they leave and yields at once when they
 # wake): its output follows theirs, and its failure fails the suite.
@@ -68,15 +67,10 @@ SUITE_BESIDE_SERIAL ?=
 marks = $(if $(SUITE_MARKS),($(SUITE_MARKS)) and $(1),$(1))
 suite:
 	status=0
-	nice -n 19 $(MAKE) --no-print-directory cpp-tests > build/cpp-tests.log 2>&1 & cpp_tests=$$!
-	echo "=== pytest (parallel; the C++ tests build beside it at nice 19) ==="
-	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal -m "$(call marks,not serial)" $(PYTEST_ARGS) || status=1
 	echo "=== ctest ==="
-	if wait $$cpp_tests; then
-	  ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
-	else
-	  cat build/cpp-tests.log; echo "the C++ tests did not build (above)"; status=1
-	fi
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
+	echo "=== pytest (parallel) ==="
+	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal -m "$(call marks,not serial)" $(PYTEST_ARGS) || status=1
 	echo "=== pytest (serial)$(if $(SUITE_BESIDE_SERIAL), and $(SUITE_BESIDE_SERIAL) beside it at nice 19) ==="
 	$(if $(SUITE_BESIDE_SERIAL),nice -n 19 $(MAKE) --no-print-directory $(SUITE_BESIDE_SERIAL) > build/beside-serial.log 2>&1 & beside=$$!)
 	$(PYTEST) -m "$(call marks,serial)" $(PYTEST_ARGS) || status=1
@@ -182,10 +176,6 @@ install-check: setup lcm-route
 
 lcm-route:
 	bash tools/lcm-multicast-route.sh
-
-# The GoogleTest executables (not part of the wheel's build), in the dev build tree.
-cpp-tests: $(STAMPS)/build
-	cmake --build $(BUILD_DIR) -j2 --target rcc_cpp_tests
 
 clean:
 	rm -rf build

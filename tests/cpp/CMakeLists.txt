@@ -1,13 +1,12 @@
 # GoogleTest suites, one folder per library; each test binary is registered with ctest through
 # gtest_discover_tests so every TEST is its own ctest case.
 # Every C++ test executable; `make test-sanitize` builds this one target, so a new test can
-# never be left out of the sanitizer build. They are not part of `all` (the wheel's build):
-# the Makefile's suite builds this target, beside the parallel pytest run, before ctest.
+# never be left out of the sanitizer build.
 add_custom_target(rcc_cpp_tests)
 
 # One precompiled header (gtest, gmock, Eigen) for every test binary, built once and reused by
 # each (REUSE_FROM). Its host is an executable so that its flags (-fPIE) are the tests' own.
-add_executable(rcc_test_pch EXCLUDE_FROM_ALL test_pch.cc)
+add_executable(rcc_test_pch test_pch.cc)
 target_link_libraries(rcc_test_pch PRIVATE GTest::gmock GTest::gtest_main Eigen3::Eigen)
 target_compile_options(rcc_test_pch PRIVATE -O1)
 target_precompile_headers(rcc_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry>)
@@ -15,7 +14,7 @@ add_dependencies(rcc_cpp_tests rcc_test_pch)
 
 function(rcc_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} EXCLUDE_FROM_ALL ${ARG_SOURCES})
+  add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
   # The tests' own code needs no -O3 (the libraries under test keep the build's flags): -O1 and
   # the shared precompiled header halve their compile time.
