@@ -12,7 +12,6 @@ from pathlib import Path
 import rcc
 
 from .. import figure_style as style
-from ..commands.log import read_log
 from ..log_gaps import find_gaps
 from ..log_series import RoverSeries
 from ..viewers.run_log import RunLog
@@ -21,19 +20,11 @@ MAP_WIDTH_IN = 8.0   # the map's axes, inches
 STATES = ["BEGIN", "SEARCH", "COARSE", "FINE", "ALIGNED", "FAILED", "SEATED", "NOT_SEATED"]
 
 
-def _events(log) -> list[tuple[str, object]]:
-    """(channel, decoded message or None) of every event: from a RunLog already read, or read
-    from the log's path."""
-    if isinstance(log, RunLog):
-        return [(e.channel, e.message) for e in log.events]
-    return [(channel, message) for channel, message, _stamp in read_log(str(log))]
-
-
-def _collect(log):
+def _collect(log: RunLog):
     chassis = {"srr/chassis": [], "srr2k/chassis": []}
     beams: dict[str, list] = {}
     series = RoverSeries()
-    events = _events(log)
+    events = [(e.channel, e.message) for e in log.events]
     states = []
     for channel, message in events:
         series.add(message)
@@ -55,7 +46,7 @@ def mission_figures(log, out_dir: Path, world: dict, steps: list[dict]) -> list[
     """The three pictures of a mission's log (its path, or the RunLog read from it) into out_dir:
     map_topdown.png, wrench_phases.png and state_timeline.png."""
     plt = style.pyplot()
-    chassis, beams, wrench, states = _collect(log)
+    chassis, beams, wrench, states = _collect(log if isinstance(log, RunLog) else RunLog.load(log))
     return [_map(plt, out_dir, world, chassis, beams), _wrench(plt, out_dir, wrench, steps),
             _timeline(plt, out_dir, states, steps)]
 
