@@ -14,7 +14,7 @@ import pytest
 
 import rcc
 from rcc_supervisor import processes
-from rcc_supervisor.executive_link import ExecutiveLink
+from rcc_supervisor.executive_link import QUEUE_CAPACITY, ExecutiveLink
 
 Cmd = rcc.command_t
 pytestmark = pytest.mark.integration
@@ -75,11 +75,20 @@ def kill_mid_drive(lcm_url: str, moving_for_s: float):
     Returns (truth messages, supervisor heartbeats, result, wall time of the kill, and the
     (wall time received, simulated utime) of every truth message)."""
     truths, beats, results, statuses = [], [], [], []
+
+    def on_truth(_channel, data):
+        truth = rcc.sim_truth_t.decode(data)
+        truths.append(truth)
+        statuses.append((time.monotonic(), truth.utime))
+
     with ExecutiveLink(lcm_url) as observer:
-        observer.lc.subscribe("SIM_TRUTH", lambda _c, d: truths.append(rcc.sim_truth_t.decode(d)))
-        observer.lc.subscribe("SIM_TRUTH", lambda _c, d: statuses.append((time.monotonic(), rcc.sim_truth_t.decode(d).utime)))
-        observer.lc.subscribe("RCC_HEARTBEAT_SUPERVISOR", lambda _c, d: beats.append(rcc.heartbeat_t.decode(d)))
-        observer.lc.subscribe("RCC_MOTION_RESULT", lambda _c, d: results.append(rcc.motion_result_t.decode(d)))
+        # The supervisor echoes every lockstep beacon (hundreds of heartbeats per second of wall
+        # time in --fast): LCM's default queue of 30 per subscription would drop the newest of
+        # them whenever this observer waits for a core.
+        for channel, handler in (("SIM_TRUTH", on_truth),
+                                 ("RCC_HEARTBEAT_SUPERVISOR", lambda _c, d: beats.append(rcc.heartbeat_t.decode(d))),
+                                 ("RCC_MOTION_RESULT", lambda _c, d: results.append(rcc.motion_result_t.decode(d)))):
+            observer.lc.subscribe(channel, handler).set_queue_capacity(QUEUE_CAPACITY)
         supervisor = subprocess.Popen([sys.executable, "-c", SUPERVISOR, lcm_url], stdout=subprocess.PIPE, text=True)
         assert supervisor.stdout.readline().strip() == "driving"
         observer.spin(moving_for_s)
@@ -112,7 +121,8 @@ def test_a_killed_supervisor_stops_both_rovers_within_half_a_second_of_simulated
     assert "declared dead" in result.reason
     acknowledged = max(b.utime for b in beats)  # the last simulated time the supervisor vouched for
     ran_on_s = (last_motion_utime(truths) - acknowledged) * 1e-6
-    assert 0.0 < ran_on_s <= 0.5, f"rovers moved {ran_on_s:.3f} s of simulated time after the last heartbeat"
+    assert 0.0 < ran_on_s <= 0.5, (f"rovers moved {ran_on_s:.3f} s of simulated time after the last heartbeat "
+                                   f"({len(beats)} heartbeats and {len(truths)} truths seen)")
 
 
 @pytest.mark.serial
