@@ -65,7 +65,7 @@ struct SteeringConfig {
   /// Along track, crabs: a drive angle (rad) against E_A = (E_D,F + E_D,L)/2 (N·m, Eq. 5).
   SteeringChannelConfig along_crab{0.15, 0.015, 3.0, 0.05, 0.01, "N·m", "rad"};
   /// Along the arc, turns: a drive angle (rad) against E_A (N·m).
-  SteeringChannelConfig along_turn{0.3, 0.03, 3.0, 0.15, 0.01, "N·m", "rad"};
+  SteeringChannelConfig along_turn{0.3, 0.03, 3.0, 0.35, 0.01, "N·m", "rad"};
   /// Heading, every formation motion: a curvature (1/m) against E_H = E_D,L − E_D,F (N·m).
   SteeringChannelConfig heading{0.15, 0.0, 0.0, 0.3, 0.05, "N·m", "1/m"};
   /// After a team turn: the follower's settle against the along-arc error.
