@@ -4,8 +4,10 @@
              with the stored beam as target; grasp points right above its centre line)
   grasp      lower both arms to the beam's observed height, grip with both grippers, lift it clear
              (mission.lift_clear_m), set the formation references (§4.1)
-  transport  back out (mission.back_out_m), drive in formation with velocity control to the
-             structure (the site map: world.storage, world.structure), arms back to the carry pose
+  transport  back out (mission.back_out_m), arms back to the carry pose (clear of the rack, so
+             that the drive's formation law takes out the twist the lowering leaves), drive in
+             formation with velocity control to the structure (the site map: world.storage,
+             world.structure)
   phase1     align directly in front of the structure's fiducials (alignment.phase1_standoff_m)
   phase2     align at the course's alternate lateral offset, at the placing range
   place      extend the arms (mission.place_extension_m), lower the beam to just above its seat
@@ -155,9 +157,9 @@ class Mission:
         nearest_stored_x = storage["x_m"] - (storage["count"] - 1) / 2.0 * storage["spacing_m"]
         face_x = world["structure"]["x_m"] - world["structure"]["side_m"] / 2.0 - self.beam["width_m"] / 2.0
         distance = (face_x - m["approach_standoff_m"]) - (nearest_stored_x - m["back_out_m"])
+        self.client.arm("arms to the carry pose", 0.0, 0.0)
         self.progress(f"[transport] drive {distance:.2f} m in formation to the structure (site map)")
         self.client.motion(Cmd.KIND_DRIVE, f"transport {distance:.2f} m", distance_m=distance)
-        self.client.arm("arms to the carry pose", 0.0, 0.0)
         self._end()
 
     def align_structure(self) -> dict[str, RoverView]:
