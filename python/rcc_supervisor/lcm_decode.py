@@ -21,9 +21,11 @@ def message_type(channel: str, data: bytes):
 
 
 def decode(channel: str, data: bytes):
-    """The decoded message, or None if it is not an RCC message or does not decode."""
+    """The decoded message, or None if it is not an RCC message or does not decode. Bytes that do
+    not open with the type's fingerprint are refused before the decoder runs (a flood's junk in a
+    log costs a comparison, not a raised exception)."""
     kind = message_type(channel, data)
-    if kind is None:
+    if kind is None or bytes(data[:8]) != kind._get_packed_fingerprint():
         return None
     try:
         return kind.decode(data)

@@ -146,3 +146,16 @@ def test_rcc_run_writes_a_run_folder_with_log_summary_and_plots(mission_run):
     if len(results) < summary["commands"]["answered"]:
         assert "the LCM log lacks the results" in stderr
     assert any(s.fsm_state == "ALIGNED" and s.mission_step == "phase2" for s in states)
+
+
+def test_a_logged_event_decodes_by_its_channel_and_junk_or_another_type_there_to_none():
+    from rcc_supervisor.lcm_decode import decode
+
+    ack = rcc.command_ack_t()
+    ack.seq = 7
+    data = ack.encode()
+    assert decode("RCC_COMMAND_ACK", data).seq == 7
+    assert decode("AN_UNKNOWN_CHANNEL", data).seq == 7          # by its fingerprint
+    assert decode("RCC_COMMAND_ACK", rcc.heartbeat_t().encode()) is None  # another type's bytes
+    assert decode("RCC_COMMAND_ACK", b"\x00\x01") is None       # shorter than a fingerprint
+    assert decode("RCC_COMMAND_ACK", data[:12]) is None         # the fingerprint, then too little
