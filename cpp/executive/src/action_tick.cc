@@ -38,7 +38,7 @@ void ActionTick::exchange(Team& team, TeamRadio& radio, core::FaultSchedule& fau
   action.leader_stopped = lead.tripped();
   action.leader_drive_error_nm = core::drive_error_nm(lead.mean(), lead.reference(), lever_arm_m_);
   action.leader_speed = lead.commanded_speed();
-  const FollowerNotice notice{action.motion_id, follow.tripped(), heard.follower_clock_s};
+  const FollowerNotice notice{action.motion_id, follow.tripped(), heard.follower_clock_s, follow.rolling()};
   if (faults.link_drops(now_s)) {  // injected link fault: the radio is down both ways
     radio.to_follower.lose();
     radio.to_leader.lose();
@@ -48,6 +48,9 @@ void ActionTick::exchange(Team& team, TeamRadio& radio, core::FaultSchedule& fau
   }
   const FollowerNotice* received = radio.to_leader.receive(now_s);
   heard.notice = received != nullptr && received->motion_id == action.motion_id ? received : nullptr;
+  if (heard.notice != nullptr && heard.notice->rolling && std::isnan(action.follower_rolling_s)) {
+    action.follower_rolling_s = now_s;
+  }
 }
 
 void ActionTick::rover_tick(Team& team, TeamRadio& radio, RoverStack& stack, double now_s,

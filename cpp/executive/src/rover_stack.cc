@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rcc::executive {
 namespace {
@@ -217,7 +218,7 @@ RoverStack::TickPlan RoverStack::follow(double now_s, const core::WheelOdometry&
   const double remaining = target_of(action) - progress_;
   const bool formation_move = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab;
   const bool leader = role_ == Role::kLeader;
-  const double start_at = action.sync_time_s + (leader && formation_move ? r.leader_delay_s : 0.0);
+  const double start_at = leader && formation_move ? leader_start_s(action) : action.sync_time_s;
 
   if (!leader && !safety_.tripped() && !finished_ && now_s - action.sent_s > silence_timeout_s_) {
     safety_.trip_link_silent(now_s - action.sent_s, silence_timeout_s_);  // stale action: stop
@@ -289,6 +290,16 @@ core::BodyVelocityCommand RoverStack::move(double now_s, const TeamAction& actio
   if (finished_) speed = 0.0;
   commanded_speed_ = speed;
   return body_command(r, sign_of(signed_target(r, id_)), speed);
+}
+
+double RoverStack::leader_start_s(const TeamAction& action) noexcept {
+  const MotionRequest& r = action.request;
+  if (!r.velocity_control || r.formation_law != core::FormationLaw::kSteering) {
+    return action.sync_time_s + r.leader_delay_s;  // the paper's law: on the clock (§3.2.2)
+  }
+  // Not before the follower rolls either: +inf (wait) until its notice says so.
+  if (std::isnan(action.follower_rolling_s)) return std::numeric_limits<double>::infinity();
+  return std::max(action.sync_time_s + r.leader_delay_s, action.follower_rolling_s);
 }
 
 double RoverStack::follower_speed(const MotionRequest& r, core::PiStep& pi) noexcept {

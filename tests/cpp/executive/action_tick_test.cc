@@ -2,6 +2,7 @@
 // command, status and statistics, an injected link outage, and when each rover is done.
 #include "rcc/executive/action_tick.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,23 @@ TEST_F(ActionTickTest, BothRoversSendEveryTickAndTheFollowerActsOnTheDeliveredAc
   tick();
   EXPECT_GT(plant.commanded[1].vx_mps, 0.0) << "the first action arrived";
   EXPECT_EQ(link.sent(), 2);
+}
+
+TEST_F(ActionTickTest, TheFollowersNoticeTellsTheLeaderWhenItsWheelsRoll) {
+  motion.action.request.velocity_control = true;
+  motion.action.request.formation_law = core::FormationLaw::kSteering;
+  motion.action.request.leader_delay_s = 0.5;
+  for (int i = 0; i < 50 && plant.commanded[0].vx_mps == 0.0; ++i) {
+    tick();
+    for (std::size_t r = 0; r < plant.wheels.size(); ++r) {  // the wheels roll over the tick
+      plant.wheels[r].x_m += plant.commanded[r].vx_mps * kTickS;
+    }
+  }
+  ASSERT_TRUE(stacks[1].rolling());
+  ASSERT_FALSE(std::isnan(motion.action.follower_rolling_s)) << "the notice carried the follower's rolling";
+  EXPECT_GT(motion.action.follower_rolling_s, motion.action.sync_time_s);
+  EXPECT_GE(plant.time + 1e-9, motion.action.follower_rolling_s) << "the leader started before the follower rolled";
+  EXPECT_GT(plant.commanded[0].vx_mps, 0.0) << "the leader started";
 }
 
 TEST_F(ActionTickTest, EachStackTicksInRoverOrderOnItsOwnOdometry) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -76,6 +77,47 @@ TEST_F(RoverStackTest, LeaderWaitsItsDelayThenRampsCruisesAndStopsAtTheTarget) {
   EXPECT_TRUE(dut.finished());
   EXPECT_TRUE(saw_decel) << "the statistics window needs the start of the deceleration";
   EXPECT_NEAR(odometry.x_m, 0.10, 1e-3);
+}
+
+/// The first instant the leader commands a speed, ticking `action` up to 10 s; -1 if never.
+double leader_start(RoverStack& dut, const TeamAction& action, double& now, core::WheelOdometry& odometry,
+                    RoverStatusRecord& status) {
+  for (int i = 0; i < 100; ++i) {
+    const core::BodyVelocityCommand command = dut.on_action_tick(now, odometry, &action, &status);
+    if (command.vx_mps > 0.0) return now;
+    now += kTick;
+  }
+  return -1.0;
+}
+
+TEST_F(RoverStackTest, UnderThePapersLawTheLeaderStartsOnTheClockWhateverTheFollowerDoes) {
+  action.request.velocity_control = true;
+  action.request.formation_law = core::FormationLaw::kPaper;
+  RoverStack dut(core::RoverId::kSrr, config, geometry);
+  dut.set_role(Role::kLeader);
+  dut.begin(1, odometry);
+  EXPECT_NEAR(leader_start(dut, action, now, odometry, status), 2.0, 1e-9) << "sync + leader delay";
+}
+
+TEST_F(RoverStackTest, ASteeredLeaderStartsNoEarlierThanTheFollowersWheelsRoll) {
+  action.request.velocity_control = true;
+  action.request.formation_law = core::FormationLaw::kSteering;
+  RoverStack waiting(core::RoverId::kSrr, config, geometry);
+  waiting.set_role(Role::kLeader);
+  waiting.begin(1, odometry);
+  EXPECT_EQ(leader_start(waiting, action, now, odometry, status), -1.0)
+      << "a follower never heard rolling: the leader does not drag the beam against its wheels";
+  EXPECT_EQ(status.mode, RoverMode::kWaitingStart);
+
+  for (const auto& [rolling_s, start_s] : {std::pair{3.0, 3.0}, std::pair{0.5, 2.0}}) {
+    action.follower_rolling_s = rolling_s;  // when the follower's notice said its wheels roll
+    now = 0.0;
+    RoverStack dut(core::RoverId::kSrr, config, geometry);
+    dut.set_role(Role::kLeader);
+    dut.begin(1, odometry);
+    EXPECT_NEAR(leader_start(dut, action, now, odometry, status), start_s, 1e-9)
+        << "max(sync + leader delay, rolling) for a follower rolling at " << rolling_s << " s";
+  }
 }
 
 TEST_F(RoverStackTest, NegativeDistanceDrivesBackward) {

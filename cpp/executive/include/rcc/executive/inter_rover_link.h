@@ -3,7 +3,8 @@
 // Two directions, each a RadioChannel of its own message:
 //   leader to follower: the leader's TeamAction every tick (its action, the sync instant, whether
 //                       it finished or stopped on a failure);
-//   follower to leader: a FollowerNotice every tick (whether the follower stopped on a failure).
+//   follower to leader: a FollowerNotice every tick (whether the follower stopped on a failure,
+//                       whether its wheels roll).
 // Either rover that stops on a failure tells the other, which stops too (the controllers
 // "stop both rovers upon failure", §3.2.2); the beam stops the other when the radio is down.
 // Each message is delivered latency_s after it was sent, or lost with loss_probability, drawn
@@ -24,6 +25,7 @@ struct FollowerNotice {
   int64_t motion_id = 0;
   bool stopped = false;  // the follower's safety monitor latched in this motion
   double sent_s = 0.0;   // simulated time the follower sent it (the leader's silence check)
+  bool rolling = false;  // the follower's wheels roll in this motion (rover_stack.h)
 };
 
 /// The loss draws of one direction (splitmix64: fully specified, the same on every platform).

@@ -78,6 +78,9 @@ struct TeamAction {
   /// The leader's commanded speed of its last tick (m/s; rad/s for a turn), >= 0: a follower in
   /// a steered team turn runs it instead of its own profile (rover_stack.h). NaN when it has none.
   double leader_speed = std::numeric_limits<double>::quiet_NaN();
+  /// Simulated time the leader first heard the follower's wheels roll in this motion (the
+  /// follower's notice); NaN until then. A steered drive's or crab's leader starts no earlier.
+  double follower_rolling_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Wrench statistics of one rover over the motion's steady window (Tables I and II).

@@ -15,7 +15,11 @@
 //
 // Speed profile (both roles): a trapezoid with accel_mps2 toward V_B and down to zero at the
 // target, on the rover's own odometry progress. The leader starts leader_delay_s after the sync
-// instant; the follower starts as soon as the action arrives (follower first). The leader's
+// instant; the follower starts as soon as the action arrives (follower first). Under the
+// steering law a drive's or crab's leader also waits until it hears the follower's wheels roll
+// (the follower's notice): it starts at max(sync + leader_delay_s, heard rolling). A follower
+// whose wheels still steer to the motion's direction (up to ~2 s from a crab to a drive) cannot
+// take up the beam, and a leader that started on the clock alone would drag it against them. The leader's
 // motion ends when it reaches its target; the follower stops when the leader says so (over the
 // link) — or when its own monitor trips. In a team turn under the steering law the follower runs
 // the leader's commanded speed (sent with the action, one tick late) in place of its own profile,
@@ -104,6 +108,8 @@ class RoverStack {
 
   /// This rover has finished the motion (target reached, told to stop, or tripped).
   bool finished() const noexcept { return finished_; }
+  /// The wheels have begun to roll in this motion (they reached its steer angles).
+  bool rolling() const noexcept { return rolling_; }
   bool tripped() const noexcept { return safety_.tripped(); }
   const core::SafetyStop& trip() const noexcept { return safety_.reason(); }
   /// The leader has begun to decelerate (end of the statistics window), and when.
@@ -140,6 +146,8 @@ class RoverStack {
                                  TickPlan& plan) noexcept;
   /// The closed-loop follower's speed: the first step from rest while the wheels steer, then
   /// Eq. 4-7 on the tick's averaged wrench.
+  /// When the leader of a drive or crab starts (simulated s; +inf while it waits for the follower).
+  static double leader_start_s(const TeamAction& action) noexcept;
   double follower_speed(const MotionRequest& r, core::PiStep& pi) noexcept;
   /// `speed` along the motion's axis, signed by `direction`; a team turn about the team centre.
   core::BodyVelocityCommand body_command(const MotionRequest& r, double direction,
