@@ -59,4 +59,9 @@ PiStep FollowerVelocityController::step(const Wrench& mean) noexcept {
   return active().step(e);
 }
 
+PiStep FollowerVelocityController::step_on_drive_error(const Wrench& mean, double drive_error_nm) noexcept {
+  const bool usable = axis_ == MotionAxis::kDrive && mean.all_finite() && std::isfinite(drive_error_nm);
+  return active().step(usable ? drive_error_nm : std::nan(""));
+}
+
 }  // namespace rcc::core

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "rcc/core/leader_pace.h"
+
 namespace rcc::executive {
 namespace {
 
@@ -65,6 +67,8 @@ RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config,
       follower_(config.control),
       steering_(config.control.steering),
       settle_(config.control.steering.settle),
+      pace_(config.control.steering.leader_pace),
+      both_wrists_along_(config.control.steering.drive_along_both_wrists),
       first_step_mps_{config.control.drive.max_step_cmps * 0.01, config.control.crab.max_step_cmps * 0.01} {}
 
 bool RoverStack::on_ft_sample(const core::Wrench& sample) noexcept {
@@ -272,7 +276,7 @@ core::BodyVelocityCommand RoverStack::move(double now_s, const TeamAction& actio
                            r.formation_law == core::FormationLaw::kSteering;
   double speed = 0.0;
   if (closed_loop) {
-    speed = follower_speed(r, plan.pi);
+    speed = follower_speed(action, plan.pi);
   } else if (leaders_arc) {
     speed = std::isfinite(action.leader_speed) ? std::clamp(action.leader_speed, 0.0, max_speed) : 0.0;
   } else if (remaining <= tolerance) {
@@ -280,9 +284,9 @@ core::BodyVelocityCommand RoverStack::move(double now_s, const TeamAction& actio
     speed = 0.0;
   } else {
     const bool was_decelerating = decel_started_;
-    speed = profile_speed(remaining, max_speed, accel);
-    if (!was_decelerating && leader && speed < max_speed - 1e-12 &&
-        std::sqrt(2.0 * accel * remaining) < max_speed) {
+    const double cap = leader ? leader_pace(r) * max_speed : max_speed;
+    speed = profile_speed(remaining, cap, accel);
+    if (!was_decelerating && leader && speed < cap - 1e-12 && std::sqrt(2.0 * accel * remaining) < cap) {
       decel_started_ = true;
       decel_start_s_ = now_s;
     }
@@ -290,6 +294,18 @@ core::BodyVelocityCommand RoverStack::move(double now_s, const TeamAction& actio
   if (finished_) speed = 0.0;
   commanded_speed_ = speed;
   return body_command(r, sign_of(signed_target(r, id_)), speed);
+}
+
+double RoverStack::leader_pace(const MotionRequest& r) const noexcept {
+  const bool formation = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab || r.kind == MotionKind::kTurn;
+  if (!formation || !r.velocity_control || r.formation_law != core::FormationLaw::kSteering) return 1.0;
+  const double own = core::drive_error_nm(averager_.mean(), follower_.reference(), follower_.lever_arm_m());
+  return core::leader_pace_fraction(own, pace_);
+}
+
+bool RoverStack::along_track_law(const MotionRequest& r, double leader_drive_error_nm) const noexcept {
+  return r.kind == MotionKind::kDrive && r.velocity_control && r.formation_law == core::FormationLaw::kSteering &&
+         both_wrists_along_ && std::isfinite(leader_drive_error_nm);
 }
 
 double RoverStack::leader_start_s(const TeamAction& action) noexcept {
@@ -302,7 +318,9 @@ double RoverStack::leader_start_s(const TeamAction& action) noexcept {
   return std::max(action.sync_time_s + r.leader_delay_s, action.follower_rolling_s);
 }
 
-double RoverStack::follower_speed(const MotionRequest& r, core::PiStep& pi) noexcept {
+double RoverStack::follower_speed(const TeamAction& action, core::PiStep& pi) noexcept {
+  const MotionRequest& r = action.request;
+  const double leader_drive_error_nm = action.leader_drive_error_nm;
   if (!rolling_) {
     // The wheels are still steering to this motion's direction. Eq. 4 and 7 wait for them:
     // run now, the rate limit would ramp V against wheels that cannot roll yet and release
@@ -318,7 +336,12 @@ double RoverStack::follower_speed(const MotionRequest& r, core::PiStep& pi) noex
         r.distance_m >= 0.0 ? core::Direction::kPositive : core::Direction::kNegative;
     follower_.begin_motion(axis, direction, place_.side, r.base_speed_mps, commanded_speed_);
   }
-  pi = follower_.step(averager_.mean());
+  pi = along_track_law(r, leader_drive_error_nm)
+           ? follower_.step_on_drive_error(averager_.mean(),
+                                           core::along_error_nm(core::drive_error_nm(averager_.mean(), follower_.reference(),
+                                                                                    follower_.lever_arm_m()),
+                                                                leader_drive_error_nm))
+           : follower_.step(averager_.mean());
   return pi.velocity_mps;
 }
 

@@ -59,6 +59,19 @@ TEST_F(FollowerVelocityTest, RightFollowerAheadDrivingForwardSlowsDown) {
   EXPECT_NEAR(dut->step(make_wrench(-6.0, 1.9)).velocity_mps, 0.016, kTol);
 }
 
+TEST_F(FollowerVelocityTest, AGivenDriveErrorStepsAsTheWristsOwnWouldAndHoldsWhenNotFinite) {
+  // E = 1 N·m given directly: the same step as a wrist whose own E_D is 1 (the case above).
+  ASSERT_TRUE(dut->begin_motion(MotionAxis::kDrive, Direction::kPositive, FollowerSide::kRight, kVb, kVb));
+  EXPECT_NEAR(dut->step_on_drive_error(make_wrench(-6.0, 0.9), 1.0).velocity_mps, 0.016, kTol)
+      << "the wrist's own E_D (0 here) is not what steps";
+  const PiStep held = dut->step_on_drive_error(make_wrench(-6.0, 0.9), std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(held.status, PiStatus::kHeldNonFinite);
+  EXPECT_NEAR(held.velocity_mps, 0.016, kTol) << "held at the last command";
+  ASSERT_TRUE(dut->begin_motion(MotionAxis::kCrab, Direction::kPositive, FollowerSide::kRight, kVb, kVb));
+  EXPECT_EQ(dut->step_on_drive_error(initial, 1.0).status, PiStatus::kHeldNonFinite)
+      << "a drive error means nothing to a crab's law";
+}
+
 TEST_F(FollowerVelocityTest, FollowerAheadSlowsDownInAllFourDriveCases) {
   struct Case {
     Direction direction;

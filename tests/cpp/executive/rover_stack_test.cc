@@ -120,6 +120,103 @@ TEST_F(RoverStackTest, ASteeredLeaderStartsNoEarlierThanTheFollowersWheelsRoll) 
   }
 }
 
+/// The leader's cruise speed over a 1 m drive with its wrist twisted by torque_z_nm (N·m) after
+/// the references' capture, under `law`.
+double leader_cruise_mps(config::RccConfig config, const BelievedGeometry& geometry, core::FormationLaw law,
+                         double torque_z_nm) {
+  TeamAction action;
+  action.motion_id = 1;
+  action.request.kind = MotionKind::kDrive;
+  action.request.distance_m = 1.0;
+  action.request.base_speed_mps = 0.024;
+  action.request.velocity_control = true;
+  action.request.formation_law = law;
+  action.follower_rolling_s = 0.0;
+  RoverStack dut(core::RoverId::kSrr, config, geometry);
+  dut.set_role(Role::kLeader);
+  const auto feed = [&](double tz) {  // ±0.1 mN·m apart: a sensor that is not stuck
+    core::Wrench w;
+    for (int i = 0; i < config.timing.ft_samples_per_action; ++i) {
+      w.torque_nm.z() = tz + (i % 2 == 0 ? 1e-4 : -1e-4);
+      dut.on_ft_sample(w);
+    }
+  };
+  feed(0.0);
+  if (!dut.capture_reference()) return -1.0;
+  core::WheelOdometry odometry;
+  RoverStatusRecord status{};
+  dut.begin(1, odometry);
+  double speed = 0.0;
+  for (int i = 0; i < 50; ++i) {  // 5 s: the ramp is over
+    feed(torque_z_nm);
+    action.sent_s = 0.1 * i;
+    speed = dut.on_action_tick(0.1 * i, odometry, &action, &status).vx_mps;
+    odometry.x_m += speed * 0.1;
+  }
+  return speed;
+}
+
+TEST_F(RoverStackTest, ASteeredLeaderSlowsWhileItsOwnWristIsLoadedThePapersDoesNot) {
+  const auto law = core::FormationLaw::kSteering;
+  EXPECT_NEAR(leader_cruise_mps(config, geometry, law, 0.1), 0.024, 1e-12) << "below the start: V_B";
+  // 0.875 N·m: half-way over the span, half speed; 2 N·m: the floor.
+  EXPECT_NEAR(leader_cruise_mps(config, geometry, law, 0.875), 0.012, 1e-9);
+  EXPECT_NEAR(leader_cruise_mps(config, geometry, law, -0.875), 0.012, 1e-9) << "either sign";
+  EXPECT_NEAR(leader_cruise_mps(config, geometry, law, 2.0), 0.2 * 0.024, 1e-9);
+  EXPECT_NEAR(leader_cruise_mps(config, geometry, core::FormationLaw::kPaper, 2.0), 0.024, 1e-12)
+      << "the paper's leader runs its profile whatever its wrist";
+}
+
+/// The follower's (SRR2K's) speed after 3 s of a 1 m steered drive, its own wrist twisted by
+/// own_nm after the references' capture and the leader's E_D, over the link, leader_nm.
+double steered_follower_mps(config::RccConfig config, const BelievedGeometry& geometry, double own_nm,
+                            double leader_nm) {
+  TeamAction action;
+  action.motion_id = 1;
+  action.request.kind = MotionKind::kDrive;
+  action.request.distance_m = 1.0;
+  action.request.base_speed_mps = 0.024;
+  action.request.velocity_control = true;
+  action.request.formation_law = core::FormationLaw::kSteering;
+  action.leader_drive_error_nm = leader_nm;
+  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
+  dut.set_role(Role::kFollower);
+  const auto feed = [&](double tz) {
+    core::Wrench w;
+    for (int i = 0; i < config.timing.ft_samples_per_action; ++i) {
+      w.torque_nm.z() = tz + (i % 2 == 0 ? 1e-4 : -1e-4);
+      dut.on_ft_sample(w);
+    }
+  };
+  feed(0.0);
+  if (!dut.capture_reference()) return -1.0;
+  core::WheelOdometry odometry;
+  RoverStatusRecord status{};
+  dut.begin(1, odometry);
+  double speed = 0.0;
+  for (int i = 0; i < 30; ++i) {
+    feed(i < 10 ? 0.0 : own_nm);  // rolling first, then the twist
+    action.sent_s = 0.1 * i;
+    speed = dut.on_action_tick(0.1 * i, odometry, &action, &status).vx_mps;
+    odometry.x_m += speed * 0.1;
+  }
+  return speed;
+}
+
+TEST_F(RoverStackTest, ASteeredDrivesSpeedLawReadsTheAlongErrorOfBothWristsNotTheHeadingTwist) {
+  config.control.steering.spacing.kp = 0.0;  // the crab channel off: vx is the speed law's alone
+  config.control.steering.spacing.ki = 0.0;
+  config.control.steering.heading.kp = 0.0;
+  const double untwisted = steered_follower_mps(config, geometry, 0.0, 0.0);
+  // Heading only: the two wrists twisted against each other, E_A = 0: the speed is left alone.
+  EXPECT_NEAR(steered_follower_mps(config, geometry, 0.3, -0.3), untwisted, 1e-12);
+  // Along only: both twisted alike (the follower ahead on the right): it slows.
+  EXPECT_LT(steered_follower_mps(config, geometry, 0.3, 0.3), untwisted - 1e-3);
+  // Its own wrist alone (the paper's reading) would have slowed it for the heading twist too.
+  config.control.steering.drive_along_both_wrists = false;
+  EXPECT_LT(steered_follower_mps(config, geometry, 0.3, -0.3), untwisted - 1e-3);
+}
+
 TEST_F(RoverStackTest, NegativeDistanceDrivesBackward) {
   action.request.distance_m = -0.05;
   action.request.leader_delay_s = 0.0;

@@ -52,6 +52,10 @@ class FollowerVelocityController {
   double error(const Wrench& mean) const noexcept;
   /// One action tick. RT safe.
   PiStep step(const Wrench& mean) noexcept;
+  /// As step(), on a drive error given directly (N·m, Eq. 5's convention) in place of this
+  /// wrist's own E_D: the steering law's along-track error E_A = (E_D,F + E_D,L)/2 of both wrists
+  /// (formation_steering.h). Holds, as step() does, when `mean` or `drive_error_nm` is not finite.
+  PiStep step_on_drive_error(const Wrench& mean, double drive_error_nm) noexcept;
 
   MotionAxis axis() const noexcept { return axis_; }
   int sign() const noexcept { return active().sign(); }

@@ -22,7 +22,10 @@
 // where each channel C(E) = clamp(K_P·E + K_I·ΣE, ±max), slewed to change by at most max_step
 // per tick, ΣE a plain sum of per-tick errors clamped to ±integral_max and not grown while the
 // output is saturated in the error's direction (anti-windup). The paper's speed law (Eq. 4-7)
-// keeps the along-track error of drives and the spacing of crabs, as in the paper.
+// keeps the along-track error of drives and the spacing of crabs, as in the paper; under this
+// law a drive's speed law reads E_A of both wrists in place of E_D,F (which also carries half
+// of E_H, a twist no speed removes), and the leader slows while its own wrist is loaded
+// (leader_pace.h).
 //
 // Signs. Moving along F_Y relieves it, whatever the side (the crab law's rule): α = +K·E_S.
 // A follower ahead in a crab or along a turn's arc twists both wrists like a drive's (T_Z > 0

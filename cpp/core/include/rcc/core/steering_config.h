@@ -58,7 +58,22 @@ struct SettleConfig {
   }
 };
 
-/// [control.steering]: the follower's corrections across the motion.
+/// [control.steering.leader_pace]: the leader of a steered formation motion slows while its own
+/// wrist is loaded (leader_pace.h).
+struct LeaderPaceConfig {
+  double start_nm = 0.5;       // N·m of |E_D,L| below which the leader runs its profile
+  double span_nm = 0.75;       // N·m over start_nm at which it reaches min_fraction
+  double min_fraction = 0.2;   // the slowest, as a fraction of its profile speed
+
+  template <class V>
+  void visit(V& v) {
+    v.real("start_nm", start_nm, {0.0, 4.0}, "N·m");
+    v.real("span_nm", span_nm, {1.0e-3, 4.0}, "N·m");
+    v.real("min_fraction", min_fraction, {0.01, 1.0}, "fraction of the profile speed");
+  }
+};
+
+/// [control.steering]: the follower's corrections across the motion, and the leader's pace.
 struct SteeringConfig {
   /// Spacing, drives and turns: a crab angle (rad) against E_S = F_Y − F_Y0 (N).
   SteeringChannelConfig spacing{0.02, 0.002, 25.0, 0.3, 0.01, "N", "rad"};
@@ -70,6 +85,10 @@ struct SteeringConfig {
   SteeringChannelConfig heading{0.15, 0.0, 0.0, 0.3, 0.05, "N·m", "1/m"};
   /// After a team turn: the follower's settle against the along-arc error.
   SettleConfig settle;
+  /// The leader's pace against its own wrist's load.
+  LeaderPaceConfig leader_pace;
+  /// A drive's speed law (Eq. 4) on E_A = (E_D,F + E_D,L)/2 of both wrists, not E_D,F alone.
+  bool drive_along_both_wrists = true;
 
   template <class V>
   void visit(V& v) {
@@ -78,6 +97,8 @@ struct SteeringConfig {
     v.section("along_turn", along_turn);
     v.section("heading", heading);
     v.section("settle", settle);
+    v.section("leader_pace", leader_pace);
+    v.flag("drive_along_both_wrists", drive_along_both_wrists);
   }
 };
 

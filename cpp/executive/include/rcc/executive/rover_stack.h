@@ -24,7 +24,8 @@
 // link) — or when its own monitor trips. In a team turn under the steering law the follower runs
 // the leader's commanded speed (sent with the action, one tick late) in place of its own profile,
 // so that the two odometries' disagreement (each rover's wheels slip on their own) never ends
-// the follower's arc before the leader's: the follower's wrist keeps its place on the arc. A rover whose monitor trips tells its partner over the
+// the follower's arc before the leader's: the follower's wrist keeps its place on the arc. Under
+// the steering law the leader also slows while its own wrist is loaded (core/leader_pace.h). A rover whose monitor trips tells its partner over the
 // link, and the partner stops too (on_partner; the beam stops it when the radio is down). Turns
 // use the formation's believed geometry: both rovers yaw at the same rate about the beam's
 // midpoint.
@@ -146,9 +147,15 @@ class RoverStack {
                                  TickPlan& plan) noexcept;
   /// The closed-loop follower's speed: the first step from rest while the wheels steer, then
   /// Eq. 4-7 on the tick's averaged wrench.
+  /// The leader's speed fraction for its own wrist's load (core/leader_pace.h); 1 but under the
+  /// steering law's drives, crabs and team turns with velocity control.
+  double leader_pace(const MotionRequest& r) const noexcept;
   /// When the leader of a drive or crab starts (simulated s; +inf while it waits for the follower).
   static double leader_start_s(const TeamAction& action) noexcept;
-  double follower_speed(const MotionRequest& r, core::PiStep& pi) noexcept;
+  /// A steered drive's speed law runs on the along-track error of both wrists, E_A, in place
+  /// of the follower's own E_D (formation_steering.h), once the link has brought E_D,L.
+  bool along_track_law(const MotionRequest& r, double leader_drive_error_nm) const noexcept;
+  double follower_speed(const TeamAction& action, core::PiStep& pi) noexcept;
   /// `speed` along the motion's axis, signed by `direction`; a team turn about the team centre.
   core::BodyVelocityCommand body_command(const MotionRequest& r, double direction,
                                          double speed) const noexcept;
@@ -177,6 +184,8 @@ class RoverStack {
   core::FollowerVelocityController follower_;
   core::FormationSteering steering_;
   core::FormationSettle settle_;
+  core::LeaderPaceConfig pace_;
+  bool both_wrists_along_ = true;
   std::array<double, 2> first_step_mps_;  // ΔV_MAX of the drive and crab laws, m/s
   bool tick_ready_ = false;
 
