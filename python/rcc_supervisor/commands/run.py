@@ -96,8 +96,8 @@ def main(args) -> int:
     except Refused as refused:
         print(f"rcc run: {refused}", file=sys.stderr)
         return refused.code
-    live = start_live_view(args, plan)
     folder = RunFolder.create(args.runs_dir)
+    live = start_live_view(args, plan, folder)
     previous_term = signal.signal(signal.SIGTERM, _raise_terminated)
     logger, executive = start_processes(args, plan, folder)
     wall_start = time.monotonic()
@@ -143,15 +143,19 @@ def open_link(args, plan: Plan) -> ExecutiveLink:
     return link
 
 
-def start_live_view(args, plan: Plan):
+def start_live_view(args, plan: Plan, folder: RunFolder):
     """--foxglove [PORT]: the Foxglove live view (viewers/foxglove_live.py), serving before the
-    executive starts so that a client sees the mission from its first message; None without it."""
+    executive starts so that a client sees the mission from its first message, and its layout
+    (the 3D scene with the URDFs, the cameras, the plots) as foxglove.layout.json in the run
+    folder; None without it."""
     if getattr(args, "foxglove", None) is None:
         return None
     from ..viewers.foxglove_live import LiveView
 
     live = LiveView(args.lcm_url, plan.settings.values, port=args.foxglove).start()
-    print(f"rcc run: Foxglove live view on {live.url} (Foxglove: Open connection, Foxglove WebSocket)", flush=True)
+    layout = live.write_layout(folder.path / "foxglove.layout.json")
+    print(f"rcc run: Foxglove live view on {live.url} (Foxglove: Open connection, Foxglove WebSocket; "
+          f"layout {layout})", flush=True)
     return live
 
 
