@@ -1,7 +1,7 @@
 """A small lcm-logger log written with the real message types, for tests that draw or export a
 run without running one: two rovers driving along x for 190 s of simulated time past the
 mission's steps (STEPS: a 3 s grasp between a long storage and a long transport), every F/T
-sample of both wrists, SIM_TRUTH every 0.5 s and the supervisor's state every 2 s; with
+sample of both wrists, SIM_TRUTH every 0.5 s and the supervisor's state every 2 s, then its END; with
 `images`, a stereo pair of 256 x 192 PNGs (4x downscaled) from each rover at 20 s and 150 s."""
 
 from __future__ import annotations
@@ -86,6 +86,7 @@ def write_small_log(path: Path, images: bool = False) -> Path:
             step = next(name for name, start, end in STEPS if start <= t_s < end or name == "depart")
             state = "ALIGNED" if step in ("storage", "phase1", "phase2") and tick % 40 == 0 else "FINE"
             log.write_event(next(wall), "RCC_SUPERVISOR_STATE", _state(t_s, step, state).encode())
+    log.write_event(next(wall), "RCC_SUPERVISOR_STATE", _state(t_s, "depart", "END").encode())   # the runner's last
     log.close()
     return path
 

@@ -96,6 +96,12 @@ def test_mission_figures_are_readable_framed_and_in_the_rovers_colours(small_log
     assert [s for s, _, _ in STEPS] == [s for s in step_legend if s in dict((n, 0) for n, _, _ in STEPS)]
     for rover in style.ROVERS:
         assert line_colours(wrench, style.ROVER_LABELS[rover]) == {style.rover_colour(rover)}
+    timeline, _ = drawn["state_timeline.png"]
+    (axis,) = timeline.axes
+    low, high = axis.get_ylim()
+    levels = np.concatenate([line.get_ydata() for line in axis.get_lines()])
+    assert levels.size and low < levels.min() and levels.max() < high   # every state on a row, END too
+    assert "END" in [t.get_text() for t in axis.get_yticklabels()]
     topdown, _ = drawn["map_topdown.png"]
     (ax,) = topdown.axes
     labels = [t.get_text() for t in ax.get_legend().get_texts()]

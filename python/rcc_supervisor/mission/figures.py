@@ -17,7 +17,8 @@ from ..log_series import RoverSeries
 from ..viewers.run_log import RunLog
 
 MAP_WIDTH_IN = 8.0   # the map's axes, inches
-STATES = ["BEGIN", "SEARCH", "COARSE", "FINE", "ALIGNED", "FAILED", "SEATED", "NOT_SEATED"]
+# The timeline's rows, bottom up; a state not listed gets a row of its own above them.
+STATES = ["BEGIN", "SEARCH", "COARSE", "FINE", "ALIGNED", "FAILED", "SEATED", "NOT_SEATED", "END"]
 
 
 def _collect(log: RunLog):
@@ -134,19 +135,25 @@ def _wrench(plt, out_dir: Path, wrench: dict, steps: list[dict]) -> Path:
     return style.save(plt, fig, out_dir / "wrench_phases.png")
 
 
+def timeline_rows(states: list) -> list[str]:
+    """STATES, then every other state of `states` ((time, step, state) tuples) in order of appearance."""
+    return STATES + list(dict.fromkeys(s_[2] for s_ in states if s_[2] not in STATES))
+
+
 def _timeline(plt, out_dir: Path, states: list, steps: list[dict]) -> Path:
     """The state machine's states (RCC_SUPERVISOR_STATE) over simulated time, the steps shaded."""
     fig, ax = plt.subplots(figsize=(11, 3.5), layout="constrained")
+    rows = timeline_rows(states)
     if states:
         t = [s_[0] for s_ in states]
-        level = [STATES.index(s_[2]) if s_[2] in STATES else -1 for s_ in states]
+        level = [rows.index(s_[2]) for s_ in states]
         ax.step(t, level, where="post", color="tab:purple")
         ax.plot(t, level, "o", ms=3, color="tab:purple")
     step_handles = style.shade_steps([ax], steps)
     if step_handles:
         fig.legend(handles=step_handles, loc="outside right upper", fontsize=8, frameon=False, title="mission step")
-    ax.set_yticks(range(len(STATES)), STATES)
-    ax.set_ylim(-0.5, len(STATES) - 0.5)
+    ax.set_yticks(range(len(rows)), rows)
+    ax.set_ylim(-0.5, len(rows) - 0.5)
     ax.set_xlabel("simulated time (s)")
     ax.set_ylabel("alignment state")
     ax.set_title("supervisor decisions (RCC_SUPERVISOR_STATE)")
