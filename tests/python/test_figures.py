@@ -133,6 +133,20 @@ def test_the_top_down_animation_has_a_scale_bar_and_a_key(small_log, tmp_path):
     assert scene.COLOURS["beam/carried"] != scene.COLOURS["beam/free"]
 
 
+def test_a_rovers_label_in_the_animation_is_clear_of_its_drawing_and_inside_the_frame():
+    from rcc_supervisor.viewers import animation
+
+    wheels_and_chassis = [(300.0, 200.0), (360.0, 200.0), (360.0, 240.0), (300.0, 240.0), (296.0, 244.0)]
+    for above in (True, False):
+        u0, v0, u1, v1 = animation.rover_label_box(wheels_and_chassis, (40, 12), above)
+        assert (v1 <= 200.0 - animation.LABEL_PAD) if above else (v0 >= 244.0 + animation.LABEL_PAD)
+        assert (u1 - u0, v1 - v0) == (40 + 2 * animation.LABEL_PAD, 12 + 2 * animation.LABEL_PAD)
+        assert u0 < 328.0 < u1   # centred on the rover
+    at_the_edge = [(930.0, animation.BANNER + 2.0), (958.0, animation.BANNER + 30.0)]
+    u0, v0, u1, v1 = animation.rover_label_box(at_the_edge, (40, 12), above=True)
+    assert u1 <= animation.WIDTH and v0 >= animation.BANNER
+
+
 def _row(condition, mean, std, outcome="ok", iterations=0, error_m=math.nan):
     return {"condition": condition, "outcome": outcome, "failure_kind": "", "mean": mean, "std": std,
             "iterations": iterations, "alignment_error_srr_m": error_m, "alignment_error_srr2k_m": error_m}

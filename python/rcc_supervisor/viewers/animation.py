@@ -6,7 +6,9 @@ One frame per `frame_period_s` of simulated time (SIM_TRUTH sample at or before 
 supervisor's text is that of the last RCC_SUPERVISOR_STATE at or before the frame. The view
 fits every body the run ever had, with a margin. Every frame has a scale bar (a round length near a
 sixth of the width, in metres) and a key to the colours: the rovers, and the beams carried, stored,
-in the structure (a placed beam once SIM_TRUTH has it seated) and loose. `write_animation(log, out)` returns the path.
+in the structure (a placed beam once SIM_TRUTH has it seated) and loose. Each rover's name is
+written on white beside it, on the side away from the other rover, clear of its drawing
+(rover_label_box). `write_animation(log, out)` returns the path.
 """
 
 from __future__ import annotations
@@ -79,6 +81,36 @@ def _draw_key(draw, view: "_View", font) -> None:
         v = top + k * row_px
         draw.rectangle([left, v + 2, left + 18, v + 12], fill=_rgb(scene.COLOURS[colour]), outline=INK["outline"])
         draw.text((left + 26, v), label, fill=INK["black"], font=font)
+
+
+LABEL_PAD = 3   # px between a rover's label and its drawing, and around the label's text
+
+
+def rover_label_box(points_px: list[tuple[float, float]], text_px: tuple[int, int], above: bool) -> tuple:
+    """The box (u0, v0, u1, v1) of a rover's label: the text (width, height) with LABEL_PAD around
+    it, centred on the rover's drawn points and clear of them by LABEL_PAD, above or below them,
+    kept inside the frame below the banner."""
+    us, vs = [p[0] for p in points_px], [p[1] for p in points_px]
+    w, h = text_px[0] + 2 * LABEL_PAD, text_px[1] + 2 * LABEL_PAD
+    u0 = min(max((min(us) + max(us) - w) / 2.0, 0.0), WIDTH - w)
+    v0 = min(vs) - LABEL_PAD - h if above else max(vs) + LABEL_PAD
+    v0 = min(max(v0, BANNER), HEIGHT - h)
+    return (u0, v0, u0 + w, v0 + h)
+
+
+def _draw_rover_label(draw, view: "_View", rover: str, bodies: dict, shapes: list, font) -> None:
+    """The rover's name on white, on the side away from the other rover (outward from the team)."""
+    outlines = [view(o) for o in (scene.footprint(shape, bodies) for shape in shapes) if o is not None]
+    if not outlines:
+        return
+    mine = bodies.get(f"{rover}/chassis")
+    others = [bodies[f"{r}/chassis"] for r in scene.ROVERS if r != rover and f"{r}/chassis" in bodies]
+    above = mine is None or not others or mine[0][1] >= others[0][0][1]
+    text = rover.upper()
+    left, top, right, bottom = draw.textbbox((0, 0), text, font=font, anchor="lt")
+    box = rover_label_box([p for outline in outlines for p in outline], (right - left, bottom - top), above)
+    draw.rectangle(box, fill=INK["white"])
+    draw.text((box[0] + LABEL_PAD - left, box[1] + LABEL_PAD - top), text, fill=INK["black"], font=font, anchor="lt")
 
 
 # Colours drawn besides scene.COLOURS: text, outlines, the banner and the key's boxes.
@@ -158,9 +190,7 @@ def write_animation(log: RunLog, out: Path, frame_period_s: float = 2.0, frame_m
             segment = scene.arm_segment(world, rover, bodies)
             if segment is not None:
                 draw.line(view([segment[0][:2], segment[1][:2]]), fill=_rgb(scene.COLOURS["arm"]), width=4)
-            if f"{rover}/chassis" in bodies:
-                (u, v), = view([bodies[f"{rover}/chassis"][0][:2]])
-                draw.text((u + 12, v + 12), rover.upper(), fill=INK["black"], font=small)
+            _draw_rover_label(draw, view, rover, bodies, rovers[rover], small)
         k = bisect.bisect_right(state_times, frame_time) - 1
         _draw_key(draw, view, small)
         draw.rectangle([0, 0, WIDTH, BANNER], fill=INK["white"])
