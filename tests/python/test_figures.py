@@ -177,6 +177,15 @@ def test_a_mission_or_table3_campaign_report_draws_outcomes_iterations_and_error
     check_readable(path.name, fig, renderer)
     assert [a.get_ylabel() for a in fig.axes] == ["trials", "alignment iterations per trial",
                                                   "larger grasp-point error (mm)"]
+    outcomes, iterations, errors = fig.axes
+    key = outcomes.get_legend().get_window_extent(renderer)
+    for bar in outcomes.patches:   # the key sits in the headroom, over no bar
+        assert not key.overlaps(bar.get_window_extent(renderer)) or bar.get_height() == 0
+    for axis in (outcomes, iterations):   # counts on whole numbers
+        assert all(float(t).is_integer() for t in axis.get_yticks())
+    assert sum(len(line.get_ydata()) for line in iterations.get_lines() if line.get_marker() == "o") == len(rows)
+    measured = sum(math.isfinite(r["alignment_error_srr_m"]) for r in rows)   # the failure has no error
+    assert sum(len(line.get_ydata()) for line in errors.get_lines() if line.get_marker() == "o") == measured
 
 
 def test_experiment_figures_draw_each_rover_in_its_colour(tmp_path, drawn):

@@ -5,7 +5,8 @@ labelled axes and units:
                   T_Z - T_Z0 (N·m) or F_Y - F_Y0 (N), with the paper's ranges drawn in this
                   software's sign convention (below)
   table3, mission outcomes.png: per condition, the trials by outcome, the alignment iterations
-                  per trial, and the larger of the two grasp-point errors (mm, SIM_TRUTH)
+                  per trial, and the larger of the two grasp-point errors (mm, SIM_TRUTH),
+                  each trial a dot over its condition's box
 
 Sign: the executive's wrist torque is about the sensor's z (up), counter-clockwise positive
 (lcm_types/wrench_t.lcm). In it, the follower's T_Z in the delayed, uncontrolled drive of Table I
@@ -79,32 +80,54 @@ def _distributions(experiment: str, rows: list[dict], out_dir: Path) -> list[Pat
 
 
 def _outcomes(rows: list[dict], out_dir: Path) -> list[Path]:
+    """Three panels per condition: the trials stacked by outcome (the key in the headroom above
+    the bars), and the iterations and the larger grasp-point error of every trial that ran, each
+    trial a dot over its condition's box. Counts on integer ticks."""
     if not rows:
         return []
     plt = style.pyplot()
+    from matplotlib.ticker import MaxNLocator
+
     conditions = sorted({r["condition"] for r in rows})
     figure, axes = plt.subplots(1, 3, figsize=(13, 4.5), layout="constrained")
-    bottom = [0] * len(conditions)
-    for outcome in OUTCOMES:
-        counts = [sum(1 for r in rows if r["condition"] == c and r["outcome"] == outcome) for c in conditions]
-        axes[0].bar(range(len(conditions)), counts, bottom=bottom, color=OUTCOME_COLOURS[outcome], label=outcome)
-        bottom = [b + n for b, n in zip(bottom, counts)]
-    axes[0].set_ylabel("trials")
-    axes[0].set_title("outcomes")
-    axes[0].legend(fontsize=8)
+    _outcome_bars(axes[0], rows, conditions)
     ran = [r for r in rows if r["outcome"] != "error"]
-    axes[1].boxplot([[r["iterations"] for r in ran if r["condition"] == c] for c in conditions])
-    axes[1].set_ylabel("alignment iterations per trial")
-    axes[1].set_title("iterations (every trial that ran)")
+    iterations = [[r["iterations"] for r in ran if r["condition"] == c] for c in conditions]
     errors = [[1000 * max(r["alignment_error_srr_m"], r["alignment_error_srr2k_m"]) for r in ran
                if r["condition"] == c and math.isfinite(max(r["alignment_error_srr_m"], r["alignment_error_srr2k_m"]))]
               for c in conditions]
-    axes[2].boxplot(errors)
+    for axis, values in ((axes[1], iterations), (axes[2], errors)):
+        _box_and_dots(axis, values)
+    axes[1].set_ylabel("alignment iterations per trial")
+    axes[1].set_title(f"iterations ({len(ran)} trials that ran)")
     axes[2].set_ylabel("larger grasp-point error (mm)")
-    axes[2].set_title("grasp-point error before lowering (truth)")
+    axes[2].set_title("grasp-point error (SIM_TRUTH)")
+    for axis in axes[:2]:
+        axis.yaxis.set_major_locator(MaxNLocator(integer=True))
     for k, axis in enumerate(axes):
         positions = range(len(conditions)) if k == 0 else range(1, len(conditions) + 1)
         axis.set_xticks(list(positions), conditions, rotation=20, ha="right", fontsize=8)
         axis.set_xlabel("condition")
         axis.grid(True, axis="y", alpha=0.3)
     return [style.save(plt, figure, out_dir / "outcomes.png")]
+
+
+def _outcome_bars(axis, rows: list[dict], conditions: list[str]) -> None:
+    bottom = [0] * len(conditions)
+    for outcome in OUTCOMES:
+        counts = [sum(1 for r in rows if r["condition"] == c and r["outcome"] == outcome) for c in conditions]
+        axis.bar(range(len(conditions)), counts, bottom=bottom, width=0.6, color=OUTCOME_COLOURS[outcome], label=outcome)
+        bottom = [b + n for b, n in zip(bottom, counts)]
+    axis.set_ylim(0, max(bottom) * 1.3)   # headroom for the key, above the tallest bar
+    axis.set_xlim(-0.8, len(conditions) - 0.2)
+    axis.set_ylabel("trials")
+    axis.set_title("outcomes")
+    axis.legend(loc="upper center", ncols=len(OUTCOMES), fontsize=8, frameon=False)
+
+
+def _box_and_dots(axis, values: list[list[float]]) -> None:
+    """A box per condition (positions 1..n) and every trial as a dot, spread across the box."""
+    axis.boxplot(values, showfliers=False, widths=0.5)
+    for i, column in enumerate(values, start=1):
+        spread = [i + 0.3 * (k / max(1, len(column) - 1) - 0.5) for k in range(len(column))]
+        axis.plot(spread, column, "o", ms=4, color="0.2", alpha=0.7, zorder=3)
