@@ -165,8 +165,22 @@ def test_campaign_distributions_have_units_and_the_papers_bands_in_our_sign(tmp_
     assert [a.get_ylabel() for a in fig.axes] == ["per-trial mean of follower T_Z - T_Z0 (N·m)",
                                                   "per-trial σ of follower T_Z - T_Z0 (N·m)"]
     mean_axis = fig.axes[0]
+    assert [t.get_text() for t in mean_axis.get_xticklabels()] == [
+        "no control\ndelay\n+300 cm\nn = 8", "no control\nno delay\n+300 cm\nn = 8", "velocity\ncontrol\n+300 cm\nn = 8"]
+    for axis in fig.axes:   # every trial a dot
+        assert sum(len(line.get_ydata()) for line in axis.get_lines() if line.get_marker() == "o") == len(rows)
     band = [p for p in mean_axis.collections if p.get_label() == "the paper's range (our sign)"]
     assert band and band[0].get_paths()[0].vertices[:, 1].min() == pytest.approx(2.03)
+
+
+def test_table2s_eight_conditions_label_their_ticks_without_overlap(tmp_path, drawn):
+    keys = ("no_control_delay", "no_control_no_delay", "steering", "velocity_control")
+    rows = [_row(f"{key}@{d:+d}cm", 0.5 * k, 5.0 + k) for key in keys for d in (80, -80) for k in range(3)]
+    (path,) = campaign_plot({"experiment": "table2"}, rows, tmp_path)
+    fig, renderer = drawn[path.name]
+    check_readable(path.name, fig, renderer)
+    assert [t.get_text() for t in fig.axes[1].get_xticklabels()][:2] == ["no control\ndelay\n+80 cm\nn = 3",
+                                                                         "no control\ndelay\n-80 cm\nn = 3"]
 
 
 def test_a_mission_or_table3_campaign_report_draws_outcomes_iterations_and_errors(tmp_path, drawn):

@@ -1,9 +1,10 @@
 """The campaign report's pictures (`rcc campaign report`), one per experiment, every one with
 labelled axes and units:
 
-  table1, table2  distributions.png: per condition, the per-trial means and σ of the follower's
-                  T_Z - T_Z0 (N·m) or F_Y - F_Y0 (N), with the paper's ranges drawn in this
-                  software's sign convention (below)
+  table1, table2  distributions.png: per condition (its trials that ran to their end, n), the
+                  per-trial means and σ of the follower's T_Z - T_Z0 (N·m) or F_Y - F_Y0 (N),
+                  each trial a dot over the condition's box, with the paper's ranges drawn in
+                  this software's sign convention (below)
   table3, mission outcomes.png: per condition, the trials by outcome, the alignment iterations
                   per trial, and the larger of the two grasp-point errors (mm, SIM_TRUTH),
                   each trial a dot over its condition's box
@@ -17,6 +18,7 @@ negative (-2.03 to -2.30): the paper's Table I means are drawn negated. Its σ r
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 
 from .. import figure_style as style
@@ -44,6 +46,19 @@ def paper_band(experiment: str, condition: str, quantity: str) -> tuple[float, f
     return tuple(sorted((sign * band[0], sign * band[1])))
 
 
+def condition_label(condition: str, trials: int | None = None) -> str:
+    """A condition's tick label, level and a few characters wide: its words a line or two
+    ("no_control_no_delay@+80cm" -> "no control", "no delay"), then the distance ("+80 cm"),
+    then n = trials when given."""
+    key, _, distance = condition.partition("@")
+    lines = textwrap.wrap(key.replace("_", " "), width=10, break_long_words=False)
+    if distance:
+        lines.append(distance.replace("cm", " cm"))
+    if trials is not None:
+        lines.append(f"n = {trials}")
+    return "\n".join(lines)
+
+
 def plot(definition: dict, rows: list[dict], out_dir: Path) -> list[Path]:
     """The experiment's picture into out_dir; [] when no trial has anything to draw."""
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -61,8 +76,10 @@ def _distributions(experiment: str, rows: list[dict], out_dir: Path) -> list[Pat
     name, unit = QUANTITY[experiment]
     figure, axes = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
     for axis, quantity, label in zip(axes, ("mean", "std"), ("per-trial mean", "per-trial σ")):
-        axis.boxplot([[r[quantity] for r in ok if r["condition"] == c] for c in conditions], showfliers=True)
-        axis.set_xticks(range(1, len(conditions) + 1), conditions, rotation=20, ha="right", fontsize=8)
+        values = [[r[quantity] for r in ok if r["condition"] == c] for c in conditions]
+        _box_and_dots(axis, values)
+        axis.set_xticks(range(1, len(conditions) + 1), [condition_label(c, len(v)) for c, v in zip(conditions, values)],
+                        fontsize=8)
         drawn = False
         for i, condition in enumerate(conditions, start=1):
             band = paper_band(experiment, condition, quantity)
@@ -106,7 +123,7 @@ def _outcomes(rows: list[dict], out_dir: Path) -> list[Path]:
         axis.yaxis.set_major_locator(MaxNLocator(integer=True))
     for k, axis in enumerate(axes):
         positions = range(len(conditions)) if k == 0 else range(1, len(conditions) + 1)
-        axis.set_xticks(list(positions), conditions, rotation=20, ha="right", fontsize=8)
+        axis.set_xticks(list(positions), [condition_label(c) for c in conditions], fontsize=8)
         axis.set_xlabel("condition")
         axis.grid(True, axis="y", alpha=0.3)
     return [style.save(plt, figure, out_dir / "outcomes.png")]
