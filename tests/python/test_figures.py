@@ -114,6 +114,21 @@ def test_mission_figures_are_readable_framed_and_in_the_rovers_colours(small_log
     assert y0 == pytest.approx(ys.min() - 0.4) and y1 == pytest.approx(ys.max() + 0.4)
 
 
+def test_rcc_log_plots_are_readable_with_their_keys_off_the_data(small_log, tmp_path, drawn):
+    from rcc_supervisor.commands.log import plot as log_plot
+
+    written = log_plot(str(small_log), str(tmp_path))
+    assert sorted(p.name for p in written) == ["velocity.png", "wrench.png"]
+    for name, (fig, renderer) in drawn.items():
+        check_readable(name, fig, renderer)
+        (key,) = fig.legends
+        for axis in fig.axes:   # the key beside the axes, over no data
+            assert not key.get_window_extent(renderer).overlaps(axis.get_window_extent(renderer)), name
+    wrench, _ = drawn["wrench.png"]
+    for rover in style.ROVERS:
+        assert line_colours(wrench, style.ROVER_LABELS[rover]) == {style.rover_colour(rover)}
+
+
 def test_the_top_down_animation_has_a_scale_bar_and_a_key(small_log, tmp_path):
     from PIL import Image
 
@@ -203,7 +218,7 @@ def test_a_mission_or_table3_campaign_report_draws_outcomes_iterations_and_error
 
 
 def test_experiment_figures_draw_each_rover_in_its_colour(tmp_path, drawn):
-    from rcc_supervisor.experiments.figures import table1_figures
+    from rcc_supervisor.experiments.figures import table1_figures, table2_figures
 
     def series(offset):
         s = RoverSeries()
@@ -211,9 +226,15 @@ def test_experiment_figures_draw_each_rover_in_its_colour(tmp_path, drawn):
             s.time_s.append(k * 0.1)
             s.commanded_velocity_mps.append(0.024 * min(1.0, k / 20))
             s.torque_z_nm.append(offset + 0.1 * math.sin(k / 9))
+            s.force_y_n.append(offset + 2.0 * math.cos(k / 7))
         return s
-    runs = {c: {(300, 0): {"srr": series(0.0), "srr2k": series(1.0)}} for c in ("velocity_control", "no_control_no_delay")}
+    runs = {c: {(d, 0): {"srr": series(0.0), "srr2k": series(1.0)} for d in (300, -80)}
+            for c in ("velocity_control", "no_control_no_delay")}
     table1_figures(runs, tmp_path)
+    for name, (fig, renderer) in drawn.items():
+        check_readable(name, fig, renderer)
+    table2_figures(runs, tmp_path)
+    assert len(drawn) > 1
     for name, (fig, renderer) in drawn.items():
         check_readable(name, fig, renderer)
     velocity, _ = drawn["figure7_velocity_drive.png"]

@@ -108,13 +108,13 @@ def plot(path: str, out_dir: str) -> list[Path]:
     for rover, (t, tz, fy) in wrench.items():
         top.plot(t, tz, linewidth=0.6, color=style.rover_colour(rover), label=style.ROVER_LABELS[rover])
         bottom.plot(t, fy, linewidth=0.6, color=style.rover_colour(rover), label=style.ROVER_LABELS[rover])
-    top.set_ylabel("T_Z (N·m)")
-    bottom.set_ylabel("F_Y (N)")
+    top.set_ylabel("wrist T_Z (N·m)")
+    bottom.set_ylabel("wrist F_Y (N)")
     bottom.set_xlabel("simulated time (s)")
     for axes in (top, bottom):
         axes.grid(True, alpha=0.3)
-        axes.legend()
-    figure.suptitle(f"wrist wrench, {Path(path).name}")
+    figure.legend(handles=top.get_legend_handles_labels()[0], loc="outside right upper", frameon=False, title="rover")
+    top.set_title(f"wrist wrench, {Path(path).name}")
     paths.append(style.save(plt, figure, out / "wrench.png"))
     figure, axes = plt.subplots(figsize=(10, 4), layout="constrained")
     for rover, (t, vc, va) in velocity.items():
@@ -123,8 +123,9 @@ def plot(path: str, out_dir: str) -> list[Path]:
         axes.plot(t, va, ":", linewidth=0.9, color=colour, label=f"{label} odometry")
     axes.set_ylabel("velocity along the motion (cm/s)")
     axes.set_xlabel("simulated time (s)")
+    axes.set_title(f"velocity, commanded and odometry, {Path(path).name}")
     axes.grid(True, alpha=0.3)
-    axes.legend()
+    figure.legend(loc="outside right upper", frameon=False)
     paths.append(style.save(plt, figure, out / "velocity.png"))
     return paths
 
