@@ -1,7 +1,9 @@
 """`rcc view RUN --web PORT` serves a mission's recording to a browser: Debian's Chromium, headless,
 opens the page it prints, the viewer streams the recording over gRPC (its console says so) and
 draws it (WebGL on SwiftShader): the screenshot shows the 3D scene's sand and the camera images'
-dark frames, not the start-up splash. Stopping `rcc view` (SIGTERM) stops the Rerun server child."""
+dark ground (the rendered scene's grey, [vision.render] background_level of the run's
+config.toml), not the start-up splash. The screenshot and the page's console are kept beside the
+test's files. Stopping `rcc view` (SIGTERM) stops the Rerun server child."""
 
 from __future__ import annotations
 
@@ -44,9 +46,19 @@ def pixels_near(image, rgb, tolerance: int = 12) -> int:
     return int((np.abs(a - rgb).max(axis=1) <= tolerance).sum())
 
 
-def drawn(image, console) -> bool:
-    streamed = any("Streaming messages from gRPC endpoint" in line for line in console)
-    return streamed and pixels_near(image, SAND) > 2000 and pixels_near(image, (0, 0, 0), 8) > 20_000
+def image_ground(run_dir) -> np.ndarray:
+    """The camera images' dark ground as RGB: the renderer's background grey (config.toml)."""
+    import tomllib
+
+    level = tomllib.loads((run_dir / "config.toml").read_text())["vision"]["render"]["background_level"]
+    return np.array([round(level)] * 3)
+
+
+def drawn_check(ground):
+    def drawn(image, console) -> bool:
+        streamed = any("Streaming messages from gRPC endpoint" in line for line in console)
+        return streamed and pixels_near(image, SAND) > 2000 and pixels_near(image, ground, 3) > 20_000
+    return drawn
 
 
 @pytest.mark.skipif(headless_chromium.chromium() is None, reason="needs Debian's chromium (make browser-check installs it)")
@@ -61,11 +73,16 @@ def test_rcc_view_web_serves_the_recording_to_a_headless_browser(mission_run, tm
         assert match, lines
         assert b"re_viewer" in fetch_when_up(f"http://127.0.0.1:{web_port}/", timeout_s=60)
         (server,) = psutil.Process(view.pid).children()
+        ground = image_ground(mission_run)
+        drawn = drawn_check(ground)
         shot, console = headless_chromium.watch_page(match.group(1), web_port + 2, drawn, timeout_s=600, period_s=15)
         shot.save(tmp_path / "rerun-web.png")
-        assert drawn(shot, console), f"not drawn: sand {pixels_near(shot, SAND)} px; console: {console[-5:]}"
+        (tmp_path / "console.txt").write_text("\n".join(console))
+        assert drawn(shot, console), (f"not drawn: sand {pixels_near(shot, SAND)} px, image ground "
+                                      f"{pixels_near(shot, ground, 3)} px; console: {tmp_path / 'console.txt'}")
     finally:
         view.send_signal(signal.SIGTERM)
         view.wait(timeout=30)
+        view.stdout.close()
     assert view.returncode == 143
     assert not server.is_running() or server.status() == psutil.STATUS_ZOMBIE, "the Rerun server outlived rcc view"
