@@ -37,9 +37,10 @@ def pyplot():
     return plt
 
 
-def save(plt, fig, path) -> object:
-    """Write `fig` to `path` at DPI and close it; returns the path."""
-    fig.savefig(path, dpi=DPI)
+def save(plt, fig, path, tight: bool = False) -> object:
+    """Write `fig` to `path` at DPI and close it; returns the path. `tight` crops the figure's
+    empty margins (equal-scale maps whose axes do not fill the figure)."""
+    fig.savefig(path, dpi=DPI, **({"bbox_inches": "tight", "pad_inches": 0.1} if tight else {}))
     plt.close(fig)
     return path
 

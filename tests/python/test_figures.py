@@ -38,7 +38,7 @@ def drawn(monkeypatch):
     figures = {}
     real_save = style.save
 
-    def keep(plt, fig, path):
+    def keep(plt, fig, path, tight=False):
         fig.savefig(path, dpi=style.DPI)
         fig.canvas.draw()   # again at the figure's own dpi: the extents below are of this drawing
         figures[Path(path).name] = (fig, fig.canvas.get_renderer())
@@ -50,10 +50,12 @@ def drawn(monkeypatch):
 
 def texts(fig) -> list[matplotlib.text.Text]:
     """The text a reader sees: every visible, non-empty Text, tick labels only of the ticks drawn
-    (matplotlib keeps labels of ticks outside the view, undrawn)."""
-    ticks = {id(t) for axis in fig.axes for a in (axis.xaxis, axis.yaxis)
+    (matplotlib keeps labels of ticks outside the view, undrawn). A 3D axes' tick labels are
+    left out (their places are projected while drawing, not kept); its labels and title are in."""
+    flat = [axis for axis in fig.axes if axis.name != "3d"]
+    ticks = {id(t) for axis in fig.axes for a in (axis.xaxis, axis.yaxis, *([axis.zaxis] if axis.name == "3d" else []))
              for tick in a.get_major_ticks() + a.get_minor_ticks() for t in (tick.label1, tick.label2)}
-    drawn = {id(t) for axis in fig.axes for a in (axis.xaxis, axis.yaxis)
+    drawn = {id(t) for axis in flat for a in (axis.xaxis, axis.yaxis)
              for tick in a._update_ticks() for t in (tick.label1, tick.label2)}
     return [t for t in fig.findobj(matplotlib.text.Text)
             if t.get_visible() and t.get_text().strip() and (id(t) not in ticks or id(t) in drawn)]
@@ -253,3 +255,38 @@ def test_the_figures_of_a_real_missions_log_are_readable(mission_run, tmp_path, 
     assert len(drawn) == 3
     for name, (fig, renderer) in drawn.items():
         check_readable(name, fig, renderer)
+
+
+def test_the_builds_figures_are_readable_and_keep_the_rovers_colours_for_the_rovers(tmp_path, drawn):
+    from rcc_supervisor.construction.build_figures import COURSE_COLOURS, draw_structure, draw_topdown
+    from rcc_supervisor.construction.figure import draw_plan
+    from rcc_supervisor.construction.plan import plan_build
+    from rcc_supervisor.construction.site_map import SiteMap
+    from rcc_supervisor.mission.runner import scenario_path
+
+    values = load_settings([str(scenario_path("build"))], []).values
+    site = SiteMap.from_settings(values)
+    height = values["world"]["beam"]["height_m"]
+    placed = [{"name": "beam4/free", "x_m": 4.85, "y_m": 0.1, "z_m": 1.5 * height, "yaw_rad": 0.0, "seated": True},
+              {"name": "beam5/free", "x_m": 5.9, "y_m": -1.15, "z_m": 1.5 * height, "yaw_rad": math.pi / 2,
+               "seated": False}]
+    trace = [[10.0 * k, 1, -6.0 + 0.5 * k, 0.85, -6.0 + 0.5 * k, -1.0] for k in range(20)]
+    summary = {"structure": {"placed": 2, "planned": 2, "seated_by_truth": 1}, "placed_poses": placed, "trace": trace}
+    draw_plan(plan_build(site, values, 2, check=False), site, values, tmp_path / "build_plan.png", truth=site)
+    draw_topdown(summary, values, tmp_path / "build_topdown.png")
+    draw_structure(summary, values, tmp_path / "build_structure.png")
+    assert sorted(drawn) == ["build_plan.png", "build_structure.png", "build_topdown.png"]
+    for name, (fig, renderer) in drawn.items():
+        check_readable(name, fig, renderer)
+    rover_colours = {style.rover_colour(r) for r in style.ROVERS}
+    import matplotlib.colors
+
+    assert not rover_colours & {matplotlib.colors.to_hex(c) for c in COURSE_COLOURS.values()}
+    plan, _ = drawn["build_plan.png"]
+    assert not rover_colours & {matplotlib.colors.to_hex(line.get_color()) for line in plan.axes[0].get_lines()}
+    topdown, _ = drawn["build_topdown.png"]
+    for rover in style.ROVERS:
+        assert line_colours(topdown, f"{style.ROVER_LABELS[rover]} chassis path") == {style.rover_colour(rover)}
+    structure, _ = drawn["build_structure.png"]
+    low, high = structure.axes[1].get_zlim()
+    assert (low, high) == (0, pytest.approx(2 * height + 0.1))   # two courses and a margin, not metres of air

@@ -1,11 +1,13 @@
 """The plan's top-down map: the walls (to the planned top course), the rack's supports and stored
-beams, and every route of the build, carries solid and returns dashed, the team's footprint drawn
-at each turn; from the site map's belief (the truth too when given, in grey)."""
+beams, and every route of the build, carries solid and returns dotted, the team's footprint drawn
+at each turn, one colour per beam (none a rover's); from the site map's belief (the truth too
+when given, in grey)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from .. import figure_style
 from .clearance import obstacles, placed
 from .footprint import team_parts
 from .plan import BeamPlan
@@ -14,20 +16,17 @@ from .site_map import SiteMap
 
 
 def draw_plan(plans: list[BeamPlan], site: SiteMap, settings: dict, out: Path, truth: SiteMap | None = None) -> Path:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(11, 6.5))
+    plt = figure_style.pyplot()
+    fig, ax = plt.subplots(figsize=(11, 6.5), layout="constrained")
     for m, colour in ((truth, "0.75"), (site, "k")):
         if m is None:
             continue
         for ob in obstacles(m, range(m.stored_count)):
             xs, ys = ob.shape.exterior.xy
             ax.fill(xs, ys, color=colour, lw=0)
-    colours = plt.get_cmap("tab10")
+    colours = plt.get_cmap("Dark2")   # eight beams, eight colours, none a rover's (blue, red)
     for k, p in enumerate(plans):
-        c = colours(k % 10)
+        c = colours(k % 8)
         for route, style in ((p.carry, "-"), (p.back, ":")):
             xs = [route[0].start.x_m] + [s.end.x_m for s in route]
             ys = [route[0].start.y_m] + [s.end.y_m for s in route]
@@ -42,11 +41,9 @@ def draw_plan(plans: list[BeamPlan], site: SiteMap, settings: dict, out: Path, t
                 elif isinstance(s.action, ArmsTo):
                     ax.plot(s.start.x_m, s.start.y_m, "o", color=c, ms=3)
     ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
+    ax.set_xlabel("world x (m)")
+    ax.set_ylabel("world y (m)")
     ax.set_title("build plan: carries (solid), returns (dotted), footprints at each turn")
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
-    fig.tight_layout()
-    fig.savefig(out, dpi=130)
-    plt.close(fig)
-    return out
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8, frameon=False,
+              title="beam: wall, course")
+    return figure_style.save(plt, fig, out, tight=True)
