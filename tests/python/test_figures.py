@@ -107,7 +107,8 @@ def test_mission_figures_are_readable_framed_and_in_the_rovers_colours(small_log
     topdown, _ = drawn["map_topdown.png"]
     (ax,) = topdown.axes
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert {"SRR at the end", "SRR2K at the end", "beams at the end", "structure"} <= set(labels)
+    assert {"SRR at the start", "SRR at the end", "SRR2K at the start", "SRR2K at the end", "beams at the end",
+            "structure"} <= set(labels)
     # framed on the data: the rovers' paths, the beams and the structure fill the axes to a 0.4 m margin
     xs = np.concatenate([line.get_xdata() for line in ax.get_lines() if len(line.get_xdata())])
     ys = np.concatenate([line.get_ydata() for line in ax.get_lines() if len(line.get_ydata())])

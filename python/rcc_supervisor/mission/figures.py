@@ -68,7 +68,7 @@ def _beam_segment(x: float, y: float, q, length_m: float) -> tuple[list[float], 
 
 def _map_lines(world: dict, chassis: dict, beams: dict) -> list[tuple[list, list, dict]]:
     """(xs, ys, plot options) of every line of the map: the structure's walls, the beams every
-    150th truth sample and at the end, each rover's path and where it ended."""
+    150th truth sample and at the end, each rover's path, where it started (open) and ended."""
     lines = [([x0, x1], [y0, y1], {"color": "saddlebrown", "lw": 4, "label": "structure" if k == 0 else None})
              for k, (x0, y0, x1, y1) in enumerate(_structure_walls(world))]
     for samples in beams.values():
@@ -85,6 +85,8 @@ def _map_lines(world: dict, chassis: dict, beams: dict) -> list[tuple[list, list
             px, py = (list(v) for v in zip(*points))
             colour, label = style.rover_colour(rover), style.ROVER_LABELS[rover]
             lines.append((px, py, {"color": colour, "lw": 1.2, "label": f"{label} chassis path"}))
+            lines.append((px[:1], py[:1], {"color": colour, "marker": "o", "mfc": "white", "ls": "",
+                                           "label": f"{label} at the start"}))
             lines.append((px[-1:], py[-1:], {"color": colour, "marker": "o", "ls": "", "label": f"{label} at the end"}))
     return lines
 
