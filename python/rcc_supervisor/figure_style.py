@@ -1,8 +1,9 @@
-"""One look for every picture the package draws (matplotlib run-folder figures, the experiments'
-figures, the campaign report, the Foxglove layout, the top-down animation): each rover in one
-colour everywhere (the 3D scene's, viewers/scene.py), the mission's steps in one colour each, and
-text that never overlaps (the figures are laid out by matplotlib's constrained layout; labels that
-could collide go into legends, tests/python/test_figures.py checks the text boxes)."""
+"""One look for every picture the package draws (matplotlib run-folder figures, the build's
+figures, `rcc log plot`, the experiments' figures, the campaign report, the Foxglove layout, the
+top-down animation): each rover in one colour everywhere (the 3D scene's, viewers/scene.py) and
+that colour for nothing else, the mission's steps in one colour each, and text that never
+overlaps (the figures are laid out by matplotlib's constrained layout; labels that could collide
+go into legends, tests/python/test_figures.py checks the text boxes)."""
 
 from __future__ import annotations
 
