@@ -38,7 +38,7 @@ def drawn(monkeypatch):
     figures = {}
     real_save = style.save
 
-    def keep(plt, fig, path):
+    def keep(plt, fig, path, tight=False):
         fig.savefig(path, dpi=style.DPI)
         fig.canvas.draw()   # again at the figure's own dpi: the extents below are of this drawing
         figures[Path(path).name] = (fig, fig.canvas.get_renderer())
@@ -50,10 +50,12 @@ def drawn(monkeypatch):
 
 def texts(fig) -> list[matplotlib.text.Text]:
     """The text a reader sees: every visible, non-empty Text, tick labels only of the ticks drawn
-    (matplotlib keeps labels of ticks outside the view, undrawn)."""
-    ticks = {id(t) for axis in fig.axes for a in (axis.xaxis, axis.yaxis)
+    (matplotlib keeps labels of ticks outside the view, undrawn). A 3D axes' tick labels are
+    left out (their places are projected while drawing, not kept); its labels and title are in."""
+    flat = [axis for axis in fig.axes if axis.name != "3d"]
+    ticks = {id(t) for axis in fig.axes for a in (axis.xaxis, axis.yaxis, *([axis.zaxis] if axis.name == "3d" else []))
              for tick in a.get_major_ticks() + a.get_minor_ticks() for t in (tick.label1, tick.label2)}
-    drawn = {id(t) for axis in fig.axes for a in (axis.xaxis, axis.yaxis)
+    drawn = {id(t) for axis in flat for a in (axis.xaxis, axis.yaxis)
              for tick in a._update_ticks() for t in (tick.label1, tick.label2)}
     return [t for t in fig.findobj(matplotlib.text.Text)
             if t.get_visible() and t.get_text().strip() and (id(t) not in ticks or id(t) in drawn)]
@@ -96,16 +98,38 @@ def test_mission_figures_are_readable_framed_and_in_the_rovers_colours(small_log
     assert [s for s, _, _ in STEPS] == [s for s in step_legend if s in dict((n, 0) for n, _, _ in STEPS)]
     for rover in style.ROVERS:
         assert line_colours(wrench, style.ROVER_LABELS[rover]) == {style.rover_colour(rover)}
+    timeline, _ = drawn["state_timeline.png"]
+    (axis,) = timeline.axes
+    low, high = axis.get_ylim()
+    levels = np.concatenate([line.get_ydata() for line in axis.get_lines()])
+    assert levels.size and low < levels.min() and levels.max() < high   # every state on a row, END too
+    assert "END" in [t.get_text() for t in axis.get_yticklabels()]
     topdown, _ = drawn["map_topdown.png"]
     (ax,) = topdown.axes
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert {"SRR at the end", "SRR2K at the end", "beams at the end", "structure"} <= set(labels)
+    assert {"SRR at the start", "SRR at the end", "SRR2K at the start", "SRR2K at the end", "beams at the end",
+            "structure"} <= set(labels)
     # framed on the data: the rovers' paths, the beams and the structure fill the axes to a 0.4 m margin
     xs = np.concatenate([line.get_xdata() for line in ax.get_lines() if len(line.get_xdata())])
     ys = np.concatenate([line.get_ydata() for line in ax.get_lines() if len(line.get_ydata())])
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
     assert x0 == pytest.approx(xs.min() - 0.4) and x1 == pytest.approx(xs.max() + 0.4)
     assert y0 == pytest.approx(ys.min() - 0.4) and y1 == pytest.approx(ys.max() + 0.4)
+
+
+def test_rcc_log_plots_are_readable_with_their_keys_off_the_data(small_log, tmp_path, drawn):
+    from rcc_supervisor.commands.log import plot as log_plot
+
+    written = log_plot(str(small_log), str(tmp_path))
+    assert sorted(p.name for p in written) == ["velocity.png", "wrench.png"]
+    for name, (fig, renderer) in drawn.items():
+        check_readable(name, fig, renderer)
+        (key,) = fig.legends
+        for axis in fig.axes:   # the key beside the axes, over no data
+            assert not key.get_window_extent(renderer).overlaps(axis.get_window_extent(renderer)), name
+    wrench, _ = drawn["wrench.png"]
+    for rover in style.ROVERS:
+        assert line_colours(wrench, style.ROVER_LABELS[rover]) == {style.rover_colour(rover)}
 
 
 def test_the_top_down_animation_has_a_scale_bar_and_a_key(small_log, tmp_path):
@@ -127,6 +151,20 @@ def test_the_top_down_animation_has_a_scale_bar_and_a_key(small_log, tmp_path):
     assert scene.COLOURS["beam/carried"] != scene.COLOURS["beam/free"]
 
 
+def test_a_rovers_label_in_the_animation_is_clear_of_its_drawing_and_inside_the_frame():
+    from rcc_supervisor.viewers import animation
+
+    wheels_and_chassis = [(300.0, 200.0), (360.0, 200.0), (360.0, 240.0), (300.0, 240.0), (296.0, 244.0)]
+    for above in (True, False):
+        u0, v0, u1, v1 = animation.rover_label_box(wheels_and_chassis, (40, 12), above)
+        assert (v1 <= 200.0 - animation.LABEL_PAD) if above else (v0 >= 244.0 + animation.LABEL_PAD)
+        assert (u1 - u0, v1 - v0) == (40 + 2 * animation.LABEL_PAD, 12 + 2 * animation.LABEL_PAD)
+        assert u0 < 328.0 < u1   # centred on the rover
+    at_the_edge = [(930.0, animation.BANNER + 2.0), (958.0, animation.BANNER + 30.0)]
+    u0, v0, u1, v1 = animation.rover_label_box(at_the_edge, (40, 12), above=True)
+    assert u1 <= animation.WIDTH and v0 >= animation.BANNER
+
+
 def _row(condition, mean, std, outcome="ok", iterations=0, error_m=math.nan):
     return {"condition": condition, "outcome": outcome, "failure_kind": "", "mean": mean, "std": std,
             "iterations": iterations, "alignment_error_srr_m": error_m, "alignment_error_srr2k_m": error_m}
@@ -145,8 +183,22 @@ def test_campaign_distributions_have_units_and_the_papers_bands_in_our_sign(tmp_
     assert [a.get_ylabel() for a in fig.axes] == ["per-trial mean of follower T_Z - T_Z0 (N·m)",
                                                   "per-trial σ of follower T_Z - T_Z0 (N·m)"]
     mean_axis = fig.axes[0]
+    assert [t.get_text() for t in mean_axis.get_xticklabels()] == [
+        "no control\ndelay\n+300 cm\nn = 8", "no control\nno delay\n+300 cm\nn = 8", "velocity\ncontrol\n+300 cm\nn = 8"]
+    for axis in fig.axes:   # every trial a dot
+        assert sum(len(line.get_ydata()) for line in axis.get_lines() if line.get_marker() == "o") == len(rows)
     band = [p for p in mean_axis.collections if p.get_label() == "the paper's range (our sign)"]
     assert band and band[0].get_paths()[0].vertices[:, 1].min() == pytest.approx(2.03)
+
+
+def test_table2s_eight_conditions_label_their_ticks_without_overlap(tmp_path, drawn):
+    keys = ("no_control_delay", "no_control_no_delay", "steering", "velocity_control")
+    rows = [_row(f"{key}@{d:+d}cm", 0.5 * k, 5.0 + k) for key in keys for d in (80, -80) for k in range(3)]
+    (path,) = campaign_plot({"experiment": "table2"}, rows, tmp_path)
+    fig, renderer = drawn[path.name]
+    check_readable(path.name, fig, renderer)
+    assert [t.get_text() for t in fig.axes[1].get_xticklabels()][:2] == ["no control\ndelay\n+80 cm\nn = 3",
+                                                                         "no control\ndelay\n-80 cm\nn = 3"]
 
 
 def test_a_mission_or_table3_campaign_report_draws_outcomes_iterations_and_errors(tmp_path, drawn):
@@ -157,10 +209,19 @@ def test_a_mission_or_table3_campaign_report_draws_outcomes_iterations_and_error
     check_readable(path.name, fig, renderer)
     assert [a.get_ylabel() for a in fig.axes] == ["trials", "alignment iterations per trial",
                                                   "larger grasp-point error (mm)"]
+    outcomes, iterations, errors = fig.axes
+    key = outcomes.get_legend().get_window_extent(renderer)
+    for bar in outcomes.patches:   # the key sits in the headroom, over no bar
+        assert not key.overlaps(bar.get_window_extent(renderer)) or bar.get_height() == 0
+    for axis in (outcomes, iterations):   # counts on whole numbers
+        assert all(float(t).is_integer() for t in axis.get_yticks())
+    assert sum(len(line.get_ydata()) for line in iterations.get_lines() if line.get_marker() == "o") == len(rows)
+    measured = sum(math.isfinite(r["alignment_error_srr_m"]) for r in rows)   # the failure has no error
+    assert sum(len(line.get_ydata()) for line in errors.get_lines() if line.get_marker() == "o") == measured
 
 
 def test_experiment_figures_draw_each_rover_in_its_colour(tmp_path, drawn):
-    from rcc_supervisor.experiments.figures import table1_figures
+    from rcc_supervisor.experiments.figures import table1_figures, table2_figures
 
     def series(offset):
         s = RoverSeries()
@@ -168,9 +229,15 @@ def test_experiment_figures_draw_each_rover_in_its_colour(tmp_path, drawn):
             s.time_s.append(k * 0.1)
             s.commanded_velocity_mps.append(0.024 * min(1.0, k / 20))
             s.torque_z_nm.append(offset + 0.1 * math.sin(k / 9))
+            s.force_y_n.append(offset + 2.0 * math.cos(k / 7))
         return s
-    runs = {c: {(300, 0): {"srr": series(0.0), "srr2k": series(1.0)}} for c in ("velocity_control", "no_control_no_delay")}
+    runs = {c: {(d, 0): {"srr": series(0.0), "srr2k": series(1.0)} for d in (300, -80)}
+            for c in ("velocity_control", "no_control_no_delay")}
     table1_figures(runs, tmp_path)
+    for name, (fig, renderer) in drawn.items():
+        check_readable(name, fig, renderer)
+    table2_figures(runs, tmp_path)
+    assert len(drawn) > 1
     for name, (fig, renderer) in drawn.items():
         check_readable(name, fig, renderer)
     velocity, _ = drawn["figure7_velocity_drive.png"]
@@ -189,3 +256,38 @@ def test_the_figures_of_a_real_missions_log_are_readable(mission_run, tmp_path, 
     assert len(drawn) == 3
     for name, (fig, renderer) in drawn.items():
         check_readable(name, fig, renderer)
+
+
+def test_the_builds_figures_are_readable_and_keep_the_rovers_colours_for_the_rovers(tmp_path, drawn):
+    from rcc_supervisor.construction.build_figures import COURSE_COLOURS, draw_structure, draw_topdown
+    from rcc_supervisor.construction.figure import draw_plan
+    from rcc_supervisor.construction.plan import plan_build
+    from rcc_supervisor.construction.site_map import SiteMap
+    from rcc_supervisor.mission.runner import scenario_path
+
+    values = load_settings([str(scenario_path("build"))], []).values
+    site = SiteMap.from_settings(values)
+    height = values["world"]["beam"]["height_m"]
+    placed = [{"name": "beam4/free", "x_m": 4.85, "y_m": 0.1, "z_m": 1.5 * height, "yaw_rad": 0.0, "seated": True},
+              {"name": "beam5/free", "x_m": 5.9, "y_m": -1.15, "z_m": 1.5 * height, "yaw_rad": math.pi / 2,
+               "seated": False}]
+    trace = [[10.0 * k, 1, -6.0 + 0.5 * k, 0.85, -6.0 + 0.5 * k, -1.0] for k in range(20)]
+    summary = {"structure": {"placed": 2, "planned": 2, "seated_by_truth": 1}, "placed_poses": placed, "trace": trace}
+    draw_plan(plan_build(site, values, 2, check=False), site, values, tmp_path / "build_plan.png", truth=site)
+    draw_topdown(summary, values, tmp_path / "build_topdown.png")
+    draw_structure(summary, values, tmp_path / "build_structure.png")
+    assert sorted(drawn) == ["build_plan.png", "build_structure.png", "build_topdown.png"]
+    for name, (fig, renderer) in drawn.items():
+        check_readable(name, fig, renderer)
+    rover_colours = {style.rover_colour(r) for r in style.ROVERS}
+    import matplotlib.colors
+
+    assert not rover_colours & {matplotlib.colors.to_hex(c) for c in COURSE_COLOURS.values()}
+    plan, _ = drawn["build_plan.png"]
+    assert not rover_colours & {matplotlib.colors.to_hex(line.get_color()) for line in plan.axes[0].get_lines()}
+    topdown, _ = drawn["build_topdown.png"]
+    for rover in style.ROVERS:
+        assert line_colours(topdown, f"{style.ROVER_LABELS[rover]} chassis path") == {style.rover_colour(rover)}
+    structure, _ = drawn["build_structure.png"]
+    low, high = structure.axes[1].get_zlim()
+    assert (low, high) == (0, pytest.approx(2 * height + 0.1))   # two courses and a margin, not metres of air

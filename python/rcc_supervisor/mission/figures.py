@@ -17,7 +17,8 @@ from ..log_series import RoverSeries
 from ..viewers.run_log import RunLog
 
 MAP_WIDTH_IN = 8.0   # the map's axes, inches
-STATES = ["BEGIN", "SEARCH", "COARSE", "FINE", "ALIGNED", "FAILED", "SEATED", "NOT_SEATED"]
+# The timeline's rows, bottom up; a state not listed gets a row of its own above them.
+STATES = ["BEGIN", "SEARCH", "COARSE", "FINE", "ALIGNED", "FAILED", "SEATED", "NOT_SEATED", "END"]
 
 
 def _collect(log: RunLog):
@@ -67,7 +68,7 @@ def _beam_segment(x: float, y: float, q, length_m: float) -> tuple[list[float], 
 
 def _map_lines(world: dict, chassis: dict, beams: dict) -> list[tuple[list, list, dict]]:
     """(xs, ys, plot options) of every line of the map: the structure's walls, the beams every
-    150th truth sample and at the end, each rover's path and where it ended."""
+    150th truth sample and at the end, each rover's path, where it started (open) and ended."""
     lines = [([x0, x1], [y0, y1], {"color": "saddlebrown", "lw": 4, "label": "structure" if k == 0 else None})
              for k, (x0, y0, x1, y1) in enumerate(_structure_walls(world))]
     for samples in beams.values():
@@ -84,6 +85,8 @@ def _map_lines(world: dict, chassis: dict, beams: dict) -> list[tuple[list, list
             px, py = (list(v) for v in zip(*points))
             colour, label = style.rover_colour(rover), style.ROVER_LABELS[rover]
             lines.append((px, py, {"color": colour, "lw": 1.2, "label": f"{label} chassis path"}))
+            lines.append((px[:1], py[:1], {"color": colour, "marker": "o", "mfc": "white", "ls": "",
+                                           "label": f"{label} at the start"}))
             lines.append((px[-1:], py[-1:], {"color": colour, "marker": "o", "ls": "", "label": f"{label} at the end"}))
     return lines
 
@@ -134,19 +137,25 @@ def _wrench(plt, out_dir: Path, wrench: dict, steps: list[dict]) -> Path:
     return style.save(plt, fig, out_dir / "wrench_phases.png")
 
 
+def timeline_rows(states: list) -> list[str]:
+    """STATES, then every other state of `states` ((time, step, state) tuples) in order of appearance."""
+    return STATES + list(dict.fromkeys(s_[2] for s_ in states if s_[2] not in STATES))
+
+
 def _timeline(plt, out_dir: Path, states: list, steps: list[dict]) -> Path:
     """The state machine's states (RCC_SUPERVISOR_STATE) over simulated time, the steps shaded."""
     fig, ax = plt.subplots(figsize=(11, 3.5), layout="constrained")
+    rows = timeline_rows(states)
     if states:
         t = [s_[0] for s_ in states]
-        level = [STATES.index(s_[2]) if s_[2] in STATES else -1 for s_ in states]
+        level = [rows.index(s_[2]) for s_ in states]
         ax.step(t, level, where="post", color="tab:purple")
         ax.plot(t, level, "o", ms=3, color="tab:purple")
     step_handles = style.shade_steps([ax], steps)
     if step_handles:
         fig.legend(handles=step_handles, loc="outside right upper", fontsize=8, frameon=False, title="mission step")
-    ax.set_yticks(range(len(STATES)), STATES)
-    ax.set_ylim(-0.5, len(STATES) - 0.5)
+    ax.set_yticks(range(len(rows)), rows)
+    ax.set_ylim(-0.5, len(rows) - 0.5)
     ax.set_xlabel("simulated time (s)")
     ax.set_ylabel("alignment state")
     ax.set_title("supervisor decisions (RCC_SUPERVISOR_STATE)")
