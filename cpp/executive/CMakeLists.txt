@@ -7,6 +7,7 @@ add_library(rcc_executive STATIC
   src/command_kinds.cc
   src/command_check.cc
   src/message_auth.cc
+  src/session_keys.cc
   src/seq_gaps.cc
   src/safety_limits.cc
   src/lcm_self_test.cc
@@ -26,6 +27,7 @@ add_library(rcc_executive STATIC
   src/lcm_messages.cc
   src/executive_node.cc
   src/executive_admission.cc
+  src/session_admission.cc
   src/control_jobs.cc
   src/executive_publish.cc
   src/config_publisher.cc

@@ -4,9 +4,11 @@ One `ExecutiveLink` per supervisor session: it numbers commands (session id, str
 seq), publishes them on RCC_COMMAND, collects the one acknowledgement and the one result each
 command gets, publishes the supervisor heartbeat that feeds the executive's watchdog, and never
 lets a message that fails to decode take the process down (it is counted in `decode_errors`).
-Every command and heartbeat it publishes is signed with the session's key (auth.py): by default
-the key file at the configured default path; `insecure_no_auth=True` sends zero macs (only an
-executive run with --insecure-no-auth takes them) and warns. Everything it receives passes its
+Every command and heartbeat it publishes is signed (auth.py) with the long-term key - by default
+the key file at the configured default path - until `wait_for_executive` has opened the session
+(session_key.py: a KIND_HELLO, both sides' nonces, HKDF), and with the session's key from then
+on; `insecure_no_auth=True` sends zero macs (only an executive run with --insecure-no-auth takes
+them) and warns. Everything it receives passes its
 `inbox` (inbox.py) first: an ack, result or executive heartbeat without the executive's mac is
 dropped and counted per channel, never queued for a decision; acks and results count only for a
 command this session sent, heartbeats only when newer than the last. Every subscription holds
@@ -28,6 +30,7 @@ import rcc
 
 from . import _channels as channels
 from . import auth
+from . import session_key as session_keys
 from .inbox import Inbox
 
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
@@ -130,6 +133,7 @@ class ExecutiveLink:
             self.key = None
         else:
             self.key = key if key is not None else auth.load_key(key_file)  # KeyFileError
+        self.long_term_key = self.key  # self.key: the key in use (the session's, once opened)
         try:
             # A large receive buffer: an executive in --fast publishes thousands of messages per
             # second, and the acknowledgements and results among them must not be dropped.
@@ -161,6 +165,16 @@ class ExecutiveLink:
             # LCM's default queue is 30 messages: a burst (or junk) beyond it would push real
             # answers out unseen.
             subscription.set_queue_capacity(QUEUE_CAPACITY)
+
+    def use_session_key(self, key: bytes) -> None:
+        """From now on sign with the session's key and take answers only with it (session_key.py)."""
+        with self._heartbeat_lock:
+            self.key = key
+            self.inbox.session_key = key
+
+    @property
+    def session_key(self) -> bytes | None:
+        return self.inbox.session_key
 
     def subscribe(self, channel: str, handler):
         """A subscription on this link's LCM with the link's queue capacity (QUEUE_CAPACITY)."""
@@ -253,7 +267,7 @@ class ExecutiveLink:
     def _on_ack(self, channel: str, data: bytes) -> None:
         ack = self._open(channel, rcc.command_ack_t, data)
         if ack is None:
-            if self.inbox.last_reason == "forged":
+            if self.inbox.last_reason in ("forged", "long_term_key"):
                 self.counters.forged_acks += 1
             return
         if ack.session_id != self.session_id:
@@ -272,7 +286,7 @@ class ExecutiveLink:
     def _on_result(self, channel: str, data: bytes) -> None:
         result = self._open(channel, rcc.motion_result_t, data)
         if result is None:
-            if self.inbox.last_reason == "forged":
+            if self.inbox.last_reason in ("forged", "long_term_key"):
                 self.counters.forged_results += 1
             return
         if result.session_id != self.session_id:
@@ -290,7 +304,7 @@ class ExecutiveLink:
     def _on_heartbeat(self, channel: str, data: bytes) -> None:
         beat = self._open(channel, rcc.heartbeat_t, data, fresh=True)
         if beat is None:
-            if self.inbox.last_reason in ("forged", "replayed"):
+            if self.inbox.last_reason in ("forged", "long_term_key", "replayed"):
                 self.counters.forged_heartbeats += 1
             return
         self.counters.executive_heartbeats += 1
@@ -359,10 +373,17 @@ class ExecutiveLink:
         return True
 
     def wait_for_executive(self, timeout_s: float) -> rcc.heartbeat_t:
-        """The first executive heartbeat seen after this call; NoExecutive after timeout_s."""
+        """The first executive heartbeat seen after this call; NoExecutive after timeout_s. Then,
+        once per link, the session is opened (session_key.open_session: its key derived; with
+        the same timeout; NoExecutive when the executive refuses the hello or does not answer it)."""
         before = self.counters.executive_heartbeats
         if not self._spin_until(lambda: self.counters.executive_heartbeats > before, timeout_s):
             raise NoExecutive(f"no rcc-executive heartbeat on {self.lcm_url} within {timeout_s} s")
+        if self.session_key is None:
+            try:
+                session_keys.open_session(self, timeout_s)
+            except session_keys.SessionRefused as refused:
+                raise NoExecutive(str(refused)) from refused
         return self.last_executive_heartbeat
 
     # -- sending -----------------------------------------------------------------------------
@@ -456,6 +477,10 @@ class ExecutiveLink:
     def exchange(self, seq: int) -> Exchange | None:
         """The exchange of this session's command `seq`, if it sent one."""
         return self._exchanges.get(seq)
+
+    def forget(self, exchange: Exchange) -> None:
+        """Drop an exchange from the link's book (a hello's: session_key.py)."""
+        self._exchanges.pop(exchange.command.seq, None)
 
     def exchanges(self) -> list[Exchange]:
         return list(self._exchanges.values())

@@ -5,9 +5,15 @@ HMAC-SHA256 of the encoding before it with the shared key, cpp/executive/src/sig
   - `Inbox.check(channel, type, data)` is True for an authentic message of the type;
     `Inbox.open(channel, type, data)` returns the decoded message, or None after counting why on
     that channel: "malformed" (not the type's fingerprint, too short, or it does not decode),
-    "forged" (the mac is not the key's). The checks run cheapest first - length and the 8-byte
+    "forged" (the mac is not the key's), "long_term_key" (an answer signed with the long-term key
+    once the session has its own key: session_key.py). The checks run cheapest first - length and the 8-byte
     fingerprint, then the mac, then the decode - so that junk costs a comparison, not a decode.
     Without a key (insecure) the mac is not checked.
+  - Keys: answers to this session's commands (SESSION_CHANNELS: acks, results, observations,
+    images) are checked with `session_key` once it is set, with the long-term `key` before; the
+    executive's telemetry (heartbeats, truth, rover status, wrench, safety events, loop status,
+    config) and its anonymous rejections (acks of session 0: the session id, bytes 16-23 after
+    the fingerprint and utime, all zero) always with the long-term key.
   - `Inbox.fresh(channel, wall_utime)`: for messages that answer no command (heartbeats, truth,
     rover status, wrench, loop status), a message is taken only when its wall_utime is above the
     newest one taken on that channel; an older or repeated one is a replay ("replayed").
@@ -20,9 +26,14 @@ from __future__ import annotations
 
 from collections import defaultdict
 
+from . import _channels as channels
 from . import auth
 
 SIGNED_TAIL_BYTES = 8 + auth.MAC_BYTES  # wall_utime and mac: the last two fields
+ANONYMOUS_SESSION = bytes(8)
+SESSION_CHANNELS = frozenset({channels.RCC_COMMAND_ACK, channels.RCC_MOTION_RESULT,
+                              channels.RCC_OBSERVATION_SRR, channels.RCC_OBSERVATION_SRR2K,
+                              channels.RCC_IMAGE_SRR, channels.RCC_IMAGE_SRR2K})
 
 
 def wall_utime_of(data: bytes) -> int:
@@ -30,9 +41,15 @@ def wall_utime_of(data: bytes) -> int:
     return int.from_bytes(data[-SIGNED_TAIL_BYTES:-auth.MAC_BYTES], "big", signed=True)
 
 
+def anonymous(channel: str, data: bytes) -> bool:
+    """An ack of session 0 (an anonymous rejection: the long-term key's)."""
+    return channel == channels.RCC_COMMAND_ACK and data[16:24] == ANONYMOUS_SESSION
+
+
 class Inbox:
     def __init__(self, key: bytes | None):
         self.key = key
+        self.session_key: bytes | None = None  # set by the handshake (session_key.open_session)
         self.dropped: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
         self._newest_wall_utime: dict[str, int] = {}
         self.last_reason = ""  # why the last message was dropped
@@ -49,10 +66,21 @@ class Inbox:
         if len(data) <= SIGNED_TAIL_BYTES or data[:8] != message_type._get_packed_fingerprint():
             self.count(channel, "malformed")
             return False
-        if self.key is not None and not auth.verify(data, self.key):
-            self.count(channel, "forged")
+        if self.key is not None and not self.authentic(channel, data):
             return False
         return not fresh or self.fresh(channel, wall_utime_of(data))
+
+    def authentic(self, channel: str, data: bytes) -> bool:
+        """The mac is the channel's key's (see the contract); else counted."""
+        if self.session_key is None or channel not in SESSION_CHANNELS or anonymous(channel, data):
+            if auth.verify(data, self.key):
+                return True
+            self.count(channel, "forged")
+            return False
+        if auth.verify(data, self.session_key):
+            return True
+        self.count(channel, "long_term_key" if auth.verify(data, self.key) else "forged")
+        return False
 
     def open(self, channel: str, message_type, data: bytes, fresh: bool = False):
         """The authentic message (with `fresh`, newer than the newest taken), or None (counted)."""

@@ -138,7 +138,7 @@ bool is_foreign_stop(const Cmd& c, const SessionTracker& sessions) {
 
 CommandVerdict admit(const Cmd& c, const SessionTracker& sessions, bool busy, double wall_now_s) {
   CommandVerdict verdict = check_content(c);
-  if (!verdict.accepted || c.kind == Cmd::KIND_PING) return verdict;
+  if (!verdict.accepted || c.kind == Cmd::KIND_PING || c.kind == Cmd::KIND_HELLO) return verdict;
   if (is_foreign_stop(c, sessions)) {  // anyone may stop the rovers
     return c.seq > 0 ? verdict : nonpositive_seq(c);
   }

@@ -50,6 +50,8 @@ constexpr KindSpec kKinds[] = {
      Latch::kRefused, HeldBeam::kRefused, Handler::kJobMotion, own_distance_rules},
     {Cmd::KIND_INDEPENDENT_TURN, "independent_turn", kOwnAngles | kMoves, MotionKind::kIndependentTurn,
      Latch::kRefused, HeldBeam::kRefused, Handler::kJobMotion, own_angle_rules},
+    {Cmd::KIND_HELLO, "hello", kSessionNonce, MotionKind::kNone,
+     Latch::kAllowed, HeldBeam::kAllowed, Handler::kIoHello, hello_rules},
 };
 
 /// One field of command_t: its group, whether it is set, and its name.
@@ -136,6 +138,8 @@ std::string unused_field_set(const Cmd& c) {
       {kFaultFields, c.fault_duration_s != 0.0, "fault_duration_s"},
       {kFaultFields, c.fault_magnitude != 0.0, "fault_magnitude"},
       {kReliefOption, c.relief != 0, "relief"},
+      {kSessionNonce, c.session_nonce_high != 0, "session_nonce_high"},
+      {kSessionNonce, c.session_nonce_low != 0, "session_nonce_low"},
   };
   for (const FieldUse& f : fields) {
     const bool used = spec->uses(f.group) && (f.group != kStartPose || c.set_start != 0);

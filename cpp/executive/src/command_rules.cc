@@ -143,6 +143,19 @@ CommandVerdict set_roles_rules(const Cmd& c) {
   return CommandVerdict::accept();
 }
 
+CommandVerdict hello_rules(const Cmd& c) {
+  if (c.session_id == 0) {
+    return CommandVerdict::reject(Ack::REASON_WRONG_SESSION,
+                                  "hello of session_id = 0; accepted: a non-zero session id");
+  }
+  if (c.session_nonce_high == 0 && c.session_nonce_low == 0) {
+    return CommandVerdict::reject(
+        Ack::REASON_OUT_OF_RANGE,
+        "hello with session_nonce_high and session_nonce_low both 0; accepted: 16 random bytes");
+  }
+  return CommandVerdict::accept();
+}
+
 CommandVerdict check_fault_command(const Cmd& c, double world_now_s) {
   if (core::find_fault(c.fault) == nullptr) {
     return CommandVerdict::reject(Ack::REASON_UNKNOWN_FAULT,

@@ -19,7 +19,7 @@ void ExecutiveNode::publish_config(const std::vector<std::string>& files,
   message.overrides = overrides;
   message.n_overrides = static_cast<int32_t>(overrides.size());
   message.toml = listing;
-  publish_signed(channels::kRCC_CONFIG, message);  // sets wall_utime
+  publish_signed(channels::kRCC_CONFIG, message, long_term_key());  // sets wall_utime
 }
 
 }  // namespace rcc::executive

@@ -34,7 +34,10 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
       ++counters_.malformed;  // counted (loop_status_t.malformed_dropped), never answered
       return;
     }
-    if (!authentic(*buffer)) {
+    // A hello is signed with the long-term key; every other command with its session's key once
+    // the session has one (key_for).
+    const MacKey* key = command.kind == Cmd::KIND_HELLO ? long_term_key() : key_for(command.session_id);
+    if (!authentic(*buffer, key)) {
       if (config_.executive.open_stop && command.kind == Cmd::KIND_STOP) {
         handle_command(command, *buffer, /*authenticated=*/false);
         return;
@@ -52,6 +55,10 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
                              std::to_string(command.seq) + ": " + why);
       return;
     }
+    if (command.kind == Cmd::KIND_HELLO) {
+      answer_hello(command);
+      return;
+    }
     if (answer_resend(command, *buffer)) return;  // the same authentic bytes: changes nothing
     seq_gaps_.observe(command.session_id, command.seq);
     handle_command(command, *buffer);
@@ -66,15 +73,11 @@ void ExecutiveNode::on_command(const lcm::ReceiveBuffer* buffer, const std::stri
 
 void ExecutiveNode::reject_unauthenticated(const rcc::command_t& command,
                                            const lcm::ReceiveBuffer& buffer) {
-  ++counters_.auth_rejected;
-  const bool missing =
-      trailing_mac_is_zero(static_cast<const uint8_t*>(buffer.data), buffer.data_size);
+  const int64_t session = command.kind == Cmd::KIND_HELLO ? 0 : command.session_id;
   reject_anonymously(command, rcc::command_ack_t::REASON_UNAUTHENTICATED,
-                     std::string(missing ? "mac is missing (all zero)" : "mac is wrong") + " on a " +
-                         kind_name(command.kind) + " claiming session " +
-                         std::to_string(command.session_id) + " seq " +
-                         std::to_string(command.seq) +
-                         "; accepted: HMAC-SHA256 with this executive's key (rcc keygen)");
+                     mac_failure(buffer, session) + " on a " + kind_name(command.kind) +
+                         " claiming session " + std::to_string(command.session_id) + " seq " +
+                         std::to_string(command.seq));
 }
 
 void ExecutiveNode::reject_anonymously(const rcc::command_t& command, int16_t reason_code,
@@ -87,12 +90,6 @@ void ExecutiveNode::reject_anonymously(const rcc::command_t& command, int16_t re
   rcc::command_t anonymous{};  // session 0, seq 0: no session takes it for its own answer
   anonymous.kind = command.kind;
   publish_ack(anonymous, CommandVerdict::reject(reason_code, reason));
-}
-
-bool ExecutiveNode::authentic(const lcm::ReceiveBuffer& buffer) const {
-  if (!options_.key) return true;
-  return verify_trailing_mac(*options_.key, static_cast<const uint8_t*>(buffer.data),
-                             buffer.data_size);
 }
 
 std::string ExecutiveNode::outside_window(int64_t wall_utime) const {
@@ -114,8 +111,8 @@ void ExecutiveNode::on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, co
       ++counters_.malformed;
       return;
     }
-    if (!authentic(*buffer)) {
-      ++counters_.auth_rejected;
+    if (!authentic(*buffer, key_for(heartbeat.session_id))) {
+      mac_failure(*buffer, heartbeat.session_id);  // counted
       return;
     }
     const auto last = beat_counts_.find(heartbeat.session_id);
@@ -154,9 +151,10 @@ bool ExecutiveNode::answer_resend(const rcc::command_t& command, const lcm::Rece
   ++counters_.resent;
   publish_ack(command, last.verdict);
   for (const rcc::fiducial_observation_t& o : last.observations) {
-    publish_signed(o.rover == "srr" ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, o);
+    publish_signed(o.rover == "srr" ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, o,
+                   key_for(o.session_id));
   }
-  if (last.result) publish_signed(channels::kRCC_MOTION_RESULT, *last.result);
+  if (last.result) publish_signed(channels::kRCC_MOTION_RESULT, *last.result, key_for(last.result->session_id));
   return true;
 }
 

@@ -1,6 +1,7 @@
 // The executive's publishing (see executive_node.h): acks and results, heartbeats, the loop
 // status, observations and the telemetry the control thread hands over through its rings, every
-// message signed with the key (signed_publish.h).
+// message signed (signed_publish.h): answers with their session's key (key_for), telemetry and a
+// hello's ack with the long-term key.
 // All of it runs on the I/O thread; the control thread never touches LCM.
 #include <algorithm>
 #include <iterator>
@@ -33,7 +34,8 @@ const char* status_channel(int rover) {
 
 }  // namespace
 
-void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerdict& verdict) {
+void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerdict& verdict,
+                               const Nonce& executive_nonce) {
   rcc::command_ack_t ack{};
   ack.utime = sim_utime_.load();
   ack.session_id = command.session_id;
@@ -44,7 +46,11 @@ void ExecutiveNode::publish_ack(const rcc::command_t& command, const CommandVerd
   ack.reason = verdict.reason;
   ack.executive_version = kExecutiveVersion;
   ack.wall_utime = wall_utime_now();
-  publish_signed(channels::kRCC_COMMAND_ACK, ack);
+  nonce_to_halves(executive_nonce, ack.session_nonce_high, ack.session_nonce_low);
+  // A hello's ack (with or without a nonce) is signed with the long-term key: the supervisor
+  // derives the session key from it.
+  publish_signed(channels::kRCC_COMMAND_ACK, ack,
+                 command.kind == rcc::command_t::KIND_HELLO ? long_term_key() : key_for(command.session_id));
 }
 
 void ExecutiveNode::publish_result(const JobResult& job) {
@@ -54,7 +60,7 @@ void ExecutiveNode::publish_result(const JobResult& job) {
     latched_ = true;
     latch_reason_ = kind_name(result.kind) + " seq " + std::to_string(result.seq) + ": " + result.reason;
   }
-  publish_signed(channels::kRCC_MOTION_RESULT, result);
+  publish_signed(channels::kRCC_MOTION_RESULT, result, key_for(result.session_id));
   if (job.session_id == last_exchange_.session_id && job.seq == last_exchange_.seq) {
     last_exchange_.result = result;
   }
@@ -71,7 +77,7 @@ void ExecutiveNode::publish_heartbeat() {
   heartbeat.state = busy_.load() ? rcc::heartbeat_t::STATE_MOVING
                     : latched_    ? rcc::heartbeat_t::STATE_STOPPED
                                   : rcc::heartbeat_t::STATE_IDLE;
-  publish_signed(channels::kRCC_HEARTBEAT_EXECUTIVE, heartbeat);
+  publish_signed(channels::kRCC_HEARTBEAT_EXECUTIVE, heartbeat, long_term_key());
 }
 
 void ExecutiveNode::publish_loop_status() {
@@ -104,7 +110,7 @@ void ExecutiveNode::publish_loop_status() {
   status.malformed_dropped = counters_.malformed.load();
   status.unauthenticated_unanswered = counters_.unauthenticated_unanswered.load();
   status.lockstep_waits = lockstep_.waits();
-  publish_signed(channels::kRCC_LOOP_STATUS, status);
+  publish_signed(channels::kRCC_LOOP_STATUS, status, long_term_key());
 }
 
 void ExecutiveNode::drain_telemetry() {
@@ -127,14 +133,15 @@ void ExecutiveNode::publish_observations() {
   for (const PendingObservation& item : pending) {
     const bool srr = item.observation.rover == core::RoverId::kSrr;
     const rcc::fiducial_observation_t message = to_message(item.observation, item.session_id, item.seq);
-    publish_signed(srr ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, message);
+    publish_signed(srr ? channels::kRCC_OBSERVATION_SRR : channels::kRCC_OBSERVATION_SRR2K, message,
+                   key_for(item.session_id));
     if (item.session_id == last_exchange_.session_id && item.seq == last_exchange_.seq) {
       last_exchange_.observations.push_back(message);
     }
     if (!item.observation.has_images) continue;
     for (const bool left : {true, false}) {
       const rcc::image_t image = to_image(item.observation, left, item.session_id, item.seq);
-      publish_signed(srr ? channels::kRCC_IMAGE_SRR : channels::kRCC_IMAGE_SRR2K, image);
+      publish_signed(srr ? channels::kRCC_IMAGE_SRR : channels::kRCC_IMAGE_SRR2K, image, key_for(item.session_id));
     }
   }
 }
@@ -143,22 +150,22 @@ void ExecutiveNode::drain_records() {
   WrenchBatchRecord batch;
   while (telemetry_.wrenches.try_pop(batch)) {
     const rcc::wrench_t message = to_message(batch);
-    publish_signed(wrench_channel(batch.rover), message);
+    publish_signed(wrench_channel(batch.rover), message, long_term_key());
   }
   RoverStatusRecord status;
   while (telemetry_.statuses.try_pop(status)) {
     const rcc::rover_status_t message = to_message(status);
-    publish_signed(status_channel(status.rover), message);
+    publish_signed(status_channel(status.rover), message, long_term_key());
   }
   SafetyRecord safety;
   while (telemetry_.safety.try_pop(safety)) {
     const rcc::safety_event_t message = to_message(safety, sessions_.owner(), sessions_.last_seq());
-    publish_signed(channels::kRCC_SAFETY_EVENT, message);
+    publish_signed(channels::kRCC_SAFETY_EVENT, message, long_term_key());
   }
   TruthRecord truth;
   while (telemetry_.truth.try_pop(truth)) {
     const rcc::sim_truth_t message = to_message(truth);
-    publish_signed(channels::kSIM_TRUTH, message);
+    publish_signed(channels::kSIM_TRUTH, message, long_term_key());
   }
 }
 

@@ -9,3 +9,4 @@ rcc_add_gtest(png_encode_test SOURCES png_encode_test.cc LIBS rcc_executive PNG:
 rcc_add_gtest(motion_steps_test
   SOURCES wrench_statistics_test.cc motion_end_test.cc ft_sampling_test.cc action_tick_test.cc
   LIBS rcc_executive)
+rcc_add_gtest(session_keys_test SOURCES session_keys_test.cc LIBS rcc_executive)

@@ -59,7 +59,7 @@ TEST_F(CommandCheckTest, RangesNameTheFieldValueAndAcceptedRange) {
 }
 
 TEST_F(CommandCheckTest, UnknownKindsAndRoversAreRejected) {
-  EXPECT_EQ(check_content(make(Cmd::KIND_INDEPENDENT_TURN + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
+  EXPECT_EQ(check_content(make(Cmd::KIND_HELLO + 1)).reason_code, Ack::REASON_UNKNOWN_KIND);
   EXPECT_TRUE(check_content(make(Cmd::KIND_RESET_LATCH)).accepted);
   EXPECT_EQ(check_content(make(-1)).reason_code, Ack::REASON_UNKNOWN_KIND);
   Cmd grip = make(Cmd::KIND_GRIP);
@@ -202,8 +202,8 @@ TEST_F(CommandCheckTest, AnIndependentTurnTakesEachRoversOwnAngleAndNoDistance) 
   crab.srr_distance_m = 0.01;
   crab.srr_angle_rad = 0.01;  // an angle is the independent turn's
   EXPECT_THAT(check_content(crab).reason, ::testing::HasSubstr("srr_angle_rad is set"));
-  EXPECT_THAT(check_content(make(Cmd::KIND_INDEPENDENT_TURN + 1)).reason,
-              ::testing::HasSubstr("accepted: 0..16"));  // the last kind
+  EXPECT_THAT(check_content(make(Cmd::KIND_HELLO + 1)).reason,
+              ::testing::HasSubstr("accepted: 0..17"));  // the last kind
 }
 
 TEST_F(CommandCheckTest, AnySessionMayStopTheRoversWithoutClaimingThem) {

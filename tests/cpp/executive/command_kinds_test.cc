@@ -25,15 +25,15 @@ TEST(CommandKindsTest, EveryKindHasOneRowNamedAsTheAcksNameIt) {
   const char* names[] = {"ping", "drive", "crab", "turn", "independent_drive", "arm", "grip",
                          "release", "observe", "stop", "set_roles", "reset_world",
                          "capture_references", "reset_latch", "inject_fault", "independent_crab",
-                         "independent_turn"};
-  ASSERT_EQ(kind_count(), 17);
+                         "independent_turn", "hello"};
+  ASSERT_EQ(kind_count(), 18);
   for (int k = 0; k < kind_count(); ++k) {
     const KindSpec* spec = find_kind(static_cast<int8_t>(k));
     ASSERT_NE(spec, nullptr);
     EXPECT_EQ(spec->kind, k);
     EXPECT_EQ(kind_name(static_cast<int8_t>(k)), names[k]);
   }
-  EXPECT_EQ(find_kind(17), nullptr);
+  EXPECT_EQ(find_kind(18), nullptr);
   EXPECT_EQ(find_kind(-1), nullptr);
   EXPECT_EQ(kind_name(42), "unknown(42)");
   EXPECT_FALSE(moves_hardware(42));
@@ -60,7 +60,7 @@ TEST(CommandKindsTest, WhatALatchAndAHeldBeamRefuse) {
   }
   for (const int8_t kind : {Cmd::KIND_PING, Cmd::KIND_OBSERVE, Cmd::KIND_STOP, Cmd::KIND_SET_ROLES,
                             Cmd::KIND_RESET_WORLD, Cmd::KIND_CAPTURE_REFERENCES, Cmd::KIND_RESET_LATCH,
-                            Cmd::KIND_INJECT_FAULT}) {
+                            Cmd::KIND_INJECT_FAULT, Cmd::KIND_HELLO}) {
     EXPECT_FALSE(moves_hardware(kind)) << kind_name(kind);
   }
   EXPECT_TRUE(is_motion_kind(Cmd::KIND_OBSERVE)) << "an observation takes the motion options";

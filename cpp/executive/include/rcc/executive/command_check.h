@@ -17,7 +17,8 @@
 //   - a kind that moves hardware while a safety or watchdog stop is latched (REASON_LATCHED,
 //     naming the stop);
 //   - an independent crab or turn while a gripper holds a beam (REASON_HOLDING_BEAM).
-// PING is answered for any session and never claims the executive or consumes a sequence number.
+// PING and HELLO are answered for any session and never claim the executive or consume a
+// sequence number.
 // STOP from a session other than the owner (an operator's console, a second supervisor) is
 // accepted too — anyone may stop the rovers — and likewise claims nothing; an unauthenticated
 // STOP (executive.open_stop) is checked for its content only.

@@ -5,7 +5,7 @@
 //   - the motion it becomes (MotionKind::kNone: not a motion of the control loop);
 //   - whether a latched stop refuses it (it moves hardware: REASON_LATCHED) and whether a held
 //     beam refuses it (REASON_HOLDING_BEAM: unequal crabs or turns would shear it);
-//   - who answers it: the I/O thread at once (PING, STOP, RESET_LATCH) or the control thread as
+//   - who answers it: the I/O thread at once (PING, STOP, RESET_LATCH, HELLO) or the control thread as
 //     a job, and with which handler (executive_node.h);
 //   - its own admission rules, the ranges of its fields (command_rules.h), checked after the
 //     rules every kind shares (command_check.h).
@@ -40,6 +40,7 @@ enum CommandFields : uint32_t {
   kStartPose = 1u << 11,      // start_x_m, start_y_m, start_yaw_rad, start_grasped (with set_start)
   kFaultFields = 1u << 12,    // fault, fault_start_s, fault_duration_s, fault_magnitude
   kReliefOption = 1u << 13,   // relief
+  kSessionNonce = 1u << 14,   // session_nonce_high, session_nonce_low
 };
 
 /// What a latched safety stop does to a kind.
@@ -53,6 +54,7 @@ enum class Handler : uint8_t {
   kIoPing,        // the ack is the answer (no result, no session claimed)
   kIoStop,        // the running job stops; its result at once
   kIoResetLatch,  // the safety latch clears; its result at once
+  kIoHello,       // the session's key (session_keys.h); the ack is the answer, as a ping's
   // Jobs of the control thread, one at a time; each has one result.
   kJobMotion,             // ControlLoop::run, for the kinds with a MotionKind
   kJobGripOrRelease,

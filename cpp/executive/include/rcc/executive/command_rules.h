@@ -55,6 +55,7 @@ CommandVerdict observe_rules(const rcc::command_t& c);
 CommandVerdict reset_world_rules(const rcc::command_t& c);
 CommandVerdict inject_fault_rules(const rcc::command_t& c);
 CommandVerdict set_roles_rules(const rcc::command_t& c);
+CommandVerdict hello_rules(const rcc::command_t& c);  // a non-zero session and nonce
 
 /// KIND_INJECT_FAULT's own rules (core::check_fault): the fault's name (REASON_UNKNOWN_FAULT),
 /// its rover (REASON_UNKNOWN_ROVER), a window starting at or after `world_now_s` (the world's

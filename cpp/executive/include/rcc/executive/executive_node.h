@@ -35,6 +35,14 @@
 //     executive.watchdog_timeout_s (wall clock, --realtime); in --fast the world runs in lockstep
 //     with the supervisor (lockstep.h: it waits when the supervisor lags, and the motion stops
 //     when the supervisor is silent for executive.liveness_timeout_s); nothing resumes by itself;
+//   - session keys (session_keys.h): a session's KIND_HELLO (signed with the long-term key)
+//     is answered with the executive's nonce (ack signed with the long-term key); from then on
+//     the session's commands and heartbeats are taken only with the session's key, and its
+//     answers (acks, results, observations, images) are signed with it; a message of that session
+//     signed with the long-term key is refused (REASON_UNAUTHENTICATED naming the session key;
+//     auth_rejected). A session that sent no hello is served with the long-term key. Telemetry
+//     (heartbeats, loop status, config, rover status, wrench, safety events, truth) and anonymous
+//     rejections (session 0) are signed with the long-term key;
 //   - authentication (message_auth.h): with a key, a command or supervisor heartbeat whose mac
 //     is missing or wrong is rejected (REASON_UNAUTHENTICATED, ack with session 0 and seq 0, so
 //     that no session takes it for the answer to its own command) and counted (auth_rejected); an
@@ -77,6 +85,7 @@
 #include "rcc/executive/lockstep.h"
 #include "rcc/executive/message_auth.h"
 #include "rcc/executive/seq_gaps.h"
+#include "rcc/executive/session_keys.h"
 #include "rcc/executive/observation_service.h"
 #include "rcc/executive/plant_factory.h"
 #include "rcc/executive/telemetry.h"
@@ -100,6 +109,8 @@ struct NodeCounters {
   std::atomic<int64_t> handler_errors{0};
   std::atomic<int64_t> resent{0};    // re-sent commands answered from the last exchange
   std::atomic<int64_t> auth_rejected{0};    // commands and heartbeats with a missing or wrong mac
+  // ... of them, signed with the long-term key for a session that has a session key
+  std::atomic<int64_t> long_term_key_rejected{0};
   std::atomic<int64_t> replay_rejected{0};  // authentic but outside the window / count not above
   std::atomic<int64_t> unauthenticated_unanswered{0};  // anonymous rejections over the rate limit
 };
@@ -146,8 +157,18 @@ class ExecutiveNode {
   void reject_unauthenticated(const rcc::command_t& command, const lcm::ReceiveBuffer& buffer);
   /// A REASON_UNAUTHENTICATED or REASON_EXPIRED ack (session 0, seq 0), rate limited.
   void reject_anonymously(const rcc::command_t& command, int16_t reason_code, const std::string& reason);
-  /// True when the buffer's mac is right (always, without a key).
-  bool authentic(const lcm::ReceiveBuffer& buffer) const;
+  /// True when the buffer's mac is right for `key` (always, with nullptr: no key).
+  bool authentic(const lcm::ReceiveBuffer& buffer, const MacKey* key) const;
+  /// The long-term key (nullptr without a key).
+  const MacKey* long_term_key() const { return options_.key ? &*options_.key : nullptr; }
+  /// The key of a session's messages: its session key once its hello was answered, else the
+  /// long-term key (nullptr without a key).
+  const MacKey* key_for(int64_t session_id) const;
+  /// A hello (authentic, in the window): admission, then the session's key (session_keys.h),
+  /// answered with the executive's nonce in an ack signed with the long-term key.
+  void answer_hello(const rcc::command_t& command);
+  /// Why an authentic-looking message of `session_id` failed its mac (counted as such).
+  std::string mac_failure(const lcm::ReceiveBuffer& buffer, int64_t session_id);
   /// "" when `wall_utime` is inside the replay window, else why not.
   std::string outside_window(int64_t wall_utime) const;
   /// True (and answered) when `command` re-sends the owner's last accepted command.
@@ -163,12 +184,14 @@ class ExecutiveNode {
   MotionRequest to_request(const rcc::command_t& command) const;
 
   // I/O thread: publishing (executive_publish.cc, config_publisher.cc).
-  void publish_ack(const rcc::command_t& command, const CommandVerdict& verdict);
+  /// `executive_nonce`: a hello's answer (zeros in every other ack).
+  void publish_ack(const rcc::command_t& command, const CommandVerdict& verdict,
+                   const Nonce& executive_nonce = Nonce{});
   void publish_result(const JobResult& result);
   /// Publishes an ack or a result signed with the key (its trailing mac, as command_t's), so that
   /// the supervisor can tell the executive's answers from forged ones; unsigned without a key.
   template <class Message>
-  void publish_signed(const char* channel, Message message);
+  void publish_signed(const char* channel, Message message, const MacKey* key);
   void publish_heartbeat();
   void publish_loop_status();
   void drain_telemetry();  // records, then results (each result after the records before it)
@@ -206,6 +229,7 @@ class ExecutiveNode {
   static constexpr std::size_t kMaxBeatSessions = 64;
   std::unordered_map<int64_t, int64_t> beat_counts_;
   SeqGaps seq_gaps_;  // authentic commands' seqs per session (I/O thread)
+  SessionKeys session_keys_;  // the sessions' keys, from their hellos (I/O thread)
   // The anonymous rejections' rate limit (I/O thread; executive.unauthenticated_ack_rate_hz).
   TokenBucket anonymous_acks_{config_.executive.unauthenticated_ack_rate_hz};
   // The safety latch (I/O thread): set by a safety or watchdog stop's result.
