@@ -32,7 +32,7 @@ RCC_INSTALL_CHECK ?= 1
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
-.PHONY: run test check browser-check suite setup build debian debian-test venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build test-sanitize
+.PHONY: run test check browser-check suite setup build debian debian-test venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build fuzz-supervisor test-sanitize
 
 help:
 	@echo "make run   - set up, build and run the main job"
@@ -40,6 +40,7 @@ help:
 	@echo "make check - set up, build, run ctest and pytest without the slow tier"
 	@echo "make install-check - pip install a clean clone into a fresh venv, check rcc and rcc-executive"
 	@echo "make fuzz FUZZ_TIME=S - run each libFuzzer target for S seconds (default 60)"
+	@echo "make fuzz-supervisor FUZZ_RUNS=N - the supervisor's atheris harness for N inputs (default 10^6)"
 	@echo "make browser-check - the headless-chromium checks of the viewers (not in make test)"
 	@echo "make test-sanitize - build the C++ tests with ASan+UBSan (build/sanitize) and run them"
 
@@ -107,9 +108,29 @@ fuzz: fuzz-build
 	  echo "$$target: $$(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$$target.log | grep -o '[0-9]*$$') executions in $(FUZZ_TIME) s, no crash"
 	done
 
-# The CI smoke: every target, 5 s each (15 s in all).
+# The CI smoke: every libFuzzer target, 5 s each (15 s in all), then the supervisor's atheris
+# harness for FUZZ_SMOKE_RUNS inputs.
+FUZZ_SMOKE_RUNS ?= 20000
 fuzz-smoke:
 	$(MAKE) --no-print-directory fuzz FUZZ_TIME=5
+	$(MAKE) --no-print-directory fuzz-supervisor FUZZ_RUNS=$(FUZZ_SMOKE_RUNS)
+
+# The supervisor's decoders and verifiers under atheris (tests/fuzz/fuzz_supervisor_inbox.py):
+# raw bytes on every channel through the real handlers, FUZZ_RUNS inputs (the offline run:
+# `nice -n 19 make fuzz-supervisor FUZZ_RUNS=1000000`, docs/design.md "Fuzzing") from a corpus kept in
+# build/fuzz/corpus-supervisor (the harness seeds an empty one with every type's encoding). Prints the executions and the seconds; a crash (an exception out
+# of a handler) fails, its input in build/fuzz/artifacts/.
+ATHERIS    ?= atheris==3.0.0
+FUZZ_RUNS  ?= 1000000
+fuzz-supervisor: $(STAMPS)/build
+	$(PY) -c "import atheris" 2>/dev/null || $(PY) -m pip install --quiet '$(ATHERIS)'
+	work=$(FUZZ_DIR)/corpus-supervisor; mkdir -p $$work $(FUZZ_DIR)/artifacts
+	log=$(FUZZ_DIR)/fuzz_supervisor_inbox.log; start=$$(date +%s.%N)
+	$(PY) tests/fuzz/fuzz_supervisor_inbox.py -atheris_runs=$(FUZZ_RUNS) -max_len=4096 -len_control=0 \
+	    -artifact_prefix=$(FUZZ_DIR)/artifacts/fuzz_supervisor_inbox- $$work > $$log 2>&1 \
+	    || { tail -40 $$log; echo "fuzz_supervisor_inbox: FAILED (see $$log)"; exit 1; }
+	seconds=$$($(PY) -c "import time; print(round(time.time() - $$start, 1))")
+	echo "fuzz_supervisor_inbox: $$(grep -m1 -o '^Done [0-9]* in [0-9]* second' $$log | grep -o '^Done [0-9]*' | grep -o '[0-9]*') executions in $$seconds s (start-up included), no crash"
 
 # The C++ tests built with ASan + UBSan (gcc) in build/sanitize, then ctest there (the test
 # executables and what they link; not the Python module).

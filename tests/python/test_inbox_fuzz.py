@@ -35,13 +35,14 @@ def test_twenty_thousand_raw_inputs_on_every_channel_raise_nothing_and_no_unsign
     for i in range(20_000):
         if i % 2:
             body = mutated(rng, rng.choice(seeds))
-            data = bytes([rng.randrange(len(CHANNELS)), rng.randrange(4)]) + body[8:]
+            data = bytes([rng.randrange(len(CHANNELS)), rng.randrange(8)]) + body[8:]
         else:
             data = rng.randbytes(rng.randint(0, 300))
         harness.one_input(data)
     assert harness.inputs == 20_000
     inbox = harness.link.inbox
     assert inbox.total("malformed") > 0 and inbox.total("forged") > 0
+    assert inbox.total("long_term_key") > 0  # answers signed with the long-term key, refused
     signed = harness.signed
     # No observe command was sent: no observation is bound to one, signed or not.
     assert harness.client._observations == {}
