@@ -22,12 +22,12 @@ VALUES = {"alignment": {"observe_repeats": 2}, "mission": {"leader_delay_s": 0.5
 def main(url: str) -> int:
     link = ExecutiveLink(url, heartbeat_period_s=0.1)
     link.self_test()
+    truth = TruthMonitor(link.lc, link.inbox)  # before the hello: the attacker answers it too
     link.wait_for_executive(60.0)
     link.start_heartbeat()
     statuses = []
     link.subscribe(channels.RCC_LOOP_STATUS, lambda c, d: statuses.append(
         link.inbox.open(c, rcc.loop_status_t, d, fresh=True)))
-    truth = TruthMonitor(link.lc, link.inbox)
     client = TeamClient.from_settings(link, VALUES)
     client.set_leader("srr")
     _views, raw = client.observe("structure")
