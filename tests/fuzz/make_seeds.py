@@ -56,6 +56,9 @@ def main() -> None:
             if kind == rcc.command_t.KIND_INJECT_FAULT:
                 c.leader_delay_s, c.fault, c.rover = 0.0, "ft_spike_force_y", "srr"
                 c.fault_start_s, c.fault_duration_s, c.fault_magnitude = 2.0, 0.1, 80.0
+            if kind == rcc.command_t.KIND_HELLO:
+                c.seq, c.leader_delay_s = 0, 0.0
+                c.session_nonce_high, c.session_nonce_low = 0x0123456789ABCDEF, -2
             data = auth.sign(c, KEY if signed else None, wall_utime=1_700_000_000_000_000)
             (commands / f"{name.lower()}{'-signed' if signed else ''}.bin").write_bytes(data)
     beat = rcc.heartbeat_t()
