@@ -120,6 +120,14 @@ def test_after_the_hello_a_session_is_served_with_its_key_only(executive, lcm_ur
         assert f"not session {link.session_id}'s session key" in refused.reason
         exchange = link.request(Cmd.KIND_SET_ROLES, leader="srr2k")
         assert exchange.ack.accepted and link.wait_result(exchange, 5.0).status == rcc.motion_result_t.STATUS_DONE
+        # Both refusals counted (loop status, every 0.25 s): nothing else was refused.
+        statuses = []
+        listener.lc.subscribe(channels.RCC_LOOP_STATUS, lambda _c, d: statuses.append(rcc.loop_status_t.decode(d)))
+        for _ in range(200):  # at most 10 s
+            if len(statuses) >= 2:
+                break
+            listener.lc.handle_timeout(50)
+        assert statuses and statuses[-1].auth_rejected == 2
         link.stop_heartbeat()
     assert link.counters.unmatched_acks == 0 and link.inbox.total() == 0, link.inbox.summary()
 

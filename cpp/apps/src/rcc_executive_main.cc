@@ -177,12 +177,13 @@ int main(int argc, char** argv) {
   const int code = node->run(g_stop);
   const auto& counters = node->counters();
   std::printf("rcc-executive: stopped; commands %lld (accepted %lld, rejected %lld, malformed %lld); "
-              "not authentic %lld, replays %lld\n",
+              "not authentic %lld (the long-term key in a keyed session %lld), replays %lld\n",
               static_cast<long long>(counters.commands.load()),
               static_cast<long long>(counters.accepted.load()),
               static_cast<long long>(counters.rejected.load()),
               static_cast<long long>(counters.malformed.load()),
               static_cast<long long>(counters.auth_rejected.load()),
+              static_cast<long long>(counters.long_term_key_rejected.load()),
               static_cast<long long>(counters.replay_rejected.load()));
   return code;
 }
