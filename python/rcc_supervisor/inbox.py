@@ -12,8 +12,9 @@ HMAC-SHA256 of the encoding before it with the shared key, cpp/executive/src/sig
   - Keys: answers to this session's commands (SESSION_CHANNELS: acks, results, observations,
     images) are checked with `session_key` once it is set, with the long-term `key` before; the
     executive's telemetry (heartbeats, truth, rover status, wrench, safety events, loop status,
-    config) and its anonymous rejections (acks of session 0: the session id, bytes 16-23 after
-    the fingerprint and utime, all zero) always with the long-term key.
+    config) and its answers to no session (acks and results of session 0 - anonymous rejections,
+    an open stop's result: the session id, bytes 16-23 after the fingerprint and utime, all zero)
+    always with the long-term key.
   - `Inbox.fresh(channel, wall_utime)`: for messages that answer no command (heartbeats, truth,
     rover status, wrench, loop status), a message is taken only when its wall_utime is above the
     newest one taken on that channel; an older or repeated one is a replay ("replayed").
@@ -31,6 +32,7 @@ from . import auth
 
 SIGNED_TAIL_BYTES = 8 + auth.MAC_BYTES  # wall_utime and mac: the last two fields
 ANONYMOUS_SESSION = bytes(8)
+ANONYMOUS_CHANNELS = frozenset({channels.RCC_COMMAND_ACK, channels.RCC_MOTION_RESULT})
 SESSION_CHANNELS = frozenset({channels.RCC_COMMAND_ACK, channels.RCC_MOTION_RESULT,
                               channels.RCC_OBSERVATION_SRR, channels.RCC_OBSERVATION_SRR2K,
                               channels.RCC_IMAGE_SRR, channels.RCC_IMAGE_SRR2K})
@@ -42,8 +44,8 @@ def wall_utime_of(data: bytes) -> int:
 
 
 def anonymous(channel: str, data: bytes) -> bool:
-    """An ack of session 0 (an anonymous rejection: the long-term key's)."""
-    return channel == channels.RCC_COMMAND_ACK and data[16:24] == ANONYMOUS_SESSION
+    """An ack or result of session 0 (the long-term key's)."""
+    return channel in ANONYMOUS_CHANNELS and data[16:24] == ANONYMOUS_SESSION
 
 
 class Inbox:

@@ -75,6 +75,9 @@ def test_after_the_handshake_an_answer_with_the_long_term_key_is_refused_and_cou
     anonymous.session_id = 0  # an anonymous rejection: the long-term key's, whatever the session
     assert inbox.open(channel, Ack, auth.sign(anonymous, LONG_TERM, wall_utime=5)) is not None
     assert inbox.open(channel, Ack, auth.sign(anonymous, session, wall_utime=6)) is None
+    open_stop = rcc.motion_result_t()  # an open stop's result: session 0, the long-term key's
+    assert inbox.open(channels.RCC_MOTION_RESULT, rcc.motion_result_t,
+                      auth.sign(open_stop, LONG_TERM, wall_utime=7)) is not None
     # Telemetry stays the long-term key's (every listener of the executive reads it).
     beat = rcc.heartbeat_t()
     assert inbox.open(channels.RCC_HEARTBEAT_EXECUTIVE, rcc.heartbeat_t, auth.sign(beat, LONG_TERM))
