@@ -41,20 +41,20 @@ help:
 	@echo "make install-check - pip install a clean clone into a fresh venv, check rcc and rcc-executive"
 	@echo "make fuzz FUZZ_TIME=S - run each libFuzzer target for S seconds (default 60)"
 	@echo "make fuzz-supervisor FUZZ_RUNS=N - the supervisor's atheris harness for N inputs (default 10^6)"
-	@echo "make browser-check - the headless-chromium checks of the viewers (not in make test)"
+	@echo "make browser-check - the headless-chromium checks of the viewers alone (make test runs them too)"
 	@echo "make test-sanitize - build the C++ tests with ASan+UBSan (build/sanitize) and run them"
 
 run: build lcm-route
 	$(VENV)/bin/rcc build --lcm-url '$(LCM_URL)'
 
-test: build lcm-route
-	$(MAKE) --no-print-directory suite SUITE_MARKS="not browser" SUITE_BESIDE_SERIAL=fuzz-smoke
+test: build lcm-route debian-test
+	$(MAKE) --no-print-directory suite SUITE_BESIDE_SERIAL=fuzz-smoke
 
 check: build lcm-route
 	$(MAKE) --no-print-directory suite SUITE_MARKS="not slow and not install and not browser"
 
-# The browser checks (pytest marker `browser`): Debian's chromium, headless, against the viewers.
-# Not part of test: software WebGL on 2 cores takes over 10 min per page.
+# The browser checks (pytest marker `browser`, also in test): Debian's chromium, headless, against
+# the viewers (software WebGL: about 100 s on 2 cores, the mission it opens included).
 browser-check: build lcm-route debian-test
 	$(PYTEST) -m browser $(PYTEST_ARGS)
 
@@ -150,7 +150,7 @@ test-sanitize: $(STAMPS)/build
 setup: debian venv
 
 debian: $(STAMPS)/debian
-# The browser checks' own packages (a headless browser), for `make browser-check` only.
+# The browser checks' own packages (a headless browser), for `make test` and `make browser-check`.
 debian-test: $(STAMPS)/debian-test
 $(STAMPS)/debian-test: tools/debian-packages-test.txt tools/install-debian-packages.sh
 	bash tools/install-debian-packages.sh tools/debian-packages-test.txt

@@ -61,7 +61,7 @@ def drawn_check(ground):
     return drawn
 
 
-@pytest.mark.skipif(headless_chromium.chromium() is None, reason="needs Debian's chromium (make browser-check installs it)")
+@pytest.mark.skipif(headless_chromium.chromium() is None, reason="needs Debian's chromium (make test and make browser-check install it)")
 def test_rcc_view_web_serves_the_recording_to_a_headless_browser(mission_run, tmp_path):
     web_port = next_port(4)
     view = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "view", str(mission_run), "--out",
