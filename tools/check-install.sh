@@ -3,7 +3,8 @@
 #   - rcc-executive's RUNPATH is relative ($ORIGIN) and `rcc-executive --help` runs,
 #   - no test binary is installed, and the base install (no extras) stays small: a command that
 #     needs an extra names it,
-#   - `rcc ping` finds a running rcc-executive of that venv over LCM.
+#   - `rcc ping` finds a running rcc-executive of that venv over LCM,
+#   - `rcc run` (the mission, seed 7) succeeds in the base install.
 # Two ways in:
 #   tools/check-install.sh [LCM_URL]               a clean clone of HEAD, `pip install <clone>` with
 #                                                  build isolation (the C++ compiled again, minutes);
@@ -86,6 +87,13 @@ executive_pid=$!
   || { cat "$work/ping.txt" "$work/executive.log" >&2; exit 1; }
 cat "$work/ping.txt" >&2
 kill -TERM "$executive_pid"; wait "$executive_pid"; executive_pid=""
+
+# The base install flies the mission: `rcc run` starts its own executive and logger.
+"$venv/bin/rcc" run --lcm-url "$lcm_url" --seed 7 --runs-dir "$work/runs" >"$work/run.txt" 2>&1 \
+  || { log "rcc run failed in the base install:"; cat "$work/run.txt" >&2; exit 1; }
+grep -q '"outcome": "success"' "$work"/runs/*/summary.json \
+  || { log "rcc run in the base install did not succeed:"; cat "$work/run.txt" >&2; exit 1; }
+log "rcc run in the base install: success"
 
 venv_mb=$(du -sm "$venv" | cut -f1)
 site="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"

@@ -1,6 +1,7 @@
 """A user's install: the wheel of this build (`make build` leaves it in build/wheel) installed into
 a fresh venv gives a working `rcc` and `rcc-executive` (relative RUNPATH to the lcm wheel's liblcm,
-no tests installed), checked by tools/check-install.sh --wheel. The clean-clone variant, which
+no tests installed, `rcc run` succeeds, the venv at most 250 MB without extras), checked by
+tools/check-install.sh --wheel. The clean-clone variant, which
 compiles everything again with build isolation, is `make install-check`. Runs in `make test`
 (RCC_INSTALL_CHECK=1, the Makefile's default) and in CI (CI=true); elsewhere it is skipped."""
 
@@ -30,6 +31,8 @@ def test_pip_install_of_the_built_wheel_gives_working_rcc_and_rcc_executive(lcm_
     figures = json.loads(done.stdout.strip().splitlines()[-1])
     assert "$ORIGIN" in figures["runpath"]
     assert "rcc-executive" in done.stderr and "round trip" in done.stderr.lower()
+    assert "rcc run in the base install: success" in done.stderr, "the base install flies the mission"
+    assert figures["venv_mb"] <= 250, f"the base install (no extras) takes {figures['venv_mb']} MB, over 250"
     out = REPO / "build" / "install-check.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(figures, indent=2) + "\n")
