@@ -297,8 +297,10 @@ core::BodyVelocityCommand RoverStack::move(double now_s, const TeamAction& actio
 }
 
 double RoverStack::leader_pace(const MotionRequest& r) const noexcept {
-  const bool formation = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab || r.kind == MotionKind::kTurn;
-  if (!formation || !r.velocity_control || r.formation_law != core::FormationLaw::kSteering) return 1.0;
+  // Drives and team turns only: a crab's leader wrist carries the crab's own lateral load
+  // (T_FY of a spacing the crab law is still closing), which no waiting relieves.
+  const bool paced = r.kind == MotionKind::kDrive || r.kind == MotionKind::kTurn;
+  if (!paced || !r.velocity_control || r.formation_law != core::FormationLaw::kSteering) return 1.0;
   const double own = core::drive_error_nm(averager_.mean(), follower_.reference(), follower_.lever_arm_m());
   return core::leader_pace_fraction(own, pace_);
 }

@@ -123,10 +123,10 @@ TEST_F(RoverStackTest, ASteeredLeaderStartsNoEarlierThanTheFollowersWheelsRoll) 
 /// The leader's cruise speed over a 1 m drive with its wrist twisted by torque_z_nm (N·m) after
 /// the references' capture, under `law`.
 double leader_cruise_mps(config::RccConfig config, const BelievedGeometry& geometry, core::FormationLaw law,
-                         double torque_z_nm) {
+                         double torque_z_nm, MotionKind kind = MotionKind::kDrive) {
   TeamAction action;
   action.motion_id = 1;
-  action.request.kind = MotionKind::kDrive;
+  action.request.kind = kind;
   action.request.distance_m = 1.0;
   action.request.base_speed_mps = 0.024;
   action.request.velocity_control = true;
@@ -150,8 +150,10 @@ double leader_cruise_mps(config::RccConfig config, const BelievedGeometry& geome
   for (int i = 0; i < 50; ++i) {  // 5 s: the ramp is over
     feed(torque_z_nm);
     action.sent_s = 0.1 * i;
-    speed = dut.on_action_tick(0.1 * i, odometry, &action, &status).vx_mps;
-    odometry.x_m += speed * 0.1;
+    const core::BodyVelocityCommand command = dut.on_action_tick(0.1 * i, odometry, &action, &status);
+    speed = std::hypot(command.vx_mps, command.vy_mps);
+    odometry.x_m += command.vx_mps * 0.1;
+    odometry.y_m += command.vy_mps * 0.1;
   }
   return speed;
 }
@@ -165,6 +167,8 @@ TEST_F(RoverStackTest, ASteeredLeaderSlowsWhileItsOwnWristIsLoadedThePapersDoesN
   EXPECT_NEAR(leader_cruise_mps(config, geometry, law, 2.0), 0.2 * 0.024, 1e-9);
   EXPECT_NEAR(leader_cruise_mps(config, geometry, core::FormationLaw::kPaper, 2.0), 0.024, 1e-12)
       << "the paper's leader runs its profile whatever its wrist";
+  EXPECT_NEAR(leader_cruise_mps(config, geometry, law, 2.0, MotionKind::kCrab), 0.024, 1e-12)
+      << "a crab's leader is not paced";
 }
 
 /// The follower's (SRR2K's) speed after 3 s of a 1 m steered drive, its own wrist twisted by

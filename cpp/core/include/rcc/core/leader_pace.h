@@ -1,5 +1,5 @@
-// The leader's pace under the steering law: the leader of a steered drive, crab or team turn
-// slows while its own wrist is loaded, so that a follower that cannot keep up (its wheels slip,
+// The leader's pace under the steering law: the leader of a steered drive or team turn (not a
+// crab: its leader's wrist carries the crab's own lateral load) slows while its own wrist is loaded, so that a follower that cannot keep up (its wheels slip,
 // or still steer to the motion's direction) is waited for instead of dragged (docs/steering.md).
 //
 //   g = clamp(1 − (|E_D,L| − T_on) / T_span, g_min, 1),      v_L = g · v_profile

@@ -58,7 +58,7 @@ struct SettleConfig {
   }
 };
 
-/// [control.steering.leader_pace]: the leader of a steered formation motion slows while its own
+/// [control.steering.leader_pace]: the leader of a steered drive or team turn slows while its own
 /// wrist is loaded (leader_pace.h).
 struct LeaderPaceConfig {
   double start_nm = 0.5;       // N·m of |E_D,L| below which the leader runs its profile

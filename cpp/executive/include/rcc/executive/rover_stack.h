@@ -148,7 +148,7 @@ class RoverStack {
   /// The closed-loop follower's speed: the first step from rest while the wheels steer, then
   /// Eq. 4-7 on the tick's averaged wrench.
   /// The leader's speed fraction for its own wrist's load (core/leader_pace.h); 1 but under the
-  /// steering law's drives, crabs and team turns with velocity control.
+  /// steering law's drives and team turns with velocity control.
   double leader_pace(const MotionRequest& r) const noexcept;
   /// When the leader of a drive or crab starts (simulated s; +inf while it waits for the follower).
   static double leader_start_s(const TeamAction& action) noexcept;
