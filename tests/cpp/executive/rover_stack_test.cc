@@ -79,51 +79,81 @@ TEST_F(RoverStackTest, LeaderWaitsItsDelayThenRampsCruisesAndStopsAtTheTarget) {
   EXPECT_NEAR(odometry.x_m, 0.10, 1e-3);
 }
 
-/// The first instant the leader commands a speed, ticking `action` up to 10 s; -1 if never.
-double leader_start(RoverStack& dut, const TeamAction& action, double& now, core::WheelOdometry& odometry,
-                    RoverStatusRecord& status) {
-  for (int i = 0; i < 100; ++i) {
-    const core::BodyVelocityCommand command = dut.on_action_tick(now, odometry, &action, &status);
-    if (command.vx_mps > 0.0) return now;
-    now += kTick;
+/// The first instant a fresh leader (SRR) commands a speed, ticking `action` from 0 up to 10 s;
+/// -1 if never. `mode` gets its last status's mode.
+double leader_start(const config::RccConfig& config, const BelievedGeometry& geometry, const TeamAction& action,
+                    RoverMode* mode = nullptr) {
+  RoverStack dut(core::RoverId::kSrr, config, geometry);
+  dut.set_role(Role::kLeader);
+  core::WheelOdometry odometry;
+  RoverStatusRecord status{};
+  dut.begin(1, odometry);
+  double start = -1.0;
+  for (int i = 0; i < 100 && start < 0.0; ++i) {
+    if (dut.on_action_tick(kTick * i, odometry, &action, &status).vx_mps > 0.0) start = kTick * i;
   }
-  return -1.0;
+  if (mode != nullptr) *mode = status.mode;
+  return start;
 }
 
 TEST_F(RoverStackTest, UnderThePapersLawTheLeaderStartsOnTheClockWhateverTheFollowerDoes) {
   action.request.velocity_control = true;
   action.request.formation_law = core::FormationLaw::kPaper;
-  RoverStack dut(core::RoverId::kSrr, config, geometry);
-  dut.set_role(Role::kLeader);
-  dut.begin(1, odometry);
-  EXPECT_NEAR(leader_start(dut, action, now, odometry, status), 2.0, 1e-9) << "sync + leader delay";
+  EXPECT_NEAR(leader_start(config, geometry, action), 2.0, 1e-9) << "sync + leader delay";
 }
 
 TEST_F(RoverStackTest, ASteeredLeaderStartsNoEarlierThanTheFollowersWheelsRoll) {
   action.request.velocity_control = true;
   action.request.formation_law = core::FormationLaw::kSteering;
-  RoverStack waiting(core::RoverId::kSrr, config, geometry);
-  waiting.set_role(Role::kLeader);
-  waiting.begin(1, odometry);
-  EXPECT_EQ(leader_start(waiting, action, now, odometry, status), -1.0)
+  RoverMode mode = RoverMode::kIdle;
+  EXPECT_EQ(leader_start(config, geometry, action, &mode), -1.0)
       << "a follower never heard rolling: the leader does not drag the beam against its wheels";
-  EXPECT_EQ(status.mode, RoverMode::kWaitingStart);
-
+  EXPECT_EQ(mode, RoverMode::kWaitingStart);
   for (const auto& [rolling_s, start_s] : {std::pair{3.0, 3.0}, std::pair{0.5, 2.0}}) {
     action.follower_rolling_s = rolling_s;  // when the follower's notice said its wheels roll
-    now = 0.0;
-    RoverStack dut(core::RoverId::kSrr, config, geometry);
-    dut.set_role(Role::kLeader);
-    dut.begin(1, odometry);
-    EXPECT_NEAR(leader_start(dut, action, now, odometry, status), start_s, 1e-9)
+    EXPECT_NEAR(leader_start(config, geometry, action), start_s, 1e-9)
         << "max(sync + leader delay, rolling) for a follower rolling at " << rolling_s << " s";
   }
 }
 
 /// The leader's cruise speed over a 1 m drive with its wrist twisted by torque_z_nm (N·m) after
 /// the references' capture, under `law`.
-double leader_cruise_mps(config::RccConfig config, const BelievedGeometry& geometry, core::FormationLaw law,
-                         double torque_z_nm, MotionKind kind = MotionKind::kDrive) {
+/// One action tick's F/T samples with the wrist twisted by torque_z_nm (N·m), ±0.1 mN·m apart: a
+/// sensor that is not stuck.
+void feed_twist(RoverStack& dut, const config::RccConfig& config, double torque_z_nm) {
+  core::Wrench w;
+  for (int i = 0; i < config.timing.ft_samples_per_action; ++i) {
+    w.torque_nm.z() = torque_z_nm + (i % 2 == 0 ? 1e-4 : -1e-4);
+    dut.on_ft_sample(w);
+  }
+}
+
+/// A 1 m steered motion of `action` on an ideal plant for `ticks` action ticks, the rover's wrist
+/// untwisted when the references are captured and for the first `untwisted_ticks`, then twisted
+/// by torque_z_nm (N·m); returns the rover's last commanded speed |(v_x, v_y)| (m/s).
+double twisted_motion_mps(const config::RccConfig& config, const BelievedGeometry& geometry, core::RoverId id,
+                          Role role, TeamAction action, double torque_z_nm, int ticks, int untwisted_ticks) {
+  RoverStack dut(id, config, geometry);
+  dut.set_role(role);
+  const auto feed = [&](double tz) { feed_twist(dut, config, tz); };
+  feed(0.0);
+  if (!dut.capture_reference()) return -1.0;
+  core::WheelOdometry odometry;
+  RoverStatusRecord status{};
+  dut.begin(1, odometry);
+  double speed = 0.0;
+  for (int i = 0; i < ticks; ++i) {
+    feed(i < untwisted_ticks ? 0.0 : torque_z_nm);
+    action.sent_s = 0.1 * i;
+    const core::BodyVelocityCommand command = dut.on_action_tick(0.1 * i, odometry, &action, &status);
+    speed = std::hypot(command.vx_mps, command.vy_mps);
+    odometry.x_m += command.vx_mps * 0.1;
+    odometry.y_m += command.vy_mps * 0.1;
+  }
+  return speed;
+}
+
+TeamAction steered_metre(MotionKind kind, core::FormationLaw law) {
   TeamAction action;
   action.motion_id = 1;
   action.request.kind = kind;
@@ -132,30 +162,14 @@ double leader_cruise_mps(config::RccConfig config, const BelievedGeometry& geome
   action.request.velocity_control = true;
   action.request.formation_law = law;
   action.follower_rolling_s = 0.0;
-  RoverStack dut(core::RoverId::kSrr, config, geometry);
-  dut.set_role(Role::kLeader);
-  const auto feed = [&](double tz) {  // ±0.1 mN·m apart: a sensor that is not stuck
-    core::Wrench w;
-    for (int i = 0; i < config.timing.ft_samples_per_action; ++i) {
-      w.torque_nm.z() = tz + (i % 2 == 0 ? 1e-4 : -1e-4);
-      dut.on_ft_sample(w);
-    }
-  };
-  feed(0.0);
-  if (!dut.capture_reference()) return -1.0;
-  core::WheelOdometry odometry;
-  RoverStatusRecord status{};
-  dut.begin(1, odometry);
-  double speed = 0.0;
-  for (int i = 0; i < 50; ++i) {  // 5 s: the ramp is over
-    feed(torque_z_nm);
-    action.sent_s = 0.1 * i;
-    const core::BodyVelocityCommand command = dut.on_action_tick(0.1 * i, odometry, &action, &status);
-    speed = std::hypot(command.vx_mps, command.vy_mps);
-    odometry.x_m += command.vx_mps * 0.1;
-    odometry.y_m += command.vy_mps * 0.1;
-  }
-  return speed;
+  return action;
+}
+
+/// The leader's (SRR's) cruise speed after 5 s (the ramp over) with its wrist twisted by torque_z_nm.
+double leader_cruise_mps(const config::RccConfig& config, const BelievedGeometry& geometry, core::FormationLaw law,
+                         double torque_z_nm, MotionKind kind = MotionKind::kDrive) {
+  return twisted_motion_mps(config, geometry, core::RoverId::kSrr, Role::kLeader, steered_metre(kind, law),
+                            torque_z_nm, 50, 0);
 }
 
 TEST_F(RoverStackTest, ASteeredLeaderSlowsWhileItsOwnWristIsLoadedThePapersDoesNot) {
@@ -171,40 +185,13 @@ TEST_F(RoverStackTest, ASteeredLeaderSlowsWhileItsOwnWristIsLoadedThePapersDoesN
       << "a crab's leader is not paced";
 }
 
-/// The follower's (SRR2K's) speed after 3 s of a 1 m steered drive, its own wrist twisted by
-/// own_nm after the references' capture and the leader's E_D, over the link, leader_nm.
-double steered_follower_mps(config::RccConfig config, const BelievedGeometry& geometry, double own_nm,
+/// The follower's (SRR2K's) speed after 3 s of a 1 m steered drive, rolling first, then its own
+/// wrist twisted by own_nm and the leader's E_D, over the link, leader_nm.
+double steered_follower_mps(const config::RccConfig& config, const BelievedGeometry& geometry, double own_nm,
                             double leader_nm) {
-  TeamAction action;
-  action.motion_id = 1;
-  action.request.kind = MotionKind::kDrive;
-  action.request.distance_m = 1.0;
-  action.request.base_speed_mps = 0.024;
-  action.request.velocity_control = true;
-  action.request.formation_law = core::FormationLaw::kSteering;
+  TeamAction action = steered_metre(MotionKind::kDrive, core::FormationLaw::kSteering);
   action.leader_drive_error_nm = leader_nm;
-  RoverStack dut(core::RoverId::kSrr2k, config, geometry);
-  dut.set_role(Role::kFollower);
-  const auto feed = [&](double tz) {
-    core::Wrench w;
-    for (int i = 0; i < config.timing.ft_samples_per_action; ++i) {
-      w.torque_nm.z() = tz + (i % 2 == 0 ? 1e-4 : -1e-4);
-      dut.on_ft_sample(w);
-    }
-  };
-  feed(0.0);
-  if (!dut.capture_reference()) return -1.0;
-  core::WheelOdometry odometry;
-  RoverStatusRecord status{};
-  dut.begin(1, odometry);
-  double speed = 0.0;
-  for (int i = 0; i < 30; ++i) {
-    feed(i < 10 ? 0.0 : own_nm);  // rolling first, then the twist
-    action.sent_s = 0.1 * i;
-    speed = dut.on_action_tick(0.1 * i, odometry, &action, &status).vx_mps;
-    odometry.x_m += speed * 0.1;
-  }
-  return speed;
+  return twisted_motion_mps(config, geometry, core::RoverId::kSrr2k, Role::kFollower, action, own_nm, 30, 10);
 }
 
 TEST_F(RoverStackTest, ASteeredDrivesSpeedLawReadsTheAlongErrorOfBothWristsNotTheHeadingTwist) {
@@ -301,13 +288,7 @@ TEST_F(RoverStackTest, AfterASteeredTurnTheFollowerBacksOffItsLeadUntilBothWrist
   TeamAction done = steered_turn_done(M_PI / 2.0);
   RoverStack dut(core::RoverId::kSrr2k, config, geometry);  // on the right of the leader
   dut.set_role(Role::kFollower);
-  const auto feed = [&](double torque_z_nm) {  // ±0.1 mN·m apart: a sensor that is not stuck
-    core::Wrench w;
-    for (int i = 0; i < config.timing.ft_samples_per_action; ++i) {
-      w.torque_nm.z() = torque_z_nm + (i % 2 == 0 ? 1e-4 : -1e-4);
-      dut.on_ft_sample(w);
-    }
-  };
+  const auto feed = [&](double torque_z_nm) { feed_twist(dut, config, torque_z_nm); };
   feed(0.0);
   ASSERT_TRUE(dut.capture_reference());
   dut.begin(1, odometry);
