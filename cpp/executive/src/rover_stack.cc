@@ -19,6 +19,11 @@ constexpr double kCreepFraction = 0.05;          // the profile never slows belo
 
 double sign_of(double value) { return value < 0.0 ? -1.0 : 1.0; }
 
+/// A motion the steering law runs: velocity control on, the law steering (core/formation_steering.h).
+bool steered(const MotionRequest& r) {
+  return r.velocity_control && r.formation_law == core::FormationLaw::kSteering;
+}
+
 /// What this rover moves, signed: the team's distance (m) or angle (rad), or its own for an
 /// independent kind; 0 for a kind that does not move the chassis.
 double signed_target(const MotionRequest& r, core::RoverId id) {
@@ -272,8 +277,7 @@ core::BodyVelocityCommand RoverStack::move(double now_s, const TeamAction& actio
   const bool leader = role_ == Role::kLeader;
   const bool formation_move = r.kind == MotionKind::kDrive || r.kind == MotionKind::kCrab;
   const bool closed_loop = !leader && formation_move && r.velocity_control;
-  const bool leaders_arc = !leader && r.kind == MotionKind::kTurn && r.velocity_control &&
-                           r.formation_law == core::FormationLaw::kSteering;
+  const bool leaders_arc = !leader && r.kind == MotionKind::kTurn && steered(r);
   double speed = 0.0;
   if (closed_loop) {
     speed = follower_speed(action, plan.pi);
@@ -300,19 +304,18 @@ double RoverStack::leader_pace(const MotionRequest& r) const noexcept {
   // Drives and team turns only: a crab's leader wrist carries the crab's own lateral load
   // (T_FY of a spacing the crab law is still closing), which no waiting relieves.
   const bool paced = r.kind == MotionKind::kDrive || r.kind == MotionKind::kTurn;
-  if (!paced || !r.velocity_control || r.formation_law != core::FormationLaw::kSteering) return 1.0;
+  if (!paced || !steered(r)) return 1.0;
   const double own = core::drive_error_nm(averager_.mean(), follower_.reference(), follower_.lever_arm_m());
   return core::leader_pace_fraction(own, pace_);
 }
 
 bool RoverStack::along_track_law(const MotionRequest& r, double leader_drive_error_nm) const noexcept {
-  return r.kind == MotionKind::kDrive && r.velocity_control && r.formation_law == core::FormationLaw::kSteering &&
-         both_wrists_along_ && std::isfinite(leader_drive_error_nm);
+  return r.kind == MotionKind::kDrive && steered(r) && both_wrists_along_ && std::isfinite(leader_drive_error_nm);
 }
 
 double RoverStack::leader_start_s(const TeamAction& action) noexcept {
   const MotionRequest& r = action.request;
-  if (!r.velocity_control || r.formation_law != core::FormationLaw::kSteering) {
+  if (!steered(r)) {
     return action.sync_time_s + r.leader_delay_s;  // the paper's law: on the clock (§3.2.2)
   }
   // Not before the follower rolls either: +inf (wait) until its notice says so.
@@ -322,7 +325,6 @@ double RoverStack::leader_start_s(const TeamAction& action) noexcept {
 
 double RoverStack::follower_speed(const TeamAction& action, core::PiStep& pi) noexcept {
   const MotionRequest& r = action.request;
-  const double leader_drive_error_nm = action.leader_drive_error_nm;
   if (!rolling_) {
     // The wheels are still steering to this motion's direction. Eq. 4 and 7 wait for them:
     // run now, the rate limit would ramp V against wheels that cannot roll yet and release
@@ -338,19 +340,19 @@ double RoverStack::follower_speed(const TeamAction& action, core::PiStep& pi) no
         r.distance_m >= 0.0 ? core::Direction::kPositive : core::Direction::kNegative;
     follower_.begin_motion(axis, direction, place_.side, r.base_speed_mps, commanded_speed_);
   }
-  pi = along_track_law(r, leader_drive_error_nm)
-           ? follower_.step_on_drive_error(averager_.mean(),
-                                           core::along_error_nm(core::drive_error_nm(averager_.mean(), follower_.reference(),
-                                                                                    follower_.lever_arm_m()),
-                                                                leader_drive_error_nm))
-           : follower_.step(averager_.mean());
+  const core::Wrench& mean = averager_.mean();
+  if (along_track_law(r, action.leader_drive_error_nm)) {
+    const double own = core::drive_error_nm(mean, follower_.reference(), follower_.lever_arm_m());
+    pi = follower_.step_on_drive_error(mean, core::along_error_nm(own, action.leader_drive_error_nm));
+  } else {
+    pi = follower_.step(mean);
+  }
   return pi.velocity_mps;
 }
 
 bool RoverStack::settle(double now_s, const TeamAction& action, TickPlan& plan) noexcept {
   const MotionRequest& r = action.request;
-  if (r.kind != MotionKind::kTurn || !r.velocity_control ||
-      r.formation_law != core::FormationLaw::kSteering || !settle_.follows(r.angle_rad)) {
+  if (r.kind != MotionKind::kTurn || !steered(r) || !settle_.follows(r.angle_rad)) {
     return false;
   }
   if (settle_start_s_ < 0.0) {
@@ -373,7 +375,7 @@ bool RoverStack::settle(double now_s, const TeamAction& action, TickPlan& plan) 
 
 void RoverStack::steer(const TeamAction& action, core::BodyVelocityCommand& command) noexcept {
   const MotionRequest& r = action.request;
-  if (role_ == Role::kLeader || !r.velocity_control || r.formation_law != core::FormationLaw::kSteering) return;
+  if (role_ == Role::kLeader || !steered(r)) return;
   core::SteeringInput in;
   switch (r.kind) {
     case MotionKind::kDrive: in.motion = core::SteeredMotion::kDrive; break;
