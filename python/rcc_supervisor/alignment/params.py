@@ -15,7 +15,7 @@ class AlignmentParams:
     max_iterations: int = 12
     min_turn_rad: float = math.radians(1.0)
     min_motion_m: float = 0.002
-    max_open_loop_drive_m: float = 0.3
+    max_open_loop_drive_m: float = 0.1
     max_spacing_error_m: float = 0.03
     max_heading_difference_rad: float = math.radians(2.5)
     previous_fixed_turn_rad: float = math.radians(5.0)

@@ -32,11 +32,11 @@ struct AlignmentConfig {
   /// ours). They still count toward the phase-end test above.
   double min_motion_m = 0.002;
   /// An independent drive (open loop) longer than this drives the part both rovers share as a
-  /// team drive under velocity control first: open loop, the sand's slip walks the lead by
-  /// ~1-3 % of the distance, and a metre of it can twist the beam past the 4 N·m stop (ours;
-  /// docs/alignment.md). Shorter shared parts stay open loop: a formation drive restores the
-  /// reference twist, which would undo the small rotation an independent drive makes.
-  double max_open_loop_drive_m = 0.3;
+  /// team drive under velocity control first, then each rover its own rest: open loop, the sand's
+  /// slip walks one rover's heading against the beam, and the rest (a rotation under 1°) adds its
+  /// own twist on top, up to ~2 N·m, so the open-loop part must stay short to keep both under the
+  /// 4 N·m stop (ours; docs/alignment.md). Shorter shared parts stay open loop.
+  double max_open_loop_drive_m = 0.1;
   /// With a beam carried, the largest difference between the two rovers' lateral corrections
   /// (the formation's spacing error along the beam) that still ends a phase. The rigid beam's ends
   /// go where the grippers' midpoint goes, so the tolerance is judged on the average; the
