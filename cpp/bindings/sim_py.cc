@@ -166,8 +166,16 @@ void init_sim(py::module_& m) {
       .def_readonly("arm_reach_m", &sim::RoverHardwareErrors::arm_reach_m)
       .def_readonly("gripper_offset_y_m", &sim::RoverHardwareErrors::gripper_offset_y_m)
       .def_readonly("carry_height_m", &sim::RoverHardwareErrors::carry_height_m);
-  py::class_<sim::HardwareErrors>(m, "HardwareErrors", "Both rovers' drawn build errors ([world.errors])")
+  py::class_<sim::SiteErrors>(m, "SiteErrors", "Where the storage and the structure stand against the site map (m, rad)")
+      .def_readonly("storage_x_m", &sim::SiteErrors::storage_x_m)
+      .def_readonly("storage_y_m", &sim::SiteErrors::storage_y_m)
+      .def_readonly("storage_yaw_rad", &sim::SiteErrors::storage_yaw_rad)
+      .def_readonly("structure_x_m", &sim::SiteErrors::structure_x_m)
+      .def_readonly("structure_y_m", &sim::SiteErrors::structure_y_m)
+      .def_readonly("structure_yaw_rad", &sim::SiteErrors::structure_yaw_rad);
+  py::class_<sim::HardwareErrors>(m, "HardwareErrors", "Both rovers' drawn build errors and the site's ([world.errors])")
       .def_readonly("drawn", &sim::HardwareErrors::drawn)
+      .def_readonly("site", &sim::HardwareErrors::site)
       .def("of", &sim::HardwareErrors::of, py::arg("rover"), py::return_value_policy::copy);
   m.def("hardware_errors", [](const apps::SimRunConfig& config) {
         return sim::draw_hardware_errors(config.world.errors);

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArmCommand', 'BeamGeometry', 'BeamInstance', 'BeamState', 'BodyVelocityCommand', 'CamerasConfig', 'Candidate', 'ClutterSpot', 'ConfigError', 'ContactEpisode', 'ControlConfig', 'DetectConfig', 'Detection', 'Direction', 'EndSelection', 'ExecutiveConfig', 'FollowerSide', 'FollowerVelocityController', 'FormationConfig', 'FormationReference', 'FtAverager', 'HardwareErrors', 'ImageStats', 'LinkConfig', 'ModelConfig', 'MotionAxis', 'Observation', 'ObserveTarget', 'PiGainsConfig', 'PiGainsSi', 'PiStatus', 'PiStep', 'PiVelocityLaw', 'PlantTruth', 'Pose3', 'RccConfig', 'ReasonCode', 'RenderConfig', 'RoverHardwareErrors', 'RoverId', 'RoverTruth', 'SafetyAxis', 'SafetyConfig', 'SafetyMonitor', 'SafetyStop', 'StereoCameraConfig', 'StereoMatch', 'StereoObserver', 'StereoRenderer', 'StereoSide', 'TimingConfig', 'VisionConfig', 'VisionScene', 'WheelCommand', 'WheelOdometry', 'World', 'WorldConfig', 'Wrench', 'annotate_pair', 'apply_override', 'apply_toml', 'aruco_detect', 'camera_as_built', 'correction_sign', 'crab_error_n', 'downscale_image', 'drive_error_nm', 'hardware_errors', 'hash_truth', 'lateral_force_torque_nm', 'load_config', 'make_world', 'observe_repeated', 'paper_crab_gains', 'paper_drive_gains', 'pixel_to_normalised', 'project_point', 'reference_from', 'to_si', 'truth_observation', 'vision_set_num_threads', 'world_config_of']
+__all__: list[str] = ['ArmCommand', 'BeamGeometry', 'BeamInstance', 'BeamState', 'BodyVelocityCommand', 'CamerasConfig', 'Candidate', 'ClutterSpot', 'ConfigError', 'ContactEpisode', 'ControlConfig', 'DetectConfig', 'Detection', 'Direction', 'EndSelection', 'ExecutiveConfig', 'FollowerSide', 'FollowerVelocityController', 'FormationConfig', 'FormationReference', 'FtAverager', 'HardwareErrors', 'ImageStats', 'LinkConfig', 'ModelConfig', 'MotionAxis', 'Observation', 'ObserveTarget', 'PiGainsConfig', 'PiGainsSi', 'PiStatus', 'PiStep', 'PiVelocityLaw', 'PlantTruth', 'Pose3', 'RccConfig', 'ReasonCode', 'RenderConfig', 'RoverHardwareErrors', 'RoverId', 'RoverTruth', 'SafetyAxis', 'SafetyConfig', 'SafetyMonitor', 'SafetyStop', 'SiteErrors', 'StereoCameraConfig', 'StereoMatch', 'StereoObserver', 'StereoRenderer', 'StereoSide', 'TimingConfig', 'VisionConfig', 'VisionScene', 'WheelCommand', 'WheelOdometry', 'World', 'WorldConfig', 'Wrench', 'annotate_pair', 'apply_override', 'apply_toml', 'aruco_detect', 'camera_as_built', 'correction_sign', 'crab_error_n', 'downscale_image', 'drive_error_nm', 'hardware_errors', 'hash_truth', 'lateral_force_torque_nm', 'load_config', 'make_world', 'observe_repeated', 'paper_crab_gains', 'paper_drive_gains', 'pixel_to_normalised', 'project_point', 'reference_from', 'to_si', 'truth_observation', 'vision_set_num_threads', 'world_config_of']
 class ConfigError(ValueError):
     pass
 class Wrench:
@@ -1315,14 +1315,39 @@ class RoverHardwareErrors:
     @property
     def wheel_radius_fraction(self) -> float:
         ...
+class SiteErrors:
+    """
+    Where the storage and the structure stand against the site map (m, rad)
+    """
+    @property
+    def storage_x_m(self) -> float:
+        ...
+    @property
+    def storage_y_m(self) -> float:
+        ...
+    @property
+    def storage_yaw_rad(self) -> float:
+        ...
+    @property
+    def structure_x_m(self) -> float:
+        ...
+    @property
+    def structure_y_m(self) -> float:
+        ...
+    @property
+    def structure_yaw_rad(self) -> float:
+        ...
 class HardwareErrors:
     """
-    Both rovers' drawn build errors ([world.errors])
+    Both rovers' drawn build errors and the site's ([world.errors])
     """
     def of(self, rover: RoverId) -> RoverHardwareErrors:
         ...
     @property
     def drawn(self) -> bool:
+        ...
+    @property
+    def site(self) -> SiteErrors:
         ...
 class BeamGeometry:
     """

@@ -30,7 +30,10 @@ from conftest import next_port
 
 pytestmark = pytest.mark.integration
 
-BUILD = ["world.errors.scale=1", "world.errors.hardware_seed=2"]
+# The rovers' build only: the site's draw (where the structure stands) is held at the map here, so
+# that what moves the fit is the cameras and the arm.
+BUILD = ["world.errors.scale=1", "world.errors.hardware_seed=2", "world.errors.site_position_sigma_m=0",
+         "world.errors.site_heading_sigma_rad=0"]
 VIEW = ["world.start_x_m=3.0"]  # the structure's near wall about 2.3 m ahead
 
 

@@ -5,12 +5,14 @@ its own calibration only.
   - architecture: no file of the executive's control code (cpp/core, cpp/executive) and no module
     of the supervisor but the truth reports and the calibration's simulated rover names the
     world's error draws (their types, functions, config section or the rig that reads them);
-  - behaviour: the supervisor's beliefs (the team geometry of Eq. 1-3, the calibration's held end)
-    are the same whatever the build; the draws themselves do move the world.
+  - behaviour: the supervisor's beliefs (the team geometry of Eq. 1-3, the calibration's held end,
+    the site map) are the same whatever the build; the draws themselves do move the world (its
+    arm, and where its storage rack and structure stand).
 """
 
 from __future__ import annotations
 
+import math
 import re
 import subprocess
 import tomllib
@@ -19,6 +21,7 @@ from pathlib import Path
 from rcc_supervisor import _core
 from rcc_supervisor.alignment.geometry import TeamGeometry
 from rcc_supervisor.calibration.camera_arm import HeldEnd
+from rcc_supervisor.construction.site_map import SiteMap
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -26,7 +29,7 @@ ROOT = Path(__file__).resolve().parents[2]
 # section read from a config (world.errors, ["world"]["errors"], world.get("errors")), the hardware seed,
 # and the calibration's rig (which reads them in simulation).
 DRAW_NAMES = re.compile(
-    r"hardware_errors|HardwareErrors|camera_as_built|\bas_built\b|hardware_seed"
+    r"hardware_errors|HardwareErrors|SiteErrors|camera_as_built|\bas_built\b|hardware_seed"
     r"|world(\s*\[\s*['\"]|\.get\(\s*['\"]|\.)errors\b"
     r"|\[\s*['\"]world['\"]\s*\]\s*(\[\s*['\"]|\.get\(\s*['\"])errors\b"
     r"|calibration\.rig\b|from \.rig\b|import rig\b|rcc/sim/")
@@ -73,7 +76,7 @@ def test_the_check_catches_a_module_that_reads_the_draws(tmp_path):
     # The scanner itself: each way of reaching the draws is caught.
     leaks = ['errors = _core.hardware_errors(config)', 'scale = values["world"]["errors"]["scale"]',
              "seed = world.get('errors', {})", "from .rig import Build", "cam = _core.camera_as_built(c, r)",
-             '#include "rcc/sim/hardware_errors.h"']
+             '#include "rcc/sim/hardware_errors.h"', "site: _core.SiteErrors = draws.site"]
     for i, leak in enumerate(leaks):
         path = tmp_path / f"probe_{i}.py"
         path.write_text(leak + "\n")
@@ -92,6 +95,7 @@ def test_the_supervisors_beliefs_do_not_move_with_the_build_but_the_world_does()
     _, nominal = _values([])
     config, built = _values(["world.errors.scale=1", "world.errors.hardware_seed=4"])
     assert TeamGeometry.from_config(built) == TeamGeometry.from_config(nominal)
+    assert SiteMap.from_settings(built) == SiteMap.from_settings(nominal)
     for rover in ("srr", "srr2k"):
         assert HeldEnd.from_config(built, rover) == HeldEnd.from_config(nominal, rover)
     # ... while the world is built another way: its arm stands millimetres off the design.
@@ -99,3 +103,8 @@ def test_the_supervisors_beliefs_do_not_move_with_the_build_but_the_world_does()
     srr2k = _core.hardware_errors(config).of(_core.RoverId.SRR2K)
     assert abs(srr2k.arm_reach_m) > 1e-5
     assert world.hardware_errors().of(_core.RoverId.SRR2K).arm_reach_m == srr2k.arm_reach_m
+    # ... and its structure stands off the map the supervisor keeps.
+    site = world.hardware_errors().site
+    assert 0.0 < abs(site.structure_yaw_rad) <= math.radians(2.0) + 1e-12
+    wall0 = next(b for b in world.truth().beams if b.where == "structure")
+    assert abs(wall0.pose.yaw_rad() - nominal["world"]["structure"]["yaw_rad"] - site.structure_yaw_rad) < 1e-9

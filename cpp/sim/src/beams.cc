@@ -4,8 +4,9 @@
 // footprint of a flat-topped frustum: a beam resting on its cone tips sits still instead of
 // rolling off a 6 cm top). Structure beams are static geoms in four walls around the structure's
 // centre, course k offset along its wall by lateral_offset_m on odd courses; each has two holes
-// on top for the next course's cones. Storage: beams lying across two supports, disabled (at
-// rest) until a gripper or a contact wakes them. Seating: a free beam is seated when it rests on
+// on top for the next course's cones (ids in build order: course 0's walls 0..3 first). Storage:
+// beams lying across two supports (the rack turned by world.storage.yaw_rad about its centre),
+// disabled (at rest) until a gripper or a contact wakes them. Seating: a free beam is seated when it rests on
 // a structure beam or on a seated free beam (gap under 4 mm) with both cones within the capture
 // tolerance of its holes; a seated free beam has the next course's holes (the interlock). A free
 // beam that stays still comes to rest (world.solver.rest_*): ODE skips it until something moving
@@ -92,17 +93,27 @@ void World::Impl::build_storage() {
   const core::BeamGeometry& g = cfg.beam;
   const double base = ground(s.x_m, s.y_m);
   const double span = static_cast<double>(std::max(s.count, 1)) * s.spacing_m;
+  const Eigen::Matrix3d R = detail::yaw_matrix(s.yaw_rad);
+  // A point given in the rack's frame (x along the supports, y along the stored beams), in the world.
+  auto on_rack = [&](double lx, double ly, double z) {
+    return Vector3d(s.x_m + R(0, 0) * lx + R(0, 1) * ly, s.y_m + R(1, 0) * lx + R(1, 1) * ly, z);
+  };
+  const dMatrix3 rot = {R(0, 0), R(0, 1), R(0, 2), 0, R(1, 0), R(1, 1), R(1, 2), 0,
+                        R(2, 0), R(2, 1), R(2, 2), 0};
   for (int k = 0; k < 2; ++k) {
-    const double y = s.y_m + (k == 0 ? 1.0 : -1.0) * (g.length_m / 2.0 - g.cone_inset_m - s.support_gap_m);
+    const double ly = (k == 0 ? 1.0 : -1.0) * (g.length_m / 2.0 - g.cone_inset_m - s.support_gap_m);
+    const Vector3d c = on_rack(0.0, ly, base + s.support_height_m / 2.0);
     dGeomID box = dCreateBox(static_space, span + 0.1, 0.1, s.support_height_m);
-    dGeomSetPosition(box, s.x_m, y, base + s.support_height_m / 2.0);
+    dGeomSetPosition(box, c.x(), c.y(), c.z());
+    dGeomSetRotation(box, rot);
     dGeomSetData(box, &support_infos[static_cast<std::size_t>(k)]);
     supports.push_back(box);
   }
   for (int i = 0; i < s.count; ++i) {
     core::Pose3 p;
-    p.position_m = Vector3d(s.x_m + (i - (s.count - 1) / 2.0) * s.spacing_m, s.y_m,
-                            base + s.support_height_m + g.height_m / 2.0 + 0.0005);
+    p.position_m = on_rack((i - (s.count - 1) / 2.0) * s.spacing_m, 0.0,
+                           base + s.support_height_m + g.height_m / 2.0 + 0.0005);
+    p.orientation = Eigen::Quaterniond(R);
     Beam& b = add_beam(p, true, "storage");
     dBodyDisable(b.body);  // rests until a gripper or a contact wakes it
   }

@@ -12,6 +12,7 @@ namespace rcc::sim {
 namespace {
 
 constexpr std::uint64_t kStreamHardware = 11;
+constexpr std::uint64_t kStreamSite = 12;
 constexpr double kTruncateSigmas = 3.0;
 
 /// N(0, 1) truncated at ±3 by redrawing: a build outside its tolerance is rejected.
@@ -54,6 +55,28 @@ RoverHardwareErrors draw_rover(const HardwareErrorConfig& c, detail::Gaussian& g
   return e;
 }
 
+SiteErrors draw_site(const HardwareErrorConfig& c, detail::Gaussian& gauss) {
+  const double p = c.scale * c.site_position_sigma_m;
+  const double h = c.scale * c.site_heading_sigma_rad;
+  SiteErrors e;
+  e.storage_x_m = p * truncated_normal(gauss);
+  e.storage_y_m = p * truncated_normal(gauss);
+  e.storage_yaw_rad = h * truncated_normal(gauss);
+  e.structure_x_m = p * truncated_normal(gauss);
+  e.structure_y_m = p * truncated_normal(gauss);
+  e.structure_yaw_rad = h * truncated_normal(gauss);
+  return e;
+}
+
+void add_site_errors(WorldConfig& world, const SiteErrors& e) {
+  world.storage.x_m += e.storage_x_m;
+  world.storage.y_m += e.storage_y_m;
+  world.storage.yaw_rad += e.storage_yaw_rad;
+  world.structure.x_m += e.structure_x_m;
+  world.structure.y_m += e.structure_y_m;
+  world.structure.yaw_rad += e.structure_yaw_rad;
+}
+
 void add_arm_errors(RoverConfig& rover, const RoverHardwareErrors& e) {
   rover.wheel_radius_bias += e.wheel_radius_fraction;
   rover.arm_reach_m += e.arm_reach_m;
@@ -72,6 +95,8 @@ HardwareErrors draw_hardware_errors(const HardwareErrorConfig& config) {
     detail::Gaussian gauss(detail::mix_seed(seed, kStreamHardware + 100 * static_cast<std::uint64_t>(r)));
     out.rovers[static_cast<std::size_t>(r)] = draw_rover(config, gauss);
   }
+  detail::Gaussian site(detail::mix_seed(seed, kStreamSite));
+  out.site = draw_site(config, site);
   return out;
 }
 
@@ -80,6 +105,7 @@ WorldConfig as_built(const WorldConfig& world, const HardwareErrors& errors) {
   if (!errors.drawn) return built;
   add_arm_errors(built.srr, errors.of(core::RoverId::kSrr));
   add_arm_errors(built.srr2k, errors.of(core::RoverId::kSrr2k));
+  add_site_errors(built, errors.site);
   return built;
 }
 

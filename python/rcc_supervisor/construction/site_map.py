@@ -1,11 +1,11 @@
 """The site map the supervisor starts from: where the storage rack and the structure are, as it
-believes them, kept apart from the world's truth (config world.storage, world.structure are the
-truth the simulator builds). A survey error is drawn once per build from a seed: each of the two
-landmarks (rack, structure) is displaced by up to `position_error_m` along x and y and turned by
-up to `heading_error_rad` (uniform), ±10 cm and ±2° by default (the site map the issue's
-acceptance starts from). Everything the team places by is then seen by the cameras (phases 1 and
-2 against the wall's fiducials, the storage alignment against the stored beam's): the map only
-brings the team to where the fiducials are in view.
+believes them. The map is config world.storage and world.structure; the world stands both at the
+map plus a drawn site error (docs/belief.md: up to ±10 cm per axis and ±2° at scale 1), which
+the supervisor never reads. A survey error of the belief itself can be drawn too
+(`surveyed`: each landmark displaced by up to `position_error_m` along x and y and turned by up
+to `heading_error_rad`, uniform, ±10 cm and ±2° by default). Everything the team places by is
+seen by the cameras (phases 1 and 2 against the wall's fiducials, the storage alignment against
+the stored beam's): the map only brings the team to where the fiducials are in view.
 
 Layout (as config/world.toml describes it): stored beams along the rack's x at `spacing_m`,
 each along the rack's y, on two supports `support_gap_m` inboard of the cones; four walls about
@@ -52,10 +52,10 @@ class SiteMap:
 
     @classmethod
     def from_settings(cls, settings: dict) -> SiteMap:
-        """The map as surveyed exactly: the world's layout (the truth)."""
+        """The map as configured (world.storage, world.structure): the supervisor's nominal belief."""
         w = settings["world"]
         st, s, b = w["storage"], w["structure"], w["beam"]
-        return cls(storage=Landmark(float(st["x_m"]), float(st["y_m"]), 0.0),
+        return cls(storage=Landmark(float(st["x_m"]), float(st["y_m"]), float(st["yaw_rad"])),
                    structure=Landmark(float(s["x_m"]), float(s["y_m"]), float(s["yaw_rad"])),
                    stored_count=int(st["count"]), spacing_m=float(st["spacing_m"]),
                    support_height_m=float(st["support_height_m"]),

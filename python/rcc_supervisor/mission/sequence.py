@@ -31,7 +31,7 @@ from .outcome import ALIGNMENT, PLACEMENT, MissionFailure
 from .seat_check import seat_check
 from .state_publisher import StatePublisher
 from .team_client import TeamClient
-from .truth import Slot, TruthMonitor
+from .truth import TruthMonitor
 
 Cmd = rcc.command_t
 OTHER = {"srr": "srr2k", "srr2k": "srr"}
@@ -185,7 +185,7 @@ class Mission:
         self._begin("place")
         m = self.cfg["mission"]
         self.client.arm("extend the arms", m["place_extension_m"], 0.0)
-        errors = self.truth.grasp_point_errors(Slot.of_wall(self.cfg["world"], self.wall, self.course), self.team.grasp_spacing_m)
+        errors = self.truth.grasp_point_errors(self.truth.slot(self.cfg["world"], self.wall, self.course), self.team.grasp_spacing_m)
         if errors is not None:
             self.record.alignment_error_detail = errors
             self.record.alignment_error_m = {r: e["distance_m"] for r, e in errors.items()}

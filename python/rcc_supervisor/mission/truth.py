@@ -38,11 +38,14 @@ class Slot:
     z_m: float | None = None
 
     @staticmethod
-    def of_wall(world: dict, wall: int, course: int) -> Slot:
+    def of_wall(world: dict, wall: int, course: int, stands_at: tuple[float, float, float] | None = None) -> Slot:
+        """The slot of the structure `world` describes, or, given `stands_at` (x_m, y_m, yaw_rad),
+        of the same structure standing there (the world's as built: TruthMonitor.structure_pose)."""
         s = world["structure"]
+        x, y, yaw0 = stands_at if stands_at is not None else (s["x_m"], s["y_m"], s["yaw_rad"])
         offset = s["lateral_offset_m"] if course % 2 == 1 else 0.0
-        yaw = s["yaw_rad"] + wall * math.pi / 2.0
-        centre = np.array([s["x_m"], s["y_m"]]) + _rot(yaw) @ np.array([-s["side_m"] / 2.0, offset])
+        yaw = yaw0 + wall * math.pi / 2.0
+        centre = np.array([x, y]) + _rot(yaw) @ np.array([-s["side_m"] / 2.0, offset])
         return Slot(centre, yaw)
 
     @staticmethod
@@ -115,6 +118,22 @@ class TruthMonitor:
     def beams(self, where: str) -> list[tuple[str, tuple]]:
         return [(name, body) for name, body in self.bodies().items()
                 if name.startswith("beam") and name.endswith("/" + where)]
+
+    def structure_pose(self) -> tuple[float, float, float] | None:
+        """(x_m, y_m, yaw_rad) of the structure where the world stands it (the site map plus its
+        drawn error): the centre of course 0's four wall beams (the first four "beamN/structure"
+        by id: the world builds course 0's walls 0..3 first) and wall 0's heading. None without a
+        sample or a built course."""
+        walls = sorted((int(name[4:name.index("/")]), body) for name, body in self.beams("structure"))[:4]
+        if len(walls) < 4:
+            return None
+        centre = np.mean([body[0][:2] for _id, body in walls], axis=0)
+        return float(centre[0]), float(centre[1]), _yaw_of(walls[0][1][1])
+
+    def slot(self, world: dict, wall: int, course: int) -> Slot:
+        """The slot of `course` on `wall` as the world stands it (the map's when truth has no
+        structure)."""
+        return Slot.of_wall(world, wall, course, self.structure_pose())
 
     def grasp_point_errors(self, slot: Slot, grasp_spacing_m: float, where: str = "carried") -> dict | None:
         """Per rover, the (range, lateral) error of the beam's grasp point from the slot's, m.

@@ -1,6 +1,7 @@
 // The rovers' builds ([world.errors], rcc/sim/hardware_errors.h): scale 0 is the nominal world bit
 // for bit; a build depends on its hardware seed, not on the world's seed; the draws have their
-// configured σ and stay within ±3σ; the world and the cameras as built carry exactly the draws.
+// configured σ and stay within ±3σ; the world and the cameras as built carry exactly the draws;
+// the storage rack and the structure stand at the site map plus the site's draw.
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -70,9 +71,15 @@ TEST(HardwareErrorsTest, TheBuildFollowsTheHardwareSeedNotTheWorldSeed) {
 // 400 draws of a ±3σ-truncated normal is ~4 %) and never exceeds 3σ.
 TEST(HardwareErrorsTest, DrawsHaveTheConfiguredSigmaAndStayWithinThreeSigma) {
   const HardwareErrorConfig c = scale_one(0);
-  std::vector<double> camera_x, camera_yaw, baseline, ft_gain, coupling, arm;
+  std::vector<double> camera_x, camera_yaw, baseline, ft_gain, coupling, arm, site_xy, site_yaw;
   for (int seed = 1; seed <= 200; ++seed) {
     const HardwareErrors e = draw_hardware_errors(scale_one(seed));
+    const SiteErrors& s = e.site;
+    for (double v : {s.storage_x_m, s.storage_y_m, s.structure_x_m, s.structure_y_m}) {
+      site_xy.push_back(v / c.site_position_sigma_m);
+    }
+    site_yaw.push_back(s.storage_yaw_rad / c.site_heading_sigma_rad);
+    site_yaw.push_back(s.structure_yaw_rad / c.site_heading_sigma_rad);
     for (const RoverHardwareErrors& r : e.rovers) {
       camera_x.push_back(r.camera_x_m / c.camera_position_sigma_m);
       camera_yaw.push_back(r.camera_yaw_rad / c.camera_angle_sigma_rad);
@@ -82,7 +89,8 @@ TEST(HardwareErrorsTest, DrawsHaveTheConfiguredSigmaAndStayWithinThreeSigma) {
       arm.push_back(r.arm_reach_m / c.arm_sigma_m);
     }
   }
-  for (const std::vector<double>* v : {&camera_x, &camera_yaw, &baseline, &ft_gain, &coupling, &arm}) {
+  for (const std::vector<double>* v :
+       {&camera_x, &camera_yaw, &baseline, &ft_gain, &coupling, &arm, &site_xy, &site_yaw}) {
     double s2 = 0.0, worst = 0.0;
     for (double x : *v) {
       s2 += x * x / static_cast<double>(v->size());
@@ -135,6 +143,49 @@ TEST(HardwareErrorsTest, TheWorldCarriesTheDrawnArmWheelsAndSensorGain) {
   ASSERT_GT(truth.torque_nm.norm(), 0.1);
   EXPECT_TRUE(read.force_n.isApprox(e.force_gain * truth.force_n, 1e-9));
   EXPECT_TRUE(read.torque_nm.isApprox(e.torque_gain * truth.torque_nm, 1e-9));
+}
+
+// The site: at scale 1 the stored beams and the structure's walls stand where the site map puts
+// them moved and turned by the site's draw (±10 cm, ±2° at most); at scale 0 exactly at the map.
+TEST(HardwareErrorsTest, TheStorageAndTheStructureStandAtTheMapPlusTheSiteDraw) {
+  for (const double scale : {0.0, 1.0}) {
+    WorldConfig c;
+    c.errors = scale_one(4);
+    c.errors.scale = scale;
+    const World w(c, kDt);
+    const SiteErrors& e = w.hardware_errors().site;
+    if (scale == 0.0) {
+      EXPECT_EQ(e.storage_x_m, 0.0);
+      EXPECT_EQ(e.structure_yaw_rad, 0.0);
+    } else {
+      EXPECT_GT(std::hypot(e.storage_x_m, e.storage_y_m), 0.0);
+      EXPECT_GT(std::abs(e.structure_yaw_rad), 0.0);
+    }
+    for (double v : {e.storage_x_m, e.storage_y_m, e.structure_x_m, e.structure_y_m}) EXPECT_LE(std::abs(v), 0.1);
+    for (double v : {e.storage_yaw_rad, e.structure_yaw_rad}) EXPECT_LE(std::abs(v), 2.0 * M_PI / 180.0 + 1e-12);
+    const double storage_yaw = c.storage.yaw_rad + e.storage_yaw_rad;
+    const Eigen::Vector2d storage(c.storage.x_m + e.storage_x_m, c.storage.y_m + e.storage_y_m);
+    const Eigen::Vector2d structure(c.structure.x_m + e.structure_x_m, c.structure.y_m + e.structure_y_m);
+    const double structure_yaw = c.structure.yaw_rad + e.structure_yaw_rad;
+    int stored = 0;
+    Eigen::Vector2d walls = Eigen::Vector2d::Zero();
+    for (const core::BeamState& b : w.truth().beams) {
+      const Eigen::Vector2d p = b.pose.position_m.head<2>();
+      if (b.where == "storage") {
+        const double along = (stored - (c.storage.count - 1) / 2.0) * c.storage.spacing_m;
+        const Eigen::Vector2d expected = storage + along * Eigen::Vector2d(std::cos(storage_yaw), std::sin(storage_yaw));
+        EXPECT_NEAR((p - expected).norm(), 0.0, 1e-6) << "stored beam " << stored << " at scale " << scale;
+        EXPECT_NEAR(b.pose.yaw_rad(), storage_yaw, 1e-6);
+        ++stored;
+      } else if (b.where == "structure" && b.course == 0) {
+        walls += p / 4.0;
+        if (b.id == 0) EXPECT_NEAR(b.pose.yaw_rad(), structure_yaw, 1e-9) << "wall 0 at scale " << scale;
+      }
+    }
+    EXPECT_EQ(stored, c.storage.count);
+    EXPECT_NEAR((walls - structure).norm(), 0.0, 1e-9) << "the structure's centre at scale " << scale;
+    EXPECT_NEAR(w.structure_slot_pose(0).yaw_rad(), structure_yaw, 1e-12);
+  }
 }
 
 }  // namespace

@@ -372,6 +372,7 @@ struct StructureConfig {
 struct StorageConfig {
   double x_m = -3.0;
   double y_m = 0.0;
+  double yaw_rad = 0.0;  // the rack turned about its centre: beams along its y, supports along its x
   int count = 2;
   double spacing_m = 0.4;
   double support_height_m = 0.30;
@@ -381,6 +382,7 @@ struct StorageConfig {
   void visit(V& v) {
     v.real("x_m", x_m, {-50.0, 50.0}, "m");
     v.real("y_m", y_m, {-50.0, 50.0}, "m");
+    v.real("yaw_rad", yaw_rad, {-3.2, 3.2}, "rad");
     v.integer("count", count, {0, 10});
     v.real("spacing_m", spacing_m, {0.1, 5.0}, "m");
     v.real("support_height_m", support_height_m, {0.05, 2.0}, "m");
@@ -402,6 +404,8 @@ struct StorageConfig {
 ///   wheels: effective radius of the rover's four (fraction)
 ///   wrist: sensor-to-grasp lever arm (m)
 ///   arm: grasp point in the carry pose, per axis: reach, lateral offset, height (m)
+///   site: the storage rack's and the structure's position per axis (m) and heading (rad), each
+///        landmark its own draw (the site's stream, not a rover's)
 struct HardwareErrorConfig {
   double scale = 0.0;
   int hardware_seed = 1;
@@ -414,6 +418,8 @@ struct HardwareErrorConfig {
   double wheel_radius_sigma = 0.002;
   double lever_arm_sigma_m = 0.001;
   double arm_sigma_m = 0.002;
+  double site_position_sigma_m = 0.1 / 3.0;                 // ±10 cm at the ±3σ truncation
+  double site_heading_sigma_rad = 2.0 * 3.14159265358979323846 / 180.0 / 3.0;  // ±2°
 
   template <class V>
   void visit(V& v) {
@@ -428,6 +434,8 @@ struct HardwareErrorConfig {
     v.real("wheel_radius_sigma", wheel_radius_sigma, {0.0, 0.05});
     v.real("lever_arm_sigma_m", lever_arm_sigma_m, {0.0, 0.05}, "m");
     v.real("arm_sigma_m", arm_sigma_m, {0.0, 0.05}, "m");
+    v.real("site_position_sigma_m", site_position_sigma_m, {0.0, 0.5}, "m");
+    v.real("site_heading_sigma_rad", site_heading_sigma_rad, {0.0, 0.1}, "rad");
   }
 };
 
