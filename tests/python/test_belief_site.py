@@ -21,6 +21,9 @@ import pytest
 from rcc_supervisor import _core, cli
 from rcc_supervisor.construction.site_map import SiteMap
 
+# Hardware seed 3 scaled to 8 cm and 1.5 deg: the storage 7.3 cm toward the structure and turned
+# 1.5 deg, the structure 8.0 cm toward the storage, 5.7 cm to the left and turned -0.9 deg; the
+# transport's leg, planned on the map, ends 15 cm nearer the structure than planned.
 HARDWARE_SEED = 3
 UNIT_POSITION_SIGMA_M = 0.1
 UNIT_HEADING_SIGMA_RAD = 0.01

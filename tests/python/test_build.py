@@ -17,7 +17,7 @@ import pytest
 from rcc_supervisor import cli
 from rcc_supervisor.construction.site_map import SiteMap
 from rcc_supervisor.mission.runner import scenario_path
-from rcc_supervisor.mission.truth import Slot
+from rcc_supervisor.mission.truth import Slot, structure_pose_of
 from rcc_supervisor.settings import load_settings
 
 pytestmark = [pytest.mark.integration]
@@ -82,6 +82,24 @@ def test_the_wall_slots_the_build_scores_by_are_where_the_simulator_builds_its_w
                                                                 b.pose.position_m[1] - slot.centre_xy[1]))
         assert math.hypot(nearest.pose.position_m[0] - slot.centre_xy[0],
                           nearest.pose.position_m[1] - slot.centre_xy[1]) < 1e-9, wall
+
+
+@pytest.mark.parametrize("overrides", [[], ["world.errors.scale=1", "world.errors.hardware_seed=4"]])
+def test_the_truth_report_scores_by_the_walls_where_the_world_stands_them(overrides):
+    # With the site drawn off its map (scale 1) the truth side finds the structure from the wall
+    # beams themselves: each wall's slot of course 0 is where the simulator built that wall.
+    from rcc_supervisor import _core
+
+    settings = build_settings()
+    world = _core.make_world(_core.load_config([str(scenario_path("build"))], overrides))
+    walls = [b for b in world.beams() if b.where == "structure"]
+    named = [(f"beam{b.id}/structure", (list(b.pose.position_m), list(b.pose.quaternion_wxyz), True)) for b in walls]
+    stands_at = structure_pose_of(named)
+    for b in (b for b in walls if b.course == 0):
+        slots = [Slot.of_wall(settings["world"], wall, 0, stands_at).centre_xy for wall in range(4)]
+        assert min(math.dist(b.pose.position_m[:2], slot) for slot in slots) < 1e-9
+    moved = math.dist(stands_at[:2], (settings["world"]["structure"]["x_m"], settings["world"]["structure"]["y_m"]))
+    assert (moved > 0.005) == bool(overrides), moved
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -53,6 +53,18 @@ class Slot:
         return Slot.of_wall(world, 0, course)
 
 
+def structure_pose_of(structure_beams: list[tuple[str, tuple]]) -> tuple[float, float, float] | None:
+    """(x_m, y_m, yaw_rad) of the structure whose wall beams these are ("beamN/structure" ->
+    (position, quaternion_wxyz, ...)), where the world stands it (the site map plus its drawn
+    error): the centre of course 0's four walls (the first four by id: the world builds course 0's
+    walls 0..3 first) and wall 0's heading. None with fewer than four."""
+    walls = sorted((int(name[4:name.index("/")]), body) for name, body in structure_beams)[:4]
+    if len(walls) < 4:
+        return None
+    centre = np.mean([body[0][:2] for _id, body in walls], axis=0)
+    return float(centre[0]), float(centre[1]), _yaw_of(walls[0][1][1])
+
+
 class TruthMonitor:
     """The newest SIM_TRUTH sample. The handler keeps only the bytes of an authentic one newer
     than the last (`inbox`: the executive's mac, wall_utime above the last taken; anything else
@@ -120,15 +132,8 @@ class TruthMonitor:
                 if name.startswith("beam") and name.endswith("/" + where)]
 
     def structure_pose(self) -> tuple[float, float, float] | None:
-        """(x_m, y_m, yaw_rad) of the structure where the world stands it (the site map plus its
-        drawn error): the centre of course 0's four wall beams (the first four "beamN/structure"
-        by id: the world builds course 0's walls 0..3 first) and wall 0's heading. None without a
-        sample or a built course."""
-        walls = sorted((int(name[4:name.index("/")]), body) for name, body in self.beams("structure"))[:4]
-        if len(walls) < 4:
-            return None
-        centre = np.mean([body[0][:2] for _id, body in walls], axis=0)
-        return float(centre[0]), float(centre[1]), _yaw_of(walls[0][1][1])
+        """Where the world stands the structure (structure_pose_of the latest sample's beams)."""
+        return structure_pose_of(self.beams("structure"))
 
     def slot(self, world: dict, wall: int, course: int) -> Slot:
         """The slot of `course` on `wall` as the world stands it (the map's when truth has no
