@@ -1,6 +1,6 @@
 """The return's dead reckoning in the rack's frame (construction/rack_frame.py): what each
-motion result moves, the signs of reverse drives, and where a later course's relocalization pose
-lies from the anchor.
+motion result moves, the signs of reverse drives, where a later course's relocalization pose
+lies from the anchor, and where the anchor places the structure.
 """
 
 from __future__ import annotations
@@ -120,3 +120,27 @@ def test_an_anchor_survives_the_summary_and_a_broken_one_is_refused_by_name():
         Anchor.of_row({"x_m": 1.0, "y_m": 0.0, "heading_rad": 0.0})
     with pytest.raises(ValueError, match="not finite"):
         Anchor.of_row({"x_m": float("nan"), "y_m": 0.0, "heading_rad": 0.0, "top_course": 1})
+
+
+@pytest.mark.parametrize("top", [1, 2])
+def test_the_anchor_places_the_structure_where_it_stands_against_the_rack(site, top):
+    # The world's structure 8 cm and 1.5° off the map (its rack where the map says): an anchor
+    # measured at the true relocalization pose places the map's structure exactly there, and an
+    # anchor where the map predicts it gives the map's structure back.
+    from dataclasses import replace
+
+    from rcc_supervisor.construction.rack_frame import Anchor, relocalization_pose
+    from rcc_supervisor.construction.route import Pose2
+    from rcc_supervisor.construction.site_map import Landmark
+
+    standoff = 1.4
+    s = site.structure
+    world = replace(site, structure=Landmark(s.x_m + 0.08, s.y_m - 0.05, s.yaw_rad + math.radians(1.5)))
+    for stands, expected in ((world, world.structure), (site, s)):
+        pose = relocalization_pose(stands, top, standoff)
+        x, y = to_rack(site, pose.x_m, pose.y_m)
+        frame = RackFrame("srr")
+        frame.anchor = Anchor(Pose2(x, y, pose.heading_rad - site.storage.yaw_rad), top)
+        seen = frame.structure_seen(site, standoff)
+        assert (seen.x_m, seen.y_m, seen.yaw_rad) == pytest.approx((expected.x_m, expected.y_m, expected.yaw_rad), abs=1e-9)
+    assert RackFrame("srr").structure_seen(site, standoff) is None

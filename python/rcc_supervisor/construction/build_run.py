@@ -22,7 +22,8 @@ step and why.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
 import rcc
 
@@ -150,7 +151,7 @@ class Build(RackReturn, FormationRelief):
         m.grasp(self._again_on_alignment_failure(m.storage, self._back_from_storage))
         if task.wall == 0:   # the front wall's carry and return measure where it stands (rack_frame.py)
             self.rack.grasped(self.site, task.stored_index)
-        self._follow("carry", plan.carry)
+        self._follow("carry", self._carry_route(plan))
         self._place_until_seated(row)
         row.outcome, row.reason, row.step = SUCCESS, "placed, seated by the vision check", "return"
         if next_index is not None:
@@ -159,6 +160,18 @@ class Build(RackReturn, FormationRelief):
         else:
             self._back_off(task.wall)
             self.record.team_at = "wall approach"
+
+    def _carry_route(self, plan: BeamPlan) -> list[Step]:
+        """The beam's carry: the map's, or, once a front-wall carry has measured where the
+        structure stands against the rack (rack_frame.py, the anchor), planned from that."""
+        seen = self.rack.structure_seen(self.site, self.cfg["alignment"]["phase1_standoff_m"])
+        if seen is None:
+            return plan.carry
+        s = self.site.structure
+        self.progress(f"[carry] planned from the structure as the front wall's carry saw it: "
+                      f"{(seen.x_m - s.x_m) * 100:+.1f} cm, {(seen.y_m - s.y_m) * 100:+.1f} cm, "
+                      f"{math.degrees(seen.yaw_rad - s.yaw_rad):+.2f} deg off the map")
+        return Router(replace(self.site, structure=seen), self.cfg).carry(plan.task)
 
     def _place_until_seated(self, row: BeamRecord) -> None:
         m = self.mission

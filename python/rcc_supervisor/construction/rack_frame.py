@@ -18,7 +18,8 @@ any wall, relocalizes at the same place relative to the front wall's top course;
 it turns onto the rack's axis, crabs onto it and reverses along it. Dead reckoning spans the carry
 (5-7 m with the beam held, velocity control), the back-off and the relocalization's small moves.
 A resumed build takes the stopped run's anchor from its summary ("rack_anchor"); without one
-the return uses the map.
+the return uses the map. The anchor also places the structure against the rack (structure_seen):
+the carries after it are planned from where it was seen, not from the map.
 """
 
 from __future__ import annotations
@@ -27,14 +28,23 @@ import math
 from dataclasses import dataclass
 
 from .dead_reckoning import advanced, moved_by
-from .route import Pose2
-from .site_map import SiteMap
+from .route import Pose2, wrap
+from .site_map import Landmark, SiteMap
 
 
 def to_rack(site: SiteMap, x_m: float, y_m: float) -> tuple[float, float]:
     """A map (world) point in the rack frame of `site`'s storage landmark."""
     s = site.storage
     return Pose2(s.x_m, s.y_m, s.yaw_rad).local(x_m, y_m)
+
+
+def relocalization_pose(site: SiteMap, top_course: int, phase1_standoff_m: float) -> Pose2:
+    """The team centre at the relocalization against the front wall's `top_course`, in `site`'s
+    frame: that course's slot backed off by half a beam width and phase 1's standoff, facing it."""
+    x, y, _z = site.slot(0, top_course)
+    h = site.wall_heading_rad(0)
+    back_m = site.beam_width_m / 2 + phase1_standoff_m
+    return Pose2(x - back_m * math.cos(h), y - back_m * math.sin(h), h)
 
 
 @dataclass(frozen=True)
@@ -83,6 +93,21 @@ class RackFrame:
         if self.pose is not None:
             self.anchor = Anchor(self.pose, top_course)
         self.pose = None
+
+    def structure_seen(self, site: SiteMap, phase1_standoff_m: float) -> Landmark | None:
+        """The structure's landmark as the front wall's carry measured it against the rack: the
+        map's structure placed by the anchor instead of the map's relocalization pose (the
+        structure rigid about its front wall), in `site`'s frame through its rack. None without
+        an anchor."""
+        a = self.anchor
+        if a is None:
+            return None
+        here = relocalization_pose(site, a.top_course, phase1_standoff_m)
+        s = site.structure
+        along, left = here.local(s.x_m, s.y_m)
+        in_rack = moved_by(a.pose, along, left, wrap(s.yaw_rad - here.heading_rad))
+        x_m, y_m = site.storage.to_world(in_rack.x_m, in_rack.y_m)
+        return Landmark(x_m, y_m, wrap(site.storage.yaw_rad + in_rack.heading_rad))
 
     def here(self, site: SiteMap, top_course: int) -> Pose2 | None:
         """The relocalization pose against `top_course` in the rack frame: the anchor moved by the

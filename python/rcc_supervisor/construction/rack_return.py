@@ -22,8 +22,8 @@ from ..alignment.actions import Crab, Drive, IndependentCrab, IndependentDrive, 
 from ..alignment.geometry import AlignmentTarget, correction, eq2_turn_rad
 from ..mission.outcome import ALIGNMENT, SUCCESS, MissionFailure
 from ..mission.sequence import Mission
-from .rack_frame import to_rack
-from .route import Pose2, wrap
+from .rack_frame import relocalization_pose, to_rack
+from .route import wrap
 
 Cmd = rcc.command_t
 RELOCALIZE_TRIES = 10            # observations at the front wall to square up and stand in place: an
@@ -85,10 +85,7 @@ class RackReturn:
         """(turn onto the rack's axis, drive, crab) from the relocalization pose against the front
         wall's course `top` to stored beam `next_index`'s storage start: in the rack frame from
         the anchor (rack_frame.py), else (no front-wall carry seen: a resumed build) by the map."""
-        x, y, _z = self.site.slot(0, top)
-        h = self.site.wall_heading_rad(0)
-        back_m = self.site.beam_width_m / 2 + self.cfg["alignment"]["phase1_standoff_m"]
-        here = Pose2(x - back_m * math.cos(h), y - back_m * math.sin(h), h)
+        here = relocalization_pose(self.site, top, self.cfg["alignment"]["phase1_standoff_m"])
         goal = self.router.storage_start(next_index)
         by_map = (0.0, *here.local(goal.x_m, goal.y_m))
         seen = self.rack.here(self.site, top)
