@@ -5,7 +5,9 @@ For each beam of the plan (plan.py: order, carry and return routes from the site
   storage   align with the next stored beam from its fiducials (mission/sequence.py), grasp
   carry     the carry route: lifted over the rack to its exit, arms to the carry pose, round the
             structure's ring to the wall's approach, facing it (team drives, crabs and turns
-            with the beam held, the formation controller on)
+            with the beam held, the formation controller on); once the front wall's carry has
+            measured where the structure stands against the rack (rack_frame.py), planned from
+            that structure instead of the map's
   phase1/2  align against that wall's fiducials, at the course's alternate offset
   place     extend, lower, release; verify by vision that the beam sits one beam height above the
             course below at the planned offset (its cones in the holes of the beam below)
