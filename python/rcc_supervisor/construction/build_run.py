@@ -5,7 +5,9 @@ For each beam of the plan (plan.py: order, carry and return routes from the site
   storage   align with the next stored beam from its fiducials (mission/sequence.py), grasp
   carry     the carry route: lifted over the rack to its exit, arms to the carry pose, round the
             structure's ring to the wall's approach, facing it (team drives, crabs and turns
-            with the beam held, the formation controller on)
+            with the beam held, the formation controller on); once the front wall's carry has
+            measured where the structure stands against the rack (rack_frame.py), planned from
+            that structure instead of the map's
   phase1/2  align against that wall's fiducials, at the course's alternate offset
   place     extend, lower, release; verify by vision that the beam sits one beam height above the
             course below at the planned offset (its cones in the holes of the beam below)
@@ -22,7 +24,8 @@ step and why.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
 import rcc
 
@@ -150,7 +153,7 @@ class Build(RackReturn, FormationRelief):
         m.grasp(self._again_on_alignment_failure(m.storage, self._back_from_storage))
         if task.wall == 0:   # the front wall's carry and return measure where it stands (rack_frame.py)
             self.rack.grasped(self.site, task.stored_index)
-        self._follow("carry", plan.carry)
+        self._follow("carry", self._carry_route(plan))
         self._place_until_seated(row)
         row.outcome, row.reason, row.step = SUCCESS, "placed, seated by the vision check", "return"
         if next_index is not None:
@@ -159,6 +162,18 @@ class Build(RackReturn, FormationRelief):
         else:
             self._back_off(task.wall)
             self.record.team_at = "wall approach"
+
+    def _carry_route(self, plan: BeamPlan) -> list[Step]:
+        """The beam's carry: the map's, or, once a front-wall carry has measured where the
+        structure stands against the rack (rack_frame.py, the anchor), planned from that."""
+        seen = self.rack.structure_seen(self.site, self.cfg["alignment"]["phase1_standoff_m"])
+        if seen is None:
+            return plan.carry
+        s = self.site.structure
+        self.progress(f"[carry] planned from the structure as the front wall's carry saw it: "
+                      f"{(seen.x_m - s.x_m) * 100:+.1f} cm, {(seen.y_m - s.y_m) * 100:+.1f} cm, "
+                      f"{math.degrees(seen.yaw_rad - s.yaw_rad):+.2f} deg off the map")
+        return Router(replace(self.site, structure=seen), self.cfg).carry(plan.task)
 
     def _place_until_seated(self, row: BeamRecord) -> None:
         m = self.mission
