@@ -3,8 +3,9 @@
 #
 # Dependency rule (docs/design.md §2): core <- sim, vision, config <- executive <- apps; config reads
 # TOML into core's plain structs; the executive never sees sim (apps hands it the world as a plant
-# factory); bindings wrap core, config (apps' document of a simulated run), sim and vision. Only
-# executive links LCM. ctest's include_rules checks the include lines.
+# factory); bindings wrap core, config (apps' document of a simulated run), sim, vision and gate
+# (the supervisor's LCM receive path, on the executive's mac). Only executive and gate link LCM.
+# ctest's include_rules checks the include lines.
 cmake_minimum_required(VERSION 3.25)
 # The version is pyproject.toml's (scikit-build-core passes it); a plain CMake build says 0.0.0.
 if(NOT DEFINED SKBUILD_PROJECT_VERSION)
@@ -42,6 +43,7 @@ add_subdirectory(cpp/config)
 add_subdirectory(cpp/sim)
 add_subdirectory(cpp/vision)
 add_subdirectory(cpp/executive)
+add_subdirectory(cpp/gate)
 add_subdirectory(cpp/apps)
 add_subdirectory(cpp/bindings)
 

@@ -1,12 +1,17 @@
+# rcc_message_auth: the mac both sides put on a message and the key file (message_auth.h, OpenSSL);
+# the executive and the supervisor's receive gate (cpp/gate) link it.
+add_library(rcc_message_auth STATIC src/message_auth.cc)
+target_include_directories(rcc_message_auth PUBLIC include)
+target_link_libraries(rcc_message_auth PRIVATE OpenSSL::Crypto)
+
 # rcc_executive: command admission, the rovers' stacks, the fixed-rate loop, LCM I/O.
-# The only library that links LCM; it drives the plant through core::Plant, built by the plant
-# factory it is handed (cpp/apps: the simulated world). It links no rcc_sim.
+# It drives the plant through core::Plant, built by the plant factory it is handed (cpp/apps: the
+# simulated world). It links no rcc_sim.
 add_library(rcc_executive STATIC
   src/command_verdict.cc
   src/command_rules.cc
   src/command_kinds.cc
   src/command_check.cc
-  src/message_auth.cc
   src/session_keys.cc
   src/seq_gaps.cc
   src/safety_limits.cc
@@ -33,7 +38,7 @@ add_library(rcc_executive STATIC
   src/config_publisher.cc
 )
 target_include_directories(rcc_executive PUBLIC include)
-target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_vision rcc_lcmtypes_cpp lcm
+target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_vision rcc_message_auth rcc_lcmtypes_cpp lcm
   Threads::Threads PRIVATE PNG::PNG OpenSSL::Crypto)
 target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}")
 # lcm-gen's C++ decoders compute `length - 1` on a string length read from the message: with

@@ -8,12 +8,13 @@ Every command and heartbeat it publishes is signed (auth.py) with the long-term 
 the key file at the configured default path - until `wait_for_executive` has opened the session
 (session_key.py: a KIND_HELLO, both sides' nonces, HKDF), and with the session's key from then
 on; `insecure_no_auth=True` sends zero macs (only an executive run with --insecure-no-auth takes
-them) and warns. Everything it receives passes its
-`inbox` (inbox.py) first: an ack, result or executive heartbeat without the executive's mac is
-dropped and counted per channel, never queued for a decision; acks and results count only for a
-command this session sent, heartbeats only when newer than the last. Every subscription holds
-QUEUE_CAPACITY messages, so that junk on a channel cannot push a real message out of its queue
-before the handler's cheap checks drop the junk.
+them) and warns. It receives through the compiled receive gate (`lc`, gated_lcm.py): on the
+executive's channels only a message with the executive's mac reaches Python, junk and forgeries
+are dropped and counted in C++; then its `inbox` (inbox.py): an ack, result or executive
+heartbeat is taken only once authentic (counted per channel otherwise, never queued for a
+decision), acks and results only for a command this session sent, heartbeats only when newer
+than the last. Every subscription holds QUEUE_CAPACITY messages, so that junk on a channel cannot
+push a real message out of its queue before the gate drops the junk.
 """
 
 from __future__ import annotations
@@ -22,16 +23,15 @@ import os
 import sys
 import threading
 import time
-from dataclasses import dataclass, field
-
-import lcm
 
 import rcc
 
 from . import _channels as channels
 from . import auth
 from . import session_key as session_keys
+from .gated_lcm import GatedLcm
 from .inbox import Inbox
+from .link_records import Exchange, LinkCounters  # noqa: F401 (Exchange: part of this API)
 
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 
@@ -44,8 +44,8 @@ LCM_ROUTE_FIX = (
 RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024
 # Messages LCM holds per subscription before it drops (its default is 30). The real rates are a
 # few per command (acks, results, observations), 4-40 heartbeats/s and, in --fast, ~600 truth or
-# status messages/s: 100,000 is 2 s of a 50,000 packets/s flood on top of them, and the handlers
-# drop junk at its first byte comparison.
+# status messages/s: 100,000 is 2 s of a 50,000 packets/s flood on top of them, and the gate
+# drops junk at its first byte comparison.
 QUEUE_CAPACITY = 100_000
 ACK_QUEUE_CAPACITY = QUEUE_CAPACITY
 MAX_ERRORS_KEPT = 100  # decode error texts kept in LinkCounters.errors (the count goes on)
@@ -81,39 +81,6 @@ class ExecutiveLost(NoExecutive):
     """The watched executive exited, or its heartbeats stopped (watch_executive)."""
 
 
-@dataclass
-class Exchange:
-    """One command and what came back for it."""
-
-    command: rcc.command_t
-    sent_monotonic_s: float
-    encoded: bytes = b""
-    resends: int = 0            # times the same bytes were published again (a lost ack or result)
-    ack: rcc.command_ack_t | None = None
-    ack_monotonic_s: float | None = None
-    result: rcc.motion_result_t | None = None
-
-    @property
-    def round_trip_s(self) -> float | None:
-        if self.ack_monotonic_s is None:
-            return None
-        return self.ack_monotonic_s - self.sent_monotonic_s
-
-
-@dataclass
-class LinkCounters:
-    decode_errors: int = 0
-    unmatched_acks: int = 0
-    duplicate_acks: int = 0
-    duplicate_results: int = 0
-    forged_acks: int = 0      # acks whose mac is not the executive's key's (dropped)
-    forged_results: int = 0   # results likewise
-    forged_heartbeats: int = 0  # executive heartbeats likewise, or replayed (not newer than the last)
-    resends: int = 0
-    executive_heartbeats: int = 0
-    errors: list[str] = field(default_factory=list)
-
-
 def new_session_id() -> int:
     """A random non-zero 63-bit session id (not simulation randomness: no seed applies)."""
     while True:
@@ -137,13 +104,14 @@ class ExecutiveLink:
         try:
             # A large receive buffer: an executive in --fast publishes thousands of messages per
             # second, and the acknowledgements and results among them must not be dropped.
-            self.lc = lcm.LCM(with_receive_buffer(lcm_url))
+            self.lc = GatedLcm(with_receive_buffer(lcm_url), self.key)
         except (RuntimeError, OSError) as error:
             raise LcmUnavailable(f"LCM could not open {lcm_url}: {error}\n{LCM_ROUTE_FIX}") from error
         self.session_id = session_id if session_id is not None else new_session_id()
         self.heartbeat_period_s = heartbeat_period_s
-        self.counters = LinkCounters()
         self.inbox = Inbox(self.key)
+        self.inbox.gate = self.lc
+        self.counters = LinkCounters(inbox=self.inbox)
         self.last_executive_heartbeat: rcc.heartbeat_t | None = None
         self._executive_process = None     # watch_executive: a child process to poll
         self._executive_silence_s: float | None = None
@@ -171,6 +139,7 @@ class ExecutiveLink:
         with self._heartbeat_lock:
             self.key = key
             self.inbox.session_key = key
+            self.lc.set_session_key(key)
 
     @property
     def session_key(self) -> bytes | None:
@@ -254,12 +223,10 @@ class ExecutiveLink:
 
     # -- receiving ---------------------------------------------------------------------------
     def _open(self, channel: str, message_type, data: bytes, fresh: bool = False):
-        """The authentic message (inbox.py), or None: a malformed one is counted in
-        `decode_errors` (a failed decode never takes the process down), a forged one by the
-        caller."""
+        """The authentic message (inbox.py), or None, counted there (a failed decode never takes
+        the process down; its text is kept in `counters.errors`)."""
         message = self.inbox.open(channel, message_type, data, fresh)
         if message is None and self.inbox.last_reason == "malformed":
-            self.counters.decode_errors += 1
             if len(self.counters.errors) < MAX_ERRORS_KEPT:
                 self.counters.errors.append(f"{message_type.__name__} on {channel}: does not decode")
         return message
@@ -267,8 +234,6 @@ class ExecutiveLink:
     def _on_ack(self, channel: str, data: bytes) -> None:
         ack = self._open(channel, rcc.command_ack_t, data)
         if ack is None:
-            if self.inbox.last_reason in ("forged", "long_term_key"):
-                self.counters.forged_acks += 1
             return
         if ack.session_id != self.session_id:
             return  # another session's business, or an anonymous rejection (session 0)
@@ -286,8 +251,6 @@ class ExecutiveLink:
     def _on_result(self, channel: str, data: bytes) -> None:
         result = self._open(channel, rcc.motion_result_t, data)
         if result is None:
-            if self.inbox.last_reason in ("forged", "long_term_key"):
-                self.counters.forged_results += 1
             return
         if result.session_id != self.session_id:
             return
@@ -304,8 +267,6 @@ class ExecutiveLink:
     def _on_heartbeat(self, channel: str, data: bytes) -> None:
         beat = self._open(channel, rcc.heartbeat_t, data, fresh=True)
         if beat is None:
-            if self.inbox.last_reason in ("forged", "long_term_key", "replayed"):
-                self.counters.forged_heartbeats += 1
             return
         self.counters.executive_heartbeats += 1
         self.last_executive_heartbeat = beat

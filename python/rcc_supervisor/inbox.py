@@ -20,12 +20,17 @@ HMAC-SHA256 of the encoding before it with the shared key, cpp/executive/src/sig
     newest one taken on that channel; an older or repeated one is a replay ("replayed").
     Answers (acks, results, observations, images) are bound instead to the (session, seq) of a
     command this session sent (the caller's check, counted as "unbound" when it fails).
-  - `dropped` maps channel -> reason -> count; `total()` sums them. Nothing here raises.
+  - The link's receive gate (gated_lcm.py, `gate`) runs the same length, fingerprint and mac
+    checks in C++ before a message reaches Python, with the rule `gate_rule(channel)` gives; what
+    it drops never reaches `check` and is counted there. `dropped` maps channel -> reason ->
+    count, this inbox's and the gate's together; `total()` sums them. Nothing here raises.
 """
 
 from __future__ import annotations
 
 from collections import defaultdict
+
+import rcc
 
 from . import _channels as channels
 from . import auth
@@ -36,6 +41,19 @@ ANONYMOUS_CHANNELS = frozenset({channels.RCC_COMMAND_ACK, channels.RCC_MOTION_RE
 SESSION_CHANNELS = frozenset({channels.RCC_COMMAND_ACK, channels.RCC_MOTION_RESULT,
                               channels.RCC_OBSERVATION_SRR, channels.RCC_OBSERVATION_SRR2K,
                               channels.RCC_IMAGE_SRR, channels.RCC_IMAGE_SRR2K})
+SUPERVISOR_CHANNELS = frozenset({channels.RCC_COMMAND, channels.RCC_HEARTBEAT_SUPERVISOR,
+                                 channels.RCC_SUPERVISOR_STATE})  # what the supervisor publishes
+
+
+def gate_rule(channel: str) -> tuple[bytes | None, bool, bool]:
+    """The receive gate's rule for a channel: the 8-byte fingerprint of the type the executive
+    publishes on it (None for a channel it does not publish: passed unchecked), whether it carries
+    this session's answers (SESSION_CHANNELS) and whether answers to no session too."""
+    name = channels.TYPES.get(channel)
+    if name is None or channel in SUPERVISOR_CHANNELS:
+        return None, False, False
+    fingerprint = getattr(rcc, name)._get_packed_fingerprint()
+    return fingerprint, channel in SESSION_CHANNELS, channel in ANONYMOUS_CHANNELS
 
 
 def wall_utime_of(data: bytes) -> int:
@@ -52,13 +70,24 @@ class Inbox:
     def __init__(self, key: bytes | None):
         self.key = key
         self.session_key: bytes | None = None  # set by the handshake (session_key.open_session)
-        self.dropped: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
+        self.gate = None  # the link's GatedLcm, whose drops() join this inbox's counts
+        self._counted: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
         self._newest_wall_utime: dict[str, int] = {}
         self.last_reason = ""  # why the last message was dropped
 
     def count(self, channel: str, reason: str) -> None:
-        self.dropped[channel][reason] += 1
+        self._counted[channel][reason] += 1
         self.last_reason = reason
+
+    @property
+    def dropped(self) -> dict[str, dict[str, int]]:
+        """Channel -> reason -> count: this inbox's and the gate's."""
+        merged: dict[str, dict[str, int]] = defaultdict(dict)
+        for source in (self._counted, self.gate.drops() if self.gate is not None else {}):
+            for channel, reasons in source.items():
+                for reason, n in reasons.items():
+                    merged[channel][reason] = merged[channel].get(reason, 0) + n
+        return merged
 
     def check(self, channel: str, message_type, data: bytes, fresh: bool = False) -> bool:
         """True when the bytes are an authentic message of the type (and, with `fresh`, newer than
@@ -109,6 +138,11 @@ class Inbox:
     def total(self, reason: str | None = None) -> int:
         return sum(n for reasons in self.dropped.values() for r, n in reasons.items()
                    if reason is None or r == reason)
+
+    def count_of(self, channel: str, *reasons: str) -> int:
+        """What was dropped on a channel for any of the reasons."""
+        counts = self.dropped.get(channel, {})
+        return sum(counts.get(reason, 0) for reason in reasons)
 
     def summary(self) -> dict[str, dict[str, int]]:
         """Channel -> reason -> count, for a run's summary.json."""

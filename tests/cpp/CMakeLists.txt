@@ -24,7 +24,7 @@ function(rcc_add_gtest name)
   add_dependencies(rcc_cpp_tests ${name})
 endfunction()
 
-foreach(_suite core config sim vision executive)
+foreach(_suite core config sim vision executive gate)
   add_subdirectory(${_suite})
 endforeach()
 

@@ -1,0 +1,95 @@
+"""The supervisor's LCM: what lcm.LCM offers the supervisor (subscribe, unsubscribe, publish,
+handle_timeout) over the compiled receive gate (_core.LcmGate, cpp/gate/include/rcc/gate), which
+checks every message on the executive's channels in C++ before Python sees it.
+
+Contract:
+  - GatedLcm(url, long_term_key): one LCM instance on the URL (RuntimeError when LCM cannot open
+    it). A subscription to a channel the executive publishes (inbox.gate_rule: its type's
+    fingerprint, its key rule) hands its handler only the messages that pass the checks of
+    Inbox.check (length and fingerprint, then the channel key's mac); any other channel (a
+    self-test's, a pattern) hands over every message as lcm.LCM does.
+  - Subscriptions to one channel share one subscription of the gate: a message is checked and
+    counted once, then handed to each handler in the order they subscribed.
+    set_queue_capacity(n) on any of them sets the LCM queue of the channel (the largest asked).
+  - set_session_key(key): from now on answers to this session's commands need the session key's
+    mac (session_key.py), as Inbox's do.
+  - handle_timeout(ms): waits up to ms for a message that passes; the junk handled meanwhile
+    costs C++ only. Returns >0 when it handled anything (the number of LCM messages), 0 when
+    nothing came; OSError on an LCM error. A handler's exception propagates (as lcm.LCM's does);
+    the messages after it in the batch are handed over at the next call.
+  - drops(): channel -> reason -> messages the gate dropped ("malformed", "forged",
+    "long_term_key"); Inbox.summary adds them to its own counts.
+  - publish(channel, data) may be called from any thread (the heartbeat's).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+from . import _core
+from .inbox import gate_rule
+
+
+class Subscription:
+    def __init__(self, owner: GatedLcm, channel: str, handler):
+        self._owner = owner
+        self.channel = channel
+        self.handler = handler
+
+    def set_queue_capacity(self, capacity: int) -> None:
+        self._owner._set_capacity(self.channel, capacity)
+
+
+class GatedLcm:
+    def __init__(self, url: str, long_term_key: bytes | None):
+        self._gate = _core.LcmGate(url)
+        self._long_term_key = long_term_key
+        self._gate.set_keys(long_term_key, None)
+        self._handlers: dict[str, list[Subscription]] = {}
+        self._capacity: dict[str, int] = {}
+        self._pending: deque[tuple[str, str, bytes]] = deque()
+
+    def set_session_key(self, key: bytes | None) -> None:
+        self._gate.set_keys(self._long_term_key, key)
+
+    def subscribe(self, channel: str, handler) -> Subscription:
+        subscription = Subscription(self, channel, handler)
+        if channel not in self._handlers:
+            fingerprint, session, anonymous = gate_rule(channel)
+            self._gate.open(channel, fingerprint, session, anonymous)
+            self._handlers[channel] = []
+        self._handlers[channel].append(subscription)
+        return subscription
+
+    def unsubscribe(self, subscription: Subscription) -> None:
+        handlers = self._handlers.get(subscription.channel, [])
+        if subscription in handlers:
+            handlers.remove(subscription)
+        if not handlers and self._handlers.pop(subscription.channel, None) is not None:
+            self._gate.close(subscription.channel)
+            self._capacity.pop(subscription.channel, None)
+
+    def _set_capacity(self, channel: str, capacity: int) -> None:
+        largest = max(capacity, self._capacity.get(channel, 0))
+        self._capacity[channel] = largest
+        self._gate.set_capacity(channel, largest)
+
+    def publish(self, channel: str, data: bytes) -> None:
+        if self._gate.publish(channel, bytes(data)) != 0:
+            raise OSError(f"LCM could not publish on {channel}")
+
+    def handle_timeout(self, timeout_ms: int) -> int:
+        handled = len(self._pending)
+        if not self._pending:
+            handled, messages = self._gate.wait(int(timeout_ms))
+            if handled < 0:
+                raise OSError("LCM receive failed")
+            self._pending.extend(messages)
+        while self._pending:
+            key, channel, data = self._pending.popleft()
+            for subscription in list(self._handlers.get(key, ())):
+                subscription.handler(channel, data)
+        return handled
+
+    def drops(self) -> dict[str, dict[str, int]]:
+        return self._gate.drops()

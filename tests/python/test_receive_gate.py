@@ -1,0 +1,123 @@
+"""The supervisor's compiled receive gate (gated_lcm.py over _core.LcmGate): junk and forgeries
+on the executive's channels are dropped and counted in C++, and a Python handler gets only
+authentic messages - in-process (memq://) with keys of the test's own, then across processes
+over real LCM: a real rcc-executive answering while tools/lcm_flood.py sends typed junk (the
+channel's fingerprint, a wrong mac) to every channel either side subscribes to."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import rcc
+from rcc_supervisor import _channels as channels
+from rcc_supervisor import auth
+from rcc_supervisor.executive_link import ExecutiveLink
+from rcc_supervisor.gated_lcm import GatedLcm
+from rcc_supervisor.inbox import SUPERVISOR_CHANNELS
+
+KEY = bytes(range(1, 33))
+SESSION_KEY = bytes(range(50, 82))
+WRONG_KEY = bytes(range(2, 34))
+FLOOD = Path(__file__).resolve().parents[2] / "tools" / "lcm_flood.py"
+
+
+def ack(session_id: int, seq: int = 3) -> rcc.command_ack_t:
+    a = rcc.command_ack_t()
+    a.session_id, a.seq, a.accepted = session_id, seq, True
+    return a
+
+
+def collect(lc: GatedLcm, channel: str) -> list[bytes]:
+    got: list[bytes] = []
+    lc.subscribe(channel, lambda _channel, data: got.append(data))
+    return got
+
+
+def drain(lc: GatedLcm) -> None:
+    while lc.handle_timeout(0) > 0:
+        pass
+
+
+def test_only_authentic_truth_reaches_python_and_the_rest_is_counted_in_cpp():
+    lc = GatedLcm("memq://", KEY)
+    got = collect(lc, channels.SIM_TRUTH)
+    genuine = auth.sign(rcc.sim_truth_t(), KEY, wall_utime=5)
+    tampered = bytearray(genuine)
+    tampered[9] ^= 1
+    for data in (b"", b"\x01" * 30, rcc.heartbeat_t._get_packed_fingerprint() + genuine[8:],
+                 auth.sign(rcc.sim_truth_t(), WRONG_KEY, wall_utime=5), bytes(tampered), genuine):
+        lc.publish(channels.SIM_TRUTH, data)
+    drain(lc)
+    assert got == [genuine]
+    assert lc.drops() == {channels.SIM_TRUTH: {"malformed": 3, "forged": 2}}
+
+
+def test_session_answers_need_the_session_key_once_set_and_anonymous_ones_the_long_term_key():
+    lc = GatedLcm("memq://", KEY)
+    got = collect(lc, channels.RCC_COMMAND_ACK)
+    lc.publish(channels.RCC_COMMAND_ACK, auth.sign(ack(7), KEY))  # before the handshake: taken
+    drain(lc)
+    lc.set_session_key(SESSION_KEY)
+    session_answer, anonymous = auth.sign(ack(7), SESSION_KEY), auth.sign(ack(0), KEY)
+    for data in (auth.sign(ack(7), KEY), session_answer, anonymous, auth.sign(ack(0), SESSION_KEY)):
+        lc.publish(channels.RCC_COMMAND_ACK, data)
+    drain(lc)
+    assert got[1:] == [session_answer, anonymous] and len(got) == 3
+    assert lc.drops() == {channels.RCC_COMMAND_ACK: {"long_term_key": 1, "forged": 1}}
+
+
+def test_every_handler_of_a_channel_gets_each_message_once_checked_and_a_raw_channel_passes():
+    lc = GatedLcm("memq://", None)  # insecure: the shape is checked, not the mac
+    first, second = collect(lc, channels.RCC_HEARTBEAT_EXECUTIVE), collect(lc, channels.RCC_HEARTBEAT_EXECUTIVE)
+    raw = collect(lc, "RCC_SELFTEST_ANY")
+    beat = auth.sign(rcc.heartbeat_t(), None)
+    for channel, data in ((channels.RCC_HEARTBEAT_EXECUTIVE, b"junk"), (channels.RCC_HEARTBEAT_EXECUTIVE, beat),
+                          ("RCC_SELFTEST_ANY", b"x")):
+        lc.publish(channel, data)
+    drain(lc)
+    assert first == second == [beat] and raw == [b"x"]
+    assert lc.drops() == {channels.RCC_HEARTBEAT_EXECUTIVE: {"malformed": 1}}
+
+
+def authentic(channel: str, data: bytes, keys: list[bytes]) -> bool:
+    message_type = getattr(rcc, channels.TYPES[channel])
+    return data[:8] == message_type._get_packed_fingerprint() and any(auth.verify(data, k) for k in keys)
+
+
+@pytest.mark.integration
+def test_a_flood_from_another_process_stops_in_the_gate_and_the_real_answers_arrive(executive, lcm_url):
+    flooder = subprocess.Popen([sys.executable, str(FLOOD), "--lcm-url", lcm_url, "--rate", "5000",
+                                "--payload", "typed", "--seconds", "60", "--cpu", "0"],
+                               stdout=subprocess.PIPE, text=True)
+    seen: list[tuple[str, bytes]] = []
+    gated = [c for c in channels.TYPES if c not in SUPERVISOR_CHANNELS]
+    try:
+        with ExecutiveLink(lcm_url, heartbeat_period_s=0.1) as link:
+            for channel in gated:
+                link.lc.subscribe(channel, lambda c, d: seen.append((c, d)))
+            link.wait_for_executive(10.0)
+            link.start_heartbeat()
+            exchanges = [link.request(rcc.command_t.KIND_PING, timeout_s=5.0, resend_after_s=0.5)
+                         for _ in range(5)]
+            for junk in (b"", b"\x00" * 50, rcc.command_ack_t._get_packed_fingerprint() + b"\x01" * 60):
+                link.publish_raw(channels.RCC_COMMAND_ACK, junk)
+            link.spin(1.0)
+            link.stop_heartbeat()
+    finally:
+        flooder.terminate()
+        report = json.loads(flooder.communicate(timeout=10)[0])
+    assert all(e.ack.accepted for e in exchanges)
+    keys = [link.long_term_key, link.session_key]
+    assert seen and all(authentic(c, d, keys) for c, d in seen), "junk reached a Python handler"
+    dropped = link.inbox.summary()
+    flooded = (channels.RCC_COMMAND_ACK, channels.RCC_MOTION_RESULT, channels.RCC_HEARTBEAT_EXECUTIVE,
+               channels.RCC_OBSERVATION_SRR, channels.RCC_OBSERVATION_SRR2K, channels.SIM_TRUTH)
+    assert all(dropped[c].get("forged", 0) > 0 for c in flooded), dropped
+    assert dropped[channels.RCC_COMMAND_ACK]["malformed"] == 2  # the empty one, the wrong fingerprint
+    assert sum(dropped[c].get("forged", 0) for c in flooded) <= report["packets"] + 1  # + the typed one
+    assert link.counters.forged_acks == dropped[channels.RCC_COMMAND_ACK]["forged"]
