@@ -1,0 +1,89 @@
+// The supervisor's UDP multicast receiver of LCM's wire protocol: many packets per system call.
+// LCM's own udpm receiver hands each packet from its thread to the caller through a pipe, about
+// five system calls per message; under a junk flood that is most of a junk packet's cost.
+//
+// Contract (LCM's UDP multicast protocol: a short message is one packet, "LC02", a sequence
+// number, the channel and its NUL, the payload; a longer one is fragments, "LC03", a sequence
+// number, the message size, the fragment's offset, number and count, the channel and its NUL in
+// fragment 0 only, then the data; all big-endian):
+//   - UdpmReceiver(url): joins the group of a udpm:// URL on a socket of its own bound to the
+//     group's port (SO_REUSEADDR: other receivers share it), with the URL's recv_buf_size;
+//     std::runtime_error when it cannot.
+//   - receive(timeout_ms, sink): waits up to timeout_ms for a packet, then reads what is queued
+//     (recvmmsg, kBatch packets per call) and hands sink.message(channel, data, size) every
+//     complete message on a channel sink.wants(channel): a short one at once, a fragmented one
+//     when its last fragment has come. Returns the packets read, or -1 on a socket error.
+//   - A packet that is not LCM's (too short, another magic, no NUL within 64 bytes of channel,
+//     a fragment outside its message) is counted in not_lcm(). A message of a wanted channel
+//     left incomplete when kMaxPartial messages are being reassembled (the oldest goes) or
+//     larger than kMaxMessageBytes goes to sink.incomplete(channel). LcmReassembler does the
+//     framing alone (no socket), packet by packet.
+//   - Not thread-safe: one caller at a time (lcm_gate.h serializes them).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rcc::gate {
+
+// LCM's framing, packet by packet: complete messages out (see the contract above).
+class LcmReassembler {
+ public:
+  static constexpr std::size_t kMaxPartial = 64;
+  static constexpr uint32_t kMaxMessageBytes = 64u << 20;
+
+  struct Sink {
+    virtual ~Sink() = default;
+    virtual bool wants(const std::string& channel) = 0;
+    virtual void message(const std::string& channel, const uint8_t* data, std::size_t size) = 0;
+    virtual void incomplete(const std::string& channel) = 0;
+  };
+
+  /// One packet from `sender` (any number naming the sender's address and port).
+  void feed(const uint8_t* bytes, std::size_t size, uint64_t sender, Sink& sink);
+  uint64_t not_lcm() const { return not_lcm_; }
+
+ private:
+  struct Partial {
+    std::string channel;
+    std::vector<uint8_t> data;
+    std::vector<bool> got;
+    uint32_t missing = 0;
+  };
+  using PartialKey = std::pair<uint64_t, uint32_t>;  // sender, sequence number
+
+  void fragment(const uint8_t* bytes, std::size_t size, uint64_t sender, Sink& sink);
+  Partial* start_partial(const PartialKey& key, const std::string& channel, uint32_t size, uint16_t count,
+                         Sink& sink);
+  void finish(const PartialKey& key, Sink& sink);
+
+  uint64_t not_lcm_ = 0;
+  std::map<PartialKey, Partial> partial_;
+  std::deque<PartialKey> order_;  // oldest first
+};
+
+class UdpmReceiver {
+ public:
+  static constexpr int kBatch = 64;
+  using Sink = LcmReassembler::Sink;
+
+  explicit UdpmReceiver(const std::string& url);
+  ~UdpmReceiver();
+  UdpmReceiver(const UdpmReceiver&) = delete;
+  UdpmReceiver& operator=(const UdpmReceiver&) = delete;
+
+  int receive(int timeout_ms, Sink& sink);
+  uint64_t not_lcm() const { return reassembler_.not_lcm(); }
+
+ private:
+  int fd_ = -1;
+  std::vector<uint8_t> buffers_;
+  LcmReassembler reassembler_;
+};
+
+}  // namespace rcc::gate
