@@ -1,7 +1,8 @@
 """RCC supervisor: the alignment state machine, the mission, the `rcc` CLI and the tools.
 
-The supervisor talks to `rcc-executive` over LCM only. The compiled module `_core` (control
-laws, config, world, vision) and the generated `_channels` live beside this file once built; in
+The supervisor talks to `rcc-executive` over LCM only, receiving through the compiled receive
+gate (gated_lcm.py). The compiled module `_core` (control laws, config, world, vision, the gate)
+and the generated `_channels` live beside this file once built; in
 a source checkout, `PYTHONPATH=python:build/<dir>/pythonpath` finds them there (see below).
 """
 
