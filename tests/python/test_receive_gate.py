@@ -7,6 +7,9 @@ channel's fingerprint, a wrong mac) to every channel either side subscribes to."
 from __future__ import annotations
 
 import json
+import os
+import re
+import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -82,6 +85,29 @@ def test_every_handler_of_a_channel_gets_each_message_once_checked_and_a_raw_cha
     drain(lc)
     assert first == second == [beat] and raw == [b"x"]
     assert lc.drops() == {channels.RCC_HEARTBEAT_EXECUTIVE: {"malformed": 1}}
+
+
+@pytest.mark.integration
+def test_over_udpm_a_fragmented_message_is_joined_then_checked_and_other_packets_counted(lcm_url):
+    gate = GatedLcm(lcm_url, KEY)
+    got = collect(gate, channels.RCC_IMAGE_SRR)
+    sender = GatedLcm(lcm_url, KEY)  # another socket: what a second process would send
+    image = rcc.image_t()
+    image.rover, image.camera, image.format = "srr", "left", rcc.image_t.FORMAT_PNG
+    image.data = os.urandom(50_000)  # LCM sends it as 35 or so fragments
+    image.size = len(image.data)
+    genuine, forged = auth.sign(image, KEY, wall_utime=1), auth.sign(image, WRONG_KEY, wall_utime=1)
+    for data in (forged, genuine):
+        sender.publish(channels.RCC_IMAGE_SRR, data)
+    group, port = re.match(r"udpm://([0-9.]+):(\d+)", lcm_url).groups()
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as raw:  # not LCM's framing at all
+        raw.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 0)
+        raw.sendto(b"junk, no magic", (group, int(port)))
+    for _ in range(40):
+        if gate.handle_timeout(50) == 0 and got:
+            break
+    assert got == [genuine]
+    assert gate.drops() == {channels.RCC_IMAGE_SRR: {"forged": 1}, "(not LCM)": {"malformed": 1}}
 
 
 def authentic(channel: str, data: bytes, keys: list[bytes]) -> bool:
