@@ -4,13 +4,12 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
-#include <thread>
 
 namespace rcc::gate {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr auto kJunkPause = std::chrono::duration_cast<Clock::duration>(std::chrono::microseconds(LcmGate::kJunkPauseUs));
+constexpr int kIdleWaitMs = 50;  // the receive thread sees a stop within this
 
 int milliseconds_until(Clock::time_point deadline) {
   const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
@@ -25,10 +24,15 @@ bool plain_channel(const std::string& key) {
 
 LcmGate::LcmGate(const std::string& url) : lcm_(url) {
   if (!lcm_.good()) throw std::runtime_error("LCM could not open " + url);
-  if (url.rfind("udpm://", 0) == 0) udpm_ = std::make_unique<UdpmReceiver>(url);
+  if (url.rfind("udpm://", 0) == 0) {
+    udpm_ = std::make_unique<UdpmReceiver>(url);
+    receiver_ = std::thread([this] { receive_loop(); });
+  }
 }
 
 LcmGate::~LcmGate() {
+  stop_ = true;
+  if (receiver_.joinable()) receiver_.join();
   std::lock_guard<std::mutex> lock(mutex_);
   for (auto& [key, entry] : entries_) {
     if (entry->subscription != nullptr) lcm_.unsubscribe(entry->subscription);
@@ -64,9 +68,9 @@ void LcmGate::close(const std::string& key) {
 void LcmGate::set_capacity(const std::string& key, int capacity) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = entries_.find(key);
-  if (found != entries_.end() && found->second->subscription != nullptr) {
-    found->second->subscription->setQueueCapacity(capacity);
-  }
+  if (found == entries_.end()) return;
+  found->second->capacity = static_cast<std::size_t>(std::max(1, capacity));
+  if (found->second->subscription != nullptr) found->second->subscription->setQueueCapacity(capacity);
 }
 
 void LcmGate::set_keys(const Keys& keys) {
@@ -75,32 +79,60 @@ void LcmGate::set_keys(const Keys& keys) {
 }
 
 LcmGate::Batch LcmGate::wait(int timeout_ms) {
+  if (!udpm_) return wait_for_lcm(timeout_ms);
+  std::unique_lock<std::mutex> lock(mutex_);
+  const Clock::time_point deadline = Clock::now() + std::chrono::milliseconds(std::max(0, timeout_ms));
+  arrived_.wait_until(lock, deadline, [this] { return !pending_.empty() || failed_.load(); });
+  Batch batch;
+  batch.messages.swap(pending_);
+  for (auto& [key, entry] : entries_) entry->queued = 0;
+  batch.status = failed_ ? -1 : static_cast<int>(batch.messages.size());
+  return batch;
+}
+
+LcmGate::Batch LcmGate::wait_for_lcm(int timeout_ms) {
   std::lock_guard<std::mutex> lock(mutex_);
   const Clock::time_point deadline = Clock::now() + std::chrono::milliseconds(std::max(0, timeout_ms));
   Batch batch;
   while (pending_.empty() && batch.status < kMaxPerWait) {
     const int left_ms = milliseconds_until(deadline);
-    const int handled = receive(left_ms);
+    const int handled = lcm_.handleTimeout(left_ms);
     if (handled < 0) {
       batch.status = -1;
       break;
     }
     if (handled == 0) break;  // nothing more within the time
-    batch.status += handled;
+    ++batch.status;
     if (left_ms == 0 && timeout_ms > 0) break;  // the time is up: junk alone does not extend it
-    if (pending_.empty() && udpm_ && handled < UdpmReceiver::kBatch) {
-      // Junk only, fewer than a batch: let packets gather rather than wake for each one.
-      std::this_thread::sleep_for(std::min(kJunkPause, deadline - Clock::now()));
-    }
   }
   batch.messages.swap(pending_);
+  for (auto& [key, entry] : entries_) entry->queued = 0;
   return batch;
 }
 
-int LcmGate::receive(int timeout_ms) {
-  if (udpm_) return udpm_->receive(timeout_ms, *this);
-  const int handled = lcm_.handleTimeout(timeout_ms);
-  return handled > 0 ? 1 : handled;
+void LcmGate::receive_loop() {
+  while (!stop_) {
+    const int ready = udpm_->readable(kIdleWaitMs);
+    if (ready <= 0) {
+      if (ready < 0) failed_ = true;
+      continue;
+    }
+    int read = 0;
+    bool passed = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const std::size_t before = pending_.size();
+      read = udpm_->read(*this);
+      passed = pending_.size() > before;
+    }
+    if (read < 0) failed_ = true;
+    if (passed || read < 0) {
+      arrived_.notify_all();
+    } else if (read < UdpmReceiver::kBatch) {
+      // Junk only, fewer than a batch: let packets gather rather than wake for each one.
+      std::this_thread::sleep_for(std::chrono::microseconds(kJunkPauseUs));
+    }
+  }
 }
 
 int LcmGate::publish(const std::string& channel, const uint8_t* data, std::size_t size) {
@@ -126,7 +158,7 @@ bool LcmGate::wants(const std::string& channel) {
 }
 
 void LcmGate::message(const std::string& channel, const uint8_t* data, std::size_t size) {
-  for (const auto& [key, entry] : entries_) {
+  for (auto& [key, entry] : entries_) {
     if (key == channel || (entry->pattern && std::regex_match(channel, *entry->pattern))) {
       take(*entry, data, size, channel);
     }
@@ -135,12 +167,17 @@ void LcmGate::message(const std::string& channel, const uint8_t* data, std::size
 
 void LcmGate::incomplete(const std::string& channel) { ++drops_[channel]["malformed"]; }
 
-void LcmGate::take(const Entry& entry, const uint8_t* data, std::size_t size, const std::string& channel) {
+void LcmGate::take(Entry& entry, const uint8_t* data, std::size_t size, const std::string& channel) {
   const Verdict verdict = check(entry.rule, keys_, data, size);
   if (verdict != Verdict::kPass) {
     ++drops_[channel][reason(verdict)];
     return;
   }
+  if (udpm_ && entry.queued >= entry.capacity) {
+    ++drops_[channel]["queue_full"];
+    return;
+  }
+  ++entry.queued;
   pending_.push_back(Delivery{entry.key, channel, std::vector<uint8_t>(data, data + size)});
 }
 

@@ -93,11 +93,14 @@ UdpmReceiver::~UdpmReceiver() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-int UdpmReceiver::receive(int timeout_ms, Sink& sink) {
+int UdpmReceiver::readable(int timeout_ms) {
   pollfd ready{fd_, POLLIN, 0};
   const int polled = ::poll(&ready, 1, std::max(0, timeout_ms));
   if (polled < 0) return errno == EINTR ? 0 : -1;
-  if (polled == 0) return 0;
+  return polled;
+}
+
+int UdpmReceiver::read(Sink& sink) {
   mmsghdr messages[kBatch];
   iovec vectors[kBatch];
   sockaddr_in senders[kBatch];

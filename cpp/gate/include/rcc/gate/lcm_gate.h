@@ -3,30 +3,33 @@
 //
 // Contract:
 //   - LcmGate(url): one LCM instance on `url`, which publishes (std::runtime_error when LCM
-//     cannot open it). On a udpm:// URL the gate receives through its own socket
-//     (udpm_receiver.h: many packets per system call); on any other (memq://) through LCM's
-//     subscriptions.
+//     cannot open it). On a udpm:// URL the gate receives on a socket of its own
+//     (udpm_receiver.h: many packets per system call) in a thread of its own, which reads the
+//     socket whenever packets wait, whatever the caller is doing, and checks them at once, so
+//     that junk never fills the kernel's buffer while the caller is busy; while only junk
+//     arrives (a read of fewer than a batch, none passed) it pauses kJunkPauseUs before the
+//     next read, so that a flood is read in batches rather than one wake-up per packet (a real
+//     message then waits at most that long more; without junk, not at all). On any other URL
+//     (memq://) it receives through LCM's subscriptions, in wait().
 //   - open(key, rule): a subscription to `key` (a channel name, or a regular expression matched
 //     against the whole name, as LCM's) whose messages are checked by `rule`; opening a key
 //     again replaces its rule. close(key) ends it (messages of it not yet taken are dropped
-//     uncounted: nobody listens any more). set_capacity(key, n): the LCM queue length of its
-//     subscription (without LCM's receiver, nothing queues beyond the kernel's buffer).
+//     uncounted: nobody listens any more). set_capacity(key, n): how many passed messages of
+//     the key wait for wait() (default kDefaultCapacity on udpm; LCM's queue otherwise); one
+//     more is dropped and counted as "queue_full".
 //   - set_keys(keys): the keys the next checks use.
-//   - wait(timeout_ms): handles LCM messages until one passes, an LCM error, or timeout_ms has
-//     passed (with timeout_ms 0: what is already queued, at most kMaxPerWait messages). Returns
-//     the passed messages in arrival order, each with its subscription's key, and a status: -1 on
-//     an LCM error, else the number of messages handled (junk included). On udpm, while only
-//     junk arrives (a read of fewer than a batch, none passed) it pauses kJunkPauseUs before the
-//     next read, so that a flood is read in batches rather than one wake-up per packet: a real
-//     message waits at most that long more under a flood, and not at all without one.
+//   - wait(timeout_ms): the passed messages in arrival order, each with its subscription's key,
+//     as soon as there is one, or none after timeout_ms; status: -1 on a socket or LCM error,
+//     else the number of messages returned (through LCM: the number handled, junk included).
 //   - A message that fails is never returned: drops() counts it on its channel under its
 //     verdict's reason (packet_gate.h: reason()); a fragmented one left incomplete as
 //     "malformed"; packets that are not LCM's as "malformed" on the channel "(not LCM)".
 //   - publish(channel, data, size): LCM's publish (thread-safe, as LCM's is). Every other call
-//     holds one mutex for its duration (a wait in one thread delays an open in another until it
-//     returns).
+//     and the receive thread's checks hold one mutex (never while waiting for packets).
 #pragma once
 
+#include <atomic>
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -35,6 +38,7 @@
 #include <optional>
 #include <regex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <lcm/lcm-cpp.hpp>
@@ -48,6 +52,7 @@ class LcmGate : private UdpmReceiver::Sink {
  public:
   static constexpr int kMaxPerWait = 10000;
   static constexpr int kJunkPauseUs = 1000;
+  static constexpr std::size_t kDefaultCapacity = 100000;
 
   struct Delivery {
     std::string key;
@@ -80,10 +85,13 @@ class LcmGate : private UdpmReceiver::Sink {
     Rule rule;
     std::optional<std::regex> pattern;  // a key that is not a plain channel name
     lcm::Subscription* subscription = nullptr;
+    std::size_t capacity = kDefaultCapacity;
+    std::size_t queued = 0;  // passed, not yet taken by wait()
     void handle(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   };
-  void take(const Entry& entry, const uint8_t* data, std::size_t size, const std::string& channel);
-  int receive(int timeout_ms);
+  void take(Entry& entry, const uint8_t* data, std::size_t size, const std::string& channel);
+  Batch wait_for_lcm(int timeout_ms);
+  void receive_loop();
   bool wants(const std::string& channel) override;
   void message(const std::string& channel, const uint8_t* data, std::size_t size) override;
   void incomplete(const std::string& channel) override;
@@ -91,10 +99,14 @@ class LcmGate : private UdpmReceiver::Sink {
   lcm::LCM lcm_;
   std::unique_ptr<UdpmReceiver> udpm_;  // on a udpm:// URL
   mutable std::mutex mutex_;
+  std::condition_variable arrived_;
   std::map<std::string, std::unique_ptr<Entry>> entries_;
   Keys keys_;
   DropCounts drops_;
   std::vector<Delivery> pending_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> failed_{false};
+  std::thread receiver_;  // on a udpm:// URL: receive_loop()
 };
 
 }  // namespace rcc::gate

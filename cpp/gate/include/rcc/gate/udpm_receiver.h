@@ -9,10 +9,11 @@
 //   - UdpmReceiver(url): joins the group of a udpm:// URL on a socket of its own bound to the
 //     group's port (SO_REUSEADDR: other receivers share it), with the URL's recv_buf_size;
 //     std::runtime_error when it cannot.
-//   - receive(timeout_ms, sink): waits up to timeout_ms for a packet, then reads what is queued
-//     (recvmmsg, kBatch packets per call) and hands sink.message(channel, data, size) every
-//     complete message on a channel sink.wants(channel): a short one at once, a fragmented one
-//     when its last fragment has come. Returns the packets read, or -1 on a socket error.
+//   - readable(timeout_ms): 1 once a packet waits, 0 after timeout_ms, -1 on a socket error.
+//   - read(sink): reads what is queued without waiting (recvmmsg, at most kBatch packets) and
+//     hands sink.message(channel, data, size) every complete message on a channel
+//     sink.wants(channel): a short one at once, a fragmented one when its last fragment has
+//     come. Returns the packets read, or -1 on a socket error.
 //   - A packet that is not LCM's (too short, another magic, no NUL within 64 bytes of channel,
 //     a fragment outside its message) is counted in not_lcm(). A message of a wanted channel
 //     left incomplete when kMaxPartial messages are being reassembled (the oldest goes) or
@@ -77,7 +78,8 @@ class UdpmReceiver {
   UdpmReceiver(const UdpmReceiver&) = delete;
   UdpmReceiver& operator=(const UdpmReceiver&) = delete;
 
-  int receive(int timeout_ms, Sink& sink);
+  int readable(int timeout_ms);
+  int read(Sink& sink);
   uint64_t not_lcm() const { return reassembler_.not_lcm(); }
 
  private:
