@@ -10,15 +10,18 @@ Contract:
     self-test's, a pattern) hands over every message as lcm.LCM does.
   - Subscriptions to one channel share one subscription of the gate: a message is checked and
     counted once, then handed to each handler in the order they subscribed.
-    set_queue_capacity(n) on any of them sets the LCM queue of the channel (the largest asked).
+    set_queue_capacity(n) on any of them sets how many passed messages of the channel may wait
+    for handle_timeout (the largest asked; one more is dropped and counted as "queue_full").
+  - On udpm the gate's own thread reads the socket and checks every packet as it comes, whatever
+    this process is doing (lcm_gate.h), so that junk never fills the kernel's buffer.
   - set_session_key(key): from now on answers to this session's commands need the session key's
     mac (session_key.py), as Inbox's do.
-  - handle_timeout(ms): waits up to ms for a message that passes; the junk handled meanwhile
-    costs C++ only. Returns >0 when it handled anything (the number of LCM messages), 0 when
-    nothing came; OSError on an LCM error. A handler's exception propagates (as lcm.LCM's does);
-    the messages after it in the batch are handed over at the next call.
+  - handle_timeout(ms): waits up to ms for a message that passes and hands every one that has
+    passed to its handlers; junk costs C++ only. Returns >0 when it handled anything, 0 when
+    nothing came; OSError on a socket or LCM error. A handler's exception propagates (as
+    lcm.LCM's does); the messages after it in the batch are handed over at the next call.
   - drops(): channel -> reason -> messages the gate dropped ("malformed", "forged",
-    "long_term_key"); Inbox.summary adds them to its own counts.
+    "long_term_key", "queue_full"); Inbox.summary adds them to its own counts.
   - publish(channel, data) may be called from any thread (the heartbeat's).
 """
 
