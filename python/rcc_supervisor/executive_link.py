@@ -42,10 +42,10 @@ LCM_ROUTE_FIX = (
 )
 
 RECEIVE_BUFFER_BYTES = 8 * 1024 * 1024
-# Messages LCM holds per subscription before it drops (its default is 30). The real rates are a
-# few per command (acks, results, observations), 4-40 heartbeats/s and, in --fast, ~600 truth or
-# status messages/s: 100,000 is 2 s of a 50,000 packets/s flood on top of them, and the gate
-# drops junk at its first byte comparison.
+# Authentic messages the gate holds per subscription until Python takes them (LCM's default queue
+# is 30). The real rates are a few per command (acks, results, observations), 4-40 heartbeats/s
+# and, in --fast, ~600 truth or status messages/s; junk takes no place (the gate drops it at its
+# first byte comparison).
 QUEUE_CAPACITY = 100_000
 ACK_QUEUE_CAPACITY = QUEUE_CAPACITY
 MAX_ERRORS_KEPT = 100  # decode error texts kept in LinkCounters.errors (the count goes on)
