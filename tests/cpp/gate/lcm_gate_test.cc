@@ -8,18 +8,15 @@
 
 #include <gtest/gtest.h>
 
+#include "test_keys.h"
+
 namespace rcc::gate {
 namespace {
 
 using executive::MacKey;
+using test_keys::key_of;
 
 constexpr Fingerprint kFingerprint{9, 8, 7, 6, 5, 4, 3, 2};
-
-MacKey key_of(uint8_t first) {
-  MacKey key{};
-  for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<uint8_t>(first + i);
-  return key;
-}
 
 std::vector<uint8_t> signed_message(uint8_t payload, const MacKey& key) {
   std::vector<uint8_t> bytes(kFingerprint.begin(), kFingerprint.end());

@@ -7,18 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include "test_keys.h"
+
 namespace rcc::gate {
 namespace {
 
 using executive::MacKey;
+using test_keys::key_of;
 
 constexpr Fingerprint kFingerprint{1, 2, 3, 4, 5, 6, 7, 8};
-
-MacKey key_of(uint8_t first) {
-  MacKey key{};
-  for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<uint8_t>(first + i);
-  return key;
-}
 
 // The fingerprint, 8 bytes of utime, the session id, a payload, a wall_utime and the mac.
 std::vector<uint8_t> message(uint8_t session_byte, const MacKey* key) {
