@@ -73,6 +73,7 @@ RoverStack::RoverStack(core::RoverId id, const config::RccConfig& config,
       steering_(config.control.steering),
       settle_(config.control.steering.settle),
       pace_(config.control.steering.leader_pace),
+      crab_heading_(config.control.steering.crab_heading),
       both_wrists_along_(config.control.steering.drive_along_both_wrists),
       first_step_mps_{config.control.drive.max_step_cmps * 0.01, config.control.crab.max_step_cmps * 0.01} {}
 
@@ -140,6 +141,7 @@ void RoverStack::begin(int64_t motion_id, const core::WheelOdometry& odometry, b
   commanded_speed_ = 0.0;
   follower_.end_motion();
   steering_.begin();
+  crab_heading_.begin(odometry.gyro_yaw_rad);
   settle_start_s_ = -1.0;
 }
 
@@ -254,6 +256,7 @@ RoverStack::TickPlan RoverStack::follow(double now_s, const core::WheelOdometry&
   } else {
     plan.command = move(now_s, action, remaining, plan);
     steer(action, plan.command);
+    hold_crab_heading(action, odometry, plan.command);
   }
   if (finished_ || safety_.tripped()) {
     plan.command = core::BodyVelocityCommand{};
@@ -393,6 +396,13 @@ void RoverStack::steer(const TeamAction& action, core::BodyVelocityCommand& comm
   command.vx_mps += step.dvx_mps;
   command.vy_mps += step.dvy_mps;
   command.yaw_rate_radps += step.dyaw_radps;
+}
+
+void RoverStack::hold_crab_heading(const TeamAction& action, const core::WheelOdometry& odometry,
+                                   core::BodyVelocityCommand& command) noexcept {
+  const MotionRequest& r = action.request;
+  if (r.kind != MotionKind::kCrab || !steered(r)) return;
+  command.yaw_rate_radps += crab_heading_.yaw_rate_radps(odometry.gyro_yaw_rad);
 }
 
 core::BodyVelocityCommand RoverStack::body_command(const MotionRequest& r, double direction,

@@ -8,6 +8,7 @@ rcc_add_gtest(rcc_core_test
     formation_steering_test.cc
     formation_settle_test.cc
     leader_pace_test.cc
+    crab_heading_hold_test.cc
     formation_steering_loop_test.cc
     ft_averager_test.cc
     safety_monitor_test.cc

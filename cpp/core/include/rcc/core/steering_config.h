@@ -83,6 +83,9 @@ struct SteeringConfig {
   SteeringChannelConfig along_turn{0.3, 0.03, 3.0, 0.35, 0.01, "N·m", "rad"};
   /// Heading, every formation motion: a curvature (1/m) against E_H = E_D,L − E_D,F (N·m).
   SteeringChannelConfig heading{0.15, 0.0, 0.0, 0.3, 0.05, "N·m", "1/m"};
+  /// Heading hold, crabs, both rovers: a yaw rate (rad/s) against the gyro heading's change
+  /// since the crab began (rad, crab_heading_hold.h).
+  SteeringChannelConfig crab_heading{0.5, 0.02, 0.5, 0.02, 0.002, "rad", "rad/s"};
   /// After a team turn: the follower's settle against the along-arc error.
   SettleConfig settle;
   /// The leader's pace against its own wrist's load.
@@ -96,6 +99,7 @@ struct SteeringConfig {
     v.section("along_crab", along_crab);
     v.section("along_turn", along_turn);
     v.section("heading", heading);
+    v.section("crab_heading", crab_heading);
     v.section("settle", settle);
     v.section("leader_pace", leader_pace);
     v.flag("drive_along_both_wrists", drive_along_both_wrists);

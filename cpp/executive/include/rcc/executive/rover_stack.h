@@ -38,6 +38,7 @@
 #include <cstdint>
 
 #include "rcc/config/rcc_config.h"
+#include "rcc/core/crab_heading_hold.h"
 #include "rcc/core/follower_velocity.h"
 #include "rcc/core/formation_settle.h"
 #include "rcc/core/formation_steering.h"
@@ -162,6 +163,9 @@ class RoverStack {
   /// The follower's steering corrections added to `command` (formation_steering.h), when the
   /// motion asks for the steering law.
   void steer(const TeamAction& action, core::BodyVelocityCommand& command) noexcept;
+  // Both rovers of a steered crab: hold the crab's starting gyro heading (crab_heading_hold.h).
+  void hold_crab_heading(const TeamAction& action, const core::WheelOdometry& odometry,
+                         core::BodyVelocityCommand& command) noexcept;
   /// After a steering-law team turn whose leader is done: the follower's settle against the
   /// along-arc and spacing errors (formation_settle.h) into plan; false once settled, timed out or not asked.
   bool settle(double now_s, const TeamAction& action, TickPlan& plan) noexcept;
@@ -185,6 +189,7 @@ class RoverStack {
   core::FormationSteering steering_;
   core::FormationSettle settle_;
   core::LeaderPaceConfig pace_;
+  core::CrabHeadingHold crab_heading_;
   bool both_wrists_along_ = true;
   std::array<double, 2> first_step_mps_;  // ΔV_MAX of the drive and crab laws, m/s
   bool tick_ready_ = false;
