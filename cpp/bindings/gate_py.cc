@@ -87,6 +87,8 @@ void init_gate(py::module_& m) {
            "The long-term and session keys (32 bytes each, or None) the next checks use")
       .def("wait", &wait, py::arg("timeout_ms"),
            "Handle messages until one passes or timeout_ms: (status, [(key, channel, bytes)])")
+      .def("shutdown", &LcmGate::shutdown, kRelease,
+           "End the receive thread, close the socket and the subscriptions")
       .def("publish", &publish, py::arg("channel"), py::arg("data"), "LCM publish (thread-safe)")
       .def("drops", &LcmGate::drops, kRelease, "channel -> reason -> messages dropped");
 }

@@ -157,6 +157,7 @@ class ExecutiveLink:
         for subscription in self._subscriptions:
             self.lc.unsubscribe(subscription)
         self._subscriptions = []
+        self.lc.close()  # the gate's receive thread and socket
 
     def __enter__(self) -> ExecutiveLink:
         return self

@@ -23,6 +23,9 @@ Contract:
   - drops(): channel -> reason -> messages the gate dropped ("malformed", "forged",
     "long_term_key", "queue_full"); Inbox.summary adds them to its own counts.
   - publish(channel, data) may be called from any thread (the heartbeat's).
+  - close(): the gate's receive thread ends and its socket closes; afterwards subscribe and
+    handle_timeout raise OSError naming the closed link, drops() still reports, publish still
+    publishes (a last STOP may follow). Closing twice is harmless.
 """
 
 from __future__ import annotations
@@ -51,11 +54,19 @@ class GatedLcm:
         self._handlers: dict[str, list[Subscription]] = {}
         self._capacity: dict[str, int] = {}
         self._pending: deque[tuple[str, str, bytes]] = deque()
+        self._closed = False
+
+    def close(self) -> None:
+        self._closed = True
+        self._pending.clear()
+        self._gate.shutdown()
 
     def set_session_key(self, key: bytes | None) -> None:
         self._gate.set_keys(self._long_term_key, key)
 
     def subscribe(self, channel: str, handler) -> Subscription:
+        if self._closed:
+            raise OSError(f"the supervisor's LCM is closed: cannot subscribe to {channel}")
         subscription = Subscription(self, channel, handler)
         if channel not in self._handlers:
             fingerprint, session, anonymous = gate_rule(channel)
@@ -82,6 +93,8 @@ class GatedLcm:
             raise OSError(f"LCM could not publish on {channel}")
 
     def handle_timeout(self, timeout_ms: int) -> int:
+        if self._closed:
+            raise OSError("the supervisor's LCM is closed: nothing more is received")
         handled = len(self._pending)
         if not self._pending:
             handled, messages = self._gate.wait(int(timeout_ms))

@@ -110,6 +110,39 @@ def test_over_udpm_a_fragmented_message_is_joined_then_checked_and_other_packets
     assert gate.drops() == {channels.RCC_IMAGE_SRR: {"forged": 1}, "(not LCM)": {"malformed": 1}}
 
 
+def open_sockets() -> set[str]:
+    fds = Path("/proc/self/fd")
+    return {os.readlink(fds / fd) for fd in os.listdir(fds)
+            if os.path.exists(fds / fd) and os.readlink(fds / fd).startswith("socket:")}
+
+
+def threads() -> int:
+    return len(os.listdir("/proc/self/task"))
+
+
+@pytest.mark.integration
+def test_a_closed_link_ends_the_gates_thread_and_closes_its_socket_and_keeps_its_counts(lcm_url):
+    before_sockets, before_threads = open_sockets(), threads()
+    link = ExecutiveLink(lcm_url, key=KEY)
+    assert threads() > before_threads, "the gate receives on a thread of its own"
+    group, port = re.match(r"udpm://([0-9.]+):(\d+)", lcm_url).groups()
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as raw:
+        raw.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 0)
+        raw.sendto(b"junk, no magic", (group, int(port)))
+    for _ in range(40):
+        link.lc.handle_timeout(25)
+        if link.lc.drops():
+            break
+    gate_sockets = open_sockets() - before_sockets
+    link.close()
+    assert threads() == before_threads, "the receive thread ends with the link"
+    assert open_sockets() & gate_sockets < gate_sockets, "the gate's own receive socket is closed"
+    assert link.lc.drops() == {"(not LCM)": {"malformed": 1}}, "what was counted is still reported"
+    with pytest.raises(OSError, match="closed"):
+        link.lc.handle_timeout(0)
+    link.close()  # twice: harmless
+
+
 def authentic(channel: str, data: bytes, keys: list[bytes]) -> bool:
     message_type = getattr(rcc, channels.TYPES[channel])
     return data[:8] == message_type._get_packed_fingerprint() and any(auth.verify(data, k) for k in keys)

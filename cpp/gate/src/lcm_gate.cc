@@ -30,17 +30,25 @@ LcmGate::LcmGate(const std::string& url) : lcm_(url) {
   }
 }
 
-LcmGate::~LcmGate() {
+LcmGate::~LcmGate() { shutdown(); }
+
+void LcmGate::shutdown() {
   stop_ = true;
   if (receiver_.joinable()) receiver_.join();
   std::lock_guard<std::mutex> lock(mutex_);
+  if (udpm_) not_lcm_ = udpm_->not_lcm();
+  udpm_.reset();  // its socket closes here
   for (auto& [key, entry] : entries_) {
     if (entry->subscription != nullptr) lcm_.unsubscribe(entry->subscription);
+    entry->subscription = nullptr;
   }
+  shut_ = true;
+  arrived_.notify_all();
 }
 
 void LcmGate::open(const std::string& key, const Rule& rule) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (shut_) throw std::logic_error("the receive gate is shut down: cannot subscribe to " + key);
   auto& entry = entries_[key];
   if (entry) {
     entry->rule = rule;
@@ -79,6 +87,7 @@ void LcmGate::set_keys(const Keys& keys) {
 }
 
 LcmGate::Batch LcmGate::wait(int timeout_ms) {
+  if (shut_) return Batch{-1, {}};
   if (!udpm_) return wait_for_lcm(timeout_ms);
   std::unique_lock<std::mutex> lock(mutex_);
   const Clock::time_point deadline = Clock::now() + std::chrono::milliseconds(std::max(0, timeout_ms));
@@ -142,7 +151,8 @@ int LcmGate::publish(const std::string& channel, const uint8_t* data, std::size_
 LcmGate::DropCounts LcmGate::drops() const {
   std::lock_guard<std::mutex> lock(mutex_);
   DropCounts counts = drops_;
-  if (udpm_ && udpm_->not_lcm() > 0) counts["(not LCM)"]["malformed"] = udpm_->not_lcm();
+  const uint64_t not_lcm = udpm_ ? udpm_->not_lcm() : not_lcm_;
+  if (not_lcm > 0) counts["(not LCM)"]["malformed"] = not_lcm;
   return counts;
 }
 

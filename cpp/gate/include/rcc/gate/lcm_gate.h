@@ -24,6 +24,9 @@
 //   - A message that fails is never returned: drops() counts it on its channel under its
 //     verdict's reason (packet_gate.h: reason()); a fragmented one left incomplete as
 //     "malformed"; packets that are not LCM's as "malformed" on the channel "(not LCM)".
+//   - shutdown(): the receive thread ends and the gate's socket and subscriptions close (the
+//     destructor does it too); afterwards wait() returns status -1 at once, open() throws
+//     std::logic_error, drops() still reports what was counted, publish() still publishes.
 //   - publish(channel, data, size): LCM's publish (thread-safe, as LCM's is). Every other call
 //     and the receive thread's checks hold one mutex (never while waiting for packets).
 #pragma once
@@ -75,6 +78,7 @@ class LcmGate : private UdpmReceiver::Sink {
   void set_capacity(const std::string& key, int capacity);
   void set_keys(const Keys& keys);
   Batch wait(int timeout_ms);
+  void shutdown();
   int publish(const std::string& channel, const uint8_t* data, std::size_t size);
   DropCounts drops() const;
 
@@ -106,6 +110,8 @@ class LcmGate : private UdpmReceiver::Sink {
   std::vector<Delivery> pending_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> failed_{false};
+  std::atomic<bool> shut_{false};
+  uint64_t not_lcm_ = 0;  // udpm_'s count, kept when it closes
   std::thread receiver_;  // on a udpm:// URL: receive_loop()
 };
 
