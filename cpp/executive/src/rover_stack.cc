@@ -402,7 +402,8 @@ void RoverStack::hold_crab_heading(const TeamAction& action, const core::WheelOd
                                    core::BodyVelocityCommand& command) noexcept {
   const MotionRequest& r = action.request;
   if (r.kind != MotionKind::kCrab || !steered(r)) return;
-  command.yaw_rate_radps += crab_heading_.yaw_rate_radps(odometry.gyro_yaw_rad);
+  const double speed = std::hypot(command.vx_mps, command.vy_mps);
+  command.yaw_rate_radps += crab_heading_.yaw_rate_radps(odometry.gyro_yaw_rad, speed);
 }
 
 core::BodyVelocityCommand RoverStack::body_command(const MotionRequest& r, double direction,

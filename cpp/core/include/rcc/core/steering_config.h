@@ -25,7 +25,7 @@ struct SteeringChannelConfig {
   template <class V>
   void visit(V& v) {
     const std::string error(error_unit), output(output_unit);
-    v.real("kp", kp, {0.0, 10.0}, output + "/" + error);
+    v.real("kp", kp, {0.0, 100.0}, output + "/" + error);
     v.real("ki", ki, {0.0, 10.0}, output + "/" + error + " per tick");
     v.real("integral_max", integral_max, {0.0, 1.0e4}, error + "·tick");
     v.real("max", max, {0.0, 1.0}, output);
@@ -82,10 +82,10 @@ struct SteeringConfig {
   /// Along the arc, turns: a drive angle (rad) against E_A (N·m).
   SteeringChannelConfig along_turn{0.3, 0.03, 3.0, 0.35, 0.01, "N·m", "rad"};
   /// Heading, every formation motion: a curvature (1/m) against E_H = E_D,L − E_D,F (N·m).
-  SteeringChannelConfig heading{0.15, 0.0, 0.0, 0.3, 0.05, "N·m", "1/m"};
-  /// Heading hold, crabs, both rovers: a yaw rate (rad/s) against the gyro heading's change
+  SteeringChannelConfig heading{0.15, 0.01, 3.0, 0.3, 0.05, "N·m", "1/m"};
+  /// Heading hold, crabs, both rovers: a curvature (1/m) against the gyro heading's change
   /// since the crab began (rad, crab_heading_hold.h).
-  SteeringChannelConfig crab_heading{0.5, 0.02, 0.5, 0.02, 0.002, "rad", "rad/s"};
+  SteeringChannelConfig crab_heading{30.0, 1.0, 0.5, 0.5, 0.05, "rad", "1/m"};
   /// After a team turn: the follower's settle against the along-arc error.
   SettleConfig settle;
   /// The leader's pace against its own wrist's load.
