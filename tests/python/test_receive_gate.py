@@ -12,6 +12,7 @@ import re
 import socket
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -141,6 +142,31 @@ def test_a_closed_link_ends_the_gates_thread_and_closes_its_socket_and_keeps_its
     with pytest.raises(OSError, match="closed"):
         link.lc.handle_timeout(0)
     link.close()  # twice: harmless
+
+
+@pytest.mark.integration
+def test_what_the_kernel_drops_for_a_full_buffer_is_counted_so_every_packet_is_accounted_for(lcm_url):
+    # A socket buffer far too small for a burst: what the receive thread did not read in time
+    # the kernel drops, and the gate counts it from the socket's own overflow count.
+    gate = GatedLcm(lcm_url + ("&" if "?" in lcm_url else "?") + "recv_buf_size=2048", KEY)
+    group, port = re.match(r"udpm://([0-9.]+):(\d+)", lcm_url).groups()
+    sent = 3000
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as raw:
+        raw.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 0)
+        for _ in range(sent):
+            raw.sendto(b"junk, no magic " * 40, (group, int(port)))
+        time.sleep(0.3)  # the receive thread empties the buffer
+        raw.sendto(b"the last one", (group, int(port)))  # it carries the count of all before it
+    counted = 0
+    for _ in range(80):
+        gate.handle_timeout(25)
+        drops = gate.drops()
+        counted = drops.get("(not LCM)", {}).get("malformed", 0) + drops.get("(kernel)", {}).get("buffer_full", 0)
+        if counted >= sent + 1:
+            break
+    assert drops.get("(kernel)", {}).get("buffer_full", 0) > 0, "a 2 KB buffer cannot hold the burst"
+    assert counted == sent + 1, f"every packet is read or counted as dropped: {drops}"
+    gate.close()
 
 
 def authentic(channel: str, data: bytes, keys: list[bytes]) -> bool:

@@ -36,7 +36,10 @@ void LcmGate::shutdown() {
   stop_ = true;
   if (receiver_.joinable()) receiver_.join();
   std::lock_guard<std::mutex> lock(mutex_);
-  if (udpm_) not_lcm_ = udpm_->not_lcm();
+  if (udpm_) {
+    not_lcm_ = udpm_->not_lcm();
+    kernel_dropped_ = udpm_->kernel_dropped();
+  }
   udpm_.reset();  // its socket closes here
   for (auto& [key, entry] : entries_) {
     if (entry->subscription != nullptr) lcm_.unsubscribe(entry->subscription);
@@ -153,6 +156,8 @@ LcmGate::DropCounts LcmGate::drops() const {
   DropCounts counts = drops_;
   const uint64_t not_lcm = udpm_ ? udpm_->not_lcm() : not_lcm_;
   if (not_lcm > 0) counts["(not LCM)"]["malformed"] = not_lcm;
+  const uint64_t kernel = udpm_ ? udpm_->kernel_dropped() : kernel_dropped_;
+  if (kernel > 0) counts["(kernel)"]["buffer_full"] = kernel;
   return counts;
 }
 

@@ -79,6 +79,9 @@ int open_socket(const Group& group) {
     ::close(fd);
     return -1;
   }
+  // Best effort: with it, each datagram carries the socket's count of packets the kernel
+  // dropped for a full buffer (kernel_dropped()); without it that count stays 0.
+  ::setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
   return fd;
 }
 
@@ -100,10 +103,23 @@ int UdpmReceiver::readable(int timeout_ms) {
   return polled;
 }
 
+void UdpmReceiver::note_kernel_drops(const msghdr& header) {
+  for (cmsghdr* c = CMSG_FIRSTHDR(const_cast<msghdr*>(&header)); c != nullptr;
+       c = CMSG_NXTHDR(const_cast<msghdr*>(&header), c)) {
+    if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SO_RXQ_OVFL) continue;
+    uint32_t dropped = 0;  // the socket's running count, wrapping at 2^32
+    std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+    kernel_dropped_ += static_cast<uint32_t>(dropped - last_overflow_count_);
+    last_overflow_count_ = dropped;
+  }
+}
+
 int UdpmReceiver::read(Sink& sink) {
+  constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(uint32_t));
   mmsghdr messages[kBatch];
   iovec vectors[kBatch];
   sockaddr_in senders[kBatch];
+  alignas(cmsghdr) unsigned char control[kBatch][kControlBytes];
   std::memset(messages, 0, sizeof messages);
   for (int i = 0; i < kBatch; ++i) {
     vectors[i] = iovec{buffers_.data() + i * kPacketBytes, kPacketBytes};
@@ -111,10 +127,13 @@ int UdpmReceiver::read(Sink& sink) {
     messages[i].msg_hdr.msg_iovlen = 1;
     messages[i].msg_hdr.msg_name = &senders[i];
     messages[i].msg_hdr.msg_namelen = sizeof senders[i];
+    messages[i].msg_hdr.msg_control = control[i];
+    messages[i].msg_hdr.msg_controllen = kControlBytes;
   }
   const int got = ::recvmmsg(fd_, messages, kBatch, MSG_DONTWAIT, nullptr);
   if (got < 0) return errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR ? 0 : -1;
   for (int i = 0; i < got; ++i) {
+    note_kernel_drops(messages[i].msg_hdr);
     const uint64_t sender = (uint64_t{senders[i].sin_addr.s_addr} << 16) | senders[i].sin_port;
     reassembler_.feed(buffers_.data() + i * kPacketBytes, messages[i].msg_len, sender, sink);
   }

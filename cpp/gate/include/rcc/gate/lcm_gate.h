@@ -23,7 +23,9 @@
 //     else the number of messages returned (through LCM: the number handled, junk included).
 //   - A message that fails is never returned: drops() counts it on its channel under its
 //     verdict's reason (packet_gate.h: reason()); a fragmented one left incomplete as
-//     "malformed"; packets that are not LCM's as "malformed" on the channel "(not LCM)".
+//     "malformed"; packets that are not LCM's as "malformed" on the channel "(not LCM)"; packets
+//     the kernel dropped for a full socket buffer (a flood faster than the receive thread) as
+//     "buffer_full" on "(kernel)", their channels unknown.
 //   - shutdown(): the receive thread ends and the gate's socket and subscriptions close (the
 //     destructor does it too); afterwards wait() returns status -1 at once, open() throws
 //     std::logic_error, drops() still reports what was counted, publish() still publishes.
@@ -111,7 +113,8 @@ class LcmGate : private UdpmReceiver::Sink {
   std::atomic<bool> stop_{false};
   std::atomic<bool> failed_{false};
   std::atomic<bool> shut_{false};
-  uint64_t not_lcm_ = 0;  // udpm_'s count, kept when it closes
+  uint64_t not_lcm_ = 0;          // udpm_'s counts, kept when it closes
+  uint64_t kernel_dropped_ = 0;
   std::thread receiver_;  // on a udpm:// URL: receive_loop()
 };
 

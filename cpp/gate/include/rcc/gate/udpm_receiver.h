@@ -30,6 +30,8 @@
 #include <utility>
 #include <vector>
 
+struct msghdr;  // <sys/socket.h>
+
 namespace rcc::gate {
 
 // LCM's framing, packet by packet: complete messages out (see the contract above).
@@ -81,9 +83,16 @@ class UdpmReceiver {
   int readable(int timeout_ms);
   int read(Sink& sink);
   uint64_t not_lcm() const { return reassembler_.not_lcm(); }
+  /// Packets the kernel dropped because this socket's buffer was full, as far as the packets
+  /// read since tell (SO_RXQ_OVFL: each datagram carries the running count).
+  uint64_t kernel_dropped() const { return kernel_dropped_; }
 
  private:
+  void note_kernel_drops(const msghdr& header);
+
   int fd_ = -1;
+  uint64_t kernel_dropped_ = 0;
+  uint32_t last_overflow_count_ = 0;
   std::vector<uint8_t> buffers_;
   LcmReassembler reassembler_;
 };
