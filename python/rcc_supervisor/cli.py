@@ -225,7 +225,7 @@ def _add_campaign_run(campaign_sub) -> None:
                                    "carried drives and team turns under each formation law; build: the whole structure")
     campaign_run.add_argument("--trials", type=int, required=True,
                               help="trials per condition (table1: 4 conditions, table2: 8, table3: 2 "
-                                   "procedures, mission: 1, formation: 14)")
+                                   "procedures, mission: 1, formation: 18)")
     campaign_run.add_argument("--seed", type=int, default=7, help="the campaign's seed; trial i derives from (seed, i)")
     campaign_run.add_argument("--workers", type=int, default=None,
                               help="worker processes of the local Dask cluster (default: the number of cores)")

@@ -4,9 +4,12 @@ and a team turn under both laws, on the same world, and the law chosen per comma
 A drive whose rovers steer ~1° apart (world.kinematic_error.steering_offset_sigma_rad, seeded)
 loads the beam along itself and twists the leader's wrist under the paper's law, which corrects speed only; the steering holds
 that load. A team turn runs open loop under the paper's law; the steering keeps the formation
-through it."""
+through it. A team crab's sideways slip yaws the chassis under the paper's law; under the steering
+each rover holds its gyro heading."""
 
 from __future__ import annotations
+
+import math
 
 import pytest
 
@@ -51,6 +54,19 @@ def test_a_team_turn_with_the_beam_held_keeps_its_formation_only_when_steered(ex
     assert max(steered["peak_torque_z_nm"]) < 2.0
     error_mm = 1000 * (steered["gripper_error_m"][0] ** 2 + steered["gripper_error_m"][1] ** 2) ** 0.5
     assert error_mm < 5.0
+
+
+def test_a_team_crab_holds_both_chassis_headings_only_when_steered(executives, lcm_url):
+    executives.start(lcm_url)
+    runs = both_laws(lcm_url, "crab+40", world_seed=1598141140)  # formation seed 5151's 5th world
+    paper, steered = runs["paper"], runs["steering"]
+    assert paper["done"] and steered["done"], (paper["reason"], steered["reason"])
+    paper_yaw = max(abs(y) for y in paper["gyro_yaw_change_rad"])
+    steered_yaw = max(abs(y) for y in steered["gyro_yaw_change_rad"])
+    assert paper_yaw > math.radians(0.4), "open loop, the crab's slip must yaw a chassis here"
+    assert steered_yaw < math.radians(0.1), math.degrees(steered_yaw)
+    # both chassis yawing alike twist both wrists: holding the headings relieves them
+    assert max(steered["peak_torque_z_nm"]) < 0.5 * max(paper["peak_torque_z_nm"])
 
 
 def test_a_formation_law_outside_the_table_is_refused_by_name(link):

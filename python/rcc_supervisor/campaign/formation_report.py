@@ -22,7 +22,10 @@ def formation_summary(valid: list[dict]) -> dict:
     lateral = np.array([r["formation_error_lateral_m"] for r in valid], dtype=float)
     magnitude = np.hypot(along, lateral)
     chassis = np.array([r["statistics"].get("chassis_error_m", [math.nan, math.nan]) for r in valid], dtype=float)
-    return {"peak_torque_z_max_nm": float(np.nanmax(tz)), "peak_torque_z_leader_median_nm": float(np.nanmedian(tz[:, 0])),
+    yaw = np.array([r["statistics"].get("gyro_yaw_change_rad", [math.nan, math.nan]) for r in valid], dtype=float)
+    return {"gyro_yaw_change_median_abs_deg": float(np.degrees(np.nanmedian(np.abs(yaw)))) if np.isfinite(yaw).any() else math.nan,
+            "gyro_yaw_change_max_abs_deg": float(np.degrees(np.nanmax(np.abs(yaw)))) if np.isfinite(yaw).any() else math.nan,
+            "peak_torque_z_max_nm": float(np.nanmax(tz)), "peak_torque_z_leader_median_nm": float(np.nanmedian(tz[:, 0])),
             "peak_force_y_max_n": float(np.nanmax(fy)),
             "formation_error_median_m": float(np.nanmedian(magnitude)), "formation_error_max_m": float(np.nanmax(magnitude)),
             "spacing_error_median_abs_m": float(np.nanmedian(np.abs(lateral))),
@@ -51,4 +54,11 @@ def format_formation(s: dict, indent: str) -> list[str]:
             f"(leader's median {s['peak_torque_z_leader_median_nm']:.2f}), |F_Y| largest {s['peak_force_y_max_n']:.1f} N",
             f"{indent}formation error since capture (grippers): |error| median {s['formation_error_median_m'] * 1000:.2f}, "
             f"largest {s['formation_error_max_m'] * 1000:.2f} mm; |spacing| median {s['spacing_error_median_abs_m'] * 1000:.2f} mm; "
-            f"chassis |lateral| median {s['chassis_lateral_median_abs_m'] * 1000:.2f} mm"]
+            f"chassis |lateral| median {s['chassis_lateral_median_abs_m'] * 1000:.2f} mm"] + _heading_line(s, indent)
+
+
+def _heading_line(s: dict, indent: str) -> list[str]:
+    if not math.isfinite(s.get("gyro_yaw_change_max_abs_deg", math.nan)):
+        return []  # a store from before the trials reported it
+    return [f"{indent}each chassis' heading change over the motions (gyro): |Δψ| median "
+            f"{s['gyro_yaw_change_median_abs_deg']:.3f}°, largest {s['gyro_yaw_change_max_abs_deg']:.3f}°"]

@@ -131,7 +131,8 @@ def _run_formation(host, campaign, trial: int) -> dict:
     along, lateral = record["gripper_error_m"]
     row.update(seed=world_seed, simulated_s=record["duration_s"], initial_conditions={"world_seed": world_seed},
                formation_error_along_m=along, formation_error_lateral_m=lateral,
-               statistics={k: record[k] for k in ("peak_torque_z_nm", "peak_force_y_n", "chassis_error_m")})
+               statistics={k: record[k] for k in ("peak_torque_z_nm", "peak_force_y_n", "chassis_error_m",
+                                                  "gyro_yaw_change_rad")})
     if not record["done"]:
         if not record["safety_stop"]:
             raise HarnessError(f"motion failed without a safety stop: {record['reason']}")

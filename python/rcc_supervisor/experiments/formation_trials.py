@@ -9,13 +9,17 @@ names, through the real executive over LCM:
   turn+90+drive, turn-90+drive
               a ±90° team turn, then a carried drive of the build's carry legs (DRIVE_AFTER_TURN_M,
               the mission's leader delay): the drive that starts on what the turn left
+  crab+40, crab-40
+              a team crab of ±0.4 m (CRAB_DISTANCE_M, the mission's leader delay), the beam's
+              length along the motion
 
 What a trial measures (docs/steering.md):
   - peaks of |T_Z| and |F_Y| on each wrist over the 20-sample averages the law reads
     (RCC_ROVER_STATUS_*), and whether a safety monitor stopped the motion;
   - the formation error from SIM_TRUTH: the change, from the references' capture to the motion's
     end, of the follower's gripper relative to the leader's, in the team frame (along track and
-    lateral, the lateral being the spacing along the beam), and the same for the chassis.
+    lateral, the lateral being the spacing along the beam), and the same for the chassis;
+  - each rover's heading change over the motions from its gyro (motion_result_t).
 """
 
 from __future__ import annotations
@@ -40,7 +44,9 @@ DRIVE_DISTANCE_M = 10.0
 DRIVE_AFTER_TURN_M = 3.6       # m: the build's carry leg after a turn (docs/build.md)
 MISSION_LEADER_DELAY_S = 0.5   # supervisor.leader_delay_s
 LAWS = {"paper": Cmd.FORMATION_PAPER, "steering": Cmd.FORMATION_STEERING}
-MOTIONS = ("drive", "turn+90", "turn-90", "turn+180", "turn-180", "turn+90+drive", "turn-90+drive")
+CRAB_DISTANCE_M = 0.4         # m: about the alignment's longest team crabs (Table III: 0.33-0.54 m)
+MOTIONS = ("drive", "turn+90", "turn-90", "turn+180", "turn-180", "turn+90+drive", "turn-90+drive",
+           "crab+40", "crab-40")
 
 
 @dataclass(frozen=True)
@@ -74,6 +80,10 @@ def motion_fields(condition: FormationCondition) -> list[tuple[int, dict]]:
     fields = {"velocity_control": True, "formation_law": LAWS[condition.law]}
     if condition.motion == "drive":
         return [(Cmd.KIND_DRIVE, {**fields, "distance_m": DRIVE_DISTANCE_M, "leader_delay_s": MISSION_LEADER_DELAY_S})]
+    if condition.motion.startswith("crab"):
+        sign = 1.0 if condition.motion == "crab+40" else -1.0
+        return [(Cmd.KIND_CRAB, {**fields, "distance_m": sign * CRAB_DISTANCE_M,
+                                 "leader_delay_s": MISSION_LEADER_DELAY_S})]
     turn_deg = float(condition.motion.removeprefix("turn").removesuffix("+drive"))
     motions = [(Cmd.KIND_TURN, {**fields, "angle_rad": math.radians(turn_deg)})]
     if condition.motion.endswith("+drive"):
@@ -112,10 +122,11 @@ def run_trial(link: ExecutiveLink, condition: FormationCondition, world_seed: in
         at_capture = truth.latest
         truth.mark()
         recorder.take()
-        duration_s = 0.0
+        duration_s, yaw_change = 0.0, [0.0, 0.0]
         for kind, fields in motion_fields(condition):
             result = execute(link, kind, 3600.0, **fields)
             duration_s += float(result.duration_s)
+            yaw_change = [a + float(b) for a, b in zip(yaw_change, result.gyro_yaw_change_rad)]
             if result.status != Result.STATUS_DONE:
                 break
         link.spin(0.05)
@@ -136,4 +147,4 @@ def run_trial(link: ExecutiveLink, condition: FormationCondition, world_seed: in
             "gripper_error_m": gripper.tolist(), "chassis_error_m": chassis.tolist(),
             "peak_torque_z_nm": [peaks[LEADER][0], peaks[FOLLOWER][0]],
             "peak_force_y_n": [peaks[LEADER][1], peaks[FOLLOWER][1]],
-            "duration_s": duration_s}
+            "duration_s": duration_s, "gyro_yaw_change_rad": yaw_change}
