@@ -135,7 +135,7 @@ def stop(link, executive, logger, folder: RunFolder) -> int:
     if executive is not None:
         return run_command.stop_processes(link, executive, logger, folder)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    link.spin(0.5)
+    time.sleep(0.5)  # the link is closed: the logger's last flushes (every 100 ms) only
     logger.send_signal(signal.SIGINT)
     logger.wait(timeout=10)
     return 0
