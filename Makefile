@@ -71,7 +71,7 @@ suite:
 	echo "=== ctest ==="
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
 	echo "=== pytest (parallel) ==="
-	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal -m "$(call marks,not serial)" $(PYTEST_ARGS) || status=1
+	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal --durations=15 -m "$(call marks,not serial)" $(PYTEST_ARGS) || status=1
 	echo "=== pytest (serial)$(if $(SUITE_BESIDE_SERIAL), and $(SUITE_BESIDE_SERIAL) beside it at nice 19) ==="
 	$(if $(SUITE_BESIDE_SERIAL),nice -n 19 $(MAKE) --no-print-directory $(SUITE_BESIDE_SERIAL) > build/beside-serial.log 2>&1 & beside=$$!)
 	$(PYTEST) -m "$(call marks,serial)" $(PYTEST_ARGS) || status=1
