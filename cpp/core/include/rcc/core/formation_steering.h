@@ -25,7 +25,8 @@
 // keeps the along-track error of drives and the spacing of crabs, as in the paper; under this
 // law a drive's speed law reads E_A of both wrists in place of E_D,F (which also carries half
 // of E_H, a twist no speed removes), and the leader slows while its own wrist is loaded
-// (leader_pace.h).
+// (leader_pace.h). In a crab each rover, leader and follower, also holds its own gyro heading
+// (crab_heading_hold.h): a heading change both chassis share twists both wrists like E_A.
 //
 // Signs. Moving along F_Y relieves it, whatever the side (the crab law's rule): α = +K·E_S.
 // A follower ahead in a crab or along a turn's arc twists both wrists like a drive's (T_Z > 0
