@@ -22,9 +22,10 @@ def formation_summary(valid: list[dict]) -> dict:
     lateral = np.array([r["formation_error_lateral_m"] for r in valid], dtype=float)
     magnitude = np.hypot(along, lateral)
     chassis = np.array([r["statistics"].get("chassis_error_m", [math.nan, math.nan]) for r in valid], dtype=float)
-    yaw = np.array([r["statistics"].get("gyro_yaw_change_rad", [math.nan, math.nan]) for r in valid], dtype=float)
-    return {"gyro_yaw_change_median_abs_deg": float(np.degrees(np.nanmedian(np.abs(yaw)))) if np.isfinite(yaw).any() else math.nan,
-            "gyro_yaw_change_max_abs_deg": float(np.degrees(np.nanmax(np.abs(yaw)))) if np.isfinite(yaw).any() else math.nan,
+    yaw_deg = np.degrees(np.abs([r["statistics"].get("gyro_yaw_change_rad", [math.nan, math.nan]) for r in valid]))
+    reported = np.isfinite(yaw_deg).any()  # a store from before the trials reported it: no
+    return {"gyro_yaw_change_median_abs_deg": float(np.nanmedian(yaw_deg)) if reported else math.nan,
+            "gyro_yaw_change_max_abs_deg": float(np.nanmax(yaw_deg)) if reported else math.nan,
             "peak_torque_z_max_nm": float(np.nanmax(tz)), "peak_torque_z_leader_median_nm": float(np.nanmedian(tz[:, 0])),
             "peak_force_y_max_n": float(np.nanmax(fy)),
             "formation_error_median_m": float(np.nanmedian(magnitude)), "formation_error_max_m": float(np.nanmax(magnitude)),

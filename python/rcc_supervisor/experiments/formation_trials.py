@@ -10,8 +10,8 @@ names, through the real executive over LCM:
               a ±90° team turn, then a carried drive of the build's carry legs (DRIVE_AFTER_TURN_M,
               the mission's leader delay): the drive that starts on what the turn left
   crab+40, crab-40
-              a team crab of ±0.4 m (CRAB_DISTANCE_M, the mission's leader delay), the beam's
-              length along the motion
+              a team crab of ±0.4 m (the mission's leader delay), the beam's length along
+              the motion
 
 What a trial measures (docs/steering.md):
   - peaks of |T_Z| and |F_Y| on each wrist over the 20-sample averages the law reads
@@ -44,9 +44,8 @@ DRIVE_DISTANCE_M = 10.0
 DRIVE_AFTER_TURN_M = 3.6       # m: the build's carry leg after a turn (docs/build.md)
 MISSION_LEADER_DELAY_S = 0.5   # supervisor.leader_delay_s
 LAWS = {"paper": Cmd.FORMATION_PAPER, "steering": Cmd.FORMATION_STEERING}
-CRAB_DISTANCE_M = 0.4         # m: about the alignment's longest team crabs (Table III: 0.33-0.54 m)
 MOTIONS = ("drive", "turn+90", "turn-90", "turn+180", "turn-180", "turn+90+drive", "turn-90+drive",
-           "crab+40", "crab-40")
+           "crab+40", "crab-40")  # ±0.4 m: about the alignment's longest team crabs (0.33-0.54 m)
 
 
 @dataclass(frozen=True)
@@ -80,10 +79,9 @@ def motion_fields(condition: FormationCondition) -> list[tuple[int, dict]]:
     fields = {"velocity_control": True, "formation_law": LAWS[condition.law]}
     if condition.motion == "drive":
         return [(Cmd.KIND_DRIVE, {**fields, "distance_m": DRIVE_DISTANCE_M, "leader_delay_s": MISSION_LEADER_DELAY_S})]
-    if condition.motion.startswith("crab"):
-        sign = 1.0 if condition.motion == "crab+40" else -1.0
-        return [(Cmd.KIND_CRAB, {**fields, "distance_m": sign * CRAB_DISTANCE_M,
-                                 "leader_delay_s": MISSION_LEADER_DELAY_S})]
+    if condition.motion.startswith("crab"):  # crab+40: +40 cm
+        distance_m = 0.01 * float(condition.motion.removeprefix("crab"))
+        return [(Cmd.KIND_CRAB, {**fields, "distance_m": distance_m, "leader_delay_s": MISSION_LEADER_DELAY_S})]
     turn_deg = float(condition.motion.removeprefix("turn").removesuffix("+drive"))
     motions = [(Cmd.KIND_TURN, {**fields, "angle_rad": math.radians(turn_deg)})]
     if condition.motion.endswith("+drive"):
