@@ -95,8 +95,11 @@ World::Impl::Impl(const WorldConfig& config, double physics_dt)
   build_rovers(detail::mix_seed(seed, detail::kStreamKinematic),
                detail::mix_seed(seed, detail::kStreamDriveRipple));
   for (int r = 0; r < core::kRoverCount; ++r) {
+    // The cell's zero offset is the cell's (its build, hardware_seed): a world reset keeps it, as
+    // the paper's repetitions keep the sensor and its references (§4.1). Drift and noise: the world's.
+    const auto cell = static_cast<std::uint64_t>(cfg.errors.hardware_seed);
     rovers[static_cast<std::size_t>(r)].sensor = std::make_unique<detail::FtSensor>(
-        cfg.ft_sensor, detail::mix_seed(seed, detail::kStreamSensorBias + 100 * r),
+        cfg.ft_sensor, detail::mix_seed(cell, detail::kStreamSensorBias + 100 * r),
         detail::mix_seed(seed, r == 0 ? detail::kStreamSensorNoiseSrr : detail::kStreamSensorNoiseSrr2k));
     if (errors.drawn) {
       const RoverHardwareErrors& e = errors.rovers[static_cast<std::size_t>(r)];

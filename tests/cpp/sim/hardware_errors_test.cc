@@ -1,7 +1,8 @@
 // The rovers' builds ([world.errors], rcc/sim/hardware_errors.h): scale 0 is the nominal world bit
 // for bit; a build depends on its hardware seed, not on the world's seed; the draws have their
 // configured σ and stay within ±3σ; the world and the cameras as built carry exactly the draws;
-// the storage rack and the structure stand at the site map plus the site's draw.
+// the storage rack and the structure stand at the site map plus the site's draw; each F/T cell's
+// zero offset follows the hardware seed.
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -143,6 +144,32 @@ TEST(HardwareErrorsTest, TheWorldCarriesTheDrawnArmWheelsAndSensorGain) {
   ASSERT_GT(truth.torque_nm.norm(), 0.1);
   EXPECT_TRUE(read.force_n.isApprox(e.force_gain * truth.force_n, 1e-9));
   EXPECT_TRUE(read.torque_nm.isApprox(e.torque_gain * truth.torque_nm, 1e-9));
+}
+
+// Each F/T cell's zero offset belongs to the cell, as built: a world reset (another world seed)
+// keeps it, as the paper's repetitions keep their sensors and references (§4.1); another hardware
+// seed is another cell. Read at rest with noise, drift and counts off: reading − truth = offset.
+core::Wrench zero_offset(int world_seed, int hardware_seed, RoverId rover) {
+  WorldConfig c = quiet_sensor_config();
+  c.seed = world_seed;
+  c.errors.hardware_seed = hardware_seed;
+  World w(c, kDt);
+  w.step(kDt);
+  const core::Wrench read = w.read_wrench(rover), truth = w.true_wrench(rover);
+  return core::Wrench{read.force_n - truth.force_n, read.torque_nm - truth.torque_nm};
+}
+
+TEST(HardwareErrorsTest, TheSensorsZeroOffsetFollowsTheHardwareSeedNotTheWorldSeed) {
+  for (RoverId rover : {RoverId::kSrr, RoverId::kSrr2k}) {
+    const core::Wrench a = zero_offset(3, 5, rover), reset = zero_offset(4, 5, rover);
+    const core::Wrench other = zero_offset(3, 6, rover);
+    EXPECT_LT((a.force_n - reset.force_n).norm(), 1e-9);
+    EXPECT_LT((a.torque_nm - reset.torque_nm).norm(), 1e-12);
+    EXPECT_GT(a.force_n.norm(), 0.05) << "σ 0.5 N per axis: a cell has an offset";
+    EXPECT_GT((a.force_n - other.force_n).norm(), 0.05) << "another build, another offset";
+  }
+  EXPECT_GT((zero_offset(3, 5, RoverId::kSrr).force_n - zero_offset(3, 5, RoverId::kSrr2k).force_n).norm(), 0.05)
+      << "each rover its own cell";
 }
 
 // The site: at scale 1 the stored beams and the structure's walls stand where the site map puts

@@ -15,8 +15,9 @@
 //   beams      cpp/sim/src/beams.cc    beams, the structure, the storage, seating
 //   contacts   cpp/sim/src/contact.cc  wheel–sand (envelope, soil-dependent slip, sinkage and
 //                                      rolling resistance) and beam–anything
-// Every random draw comes from config.seed (cpp/sim/src/random.h), but the rovers' builds: from
-// config.errors.hardware_seed (rcc/sim/hardware_errors.h), so a world reset keeps the same rovers.
+// Every random draw comes from config.seed (cpp/sim/src/random.h), but the rovers' builds and
+// their F/T cells' zero offsets: from config.errors.hardware_seed (rcc/sim/hardware_errors.h), so
+// a world reset keeps the same rovers and sensors.
 //
 // Determinism: same WorldConfig and the same sequence of calls give bit-identical truth. The world
 // uses ODE's direct step (or QuickStep with fixed iterations), no threading, and ODE's random
