@@ -57,7 +57,7 @@ def test_table1_velocity_control_keeps_torque_near_zero(table1):
         assert run["distance_cm"] == 300
         assert not run["failed"], run["reason"]
         # The paper's worst controlled σ, 0.22 N·m, bounds every run (the calibration's 50, seed
-        # 90210: at most 0.199). Its |mean| bound of 0.1 does not (at most 0.306 there, the lateral
+        # 90210: at most 0.199). Its |mean| bound of 0.1 does not (at most 0.301 there, the lateral
         # force's l·F_Y: the xfail below); 0.4 still catches a law that lets the lead build.
         assert run["std"] <= 0.22, run
         assert abs(run["mean"]) <= 0.4, run
@@ -91,7 +91,7 @@ def test_figure7_the_follower_waits_for_the_leader_then_returns_to_its_base_spee
     "the paper's drive law regulates E_D = T_Z - T_Z0 - T_FY (Eq. 5), and T_Z - T_Z0 carries "
     "T_FY = l·F_Y besides it: the rovers' spacing along the beam drifts on the sand and loads the "
     "slides, which the paper's law (the follower's speed only) does not correct; over 50 runs at "
-    "seed 90210 the controlled |mean| has a median of 0.078 N·m and a max of 0.306 (E_D's max: "
+    "seed 90210 the controlled |mean| has a median of 0.079 N·m and a max of 0.301 (E_D's max: "
     "0.030), σ a max of 0.199 (docs/calibration.md, Calibration table)"))
 def test_table1_velocity_control_is_within_the_papers_bounds_in_every_run(table1):
     document, _, _ = table1
