@@ -52,6 +52,11 @@ def test_a_build_from_a_site_map_10_cm_off_reaches_the_walls_in_order_and_seats_
     assert summary["contacts"]["robot"] == 0, summary["contacts"]["list"]
     for name in ("build_plan.png", "build_topdown.png", "build_structure.png", "rcc.lcmlog"):
         assert (run_dir / name).stat().st_size > 0, name
+    # The site as the truth had it when the build began (the pictures draw it there): here the
+    # world stands it at the map, which the survey error moved only in the supervisor's belief.
+    for k in ("storage", "structure"):
+        stands, at = summary["site_truth"][k], getattr(truth, k)
+        assert math.dist((stands["x_m"], stands["y_m"]), (at.x_m, at.y_m)) < 1e-3, (k, stands)
 
 
 @pytest.mark.slow
@@ -100,6 +105,35 @@ def test_the_truth_report_scores_by_the_walls_where_the_world_stands_them(overri
         assert min(math.dist(b.pose.position_m[:2], slot) for slot in slots) < 1e-9
     moved = math.dist(stands_at[:2], (settings["world"]["structure"]["x_m"], settings["world"]["structure"]["y_m"]))
     assert (moved > 0.005) == bool(overrides), moved
+
+
+@pytest.mark.parametrize("overrides", [[], ["world.errors.scale=1", "world.errors.hardware_seed=4"]])
+def test_the_build_pictures_stand_the_rack_and_walls_where_the_truth_has_them(overrides):
+    # The pictures draw the site from the run's site_truth (the rack from its stored beams, the
+    # structure from its walls): with the site drawn off its map, every wall of course 0 and every
+    # stored beam is drawn where the simulator built it, not at the map.
+    from rcc_supervisor import _core
+    from rcc_supervisor.construction.build_figures import site_as_built
+    from rcc_supervisor.mission.truth import storage_pose_of
+
+    settings = build_settings()
+    world = _core.make_world(_core.load_config([str(scenario_path("build"))], overrides))
+    named = {where: [(f"beam{b.id}/{where}", (list(b.pose.position_m), list(b.pose.quaternion_wxyz), True))
+                     for b in world.beams() if b.where == where] for where in ("storage", "structure")}
+    poses = {"storage": storage_pose_of(named["storage"]), "structure": structure_pose_of(named["structure"])}
+    drawn = site_as_built({"site_truth": {k: dict(zip(("x_m", "y_m", "yaw_rad"), p)) for k, p in poses.items()}},
+                          settings)
+    walls = [body[0][:2] for _n, body in named["structure"]]
+    for wall in range(4):
+        x, y, _z = drawn.slot(wall, 0)
+        assert min(math.dist((x, y), w) for w in walls) < 1e-9, wall
+    stored = [body[0][:2] for _n, body in named["storage"]]
+    for i in range(drawn.stored_count):
+        assert min(math.dist(drawn.stored_beam_x(i), b) for b in stored) < 1e-9, i
+    at_map = SiteMap.from_settings(settings)
+    off = math.dist((drawn.storage.x_m, drawn.storage.y_m), (at_map.storage.x_m, at_map.storage.y_m))
+    assert (off > 0.005) == bool(overrides), off
+    assert site_as_built({}, settings) == at_map
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -66,6 +66,7 @@ class Resume:
     survey_seed: int | None
     planned: int
     rack_anchor: dict | None = None
+    site_truth: dict | None = None
 
     @staticmethod
     def read(run_dir: str) -> Resume:
@@ -86,7 +87,9 @@ class Resume:
                 Anchor.of_row(anchor)
             except ValueError as error:
                 raise ValueError(f"--resume {run_dir}: {error}") from error
-        return Resume(str(run_dir), placed, team_at, summary.get("survey_seed"), len(beams), anchor)
+        site_truth = summary.get("site_truth")
+        return Resume(str(run_dir), placed, team_at, summary.get("survey_seed"), len(beams), anchor,
+                      site_truth if isinstance(site_truth, dict) else None)
 
 
 def main(args) -> int:
@@ -170,7 +173,8 @@ def fly(args, plan, link, ending: BuildEnding, site: SiteMap, resume: Resume | N
     ending.record = build.record
     try:
         build.run(args.beams, placed=resume.placed if resume else None, team_at=resume.team_at if resume else "",
-                  stop_after=args.stop_after, rack_anchor=resume.rack_anchor if resume else None)
+                  stop_after=args.stop_after, rack_anchor=resume.rack_anchor if resume else None,
+                  site_truth=resume.site_truth if resume else None)
         rec = build.record
         if rec.stopped_after is not None:
             ending.outcome = STOPPED
@@ -205,7 +209,7 @@ def summarize(args, plan, link, ending: BuildEnding, exit_code: int, wall_s: flo
                "survey_seed": args.survey_seed, "procedure": args.procedure, "lcm_url": args.lcm_url,
                "structure": {**rec.structure(), "seated_by_truth": ending.seated_by_truth},
                "team_at": rec.team_at, "resumed_from": args.resume, "rack_anchor": rec.rack_anchor,
-               "beams": [b.row() for b in rec.beams], "site_map": ending.site_map,
+               "beams": [b.row() for b in rec.beams], "site_map": ending.site_map, "site_truth": rec.site_truth,
                "commands": ending.commands, "wall_s": wall_s, "simulated_s": link.last_executive_utime * 1e-6,
                "executive_exit_code": exit_code, "dropped": link.inbox.summary(), "resends": link.counters.resends,
                "contacts": {"episodes": rec.contact_episodes, "robot": len(rec.robot_contacts()),
@@ -224,13 +228,13 @@ def write_folder(folder: RunFolder, summary: dict, settings, site: SiteMap, reco
     (folder.path / "config.toml").write_text(settings.toml)
     written = [folder.log_path, folder.path / "summary.json", folder.path / "config.toml"]
     try:
-        from ..construction.build_figures import draw_structure, draw_topdown
+        from ..construction.build_figures import draw_structure, draw_topdown, site_as_built
         from ..construction.figure import draw_plan
         from ..construction.plan import plan_build
 
         values = settings.values
         plans = plan_build(site, values, len(record.beams) or None, check=False)
-        written.append(draw_plan(plans, site, values, folder.path / "build_plan.png", truth=SiteMap.from_settings(values)))
+        written.append(draw_plan(plans, site, values, folder.path / "build_plan.png", truth=site_as_built(summary, values)))
         written.append(draw_topdown(summary, values, folder.path / "build_topdown.png"))
         written.append(draw_structure(summary, values, folder.path / "build_structure.png"))
     except Exception as error:  # pictures must never hide the outcome

@@ -1,5 +1,7 @@
-"""The build's pictures, from what the run recorded (summary.json's trace and placed beams, both
-SIM_TRUTH, report only), not from the LCM log (a whole build's log is hundreds of MB):
+"""The build's pictures, from what the run recorded (summary.json's trace, placed beams and
+site_truth, all SIM_TRUTH, report only), not from the LCM log (a whole build's log is hundreds of
+MB). The rack and the walls stand where the truth had them (site_as_built), which is the site
+map only when the world's site is drawn at its map (world.errors.scale 0):
 
   build_topdown.png    every path the two rovers took, beam by beam, over the site (walls,
                        rack, the beams placed, coloured by course), on axes in metres
@@ -12,11 +14,12 @@ Each course has one colour (COURSE_COLOURS), none a rover's; each figure has a k
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 from .. import figure_style as style
 from .clearance import obstacles
-from .site_map import SiteMap
+from .site_map import Landmark, SiteMap
 
 Z_BOX = 0.25   # the 3D view's height, a fraction of its width (heights are stretched up to it)
 # One colour per course, none a rover's (figure_style: SRR blue, SRR2K red).
@@ -38,15 +41,22 @@ def _beam_outline(x: float, y: float, yaw: float, length: float, width: float):
     return [p[0] for p in pts] + [pts[0][0]], [p[1] for p in pts] + [pts[0][1]]
 
 
-def _walls(settings: dict) -> list[dict]:
-    """Course 0 of the four walls (the world's layout)."""
-    s = settings["world"]["structure"]
+def site_as_built(summary: dict, settings: dict) -> SiteMap:
+    """The site map with the rack and the structure where the run's truth had them (summary's
+    `site_truth`); each one truth did not give stays at the map."""
+    site = SiteMap.from_settings(settings)
+    truth = summary.get("site_truth") or {}
+    stands = {k: Landmark(float(p["x_m"]), float(p["y_m"]), float(p["yaw_rad"])) for k, p in truth.items()
+              if k in ("storage", "structure")}
+    return replace(site, **stands)
+
+
+def _walls(site: SiteMap) -> list[dict]:
+    """Course 0 of the four walls, as `site` stands them."""
     out = []
     for wall in range(4):
-        yaw = s["yaw_rad"] + wall * math.pi / 2
-        c, si = math.cos(yaw), math.sin(yaw)
-        lx = -s["side_m"] / 2
-        out.append({"x_m": s["x_m"] + c * lx, "y_m": s["y_m"] + si * lx, "yaw_rad": yaw, "course": 0, "seated": True})
+        x, y, _z = site.slot(wall, 0)
+        out.append({"x_m": x, "y_m": y, "yaw_rad": site.wall_heading_rad(wall), "course": 0, "seated": True})
     return out
 
 
@@ -61,13 +71,13 @@ def draw_topdown(summary: dict, settings: dict, out: Path) -> Path:
     from matplotlib.patches import Patch
 
     beam = settings["world"]["beam"]
-    site = SiteMap.from_settings(settings)
+    site = site_as_built(summary, settings)
     fig, ax = plt.subplots(figsize=(11, 6.5), layout="constrained")
     for ob in obstacles(site, range(site.stored_count)):
         xs, ys = ob.shape.exterior.xy
         ax.fill(xs, ys, color="0.85", lw=0)
     courses = set()
-    for b in _walls(settings) + summary.get("placed_poses", []):
+    for b in _walls(site) + summary.get("placed_poses", []):
         course = b.get("course", _course(b, settings))
         courses.add(course)
         xs, ys = _beam_outline(b["x_m"], b["y_m"], b["yaw_rad"], beam["length_m"], beam["width_m"])
@@ -92,18 +102,19 @@ def draw_structure(summary: dict, settings: dict, out: Path) -> Path:
 
     b = settings["world"]["beam"]
     L, W, H = b["length_m"], b["width_m"], b["height_m"]
-    beams = [{**w, "z_m": H / 2} for w in _walls(settings)]
+    site = site_as_built(summary, settings)
+    beams = [{**w, "z_m": H / 2} for w in _walls(site)]
     beams += [{**p, "course": _course(p, settings)} for p in summary.get("placed_poses", [])]
     fig = plt.figure(figsize=(12, 5.5), layout="constrained")
     top = fig.add_subplot(1, 2, 1)
     iso = fig.add_subplot(1, 2, 2, projection="3d")
     for beam in beams:
         _draw_beam(top, iso, beam, L, W, H)
-    s = settings["world"]["structure"]
-    half = s["side_m"] / 2 + L / 2 + 0.2
+    s = site.structure
+    half = site.side_m / 2 + L / 2 + 0.2
     for axis in (top, iso):
-        axis.set_xlim(s["x_m"] - half, s["x_m"] + half)
-        axis.set_ylim(s["y_m"] - half, s["y_m"] + half)
+        axis.set_xlim(s.x_m - half, s.x_m + half)
+        axis.set_ylim(s.y_m - half, s.y_m + half)
         axis.set_xlabel("world x (m)")
         axis.set_ylabel("world y (m)")
     top.set_aspect("equal")

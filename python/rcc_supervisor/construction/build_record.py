@@ -56,6 +56,9 @@ class BuildRecord:
     placed_poses: list[dict] = field(default_factory=list)   # the free beams at the end (truth)
     contacts: list[dict] = field(default_factory=list)  # each episode seen: body, other, start_s, peak, beam, step
     rack_anchor: dict | None = None   # where the front wall stands in the rack's frame (rack_frame.py)
+    # The rack and the structure where SIM_TRUTH showed them as the build began (report only;
+    # TruthMonitor.site): the pictures draw the site there, not at the map.
+    site_truth: dict = field(default_factory=dict)
 
     def robot_contacts(self) -> list[dict]:
         """Contacts other than a carried beam's own parts on a wall (its cones finding the holes

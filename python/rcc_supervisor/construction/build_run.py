@@ -98,12 +98,14 @@ class Build(RackReturn, FormationRelief):
         return reason if row is None else f"beam {row.beam} (wall {row.wall}, course {row.course}), {self.step}: {reason}"
 
     def run(self, beams: int | None = None, placed: dict[int, dict] | None = None, team_at: str = "",
-            stop_after: int | None = None, rack_anchor: dict | None = None) -> BuildRecord:
+            stop_after: int | None = None, rack_anchor: dict | None = None,
+            site_truth: dict | None = None) -> BuildRecord:
         """Every beam of the plan in order; a MissionFailure ends the build (the beam's row says why).
         A resumed build (`placed`: beam -> its row from the stopped run, `team_at`: where that run
         left the team) takes up the first beam not placed; from a wall's approach it first returns
         to the rack. `stop_after`: pause once beam `stop_after` is placed and the team is back at
-        the rack (the record's stopped_after). `rack_anchor`: the stopped run's (rack_frame.py)."""
+        the rack (the record's stopped_after). `rack_anchor`, `site_truth`: the stopped run's
+        (rack_frame.py; the rack's truth is read only while every beam is on it)."""
         plans = plan_build(self.site, self.cfg, beams, self.router, check=False)
         placed = placed or {}
         if rack_anchor is not None:
@@ -114,6 +116,8 @@ class Build(RackReturn, FormationRelief):
         for row in self.record.beams:
             if row.beam in placed:
                 restore_row(row, placed[row.beam])
+        self.record.site_truth = dict(site_truth or {})
+        self._note_site()
         self.client.set_leader(self.cfg["formation"]["leader"])
         self.client.carrying = False
         todo = [k for k, row in enumerate(self.record.beams) if row.beam not in placed]
@@ -229,7 +233,15 @@ class Build(RackReturn, FormationRelief):
              "yaw_rad": yaw_of(body[1]), "seated": bool(body[2])}
             for name, body in self.truth.beams("free")]
 
+    def _note_site(self) -> None:
+        """The rack and the structure where SIM_TRUTH stands them, once each (report only)."""
+        if {"storage", "structure"} <= self.record.site_truth.keys():
+            return
+        for k, pose in self.truth.site(self.site.stored_count).items():
+            self.record.site_truth.setdefault(k, pose)
+
     def _trace(self, result) -> None:
+        self._note_site()
         command = self.client.last_command
         self.rack.moved(command, result)
         if self.track is not None and command is not None:

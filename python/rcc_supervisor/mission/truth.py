@@ -65,6 +65,17 @@ def structure_pose_of(structure_beams: list[tuple[str, tuple]]) -> tuple[float, 
     return float(centre[0]), float(centre[1]), _yaw_of(walls[0][1][1])
 
 
+def storage_pose_of(stored_beams: list[tuple[str, tuple]]) -> tuple[float, float, float] | None:
+    """(x_m, y_m, yaw_rad) of the storage rack whose stored beams these are ("beamN/storage" ->
+    (position, quaternion_wxyz, ...)), where the world stands it: the centre of the beams (the
+    rack holds them symmetrically along its x) and their heading. Exact only while every beam
+    is still on the rack, before the build takes one. None without beams."""
+    if not stored_beams:
+        return None
+    centre = np.mean([body[0][:2] for _name, body in stored_beams], axis=0)
+    return float(centre[0]), float(centre[1]), _yaw_of(stored_beams[0][1][1])
+
+
 class TruthMonitor:
     """The newest SIM_TRUTH sample. The handler keeps only the bytes of an authentic one newer
     than the last (`inbox`: the executive's mac, wall_utime above the last taken; anything else
@@ -134,6 +145,15 @@ class TruthMonitor:
     def structure_pose(self) -> tuple[float, float, float] | None:
         """Where the world stands the structure (structure_pose_of the latest sample's beams)."""
         return structure_pose_of(self.beams("structure"))
+
+    def site(self, stored_count: int) -> dict:
+        """Where the world stands the rack and the structure (storage_pose_of, structure_pose_of
+        the latest sample's beams), as the summary's `site_truth` rows. The rack only while all
+        `stored_count` beams are on it; a pose truth cannot give is left out."""
+        stored = self.beams("storage")
+        poses = {"storage": storage_pose_of(stored) if len(stored) == stored_count else None,
+                 "structure": self.structure_pose()}
+        return {k: {"x_m": p[0], "y_m": p[1], "yaw_rad": p[2]} for k, p in poses.items() if p is not None}
 
     def slot(self, world: dict, wall: int, course: int) -> Slot:
         """The slot of `course` on `wall` as the world stands it (the map's when truth has no
