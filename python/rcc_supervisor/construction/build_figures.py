@@ -1,7 +1,7 @@
 """The build's pictures, from what the run recorded (summary.json's trace, placed beams and
 site_truth, all SIM_TRUTH, report only), not from the LCM log (a whole build's log is hundreds of
 MB). The rack and the walls stand where the truth had them (site_as_built), which is the site
-map only when the world's site is drawn at its map (world.errors.scale 0):
+map only when the world stands its site exactly at the map:
 
   build_topdown.png    every path the two rovers took, beam by beam, over the site (walls,
                        rack, the beams placed, coloured by course), on axes in metres
