@@ -32,7 +32,7 @@ RCC_INSTALL_CHECK ?= 1
 SOURCES := $(shell git ls-files CMakeLists.txt pyproject.toml cmake cpp lcm_types python config tests/cpp 2>/dev/null; \
                    git ls-files --others --exclude-standard cmake cpp lcm_types python config tests/cpp 2>/dev/null)
 
-.PHONY: run test check browser-check suite setup build debian debian-test venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build fuzz-supervisor test-sanitize
+.PHONY: run test check browser-check suite setup build debian debian-test venv lcm-route install-check clean help fuzz fuzz-smoke fuzz-build fuzz-atheris fuzz-supervisor test-sanitize
 
 help:
 	@echo "make run   - set up, build and run the main job"
@@ -48,7 +48,7 @@ run: build lcm-route
 	$(VENV)/bin/rcc build --lcm-url '$(LCM_URL)'
 
 test: build lcm-route debian-test
-	$(MAKE) --no-print-directory suite SUITE_BESIDE_SERIAL=fuzz-smoke
+	$(MAKE) --no-print-directory suite SUITE_BESIDE_PARALLEL='fuzz-build fuzz-atheris' SUITE_BESIDE_SERIAL=fuzz-smoke
 
 check: build lcm-route
 	$(MAKE) --no-print-directory suite SUITE_MARKS="not slow and not install and not browser"
@@ -60,18 +60,22 @@ browser-check: build lcm-route debian-test
 
 # ctest, then pytest on every core, then the serial tests alone; SUITE_MARKS (a pytest marker
 # expression) narrows both pytest parts. Called by test and check, after the build.
-# SUITE_BESIDE_SERIAL names a make target run at nice 19 while the serial tests run (they keep
-# about one core busy; a nice-19 process takes what they leave and yields at once when they
-# wake): its output follows theirs, and its failure fails the suite.
+# SUITE_BESIDE_PARALLEL and SUITE_BESIDE_SERIAL name make targets run at nice 19 from the start of
+# ctest until the serial tests begin, and while the serial tests run (those keep about one core
+# busy): a nice-19 process takes the cycles the tests leave and yields at once when they wake.
+# Their output follows the tests', and a failure fails the suite.
 SUITE_MARKS ?=
+SUITE_BESIDE_PARALLEL ?=
 SUITE_BESIDE_SERIAL ?=
 marks = $(if $(SUITE_MARKS),($(SUITE_MARKS)) and $(1),$(1))
 suite:
 	status=0
+	$(if $(SUITE_BESIDE_PARALLEL),nice -n 19 $(MAKE) --no-print-directory $(SUITE_BESIDE_PARALLEL) > build/beside-parallel.log 2>&1 & early=$$!)
 	echo "=== ctest ==="
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2 $(CTEST_ARGS) || status=1
-	echo "=== pytest (parallel) ==="
+	echo "=== pytest (parallel)$(if $(SUITE_BESIDE_PARALLEL), and $(SUITE_BESIDE_PARALLEL) beside it at nice 19) ==="
 	$(PYTEST) -n $(PYTEST_WORKERS) --dist worksteal --durations=15 -m "$(call marks,not serial)" $(PYTEST_ARGS) || status=1
+	$(if $(SUITE_BESIDE_PARALLEL),echo "=== $(SUITE_BESIDE_PARALLEL) ==="; wait $$early || status=1; cat build/beside-parallel.log)
 	echo "=== pytest (serial)$(if $(SUITE_BESIDE_SERIAL), and $(SUITE_BESIDE_SERIAL) beside it at nice 19) ==="
 	$(if $(SUITE_BESIDE_SERIAL),nice -n 19 $(MAKE) --no-print-directory $(SUITE_BESIDE_SERIAL) > build/beside-serial.log 2>&1 & beside=$$!)
 	$(PYTEST) -m "$(call marks,serial)" $(PYTEST_ARGS) || status=1
@@ -122,8 +126,9 @@ fuzz-smoke:
 # of a handler) fails, its input in build/fuzz/artifacts/.
 ATHERIS    ?= atheris==3.0.0
 FUZZ_RUNS  ?= 1000000
-fuzz-supervisor: $(STAMPS)/build
+fuzz-atheris: $(STAMPS)/build
 	$(PY) -c "import atheris" 2>/dev/null || $(PY) -m pip install --quiet '$(ATHERIS)'
+fuzz-supervisor: fuzz-atheris
 	work=$(FUZZ_DIR)/corpus-supervisor; mkdir -p $$work $(FUZZ_DIR)/artifacts
 	log=$(FUZZ_DIR)/fuzz_supervisor_inbox.log; start=$$(date +%s.%N)
 	$(PY) tests/fuzz/fuzz_supervisor_inbox.py -atheris_runs=$(FUZZ_RUNS) -max_len=4096 -len_control=0 \

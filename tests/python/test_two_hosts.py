@@ -81,20 +81,20 @@ def test_the_executive_answers_across_the_bridge_and_the_attacker_changes_nothin
 
 
 @pytest.mark.slow
-def test_rcc_run_flies_the_mission_across_the_bridge_as_on_loopback(team, tmp_path):
+def test_rcc_run_flies_the_mission_across_the_bridge_as_on_loopback(team, tmp_path, mission_run):
+    # The loopback run is the suite's shared `rcc run` (conftest.mission_run: the same default
+    # mission, seed and configuration), flown once per test run.
     made, url = team
     wrapper = netns_team.executive_wrapper(made, rcc_executive(), tmp_path)
     env = {**os.environ, "RCC_EXECUTIVE": str(wrapper)}
-    runs = {}
-    for where, run_url, command in (("loopback", url.replace("ttl=1", "ttl=0"), []),
-                                    ("bridge", url, ["ip", "netns", "exec", made.ns("sup")])):
-        folder = tmp_path / where
-        done = subprocess.run([*command, sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", run_url,
-                               "--runs-dir", str(folder)], capture_output=True, text=True, timeout=600,
-                              env=env if where == "bridge" else os.environ)
-        assert done.returncode == 0, done.stdout + done.stderr
-        (summary_path,) = folder.glob("*/summary.json")
-        runs[where] = json.loads(summary_path.read_text())
+    folder = tmp_path / "bridge"
+    done = subprocess.run(["ip", "netns", "exec", made.ns("sup"), sys.executable, "-m", "rcc_supervisor.cli", "run",
+                           "--lcm-url", url, "--runs-dir", str(folder)], capture_output=True, text=True, timeout=600,
+                          env=env)
+    assert done.returncode == 0, done.stdout + done.stderr
+    (summary_path,) = folder.glob("*/summary.json")
+    runs = {"bridge": json.loads(summary_path.read_text()),
+            "loopback": json.loads((mission_run / "summary.json").read_text())}
     for where, summary in runs.items():
         assert summary["outcome"] == "success" and summary["seated"] and summary["seated_by_truth"], where
     assert runs["bridge"]["decisions"] == runs["loopback"]["decisions"]

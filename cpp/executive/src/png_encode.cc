@@ -20,10 +20,9 @@ std::vector<std::uint8_t> encode_png(const cv::Mat& image) {
   header.height = static_cast<png_uint_32>(image.rows);
   header.format = image.channels() == 1 ? PNG_FORMAT_GRAY : PNG_FORMAT_BGR;
   const auto stride = static_cast<png_int_32>(image.step[0]);
-  png_alloc_size_t size = 0;
-  if (!png_image_write_to_memory(&header, nullptr, &size, 0, image.data, stride, nullptr)) {
-    throw std::runtime_error(std::string("encode_png: libpng: ") + header.message);
-  }
+  // One pass: the buffer holds the largest PNG this image can give (libpng's bound), so the
+  // compression runs once (a size query first would compress the image twice).
+  png_alloc_size_t size = PNG_IMAGE_PNG_SIZE_MAX(header);
   std::vector<std::uint8_t> png(size);
   if (!png_image_write_to_memory(&header, png.data(), &size, 0, image.data, stride, nullptr)) {
     throw std::runtime_error(std::string("encode_png: libpng: ") + header.message);
