@@ -1,6 +1,8 @@
 // The supervisor's LCM receive path (see lcm_gate.h).
 #include "rcc/gate/lcm_gate.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
@@ -123,6 +125,7 @@ LcmGate::Batch LcmGate::wait_for_lcm(int timeout_ms) {
 }
 
 void LcmGate::receive_loop() {
+  pthread_setname_np(pthread_self(), "rcc-gate");  // what ps, top and /proc show for it
   while (!stop_) {
     const int ready = udpm_->readable(kIdleWaitMs);
     if (ready <= 0) {

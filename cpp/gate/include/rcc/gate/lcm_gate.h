@@ -4,10 +4,10 @@
 // Contract:
 //   - LcmGate(url): one LCM instance on `url`, which publishes (std::runtime_error when LCM
 //     cannot open it). On a udpm:// URL the gate receives on a socket of its own
-//     (udpm_receiver.h: many packets per system call) in a thread of its own, which reads the
-//     socket whenever packets wait, whatever the caller is doing, and checks them at once, so
-//     that junk never fills the kernel's buffer while the caller is busy; while only junk
-//     arrives (a read of fewer than a batch, none passed) it pauses kJunkPauseUs before the
+//     (udpm_receiver.h: many packets per system call) in a thread of its own, named "rcc-gate",
+//     which reads the socket whenever packets wait, whatever the caller is doing, and checks them
+//     at once, so that junk never fills the kernel's buffer while the caller is busy; while only
+//     junk arrives (a read of fewer than a batch, none passed) it pauses kJunkPauseUs before the
 //     next read, so that a flood is read in batches rather than one wake-up per packet (a real
 //     message then waits at most that long more; without junk, not at all). On any other URL
 //     (memq://) it receives through LCM's subscriptions, in wait().
