@@ -32,7 +32,7 @@ The calibration report (`report`): every world parameter with its source (physic
 and to which paper target), then every paper target measured over seeded runs through the real
 executive (`rcc experiment`, fast mode) and in-process (the sensor-noise checks), each marked in or
 out of its band. docs/world.md explains the choices; this report reproduces its numbers:
-  .venv/bin/python tools/calibrate_world.py report --runs 50 --seed 90210 --lcm-url URL \
+  .venv/bin/python tools/calibrate_world.py report --runs 50 --seed 90210 --held-out-seed 27182 --lcm-url URL \
       [--scenario config/scenarios/si_gains.toml]
 """
 
@@ -231,7 +231,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scenario", action="append", default=[],
                         help="report: a config file over the defaults, e.g. config/scenarios/si_gains.toml")
     parser.add_argument("--runs", type=int, default=5)
-    parser.add_argument("--seed", type=int, default=1, help="first seed")
+    parser.add_argument("--seed", type=int, default=1, help="first seed (report: the seed the world was fitted at)")
+    parser.add_argument("--held-out-seed", type=int, action="append", default=[],
+                        help="report: a seed the fit did not use, measured beside --seed (repeatable)")
     parser.add_argument("--speed-cmps", default="config",
                         help="base speed V_B, cm/s, or 'config' (the default) for the motion's "
                              "control.drive/crab.base_speed_cmps")

@@ -2,10 +2,13 @@
 
 Part 1: every [world] parameter and the follower's laws (V_B, the gains in their unit, ΔV_MAX)
 with its value and its source: physical (with where it comes from), the paper's, or fitted (to
-which paper target). Part 2: every paper target (Tables I and II,
-Figs. 5-8, the sensor-noise checks), measured over `--runs` seeded runs per condition through
-the real executive (`rcc experiment`, fast mode) and in-process, each marked in or out of band.
-The numbers are whatever the runs give: nothing is cached, so a clean clone reproduces them.
+which paper target). Part 2: the sensor-noise checks, in-process. Part 3: every paper target
+(Tables I and II, Fig. 7) measured over `--runs` seeded runs per condition through the real
+executive (`rcc experiment`, fast mode), at the seed the world was fitted at (`--seed`) and at
+each held-out seed (`--held-out-seed`, repeatable) side by side, each marked in or out of its
+band; failure rates as k/n with their 95 % Wilson interval; the controlled rows under the
+paper's law and under the steering (the steering's bands: docs/steering.md). The numbers are
+whatever the runs give: nothing is cached, so a clean clone reproduces them.
 """
 
 from __future__ import annotations
@@ -197,74 +200,119 @@ def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
     return out
 
 
+def rate(records, lo: float, hi: float) -> tuple[str, str]:
+    """A failure rate as k/n with its 95 % Wilson interval, and its band's verdict (on k/n)."""
+    from rcc_supervisor.campaign.report import wilson  # noqa: PLC0415
+
+    failed, trials = sum(r["failed"] for r in records), len(records)
+    low, high = wilson(failed, trials)
+    value = failed / max(trials, 1)
+    return f"{failed}/{trials} = {value:.3f} [{low:.3f}, {high:.3f}]", band(value, lo, hi)
+
+
+def table1_rows(c: dict) -> list[tuple]:
+    """Table I's rows of one seed: the paper's three conditions (bands of docs/calibration.md), the
+    steering beside them (the steering's own bands, docs/steering.md), Fig. 7, the context."""
+    _, f, m, s = stats(c["no_control_delay"])
+    rows = [("Table I no control, delay: median |mean| (1.8-2.5 N·m)", m, band(m, 1.8, 2.5)),
+            ("Table I no control, delay: median σ (0.6-1.1 N·m)", s, band(s, 0.6, 1.1)),
+            ("Table I no control, delay: failed (0.05-0.40; 95 % Wilson interval)", *rate(c["no_control_delay"], 0.05, 0.40))]
+    _, f, m, s = stats(c["no_control_no_delay"])
+    rows += [("Table I no control, no delay: median σ (0.25-0.8 N·m)", s, band(s, 0.25, 0.8))]
+    rows += controlled_rows("Table I velocity control (paper's law)", c["velocity_control"], 0.1, 0.22, "N·m")
+    rows += law_split_rows([r for r in stats(c["velocity_control"])[0] if r.get("law_error_mean") is not None])
+    if "steering" in c:
+        rows += controlled_rows("Table I velocity control + steering", c["steering"], 0.05, 0.16, "N·m")
+    lows = [r["min_speed_during_delay_of_vb"] for r in c["velocity_control"] if r.get("min_speed_during_delay_of_vb") is not None]
+    recs = [r["recovery_s"] for r in c["velocity_control"] if r.get("recovery_s") is not None]
+    low = max(lows) if lows else None
+    rows += [("Fig. 7: highest lowest-speed in the delay (< 0.2 V_B)", low, band(low, 0.0, 0.1999)),
+             ("Fig. 7: runs back within 10 % of V_B in 30 s", f"{sum(r <= 30 for r in recs)}/{len(lows)}", "")]
+    return rows + context_rows("Table I", c)
+
+
+def controlled_rows(name: str, records: list, mean_max, std_max: float, unit: str) -> list[tuple]:
+    """A controlled condition: no failure, the worst |mean| (when bounded) and the worst σ."""
+    ok, _, m, s = stats(records)
+    worst_std = max((r["std"] for r in ok), default=None)
+    rows = [(f"{name}: failed (0; 95 % Wilson interval)", *rate(records, 0.0, 0.0))]
+    if mean_max is not None:
+        worst_mean = max((abs(r["mean"]) for r in ok), default=None)
+        rows.append((f"{name}: max |mean| (≤ {mean_max:g} {unit})", worst_mean, band(worst_mean, 0.0, mean_max)))
+    rows.append((f"{name}: max σ (≤ {std_max:g} {unit})", worst_std, band(worst_std, 0.0, std_max)))
+    if mean_max is not None:
+        rows.append((f"{name}: median |mean|, median σ", m, f"σ {s:.3f}" if s is not None else "σ n/a"))
+    return rows
+
+
+def law_split_rows(law: list) -> list[tuple]:
+    """The paper's law's ticks split by Eq. 5: T_Z - T_Z0 = E_D + T_FY. E_D is the error the drive
+    law holds at zero, measured against the same 0.1 N·m; T_FY = l·F_Y is the torque of the
+    slides' load, which the rovers' spacing along the beam sets and the paper's law leaves alone
+    (it does not steer, §3.2.2), so it has no band."""
+    if not law:
+        return []
+    worst_law = max(abs(r["law_error_mean"]) for r in law)
+    return [("Table I velocity control, the law's own error E_D: max |mean| (≤ 0.1 N·m), max σ", worst_law,
+             f"{band(worst_law, 0.0, 0.1)}; σ {max(r['law_error_std'] for r in law):.3f}; medians "
+             f"{float(np.median([abs(r['law_error_mean']) for r in law])):.3f}, "
+             f"{float(np.median([r['law_error_std'] for r in law])):.3f}"),
+            ("Table I velocity control, the rest T_FY = l·F_Y: max |mean|, runs above 0.1 N·m",
+             max(abs(r["mean"] - r["law_error_mean"]) for r in law),
+             f"{sum(abs(r['mean'] - r['law_error_mean']) > 0.1 for r in law)}/{len(law)}; "
+             "off-axis error, not acted on by the paper's law")]
+
+
+def table2_rows(c: dict) -> list[tuple]:
+    _, f, m, s = stats(c["no_control_no_delay"])
+    rows = [("Table II no control, no delay: median σ (6-12 N)", s, band(s, 6.0, 12.0)),
+            ("Table II no control, delay: failed (0.15-0.50; 95 % Wilson interval)", *rate(c["no_control_delay"], 0.15, 0.50))]
+    rows += controlled_rows("Table II velocity control (paper's law)", c["velocity_control"], None, 7.2, "N")
+    if "steering" in c:
+        rows += controlled_rows("Table II velocity control + steering", c["steering"], None, 2.0, "N")
+    return rows + context_rows("Table II", c)
+
+
+def seed_rows(seed: int, args, extra: list[str]) -> list[tuple]:
+    """Every target measured through the real executive at one seed."""
+    rows = table1_rows(experiment("table1", args.runs, seed, args.lcm_url, extra)["conditions"])
+    t1l = experiment("table1", args.runs, seed, args.lcm_url,
+                     [*extra, "--conditions", "velocity_control", "--set", "link.latency_s=0.1",
+                      "--set", "link.loss_probability=0.2"])
+    ok, f, m, s = stats(t1l["conditions"]["velocity_control"])
+    rows += [("Table I control, 100 ms latency, 20 % loss: failed (0)", *rate(t1l["conditions"]["velocity_control"], 0.0, 0.0)),
+             ("  ... max |mean| (≤ 0.1 N·m)", max((abs(r["mean"]) for r in ok), default=None), ""),
+             ("  ... max σ (≤ 0.22 N·m)", max((r["std"] for r in ok), default=None), "")]
+    return rows + table2_rows(experiment("table2", max(args.runs // 2, 1), seed, args.lcm_url, extra)["conditions"])
+
+
+def shown(value) -> str:
+    return f"{value:.3f}" if isinstance(value, float) else str(value)
+
+
 def main(args) -> int:
+    """The parameters, the in-process noise checks, then the paper targets at the fit seed
+    (--seed, the seed the world was fitted at) and at each --held-out-seed, side by side."""
     extra = [f for path in (args.scenario or []) for f in ("--config", path)]
     print("# Calibration report\n")
     if extra:
         print(f"scenario: {' '.join(args.scenario)}\n")
     print("## World parameters\n")
     print("\n".join(parameter_table()))
-    rows = []
-    for label, value, verdict in noise_checks(list(args.scenario or [])):
-        rows.append((label, f"{value:.3f}", verdict))
-    t1 = experiment("table1", args.runs, args.seed, args.lcm_url, extra)
-    c = t1["conditions"]
-    _, f, m, s = stats(c["no_control_delay"])
-    rows += [("Table I no control, delay: median |mean| (1.8-2.5 N·m)", m, band(m, 1.8, 2.5)),
-             ("Table I no control, delay: median σ (0.6-1.1 N·m)", s, band(s, 0.6, 1.1)),
-             ("Table I no control, delay: failed fraction (0.05-0.40)", f, band(f, 0.05, 0.40))]
-    _, f, m, s = stats(c["no_control_no_delay"])
-    rows += [("Table I no control, no delay: median σ (0.25-0.8 N·m)", s, band(s, 0.25, 0.8))]
-    ok, f, m, s = stats(c["velocity_control"])
-    worst_mean = max((abs(r["mean"]) for r in ok), default=None)
-    worst_std = max((r["std"] for r in ok), default=None)
-    rows += [("Table I velocity control: failed fraction (0)", f, band(f, 0.0, 0.0)),
-             ("Table I velocity control: max |mean| (≤ 0.1 N·m)", worst_mean, band(worst_mean, 0.0, 0.1)),
-             ("Table I velocity control: max σ (≤ 0.22 N·m)", worst_std, band(worst_std, 0.0, 0.22)),
-             ("Table I velocity control: median |mean|, median σ", m, f"σ {s:.3f}" if s is not None else "σ n/a")]
-    # The same ticks split by Eq. 5: T_Z - T_Z0 = E_D + T_FY. E_D is the error the drive law holds
-    # at zero, measured against the same 0.1 N·m; T_FY = l·F_Y is the torque of the slides' load,
-    # which the rovers' spacing along the beam sets and the paper's law leaves alone (it does not
-    # steer, §3.2.2), so it has no band.
-    law = [r for r in ok if r.get("law_error_mean") is not None]
-    if law:
-        worst_law = max(abs(r["law_error_mean"]) for r in law)
-        rows += [("Table I velocity control, the law's own error E_D: max |mean| (≤ 0.1 N·m), max σ",
-                  worst_law,
-                  f"{band(worst_law, 0.0, 0.1)}; σ {max(r['law_error_std'] for r in law):.3f}; medians "
-                  f"{float(np.median([abs(r['law_error_mean']) for r in law])):.3f}, "
-                  f"{float(np.median([r['law_error_std'] for r in law])):.3f}"),
-                 ("Table I velocity control, the rest T_FY = l·F_Y: max |mean|, runs above 0.1 N·m",
-                  max(abs(r["mean"] - r["law_error_mean"]) for r in law),
-                  f"{sum(abs(r['mean'] - r['law_error_mean']) > 0.1 for r in law)}/{len(law)}; "
-                  "off-axis error, not acted on by the paper's law")]
-    lows = [r["min_speed_during_delay_of_vb"] for r in c["velocity_control"] if r.get("min_speed_during_delay_of_vb") is not None]
-    recs = [r["recovery_s"] for r in c["velocity_control"] if r.get("recovery_s") is not None]
-    low = max(lows) if lows else None
-    rows += [("Fig. 7: highest lowest-speed in the delay (< 0.2 V_B)", low, band(low, 0.0, 0.1999)),
-             ("Fig. 7: runs back within 10 % of V_B in 30 s", f"{sum(r <= 30 for r in recs)}/{len(lows)}", "")]
-    rows += context_rows("Table I", c)
-    t1l = experiment("table1", args.runs, args.seed, args.lcm_url,
-                     [*extra, "--conditions", "velocity_control", "--set", "link.latency_s=0.1",
-                      "--set", "link.loss_probability=0.2"])
-    ok, f, m, s = stats(t1l["conditions"]["velocity_control"])
-    rows += [("Table I control, 100 ms latency, 20 % loss: failed fraction (0)", f, band(f, 0.0, 0.0)),
-             ("  ... max |mean| (≤ 0.1 N·m)", max((abs(r["mean"]) for r in ok), default=None), ""),
-             ("  ... max σ (≤ 0.22 N·m)", max((r["std"] for r in ok), default=None), "")]
-    t2 = experiment("table2", max(args.runs // 2, 1), args.seed, args.lcm_url, extra)
-    c = t2["conditions"]
-    _, f, m, s = stats(c["no_control_no_delay"])
-    rows += [("Table II no control, no delay: median σ (6-12 N)", s, band(s, 6.0, 12.0))]
-    _, f, m, s = stats(c["no_control_delay"])
-    rows += [("Table II no control, delay: failed fraction (0.15-0.50)", f, band(f, 0.15, 0.50))]
-    ok, f, m, s = stats(c["velocity_control"])
-    worst_std = max((r["std"] for r in ok), default=None)
-    rows += [("Table II velocity control: failed fraction (0)", f, band(f, 0.0, 0.0)),
-             ("Table II velocity control: max σ (≤ 7.2 N)", worst_std, band(worst_std, 0.0, 7.2))]
-    rows += context_rows("Table II", c)
-    print(f"\n## Paper targets ({args.runs} runs per condition, seed {args.seed}; Table II {max(args.runs // 2, 1)} per distance)\n")
+    print("\n## Sensor-noise checks (in-process, seed-independent)\n")
     print("| target | measured | band |\n| --- | --- | --- |")
-    for label, value, verdict in rows:
-        shown = f"{value:.3f}" if isinstance(value, float) else str(value)
-        print(f"| {label} | {shown} | {verdict} |")
+    for label, value, verdict in noise_checks(list(args.scenario or [])):
+        print(f"| {label} | {value:.3f} | {verdict} |")
+    seeds = [args.seed, *[s for s in (args.held_out_seed or []) if s != args.seed]]
+    measured = {seed: seed_rows(seed, args, extra) for seed in seeds}
+    names = [f"seed {args.seed} (fit)", *[f"seed {s} (held out)" for s in seeds[1:]]]
+    print(f"\n## Paper targets ({args.runs} runs per condition and seed; Table II {max(args.runs // 2, 1)} "
+          "per distance)\n")
+    print("| target | " + " | ".join(f"{n} | band" for n in names) + " |")
+    print("| --- |" + " --- | --- |" * len(seeds))
+    for i, (label, _value, _verdict) in enumerate(measured[args.seed]):
+        cells = [f"{shown(measured[s][i][1])} | {measured[s][i][2]}" for s in seeds]
+        print(f"| {label} | " + " | ".join(cells) + " |")
+    outside = {s: sum(row[2].startswith("OUT") for row in measured[s]) for s in seeds}
+    print("\nOutside their band: " + ", ".join(f"seed {s}: {n}" for s, n in outside.items()))
     return 0
