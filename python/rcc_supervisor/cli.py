@@ -193,7 +193,7 @@ def _add_experiment(sub) -> None:
     add_renamed(experiment, "--plot", "--out-dir", "out_dir")
     experiment.add_argument("--conditions", default=None,
                             help="table1/2: comma-separated subset of velocity_control, "
-                                 "no_control_no_delay, no_control_delay (default: all three)")
+                                 "no_control_no_delay, no_control_delay, steering (default: all four)")
     experiment.add_argument("--trials", type=int, default=None,
                             help="table3: alignment trials per procedure (default 17, the paper's count)")
     experiment.add_argument("--procedure", choices=["described", "previous", "both"], default="both",

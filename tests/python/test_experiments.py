@@ -132,3 +132,14 @@ def test_same_seed_gives_the_same_table(lcm_url, tmp_path):
     assert first["conditions"] == second["conditions"]
     table = lambda text: text[text.index("Table II: Crabbing"):text.index("wall time")]  # noqa: E731
     assert table(first_out) == table(second_out)
+
+
+def test_an_unknown_condition_is_refused_by_name_before_anything_runs(lcm_url, tmp_path):
+    out = tmp_path / "t.json"
+    done = subprocess.run([sys.executable, "-m", "rcc_supervisor.cli", "experiment", "table1", "--lcm-url", lcm_url,
+                           "--conditions", "steering,velocity_contrl", "--json", str(out)],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert "velocity_contrl" in done.stderr and "known: velocity_control" in done.stderr
+    assert "steering" in done.stderr.split("known:")[1], "the steering is a condition of its own"
+    assert not out.exists() and "Table I" not in done.stdout

@@ -1,7 +1,8 @@
 """`rcc experiment table1|table2|table3`: the paper's tables through a real rcc-executive over LCM.
 
   table1, table2  §4.1: carrying the beam in rigid formation, 300 cm drives and ±80 cm crabs, three
-                  conditions (rcc_supervisor.experiments.beam_carry); --out-dir writes Figures 5-8
+                  conditions and the steering beside them (rcc_supervisor.experiments.beam_carry);
+                  --conditions picks some (an unknown name exits 2); --out-dir writes Figures 5-8
   table3          §4.2: alignment and placement from random initial conditions, the described and
                   the previous procedure (rcc_supervisor.experiments.alignment_trials)
 
@@ -36,13 +37,19 @@ def main(args) -> int:
 def carry_table(args) -> int:
     spec = beam_carry.TABLES[args.table]
     runs = args.runs if args.runs is not None else spec.default_runs
+    wanted = tuple(args.conditions.split(",")) if getattr(args, "conditions", None) else None
+    known = [condition.key for condition in beam_carry.CONDITIONS]
+    unknown = sorted(set(wanted or ()) - set(known))
+    if unknown:
+        print(f"rcc experiment: unknown condition(s) {', '.join(unknown)} for {args.table}; "
+              f"known: {', '.join(known)}", file=sys.stderr)
+        return 2
     overrides = [f"world.seed={args.seed}", *args.overrides]
     values = load_settings(args.config, overrides).values
     session = ExecutiveSession(args.lcm_url, args.config, overrides)
     try:
         with session:
             print(f"Table {spec.name}: {runs} run(s) per distance and condition, seed {args.seed}")
-            wanted = tuple(args.conditions.split(",")) if getattr(args, "conditions", None) else None
             motion = values["control"]["drive" if spec.name == "I" else "crab"]
             document, series = beam_carry.run_table(
                 session.link, spec, args.seed, runs, conditions_wanted=wanted,
