@@ -117,23 +117,25 @@ def open_sockets() -> set[str]:
             if os.path.exists(fds / fd) and os.readlink(fds / fd).startswith("socket:")}
 
 
-def gate_threads() -> int:
-    """This process's threads named as the gate names its receive thread (other threads of the
-    test process come and go as they please)."""
-    count = 0
+def gate_threads() -> set[str]:
+    """The ids of this process's threads named as the gate names its receive thread (the test
+    process's other threads, and an earlier link's gate finishing, come and go as they please)."""
+    tids = set()
     for task in os.listdir("/proc/self/task"):
         try:
-            count += Path(f"/proc/self/task/{task}/comm").read_text().strip() == "rcc-gate"
+            if Path(f"/proc/self/task/{task}/comm").read_text().strip() == "rcc-gate":
+                tids.add(task)
         except FileNotFoundError:  # a thread that ended meanwhile
             pass
-    return count
+    return tids
 
 
 @pytest.mark.integration
 def test_a_closed_link_ends_the_gates_thread_and_closes_its_socket_and_keeps_its_counts(lcm_url):
     before_sockets, before_threads = open_sockets(), gate_threads()
     link = ExecutiveLink(lcm_url, key=KEY)
-    assert gate_threads() == before_threads + 1, "the gate receives on a thread of its own"
+    receiver = gate_threads() - before_threads
+    assert len(receiver) == 1, "the gate receives on a thread of its own"
     group, port = re.match(r"udpm://([0-9.]+):(\d+)", lcm_url).groups()
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as raw:
         raw.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 0)
@@ -144,7 +146,7 @@ def test_a_closed_link_ends_the_gates_thread_and_closes_its_socket_and_keeps_its
             break
     gate_sockets = open_sockets() - before_sockets
     link.close()
-    assert gate_threads() == before_threads, "the receive thread ends with the link"
+    assert not gate_threads() & receiver, "the receive thread ends with the link"
     assert open_sockets() & gate_sockets < gate_sockets, "the gate's own receive socket is closed"
     assert link.lc.drops() == {"(not LCM)": {"malformed": 1}}, "what was counted is still reported"
     with pytest.raises(OSError, match="closed"):

@@ -29,6 +29,8 @@ LcmGate::LcmGate(const std::string& url) : lcm_(url) {
   if (url.rfind("udpm://", 0) == 0) {
     udpm_ = std::make_unique<UdpmReceiver>(url);
     receiver_ = std::thread([this] { receive_loop(); });
+    // Named before the constructor returns (what ps, top and /proc show for it).
+    pthread_setname_np(receiver_.native_handle(), "rcc-gate");
   }
 }
 
@@ -125,7 +127,6 @@ LcmGate::Batch LcmGate::wait_for_lcm(int timeout_ms) {
 }
 
 void LcmGate::receive_loop() {
-  pthread_setname_np(pthread_self(), "rcc-gate");  // what ps, top and /proc show for it
   while (!stop_) {
     const int ready = udpm_->readable(kIdleWaitMs);
     if (ready <= 0) {
