@@ -144,7 +144,7 @@ test-sanitize: $(STAMPS)/build
 	test -f $(SANITIZE_DIR)/build.ninja || cmake -S . -B $(SANITIZE_DIR) -G Ninja \
 	    -DCMAKE_MAKE_PROGRAM=$(abspath $(VENV))/bin/ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	    -DPython_EXECUTABLE=$(abspath $(PY)) -Dpybind11_DIR=$$($(PY) -m pybind11 --cmakedir) \
-	    -DRCC_BUILD_TESTS=ON \
+	    -DRCC_BUILD_TESTS=ON -DCMAKE_UNITY_BUILD=OFF \
 	    "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
 	    "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
 	    "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" >/dev/null

@@ -12,41 +12,41 @@
 namespace rcc::core {
 namespace {
 
-constexpr double kSpeed = 0.015;  // m/s, the crab's V_B
+constexpr double kCrabSpeed = 0.015;  // m/s, the crab's V_B
 SteeringChannelConfig defaults() { return SteeringConfig{}.crab_heading; }
 
 TEST(CrabHeadingHoldTest, AChassisYawedCounterClockwiseIsTurnedBackClockwise) {
   CrabHeadingHold hold(defaults());
   hold.begin(0.3);
-  EXPECT_LT(hold.yaw_rate_radps(0.3 + 0.01, kSpeed), 0.0) << "ψ above the start: clockwise";
+  EXPECT_LT(hold.yaw_rate_radps(0.3 + 0.01, kCrabSpeed), 0.0) << "ψ above the start: clockwise";
   CrabHeadingHold other(defaults());
   other.begin(0.3);
-  EXPECT_GT(other.yaw_rate_radps(0.3 - 0.01, kSpeed), 0.0) << "ψ below the start: counter-clockwise";
+  EXPECT_GT(other.yaw_rate_radps(0.3 - 0.01, kCrabSpeed), 0.0) << "ψ below the start: counter-clockwise";
   CrabHeadingHold still(defaults());
   still.begin(-1.0);
-  EXPECT_EQ(still.yaw_rate_radps(-1.0, kSpeed), 0.0) << "on its starting heading: no correction";
+  EXPECT_EQ(still.yaw_rate_radps(-1.0, kCrabSpeed), 0.0) << "on its starting heading: no correction";
 }
 
 TEST(CrabHeadingHoldTest, AtRestNothingTurnsAndTheCorrectionScalesWithSpeed) {
   CrabHeadingHold resting(defaults()), slow(defaults()), fast(defaults());
   for (CrabHeadingHold* h : {&resting, &slow, &fast}) h->begin(0.0);
   EXPECT_EQ(resting.yaw_rate_radps(0.02, 0.0), 0.0) << "a yaw rate at rest would steer the wheels off the crab";
-  const double at_slow = slow.yaw_rate_radps(0.02, kSpeed);
-  EXPECT_NEAR(fast.yaw_rate_radps(0.02, 2.0 * kSpeed), 2.0 * at_slow, 1e-15);
+  const double at_slow = slow.yaw_rate_radps(0.02, kCrabSpeed);
+  EXPECT_NEAR(fast.yaw_rate_radps(0.02, 2.0 * kCrabSpeed), 2.0 * at_slow, 1e-15);
   CrabHeadingHold odd(defaults());
   odd.begin(0.0);
   EXPECT_EQ(odd.yaw_rate_radps(0.02, std::numeric_limits<double>::quiet_NaN()), 0.0);
-  EXPECT_EQ(odd.yaw_rate_radps(0.02, -kSpeed), 0.0) << "a negative speed is no speed";
+  EXPECT_EQ(odd.yaw_rate_radps(0.02, -kCrabSpeed), 0.0) << "a negative speed is no speed";
 }
 
 TEST(CrabHeadingHoldTest, TheCorrectionIsSlewedAndClamped) {
   const SteeringChannelConfig c = defaults();
   CrabHeadingHold hold(c);
   hold.begin(0.0);
-  EXPECT_NEAR(hold.yaw_rate_radps(1.0, kSpeed), -kSpeed * c.max_step, 1e-15) << "the first tick: max_step";
+  EXPECT_NEAR(hold.yaw_rate_radps(1.0, kCrabSpeed), -kCrabSpeed * c.max_step, 1e-15) << "the first tick: max_step";
   double rate = 0.0;
-  for (int i = 0; i < 100; ++i) rate = hold.yaw_rate_radps(1.0, kSpeed);
-  EXPECT_NEAR(rate, -kSpeed * c.max, 1e-15) << "a large error saturates at max";
+  for (int i = 0; i < 100; ++i) rate = hold.yaw_rate_radps(1.0, kCrabSpeed);
+  EXPECT_NEAR(rate, -kCrabSpeed * c.max, 1e-15) << "a large error saturates at max";
 }
 
 TEST(CrabHeadingHoldTest, ASteadySlipIsHeldToZeroHeadingError) {
@@ -57,7 +57,7 @@ TEST(CrabHeadingHoldTest, ASteadySlipIsHeldToZeroHeadingError) {
   hold.begin(0.0);
   double yaw = 0.0, largest = 0.0;
   for (int i = 0; i < 300; ++i) {
-    yaw += (slip_rad_per_m * kSpeed + hold.yaw_rate_radps(yaw, kSpeed)) * dt_s;
+    yaw += (slip_rad_per_m * kCrabSpeed + hold.yaw_rate_radps(yaw, kCrabSpeed)) * dt_s;
     largest = std::max(largest, std::abs(yaw));
   }
   EXPECT_LT(std::abs(yaw), 1.0e-4) << "the integral removes the steady slip";
@@ -67,8 +67,8 @@ TEST(CrabHeadingHoldTest, ASteadySlipIsHeldToZeroHeadingError) {
 TEST(CrabHeadingHoldTest, ANonFiniteGyroHoldsTheLastCorrection) {
   CrabHeadingHold hold(defaults());
   hold.begin(0.0);
-  const double before = hold.yaw_rate_radps(0.05, kSpeed);
-  EXPECT_EQ(hold.yaw_rate_radps(std::numeric_limits<double>::quiet_NaN(), kSpeed), before);
+  const double before = hold.yaw_rate_radps(0.05, kCrabSpeed);
+  EXPECT_EQ(hold.yaw_rate_radps(std::numeric_limits<double>::quiet_NaN(), kCrabSpeed), before);
 }
 
 }  // namespace

@@ -8,14 +8,16 @@
 #include <gtest/gtest.h>
 
 #include "regex_expect.h"
+#include "test_numbers.h"
 
 namespace rcc::core {
 namespace {
 
-constexpr double kTol = 1e-12;
-constexpr double kVb = 0.02;  // m/s
+using test_numbers::kTol;
+using test_numbers::kVb;
 
-Wrench make_wrench(double f_y, double t_z) {
+
+Wrench follower_wrench(double f_y, double t_z) {
   Wrench w;
   w.force_n = {1.0, f_y, -25.0};
   w.torque_nm = {0.3, 0.2, t_z};
@@ -35,7 +37,7 @@ class FollowerVelocityTest : public ::testing::Test {
     ASSERT_TRUE(dut->capture_reference(initial));
   }
   ControlConfig config;
-  Wrench initial = make_wrench(-6.0, 0.9);  // in formation, before the first motion
+  Wrench initial = follower_wrench(-6.0, 0.9);  // in formation, before the first motion
   std::optional<FollowerVelocityController> dut;
 };
 
@@ -56,15 +58,15 @@ TEST_F(FollowerVelocityTest, ReferenceIsTheMisalignmentTorqueAndTheLateralForce)
 TEST_F(FollowerVelocityTest, RightFollowerAheadDrivingForwardSlowsDown) {
   // Follower ahead: T_Z up by 1 N·m with the lateral force unchanged: E_D = 1, V = 0.02 − 0.004.
   ASSERT_TRUE(dut->begin_motion(MotionAxis::kDrive, Direction::kPositive, FollowerSide::kRight, kVb, kVb));
-  EXPECT_NEAR(dut->step(make_wrench(-6.0, 1.9)).velocity_mps, 0.016, kTol);
+  EXPECT_NEAR(dut->step(follower_wrench(-6.0, 1.9)).velocity_mps, 0.016, kTol);
 }
 
 TEST_F(FollowerVelocityTest, AGivenDriveErrorStepsAsTheWristsOwnWouldAndHoldsWhenNotFinite) {
   // E = 1 N·m given directly: the same step as a wrist whose own E_D is 1 (the case above).
   ASSERT_TRUE(dut->begin_motion(MotionAxis::kDrive, Direction::kPositive, FollowerSide::kRight, kVb, kVb));
-  EXPECT_NEAR(dut->step_on_drive_error(make_wrench(-6.0, 0.9), 1.0).velocity_mps, 0.016, kTol)
+  EXPECT_NEAR(dut->step_on_drive_error(follower_wrench(-6.0, 0.9), 1.0).velocity_mps, 0.016, kTol)
       << "the wrist's own E_D (0 here) is not what steps";
-  const PiStep held = dut->step_on_drive_error(make_wrench(-6.0, 0.9), std::numeric_limits<double>::quiet_NaN());
+  const PiStep held = dut->step_on_drive_error(follower_wrench(-6.0, 0.9), std::numeric_limits<double>::quiet_NaN());
   EXPECT_EQ(held.status, PiStatus::kHeldNonFinite);
   EXPECT_NEAR(held.velocity_mps, 0.016, kTol) << "held at the last command";
   ASSERT_TRUE(dut->begin_motion(MotionAxis::kCrab, Direction::kPositive, FollowerSide::kRight, kVb, kVb));
@@ -86,7 +88,7 @@ TEST_F(FollowerVelocityTest, FollowerAheadSlowsDownInAllFourDriveCases) {
     for (double ahead : {+1.0, -1.0}) {
       ASSERT_TRUE(dut->begin_motion(MotionAxis::kDrive, c.direction, c.side, kVb, kVb));
       const double t_z = 0.9 + ahead * c.ahead_torque_sign * 1.0;
-      const double v = dut->step(make_wrench(-6.0, t_z)).velocity_mps;
+      const double v = dut->step(follower_wrench(-6.0, t_z)).velocity_mps;
       EXPECT_NEAR(v, kVb - ahead * 0.004, kTol)
           << "direction " << static_cast<int>(c.direction) << " side " << static_cast<int>(c.side)
           << (ahead > 0 ? " ahead" : " behind");
@@ -97,14 +99,14 @@ TEST_F(FollowerVelocityTest, FollowerAheadSlowsDownInAllFourDriveCases) {
 TEST_F(FollowerVelocityTest, LateralForceTorqueIsNotTakenForMisalignment) {
   // F_Y up 5 N at the grasp point adds l·ΔF_Y = 0.5 N·m to T_Z: E_D stays 0.
   ASSERT_TRUE(dut->begin_motion(MotionAxis::kDrive, Direction::kPositive, FollowerSide::kRight, kVb, kVb));
-  EXPECT_NEAR(dut->step(make_wrench(-1.0, 1.4)).velocity_mps, kVb, kTol);
+  EXPECT_NEAR(dut->step(follower_wrench(-1.0, 1.4)).velocity_mps, kVb, kTol);
 }
 
 TEST_F(FollowerVelocityTest, CompressionWhileCrabbingAwaySpeedsUp) {
   // Right follower crabbing right (away from the leader); compression pushes it further right:
   // F_Y 2 N below F_Y0, E_C = −2, s = −1: V_NEW = 0.02 + 0.012 + 0.001 = 0.033, limited to 0.025.
   ASSERT_TRUE(dut->begin_motion(MotionAxis::kCrab, Direction::kNegative, FollowerSide::kRight, kVb, kVb));
-  const PiStep out = dut->step(make_wrench(-8.0, 0.9));
+  const PiStep out = dut->step(follower_wrench(-8.0, 0.9));
   EXPECT_NEAR(out.error, -2.0, kTol);
   EXPECT_NEAR(out.unlimited_mps, 0.033, kTol);
   EXPECT_NEAR(out.velocity_mps, 0.025, kTol);
@@ -112,19 +114,19 @@ TEST_F(FollowerVelocityTest, CompressionWhileCrabbingAwaySpeedsUp) {
 
 TEST_F(FollowerVelocityTest, CompressionWhileCrabbingTowardSlowsDown) {
   ASSERT_TRUE(dut->begin_motion(MotionAxis::kCrab, Direction::kPositive, FollowerSide::kRight, kVb, kVb));
-  const PiStep out = dut->step(make_wrench(-8.0, 0.9));  // s = +1: 0.02 − 0.013
+  const PiStep out = dut->step(follower_wrench(-8.0, 0.9));  // s = +1: 0.02 − 0.013
   EXPECT_NEAR(out.unlimited_mps, 0.007, kTol);
   EXPECT_NEAR(out.velocity_mps, 0.015, kTol);
 }
 
 TEST_F(FollowerVelocityTest, ReferencesPersistAcrossMotionsUntilRecaptured) {
   ASSERT_TRUE(dut->begin_motion(MotionAxis::kDrive, Direction::kPositive, FollowerSide::kRight, kVb, kVb));
-  dut->step(make_wrench(-6.0, 2.0));
+  dut->step(follower_wrench(-6.0, 2.0));
   dut->end_motion();
   ASSERT_TRUE(dut->begin_motion(MotionAxis::kDrive, Direction::kNegative, FollowerSide::kRight, kVb, 0.0));
   EXPECT_NEAR(dut->reference().torque_z0_nm, 1.5, kTol);
   EXPECT_NEAR(dut->reference().force_y0_n, -6.0, kTol);
-  ASSERT_TRUE(dut->capture_reference(make_wrench(0.0, 0.0)));
+  ASSERT_TRUE(dut->capture_reference(follower_wrench(0.0, 0.0)));
   EXPECT_NEAR(dut->reference().torque_z0_nm, 0.0, kTol);
 }
 
@@ -139,7 +141,7 @@ TEST_F(FollowerVelocityTest, NonFiniteCaptureKeepsTheReference) {
 
 TEST_F(FollowerVelocityTest, NonFiniteWrenchHoldsTheVelocityEvenInUnusedComponents) {
   ASSERT_TRUE(dut->begin_motion(MotionAxis::kDrive, Direction::kPositive, FollowerSide::kRight, kVb, kVb));
-  ASSERT_NEAR(dut->step(make_wrench(-6.0, 1.9)).velocity_mps, 0.016, kTol);
+  ASSERT_NEAR(dut->step(follower_wrench(-6.0, 1.9)).velocity_mps, 0.016, kTol);
   Wrench bad = initial;
   bad.force_n.x() = std::numeric_limits<double>::infinity();  // F_X is not in Eq. 5
   const PiStep out = dut->step(bad);

@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include "test_numbers.h"
+
 namespace rcc::core {
 namespace {
 
-constexpr double kTol = 1e-12;
+using test_numbers::kTol;
 
-Wrench make_wrench(double f_y, double t_z) {
+
+Wrench off_axis_wrench(double f_y, double t_z) {
   Wrench w;
   w.force_n = {3.0, f_y, -20.0};   // F_X and F_Z must not matter
   w.torque_nm = {0.7, -0.4, t_z};  // nor T_X, T_Y
@@ -34,25 +37,25 @@ TEST_F(FormationErrorTest, LateralForceTorqueIsLeverArmTimesForce) {
 
 TEST_F(FormationErrorTest, DriveErrorIsTorqueMinusReferenceMinusLateralForceTorque) {
   // E_D = 1.5 − 0.2 − 0.1·5 = 0.8 N·m
-  EXPECT_NEAR(drive_error_nm(make_wrench(5.0, 1.5), dut, lever_arm_m), 0.8, kTol);
+  EXPECT_NEAR(drive_error_nm(off_axis_wrench(5.0, 1.5), dut, lever_arm_m), 0.8, kTol);
   // E_D = −1.0 − 0.2 − 0.1·(−3) = −0.9 N·m
-  EXPECT_NEAR(drive_error_nm(make_wrench(-3.0, -1.0), dut, lever_arm_m), -0.9, kTol);
+  EXPECT_NEAR(drive_error_nm(off_axis_wrench(-3.0, -1.0), dut, lever_arm_m), -0.9, kTol);
 }
 
 TEST_F(FormationErrorTest, PureLateralForceAtTheGraspPointIsNoDriveError) {
   // A lateral force alone at the grasp point makes T_Z = l·F_Y: not a misalignment.
   dut.torque_z0_nm = 0.0;
   const double f_y = 12.0;
-  EXPECT_NEAR(drive_error_nm(make_wrench(f_y, lever_arm_m * f_y), dut, lever_arm_m), 0.0, kTol);
+  EXPECT_NEAR(drive_error_nm(off_axis_wrench(f_y, lever_arm_m * f_y), dut, lever_arm_m), 0.0, kTol);
 }
 
 TEST_F(FormationErrorTest, CrabErrorIsForceMinusReference) {
-  EXPECT_NEAR(crab_error_n(make_wrench(5.0, 1.5), dut), 6.5, kTol);
-  EXPECT_NEAR(crab_error_n(make_wrench(-4.0, 1.5), dut), -2.5, kTol);
+  EXPECT_NEAR(crab_error_n(off_axis_wrench(5.0, 1.5), dut), 6.5, kTol);
+  EXPECT_NEAR(crab_error_n(off_axis_wrench(-4.0, 1.5), dut), -2.5, kTol);
 }
 
 TEST_F(FormationErrorTest, CapturedReferenceZeroesBothErrorsInTheCapturedState) {
-  const Wrench initial = make_wrench(-6.0, 0.9);
+  const Wrench initial = off_axis_wrench(-6.0, 0.9);
   dut = reference_from(initial, lever_arm_m);
   EXPECT_NEAR(dut.torque_z0_nm, 0.9 - 0.1 * -6.0, kTol);  // misalignment part of T_Z
   EXPECT_NEAR(dut.force_y0_n, -6.0, kTol);

@@ -14,7 +14,7 @@ namespace rcc::core {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-constexpr double kSpeed = 0.024;  // m/s, V_B of a drive
+constexpr double kDriveSpeed = 0.024;  // m/s, V_B of a drive
 
 SteeringChannelConfig channel(double kp, double ki, double integral_max, double max, double step) {
   SteeringChannelConfig c;
@@ -72,7 +72,7 @@ class FormationSteeringTest : public ::testing::Test {
     SteeringInput in;
     in.motion = motion;
     in.side = side;
-    in.speed_mps = kSpeed;
+    in.speed_mps = kDriveSpeed;
     return in;
   }
   SteeringConfig config;
@@ -143,10 +143,10 @@ TEST_F(FormationSteeringTest, CorrectionsScaleWithSpeedAndVanishAtRest) {
   EXPECT_EQ(rest.dvy_mps, 0.0);
   EXPECT_EQ(rest.dyaw_radps, 0.0);
   EXPECT_GT(rest.crab_angle_rad, 0.0) << "the angle still follows the error";
-  in.speed_mps = kSpeed;
+  in.speed_mps = kDriveSpeed;
   const SteeringStep moving = law.step(in);
-  EXPECT_NEAR(moving.dvy_mps, kSpeed * std::tan(moving.crab_angle_rad), 1e-15);
-  EXPECT_NEAR(moving.dyaw_radps, kSpeed * moving.curvature_per_m, 1e-15);
+  EXPECT_NEAR(moving.dvy_mps, kDriveSpeed * std::tan(moving.crab_angle_rad), 1e-15);
+  EXPECT_NEAR(moving.dyaw_radps, kDriveSpeed * moving.curvature_per_m, 1e-15);
 }
 
 TEST_F(FormationSteeringTest, UnknownLeaderErrorHoldsHeadingAndAlongButNotSpacing) {
@@ -177,7 +177,7 @@ TEST_F(FormationSteeringTest, BeginClearsTheChannels) {
   for (int i = 0; i < 20; ++i) law.step(in);
   law.begin();
   in.spacing_error_n = 0.0;
-  in.speed_mps = kSpeed;
+  in.speed_mps = kDriveSpeed;
   EXPECT_EQ(law.step(in).dvy_mps, 0.0);
 }
 

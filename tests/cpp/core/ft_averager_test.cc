@@ -7,13 +7,16 @@
 
 #include <gtest/gtest.h>
 
+#include "test_numbers.h"
+
 #include "rcc/core/control_config.h"
 #include "regex_expect.h"
 
 namespace rcc::core {
 namespace {
 
-constexpr double kTol = 1e-12;
+using test_numbers::kTol;
+
 
 Wrench sample(double k) {
   Wrench w;

@@ -12,14 +12,16 @@
 #include <gtest/gtest.h>
 
 #include "regex_expect.h"
+#include "test_numbers.h"
 
 namespace rcc::core {
 namespace {
 
-constexpr double kTol = 1e-12;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
-constexpr double kVb = 0.02;  // V_B = 2 cm/s
+using test_numbers::kInfinity;
+using test_numbers::kNaN;
+using test_numbers::kTol;
+using test_numbers::kVb;
+
 constexpr double kLbf = 4.4482216152605;       // N in one lbf
 constexpr double kLbfIn = kLbf * 0.0254;        // N·m in one lbf·in
 

@@ -10,12 +10,14 @@
 #include <gtest/gtest.h>
 
 #include "regex_expect.h"
+#include "test_numbers.h"
 
 namespace rcc::core {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
+using test_numbers::kInfinity;
+using test_numbers::kNaN;
+
 
 Wrench make_wrench(double f_y, double t_z) {
   Wrench w;

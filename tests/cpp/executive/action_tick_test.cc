@@ -9,12 +9,13 @@
 #include <gtest/gtest.h>
 
 #include "fake_plant.h"
+#include "rover_ids.h"
 
 namespace rcc::executive {
 namespace {
 
-constexpr auto kSrr = core::RoverId::kSrr;
-constexpr auto kSrr2k = core::RoverId::kSrr2k;
+using testing::kSrr;
+using testing::kSrr2k;
 constexpr double kTickS = 0.1;
 
 class ActionTickTest : public ::testing::Test {

@@ -12,7 +12,7 @@ namespace {
 using Ack = rcc::command_ack_t;
 using Cmd = rcc::command_t;
 
-Cmd make(int8_t kind, int64_t session = 7, int64_t seq = 1) {
+Cmd command_of_kind(int8_t kind, int64_t session = 7, int64_t seq = 1) {
   Cmd c{};
   c.kind = kind;
   c.session_id = session;
@@ -77,7 +77,7 @@ TEST(CommandKindsTest, WhatALatchAndAHeldBeamRefuse) {
 }
 
 TEST(CommandKindsTest, TheStartPoseIsUsedOnlyWithSetStart) {
-  Cmd reset = make(Cmd::KIND_RESET_WORLD);
+  Cmd reset = command_of_kind(Cmd::KIND_RESET_WORLD);
   reset.start_x_m = 1.0;
   EXPECT_EQ(unused_field_set(reset), "start_x_m");
   reset.set_start = true;
@@ -95,19 +95,19 @@ TEST_F(AdmissionStateTest, ALatchedStopRefusesWhatMovesHardwareAndNamesTheStop) 
   const std::string stop = "drive seq 3: srr tripped first: |T_Z| sustained";
   AdmissionState latched = state();
   latched.latched = &stop;
-  Cmd grip = make(Cmd::KIND_GRIP);
+  Cmd grip = command_of_kind(Cmd::KIND_GRIP);
   const CommandVerdict verdict = admit(grip, latched);
   EXPECT_EQ(verdict.reason_code, Ack::REASON_LATCHED);
   EXPECT_EQ(verdict.reason, "grip refused: a stop is latched (" + stop +
                                 "); accepted now: reset_latch (then a new motion), stop, ping, "
                                 "observe, reset_world");
-  EXPECT_TRUE(admit(make(Cmd::KIND_OBSERVE), latched).accepted);
-  EXPECT_TRUE(admit(make(Cmd::KIND_RESET_LATCH), latched).accepted);
+  EXPECT_TRUE(admit(command_of_kind(Cmd::KIND_OBSERVE), latched).accepted);
+  EXPECT_TRUE(admit(command_of_kind(Cmd::KIND_RESET_LATCH), latched).accepted);
   EXPECT_TRUE(admit(grip, state()).accepted) << "nothing latched";
 }
 
 TEST_F(AdmissionStateTest, AHeldBeamRefusesIndependentCrabsAndTurns) {
-  Cmd crab = make(Cmd::KIND_INDEPENDENT_CRAB);
+  Cmd crab = command_of_kind(Cmd::KIND_INDEPENDENT_CRAB);
   crab.srr_distance_m = 0.01;
   AdmissionState holding = state();
   holding.holding_mask = 2;  // SRR2K
@@ -118,14 +118,14 @@ TEST_F(AdmissionStateTest, AHeldBeamRefusesIndependentCrabsAndTurns) {
             "release first, or move the team (crab, turn)");
   holding.holding_mask = 3;
   EXPECT_NE(admit(crab, holding).reason.find("srr and srr2k hold a beam"), std::string::npos);
-  Cmd drive = make(Cmd::KIND_INDEPENDENT_DRIVE);
+  Cmd drive = command_of_kind(Cmd::KIND_INDEPENDENT_DRIVE);
   drive.srr_distance_m = 0.01;
   EXPECT_TRUE(admit(drive, holding).accepted) << "an independent drive may carry the beam";
   EXPECT_EQ(holders(1), "srr holds");
 }
 
 TEST_F(AdmissionStateTest, AFaultWindowMustNotStartBeforeTheWorldsClock) {
-  Cmd fault = make(Cmd::KIND_INJECT_FAULT);
+  Cmd fault = command_of_kind(Cmd::KIND_INJECT_FAULT);
   fault.fault = "ft_nan";
   fault.rover = "srr";
   fault.fault_start_s = 2.0;
@@ -140,8 +140,8 @@ TEST_F(AdmissionStateTest, AnOpenStopIsCheckedForItsContentOnly) {
   AdmissionState open = state();
   open.authenticated = false;
   open.busy = true;
-  EXPECT_TRUE(admit(make(Cmd::KIND_STOP, 0, 0), open).accepted) << "no session, no seq needed";
-  EXPECT_EQ(admit(make(Cmd::KIND_STOP, 0, 0), state()).reason_code, Ack::REASON_WRONG_SESSION);
+  EXPECT_TRUE(admit(command_of_kind(Cmd::KIND_STOP, 0, 0), open).accepted) << "no session, no seq needed";
+  EXPECT_EQ(admit(command_of_kind(Cmd::KIND_STOP, 0, 0), state()).reason_code, Ack::REASON_WRONG_SESSION);
 }
 
 }  // namespace

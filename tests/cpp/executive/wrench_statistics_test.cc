@@ -7,11 +7,13 @@
 
 #include <gtest/gtest.h>
 
+#include "rover_ids.h"
+
 namespace rcc::executive {
 namespace {
 
-constexpr auto kSrr = core::RoverId::kSrr;
-constexpr auto kSrr2k = core::RoverId::kSrr2k;
+using testing::kSrr;
+using testing::kSrr2k;
 
 core::Wrench wrench(double torque_z_nm, double force_y_n) {
   core::Wrench w;

@@ -16,10 +16,10 @@ namespace {
 using executive::MacKey;
 using test_keys::key_of;
 
-constexpr Fingerprint kFingerprint{9, 8, 7, 6, 5, 4, 3, 2};
+constexpr Fingerprint kLinkFingerprint{9, 8, 7, 6, 5, 4, 3, 2};
 
 std::vector<uint8_t> signed_message(uint8_t payload, const MacKey& key) {
-  std::vector<uint8_t> bytes(kFingerprint.begin(), kFingerprint.end());
+  std::vector<uint8_t> bytes(kLinkFingerprint.begin(), kLinkFingerprint.end());
   bytes.insert(bytes.end(), 40, payload);
   const executive::Mac mac = executive::hmac_sha256(key, bytes.data(), bytes.size());
   bytes.insert(bytes.end(), mac.begin(), mac.end());
@@ -34,7 +34,7 @@ TEST(LcmGate, ReturnsOnlyWhatPassesAndCountsTheRestPerChannel) {
   LcmGate gate("memq://");
   const MacKey key = key_of(3);
   gate.set_keys(Keys{key, std::nullopt});
-  gate.open("TRUTH", Rule{kFingerprint, false, false});
+  gate.open("TRUTH", Rule{kLinkFingerprint, false, false});
   gate.open("RAW", Rule{});
   publish(gate, "TRUTH", {1, 2, 3});                        // junk
   publish(gate, "TRUTH", signed_message(5, key_of(50)));    // another key
