@@ -178,6 +178,9 @@ build: $(STAMPS)/build
 # wheel it makes (build/wheel) installs what a user's install does, no test in it, and the install
 # check installs that same wheel into a fresh venv instead of compiling everything again.
 WHEEL_DIR := build/wheel
+# One compile per core: ninja's own default (cores + 2) made the clean build on 2 cores 116 s
+# instead of 79 s (the unity batches are large; four at once only share two cores' caches).
+BUILD_JOBS ?= $(shell nproc)
 # The run-time dependencies (every extra) install while the C++ compiles: pip is mostly download
 # and unpack, the compiler is CPU; the wheel's own install then finds them satisfied.
 $(STAMPS)/build: $(STAMPS)/venv $(SOURCES) tools/project_requirements.py
@@ -185,7 +188,7 @@ $(STAMPS)/build: $(STAMPS)/venv $(SOURCES) tools/project_requirements.py
 	mkdir -p build
 	$(PY) tools/project_requirements.py all test > build/requirements-run.txt
 	$(PY) -m pip install --quiet -r build/requirements-run.txt > build/pip-dependencies.log 2>&1 & deps=$$!
-	$(PY) -m pip wheel --quiet --no-deps --no-build-isolation -C build-dir=$(BUILD_DIR) \
+	CMAKE_BUILD_PARALLEL_LEVEL=$(BUILD_JOBS) $(PY) -m pip wheel --quiet --no-deps --no-build-isolation -C build-dir=$(BUILD_DIR) \
 	    -C cmake.define.RCC_BUILD_TESTS=ON -w $(WHEEL_DIR) . || { wait $$deps; exit 1; }
 	wait $$deps || { cat build/pip-dependencies.log; echo "pip could not install the dependencies (above)"; exit 1; }
 	wheel=$$(ls $(WHEEL_DIR)/rcc_supervisor-*.whl)
