@@ -35,13 +35,35 @@ def _wait(process: subprocess.Popen) -> tuple[int, float]:
     return process.returncode, usage.ru_utime + usage.ru_stime
 
 
+def thread_schedstat(pid: int) -> dict[int, tuple[str, int, int]]:
+    """Each thread of `pid`: its name, and the nanoseconds it ran and waited runnable for a CPU
+    (/proc/PID/task/TID/schedstat: the scheduler's run time, run-queue wait, time slices)."""
+    threads = {}
+    try:
+        tids = os.listdir(f"/proc/{pid}/task")
+    except OSError:
+        return threads
+    for tid in tids:
+        try:
+            ran_ns, waited_ns, _slices = Path(f"/proc/{pid}/task/{tid}/schedstat").read_text().split()
+            name = Path(f"/proc/{pid}/task/{tid}/comm").read_text().strip()
+        except (OSError, ValueError):
+            continue
+        threads[int(tid)] = (name, int(ran_ns), int(waited_ns))
+    return threads
+
+
 class CpuSplit:
     """CPU seconds per process name of a process tree (/proc/PID/stat, sampled every 0.2 s until
-    stop(): a process's last sample before it exits)."""
+    stop(): a process's last sample before it exits), and per thread of the executive and the
+    supervisor the seconds it ran and the seconds it stood runnable without a CPU."""
+
+    WATCHED = ("rcc-executive", "python", "python3", "python3.11", "rcc")
 
     def __init__(self, root_pid: int):
         self.root = root_pid
         self.seen: dict[int, tuple[str, float]] = {}
+        self.threads: dict[tuple[int, int], tuple[str, str, int, int]] = {}
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
         self._thread.start()
@@ -69,6 +91,9 @@ class CpuSplit:
                     up = parents[up][1]
                 if up == self.root:
                     self.seen[pid] = (name, cpu)
+                    if name in self.WATCHED:
+                        for tid, (thread, ran, waited) in thread_schedstat(pid).items():
+                            self.threads[(pid, tid)] = (name, thread, ran, waited)
 
     def stop(self) -> dict[str, float]:
         self._stop.set()
@@ -77,6 +102,14 @@ class CpuSplit:
         for name, cpu in self.seen.values():
             split[name] = round(split.get(name, 0.0) + cpu, 2)
         return split
+
+    def thread_times(self) -> list[dict]:
+        """The watched threads that ran at least 0.05 s, busiest first: process, thread, run and
+        run-queue wait seconds."""
+        rows = [{"process": process, "thread": thread, "ran_s": round(ran / 1e9, 3),
+                 "runnable_waiting_s": round(waited / 1e9, 3)}
+                for process, thread, ran, waited in self.threads.values() if ran >= 5e7]
+        return sorted(rows, key=lambda row: -row["ran_s"])
 
 
 def executive_counts(log_path: Path) -> dict:
@@ -116,7 +149,7 @@ def mission(url: str, folder: Path, flood: list[str] | None) -> dict:
     code, cpu_s = _wait(run)
     wall_s = time.monotonic() - start
     figures = {"exit_code": code, "wall_s": round(wall_s, 2), "mission_cpu_s": round(cpu_s, 2),
-               "cpu_s_by_process": split.stop()}
+               "cpu_s_by_process": split.stop(), "threads": split.thread_times()}
     if flooder is not None:
         flooder.terminate()
         flooder_out = flooder.stdout.read()

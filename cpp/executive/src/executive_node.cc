@@ -3,6 +3,8 @@
 // publishing in executive_publish.cc, the control thread's jobs in control_jobs.cc.
 #include "rcc/executive/executive_node.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -63,6 +65,8 @@ ExecutiveNode::ExecutiveNode(const config::RccConfig& config, PlantSetup plant, 
     pacer_ = std::make_unique<Pacer>(config_.timing.ft_period_s(), options_.realtime_factor);
   }
   control_thread_ = std::thread([this] { control_main(); });
+  // Named for ps, top and /proc (the I/O thread is the process's main thread, "rcc-executive").
+  pthread_setname_np(control_thread_.native_handle(), "rcc-control");
 }
 
 ExecutiveNode::~ExecutiveNode() {
