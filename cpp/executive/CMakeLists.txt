@@ -39,7 +39,7 @@ add_library(rcc_executive STATIC
 )
 target_include_directories(rcc_executive PUBLIC include)
 target_link_libraries(rcc_executive PUBLIC rcc_core rcc_config rcc_vision rcc_message_auth rcc_lcmtypes_cpp lcm
-  Threads::Threads PRIVATE PNG::PNG OpenSSL::Crypto)
+  Threads::Threads PRIVATE rcc_udpm PNG::PNG OpenSSL::Crypto)
 target_compile_definitions(rcc_executive PUBLIC RCC_VERSION="${PROJECT_VERSION}")
 # lcm-gen's C++ decoders compute `length - 1` on a string length read from the message: with
 # INT32_MIN that is signed overflow (undefined; found by tests/fuzz). -fwrapv defines it (it wraps,

@@ -2,6 +2,11 @@
 # and the checks it runs on every message before Python sees it (packet_gate.h: no LCM). Linked
 # into the Python module (cpp/bindings), unit-tested in tests/cpp/gate; the mac is the
 # executive's own (rcc_message_auth).
-add_library(rcc_gate STATIC src/packet_gate.cc src/udpm_receiver.cc src/lcm_gate.cc)
+# rcc_udpm: LCM's UDP multicast wire protocol received many packets per system call
+# (udpm_receiver.h: no LCM library, sockets only); the gate and the executive read through it.
+add_library(rcc_udpm STATIC src/udpm_receiver.cc)
+target_include_directories(rcc_udpm PUBLIC include)
+
+add_library(rcc_gate STATIC src/packet_gate.cc src/lcm_gate.cc)
 target_include_directories(rcc_gate PUBLIC include)
-target_link_libraries(rcc_gate PUBLIC rcc_message_auth lcm Threads::Threads)
+target_link_libraries(rcc_gate PUBLIC rcc_udpm rcc_message_auth lcm Threads::Threads)

@@ -12,6 +12,7 @@
 
 #include "rcc/executive/lcm_messages.h"
 #include "rcc/executive/lcm_self_test.h"
+#include "rcc/gate/udpm_receiver.h"
 #include "rcc_channels.h"
 #include "node_common.h"
 
@@ -39,6 +40,27 @@ int64_t wall_utime_now() {
              std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
+
+// The udpm receive path: commands and supervisor heartbeats, handed to the same handlers as
+// LCM's subscriptions; a fragmented message left incomplete counts as malformed.
+struct ExecutiveNode::Inbound final : gate::UdpmReceiver::Sink {
+  Inbound(ExecutiveNode& owner, const std::string& url) : node(owner), socket(url) {}
+  bool wants(const std::string& channel) override {
+    return channel == channels::kRCC_COMMAND || channel == channels::kRCC_HEARTBEAT_SUPERVISOR;
+  }
+  void message(const std::string& channel, const uint8_t* data, std::size_t size) override {
+    lcm::ReceiveBuffer buffer{const_cast<uint8_t*>(data), static_cast<uint32_t>(size), wall_utime_now()};
+    if (channel == channels::kRCC_COMMAND) {
+      node.on_command(&buffer, channel);
+    } else {
+      node.on_supervisor_heartbeat(&buffer, channel);
+    }
+  }
+  void incomplete(const std::string&) override { ++node.counters_.malformed; }
+
+  ExecutiveNode& node;
+  gate::UdpmReceiver socket;
+};
 
 ExecutiveNode::ExecutiveNode(const config::RccConfig& config, PlantSetup plant, NodeOptions options)
     : config_(config),
@@ -80,14 +102,28 @@ ExecutiveNode::~ExecutiveNode() {
 }
 
 std::string ExecutiveNode::self_test(double timeout_s) {
-  return lcm_self_test(lcm_, options_.lcm_url, timeout_s);
+  if (!lcm_.good() || options_.lcm_url.rfind("udpm://", 0) != 0) {
+    return lcm_self_test(lcm_, options_.lcm_url, timeout_s);
+  }
+  // A probe of its own: a subscription on lcm_ would leave LCM's receive socket and thread
+  // reading every packet on the group for the rest of the run.
+  lcm::LCM probe(with_receive_buffer(options_.lcm_url));
+  return lcm_self_test(probe, options_.lcm_url, timeout_s);
+}
+
+int ExecutiveNode::receive() {
+  return inbound_ ? inbound_->socket.read(*inbound_) : lcm_.handle();
 }
 
 int ExecutiveNode::run(const std::atomic<bool>& stop) {
-  // Deep queues (LCM's default is 30 messages): a burst waits here rather than being dropped.
-  lcm_.subscribe(channels::kRCC_COMMAND, &ExecutiveNode::on_command, this)->setQueueCapacity(100000);
-  lcm_.subscribe(channels::kRCC_HEARTBEAT_SUPERVISOR, &ExecutiveNode::on_supervisor_heartbeat, this)
-      ->setQueueCapacity(10000);
+  if (options_.lcm_url.rfind("udpm://", 0) == 0) {
+    inbound_ = std::make_unique<Inbound>(*this, with_receive_buffer(options_.lcm_url));
+  } else {
+    // Deep queues (LCM's default is 30 messages): a burst waits here rather than being dropped.
+    lcm_.subscribe(channels::kRCC_COMMAND, &ExecutiveNode::on_command, this)->setQueueCapacity(100000);
+    lcm_.subscribe(channels::kRCC_HEARTBEAT_SUPERVISOR, &ExecutiveNode::on_supervisor_heartbeat, this)
+        ->setQueueCapacity(10000);
+  }
   double next_heartbeat_s = steady_now_s();
   int code = 0;
   while (!stop.load()) {
@@ -104,8 +140,9 @@ int ExecutiveNode::run(const std::atomic<bool>& stop) {
     // stop signal caught by another thread is seen within that).
     const int until_heartbeat_ms = static_cast<int>(std::ceil((next_heartbeat_s - steady_now_s()) * 1e3));
     const int wait_ms = std::clamp(until_heartbeat_ms, 1, kIdleWaitMs);
-    const IoWakeup::Wake wake = io_wakeup_.wait_for_input(lcm_.getFileno(), wait_ms);
-    if (wake == IoWakeup::Wake::kError || (wake == IoWakeup::Wake::kInput && lcm_.handle() < 0)) {
+    const int input = inbound_ ? inbound_->socket.fd() : lcm_.getFileno();
+    const IoWakeup::Wake wake = io_wakeup_.wait_for_input(input, wait_ms);
+    if (wake == IoWakeup::Wake::kError || (wake == IoWakeup::Wake::kInput && receive() < 0)) {
       if (stop.load()) break;  // interrupted by the stop signal
       std::fprintf(stderr, "rcc-executive: LCM receive failed on %s\n", options_.lcm_url.c_str());
       code = 1;

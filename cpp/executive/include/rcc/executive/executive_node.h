@@ -91,6 +91,10 @@
 #include "rcc/executive/telemetry.h"
 #include "rcc/executive/token_bucket.h"
 
+namespace rcc::gate {
+class UdpmReceiver;
+}  // namespace rcc::gate
+
 namespace rcc::executive {
 
 inline constexpr const char* kExecutiveVersion = RCC_VERSION;  // the project version (CMake)
@@ -147,6 +151,8 @@ class ExecutiveNode {
  private:
   // I/O thread: decoding, authentication and admission of commands and heartbeats, and the
   // answers given at once (executive_admission.cc).
+  /// What waits on the input: at most a batch of packets (udpm) or one message (LCM); <0 on error.
+  int receive();
   void on_command(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void on_supervisor_heartbeat(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   /// `authenticated` false only for an open STOP (executive.open_stop) without a valid mac.
@@ -220,7 +226,12 @@ class ExecutiveNode {
   config::RccConfig config_;
   PlantSetup plant_setup_;
   NodeOptions options_;
-  lcm::LCM lcm_;
+  lcm::LCM lcm_;  // publishes; receives only where the URL is not udpm://
+  // On udpm:// the two subscribed channels are read from a socket of the node's own, many packets
+  // per system call (rcc/gate/udpm_receiver.h), not through LCM's receive thread and its pipe
+  // (one wake-up per packet, a junk flood's and the node's own telemetry's included).
+  struct Inbound;
+  std::unique_ptr<Inbound> inbound_;
   SessionTracker sessions_;
   NodeCounters counters_;
   int64_t heartbeat_count_ = 0;

@@ -1,4 +1,5 @@
-// The supervisor's UDP multicast receiver of LCM's wire protocol: many packets per system call.
+// A UDP multicast receiver of LCM's wire protocol (the supervisor's gate and the executive): many
+// packets per system call.
 // LCM's own udpm receiver hands each packet from its thread to the caller through a pipe, about
 // five system calls per message; under a junk flood that is most of a junk packet's cost.
 //
@@ -81,6 +82,8 @@ class UdpmReceiver {
   UdpmReceiver& operator=(const UdpmReceiver&) = delete;
 
   int readable(int timeout_ms);
+  /// The socket, for a caller that polls it beside other descriptors (then calls read).
+  int fd() const { return fd_; }
   int read(Sink& sink);
   uint64_t not_lcm() const { return reassembler_.not_lcm(); }
   /// Packets the kernel dropped because this socket's buffer was full, as far as the packets
