@@ -260,7 +260,9 @@ def stop_processes(link: ExecutiveLink, executive, logger, folder: RunFolder) ->
 
 def wait_until_logged(log_path: Path, session_id: int, seqs: set[int], timeout_s: float = 10.0) -> set[int]:
     """Waits until lcm-logger (which flushes every 100 ms) has written the results of `seqs`;
-    returns the ones still missing after timeout_s."""
+    returns the ones still missing after timeout_s. An event on the results' channel that does
+    not decode (junk a flood put there) is passed over; a partly written last event ends the
+    pass, and the next pass reads the log again."""
     import lcm
 
     missing = set(seqs)
@@ -269,10 +271,14 @@ def wait_until_logged(log_path: Path, session_id: int, seqs: set[int], timeout_s
         time.sleep(0.2)
         try:
             for event in lcm.EventLog(str(log_path), "r"):
-                if event.channel == "RCC_MOTION_RESULT":
+                if event.channel != "RCC_MOTION_RESULT":
+                    continue
+                try:
                     result = rcc.motion_result_t.decode(event.data)
-                    if result.session_id == session_id:
-                        missing.discard(result.seq)
+                except ValueError:
+                    continue
+                if result.session_id == session_id:
+                    missing.discard(result.seq)
         except (OSError, ValueError):
             continue  # a partly written last event: read again
     return missing
