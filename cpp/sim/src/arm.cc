@@ -15,9 +15,10 @@
 //   F_Y = k_lat·s     s: the beam's slide toward the gripper's +y
 // the elastic part of the spring stops' force after ODE's implicit step (ode_util.h). The
 // deflections are smooth; the solver's unconverged residual sits in the joint feedback and in the
-// joint velocities (SRR2K's wrist rate carried ~0.3 N·m of white jitter × c_yaw), so neither the
-// feedback nor the damper term c·θ̇ is read: the elastomer's damping shapes the motion but, as in
-// a deflection-measuring compliant wrist, is not part of the reading. The stiff axes (F_X, F_Z, T_X, T_Y) are held
+// joint velocities (SRR2K's wrist rate carried ~0.3 N·m of white jitter × c_yaw), so neither is
+// read. With world.wrist.reading_includes_damping the dampers' force c·θ̇ and c·ṡ is added, the
+// rates from the deflection step to step (smooth as the deflection is); off, the elastomer's
+// damping shapes the motion but is not part of the reading. The stiff axes (F_X, F_Z, T_X, T_Y) are held
 // by rigid joint rows; they come from ODE's joint feedback (rcc uses them only for display).
 #include <algorithm>
 #include <cmath>
@@ -216,6 +217,10 @@ core::Wrench World::Impl::wrist_wrench(int r) const {
   const Eigen::Vector2d d = wrist_deflection(r);
   w.force_n.y() = c.lateral_stiffness_n_per_m * d[0];
   w.torque_nm.z() = c.yaw_stiffness_nm_per_rad * d[1];
+  if (c.reading_includes_damping) {
+    w.force_n.y() += c.lateral_damping_ns_per_m * rv.deflection_rate[0];
+    w.torque_nm.z() += c.yaw_damping_nms_per_rad * rv.deflection_rate[1];
+  }
   return w;
 }
 

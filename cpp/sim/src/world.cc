@@ -213,10 +213,22 @@ void World::Impl::step_once() {
   time += dt;
   ++steps;
   update_odometry();
+  update_deflection_rates();
   max_joint_force = 0.0;
   for (const Rover& rv : rovers) {
     max_joint_force = std::max(max_joint_force, to_eigen(rv.lift_feedback.f1).norm());
     if (rv.grasp) max_joint_force = std::max(max_joint_force, to_eigen(rv.grasp_feedback.f1).norm());
+  }
+}
+
+void World::Impl::update_deflection_rates() {
+  for (int r = 0; r < core::kRoverCount; ++r) {
+    Rover& rv = rovers[static_cast<std::size_t>(r)];
+    const Eigen::Vector2d d = wrist_deflection(r);
+    rv.deflection_rate = rv.grasp && rv.deflection_known ? Eigen::Vector2d((d - rv.last_deflection) / dt)
+                                                         : Eigen::Vector2d::Zero();
+    rv.last_deflection = d;
+    rv.deflection_known = rv.grasp != nullptr;
   }
 }
 

@@ -94,6 +94,11 @@ struct Rover {
   /// ODE's sign of each joint position relative to the arm's + direction (probed at build).
   double lift_sign = 1.0, extend_sign = 1.0, grasp_slide_sign = 1.0, yaw_sign = 1.0;
   double yaw_rest_rad = 0.0;  // the T_Z spring's rest angle (ODE's raw PR angle)
+  // The wrist's deflection (slide m, twist rad) after the last step and its rate over that step
+  // (m/s, rad/s); the rate is 0 on the first step of a grip.
+  Eigen::Vector2d last_deflection = Eigen::Vector2d::Zero();
+  Eigen::Vector2d deflection_rate = Eigen::Vector2d::Zero();
+  bool deflection_known = false;
   double sensor_to_grasp_m = 0.0;  // as built: world.wrist.sensor_to_grasp_m + the lever-arm error
   std::unique_ptr<detail::FtSensor> sensor;
   core::WheelOdometry odom;
@@ -194,6 +199,7 @@ struct World::Impl {
   void set_body_velocity(int r, const core::BodyVelocityCommand& v);
   void apply_wheels(Rover& rv);
   void update_odometry();
+  void update_deflection_rates();  // after each step (Rover::deflection_rate)
   void reset_odometry(int r);
 
   // arm.cc

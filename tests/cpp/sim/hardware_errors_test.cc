@@ -206,7 +206,9 @@ TEST(HardwareErrorsTest, TheStorageAndTheStructureStandAtTheMapPlusTheSiteDraw) 
         ++stored;
       } else if (b.where == "structure" && b.course == 0) {
         walls += p / 4.0;
-        if (b.id == 0) EXPECT_NEAR(b.pose.yaw_rad(), structure_yaw, 1e-9) << "wall 0 at scale " << scale;
+        if (b.id == 0) {
+          EXPECT_NEAR(b.pose.yaw_rad(), structure_yaw, 1e-9) << "wall 0 at scale " << scale;
+        }
       }
     }
     EXPECT_EQ(stored, c.storage.count);

@@ -2,6 +2,7 @@
 // solver's joint feedback; the direct stepper leaves the twist smooth where QuickStep leaves a
 // residual, and its LCP failures are regularised and counted.
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -115,6 +116,34 @@ TEST(WristWrench, TorqueIsTheTwistSpringTimesItsDeflection) {
   }
   const double spring = w.true_wrench(RoverId::kSrr2k).torque_nm.z();
   EXPECT_NEAR(joint, spring, 0.25 * spring);
+}
+
+// With the dampers in the reading, T_Z = k·θ + c·θ̇ and F_Y = k·s + c·ṡ, the rates from the
+// deflection over the step: while the follower pulls ahead the twist grows and the damper adds
+// to the spring; once both stand and the twist has settled the reading is the spring's again.
+TEST(WristWrench, WithTheDampersTheReadingAddsTheirForceToTheSprings) {
+  WorldConfig c = ideal_config();
+  c.wrist.reading_includes_damping = true;
+  World w(c, kDt);
+  w.command_body_velocity(RoverId::kSrr2k, {0.01, 0.0, 0.0});
+  double before = 0.0;
+  for (int i = 0; i < static_cast<int>(0.5 / kDt); ++i) {
+    before = w.truth().rovers[1].wrist_deflection[1];
+    w.step(kDt);
+  }
+  const core::PlantTruth moving = w.truth();
+  const double twist = moving.rovers[1].wrist_deflection[1];
+  const double rate = (twist - before) / kDt;
+  EXPECT_GT(rate, 0.0) << "the follower ahead twists the wrist further counter-clockwise";
+  EXPECT_NEAR(moving.rovers[1].wrist_wrench.torque_nm.z(),
+              c.wrist.yaw_stiffness_nm_per_rad * twist + c.wrist.yaw_damping_nms_per_rad * rate, 1e-9);
+  w.command_body_velocity(RoverId::kSrr2k, {0.0, 0.0, 0.0});
+  for (int i = 0; i < static_cast<int>(3.0 / kDt); ++i) w.step(kDt);
+  const core::PlantTruth resting = w.truth();
+  const double spring = c.wrist.yaw_stiffness_nm_per_rad * resting.rovers[1].wrist_deflection[1];
+  EXPECT_NEAR(resting.rovers[1].wrist_wrench.torque_nm.z(), spring, 0.01 * std::abs(spring) + 1e-4);
+  EXPECT_GT(std::abs(moving.rovers[1].wrist_wrench.torque_nm.z() - c.wrist.yaw_stiffness_nm_per_rad * twist),
+            0.01) << "moving, the damper's share is not negligible";
 }
 
 }  // namespace

@@ -294,9 +294,13 @@ struct WristConfig {
   double sensor_to_grasp_m = 0.04;
   /// grip() attaches a beam end whose grasp point lies within this distance of the gripper's.
   double grasp_reach_m = 0.03;
+  /// The F/T reading adds the dampers' force to the springs' (T_Z = k·θ + c·θ̇, F_Y = k·s + c·ṡ,
+  /// rates from the deflection step to step), as a cell in series with both carries. Off: springs.
+  bool reading_includes_damping = false;
 
   template <class V>
   void visit(V& v) {
+    v.flag("reading_includes_damping", reading_includes_damping);
     v.real("yaw_stiffness_nm_per_rad", yaw_stiffness_nm_per_rad, {0.1, 1.0e6}, "N·m/rad");
     v.real("yaw_damping_nms_per_rad", yaw_damping_nms_per_rad, {0.0, 1.0e5}, "N·m·s/rad");
     v.real("lateral_stiffness_n_per_m", lateral_stiffness_n_per_m, {1.0, 1.0e7}, "N/m");
