@@ -64,11 +64,12 @@ FITTED = {
 }
 
 
-def parameter_table() -> list[str]:
+def parameter_table(scenario: list[str], overrides: list[str]) -> list[str]:
     from rcc_supervisor import _core  # noqa: PLC0415
 
     lines = ["| parameter | value | kind | source or target |", "| --- | --- | --- | --- |"]
-    text = _core.load_config([str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")]).to_toml()
+    files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")] + scenario
+    text = _core.load_config(files, overrides).to_toml()
     keys = [ln.split(" = ") for ln in text.splitlines()
             if ln.startswith(("world.", "control.drive.", "control.crab."))]
     for key, value in keys:
@@ -164,14 +165,15 @@ def _curvature_sigma(series: list[float]) -> float:
     return float(np.std(np.diff(series, n=2)) / np.sqrt(6))
 
 
-def noise_checks(scenario: list[str]) -> list[tuple[str, float, str]]:
+def noise_checks(scenario: list[str], overrides: list[str]) -> list[tuple[str, float, str]]:
     from rcc_supervisor import _core  # noqa: PLC0415
 
     files = [str(ROOT / "config" / n) for n in ("rcc.toml", "world.toml")] + scenario
-    quiet = ["world.ft_sensor.force_noise_density_n_per_rthz=0", "world.ft_sensor.torque_noise_density_nm_per_rthz=0",
-             "world.ft_sensor.torque_resolution_nm=0", "world.ft_sensor.torque_drift_nm_per_rts=0"]
+    quiet = overrides + [
+        "world.ft_sensor.force_noise_density_n_per_rthz=0", "world.ft_sensor.torque_noise_density_nm_per_rthz=0",
+        "world.ft_sensor.torque_resolution_nm=0", "world.ft_sensor.torque_drift_nm_per_rts=0"]
     cfg_quiet = _core.load_config(files, quiet)
-    cfg = _core.load_config(files, [])
+    cfg = _core.load_config(files, overrides)
     driving = cfg.control.drive.base_speed_cmps / 100.0
     out = []
     tz = _wrist_torque_series(cfg_quiet, 0.0)
@@ -293,15 +295,18 @@ def shown(value) -> str:
 def main(args) -> int:
     """The parameters, the in-process noise checks, then the paper targets at the fit seed
     (--seed, the seed the world was fitted at) and at each --held-out-seed, side by side."""
-    extra = [f for path in (args.scenario or []) for f in ("--config", path)]
+    scenario, overrides = list(args.scenario or []), list(args.set or [])
+    extra = [f for path in scenario for f in ("--config", path)] + [f for o in overrides for f in ("--set", o)]
     print("# Calibration report\n")
-    if extra:
-        print(f"scenario: {' '.join(args.scenario)}\n")
+    if scenario:
+        print(f"scenario: {' '.join(scenario)}\n")
+    if overrides:
+        print(f"overrides: {' '.join(overrides)}\n")
     print("## World parameters\n")
-    print("\n".join(parameter_table()))
+    print("\n".join(parameter_table(scenario, overrides)))
     print("\n## Sensor-noise checks (in-process, seed-independent)\n")
     print("| target | measured | band |\n| --- | --- | --- |")
-    for label, value, verdict in noise_checks(list(args.scenario or [])):
+    for label, value, verdict in noise_checks(scenario, overrides):
         print(f"| {label} | {value:.3f} | {verdict} |")
     seeds = [args.seed, *[s for s in (args.held_out_seed or []) if s != args.seed]]
     measured = {seed: seed_rows(seed, args, extra) for seed in seeds}
