@@ -134,6 +134,7 @@ void init_sim(py::module_& m) {
       .def("truth", &sim::World::truth)
       .def("physics_dt_s", &sim::World::physics_dt_s)
       .def("terrain_height", &sim::World::terrain_height, py::arg("x_m"), py::arg("y_m"))
+      .def("furrow_heading_rad", &sim::World::furrow_heading_rad)
       .def("structure_slot_pose", &sim::World::structure_slot_pose, py::arg("course"))
       .def("step_count", &sim::World::step_count)
       .def("solver_failed_steps", &sim::World::solver_failed_steps)

@@ -1228,6 +1228,8 @@ class World:
         """
         A free beam at a pose (tests of seating and interlock); its id
         """
+    def furrow_heading_rad(self) -> float:
+        ...
     def grip(self, rover: RoverId) -> bool:
         ...
     def hardware_errors(self) -> ...:

@@ -4,9 +4,10 @@
 // fall through at some cell edges): one contact per wheel below its centre. A rigid wheel bridges
 // bumps shorter than its contact: the ground it stands on is the envelope
 //   max over s ∈ [−r/2, r/2] of h(c + s·d) + √(r² − s²) − r   (d the rolling direction),
-// its normal the height map's slope over the contact (±r/2). The contact is soft (a physical
-// spring k·soil.stiffness and damper, erp/cfm as in ode_util.h: sinkage), Coulomb friction
-// (Approx1), force-dependent slip along and across the rolling direction (FDir1 = the axle;
+// a tyre of width w also at ±w/2 across the axle (wheel_envelope.h); its normal the height
+// map's slope over the contact (±r/2). The contact is soft (a physical spring k·soil.stiffness
+// and damper, erp/cfm as in ode_util.h: sinkage), Coulomb friction (Approx1), force-dependent
+// slip along and across the rolling direction (FDir1 = the axle;
 // slip = slip_per_traction · soil.slip · |v| / N, so the slip *ratio* is set by traction), and
 // the drive is the contact's surface velocity along the rolling direction (dContactMotion2 = the
 // wheel's ground speed, rover.cc), capped by friction and by the drive torque
@@ -21,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wheel_envelope.h"
 #include "world_impl.h"
 
 namespace rcc::sim {
@@ -79,13 +81,9 @@ int World::Impl::terrain_contact(const Wheel& wh, const Rover& rv, dContactGeom*
   d.z() = 0.0;
   d = d.norm() > 1e-9 ? d.normalized() : Vector3d::UnitX();
   const double r = wh.radius_m;
-  // The envelope of the rigid wheel over the bumps under it.
-  double ground_z = -1e9;
-  for (double f : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
-    const double s = f * r;
-    const double lift = std::sqrt(r * r - s * s) - r;
-    ground_z = std::max(ground_z, ground(c.x() + s * d.x(), c.y() + s * d.y()) + lift);
-  }
+  // The envelope of the rigid wheel (and its tyre's width) over the bumps under it.
+  const double ground_z = detail::wheel_ground_z([this](double x, double y) { return ground(x, y); },
+                                                 c.x(), c.y(), d.x(), d.y(), r, rv.cfg.wheel_width_m);
   const double e = 0.5 * r;
   const double hx = (ground(c.x() + e, c.y()) - ground(c.x() - e, c.y())) / (2 * e);
   const double hy = (ground(c.x(), c.y() + e) - ground(c.x(), c.y() - e)) / (2 * e);

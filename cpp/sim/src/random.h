@@ -22,7 +22,8 @@ enum Stream : std::uint64_t {
   kStreamSoil = 7,
   kStreamDriveRipple = 8,
   kStreamFurrows = 9,
-  kStreamGyro = 10,
+  kStreamGyro = 10,           // 10 + 100·r and 11 + 100·r: rover r's bias and noise
+  kStreamFurrowHeading = 13,  // the pit's drawn furrow heading (FurrowConfig::heading_sigma_rad)
 };
 
 /// A portable seeded Gaussian source (splitmix64 + Box–Muller), so the same seed gives the same

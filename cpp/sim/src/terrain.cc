@@ -24,6 +24,12 @@ std::pair<double, double> mean_and_rms(const std::vector<double>& values) {
 
 }  // namespace
 
+double furrow_heading_rad(const FurrowConfig& furrows, std::uint64_t seed) {
+  if (!(furrows.heading_sigma_rad > 0.0)) return furrows.heading_rad;
+  Gaussian gauss(seed);
+  return furrows.heading_rad + furrows.heading_sigma_rad * gauss.normal();
+}
+
 HeightMap::HeightMap(const TerrainConfig& config, const FurrowConfig& furrows, std::uint64_t seed,
                      std::uint64_t furrow_seed, const std::vector<Pad>& pads)
     : spacing_(config.resolution_m), size_(config.size_m) {

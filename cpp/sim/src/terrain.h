@@ -32,6 +32,10 @@ struct Pad {
   double radius_m = 0.0;
 };
 
+/// The furrows' heading of one pit: heading_rad + heading_sigma_rad · N(0, 1) drawn from `seed`
+/// (the world's kStreamFurrowHeading); heading_rad itself, nothing drawn, when the σ is 0.
+double furrow_heading_rad(const FurrowConfig& furrows, std::uint64_t seed);
+
 class HeightMap {
  public:
   HeightMap(const TerrainConfig& config, const FurrowConfig& furrows, std::uint64_t seed,

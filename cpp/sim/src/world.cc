@@ -89,7 +89,8 @@ World::Impl::Impl(const WorldConfig& config, double physics_dt)
   arm_servo = joint_rows;
 
   build_terrain(detail::mix_seed(seed, detail::kStreamTerrain),
-                detail::mix_seed(seed, detail::kStreamFurrows));
+                detail::mix_seed(seed, detail::kStreamFurrows),
+                detail::mix_seed(seed, detail::kStreamFurrowHeading));
   soil = std::make_unique<detail::SoilMap>(cfg.soil, t.size_m,
                                            detail::mix_seed(seed, detail::kStreamSoil));
   build_rovers(detail::mix_seed(seed, detail::kStreamKinematic),
@@ -139,11 +140,14 @@ World::Impl::~Impl() {
   if (world) dWorldDestroy(world);  // destroys bodies and joints
 }
 
-void World::Impl::build_terrain(std::uint64_t seed, std::uint64_t furrow_seed) {
+void World::Impl::build_terrain(std::uint64_t seed, std::uint64_t furrow_seed,
+                                std::uint64_t heading_seed) {
   const TerrainConfig& t = cfg.terrain;
   std::vector<detail::Pad> pads = {{cfg.structure.x_m, cfg.structure.y_m, t.pad_radius_m},
                                    {cfg.storage.x_m, cfg.storage.y_m, t.pad_radius_m}};
-  height = std::make_unique<detail::HeightMap>(t, cfg.furrows, seed, furrow_seed, pads);
+  FurrowConfig furrows = cfg.furrows;  // this pit's: its heading drawn from the seed
+  furrows.heading_rad = furrow_heading = detail::furrow_heading_rad(cfg.furrows, heading_seed);
+  height = std::make_unique<detail::HeightMap>(t, furrows, seed, furrow_seed, pads);
   const int n = height->samples();
   // ODE's heightfield is y-up, width along local x, depth along local z; rotated +90° about x
   // so local y -> world z and local z -> world -y. Sample (i along x, k along depth) is at
@@ -333,6 +337,7 @@ const WorldConfig& World::config() const { return impl_->cfg; }
 const HardwareErrors& World::hardware_errors() const { return impl_->errors; }
 double World::physics_dt_s() const { return impl_->dt; }
 double World::terrain_height(double x_m, double y_m) const { return impl_->ground(x_m, y_m); }
+double World::furrow_heading_rad() const { return impl_->furrow_heading; }
 core::Pose3 World::structure_slot_pose(int course) const { return impl_->wall_pose(0, course); }
 core::Wrench World::true_wrench(RoverId rover) const { return impl_->wrist_wrench(index_of(rover)); }
 core::Wrench World::joint_wrench(RoverId rover) const { return impl_->joint_wrench(index_of(rover)); }

@@ -191,7 +191,8 @@ struct World::Impl {
   double ground(double x, double y) const { return height->height(x, y); }
 
   // terrain (world.cc: the ODE heightfield built from the height map)
-  void build_terrain(std::uint64_t seed, std::uint64_t furrow_seed);
+  void build_terrain(std::uint64_t seed, std::uint64_t furrow_seed, std::uint64_t heading_seed);
+  double furrow_heading = 0.0;  // rad: the furrows' heading drawn for this pit
 
   // rover.cc
   void build_rovers(std::uint64_t kinematic_seed, std::uint64_t ripple_seed);

@@ -57,5 +57,27 @@ TEST_F(WorldTest, RejectsFurrowsBelowTheSamplingLimitOrWithAnInvertedBandNamingT
   }
 }
 
+// A tyre's width and the furrows' heading spread cannot be negative, nor the width wider than
+// half a metre; each refusal names its key.
+TEST_F(WorldTest, RejectsANegativeOrOversizedTyreWidthAndANegativeHeadingSpreadNamingTheKey) {
+  WorldConfig negative_width = ideal_config();
+  negative_width.srr.wheel_width_m = -0.01;
+  WorldConfig wide = ideal_config();
+  wide.srr2k.wheel_width_m = 0.6;
+  WorldConfig spread = ideal_config();
+  spread.furrows.heading_sigma_rad = -0.1;
+  const std::pair<WorldConfig, std::string> cases[] = {{negative_width, "world.srr.wheel_width_m"},
+                                                       {wide, "world.srr2k.wheel_width_m"},
+                                                       {spread, "world.furrows.heading_sigma_rad"}};
+  for (const auto& [config, key] : cases) {
+    try {
+      World w(config, kDt);
+      ADD_FAILURE() << "accepted a value that should name " << key;
+    } catch (const core::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rcc::sim

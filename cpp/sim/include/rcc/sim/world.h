@@ -94,6 +94,8 @@ class World final : public core::Plant, public core::FaultPort {
   double physics_dt_s() const;
   /// Terrain height at (x, y), m (bilinear in the heightfield samples).
   double terrain_height(double x_m, double y_m) const;
+  /// The direction this pit's furrows run (rad from world x): heading_rad + its drawn deviation.
+  double furrow_heading_rad() const;
   /// Where a beam of course `course` of the front wall sits when seated (beam frame to world).
   core::Pose3 structure_slot_pose(int course) const;
   /// Noiseless wrist wrench of one rover (sensor frame), as in truth(): F_Y and T_Z from the

@@ -82,8 +82,7 @@ struct TerrainConfig {
   // Along the axle (dContactSlip1): loose sand lets a wheel skid sideways (fitted with V_B and the
   // soil to Table I's delayed drives, docs/world.md "Side slip").
   double lateral_slip_per_traction = 0.08;
-  /// Rolling resistance coefficient (sand): resisting force C_rr · N on every wheel.
-  double rolling_resistance = 0.25;
+  double rolling_resistance = 0.25;  // C_rr of sand: resisting force C_rr · N on every wheel
 
   template <class V>
   void visit(V& v) {
@@ -103,15 +102,16 @@ struct TerrainConfig {
   }
 };
 
-/// Furrows left by grooming the pit: ridges that run along one heading (heading_rad from world
-/// x, counter-clockwise), so the height varies across them only. A seeded one-dimensional random
-/// profile across the furrows, equal power per octave between the longest and the shortest
-/// wavelength, scaled to rms_m; it adds to [world.terrain]'s isotropic roughness and is
-/// flattened on the same pads. Along the furrows a wheel meets no bump; across them the rover
-/// rolls and pitches. rms_m = 0 turns the furrows off.
+/// Furrows left by grooming the pit: ridges along one heading (heading_rad from world x,
+/// counter-clockwise, + N(0, heading_sigma_rad) drawn per pit from the seed's own stream), the
+/// height varying across them only: a seeded 1-D profile, equal power per octave between the
+/// longest and the shortest wavelength, scaled to rms_m, added to [world.terrain]'s roughness and
+/// flattened on its pads. Along the furrows a wheel meets no bump; across them the rover rolls
+/// and pitches. rms_m = 0 turns the furrows off.
 struct FurrowConfig {
   double rms_m = 0.004;  // fitted to Table II's no-delay σ (docs/world.md)
   double heading_rad = 0.0;
+  double heading_sigma_rad = 0.0;  // 0: every pit raked along heading_rad
   double longest_wavelength_m = 0.8;
   double shortest_wavelength_m = 0.2;
 
@@ -119,6 +119,7 @@ struct FurrowConfig {
   void visit(V& v) {
     v.real("rms_m", rms_m, {0.0, 0.05}, "m");
     v.real("heading_rad", heading_rad, {-3.2, 3.2}, "rad");
+    v.real("heading_sigma_rad", heading_sigma_rad, {0.0, 3.2}, "rad");
     v.real("longest_wavelength_m", longest_wavelength_m, {0.05, 10.0}, "m");
     v.real("shortest_wavelength_m", shortest_wavelength_m, {0.05, 10.0}, "m");
   }
@@ -169,11 +170,11 @@ struct RoverConfig {
   double chassis_width_m = 0.30;
   double chassis_height_m = 0.12;
   double wheel_radius_m = 0.075;
+  double wheel_width_m = 0.0;  // tyre: stands on the highest ground ±w/2 across its axle; 0: a disc
   double wheel_mass_kg = 0.5;
   double wheelbase_m = 0.40;
   double track_m = 0.40;
-  /// Chassis centre above the wheel centres.
-  double chassis_above_axle_m = 0.05;
+  double chassis_above_axle_m = 0.05;  // chassis centre above the wheel centres
   /// Gripper (grasp point) lateral offset from the chassis centre line, + left. SRR2K's gripper
   /// is not in line with its body centre (Fig. 1).
   double gripper_offset_y_m = 0.0;
@@ -198,6 +199,7 @@ struct RoverConfig {
     v.real("chassis_width_m", chassis_width_m, {0.1, 3.0}, "m");
     v.real("chassis_height_m", chassis_height_m, {0.02, 1.0}, "m");
     v.real("wheel_radius_m", wheel_radius_m, {0.02, 0.5}, "m");
+    v.real("wheel_width_m", wheel_width_m, {0.0, 0.5}, "m");
     v.real("wheel_mass_kg", wheel_mass_kg, {0.05, 20.0}, "kg");
     v.real("wheelbase_m", wheelbase_m, {0.1, 3.0}, "m");
     v.real("track_m", track_m, {0.1, 3.0}, "m");
@@ -258,8 +260,7 @@ struct KinematicErrorConfig {
     v.real("wheel_radius_sigma", wheel_radius_sigma, {0.0, 0.1});
     v.real("steering_offset_sigma_rad", steering_offset_sigma_rad, {0.0, 0.2}, "rad");
     v.real("wheel_radius_per_wheel_sigma", wheel_radius_per_wheel_sigma, {0.0, 0.1});
-    v.real("steering_offset_per_wheel_sigma_rad", steering_offset_per_wheel_sigma_rad, {0.0, 0.2},
-           "rad");
+    v.real("steering_offset_per_wheel_sigma_rad", steering_offset_per_wheel_sigma_rad, {0.0, 0.2}, "rad");
   }
 };
 
@@ -337,8 +338,7 @@ struct FtSensorConfig {
     v.real("force_resolution_n", force_resolution_n, {0.0, 10.0}, "N");
     v.real("torque_resolution_nm", torque_resolution_nm, {0.0, 1.0}, "N·m");
     v.real("force_noise_density_n_per_rthz", force_noise_density_n_per_rthz, {0.0, 10.0}, "N/√Hz");
-    v.real("torque_noise_density_nm_per_rthz", torque_noise_density_nm_per_rthz, {0.0, 1.0},
-           "N·m/√Hz");
+    v.real("torque_noise_density_nm_per_rthz", torque_noise_density_nm_per_rthz, {0.0, 1.0}, "N·m/√Hz");
     v.real("force_bias_sigma_n", force_bias_sigma_n, {0.0, 100.0}, "N");
     v.real("torque_bias_sigma_nm", torque_bias_sigma_nm, {0.0, 10.0}, "N·m");
     v.real("force_drift_n_per_rts", force_drift_n_per_rts, {0.0, 10.0}, "N/√s");
