@@ -215,11 +215,11 @@ def rate(records, lo: float, hi: float) -> tuple[str, str]:
 def table1_rows(c: dict) -> list[tuple]:
     """Table I's rows of one seed: the paper's three conditions (bands of docs/calibration.md), the
     steering beside them (the steering's own bands, docs/steering.md), Fig. 7, the context."""
-    _, f, m, s = stats(c["no_control_delay"])
+    _, _, m, s = stats(c["no_control_delay"])
     rows = [("Table I no control, delay: median |mean| (1.8-2.5 N·m)", m, band(m, 1.8, 2.5)),
             ("Table I no control, delay: median σ (0.6-1.1 N·m)", s, band(s, 0.6, 1.1)),
             ("Table I no control, delay: failed (0.05-0.40; 95 % Wilson interval)", *rate(c["no_control_delay"], 0.05, 0.40))]
-    _, f, m, s = stats(c["no_control_no_delay"])
+    _, _, _, s = stats(c["no_control_no_delay"])
     rows += [("Table I no control, no delay: median σ (0.25-0.8 N·m)", s, band(s, 0.25, 0.8))]
     rows += controlled_rows("Table I velocity control (paper's law)", c["velocity_control"], 0.1, 0.22, "N·m")
     rows += law_split_rows([r for r in stats(c["velocity_control"])[0] if r.get("law_error_mean") is not None])
@@ -266,7 +266,7 @@ def law_split_rows(law: list) -> list[tuple]:
 
 
 def table2_rows(c: dict) -> list[tuple]:
-    _, f, m, s = stats(c["no_control_no_delay"])
+    _, _, _, s = stats(c["no_control_no_delay"])
     rows = [("Table II no control, no delay: median σ (6-12 N)", s, band(s, 6.0, 12.0)),
             ("Table II no control, delay: failed (0.15-0.50; 95 % Wilson interval)", *rate(c["no_control_delay"], 0.15, 0.50))]
     rows += controlled_rows("Table II velocity control (paper's law)", c["velocity_control"], None, 7.2, "N")
@@ -281,7 +281,7 @@ def seed_rows(seed: int, args, extra: list[str]) -> list[tuple]:
     t1l = experiment("table1", args.runs, seed, args.lcm_url,
                      [*extra, "--conditions", "velocity_control", "--set", "link.latency_s=0.1",
                       "--set", "link.loss_probability=0.2"])
-    ok, f, m, s = stats(t1l["conditions"]["velocity_control"])
+    ok, _, _, _ = stats(t1l["conditions"]["velocity_control"])
     rows += [("Table I control, 100 ms latency, 20 % loss: failed (0)", *rate(t1l["conditions"]["velocity_control"], 0.0, 0.0)),
              ("  ... max |mean| (≤ 0.1 N·m)", max((abs(r["mean"]) for r in ok), default=None), ""),
              ("  ... max σ (≤ 0.22 N·m)", max((r["std"] for r in ok), default=None), "")]

@@ -226,6 +226,7 @@ void World::Impl::step_once() {
 }
 
 void World::Impl::update_deflection_rates() {
+  if (!cfg.wrist.reading_includes_damping) return;  // only the reading's damper term uses them
   for (int r = 0; r < core::kRoverCount; ++r) {
     Rover& rv = rovers[static_cast<std::size_t>(r)];
     const Eigen::Vector2d d = wrist_deflection(r);
