@@ -113,7 +113,8 @@ def test_after_the_hello_a_session_is_served_with_its_key_only(executive, lcm_ur
         link.wait_for_executive(10.0)  # the hello: both nonces, the key derived on both sides
         assert link.session_key is not None and link.key == link.session_key != link.long_term_key
         link.start_heartbeat()
-        assert link.request(Cmd.KIND_SET_ROLES, leader="srr").ack.accepted  # the session key's
+        first = link.request(Cmd.KIND_SET_ROLES, leader="srr")  # the session key's
+        assert first.ack.accepted and link.wait_result(first, 5.0).status == rcc.motion_result_t.STATUS_DONE
         command = link.make_command(Cmd.KIND_SET_ROLES, leader="srr2k")
         refused = listener.anonymous_after(link, auth.sign(command, link.long_term_key, wall_utime=now_utime()))
         assert refused.reason_code == Ack.REASON_UNAUTHENTICATED
@@ -122,7 +123,8 @@ def test_after_the_hello_a_session_is_served_with_its_key_only(executive, lcm_ur
         refused = listener.anonymous_after(link, auth.sign(command, other, wall_utime=now_utime()))
         assert f"not session {link.session_id}'s session key" in refused.reason
         exchange = link.request(Cmd.KIND_SET_ROLES, leader="srr2k")
-        assert exchange.ack.accepted and link.wait_result(exchange, 5.0).status == rcc.motion_result_t.STATUS_DONE
+        assert exchange.ack.accepted, (exchange.ack.reason_code, exchange.ack.reason)
+        assert link.wait_result(exchange, 5.0).status == rcc.motion_result_t.STATUS_DONE
         # Both refusals counted (loop status, every 0.25 s): nothing else was refused.
         statuses = []
         listener.lc.subscribe(channels.RCC_LOOP_STATUS, lambda _c, d: statuses.append(rcc.loop_status_t.decode(d)))
