@@ -101,7 +101,9 @@ void init_params(py::module_& m) {
       .def_readwrite("open_stop", &core::ExecutiveConfig::open_stop,
                      "a STOP without the key is accepted too")
       .def_readwrite("unauthenticated_ack_rate_hz", &core::ExecutiveConfig::unauthenticated_ack_rate_hz,
-                     "REASON_UNAUTHENTICATED acks per second at most; the rest are counted only");
+                     "REASON_UNAUTHENTICATED acks per second at most; the rest are counted only")
+      .def_readwrite("channel_filter", &core::ExecutiveConfig::channel_filter,
+                     "the receive socket's kernel filter of the channels the executive reads");
 }
 
 void init_formation(py::module_& m) {

@@ -75,8 +75,9 @@ void init_gate(py::module_& m) {
   constexpr auto kRelease = py::call_guard<py::gil_scoped_release>();
   py::class_<LcmGate>(m, "LcmGate",
                       "The supervisor's LCM receive path: messages checked in C++ before Python")
-      .def(py::init<const std::string&>(), py::arg("url"),
-           "One LCM instance on the URL (RuntimeError when LCM cannot open it)")
+      .def(py::init<const std::string&, bool>(), py::arg("url"), py::arg("channel_filter") = true,
+           "One LCM instance on the URL (RuntimeError when LCM cannot open it); channel_filter: on "
+           "udpm the socket's kernel filter of the subscribed channels")
       .def("open", &open, py::arg("key"), py::arg("fingerprint"), py::arg("session") = false,
            py::arg("anonymous") = false,
            "Subscribe to a channel or pattern; fingerprint None passes every message unchecked")

@@ -3,8 +3,9 @@
 # into the Python module (cpp/bindings), unit-tested in tests/cpp/gate; the mac is the
 # executive's own (rcc_message_auth).
 # rcc_udpm: LCM's UDP multicast wire protocol received many packets per system call
-# (udpm_receiver.h: no LCM library, sockets only); the gate and the executive read through it.
-add_library(rcc_udpm STATIC src/udpm_receiver.cc)
+# (udpm_receiver.h: no LCM library, sockets only), with a kernel filter of the channels read
+# (channel_filter.h); the gate and the executive read through it.
+add_library(rcc_udpm STATIC src/udpm_receiver.cc src/channel_filter.cc)
 target_include_directories(rcc_udpm PUBLIC include)
 
 add_library(rcc_gate STATIC src/packet_gate.cc src/lcm_gate.cc)

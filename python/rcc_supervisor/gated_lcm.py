@@ -3,8 +3,9 @@ handle_timeout) over the compiled receive gate (_core.LcmGate, cpp/gate/include/
 checks every message on the executive's channels in C++ before Python sees it.
 
 Contract:
-  - GatedLcm(url, long_term_key): one LCM instance on the URL (RuntimeError when LCM cannot open
-    it). A subscription to a channel the executive publishes (inbox.gate_rule: its type's
+  - GatedLcm(url, long_term_key, channel_filter=True): one LCM instance on the URL (RuntimeError
+    when LCM cannot open it). On udpm with channel_filter the gate's socket has a kernel filter
+    of the subscribed channels (lcm_gate.h): short messages of other channels never reach it. A subscription to a channel the executive publishes (inbox.gate_rule: its type's
     fingerprint, its key rule) hands its handler only the messages that pass the checks of
     Inbox.check (length and fingerprint, then the channel key's mac); any other channel (a
     self-test's, a pattern) hands over every message as lcm.LCM does.
@@ -21,7 +22,8 @@ Contract:
     nothing came; OSError on a socket or LCM error. A handler's exception propagates (as
     lcm.LCM's does); the messages after it in the batch are handed over at the next call.
   - drops(): channel -> reason -> messages the gate dropped ("malformed", "forged",
-    "long_term_key", "queue_full"); Inbox.summary adds them to its own counts.
+    "long_term_key", "queue_full"; "buffer_full" on "(kernel)" without the channel filter only);
+    Inbox.summary adds them to its own counts.
   - publish(channel, data) may be called from any thread (the heartbeat's).
   - close(): the gate's receive thread ends and its socket closes; afterwards subscribe and
     handle_timeout raise OSError naming the closed link, drops() still reports, publish still
@@ -47,8 +49,8 @@ class Subscription:
 
 
 class GatedLcm:
-    def __init__(self, url: str, long_term_key: bytes | None):
-        self._gate = _core.LcmGate(url)
+    def __init__(self, url: str, long_term_key: bytes | None, channel_filter: bool = True):
+        self._gate = _core.LcmGate(url, channel_filter)
         self._long_term_key = long_term_key
         self._gate.set_keys(long_term_key, None)
         self._handlers: dict[str, list[Subscription]] = {}

@@ -34,9 +34,11 @@ def loop_status(url: str) -> rcc.loop_status_t:
 def test_burst_every_command_acked_once_or_counted_lost_and_the_retry_closes_the_gap(
         executives, lcm_url, executive_buffer):
     # With a 16 KB kernel receive buffer the executive must lose part of the burst: the loss is
-    # then counted (seq gaps, receive overruns) and closed by the re-sends.
+    # then counted (seq gaps, receive overruns) and closed by the re-sends. Without the channel
+    # filter: with it the kernel counts its filter's drops with a full buffer's (overruns -1).
     small = executive_buffer == "16 KB"
-    executives.start(lcm_url + ("&recv_buf_size=16384" if small else ""))
+    executives.start(lcm_url + ("&recv_buf_size=16384" if small else ""),
+                     overrides=["executive.channel_filter=false"])
     link = ExecutiveLink(lcm_url)
     try:
         check_burst(link, small)
@@ -59,7 +61,7 @@ def check_burst(link, small: bool):
     # What the executive never received is counted there; the rest of the unacked lost their ack.
     assert first.seq_gaps_open <= BURST - acked
     assert first.seq_gaps_open == first.seq_gaps - first.seq_gaps_recovered
-    assert first.receive_overruns >= 0
+    assert first.receive_overruns >= 0, "without the channel filter the overruns are known"
     # The supervisor's retry, a few at a time (16 KB holds about 16 commands); a time limit only.
     assert link.resend_unacked(30.0, window=4 if small else 16) == []
     assert all(e.ack is not None and e.ack.accepted for e in exchanges)

@@ -157,8 +157,9 @@ def test_a_closed_link_ends_the_gates_thread_and_closes_its_socket_and_keeps_its
 @pytest.mark.integration
 def test_what_the_kernel_drops_for_a_full_buffer_is_counted_so_every_packet_is_accounted_for(lcm_url):
     # A socket buffer far too small for a burst: what the receive thread did not read in time
-    # the kernel drops, and the gate counts it from the socket's own overflow count.
-    gate = GatedLcm(lcm_url + ("&" if "?" in lcm_url else "?") + "recv_buf_size=2048", KEY)
+    # the kernel drops, and the gate counts it from the socket's own overflow count (without the
+    # channel filter, whose drops the kernel counts in the same count).
+    gate = GatedLcm(lcm_url + ("&" if "?" in lcm_url else "?") + "recv_buf_size=2048", KEY, channel_filter=False)
     group, port = re.match(r"udpm://([0-9.]+):(\d+)", lcm_url).groups()
     sent = 3000
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as raw:
@@ -216,3 +217,38 @@ def test_a_flood_from_another_process_stops_in_the_gate_and_the_real_answers_arr
     assert dropped[channels.RCC_COMMAND_ACK]["malformed"] == 2  # the empty one, the wrong fingerprint
     assert sum(dropped[c].get("forged", 0) for c in flooded) <= report["packets"] + 1  # + the typed one
     assert link.counters.forged_acks == dropped[channels.RCC_COMMAND_ACK]["forged"]
+
+
+def kernel_drops(sockets: set[str]) -> int:
+    """The kernel's drop count (/proc/net/udp, last column) summed over these sockets."""
+    inodes = {s[len("socket:["):-1] for s in sockets}
+    rows = Path("/proc/net/udp").read_text().splitlines()[1:]
+    return sum(int(row.split()[-1]) for row in rows if row.split()[9] in inodes)
+
+
+@pytest.mark.integration
+def test_a_short_message_on_a_channel_nobody_reads_is_dropped_by_the_kernel_never_read(lcm_url):
+    before = open_sockets()
+    gate = GatedLcm(lcm_url, KEY)
+    got = []
+    gate.subscribe(channels.RCC_COMMAND_ACK, lambda _c, data: got.append(data))
+    gate_sockets = open_sockets() - before
+    dropped_before = kernel_drops(gate_sockets)
+    publisher = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    publisher.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 0)
+    group, port = re.match(r"udpm://([0-9.]+):(\d+)", lcm_url).groups()
+
+    def short_message(channel: str, payload: bytes) -> bytes:  # LCM's framing: magic, seq, name, NUL
+        return b"LC02" + (7).to_bytes(4, "big") + channel.encode() + b"\0" + payload
+
+    for _ in range(100):  # telemetry nobody here reads
+        publisher.sendto(short_message(channels.RCC_WRENCH_SRR, b"x" * 64), (group, int(port)))
+    publisher.sendto(short_message(channels.RCC_COMMAND_ACK, b"junk"), (group, int(port)))  # read
+    for _ in range(80):
+        gate.handle_timeout(25)
+        if gate.drops():
+            break
+    publisher.close()
+    assert gate.drops() == {channels.RCC_COMMAND_ACK: {"malformed": 1}} and got == []
+    assert kernel_drops(gate_sockets) - dropped_before == 100, "the kernel drops the other channel's"
+    gate.close()

@@ -6,9 +6,11 @@
 #include <pthread.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "rcc/executive/lcm_messages.h"
 #include "rcc/executive/lcm_self_test.h"
@@ -44,7 +46,15 @@ int64_t wall_utime_now() {
 // The udpm receive path: commands and supervisor heartbeats, handed to the same handlers as
 // LCM's subscriptions; a fragmented message left incomplete counts as malformed.
 struct ExecutiveNode::Inbound final : gate::UdpmReceiver::Sink {
-  Inbound(ExecutiveNode& owner, const std::string& url) : node(owner), socket(url) {}
+  Inbound(ExecutiveNode& owner, const std::string& url, bool channel_filter) : node(owner), socket(url) {
+    // The executive's own telemetry comes back on the group: the kernel drops it, not this thread.
+    if (!channel_filter) return;
+    filtered = socket.accept_only({channels::kRCC_COMMAND, channels::kRCC_HEARTBEAT_SUPERVISOR});
+    if (!filtered) {
+      std::fprintf(stderr, "rcc-executive: no kernel channel filter (%s): every packet on the group is read\n",
+                   std::strerror(errno));
+    }
+  }
   bool wants(const std::string& channel) override {
     return channel == channels::kRCC_COMMAND || channel == channels::kRCC_HEARTBEAT_SUPERVISOR;
   }
@@ -60,6 +70,7 @@ struct ExecutiveNode::Inbound final : gate::UdpmReceiver::Sink {
 
   ExecutiveNode& node;
   gate::UdpmReceiver socket;
+  bool filtered = false;
 };
 
 ExecutiveNode::ExecutiveNode(const config::RccConfig& config, PlantSetup plant, NodeOptions options)
@@ -117,7 +128,9 @@ int ExecutiveNode::receive() {
 
 int ExecutiveNode::run(const std::atomic<bool>& stop) {
   if (options_.lcm_url.rfind("udpm://", 0) == 0) {
-    inbound_ = std::make_unique<Inbound>(*this, with_receive_buffer(options_.lcm_url));
+    inbound_ = std::make_unique<Inbound>(*this, with_receive_buffer(options_.lcm_url),
+                                         config_.executive.channel_filter);
+    receive_filtered_ = inbound_->filtered;
   } else {
     // Deep queues (LCM's default is 30 messages): a burst waits here rather than being dropped.
     lcm_.subscribe(channels::kRCC_COMMAND, &ExecutiveNode::on_command, this)->setQueueCapacity(100000);

@@ -106,7 +106,7 @@ void ExecutiveNode::publish_loop_status() {
   status.seq_gaps = seq_gaps_.gaps();
   status.seq_gaps_recovered = seq_gaps_.recovered();
   status.seq_gaps_open = seq_gaps_.open();
-  status.receive_overruns = udp_receive_drops();
+  status.receive_overruns = receive_filtered_ ? -1 : udp_receive_drops();
   status.malformed_dropped = counters_.malformed.load();
   status.unauthenticated_unanswered = counters_.unauthenticated_unanswered.load();
   status.lockstep_waits = lockstep_.waits();

@@ -24,7 +24,7 @@ bool plain_channel(const std::string& key) {
 
 }  // namespace
 
-LcmGate::LcmGate(const std::string& url) : lcm_(url) {
+LcmGate::LcmGate(const std::string& url, bool channel_filter) : lcm_(url), channel_filter_(channel_filter) {
   if (!lcm_.good()) throw std::runtime_error("LCM could not open " + url);
   if (url.rfind("udpm://", 0) == 0) {
     udpm_ = std::make_unique<UdpmReceiver>(url);
@@ -67,6 +67,22 @@ void LcmGate::open(const std::string& key, const Rule& rule) {
   entry->rule = rule;
   if (!plain_channel(key)) entry->pattern.emplace(key);
   if (!udpm_) entry->subscription = lcm_.subscribe(key, &Entry::handle, entry.get());
+  refilter();
+}
+
+void LcmGate::refilter() {
+  if (!udpm_ || !channel_filter_) return;
+  std::vector<std::string> channels;
+  for (const auto& [key, entry] : entries_) {
+    if (entry->pattern) {  // a pattern: every channel may be one of its
+      udpm_->accept_all();
+      return;
+    }
+    channels.push_back(key);
+  }
+  // Refused (a kernel without socket filters): no filter, and wants() reads only these, at a
+  // read each.
+  if (!udpm_->accept_only(channels)) udpm_->accept_all();
 }
 
 void LcmGate::close(const std::string& key) {
@@ -75,6 +91,7 @@ void LcmGate::close(const std::string& key) {
   if (found == entries_.end()) return;
   if (found->second->subscription != nullptr) lcm_.unsubscribe(found->second->subscription);
   entries_.erase(found);
+  refilter();
   pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
                                 [&](const Delivery& d) { return d.key == key; }),
                  pending_.end());
@@ -160,8 +177,8 @@ LcmGate::DropCounts LcmGate::drops() const {
   DropCounts counts = drops_;
   const uint64_t not_lcm = udpm_ ? udpm_->not_lcm() : not_lcm_;
   if (not_lcm > 0) counts["(not LCM)"]["malformed"] = not_lcm;
-  const uint64_t kernel = udpm_ ? udpm_->kernel_dropped() : kernel_dropped_;
-  if (kernel > 0) counts["(kernel)"]["buffer_full"] = kernel;
+  const std::optional<uint64_t> kernel = udpm_ ? udpm_->kernel_dropped() : kernel_dropped_;
+  if (kernel.value_or(0) > 0) counts["(kernel)"]["buffer_full"] = *kernel;
   return counts;
 }
 

@@ -1,6 +1,8 @@
 // The supervisor's UDP multicast receiver of LCM's wire protocol (see udpm_receiver.h).
 #include "rcc/gate/udpm_receiver.h"
 
+#include "rcc/gate/channel_filter.h"
+
 #include <arpa/inet.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -95,6 +97,14 @@ UdpmReceiver::UdpmReceiver(const std::string& url) : buffers_(kBatch * kPacketBy
 UdpmReceiver::~UdpmReceiver() {
   if (fd_ >= 0) ::close(fd_);
 }
+
+bool UdpmReceiver::accept_only(const std::vector<std::string>& channels) {
+  const bool attached = attach_filter(fd_, lcm_channel_filter(channels));
+  ever_filtered_ = ever_filtered_ || attached;
+  return attached;
+}
+
+bool UdpmReceiver::accept_all() { return detach_filter(fd_); }
 
 int UdpmReceiver::readable(int timeout_ms) {
   pollfd ready{fd_, POLLIN, 0};

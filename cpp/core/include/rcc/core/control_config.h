@@ -199,6 +199,12 @@ struct ExecutiveConfig {
   /// A decoded command with a missing or wrong mac gets a REASON_UNAUTHENTICATED ack, at most
   /// this many per second (a token bucket holding one second's worth); beyond it, counted only.
   double unauthenticated_ack_rate_hz = 20.0;
+  /// true: the receive socket's kernel filter keeps out the short messages of every channel but
+  /// commands and supervisor heartbeats (rcc/gate/channel_filter.h), the executive's own
+  /// telemetry and a flood on other channels included; the kernel then counts its filter's
+  /// drops with a full buffer's, so receive_overruns is -1 (unknown). false: every packet on the
+  /// group is read, and receive_overruns counts the full buffer's drops.
+  bool channel_filter = true;
 
   template <class V>
   void visit(V& v) {
@@ -212,6 +218,7 @@ struct ExecutiveConfig {
     v.real("auth_window_s", auth_window_s, {0.1, 600.0}, "s");
     v.flag("open_stop", open_stop);
     v.real("unauthenticated_ack_rate_hz", unauthenticated_ack_rate_hz, {0.1, 10000.0}, "Hz");
+    v.flag("channel_filter", channel_filter);
   }
 };
 

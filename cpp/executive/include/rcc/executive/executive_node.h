@@ -232,6 +232,7 @@ class ExecutiveNode {
   // (one wake-up per packet, a junk flood's and the node's own telemetry's included).
   struct Inbound;
   std::unique_ptr<Inbound> inbound_;
+  bool receive_filtered_ = false;  // the kernel filters inbound_'s socket: its drop count is not overruns
   SessionTracker sessions_;
   NodeCounters counters_;
   int64_t heartbeat_count_ = 0;

@@ -2,7 +2,7 @@
 // gate (packet_gate.h) in C++ before anything reaches Python.
 //
 // Contract:
-//   - LcmGate(url): one LCM instance on `url`, which publishes (std::runtime_error when LCM
+//   - LcmGate(url, channel_filter): one LCM instance on `url`, which publishes (std::runtime_error when LCM
 //     cannot open it). On a udpm:// URL the gate receives on a socket of its own
 //     (udpm_receiver.h: many packets per system call) in a thread of its own, named "rcc-gate",
 //     which reads the socket whenever packets wait, whatever the caller is doing, and checks them
@@ -13,7 +13,10 @@
 //     (memq://) it receives through LCM's subscriptions, in wait().
 //   - open(key, rule): a subscription to `key` (a channel name, or a regular expression matched
 //     against the whole name, as LCM's) whose messages are checked by `rule`; opening a key
-//     again replaces its rule. close(key) ends it (messages of it not yet taken are dropped
+//     again replaces its rule. On udpm with `channel_filter` the socket's kernel filter
+//     (udpm_receiver.h: accept_only) keeps out the short messages of every other channel while
+//     no key is a pattern, so that the executive's telemetry nobody here reads and a flood on
+//     other channels cost the gate nothing. close(key) ends it (messages of it not yet taken are dropped
 //     uncounted: nobody listens any more). set_capacity(key, n): how many passed messages of
 //     the key wait for wait() (default kDefaultCapacity on udpm; LCM's queue otherwise); one
 //     more is dropped and counted as "queue_full".
@@ -25,7 +28,8 @@
 //     verdict's reason (packet_gate.h: reason()); a fragmented one left incomplete as
 //     "malformed"; packets that are not LCM's as "malformed" on the channel "(not LCM)"; packets
 //     the kernel dropped for a full socket buffer (a flood faster than the receive thread) as
-//     "buffer_full" on "(kernel)", their channels unknown.
+//     "buffer_full" on "(kernel)", their channels unknown, when the gate has no channel filter
+//     (with one the kernel counts its filter's drops in the same count: not reported).
 //   - shutdown(): the receive thread ends and the gate's socket and subscriptions close (the
 //     destructor does it too); afterwards wait() returns status -1 at once, open() throws
 //     std::logic_error, drops() still reports what was counted, publish() still publishes.
@@ -70,7 +74,7 @@ class LcmGate : private UdpmReceiver::Sink {
   };
   using DropCounts = std::map<std::string, std::map<std::string, uint64_t>>;
 
-  explicit LcmGate(const std::string& url);
+  explicit LcmGate(const std::string& url, bool channel_filter = true);
   ~LcmGate() override;
   LcmGate(const LcmGate&) = delete;
   LcmGate& operator=(const LcmGate&) = delete;
@@ -98,6 +102,7 @@ class LcmGate : private UdpmReceiver::Sink {
   void take(Entry& entry, const uint8_t* data, std::size_t size, const std::string& channel);
   Batch wait_for_lcm(int timeout_ms);
   void receive_loop();
+  void refilter();  // the socket's kernel filter: the entries' channels (all of them for a pattern)
   bool wants(const std::string& channel) override;
   void message(const std::string& channel, const uint8_t* data, std::size_t size) override;
   void incomplete(const std::string& channel) override;
@@ -114,7 +119,8 @@ class LcmGate : private UdpmReceiver::Sink {
   std::atomic<bool> failed_{false};
   std::atomic<bool> shut_{false};
   uint64_t not_lcm_ = 0;          // udpm_'s counts, kept when it closes
-  uint64_t kernel_dropped_ = 0;
+  std::optional<uint64_t> kernel_dropped_ = 0;
+  bool channel_filter_ = true;
   std::thread receiver_;  // on a udpm:// URL: receive_loop()
 };
 

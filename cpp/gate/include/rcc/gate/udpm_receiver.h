@@ -20,6 +20,12 @@
 //     left incomplete when kMaxPartial messages are being reassembled (the oldest goes) or
 //     larger than kMaxMessageBytes goes to sink.incomplete(channel). LcmReassembler does the
 //     framing alone (no socket), packet by packet.
+//   - accept_only(channels): the socket takes, of the short messages, only those on `channels`
+//     (a kernel filter, channel_filter.h: the rest never reach it, so they cost it no read and no
+//     wake-up; fragments and packets that are not LCM's still do); accept_all() lifts it. Both
+//     false (errno set) when the kernel refuses, the socket then taking what it took before.
+//     From the first filter on, kernel_dropped() is unknown (the kernel counts the filter's
+//     drops with a full buffer's).
 //   - Not thread-safe: one caller at a time (lcm_gate.h serializes them).
 #pragma once
 
@@ -27,6 +33,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -85,10 +92,15 @@ class UdpmReceiver {
   /// The socket, for a caller that polls it beside other descriptors (then calls read).
   int fd() const { return fd_; }
   int read(Sink& sink);
+  bool accept_only(const std::vector<std::string>& channels);
+  bool accept_all();
   uint64_t not_lcm() const { return reassembler_.not_lcm(); }
   /// Packets the kernel dropped because this socket's buffer was full, as far as the packets
-  /// read since tell (SO_RXQ_OVFL: each datagram carries the running count).
-  uint64_t kernel_dropped() const { return kernel_dropped_; }
+  /// read since tell (SO_RXQ_OVFL: each datagram carries the running count); none (unknown)
+  /// once a channel filter has been attached: the kernel counts its drops in the same count.
+  std::optional<uint64_t> kernel_dropped() const {
+    return ever_filtered_ ? std::nullopt : std::optional<uint64_t>(kernel_dropped_);
+  }
 
  private:
   void note_kernel_drops(const msghdr& header);
@@ -96,6 +108,7 @@ class UdpmReceiver {
   int fd_ = -1;
   uint64_t kernel_dropped_ = 0;
   uint32_t last_overflow_count_ = 0;
+  bool ever_filtered_ = false;
   std::vector<uint8_t> buffers_;
   LcmReassembler reassembler_;
 };
