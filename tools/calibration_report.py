@@ -30,6 +30,7 @@ SECTION_SOURCES = {
     "world.terrain": ("physical", "soft-sand values: C_rr 0.1-0.3, μ 0.8, a few mm of sinkage"),
     "world.furrows": ("physical", "ours: a groomed pit's ridges, running along the drives' direction"),
     "world.soil": ("physical", "ours: loose/firm patches of sand"),
+    "world.ruts": ("physical", "ours: the sand a wheel compacts per pass; off by default (docs/ruts.md)"),
     "world.wheel_drive": ("physical", "ours: eccentric tyre / gear transmission error, 1-2 %"),
     "world.srr": ("physical", "rover geometry and masses (Fig. 1 proportions; ours)"),
     "world.srr2k": ("physical", "rover geometry and masses (Fig. 1 proportions; ours)"),

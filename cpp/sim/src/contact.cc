@@ -15,6 +15,9 @@
 // against the rolling velocity at each wheel. soil.* are the soil factors where the wheel stands
 // (terrain.h).
 //
+// Ruts (ruts.h): after each step every loaded wheel compacts the sand ahead of its centre by how
+// far it rolled; the envelope and the slope above read the sand with its ruts (World::Impl::sand).
+//
 // Beam–anything (boxes and cones against terrain, supports, other beams): ODE's colliders, soft
 // contact k = 2e5 N/m, c = 2e3 N·s/m, mu = 0.6. A cone's contact with a structure beam is dropped
 // when the cone is within the capture tolerance of a hole (it drops in); else it rests on top.
@@ -74,19 +77,34 @@ void World::Impl::collide(dGeomID a, dGeomID b) {
   }
 }
 
-int World::Impl::terrain_contact(const Wheel& wh, const Rover& rv, dContactGeom* out) const {
-  const Eigen::Matrix3d R = rotation_of(rv.chassis);
-  const Vector3d c = to_eigen(dBodyGetPosition(rv.chassis)) + R * Vector3d(wh.x_m, wh.y_m, wh.z_m);
+namespace {
+
+/// A wheel's centre (world) and its rolling direction, horizontal and of unit length.
+struct WheelFrame {
+  Vector3d centre;
+  Vector3d rolling;
+};
+
+WheelFrame wheel_frame(const detail::Wheel& wh, dBodyID chassis) {
+  const Eigen::Matrix3d R = rotation_of(chassis);
+  const Vector3d c = to_eigen(dBodyGetPosition(chassis)) + R * Vector3d(wh.x_m, wh.y_m, wh.z_m);
   Vector3d d = R * Vector3d(std::cos(wh.steer_rad), std::sin(wh.steer_rad), 0.0);
   d.z() = 0.0;
   d = d.norm() > 1e-9 ? d.normalized() : Vector3d::UnitX();
+  return {c, d};
+}
+
+}  // namespace
+
+int World::Impl::terrain_contact(const Wheel& wh, const Rover& rv, dContactGeom* out) const {
+  const auto [c, d] = wheel_frame(wh, rv.chassis);
   const double r = wh.radius_m;
-  // The envelope of the rigid wheel (and its tyre's width) over the bumps under it.
-  const double ground_z = detail::wheel_ground_z([this](double x, double y) { return ground(x, y); },
+  // The envelope of the rigid wheel (and its tyre's width) over the bumps under it, ruts included.
+  const double ground_z = detail::wheel_ground_z([this](double x, double y) { return sand(x, y); },
                                                  c.x(), c.y(), d.x(), d.y(), r, rv.cfg.wheel_width_m);
   const double e = 0.5 * r;
-  const double hx = (ground(c.x() + e, c.y()) - ground(c.x() - e, c.y())) / (2 * e);
-  const double hy = (ground(c.x(), c.y() + e) - ground(c.x(), c.y() - e)) / (2 * e);
+  const double hx = (sand(c.x() + e, c.y()) - sand(c.x() - e, c.y())) / (2 * e);
+  const double hy = (sand(c.x(), c.y() + e) - sand(c.x(), c.y() - e)) / (2 * e);
   const Vector3d n = Vector3d(-hx, -hy, 1.0).normalized();
   const double clearance = (c.z() - ground_z) * n.z();
   const double depth = r - clearance;
@@ -108,6 +126,7 @@ void World::Impl::wheel_contacts(int rover, int wheel) {
   Wheel& wh = rv.wheels[static_cast<std::size_t>(wheel)];
   dContactGeom geoms[detail::kMaxWheelContacts];
   const int n = terrain_contact(wh, rv, geoms);
+  wh.loaded = n > 0;
   if (n == 0) return;
   const Eigen::Matrix3d R = rotation_of(rv.chassis);
   const Vector3d roll_dir = R * Vector3d(std::cos(wh.steer_rad), std::sin(wh.steer_rad), 0.0);
@@ -151,6 +170,29 @@ void World::Impl::wheel_contacts(int rover, int wheel) {
     c.fdir1[2] = f1.z();
     dJointID j = dJointCreateContact(world, contacts, &c);
     dJointAttach(j, rv.chassis, nullptr);
+  }
+}
+
+void World::Impl::compact_ruts() {
+  for (Rover& rv : rovers) {
+    for (Wheel& wh : rv.wheels) {
+      const auto [c, d] = wheel_frame(wh, rv.chassis);
+      if (wh.loaded && wh.rut_known) {
+        detail::WheelRoll roll;
+        roll.x_m = c.x();
+        roll.y_m = c.y();
+        roll.dx = d.x();
+        roll.dy = d.y();
+        roll.travel_m = (c.x() - wh.rut_x_m) * d.x() + (c.y() - wh.rut_y_m) * d.y();
+        roll.radius_m = wh.radius_m;
+        roll.width_m = rv.cfg.wheel_width_m;
+        roll.sinkage_factor = 1.0 / soil->at(c.x(), c.y()).stiffness;
+        ruts->compact(roll);
+      }
+      wh.rut_x_m = c.x();
+      wh.rut_y_m = c.y();
+      wh.rut_known = true;
+    }
   }
 }
 

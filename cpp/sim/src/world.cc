@@ -41,6 +41,11 @@ void check_cross_field(const WorldConfig& c) {
   check_wavelength_band("world.terrain", t.shortest_wavelength_m, t.longest_wavelength_m, t.resolution_m);
   const FurrowConfig& f = c.furrows;
   check_wavelength_band("world.furrows", f.shortest_wavelength_m, f.longest_wavelength_m, t.resolution_m);
+  if (c.ruts.depth_m > c.ruts.max_depth_m) {
+    throw core::ConfigError("world.ruts.depth_m = " + core::format_value(c.ruts.depth_m) +
+                            ": accepted at most world.ruts.max_depth_m = " +
+                            core::format_value(c.ruts.max_depth_m) + " m (a pass cannot sink past the saturation)");
+  }
 }
 
 bool is_power_of_ten(std::int64_t n) {
@@ -124,6 +129,11 @@ World::Impl::Impl(const WorldConfig& config, double physics_dt)
   for (int i = 0; i < settle_steps / 4; ++i) step_once();
   time = 0.0;
   for (int r = 0; r < core::kRoverCount; ++r) reset_odometry(r);
+  // The pit is raked under the settled team: the ruts start here, and the settling is the same
+  // doubles with them or without.
+  if (cfg.ruts.depth_m > 0.0) {
+    ruts = std::make_unique<detail::RutMap>(cfg.ruts, height->samples(), height->spacing_m(), height->size_m());
+  }
 }
 
 World::Impl::~Impl() {
@@ -218,6 +228,7 @@ void World::Impl::step_once() {
   ++steps;
   update_odometry();
   update_deflection_rates();
+  if (ruts) compact_ruts();
   max_joint_force = 0.0;
   for (const Rover& rv : rovers) {
     max_joint_force = std::max(max_joint_force, to_eigen(rv.lift_feedback.f1).norm());
@@ -337,7 +348,7 @@ core::PlantTruth World::truth() const { return impl_->truth(); }
 const WorldConfig& World::config() const { return impl_->cfg; }
 const HardwareErrors& World::hardware_errors() const { return impl_->errors; }
 double World::physics_dt_s() const { return impl_->dt; }
-double World::terrain_height(double x_m, double y_m) const { return impl_->ground(x_m, y_m); }
+double World::terrain_height(double x_m, double y_m) const { return impl_->sand(x_m, y_m); }
 double World::furrow_heading_rad() const { return impl_->furrow_heading; }
 core::Pose3 World::structure_slot_pose(int course) const { return impl_->wall_pose(0, course); }
 core::Wrench World::true_wrench(RoverId rover) const { return impl_->wrist_wrench(index_of(rover)); }

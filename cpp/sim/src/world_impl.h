@@ -6,7 +6,7 @@
 //   arm.cc       arm servos, the compliant wrist, grip and release, the wrench it carries
 //   ft_sensor.cc the F/T sensor model                      (ft_sensor.h)
 //   beams.cc     beams, the structure, the storage, seating
-//   contact.cc   the contact rules: wheel–sand, beam–anything
+//   contact.cc   the contact rules: wheel–sand, beam–anything; the wheels' ruts (ruts.h)
 //   collision.cc the robots' bodies against the walls and the rack, and the contact log
 #pragma once
 
@@ -24,6 +24,7 @@
 #include "random.h"
 #include "rcc/sim/hardware_errors.h"
 #include "rcc/sim/world.h"
+#include "ruts.h"
 #include "terrain.h"
 
 namespace rcc::sim {
@@ -70,6 +71,9 @@ struct Wheel {
   // drive ripple of the ground speed, unseen by the encoder (an eccentric tyre, the gears'
   // transmission error): spin·r·(1 + a1·sin(θ + φ1) + a2·sin(n·θ + φ2)), θ the spin angle
   double ripple_a1 = 0.0, ripple_phi1 = 0.0, ripple_a2 = 0.0, ripple_phi2 = 0.0;
+  bool loaded = false;  // in contact with the sand on the last step (contact.cc)
+  double rut_x_m = 0.0, rut_y_m = 0.0;  // its centre's ground point at the last compaction
+  bool rut_known = false;
   GeomInfo info;
   dGeomID solid = nullptr;  // a cylinder of the wheel's width about its axle: walls and rack only
   GeomInfo solid_info;
@@ -148,6 +152,7 @@ struct World::Impl {
   dGeomID terrain = nullptr;
   std::unique_ptr<detail::HeightMap> height;
   std::unique_ptr<detail::SoilMap> soil;
+  std::unique_ptr<detail::RutMap> ruts;  // null: no ruts (world.ruts.depth_m = 0)
   std::vector<dReal> hf_samples;
   GeomInfo terrain_info{detail::GeomKind::kTerrain};
   std::array<GeomInfo, 2> support_infos{GeomInfo{detail::GeomKind::kSupport, -1, 0, -1},
@@ -189,6 +194,8 @@ struct World::Impl {
   static double kinetic_energy(dBodyID b);
   Eigen::Matrix3d team_rotation() const { return detail::yaw_matrix(cfg.start_yaw_rad); }
   double ground(double x, double y) const { return height->height(x, y); }
+  /// The sand the wheels stand on: the pit's own ground, lowered by the ruts.
+  double sand(double x, double y) const { return ruts ? ground(x, y) - ruts->depth_m(x, y) : ground(x, y); }
 
   // terrain (world.cc: the ODE heightfield built from the height map)
   void build_terrain(std::uint64_t seed, std::uint64_t furrow_seed, std::uint64_t heading_seed);
@@ -250,6 +257,7 @@ struct World::Impl {
   void collide(dGeomID a, dGeomID b);
   int terrain_contact(const Wheel& wh, const Rover& rv, dContactGeom* out) const;
   void wheel_contacts(int rover, int wheel);
+  void compact_ruts();  // after a step: each loaded wheel's roll over it (ruts.h)
   void rolling_resistance(Rover& rv);
 };
 

@@ -92,7 +92,8 @@ class World final : public core::Plant, public core::FaultPort {
   /// The rovers' builds drawn from config.errors (hardware_errors.h): for tests and truth reports.
   const HardwareErrors& hardware_errors() const;
   double physics_dt_s() const;
-  /// Terrain height at (x, y), m (bilinear in the heightfield samples).
+  /// Terrain height at (x, y), m (bilinear in the heightfield samples), less the wheels' ruts
+  /// there (world.ruts): the sand the wheels stand on.
   double terrain_height(double x_m, double y_m) const;
   /// The direction this pit's furrows run (rad from world x): heading_rad + its drawn deviation.
   double furrow_heading_rad() const;

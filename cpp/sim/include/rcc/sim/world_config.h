@@ -145,6 +145,21 @@ struct SoilConfig {
   }
 };
 
+/// Ruts: the sand a loaded wheel has rolled over stays compacted. Each pass sinks it by a share
+/// of what is left to compact, so after n passes the rut is z_n = f·z_max·(1 − (1 − z_1/z_max)^n)
+/// (z_1 = depth_m, z_max = max_depth_m; f the soil's sinkage factor where the wheel rolls) and the
+/// wheels stand in it (cpp/sim/src/ruts.h). depth_m = 0 turns the ruts off.
+struct RutConfig {
+  double depth_m = 0.0;       // the first pass's sinkage (ours); 0: no ruts
+  double max_depth_m = 0.01;  // where the passes saturate (ours); at least depth_m
+
+  template <class V>
+  void visit(V& v) {
+    v.real("depth_m", depth_m, {0.0, 0.05}, "m");
+    v.real("max_depth_m", max_depth_m, {0.0001, 0.1}, "m");
+  }
+};
+
 /// The wheels' drive trains: the speed servo holds the commanded wheel speed only on average.
 /// Each wheel's speed ripples once per revolution (hub run-out, a slightly eccentric tyre) and
 /// at the gear-mesh frequency, with amplitudes and phases drawn per wheel from the seed
@@ -459,6 +474,7 @@ struct WorldConfig {
   TerrainConfig terrain;
   FurrowConfig furrows;
   SoilConfig soil;
+  RutConfig ruts;
   WheelDriveConfig wheel_drive;
   RoverConfig srr = srr_defaults();
   RoverConfig srr2k = srr2k_defaults();
@@ -483,6 +499,7 @@ struct WorldConfig {
     v.section("terrain", terrain);
     v.section("furrows", furrows);
     v.section("soil", soil);
+    v.section("ruts", ruts);
     v.section("wheel_drive", wheel_drive);
     v.section("srr", srr);
     v.section("srr2k", srr2k);
