@@ -7,6 +7,7 @@ rcc_add_gtest(rcc_sim_test
     world_determinism_test.cc
     world_solver_test.cc
     world_terrain_test.cc
+    world_ruts_test.cc
     hardware_errors_test.cc
   LIBS rcc_sim)
 # The sensor model is internal to rcc_sim: its test reads the private header.
@@ -15,3 +16,6 @@ target_include_directories(rcc_ft_sensor_test PRIVATE ${PROJECT_SOURCE_DIR}/cpp/
 # The wheel's ground envelope is internal to rcc_sim too: its test reads the private header.
 rcc_add_gtest(rcc_wheel_envelope_test SOURCES wheel_envelope_test.cc LIBS rcc_sim)
 target_include_directories(rcc_wheel_envelope_test PRIVATE ${PROJECT_SOURCE_DIR}/cpp/sim/src)
+# The ruts' law is internal to rcc_sim as well.
+rcc_add_gtest(rcc_ruts_test SOURCES ruts_test.cc LIBS rcc_sim)
+target_include_directories(rcc_ruts_test PRIVATE ${PROJECT_SOURCE_DIR}/cpp/sim/src)

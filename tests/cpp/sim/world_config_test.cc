@@ -1,5 +1,6 @@
 // The world refuses what it cannot build: a step other than its own, and invalid or
 // unsampleable configurations, naming the key.
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -69,6 +70,35 @@ TEST_F(WorldTest, RejectsANegativeOrOversizedTyreWidthAndANegativeHeadingSpreadN
   const std::pair<WorldConfig, std::string> cases[] = {{negative_width, "world.srr.wheel_width_m"},
                                                        {wide, "world.srr2k.wheel_width_m"},
                                                        {spread, "world.furrows.heading_sigma_rad"}};
+  for (const auto& [config, key] : cases) {
+    try {
+      World w(config, kDt);
+      ADD_FAILURE() << "accepted a value that should name " << key;
+    } catch (const core::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A rut cannot be negative or not a number, nor a pass sink past the ruts' saturation; each
+// refusal names its key.
+TEST_F(WorldTest, RejectsANegativeOrNanRutDepthAndAFirstPassPastTheSaturationNamingTheKey) {
+  WorldConfig negative = ideal_config();
+  negative.ruts.depth_m = -0.001;
+  WorldConfig nan_depth = ideal_config();
+  nan_depth.ruts.depth_m = std::nan("");
+  WorldConfig nan_max = ideal_config();
+  nan_max.ruts.max_depth_m = std::nan("");
+  WorldConfig zero_max = ideal_config();
+  zero_max.ruts.max_depth_m = 0.0;
+  WorldConfig past = ideal_config();
+  past.ruts.depth_m = 0.02;
+  past.ruts.max_depth_m = 0.01;
+  const std::pair<WorldConfig, std::string> cases[] = {{negative, "world.ruts.depth_m"},
+                                                       {nan_depth, "world.ruts.depth_m"},
+                                                       {nan_max, "world.ruts.max_depth_m"},
+                                                       {zero_max, "world.ruts.max_depth_m"},
+                                                       {past, "world.ruts.depth_m"}};
   for (const auto& [config, key] : cases) {
     try {
       World w(config, kDt);
