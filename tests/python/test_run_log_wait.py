@@ -41,3 +41,27 @@ def test_a_result_another_session_sent_or_none_sent_is_missing(tmp_path):
     path = tmp_path / "rcc.lcmlog"
     write_log(path, [("RCC_MOTION_RESULT", result(1)), ("RCC_MOTION_RESULT", result(2, session=SESSION + 1))])
     assert wait_until_logged(path, SESSION, {1, 2, 4}, timeout_s=0.5) == {2, 4}
+
+
+def test_a_result_written_while_it_waits_is_found_even_after_a_partly_written_event(tmp_path):
+    import threading
+    import time
+
+    path, whole = tmp_path / "rcc.lcmlog", tmp_path / "whole.lcmlog"
+    write_log(path, [("RCC_WRENCH_SRR", b"telemetry"), ("RCC_MOTION_RESULT", result(1))])
+    write_log(whole, [("RCC_MOTION_RESULT", result(2))])
+    second = whole.read_bytes()
+    with open(path, "ab") as log:
+        log.write(second[:len(second) // 2])  # the logger mid-write
+
+    def finish_writing():
+        time.sleep(0.5)  # after a pass or two have met the half event
+        with open(path, "ab") as log:
+            log.write(second[len(second) // 2:])
+
+    writer = threading.Thread(target=finish_writing)
+    writer.start()
+    try:
+        assert wait_until_logged(path, SESSION, {1, 2}, timeout_s=5.0) == set()
+    finally:
+        writer.join()

@@ -260,17 +260,25 @@ def stop_processes(link: ExecutiveLink, executive, logger, folder: RunFolder) ->
 
 def wait_until_logged(log_path: Path, session_id: int, seqs: set[int], timeout_s: float = 10.0) -> set[int]:
     """Waits until lcm-logger (which flushes every 100 ms) has written the results of `seqs`;
-    returns the ones still missing after timeout_s. An event on the results' channel that does
-    not decode (junk a flood put there) is passed over; a partly written last event ends the
-    pass, and the next pass reads the log again."""
+    returns the ones still missing after timeout_s. Each pass reads on from the end of the last
+    whole event the one before read (a flood's log is millions of events: read once). An event
+    on the results' channel that does not decode (junk a flood put there) is passed over; a
+    partly written last event ends the pass, and the next pass reads it again."""
     import lcm
 
     missing = set(seqs)
+    read_to = 0  # bytes: the end of the last whole event read
     deadline = time.monotonic() + timeout_s
     while missing and time.monotonic() < deadline:
         time.sleep(0.2)
         try:
-            for event in lcm.EventLog(str(log_path), "r"):
+            log = lcm.EventLog(str(log_path), "r")
+        except OSError:
+            continue  # not yet written
+        try:
+            log.seek(read_to)
+            for event in log:
+                read_to = log.tell()
                 if event.channel != "RCC_MOTION_RESULT":
                     continue
                 try:
@@ -280,7 +288,9 @@ def wait_until_logged(log_path: Path, session_id: int, seqs: set[int], timeout_s
                 if result.session_id == session_id:
                     missing.discard(result.seq)
         except (OSError, ValueError):
-            continue  # a partly written last event: read again
+            pass  # a partly written last event: read again from read_to
+        finally:
+            log.close()
     return missing
 
 
