@@ -140,6 +140,13 @@ def executive_counts(log_path: Path) -> dict:
 def mission(url: str, folder: Path, flood: list[str] | None) -> dict:
     flooder = subprocess.Popen([sys.executable, str(FLOOD), "--lcm-url", url, *flood],
                                stdout=subprocess.PIPE, text=True) if flood else None
+    if flooder is not None:
+        try:
+            flooder.wait(timeout=0.3)  # a flooder that refuses its arguments exits at once
+        except subprocess.TimeoutExpired:
+            pass
+        else:
+            sys.exit(f"flood_mission: the flooder exited at once with {flooder.returncode} (its message above)")
     start = time.monotonic()
     run = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
                             "--runs-dir", str(folder)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
