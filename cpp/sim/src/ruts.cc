@@ -1,6 +1,8 @@
 // Room: the ruts (see ruts.h for the law).
 #include "ruts.h"
 
+#include "grid_interpolation.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -52,14 +54,7 @@ void RutMap::compact(const WheelRoll& roll) {
 }
 
 double RutMap::depth_m(double x_m, double y_m) const {
-  const double u = std::clamp((x_m + size_ / 2.0) / spacing_, 0.0, n_ - 1.000001);
-  const double v = std::clamp((y_m + size_ / 2.0) / spacing_, 0.0, n_ - 1.000001);
-  const int i = static_cast<int>(u);
-  const int j = static_cast<int>(v);
-  const double fu = u - i;
-  const double fv = v - j;
-  return (1 - fu) * (1 - fv) * depth_[index(i, j)] + fu * (1 - fv) * depth_[index(i + 1, j)] +
-         (1 - fu) * fv * depth_[index(i, j + 1)] + fu * fv * depth_[index(i + 1, j + 1)];
+  return bilinear(x_m, y_m, size_, spacing_, n_, [this](int i, int j) { return depth_[index(i, j)]; });
 }
 
 }  // namespace rcc::sim::detail

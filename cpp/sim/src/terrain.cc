@@ -1,6 +1,8 @@
 // Room: the terrain (see terrain.h for the physics).
 #include "terrain.h"
 
+#include "grid_interpolation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <tuple>
@@ -100,14 +102,7 @@ HeightMap::HeightMap(const TerrainConfig& config, const FurrowConfig& furrows, s
 }
 
 double HeightMap::height(double x_m, double y_m) const {
-  const double u = std::clamp((x_m + size_ / 2.0) / spacing_, 0.0, n_ - 1.000001);
-  const double v = std::clamp((y_m + size_ / 2.0) / spacing_, 0.0, n_ - 1.000001);
-  const int i = static_cast<int>(u);
-  const int j = static_cast<int>(v);
-  const double fu = u - i;
-  const double fv = v - j;
-  return (1 - fu) * (1 - fv) * at(i, j) + fu * (1 - fv) * at(i + 1, j) +
-         (1 - fu) * fv * at(i, j + 1) + fu * fv * at(i + 1, j + 1);
+  return bilinear(x_m, y_m, size_, spacing_, n_, [this](int i, int j) { return at(i, j); });
 }
 
 SoilMap::SoilMap(const SoilConfig& config, double size_m, std::uint64_t seed) : cfg_(config) {

@@ -13,6 +13,19 @@ namespace {
 
 using namespace world_testing;
 
+// Each config is refused by World's constructor with a ConfigError naming its key.
+template <std::size_t N>
+void expect_each_refused_naming(const std::pair<WorldConfig, std::string> (&cases)[N]) {
+  for (const auto& [config, key] : cases) {
+    try {
+      World w(config, kDt);
+      ADD_FAILURE() << "accepted a value that should name " << key;
+    } catch (const core::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(WorldTest, RejectsAStepOtherThanTheBuiltOne) {
   EXPECT_THROW(dut->step(0.5 * kDt), std::invalid_argument);
 }
@@ -48,14 +61,7 @@ TEST_F(WorldTest, RejectsFurrowsBelowTheSamplingLimitOrWithAnInvertedBandNamingT
   inverted.furrows.longest_wavelength_m = 0.1;  // < the 0.2 m shortest
   const std::pair<WorldConfig, std::string> cases[] = {
       {below, "world.furrows.shortest_wavelength_m"}, {inverted, "world.furrows.longest_wavelength_m"}};
-  for (const auto& [config, key] : cases) {
-    try {
-      World w(config, kDt);
-      ADD_FAILURE() << "accepted a furrow band that should name " << key;
-    } catch (const core::ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  }
+  expect_each_refused_naming(cases);
 }
 
 // A tyre's width and the furrows' heading spread cannot be negative, nor the width wider than
@@ -70,14 +76,7 @@ TEST_F(WorldTest, RejectsANegativeOrOversizedTyreWidthAndANegativeHeadingSpreadN
   const std::pair<WorldConfig, std::string> cases[] = {{negative_width, "world.srr.wheel_width_m"},
                                                        {wide, "world.srr2k.wheel_width_m"},
                                                        {spread, "world.furrows.heading_sigma_rad"}};
-  for (const auto& [config, key] : cases) {
-    try {
-      World w(config, kDt);
-      ADD_FAILURE() << "accepted a value that should name " << key;
-    } catch (const core::ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  }
+  expect_each_refused_naming(cases);
 }
 
 // A rut cannot be negative or not a number, nor a pass sink past the ruts' saturation; each
@@ -99,14 +98,7 @@ TEST_F(WorldTest, RejectsANegativeOrNanRutDepthAndAFirstPassPastTheSaturationNam
                                                        {nan_max, "world.ruts.max_depth_m"},
                                                        {zero_max, "world.ruts.max_depth_m"},
                                                        {past, "world.ruts.depth_m"}};
-  for (const auto& [config, key] : cases) {
-    try {
-      World w(config, kDt);
-      ADD_FAILURE() << "accepted a value that should name " << key;
-    } catch (const core::ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  }
+  expect_each_refused_naming(cases);
 }
 
 }  // namespace
