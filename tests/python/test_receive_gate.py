@@ -2,7 +2,8 @@
 on the executive's channels are dropped and counted in C++, and a Python handler gets only
 authentic messages - in-process (memq://) with keys of the test's own, then across processes
 over real LCM: a real rcc-executive answering while tools/lcm_flood.py sends typed junk (the
-channel's fingerprint, a wrong mac) to every channel either side subscribes to."""
+channel's fingerprint, a wrong mac) to every channel either side subscribes to; and the kernel
+filter of each side's receive socket (channel_filter.h), by the kernel's own drop counts."""
 
 from __future__ import annotations
 
@@ -252,3 +253,35 @@ def test_a_short_message_on_a_channel_nobody_reads_is_dropped_by_the_kernel_neve
     assert gate.drops() == {channels.RCC_COMMAND_ACK: {"malformed": 1}} and got == []
     assert kernel_drops(gate_sockets) - dropped_before == 100, "the kernel drops the other channel's"
     gate.close()
+
+
+def process_sockets(pid: int) -> set[str]:
+    fds = Path(f"/proc/{pid}/fd")
+    links = set()
+    for fd in os.listdir(fds):
+        try:
+            links.add(os.readlink(fds / fd))
+        except FileNotFoundError:  # closed meanwhile
+            pass
+    return {link for link in links if link.startswith("socket:")}
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize("channel_filter", ["true", "false"])
+def test_the_executives_own_telemetry_is_dropped_by_the_kernel_at_its_receive_socket(
+        executives, lcm_url, channel_filter):
+    running = executives.start(lcm_url, overrides=[f"executive.channel_filter={channel_filter}"])
+    sockets = process_sockets(running.process.pid)
+    before = kernel_drops(sockets)
+    with ExecutiveLink(lcm_url, heartbeat_period_s=0.1) as link:
+        link.start_heartbeat()
+        exchange = link.request(rcc.command_t.KIND_DRIVE, distance_m=0.05, velocity_control=True)
+        result = link.wait_result(exchange, 60.0)
+        link.stop_heartbeat()
+    assert result.status == rcc.motion_result_t.STATUS_DONE, result.reason
+    dropped = kernel_drops(sockets) - before
+    if channel_filter == "true":
+        # 2.5 s simulated at 10 Hz: 25 ticks of two wrench batches and two statuses at least.
+        assert dropped >= 4 * 25, "its wrenches, statuses and heartbeats never reach its own socket"
+    else:
+        assert dropped == 0, "without the filter it reads every packet on the group"
