@@ -49,8 +49,7 @@ struct ExecutiveNode::Inbound final : gate::UdpmReceiver::Sink {
   Inbound(ExecutiveNode& owner, const std::string& url, bool channel_filter) : node(owner), socket(url) {
     // The executive's own telemetry comes back on the group: the kernel drops it, not this thread.
     if (!channel_filter) return;
-    filtered = socket.accept_only({channels::kRCC_COMMAND, channels::kRCC_HEARTBEAT_SUPERVISOR});
-    if (!filtered) {
+    if (!socket.accept_only({channels::kRCC_COMMAND, channels::kRCC_HEARTBEAT_SUPERVISOR})) {
       std::fprintf(stderr, "rcc-executive: no kernel channel filter (%s): every packet on the group is read\n",
                    std::strerror(errno));
     }
@@ -70,7 +69,6 @@ struct ExecutiveNode::Inbound final : gate::UdpmReceiver::Sink {
 
   ExecutiveNode& node;
   gate::UdpmReceiver socket;
-  bool filtered = false;
 };
 
 ExecutiveNode::ExecutiveNode(const config::RccConfig& config, PlantSetup plant, NodeOptions options)
@@ -130,7 +128,7 @@ int ExecutiveNode::run(const std::atomic<bool>& stop) {
   if (options_.lcm_url.rfind("udpm://", 0) == 0) {
     inbound_ = std::make_unique<Inbound>(*this, with_receive_buffer(options_.lcm_url),
                                          config_.executive.channel_filter);
-    receive_filtered_ = inbound_->filtered;
+    receive_filtered_ = inbound_->socket.ever_filtered();
   } else {
     // Deep queues (LCM's default is 30 messages): a burst waits here rather than being dropped.
     lcm_.subscribe(channels::kRCC_COMMAND, &ExecutiveNode::on_command, this)->setQueueCapacity(100000);

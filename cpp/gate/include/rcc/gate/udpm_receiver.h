@@ -94,6 +94,8 @@ class UdpmReceiver {
   int read(Sink& sink);
   bool accept_only(const std::vector<std::string>& channels);
   bool accept_all();
+  /// A channel filter has been attached (kernel_dropped() is unknown from then on).
+  bool ever_filtered() const { return ever_filtered_; }
   uint64_t not_lcm() const { return reassembler_.not_lcm(); }
   /// Packets the kernel dropped because this socket's buffer was full, as far as the packets
   /// read since tell (SO_RXQ_OVFL: each datagram carries the running count); none (unknown)
