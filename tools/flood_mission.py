@@ -137,7 +137,7 @@ def executive_counts(log_path: Path) -> dict:
     return counts
 
 
-def mission(url: str, folder: Path, flood: list[str] | None) -> dict:
+def mission(url: str, folder: Path, flood: list[str] | None, overrides: list[str]) -> dict:
     flooder = subprocess.Popen([sys.executable, str(FLOOD), "--lcm-url", url, *flood],
                                stdout=subprocess.PIPE, text=True) if flood else None
     if flooder is not None:
@@ -149,7 +149,8 @@ def mission(url: str, folder: Path, flood: list[str] | None) -> dict:
             sys.exit(f"flood_mission: the flooder exited at once with {flooder.returncode} (its message above)")
     start = time.monotonic()
     run = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
-                            "--runs-dir", str(folder)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                            "--runs-dir", str(folder),
+                            *[arg for item in overrides for arg in ("--set", item)]], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     split = CpuSplit(run.pid)
     output = run.stdout.read()
     run.stdout.close()
@@ -169,6 +170,7 @@ def mission(url: str, folder: Path, flood: list[str] | None) -> dict:
         figures["output"] = output[-2000:]
         return figures
     summary = json.loads(summaries[-1].read_text())
+    figures["warnings"] = [line for line in output.splitlines() if "warning" in line.lower()]
     figures.update(outcome=summary["outcome"], reason=summary["reason"], seated=summary["seated"],
                    seated_by_truth=summary.get("seated_by_truth"), mission_wall_s=summary["wall_s"],
                    decisions=summary.get("decisions"), dropped=summary.get("dropped"),
@@ -188,14 +190,16 @@ def main(argv=None) -> int:
     parser.add_argument("--cpu", type=int, default=1)
     parser.add_argument("--out", default=None, help="folder for both runs (default: a temporary one)")
     parser.add_argument("--no-clean", action="store_true", help="the flooded run only")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a config override for both runs (rcc run --set; repeatable)")
     args = parser.parse_args(argv)
     url = f"udpm://239.255.76.67:{args.lcm_port}?ttl=0"
     out = Path(args.out or tempfile.mkdtemp(prefix="rcc-flood-"))
-    clean = {} if args.no_clean else mission(url, out / "clean", None)
+    clean = {} if args.no_clean else mission(url, out / "clean", None, args.set)
     flooded = mission(url, out / "flooded", ["--rate", str(args.rate), "--payload", args.payload,
                                              "--channels", args.channels, "--seconds", "3600",
-                                             "--cpu", str(args.cpu)])
-    report = {"clean": clean, "flooded": flooded, "cpus": os.cpu_count(),
+                                             "--cpu", str(args.cpu)], args.set)
+    report = {"clean": clean, "flooded": flooded, "cpus": os.cpu_count(), "overrides": args.set,
               "same_decisions": clean.get("decisions") == flooded.get("decisions")}
     if clean:
         report.update(wall_ratio=round(flooded["wall_s"] / clean["wall_s"], 2),

@@ -142,6 +142,12 @@ class ExecutiveLink:
             self.lc.set_session_key(key)
 
     @property
+    def heartbeat_count(self) -> int:
+        """Heartbeats this link has published (the last one's count)."""
+        with self._heartbeat_lock:
+            return self._heartbeat_count
+
+    @property
     def session_key(self) -> bytes | None:
         return self.inbox.session_key
 

@@ -1,14 +1,19 @@
 """`rcc run` waits for lcm-logger to have written every motion result before it stops the
-logger (commands/run.py, wait_until_logged): junk on the results' channel, as a flood leaves in
-the log, is passed over, and a result is found after it; a result that never came is reported
-missing."""
+logger (log_wait.py): junk on the results' channel, as a flood leaves in the log, is passed over,
+and a result is found after it; a result that never came is reported missing. With the real
+lcm-logger: once the supervisor's mark is in the log, a result the logger never received is
+known lost at once, not waited for; a result published before the mark is found."""
 
 from __future__ import annotations
+
+import time
 
 import lcm
 import rcc
 
-from rcc_supervisor.commands.run import wait_until_logged
+from rcc_supervisor import _channels as channels
+from rcc_supervisor import auth, processes
+from rcc_supervisor.log_wait import LogMark, wait_until_logged
 
 SESSION = 5
 
@@ -34,13 +39,13 @@ def test_junk_on_the_results_channel_does_not_hide_the_results_after_it(tmp_path
                      ("RCC_MOTION_RESULT", b"\xff" * 40),
                      ("RCC_MOTION_RESULT", result(2, session=SESSION + 1)),
                      ("RCC_MOTION_RESULT", result(3))])
-    assert wait_until_logged(path, SESSION, {1, 3}, timeout_s=5.0) == set()
+    assert wait_until_logged(path, SESSION, {1, 3}, timeout_s=5.0).missing == set()
 
 
 def test_a_result_another_session_sent_or_none_sent_is_missing(tmp_path):
     path = tmp_path / "rcc.lcmlog"
     write_log(path, [("RCC_MOTION_RESULT", result(1)), ("RCC_MOTION_RESULT", result(2, session=SESSION + 1))])
-    assert wait_until_logged(path, SESSION, {1, 2, 4}, timeout_s=0.5) == {2, 4}
+    assert wait_until_logged(path, SESSION, {1, 2, 4}, timeout_s=0.5).missing == {2, 4}
 
 
 def test_a_result_written_while_it_waits_is_found_even_after_a_partly_written_event(tmp_path):
@@ -62,6 +67,44 @@ def test_a_result_written_while_it_waits_is_found_even_after_a_partly_written_ev
     writer = threading.Thread(target=finish_writing)
     writer.start()
     try:
-        assert wait_until_logged(path, SESSION, {1, 2}, timeout_s=5.0) == set()
+        assert wait_until_logged(path, SESSION, {1, 2}, timeout_s=5.0).missing == set()
     finally:
         writer.join()
+
+
+def logged_run(tmp_path, lcm_url, before_mark):
+    """A real lcm-logger on lcm_url; `before_mark(lc)` publishes, then the wait with a mark."""
+    path = tmp_path / "rcc.lcmlog"
+    logger = processes.start_logger(lcm_url, path)
+    try:
+        deadline = time.monotonic() + 10.0
+        while not path.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)  # the logger has opened its log (and its socket)
+        before_mark(lcm.LCM(lcm_url))
+        mark = LogMark(lcm_url, SESSION, KEY, utime=0, first_count=7)
+        return wait_until_logged(path, SESSION, {1, 2}, mark, timeout_s=20.0)
+    finally:
+        logger.send_signal(2)
+        logger.wait(timeout=10)
+
+
+KEY = bytes(range(32))
+
+
+def test_once_the_mark_is_logged_a_result_the_logger_never_got_is_lost_not_awaited(tmp_path, lcm_url):
+    logged = logged_run(tmp_path, lcm_url, lambda lc: lc.publish(channels.RCC_MOTION_RESULT, result(1)))
+    assert logged.missing == {2}
+    assert logged.mark_logged, "it waited out its timeout for a result that was never sent"
+
+
+def test_a_heartbeat_of_another_session_or_with_a_wrong_mac_is_no_mark(tmp_path, lcm_url):
+    mark = LogMark(lcm_url, SESSION, KEY, utime=0, first_count=7)
+    beat = rcc.heartbeat_t()
+    beat.sender, beat.session_id, beat.count = "rcc-supervisor", SESSION, 9
+    assert mark.is_mark(auth.sign(beat, KEY))
+    assert not mark.is_mark(auth.sign(beat, bytes(32)))
+    beat.session_id = SESSION + 1
+    assert not mark.is_mark(auth.sign(beat, KEY))
+    beat.session_id, beat.count = SESSION, 6  # a heartbeat of the mission itself, before the marks
+    assert not mark.is_mark(auth.sign(beat, KEY))
+    assert not mark.is_mark(b"\x00junk")

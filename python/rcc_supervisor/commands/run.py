@@ -35,6 +35,7 @@ from .. import processes
 from ..alignment import Procedure
 from ..executive_link import ExecutiveLink, LcmUnavailable, NoExecutive, with_receive_buffer
 from ..faults import FaultSpecError, inject_fault, parse_fault_spec
+from ..log_wait import LogMark, wait_until_logged
 from ..mission.outcome import ERROR, SUCCESS, MissionFailure
 from ..mission.runner import MissionResult, MissionRun, Steps, scenario_path
 from ..mission.sequence import MissionRecord
@@ -44,6 +45,7 @@ from ..viewers.run_folder import RunFolder
 IMAGES = {"none": rcc.command_t.IMAGES_NONE, "downscaled": rcc.command_t.IMAGES_DOWNSCALED,
           "full": rcc.command_t.IMAGES_FULL}
 EXIT_CODES = {"SIGINT": 130, "SIGTERM": 143}
+LOG_WAIT_S = 10.0  # s: the longest wait for lcm-logger to write the results when no mark gets through
 
 
 class Terminated(BaseException):
@@ -245,53 +247,22 @@ def _stop_rovers(link: ExecutiveLink) -> None:
 
 # -- stop, summarize, print --------------------------------------------------------------------------
 def stop_processes(link: ExecutiveLink, executive, logger, folder: RunFolder) -> int:
-    """The executive stopped, the log complete (every answered command's result in it), the logger
-    stopped; SIGTERM is ignored from here on so that this runs to its end. The executive's exit code."""
+    """The executive stopped, the log complete (every answered command's result in it, or known
+    lost: log_wait.py), the logger stopped; SIGTERM is ignored from here on so that this runs to
+    its end. The executive's exit code."""
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     exit_code = processes.stop_process(executive)
     result_seqs = {e.command.seq for e in link.exchanges() if e.result is not None}
-    missing = wait_until_logged(folder.log_path, link.session_id, result_seqs)
-    if missing:
-        print(f"rcc run: warning: the LCM log lacks the results of seq {sorted(missing)}", file=sys.stderr)
+    logged = wait_until_logged(folder.log_path, link.session_id, result_seqs, LogMark.after(link),
+                               timeout_s=LOG_WAIT_S)
+    if logged.missing:
+        why = ("lcm-logger missed them" if logged.mark_logged
+               else f"not written within {LOG_WAIT_S:.0f} s")
+        print(f"rcc run: warning: the LCM log lacks the results of seq {sorted(logged.missing)} ({why})",
+              file=sys.stderr)
     logger.send_signal(signal.SIGINT)
     logger.wait(timeout=10)
     return exit_code
-
-
-def wait_until_logged(log_path: Path, session_id: int, seqs: set[int], timeout_s: float = 10.0) -> set[int]:
-    """Waits until lcm-logger (which flushes every 100 ms) has written the results of `seqs`;
-    returns the ones still missing after timeout_s. Each pass reads on from the end of the last
-    whole event the one before read (a flood's log is millions of events: read once). An event
-    on the results' channel that does not decode (junk a flood put there) is passed over; a
-    partly written last event ends the pass, and the next pass reads it again."""
-    import lcm
-
-    missing = set(seqs)
-    read_to = 0  # bytes: the end of the last whole event read
-    deadline = time.monotonic() + timeout_s
-    while missing and time.monotonic() < deadline:
-        time.sleep(0.2)
-        try:
-            log = lcm.EventLog(str(log_path), "r")
-        except OSError:
-            continue  # not yet written
-        try:
-            log.seek(read_to)
-            for event in log:
-                read_to = log.tell()
-                if event.channel != "RCC_MOTION_RESULT":
-                    continue
-                try:
-                    result = rcc.motion_result_t.decode(event.data)
-                except ValueError:
-                    continue
-                if result.session_id == session_id:
-                    missing.discard(result.seq)
-        except (OSError, ValueError):
-            pass  # a partly written last event: read again from read_to
-        finally:
-            log.close()
-    return missing
 
 
 def summarize(args, plan: Plan, link: ExecutiveLink, ending: Ending, exit_code: int, wall_s: float) -> dict:
