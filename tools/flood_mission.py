@@ -137,7 +137,7 @@ def executive_counts(log_path: Path) -> dict:
     return counts
 
 
-def mission(url: str, folder: Path, flood: list[str] | None, overrides: list[str]) -> dict:
+def mission(url: str, folder: Path, flood: list[str] | None, overrides: list[str] | None = None) -> dict:
     flooder = subprocess.Popen([sys.executable, str(FLOOD), "--lcm-url", url, *flood],
                                stdout=subprocess.PIPE, text=True) if flood else None
     if flooder is not None:
@@ -150,7 +150,8 @@ def mission(url: str, folder: Path, flood: list[str] | None, overrides: list[str
     start = time.monotonic()
     run = subprocess.Popen([sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", url,
                             "--runs-dir", str(folder),
-                            *[arg for item in overrides for arg in ("--set", item)]], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                            *[arg for item in overrides or [] for arg in ("--set", item)]],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     split = CpuSplit(run.pid)
     output = run.stdout.read()
     run.stdout.close()

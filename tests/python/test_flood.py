@@ -2,7 +2,8 @@
 bytes on every channel the executive or the supervisor subscribes to, from a flooder pinned to
 one CPU. The mission succeeds with the same decisions as the clean run on the same seed; the
 executive answers none of the junk (no REASON_MALFORMED ack) and counts it; the supervisor drops
-it all on its channels, as malformed. Wall time is the benchmark's (docs/results.md), not a test's."""
+it all on its channels, as malformed. A result lcm-logger missed under the flood is known lost once
+the supervisor's mark is in the log (log_wait.py), not waited out. Wall time is the benchmark's (docs/results.md), not a test's."""
 
 from __future__ import annotations
 
@@ -34,3 +35,4 @@ def test_the_mission_under_a_garbage_flood_decides_as_the_clean_run(lcm_url, tmp
                             "RCC_OBSERVATION_SRR", "RCC_OBSERVATION_SRR2K", "SIM_TRUTH"}
     assert all(set(reasons) == {"malformed"} for reasons in dropped.values()), dropped
     assert clean["dropped"] == {}
+    assert not any("not written within" in line for line in flooded["warnings"]), flooded["warnings"]
