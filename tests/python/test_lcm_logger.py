@@ -5,14 +5,13 @@ from __future__ import annotations
 
 import signal
 import subprocess
-import sys
 import time
-from pathlib import Path
 
 import lcm
 import pytest
 
 import rcc
+from rcc_supervisor import processes
 from rcc_supervisor.executive_link import with_receive_buffer
 from rcc_supervisor import _channels
 
@@ -20,7 +19,7 @@ pytestmark = pytest.mark.integration
 
 
 def test_logged_session_decodes_with_generated_types(executive, link, tmp_path):
-    logger_path = Path(sys.executable).parent / "lcm-logger"
+    logger_path = processes.find_lcm_tool("lcm-logger")  # the binary: a signal to the venv's shim would not reach it
     log_file = tmp_path / "session.lcmlog"
     logger = subprocess.Popen([str(logger_path), f"--lcm-url={with_receive_buffer(executive.lcm_url)}", "--quiet",
                                str(log_file)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

@@ -43,6 +43,12 @@ def alive(pid: int) -> bool:
     return state not in ("Z", "X")  # a zombie has exited (its new parent may not reap it at once)
 
 
+def _as_in_a_terminal() -> None:
+    """A foreground command's signals: SIGINT at its default even when this test runs in the
+    background of a shell (which starts its jobs with SIGINT ignored, and Python keeps that)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 class Run:
     """`rcc run` in a subprocess, its output lines time-stamped as they arrive. The mission is
     paced at 5x real time (over a minute of wall time), so that what a test does "mid-mission"
@@ -53,7 +59,7 @@ class Run:
         self.process = subprocess.Popen(
             [sys.executable, "-m", "rcc_supervisor.cli", "run", "--lcm-url", lcm_url, "--images", "none",
              "--realtime", "5", "--runs-dir", str(runs_dir)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-            env={**os.environ, "PYTHONUNBUFFERED": "1", **(env or {})})
+            env={**os.environ, "PYTHONUNBUFFERED": "1", **(env or {})}, preexec_fn=_as_in_a_terminal)
         self.reader = threading.Thread(target=self._read, daemon=True)
         self.reader.start()
 

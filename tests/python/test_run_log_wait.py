@@ -72,15 +72,28 @@ def test_a_result_written_while_it_waits_is_found_even_after_a_partly_written_ev
         writer.join()
 
 
+def await_receiving(lc, path, timeout_s: float = 20.0) -> None:
+    """Until the logger has written a probe: from then on it receives what is published."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        lc.publish("PROBE", b"probe")
+        time.sleep(0.2)
+        try:
+            if any(event.channel == "PROBE" for event in lcm.EventLog(str(path), "r")):
+                return
+        except (OSError, ValueError):
+            pass  # not yet written, or mid-write
+    raise AssertionError(f"lcm-logger wrote nothing to {path} in {timeout_s} s")
+
+
 def logged_run(tmp_path, lcm_url, before_mark):
     """A real lcm-logger on lcm_url; `before_mark(lc)` publishes, then the wait with a mark."""
     path = tmp_path / "rcc.lcmlog"
     logger = processes.start_logger(lcm_url, path)
     try:
-        deadline = time.monotonic() + 10.0
-        while not path.exists() and time.monotonic() < deadline:
-            time.sleep(0.05)  # the logger has opened its log (and its socket)
-        before_mark(lcm.LCM(lcm_url))
+        lc = lcm.LCM(lcm_url)
+        await_receiving(lc, path)
+        before_mark(lc)
         mark = LogMark(lcm_url, SESSION, KEY, utime=0, first_count=7)
         return wait_until_logged(path, SESSION, {1, 2}, mark, timeout_s=20.0)
     finally:

@@ -9,12 +9,12 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import lcm
 import pytest
 
 import rcc
+from rcc_supervisor import processes
 from rcc_supervisor.executive_link import with_receive_buffer
 from rcc_supervisor.executive_link import ExecutiveLink
 
@@ -57,7 +57,7 @@ def test_spy_sees_an_observations_images_and_the_messages_around_them_with_enums
 
 def test_log_summary_and_plot_read_a_logged_drive(executive, link, tmp_path):
     log_file = tmp_path / "drive.lcmlog"
-    logger = subprocess.Popen([str(Path(sys.executable).parent / "lcm-logger"),
+    logger = subprocess.Popen([processes.find_lcm_tool("lcm-logger"),
                                f"--lcm-url={with_receive_buffer(executive.lcm_url)}", "--quiet", str(log_file)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:

@@ -2,7 +2,8 @@
 veth port each on a Linux bridge (tools/netns_team.py), LCM udpm multicast with ttl=1 across it,
 an attacker on a third port. The executive answers the supervisor across the bridge; the
 attacker's forged commands and answers change nothing; `rcc run` flies the mission across it
-with the same decisions as on loopback. Needs root (network namespaces): skipped otherwise."""
+with the same decisions as on loopback, and a table1 campaign gives the loopback campaign's rows.
+Needs root (network namespaces): skipped otherwise."""
 
 from __future__ import annotations
 
@@ -99,3 +100,28 @@ def test_rcc_run_flies_the_mission_across_the_bridge_as_on_loopback(team, tmp_pa
         assert summary["outcome"] == "success" and summary["seated"] and summary["seated_by_truth"], where
     assert runs["bridge"]["decisions"] == runs["loopback"]["decisions"]
     assert runs["bridge"]["alignment_error_m"] == runs["loopback"]["alignment_error_m"]
+
+
+@pytest.mark.slow
+def test_a_table1_campaign_across_the_bridge_gives_the_loopback_campaigns_rows(team, tmp_path, port_base):
+    from rcc_supervisor.campaign.store import read_table
+
+    made, _url = team
+    wrapper = netns_team.executive_wrapper(made, rcc_executive(), tmp_path)
+
+    def campaign(folder, port, ttl, prefix=(), env=None):
+        done = subprocess.run([*prefix, sys.executable, "-m", "rcc_supervisor.cli", "campaign", "run", "table1",
+                               "--trials", "1", "--seed", "90210", "--workers", "1", "--lcm-ttl", str(ttl),
+                               "--lcm-port-base", str(port), "--out-dir", str(folder), "--quiet"],
+                              capture_output=True, text=True, timeout=600, env=env or os.environ)
+        assert done.returncode == 0, done.stdout + done.stderr
+        volatile = {"wall_s", "worker", "attempts", "campaign"}
+        return [{k: v for k, v in r.items() if k not in volatile}
+                for r in sorted(read_table(folder).to_pylist(), key=lambda r: r["trial"])]
+
+    across = campaign(tmp_path / "bridge", port_base, 1, ("ip", "netns", "exec", made.ns("sup")),
+                      {**os.environ, "RCC_EXECUTIVE": str(wrapper)})
+    local = campaign(tmp_path / "loopback", port_base + 10, 0)
+    assert len(across) == len(local) > 0
+    assert all(r["outcome"] in ("ok", "failure") for r in across), [r["reason"] for r in across]
+    assert repr(across) == repr(local)  # NaN fields compare equal as text
