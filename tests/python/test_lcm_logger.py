@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import signal
 import subprocess
-import time
 
 import lcm
 import pytest
 
 import rcc
+from logger_ready import wait_until_logging
 from rcc_supervisor import processes
 from rcc_supervisor.executive_link import with_receive_buffer
 from rcc_supervisor import _channels
@@ -24,7 +24,7 @@ def test_logged_session_decodes_with_generated_types(executive, link, tmp_path):
     logger = subprocess.Popen([str(logger_path), f"--lcm-url={with_receive_buffer(executive.lcm_url)}", "--quiet",
                                str(log_file)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        time.sleep(0.5)  # let the logger subscribe
+        wait_until_logging(log_file)
         link.start_heartbeat()
         pings = [link.request(rcc.command_t.KIND_PING) for _ in range(3)]
         roles = link.request(rcc.command_t.KIND_SET_ROLES, leader="srr2k")

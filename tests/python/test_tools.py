@@ -14,6 +14,7 @@ import lcm
 import pytest
 
 import rcc
+from logger_ready import wait_until_logging
 from rcc_supervisor import processes
 from rcc_supervisor.executive_link import with_receive_buffer
 from rcc_supervisor.executive_link import ExecutiveLink
@@ -61,7 +62,7 @@ def test_log_summary_and_plot_read_a_logged_drive(executive, link, tmp_path):
                                f"--lcm-url={with_receive_buffer(executive.lcm_url)}", "--quiet", str(log_file)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        time.sleep(0.5)
+        wait_until_logging(log_file)
         link.start_heartbeat()
         exchange = link.request(rcc.command_t.KIND_DRIVE, distance_m=0.2, velocity_control=True)
         result = link.wait_result(exchange, 120.0)
