@@ -6,11 +6,11 @@ known lost at once, not waited for; a result published before the mark is found.
 
 from __future__ import annotations
 
-import time
 
 import lcm
 import rcc
 
+from logger_ready import wait_until_logging
 from rcc_supervisor import _channels as channels
 from rcc_supervisor import auth, processes
 from rcc_supervisor.log_wait import LogMark, wait_until_logged
@@ -72,27 +72,13 @@ def test_a_result_written_while_it_waits_is_found_even_after_a_partly_written_ev
         writer.join()
 
 
-def await_receiving(lc, path, timeout_s: float = 20.0) -> None:
-    """Until the logger has written a probe: from then on it receives what is published."""
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        lc.publish("PROBE", b"probe")
-        time.sleep(0.2)
-        try:
-            if any(event.channel == "PROBE" for event in lcm.EventLog(str(path), "r")):
-                return
-        except (OSError, ValueError):
-            pass  # not yet written, or mid-write
-    raise AssertionError(f"lcm-logger wrote nothing to {path} in {timeout_s} s")
-
-
 def logged_run(tmp_path, lcm_url, before_mark):
     """A real lcm-logger on lcm_url; `before_mark(lc)` publishes, then the wait with a mark."""
     path = tmp_path / "rcc.lcmlog"
     logger = processes.start_logger(lcm_url, path)
     try:
         lc = lcm.LCM(lcm_url)
-        await_receiving(lc, path)
+        wait_until_logging(path, "PROBE", poke=lambda: lc.publish("PROBE", b"probe"))
         before_mark(lc)
         mark = LogMark(lcm_url, SESSION, KEY, utime=0, first_count=7)
         return wait_until_logged(path, SESSION, {1, 2}, mark, timeout_s=20.0)
